@@ -1,0 +1,41 @@
+//! # nhfork
+//!
+//! Nonholonomic velocity joints for the rapier2d physics engine, cross-checked against a
+//! reference solver of the Chaplygin equations. The first system is the "fork" of Zeković
+//! (2008): two point masses whose velocities stay perpendicular, because a weightless fork
+//! carries two knife edges.
+//!
+//! ## How the crate is laid out
+//!
+//! Data flows one way:
+//!
+//! 1. [`scenario`]: a TOML file is loaded and validated into a [`scenario::Scenario`];
+//! 2. [`method`]: every solver implements one [`method::Method`] interface;
+//!    - [`reference`]: the closed form, adaptive DOP853 and RK4 on the Chaplygin equations;
+//! 3. [`run`]: the run loop advances each method through the sample times and collects
+//!    [`method::Sample`]s, from which [`run::Metrics`] are measured;
+//! 4. [`record`]: the table, the CSV and the Rerun recording are made from those samples.
+//!
+//! The reference side and the engine side share only the method interface and the fork model,
+//! [`fork`]: state, constraints, forces, energy, first integrals and reactions.
+//!
+//! ## Example
+//!
+//! ```
+//! use nhfork::scenario::Scenario;
+//! use nhfork::run::run_scenario;
+//!
+//! let scenario = Scenario::embedded_default();
+//! let run = run_scenario(&scenario);
+//! for (r, m) in run.runs.iter().zip(run.metrics()) {
+//!     assert!(m.max_position_error.unwrap() < 1e-6, "{}", r.method.name);
+//! }
+//! ```
+
+pub mod cli;
+pub mod fork;
+pub mod method;
+pub mod record;
+pub mod reference;
+pub mod run;
+pub mod scenario;

@@ -1,0 +1,68 @@
+use std::fmt;
+
+/// Why a method stopped before the end of the run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StopReason {
+    /// The masses met (ξ reached the meeting distance), where the equations are singular.
+    MassesMeet {
+        /// ξ when the method stopped.
+        xi: f64,
+        /// Estimated time at which ξ reaches the meeting distance.
+        t_meet: f64,
+    },
+    /// A value became non-finite or grew without bound.
+    Diverged {
+        /// What was found.
+        detail: String,
+    },
+    /// A constraint matrix lost rank, so the constraint forces are undetermined.
+    LostRank {
+        /// What was found.
+        detail: String,
+    },
+    /// The integrator itself gave up (step size too small, too many steps, stiffness).
+    Integrator {
+        /// The integrator's message.
+        detail: String,
+    },
+}
+
+/// An early stop: when and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stop {
+    /// Simulated time of the last valid state.
+    pub t: f64,
+    /// Why.
+    pub reason: StopReason,
+}
+
+impl StopReason {
+    /// A short tag for tables and CSV: `meet`, `diverged`, `rank`, `integrator`.
+    pub fn tag(&self) -> &'static str {
+        match self {
+            Self::MassesMeet { .. } => "meet",
+            Self::Diverged { .. } => "diverged",
+            Self::LostRank { .. } => "rank",
+            Self::Integrator { .. } => "integrator",
+        }
+    }
+}
+
+impl fmt::Display for StopReason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::MassesMeet { xi, t_meet } => {
+                write!(f, "masses meet: ξ = {xi:.3e}, meeting at t ≈ {t_meet:.6}")
+            }
+            Self::Diverged { detail } => write!(f, "diverged: {detail}"),
+            Self::LostRank { detail } => write!(f, "lost constraint rank: {detail}"),
+            Self::Integrator { detail } => write!(f, "integrator stopped: {detail}"),
+        }
+    }
+}
+
+impl fmt::Display for Stop {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "stopped at t = {:.6}: {}", self.t, self.reason)
+    }
+}

@@ -1,0 +1,521 @@
+//! The Rerun recording: one recording per scenario run, all in one `.rrd` file, followed by a
+//! default blueprint (the viewer's layout).
+//!
+//! Every recording has application id `nhfork` and recording id `nhfork-<scenario name>` (with
+//! `-2`, `-3`… for a name that comes again), and holds, for each method `<m>`:
+//!
+//! - `world/<m>/masses`, `world/<m>/rod`, `world/<m>/velocity`: the fork at each sample;
+//! - `world/<m>/trajectory/m1`, `.../m2`: one segment per sample, from the previous position.
+//!   The blueprint shows these two entities over the time range from the beginning to the time
+//!   cursor (a per-entity visible time range), so the segments add up to the path so far;
+//! - `metrics/<metric>/<m>`: one scalar series per metric, styled once with the method's colour;
+//!
+//! and `log`: the scenario at t = 0 and every early stop.
+//!
+//! The timelines are `sim_time` (seconds) and `step` (the fixed-step index, t / dt rounded). The
+//! wall-clock `log_time` timeline is off and chunks are cut by size, not by time, so two writes
+//! of the same run hold the same chunks, rows and values. The files still differ in bytes: Rerun
+//! gives every row and chunk a time-based id, the blueprint's views random ids, and the footer
+//! lists its recordings in hash-map order.
+
+use std::fmt::Display;
+use std::fs::File;
+use std::io::{BufWriter, IntoInnerError};
+use std::path::Path;
+use std::sync::{Arc, Mutex, PoisonError};
+use std::time::Duration;
+
+use nalgebra::Vector2;
+use rerun::blueprint::{
+    Blueprint, BlueprintActivation, ContainerLike, Grid, Horizontal, Spatial2DView, TextLogView,
+    TimeSeriesView, Vertical,
+};
+use rerun::components::Radius;
+use rerun::datatypes::{TimeRange, TimeRangeBoundary, VisibleTimeRange};
+use rerun::external::re_build_info::CrateVersion;
+use rerun::external::re_log_encoding::{EncodeError, Encoder, EncodingOptions};
+use rerun::external::re_sdk_types::blueprint::archetypes::{ViewContents, VisibleTimeRanges};
+use rerun::external::uuid::Uuid;
+use rerun::log::{Chunk, ChunkBatcherConfig, LogMsg, RowId};
+use rerun::sink::{CallbackSink, LogSink};
+use rerun::{
+    Arrows2D, Color, EntityPath, LineStrips2D, Points2D, RecordingStream, RecordingStreamBuilder,
+    Scalars, SeriesLines, StoreId, TextLog, TextLogLevel, TimePoint, Timeline,
+};
+
+use super::OutputFile;
+use crate::fork::ForkState;
+use crate::method::{Stop, all_methods};
+use crate::run::{MethodRun, Metrics, SampleMetrics, ScenarioRun};
+use crate::scenario::Scenario;
+
+/// The application id of every recording.
+const APPLICATION_ID: &str = "nhfork";
+
+/// The simulated-time timeline, in seconds.
+const SIM_TIME: &str = "sim_time";
+
+/// The fixed-step index timeline.
+const STEP: &str = "step";
+
+/// The entity of the text log.
+const LOG_ENTITY: &str = "log";
+
+/// A time series of the recording: its key in `metrics/<key>/<method>`, a title, and its value
+/// at a sample (None where there is none).
+struct Metric {
+    key: &'static str,
+    title: &'static str,
+    value: fn(&SampleMetrics) -> Option<f64>,
+}
+
+/// The metrics recorded, in the order of their views.
+const METRICS: [Metric; 6] = [
+    Metric {
+        key: "position_error",
+        title: "position error vs reference",
+        value: |m| m.position_error,
+    },
+    Metric {
+        key: "knife1",
+        title: "knife edge 1: v1·e_r",
+        value: |m| Some(m.residuals.knife1),
+    },
+    Metric {
+        key: "knife2",
+        title: "knife edge 2: v2·e_φ",
+        value: |m| Some(m.residuals.knife2),
+    },
+    Metric {
+        key: "energy_drift",
+        title: "relative energy drift",
+        value: |m| Some(m.energy_drift),
+    },
+    Metric {
+        key: "xi_dot",
+        title: "dξ/dt (first integral)",
+        value: |m| Some(m.integrals.xi_dot),
+    },
+    Metric {
+        key: "xi_phi_dot",
+        title: "ξ dφ/dt (first integral)",
+        value: |m| Some(m.integrals.xi_phi_dot),
+    },
+];
+
+/// The two masses, as trajectory entity names.
+const MASSES: [&str; 2] = ["m1", "m2"];
+
+/// Colours by position in [`all_methods`], cycling (Okabe–Ito, colour-blind safe).
+const PALETTE: [(u8, u8, u8); 7] = [
+    (230, 159, 0),
+    (86, 180, 233),
+    (0, 158, 115),
+    (204, 121, 167),
+    (0, 114, 178),
+    (213, 94, 0),
+    (240, 228, 66),
+];
+
+/// The colour of a method that is not in [`all_methods`].
+const GREY: (u8, u8, u8) = (150, 150, 150);
+
+/// Sizes in UI points, so that they do not depend on the scene's extent.
+const MASS_RADIUS: f32 = 5.0;
+const ROD_RADIUS: f32 = 1.5;
+const ARROW_RADIUS: f32 = 1.0;
+const TRAJECTORY_RADIUS: f32 = 1.0;
+
+/// Writes one recording per scenario run into one .rrd file (whole or absent).
+pub fn write_rrd(out: OutputFile, runs: &[(ScenarioRun, Vec<Metrics>)]) -> Result<(), String> {
+    let fail =
+        |e: EncodeError| format!("{}: cannot write the recording: {e}", out.path().display());
+    let mut encoder = open_rrd(out.partial_path()).map_err(fail)?;
+    for ((run, metrics), id) in runs.iter().zip(recording_ids(runs)) {
+        append(&mut encoder, &record_scenario(&id, run, metrics)?).map_err(fail)?;
+    }
+    append(&mut encoder, &blueprint_messages(&method_names(runs))?).map_err(fail)?;
+    close_rrd(encoder).map_err(fail)?;
+    out.commit()
+}
+
+/// An RRD stream written to a file.
+type RrdEncoder = Encoder<BufWriter<File>>;
+
+/// Starts the stream (its header) at `path`, compressed as Rerun's own file sink does.
+fn open_rrd(path: &Path) -> Result<RrdEncoder, EncodeError> {
+    let file = BufWriter::new(File::create(path)?);
+    Encoder::new_eager(
+        CrateVersion::LOCAL,
+        EncodingOptions::PROTOBUF_COMPRESSED,
+        file,
+    )
+}
+
+fn append(encoder: &mut RrdEncoder, messages: &[LogMsg]) -> Result<(), EncodeError> {
+    for msg in messages {
+        encoder.append(msg)?;
+    }
+    Ok(())
+}
+
+/// Ends the stream with its end marker and footer (a manifest of every chunk of every store),
+/// and makes sure it is all on disk.
+fn close_rrd(mut encoder: RrdEncoder) -> Result<(), EncodeError> {
+    encoder.finish()?;
+    let file = encoder
+        .into_inner()?
+        .into_inner()
+        .map_err(IntoInnerError::into_error)?;
+    file.sync_all()?;
+    Ok(())
+}
+
+/// The recording id of each run: `nhfork-<scenario name>`, then `-2`, `-3`… for a name that
+/// comes again, so that two runs never share a recording.
+fn recording_ids(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Vec<String> {
+    let mut ids: Vec<String> = Vec::new();
+    for (run, _) in runs {
+        let base = format!("{APPLICATION_ID}-{}", run.scenario.name);
+        let mut id = base.clone();
+        let mut n = 1;
+        while ids.contains(&id) {
+            n += 1;
+            id = format!("{base}-{n}");
+        }
+        ids.push(id);
+    }
+    ids
+}
+
+/// The colour of a method, the same in every view and every file.
+fn method_color(method: &str) -> Color {
+    let position = all_methods().iter().position(|m| m.name == method);
+    let (r, g, b) = position.map_or(GREY, |i| PALETTE[i % PALETTE.len()]);
+    Color::from_rgb(r, g, b)
+}
+
+/// The entity of a mass's trajectory (`mass` is `m1` or `m2`).
+fn trajectory_path(method: &str, mass: &str) -> String {
+    format!("world/{method}/trajectory/{mass}")
+}
+
+/// The entity of a metric's series for a method.
+fn metric_path(metric: &str, method: &str) -> String {
+    format!("metrics/{metric}/{method}")
+}
+
+fn rerun_error(e: impl Display) -> String {
+    format!("rerun: {e}")
+}
+
+/// A recording stream whose messages are collected in memory, in order.
+struct Recording {
+    stream: RecordingStream,
+    messages: Arc<Mutex<Vec<LogMsg>>>,
+}
+
+impl Recording {
+    /// Starts a recording of [`APPLICATION_ID`] with this id, without the wall-clock timeline.
+    fn start(recording_id: &str) -> Result<Self, String> {
+        let messages = Arc::new(Mutex::new(Vec::new()));
+        let sink = {
+            let messages = Arc::clone(&messages);
+            CallbackSink::new(move |batch: &[LogMsg]| {
+                messages
+                    .lock()
+                    .unwrap_or_else(PoisonError::into_inner)
+                    .extend_from_slice(batch);
+            })
+        };
+        // No time-based flushes: chunks are cut by size only, so a run always gives the same.
+        let batching = ChunkBatcherConfig {
+            flush_tick: Duration::MAX,
+            ..ChunkBatcherConfig::DEFAULT
+        };
+        let stream = RecordingStreamBuilder::new(APPLICATION_ID)
+            .recording_id(recording_id)
+            .batcher_config(batching)
+            .enabled(true) // whatever the RERUN environment variable says
+            .set_sinks(vec![Box::new(sink) as Box<dyn LogSink>])
+            .map_err(rerun_error)?;
+        stream.set_log_time_enabled(false);
+        stream.set_log_tick_enabled(false);
+        Ok(Self { stream, messages })
+    }
+
+    /// Ends the stream and returns everything it sent.
+    fn finish(self) -> Vec<LogMsg> {
+        let Self { stream, messages } = self;
+        // The last handle: dropping it flushes the batcher and joins the thread feeding the sink.
+        drop(stream);
+        std::mem::take(&mut *messages.lock().unwrap_or_else(PoisonError::into_inner))
+    }
+}
+
+/// The messages of one scenario's recording.
+fn record_scenario(
+    recording_id: &str,
+    run: &ScenarioRun,
+    metrics: &[Metrics],
+) -> Result<Vec<LogMsg>, String> {
+    let scenario = &run.scenario;
+    if metrics.len() != run.runs.len() {
+        return Err(format!(
+            "scenario {}: {} metrics for {} methods",
+            scenario.name,
+            metrics.len(),
+            run.runs.len()
+        ));
+    }
+    let recording = Recording::start(recording_id)?;
+    let rec = &recording.stream;
+    rec.send_recording_name(scenario.name.clone())
+        .map_err(rerun_error)?;
+    set_time(rec, scenario, 0.0);
+    let intro = format!("scenario {}: {}", scenario.name, scenario.description);
+    rec.log(
+        LOG_ENTITY,
+        &TextLog::new(intro).with_level(TextLogLevel::INFO),
+    )
+    .map_err(rerun_error)?;
+    for (method_run, method_metrics) in run.runs.iter().zip(metrics) {
+        log_method(rec, scenario, method_run, method_metrics)?;
+    }
+    Ok(recording.finish())
+}
+
+/// Sets both timelines to simulated time `t`.
+fn set_time(rec: &RecordingStream, scenario: &Scenario, t: f64) {
+    rec.set_duration_secs(SIM_TIME, t);
+    rec.set_time_sequence(STEP, (t / scenario.dt).round() as i64);
+}
+
+/// Everything of one method: styles, then each sample, then its early stop.
+fn log_method(
+    rec: &RecordingStream,
+    scenario: &Scenario,
+    run: &MethodRun,
+    metrics: &Metrics,
+) -> Result<(), String> {
+    let name = run.method.name;
+    let color = method_color(name);
+    for metric in &METRICS {
+        let style = SeriesLines::new().with_names([name]).with_colors([color]);
+        rec.log_static(metric_path(metric.key, name), &style)
+            .map_err(rerun_error)?;
+    }
+    let mut previous: Option<ForkState> = None;
+    for (sample, sample_metrics) in run.samples.iter().zip(&metrics.series) {
+        set_time(rec, scenario, sample.t);
+        if sample.state.is_finite() {
+            log_fork(rec, name, color, &sample.state)?;
+            if let Some(from) = previous {
+                log_trajectory_segments(rec, name, color, &from, &sample.state)?;
+            }
+            previous = Some(sample.state);
+        }
+        for metric in &METRICS {
+            log_scalar(
+                rec,
+                &metric_path(metric.key, name),
+                (metric.value)(sample_metrics),
+            )?;
+        }
+    }
+    if let Some(stop) = &run.stop {
+        log_stop(rec, scenario, name, stop)?;
+    }
+    Ok(())
+}
+
+/// A position or velocity as Rerun's 2D vector (single precision).
+fn point(v: &Vector2<f64>) -> [f32; 2] {
+    [v.x as f32, v.y as f32]
+}
+
+/// The masses, the rod and the velocities at the current time.
+fn log_fork(
+    rec: &RecordingStream,
+    method: &str,
+    color: Color,
+    s: &ForkState,
+) -> Result<(), String> {
+    let (r1, r2) = (point(&s.r1), point(&s.r2));
+    let masses = Points2D::new([r1, r2])
+        .with_radii([Radius::new_ui_points(MASS_RADIUS)])
+        .with_colors([color])
+        .with_labels(["M1", "M2"]);
+    let rod = LineStrips2D::new([[r1, r2]])
+        .with_radii([Radius::new_ui_points(ROD_RADIUS)])
+        .with_colors([color]);
+    // Each velocity drawn as the displacement it makes in one second.
+    let velocity = Arrows2D::from_vectors([point(&s.v1), point(&s.v2)])
+        .with_origins([r1, r2])
+        .with_radii([Radius::new_ui_points(ARROW_RADIUS)])
+        .with_colors([color]);
+    rec.log(format!("world/{method}/masses"), &masses)
+        .map_err(rerun_error)?;
+    rec.log(format!("world/{method}/rod"), &rod)
+        .map_err(rerun_error)?;
+    rec.log(format!("world/{method}/velocity"), &velocity)
+        .map_err(rerun_error)
+}
+
+/// The new piece of each trajectory: from the previous sample's position to the current one.
+fn log_trajectory_segments(
+    rec: &RecordingStream,
+    method: &str,
+    color: Color,
+    from: &ForkState,
+    to: &ForkState,
+) -> Result<(), String> {
+    for (mass, (a, b)) in MASSES.iter().zip([(&from.r1, &to.r1), (&from.r2, &to.r2)]) {
+        let segment = LineStrips2D::new([[point(a), point(b)]])
+            .with_radii([Radius::new_ui_points(TRAJECTORY_RADIUS)])
+            .with_colors([color]);
+        rec.log(trajectory_path(method, mass), &segment)
+            .map_err(rerun_error)?;
+    }
+    Ok(())
+}
+
+/// One value of a scalar series, skipped where absent or not finite.
+fn log_scalar(rec: &RecordingStream, path: &str, value: Option<f64>) -> Result<(), String> {
+    match value {
+        Some(v) if v.is_finite() => rec.log(path, &Scalars::single(v)).map_err(rerun_error),
+        _ => Ok(()),
+    }
+}
+
+/// A warning in the text log at the time of an early stop.
+fn log_stop(
+    rec: &RecordingStream,
+    scenario: &Scenario,
+    method: &str,
+    stop: &Stop,
+) -> Result<(), String> {
+    set_time(rec, scenario, stop.t);
+    let text = format!("{method} {stop}");
+    rec.log(
+        LOG_ENTITY,
+        &TextLog::new(text).with_level(TextLogLevel::WARN),
+    )
+    .map_err(rerun_error)
+}
+
+/// The methods of all runs, each once, in order of first appearance.
+fn method_names(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Vec<&'static str> {
+    let mut names = Vec::new();
+    for method in runs
+        .iter()
+        .flat_map(|(run, _)| &run.runs)
+        .map(|r| r.method.name)
+    {
+        if !names.contains(&method) {
+            names.push(method);
+        }
+    }
+    names
+}
+
+/// The default blueprint of application `nhfork`, as the messages of its own blueprint store:
+/// the 2D world view left of a grid of time series, the text log below.
+fn blueprint_messages(methods: &[&str]) -> Result<Vec<LogMsg>, String> {
+    let world: ContainerLike = Spatial2DView::new("world").with_origin("world").into();
+    let world_id = view_id(&world)?;
+    let charts = METRICS.iter().map(|m| {
+        TimeSeriesView::new(m.title)
+            .with_origin(format!("metrics/{}", m.key))
+            .into()
+    });
+    let top = Horizontal::new([world, Grid::new(charts).with_grid_columns(2).into()])
+        .with_column_shares([1.0, 1.0]);
+    let log = TextLogView::new("log").with_origin(LOG_ENTITY);
+    let root = Vertical::new([top.into(), log.into()]).with_row_shares([4.0, 1.0]);
+    let blueprint = Blueprint::new(root)
+        .with_auto_views(false)
+        .with_auto_layout(false);
+
+    // The SDK builds the blueprint's store and sends it through a recording stream; this one
+    // carries it only, and its own (empty) recording is left out.
+    let carrier = Recording::start(&format!("{APPLICATION_ID}-blueprint-carrier"))?;
+    let activation = BlueprintActivation {
+        make_active: false,
+        make_default: true,
+    };
+    blueprint
+        .send(&carrier.stream, activation)
+        .map_err(rerun_error)?;
+    let mut messages: Vec<LogMsg> = carrier
+        .finish()
+        .into_iter()
+        .filter(|m| m.store_id().is_blueprint())
+        .collect();
+    // The SDK announces the blueprint's store twice (once per sink it sets); once is enough.
+    let mut announced = false;
+    messages.retain(|m| match m {
+        LogMsg::SetStoreInfo(_) => !std::mem::replace(&mut announced, true),
+        _ => true,
+    });
+    let store = match messages.first() {
+        Some(m) => m.store_id().clone(),
+        None => return Err("rerun: the blueprint came out empty".into()),
+    };
+    // Before the activation command, so that the viewer takes the blueprint whole.
+    let at = messages
+        .iter()
+        .position(|m| matches!(m, LogMsg::BlueprintActivationCommand(_)))
+        .unwrap_or(messages.len());
+    messages.splice(at..at, trajectory_time_ranges(&store, world_id, methods)?);
+    Ok(messages)
+}
+
+/// The id of a view, from its blueprint path `view/<uuid>`.
+fn view_id(view: &ContainerLike) -> Result<Uuid, String> {
+    let ContainerLike::View(view) = view else {
+        return Err("rerun: not a view".into());
+    };
+    let path = view.blueprint_path();
+    path.last()
+        .and_then(|part| Uuid::parse_str(part.unescaped_str()).ok())
+        .ok_or_else(|| format!("rerun: no view id in {path}"))
+}
+
+/// Per-entity visible time ranges for the trajectories in the world view: from the beginning
+/// to the time cursor on both timelines (other entities keep latest-at).
+///
+/// The SDK's view builders do not offer per-entity overrides of the time range, so these are
+/// written where the viewer reads them: at the entity's override path in the view's contents.
+fn trajectory_time_ranges(
+    store: &StoreId,
+    view: Uuid,
+    methods: &[&str],
+) -> Result<Vec<LogMsg>, String> {
+    let up_to_cursor = TimeRange {
+        start: TimeRangeBoundary::Infinite,
+        end: TimeRangeBoundary::AT_CURSOR,
+    };
+    let ranges = VisibleTimeRanges::new([SIM_TIME, STEP].map(|timeline| VisibleTimeRange {
+        timeline: timeline.into(),
+        range: up_to_cursor,
+    }));
+    // Blueprint data is logged at time 0 of the `blueprint` timeline, as the SDK does.
+    let at = TimePoint::default().with(Timeline::new_sequence("blueprint"), 0);
+    let mut messages = Vec::new();
+    for method in methods {
+        for mass in MASSES {
+            let entity = EntityPath::from(trajectory_path(method, mass));
+            let path = ViewContents::blueprint_base_visualizer_path_for_entity(view, &entity);
+            let chunk = Chunk::builder(path)
+                .with_archetype(RowId::new(), at.clone(), &ranges)
+                .build()
+                .map_err(rerun_error)?;
+            messages.push(LogMsg::ArrowMsg(
+                store.clone(),
+                chunk.to_arrow_msg().map_err(rerun_error)?,
+            ));
+        }
+    }
+    Ok(messages)
+}

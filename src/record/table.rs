@@ -1,0 +1,81 @@
+//! The summary table printed for each scenario: one row per method.
+
+use std::fmt::Write;
+
+use crate::run::{Metrics, ScenarioRun, Verdict};
+
+fn sci(x: f64) -> String {
+    format!("{x:.2e}")
+}
+
+/// The table for one scenario run, as printed by `nhfork run`.
+pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
+    let s = &run.scenario;
+    let mut out = String::new();
+    let _ = writeln!(out, "scenario {} ({}): {}", s.name, s.origin, s.description);
+    let _ = writeln!(
+        out,
+        "  duration {} s, dt {}, sample every {}, reference {}",
+        s.duration, s.dt, s.sample_every, s.reference.name
+    );
+    let header = [
+        "method",
+        "steps",
+        "wall ms",
+        "pos err",
+        "constraint",
+        "energy",
+        "ξ̇ drift",
+        "ξφ̇ drift",
+        "verdict",
+    ];
+    let mut rows: Vec<[String; 9]> = vec![header.map(String::from)];
+    let mut notes = Vec::new();
+    for (r, m) in run.runs.iter().zip(metrics) {
+        let verdict = match &m.verdict {
+            Verdict::Pass => "pass".to_string(),
+            Verdict::Unchecked => "-".to_string(),
+            Verdict::Fail(_) => "FAIL".to_string(),
+        };
+        rows.push([
+            r.method.name.to_string(),
+            r.steps.to_string(),
+            format!("{:.3}", r.wall.as_secs_f64() * 1e3),
+            m.max_position_error.map_or("-".into(), sci),
+            sci(m.max_constraint_violation),
+            sci(m.max_energy_drift),
+            sci(m.drifts.xi_dot),
+            sci(m.drifts.xi_phi_dot),
+            verdict,
+        ]);
+        if let Some(stop) = &r.stop {
+            notes.push(format!("  {}: {}", r.method.name, stop));
+        }
+        if let Verdict::Fail(why) = &m.verdict {
+            notes.push(format!("  {} fails: {}", r.method.name, why.join("; ")));
+        }
+    }
+    let widths: Vec<usize> = (0..9)
+        .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
+        .collect();
+    for (i, row) in rows.iter().enumerate() {
+        let _ = write!(out, " ");
+        for (c, cell) in row.iter().enumerate() {
+            let pad = widths[c] - cell.chars().count();
+            if c == 0 {
+                let _ = write!(out, " {cell}{}", " ".repeat(pad));
+            } else {
+                let _ = write!(out, "  {}{cell}", " ".repeat(pad));
+            }
+        }
+        let _ = writeln!(out);
+        if i == 0 {
+            let total: usize = widths.iter().sum::<usize>() + 2 * widths.len();
+            let _ = writeln!(out, "  {}", "-".repeat(total));
+        }
+    }
+    for n in notes {
+        let _ = writeln!(out, "{n}");
+    }
+    out
+}

@@ -1,0 +1,29 @@
+//! The reference side: solutions of the Chaplygin equations that the engine is checked against.
+//!
+//! - [`ClosedForm`]: the exact inertial motion;
+//! - [`Adaptive`]: DOP853 with dense output, the reference for scenes with forces;
+//! - [`Rk4`]: classical RK4 at a fixed step, for comparisons at equal step size.
+
+mod adaptive;
+mod closed_form;
+pub mod dop853;
+mod equations;
+mod rk4;
+
+pub use adaptive::{Adaptive, REFERENCE_TOLERANCE};
+pub use closed_form::ClosedForm;
+pub use equations::Chaplygin;
+pub use rk4::Rk4;
+
+use crate::fork::{PaperCoords, reactions};
+use crate::method::Sample;
+
+/// A sample from paper coordinates, with the reactions of the formula.
+fn sample_of(eq: &Chaplygin, t: f64, p: PaperCoords) -> Sample {
+    let state = p.to_state();
+    Sample {
+        t,
+        state,
+        reactions: Some(reactions(&eq.masses, &eq.forces, &state)),
+    }
+}

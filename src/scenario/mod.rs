@@ -1,0 +1,109 @@
+//! Scenario files: loaded, validated, and turned into the one [`Scenario`] every method starts
+//! from. Nothing runs until a file has passed every check here.
+
+mod error;
+mod load;
+mod schema;
+
+use std::collections::BTreeMap;
+
+pub use error::ScenarioError;
+
+use crate::fork::{Forces, ForkState, Masses, PaperCoords};
+use crate::method::MethodInfo;
+
+/// The default scenario, compiled into the binary.
+pub const EMBEDDED_PAPER: &str = include_str!("../../comparisons/paper.toml");
+
+/// Where the embedded scenario says it comes from in messages.
+pub const EMBEDDED_ORIGIN: &str = "<embedded paper.toml>";
+
+/// Per-method limits from `[tolerances.<method>]`; an absent key is not checked.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Tolerances {
+    /// Max over samples of max(|r1 − r1_ref|, |r2 − r2_ref|).
+    pub max_position_error: Option<f64>,
+    /// Max over samples of max(|v1·e_r|, |v2·e_φ|).
+    pub max_constraint_violation: Option<f64>,
+    /// Max over samples of |E − E0| / |E0|.
+    pub max_energy_drift: Option<f64>,
+}
+
+/// A validated scenario.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// Name (the file's stem unless given).
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// The file it came from, for messages.
+    pub origin: String,
+    /// Simulated seconds.
+    pub duration: f64,
+    /// Step of the fixed-step methods.
+    pub dt: f64,
+    /// Sampling interval, a whole multiple of `dt`.
+    pub sample_every: f64,
+    /// The methods to run, in the file's order.
+    pub methods: Vec<&'static MethodInfo>,
+    /// The method every other is compared with.
+    pub reference: &'static MethodInfo,
+    /// Masses of M1 and M2.
+    pub masses: Masses,
+    /// Initial state in the paper's coordinates.
+    pub initial: PaperCoords,
+    /// Applied forces.
+    pub forces: Forces,
+    /// Tolerances by method name.
+    pub tolerances: BTreeMap<String, Tolerances>,
+}
+
+impl Scenario {
+    /// Loads and validates a file.
+    pub fn from_file(path: &std::path::Path) -> Result<Self, ScenarioError> {
+        load::from_file(path)
+    }
+
+    /// Validates scenario text; `origin` names it in messages, and its stem is the default name.
+    pub fn parse(text: &str, origin: &str) -> Result<Self, ScenarioError> {
+        load::parse(text, origin)
+    }
+
+    /// The embedded paper scenario.
+    pub fn embedded_default() -> Self {
+        Self::parse(EMBEDDED_PAPER, EMBEDDED_ORIGIN).expect("the embedded paper.toml is valid")
+    }
+
+    /// Number of sampling intervals; samples are at k · sample_every for k = 0..=count.
+    pub fn sample_intervals(&self) -> usize {
+        (self.duration / self.sample_every).round() as usize
+    }
+
+    /// Time of sample k.
+    pub fn sample_time(&self, k: usize) -> f64 {
+        k as f64 * self.sample_every
+    }
+
+    /// Fixed steps per sampling interval.
+    pub fn steps_per_sample(&self) -> usize {
+        (self.sample_every / self.dt).round() as usize
+    }
+
+    /// The initial Cartesian state.
+    pub fn initial_state(&self) -> ForkState {
+        self.initial.to_state()
+    }
+
+    /// The same scenario running other methods.
+    pub fn with_methods(&self, methods: Vec<&'static MethodInfo>) -> Self {
+        Self {
+            methods,
+            ..self.clone()
+        }
+    }
+
+    /// Tolerances for a method (all unchecked if the file gives none).
+    pub fn tolerances_for(&self, method: &str) -> Tolerances {
+        self.tolerances.get(method).copied().unwrap_or_default()
+    }
+}

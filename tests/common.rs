@@ -1,0 +1,39 @@
+//! Helpers shared by the tests.
+
+use nhfork::scenario::Scenario;
+
+/// A scenario from TOML text; panics with the error if the text is refused.
+pub fn scenario(text: &str) -> Scenario {
+    Scenario::parse(text, "test.toml").unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A scenario file's text with the given `[initial]` values and extra top-level lines.
+pub fn text(initial: [f64; 6], top: &str, rest: &str) -> String {
+    let [xi, xi_dot, phi, phi_dot, x1, y1] = initial;
+    format!(
+        "{top}\n[initial]\nxi = {xi:?}\nxi_dot = {xi_dot:?}\nphi = {phi:?}\nphi_dot = {phi_dot:?}\nx1 = {x1:?}\ny1 = {y1:?}\n{rest}\n"
+    )
+}
+
+/// The paper's initial data: ξ0 = 1, ξ̇0 = 1, φ0 = 0, φ̇0 = 1, r1 = (−1/2, −1/2).
+pub const PAPER: [f64; 6] = [1.0, 1.0, 0.0, 1.0, -0.5, -0.5];
+
+/// A small deterministic generator (SplitMix64), so random data is the same on every run.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Uniform in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in [a, b).
+    pub fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.unit()
+    }
+}

@@ -1,0 +1,86 @@
+use nhfork::fork::{Integrals, Residuals};
+use nhfork::method::Method;
+use nhfork::reference::{Adaptive, REFERENCE_TOLERANCE};
+
+use crate::common::{PAPER, scenario, text};
+
+fn run(forces: &str) -> (nhfork::scenario::Scenario, Vec<nhfork::method::Sample>) {
+    let s = scenario(&text(
+        PAPER,
+        "duration = 5.0\ndt = 0.01\nsample_every = 0.01",
+        forces,
+    ));
+    let mut m = Adaptive::new(&s, REFERENCE_TOLERANCE);
+    let samples = (0..=s.sample_intervals())
+        .map(|k| m.advance_to(s.sample_time(k)).unwrap())
+        .collect();
+    (s, samples)
+}
+
+#[test]
+fn chaplygin_holds_the_first_integrals_without_forces() {
+    let (s, samples) = run("");
+    let i0 = Integrals::of(&s.initial_state());
+    for smp in &samples {
+        let i = Integrals::of(&smp.state);
+        assert!((i.xi_dot - i0.xi_dot).abs() < 1e-10, "t = {}", smp.t);
+        assert!(
+            (i.xi_phi_dot - i0.xi_phi_dot).abs() < 1e-10,
+            "t = {}",
+            smp.t
+        );
+        assert!(Residuals::of(&smp.state).max_knife() < 1e-12);
+    }
+}
+
+#[test]
+fn chaplygin_conserves_energy_with_gravity_and_with_the_spring() {
+    for forces in [
+        "[forces]\ngravity = [0.3, -0.7]",
+        "[forces]\nspring = { stiffness = 4.0, rest_length = 1.0 }",
+    ] {
+        let (s, samples) = run(forces);
+        let e0 = s.forces.energy(&s.masses, &s.initial_state());
+        for smp in &samples {
+            let e = s.forces.energy(&s.masses, &smp.state);
+            assert!(
+                ((e - e0) / e0).abs() < 1e-9,
+                "{forces}: t = {}: {e} vs {e0}",
+                smp.t
+            );
+        }
+        let moved = samples
+            .iter()
+            .map(|m| (m.state.r1 - samples[0].state.r1).norm())
+            .fold(0.0, f64::max);
+        assert!(moved > 0.5, "{forces}: the scene must move");
+    }
+}
+
+#[test]
+fn spring_keeps_xi_phi_dot_and_makes_xi_harmonic() {
+    let (s, samples) = run("[forces]\nspring = { stiffness = 4.0, rest_length = 1.0 }");
+    for smp in &samples {
+        let i = Integrals::of(&smp.state);
+        assert!((i.xi_phi_dot - s.initial.u).abs() < 1e-10);
+        // ξ = L + (ξ̇0 / ω) sin ωt with ω = 2.
+        let xi = 1.0 + 0.5 * (2.0 * smp.t).sin();
+        assert!((smp.state.xi() - xi).abs() < 1e-10, "t = {}", smp.t);
+    }
+}
+
+#[test]
+fn gravity_with_the_paper_data_makes_the_masses_meet_near_0_90() {
+    let s = scenario(&text(
+        PAPER,
+        "duration = 2.0\ndt = 0.001\nsample_every = 0.001",
+        "[forces]\ngravity = [0.0, -9.81]",
+    ));
+    let run = nhfork::run::run_method(&s, s.reference);
+    let stop = run.stop.expect("the masses meet");
+    assert!(
+        matches!(stop.reason, nhfork::method::StopReason::MassesMeet { .. }),
+        "{stop}"
+    );
+    assert!((stop.t - 0.90).abs() < 0.01, "{stop}");
+}

@@ -1,0 +1,4 @@
+mod adaptive;
+mod closed_form;
+mod paper_law;
+mod rk4;

@@ -1,0 +1,51 @@
+//! Where the masses meet, every method stops within one step of the predicted time and says so.
+
+use nhfork::fork::MEETING_FRACTION;
+use nhfork::method::{StopReason, all_methods};
+use nhfork::run::run_method;
+use nhfork::scenario::Scenario;
+
+#[test]
+fn every_method_stops_within_one_step_of_the_meeting() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("comparisons/collapse.toml");
+    let s = Scenario::from_file(&path).unwrap();
+    assert!(s.initial.xi_dot < 0.0);
+    let t_star = s.initial.xi / -s.initial.xi_dot;
+    assert!(t_star < s.duration, "the meeting must fall inside the run");
+    for m in all_methods() {
+        let run = run_method(&s, m);
+        let stop = run
+            .stop
+            .as_ref()
+            .unwrap_or_else(|| panic!("{} did not stop", m.name));
+        let StopReason::MassesMeet { xi, t_meet } = stop.reason else {
+            panic!("{}: {stop}", m.name)
+        };
+        // The meeting distance is ξ0 · MEETING_FRACTION, reached just before t*.
+        let t_meet_exact = t_star * (1.0 - MEETING_FRACTION);
+        assert!(
+            stop.t <= t_star && stop.t >= t_meet_exact - s.dt - 1e-12,
+            "{}: stopped at {} for t* = {t_star}",
+            m.name,
+            stop.t
+        );
+        assert!(
+            (t_meet - t_star).abs() <= s.dt,
+            "{}: predicted {t_meet} for t* = {t_star}",
+            m.name
+        );
+        assert!(xi > 0.0 && xi < 1e-2, "{}: ξ = {xi}", m.name);
+        assert!(
+            run.samples
+                .iter()
+                .all(|smp| smp.state.is_finite() && smp.t <= stop.t)
+        );
+        let last = run.samples.last().unwrap().t;
+        assert!(
+            last >= t_star - s.sample_every - s.dt,
+            "{}: last sample at {last}",
+            m.name
+        );
+        assert!(stop.to_string().contains("masses meet"), "{stop}");
+    }
+}

@@ -1,0 +1,2 @@
+mod collapse;
+mod metrics;

@@ -1,0 +1,57 @@
+//! Every file in comparisons/ runs within its own tolerances: a new file is covered with no
+//! new code.
+
+use nhfork::run::{Verdict, run_scenario};
+use nhfork::scenario::Scenario;
+
+fn files() -> Vec<std::path::PathBuf> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("comparisons");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn every_comparison_file_meets_its_own_tolerances() {
+    let files = files();
+    assert!(files.len() >= 6, "{files:?}");
+    let mut failures = Vec::new();
+    for path in &files {
+        let s = Scenario::from_file(path).unwrap_or_else(|e| panic!("{e}"));
+        assert!(
+            !s.tolerances.is_empty(),
+            "{}: no tolerances to check",
+            path.display()
+        );
+        let run = run_scenario(&s);
+        for (r, m) in run.runs.iter().zip(run.metrics()) {
+            if let Verdict::Fail(why) = &m.verdict {
+                failures.push(format!("{} {}: {}", s.name, r.method.name, why.join("; ")));
+            }
+            let t = s.tolerances_for(r.method.name);
+            if r.method.name != s.reference.name {
+                assert!(
+                    t.max_position_error.is_some(),
+                    "{} {}: no position tolerance",
+                    s.name,
+                    r.method.name
+                );
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn the_embedded_default_is_comparisons_paper_toml() {
+    let file = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("comparisons/paper.toml"),
+    )
+    .unwrap();
+    assert_eq!(file, nhfork::scenario::EMBEDDED_PAPER);
+    assert_eq!(Scenario::embedded_default().name, "paper");
+}

@@ -1,0 +1,196 @@
+//! Bad input is refused before anything runs, naming the file, the line and the field.
+
+use nhfork::scenario::{Scenario, ScenarioError};
+
+const GOOD: &str = r#"name = "ok"
+duration = 1.0
+dt = 0.001
+sample_every = 0.01
+methods = ["closed-form", "chaplygin"]
+
+[bodies]
+m1 = 1.0
+m2 = 1.0
+
+[initial]
+xi = 1.0
+xi_dot = 1.0
+phi = 0.0
+phi_dot = 1.0
+x1 = -0.5
+y1 = -0.5
+"#;
+
+/// GOOD with the first line starting `key` replaced by `line` (or `line` appended if absent).
+fn with(key: &str, line: &str) -> String {
+    let mut found = false;
+    let mut out: Vec<String> = GOOD
+        .lines()
+        .map(|l| {
+            if !found && l.starts_with(key) {
+                found = true;
+                line.to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect();
+    if !found {
+        out.push(line.to_string());
+    }
+    out.join("\n") + "\n"
+}
+
+fn refused(text: &str) -> ScenarioError {
+    match Scenario::parse(text, "bad.toml") {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e,
+    }
+}
+
+/// Refused, with a message naming the file, the given line and the field.
+fn refused_at(text: &str, line: usize, field: &str) -> String {
+    let e = refused(text);
+    let msg = e.to_string();
+    assert_eq!(e.file, "bad.toml", "{msg}");
+    assert_eq!(e.position.map(|p| p.0), Some(line), "{msg}");
+    assert!(msg.starts_with(&format!("bad.toml:{line}:")), "{msg}");
+    assert!(msg.contains(field), "{msg} should name {field}");
+    msg
+}
+
+fn line_of(text: &str, key: &str) -> usize {
+    text.lines().position(|l| l.starts_with(key)).unwrap() + 1
+}
+
+#[test]
+fn the_good_file_is_accepted() {
+    let s = Scenario::parse(GOOD, "good.toml").unwrap();
+    assert_eq!(s.name, "ok");
+    assert_eq!(s.sample_intervals(), 100);
+    assert_eq!(s.steps_per_sample(), 10);
+}
+
+#[test]
+fn syntax_error() {
+    let t = with("dt", "dt = = 0.001");
+    refused_at(&t, line_of(&t, "dt"), "dt");
+}
+
+#[test]
+fn unknown_key() {
+    let t = with("[initial]", "[initial]\nspeed = 3.0");
+    let msg = refused_at(&t, line_of(&t, "speed"), "speed");
+    assert!(msg.contains("unknown field"), "{msg}");
+    let t = with("name", "name = \"ok\"\ncolour = \"red\"");
+    refused_at(&t, line_of(&t, "colour"), "colour");
+}
+
+#[test]
+fn wrong_type() {
+    let t = with("duration", "duration = \"long\"");
+    refused_at(&t, line_of(&t, "duration"), "duration");
+    let t = with("m1", "m1 = [1.0]");
+    refused_at(&t, line_of(&t, "m1"), "bodies.m1");
+}
+
+#[test]
+fn missing_field() {
+    let t = GOOD.replace("phi_dot = 1.0\n", "");
+    let msg = refused(&t).to_string();
+    assert!(msg.starts_with("bad.toml:"), "{msg}");
+    assert!(msg.contains("phi_dot"), "{msg}");
+}
+
+#[test]
+fn non_finite_or_non_positive_duration_dt_and_mass() {
+    for (key, line, field) in [
+        ("duration", "duration = 0.0", "duration"),
+        ("duration", "duration = -1.0", "duration"),
+        ("duration", "duration = inf", "duration"),
+        ("duration", "duration = nan", "duration"),
+        ("dt", "dt = 0.0", "dt"),
+        ("dt", "dt = -0.001", "dt"),
+        ("dt", "dt = nan", "dt"),
+        ("m1", "m1 = 0.0", "bodies.m1"),
+        ("m2", "m2 = -2.0", "bodies.m2"),
+        ("m2", "m2 = inf", "bodies.m2"),
+        ("x1", "x1 = nan", "initial.x1"),
+    ] {
+        let t = with(key, line);
+        refused_at(&t, line_of(&t, key), field);
+    }
+}
+
+#[test]
+fn sample_every_not_a_whole_multiple_of_dt() {
+    let t = with("sample_every", "sample_every = 0.0125");
+    let msg = refused_at(&t, line_of(&t, "sample_every"), "sample_every");
+    assert!(msg.contains("whole multiple"), "{msg}");
+}
+
+#[test]
+fn xi_not_positive() {
+    for v in ["0.0", "-1.0"] {
+        let t = with("xi =", &format!("xi = {v}"));
+        refused_at(&t, line_of(&t, "xi ="), "initial.xi");
+    }
+}
+
+#[test]
+fn unknown_method() {
+    let t = with("methods", "methods = [\"closed-form\", \"verlet\"]");
+    let msg = refused_at(&t, line_of(&t, "methods"), "methods");
+    assert!(
+        msg.contains("verlet") && msg.contains("chaplygin-rk4"),
+        "{msg}"
+    );
+    let t = with("methods", "methods = [\"chaplygin\"]\nreference = \"nope\"");
+    refused_at(&t, line_of(&t, "reference"), "reference");
+}
+
+#[test]
+fn closed_form_with_forces() {
+    let t = format!("{GOOD}\n[forces]\ngravity = [0.0, -1.0]\n");
+    let msg = refused_at(&t, line_of(&t, "methods"), "methods");
+    assert!(msg.contains("closed form"), "{msg}");
+    let t = format!(
+        "{}\n[forces]\nspring = {{ stiffness = 1.0, rest_length = 1.0 }}\n",
+        with(
+            "methods",
+            "methods = [\"chaplygin\"]\nreference = \"closed-form\""
+        )
+    );
+    refused_at(&t, line_of(&t, "reference"), "reference");
+}
+
+#[test]
+fn impossible_forces_and_tolerances() {
+    let t = format!(
+        "{}\n[forces]\nspring = {{ stiffness = -1.0, rest_length = 1.0 }}\n",
+        with("methods", "methods = [\"chaplygin\"]")
+    );
+    refused_at(&t, line_of(&t, "spring"), "forces.spring.stiffness");
+    let t = format!("{GOOD}\n[tolerances.chaplygin]\nmax_position_error = -1e-9\n");
+    refused_at(
+        &t,
+        line_of(&t, "max_position_error"),
+        "tolerances.chaplygin.max_position_error",
+    );
+    let t = format!("{GOOD}\n[tolerances.chaplygin-rk4]\nmax_position_error = 1e-9\n");
+    refused_at(
+        &t,
+        line_of(&t, "[tolerances.chaplygin-rk4]"),
+        "tolerances.chaplygin-rk4",
+    );
+}
+
+#[test]
+fn a_file_that_cannot_be_read_is_named() {
+    let e = Scenario::from_file(std::path::Path::new("/nonexistent/scene.toml")).unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("/nonexistent/scene.toml: cannot read"),
+        "{e}"
+    );
+}
