@@ -12,6 +12,7 @@
 //! 1. [`scenario`]: a TOML file is loaded and validated into a [`scenario::Scenario`];
 //! 2. [`method`]: every solver implements one [`method::Method`] interface;
 //!    - [`reference`]: the closed form, adaptive DOP853 and RK4 on the Chaplygin equations;
+//!    - [`engine`]: the fork as two rapier bodies with nonholonomic joints, in f32 and f64;
 //! 3. [`run`]: the run loop advances each method through the sample times and collects
 //!    [`method::Sample`]s, from which [`run::Metrics`] are measured;
 //! 4. [`record`]: the table, the CSV and the Rerun recording are made from those samples.
@@ -33,6 +34,7 @@
 //! ```
 
 pub mod cli;
+pub mod engine;
 pub mod fork;
 pub mod method;
 pub mod record;

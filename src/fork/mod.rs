@@ -8,5 +8,5 @@ mod state;
 
 pub use forces::{Forces, Spring, kinetic_energy};
 pub use invariants::{Integrals, Residuals, reactions};
-pub use meeting::{MEETING_FRACTION, meeting_ahead};
+pub use meeting::{MEETING_FRACTION, contact_ahead, meeting_ahead};
 pub use state::{ForkState, Masses, PaperCoords, e_phi, e_r, unwrap_angle};

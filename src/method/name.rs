@@ -1,4 +1,5 @@
 use super::Method;
+use crate::engine::{self, Scheme};
 use crate::reference;
 use crate::scenario::Scenario;
 
@@ -13,6 +14,8 @@ pub struct MethodInfo {
     pub fixed_step: bool,
     /// True for methods that only apply without forces.
     pub inertial_only: bool,
+    /// True for the engine's (rapier) methods, false for the reference solvers.
+    pub engine: bool,
     /// Builds the method at the scenario's initial state.
     pub build: fn(&Scenario) -> Box<dyn Method>,
 }
@@ -23,6 +26,7 @@ static METHODS: &[MethodInfo] = &[
         summary: "exact inertial solution (no forces)",
         fixed_step: false,
         inertial_only: true,
+        engine: false,
         build: |s| Box::new(reference::ClosedForm::new(s)),
     },
     MethodInfo {
@@ -30,6 +34,7 @@ static METHODS: &[MethodInfo] = &[
         summary: "reduced Chaplygin equations, adaptive DOP853 at rtol = atol = 1e-12",
         fixed_step: false,
         inertial_only: false,
+        engine: false,
         build: |s| Box::new(reference::Adaptive::new(s, reference::REFERENCE_TOLERANCE)),
     },
     MethodInfo {
@@ -37,7 +42,40 @@ static METHODS: &[MethodInfo] = &[
         summary: "reduced Chaplygin equations, classical RK4 at the scenario's dt",
         fixed_step: true,
         inertial_only: false,
+        engine: false,
         build: |s| Box::new(reference::Rk4::new(s)),
+    },
+    MethodInfo {
+        name: "rapier-projection-f64",
+        summary: "rapier2d-f64 bodies, exact velocity projection after each step",
+        fixed_step: true,
+        inertial_only: false,
+        engine: true,
+        build: |s| Box::new(engine::f64::fork::RapierFork::new(s, Scheme::Projection)),
+    },
+    MethodInfo {
+        name: "rapier-projection-f32",
+        summary: "rapier2d (f32) bodies, exact velocity projection after each step",
+        fixed_step: true,
+        inertial_only: false,
+        engine: true,
+        build: |s| Box::new(engine::f32::fork::RapierFork::new(s, Scheme::Projection)),
+    },
+    MethodInfo {
+        name: "rapier-geometric-f64",
+        summary: "rapier2d-f64 bodies, velocities turned onto mid-step blades, half kicks (2nd order)",
+        fixed_step: true,
+        inertial_only: false,
+        engine: true,
+        build: |s| Box::new(engine::f64::fork::RapierFork::new(s, Scheme::Geometric)),
+    },
+    MethodInfo {
+        name: "rapier-geometric-f32",
+        summary: "rapier2d (f32) bodies, velocities turned onto mid-step blades, half kicks (2nd order)",
+        fixed_step: true,
+        inertial_only: false,
+        engine: true,
+        build: |s| Box::new(engine::f32::fork::RapierFork::new(s, Scheme::Geometric)),
     },
 ];
 

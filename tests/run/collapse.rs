@@ -6,13 +6,13 @@ use nhfork::run::run_method;
 use nhfork::scenario::Scenario;
 
 #[test]
-fn every_method_stops_within_one_step_of_the_meeting() {
+fn every_reference_method_stops_within_one_step_of_the_meeting() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("comparisons/collapse.toml");
     let s = Scenario::from_file(&path).unwrap();
     assert!(s.initial.xi_dot < 0.0);
     let t_star = s.initial.xi / -s.initial.xi_dot;
     assert!(t_star < s.duration, "the meeting must fall inside the run");
-    for m in all_methods() {
+    for m in all_methods().iter().filter(|m| !m.engine) {
         let run = run_method(&s, m);
         let stop = run
             .stop
@@ -47,5 +47,29 @@ fn every_method_stops_within_one_step_of_the_meeting() {
             m.name
         );
         assert!(stop.to_string().contains("masses meet"), "{stop}");
+    }
+}
+
+#[test]
+fn every_engine_method_stops_with_a_report_before_the_masses_meet() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("comparisons/collapse.toml");
+    let s = Scenario::from_file(&path).unwrap();
+    let engines: Vec<_> = all_methods().iter().filter(|m| m.engine).collect();
+    assert!(engines.len() >= 4);
+    for m in engines {
+        let run = run_method(&s, m);
+        let stop = run
+            .stop
+            .as_ref()
+            .unwrap_or_else(|| panic!("{} did not stop", m.name));
+        let StopReason::MassesMeet { xi, .. } = stop.reason else {
+            panic!("{}: {stop}", m.name)
+        };
+        assert!(xi > 0.0, "{}: ξ = {xi}", m.name);
+        assert!(
+            run.samples
+                .iter()
+                .all(|smp| smp.state.is_finite() && smp.state.xi() > 0.0 && smp.t <= stop.t)
+        );
     }
 }

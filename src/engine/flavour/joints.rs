@@ -1,0 +1,335 @@
+//! Nonholonomic velocity joints: a set a user keeps beside rapier's own sets and applies
+//! around every [`PhysicsPipeline::step`](super::rapier::prelude::PhysicsPipeline::step).
+//!
+//! A knife edge at a point p of a body lets that point move only along its blade:
+//! n · (v + ω × (p − x)) = 0, with n the blade's normal. The blade is fixed in the body, or lies
+//! along or across the line from the body to another body (as on the fork of Zeković 2008).
+//!
+//! ```
+//! use nhfork::engine::f64::joints::{Blade, KnifeEdge, NonholonomicJointSet};
+//! use nhfork::engine::f64::rapier::prelude::*;
+//!
+//! // A Chaplygin-sleigh-like body: a knife edge 0.5 behind its centre of mass, blade along
+//! // the body's x axis; it is pushed sideways and spun.
+//! let mut bodies = RigidBodySet::new();
+//! let sleigh = bodies.insert(
+//!     RigidBodyBuilder::dynamic()
+//!         .additional_mass_properties(MassProperties::new(Vector::ZERO, 1.0, 0.2))
+//!         .linvel(Vector::new(1.0, 0.0))
+//!         .angvel(0.5)
+//!         .can_sleep(false),
+//! );
+//! let mut joints = NonholonomicJointSet::new();
+//! joints.insert(KnifeEdge { body: sleigh, local_point: Vector::new(-0.5, 0.0), blade: Blade::Fixed(Vector::X) });
+//! // Put the initial velocity on the constraint, then step.
+//! let params = IntegrationParameters::default();
+//! let (mut islands, mut broad, mut narrow) = (IslandManager::new(), BroadPhaseBvh::new(), NarrowPhase::new());
+//! let (mut colliders, mut ij, mut mj) = (ColliderSet::new(), ImpulseJointSet::new(), MultibodyJointSet::new());
+//! let (mut soft, mut ccd, mut pipeline) = (SoftBodySet::new(), CCDSolver::new(), PhysicsPipeline::new());
+//! for _ in 0..120 {
+//!     pipeline.step(Vector::ZERO, &params, &mut islands, &mut broad, &mut narrow, &mut bodies,
+//!         &mut colliders, &mut ij, &mut mj, &mut soft, &mut ccd, &(), &());
+//!     joints.project(&mut bodies, params.dt).unwrap();
+//! }
+//! // The blade point never slips sideways: its velocity across the blade is zero after each
+//! // projection, and the lever arm makes the body turn as it goes.
+//! assert!(joints.max_residual(&bodies) < 1e-12);
+//! assert!(bodies[sleigh].rotation().angle().abs() > 0.1);
+//! ```
+
+use super::Real;
+use super::rapier::math::Vector;
+use super::rapier::prelude::{RigidBodyHandle, RigidBodySet};
+
+/// The direction of a knife edge's blade.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Blade {
+    /// A unit direction fixed in the body's frame.
+    Fixed(Vector),
+    /// Along the line from this body's centre to the other body's centre.
+    AlongLineTo(RigidBodyHandle),
+    /// Across (perpendicular to) the line from this body's centre to the other body's centre.
+    AcrossLineTo(RigidBodyHandle),
+}
+
+/// A knife edge: the body's point `local_point` may move only along the blade.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KnifeEdge {
+    /// The body that carries the blade.
+    pub body: RigidBodyHandle,
+    /// Where the blade touches, in the body's frame.
+    pub local_point: Vector,
+    /// The blade's direction.
+    pub blade: Blade,
+}
+
+/// The paper's nonlinear constraint v1 · v2 = 0 between two bodies' centre velocities.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Orthogonality {
+    /// The first body.
+    pub body1: RigidBodyHandle,
+    /// The second body.
+    pub body2: RigidBodyHandle,
+}
+
+/// One nonholonomic joint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum NonholonomicJoint {
+    /// A knife edge.
+    KnifeEdge(KnifeEdge),
+    /// v1 · v2 = 0, linearised by Chetayev's rule: its row is [v2ᵀ, v1ᵀ].
+    Orthogonality(Orthogonality),
+}
+
+impl From<KnifeEdge> for NonholonomicJoint {
+    fn from(k: KnifeEdge) -> Self {
+        Self::KnifeEdge(k)
+    }
+}
+
+impl From<Orthogonality> for NonholonomicJoint {
+    fn from(o: Orthogonality) -> Self {
+        Self::Orthogonality(o)
+    }
+}
+
+/// Handle of a joint in a [`NonholonomicJointSet`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct NonholonomicJointHandle(pub usize);
+
+/// Why a projection could not be made.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ProjectionError {
+    /// The constraint rows are (nearly) dependent: the reactions are undetermined.
+    LostRank {
+        /// The smallest eigenvalue of J M⁻¹ Jᵀ relative to the largest.
+        relative_pivot: f64,
+    },
+    /// A body of a joint has no mass yet (rapier applies additional mass in its first step).
+    NoMass,
+    /// A velocity or a row was not finite.
+    NonFinite,
+}
+
+/// The impulse one joint applied to each of its bodies in the last projection.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointImpulse {
+    /// The joint.
+    pub joint: NonholonomicJointHandle,
+    /// Linear impulse on the first (or only) body.
+    pub linear1: Vector,
+    /// Angular impulse on the first body.
+    pub angular1: Real,
+    /// Linear impulse on the second body (zero for a knife edge).
+    pub linear2: Vector,
+}
+
+/// A constraint row: J for at most two bodies (linear and angular parts).
+struct Row {
+    body1: RigidBodyHandle,
+    lin1: Vector,
+    ang1: Real,
+    body2: Option<(RigidBodyHandle, Vector)>,
+}
+
+/// Relative eigenvalue of J M⁻¹ Jᵀ below which the rows count as dependent.
+pub const RANK_TOLERANCE: f64 = 1e-9;
+
+/// The nonholonomic joints of a world.
+#[derive(Clone, Debug, Default)]
+pub struct NonholonomicJointSet {
+    joints: Vec<NonholonomicJoint>,
+    impulses: Vec<JointImpulse>,
+}
+
+/// The blade's unit direction of a knife edge in the bodies' current configuration.
+pub fn blade_direction(bodies: &RigidBodySet, k: &KnifeEdge) -> Vector {
+    let b = &bodies[k.body];
+    match k.blade {
+        Blade::Fixed(d) => (*b.rotation() * d).normalize(),
+        Blade::AlongLineTo(other) => (bodies[other].translation() - b.translation()).normalize(),
+        Blade::AcrossLineTo(other) => (bodies[other].translation() - b.translation())
+            .normalize()
+            .perp(),
+    }
+}
+
+/// The world position of a knife edge's point.
+pub fn blade_point(bodies: &RigidBodySet, k: &KnifeEdge) -> Vector {
+    let b = &bodies[k.body];
+    b.translation() + *b.rotation() * k.local_point
+}
+
+impl NonholonomicJointSet {
+    /// An empty set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds a joint.
+    pub fn insert(&mut self, joint: impl Into<NonholonomicJoint>) -> NonholonomicJointHandle {
+        self.joints.push(joint.into());
+        NonholonomicJointHandle(self.joints.len() - 1)
+    }
+
+    /// The joints, in insertion order.
+    pub fn iter(&self) -> impl Iterator<Item = (NonholonomicJointHandle, &NonholonomicJoint)> {
+        self.joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| (NonholonomicJointHandle(i), j))
+    }
+
+    /// The impulses of the last [`NonholonomicJointSet::project`].
+    pub fn impulses(&self) -> &[JointImpulse] {
+        &self.impulses
+    }
+
+    fn row(&self, bodies: &RigidBodySet, joint: &NonholonomicJoint) -> Row {
+        match joint {
+            NonholonomicJoint::KnifeEdge(k) => {
+                let n = blade_direction(bodies, k).perp();
+                let r = blade_point(bodies, k) - bodies[k.body].translation();
+                Row {
+                    body1: k.body,
+                    lin1: n,
+                    ang1: r.perp_dot(n),
+                    body2: None,
+                }
+            }
+            NonholonomicJoint::Orthogonality(o) => Row {
+                body1: o.body1,
+                lin1: bodies[o.body2].linvel(),
+                ang1: 0.0,
+                body2: Some((o.body2, bodies[o.body1].linvel())),
+            },
+        }
+    }
+
+    /// The residual of a joint: the blade point's velocity across the blade, or v1 · v2.
+    pub fn residual(&self, bodies: &RigidBodySet, handle: NonholonomicJointHandle) -> Real {
+        match &self.joints[handle.0] {
+            NonholonomicJoint::KnifeEdge(k) => {
+                let b = &bodies[k.body];
+                let r = blade_point(bodies, k) - b.translation();
+                let v = b.linvel() + r.perp() * b.angvel();
+                v.dot(blade_direction(bodies, k).perp())
+            }
+            NonholonomicJoint::Orthogonality(o) => {
+                bodies[o.body1].linvel().dot(bodies[o.body2].linvel())
+            }
+        }
+    }
+
+    /// The largest |residual| over the joints.
+    pub fn max_residual(&self, bodies: &RigidBodySet) -> Real {
+        (0..self.joints.len())
+            .map(|i| self.residual(bodies, NonholonomicJointHandle(i)).abs())
+            .fold(0.0, Real::max)
+    }
+
+    /// Projects the velocities onto the constraints in the metric of the masses: solves
+    /// J M⁻¹ Jᵀ λ = −J v and applies Δv = M⁻¹ Jᵀ λ. This is the least kinetic-energy change
+    /// that satisfies every joint (Gauss's principle). The impulses are kept for
+    /// [`NonholonomicJointSet::impulses`]; the reaction forces are impulse / `dt`.
+    pub fn project(&mut self, bodies: &mut RigidBodySet, dt: Real) -> Result<(), ProjectionError> {
+        let _ = dt;
+        let rows: Vec<Row> = self.joints.iter().map(|j| self.row(bodies, j)).collect();
+        let m = rows.len();
+        self.impulses.clear();
+        if m == 0 {
+            return Ok(());
+        }
+        // Work in f64 whatever the engine's precision: the system is tiny.
+        let mut gram = nalgebra::DMatrix::<f64>::zeros(m, m);
+        let mut rhs = nalgebra::DVector::<f64>::zeros(m);
+        let dot = |a: Vector, b: Vector| {
+            super::wide(a.x) * super::wide(b.x) + super::wide(a.y) * super::wide(b.y)
+        };
+        for (i, ri) in rows.iter().enumerate() {
+            let b1 = &bodies[ri.body1];
+            let mut jv =
+                dot(ri.lin1, b1.linvel()) + super::wide(ri.ang1) * super::wide(b1.angvel());
+            if let Some((h2, l2)) = ri.body2 {
+                jv += dot(l2, bodies[h2].linvel());
+            }
+            rhs[i] = -jv;
+            for (j, rj) in rows.iter().enumerate() {
+                let mut g = 0.0;
+                let pairs = [(ri.body1, ri.lin1, ri.ang1)]
+                    .into_iter()
+                    .chain(ri.body2.map(|(h, l)| (h, l, 0.0)));
+                for (hi, li, ai) in pairs {
+                    let others = [(rj.body1, rj.lin1, rj.ang1)]
+                        .into_iter()
+                        .chain(rj.body2.map(|(h, l)| (h, l, 0.0)));
+                    for (hj, lj, aj) in others {
+                        if hi == hj {
+                            let (im, ii) = inverse_mass(bodies, hi)?;
+                            g += im * dot(li, lj) + ii * super::wide(ai) * super::wide(aj);
+                        }
+                    }
+                }
+                gram[(i, j)] = g;
+            }
+        }
+        if !gram.iter().chain(rhs.iter()).all(|v| v.is_finite()) {
+            return Err(ProjectionError::NonFinite);
+        }
+        let lambda = solve_spd(gram, rhs)?;
+        for (i, r) in rows.iter().enumerate() {
+            let l = lambda[i];
+            let scale = |v: Vector| v * super::real(l);
+            let (im1, ii1) = inverse_mass(bodies, r.body1)?;
+            let b1 = &mut bodies[r.body1];
+            let (lin1, ang1) = (scale(r.lin1), super::real(l * super::wide(r.ang1)));
+            b1.set_linvel(b1.linvel() + lin1 * super::real(im1), false);
+            b1.set_angvel(b1.angvel() + ang1 * super::real(ii1), false);
+            let mut linear2 = Vector::ZERO;
+            if let Some((h2, l2)) = r.body2 {
+                let (im2, _) = inverse_mass(bodies, h2)?;
+                linear2 = scale(l2);
+                let b2 = &mut bodies[h2];
+                b2.set_linvel(b2.linvel() + linear2 * super::real(im2), false);
+            }
+            self.impulses.push(JointImpulse {
+                joint: NonholonomicJointHandle(i),
+                linear1: lin1,
+                angular1: ang1,
+                linear2,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The inverse mass and inverse angular inertia of a body.
+fn inverse_mass(bodies: &RigidBodySet, h: RigidBodyHandle) -> Result<(f64, f64), ProjectionError> {
+    let p = bodies[h].mass_properties();
+    let inv_mass = super::wide(p.effective_inv_mass.x);
+    if inv_mass.is_nan() || inv_mass <= 0.0 {
+        return Err(ProjectionError::NoMass);
+    }
+    Ok((inv_mass, super::wide(p.effective_world_inv_inertia)))
+}
+
+/// Solves G λ = b for the symmetric positive semi-definite G = J M⁻¹ Jᵀ, refusing (nearly)
+/// dependent rows: the smallest eigenvalue must exceed [`RANK_TOLERANCE`] times the largest.
+fn solve_spd(
+    g: nalgebra::DMatrix<f64>,
+    b: nalgebra::DVector<f64>,
+) -> Result<nalgebra::DVector<f64>, ProjectionError> {
+    let eig = g.clone().symmetric_eigenvalues();
+    let (min, max) = eig.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), &e| {
+        (lo.min(e), hi.max(e))
+    });
+    if min.is_nan() || min <= RANK_TOLERANCE * max {
+        return Err(ProjectionError::LostRank {
+            relative_pivot: min / max,
+        });
+    }
+    let chol = g.cholesky().ok_or(ProjectionError::LostRank {
+        relative_pivot: min / max,
+    })?;
+    Ok(chol.solve(&b))
+}

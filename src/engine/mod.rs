@@ -1,0 +1,58 @@
+//! The engine side: nonholonomic velocity joints for rapier2d, and the fork built from two
+//! rapier bodies.
+//!
+//! One source serves both precisions, the way rapier builds its own flavours: the files in
+//! `flavour/` are compiled once against `rapier2d` (module [`f32`]) and once against
+//! `rapier2d-f64` (module [`f64`]). Clippy's `duplicate_mod` is allowed for exactly that.
+
+/// The plugin and the fork against `rapier2d` (single precision).
+#[allow(clippy::duplicate_mod)]
+#[path = "flavour"]
+pub mod f32 {
+    pub use rapier2d as rapier;
+    /// The engine's scalar.
+    pub type Real = f32;
+    /// From the science's f64 to the engine's scalar.
+    pub fn real(x: f64) -> Real {
+        x as Real
+    }
+    /// From the engine's scalar to f64.
+    pub fn wide(x: Real) -> f64 {
+        f64::from(x)
+    }
+    /// The flavour's name suffix in method names.
+    pub const SUFFIX: &str = "f32";
+    pub mod fork;
+    pub mod joints;
+}
+
+/// The plugin and the fork against `rapier2d-f64` (double precision).
+#[allow(clippy::duplicate_mod)]
+#[path = "flavour"]
+pub mod f64 {
+    pub use rapier2d_f64 as rapier;
+    /// The engine's scalar.
+    pub type Real = f64;
+    /// From the science's f64 to the engine's scalar.
+    pub fn real(x: f64) -> Real {
+        x
+    }
+    /// From the engine's scalar to f64.
+    pub fn wide(x: Real) -> f64 {
+        x
+    }
+    /// The flavour's name suffix in method names.
+    pub const SUFFIX: &str = "f64";
+    pub mod fork;
+    pub mod joints;
+}
+
+/// How a rapier method enforces the fork's constraints.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scheme {
+    /// Exact velocity projection after each pipeline step.
+    Projection,
+    /// Velocities rotated onto the knife edges at the mid-step and at the end of each step,
+    /// with the forces applied in two half kicks (second order).
+    Geometric,
+}
