@@ -52,6 +52,14 @@ pub mod f64 {
 pub enum Scheme {
     /// Exact velocity projection after each pipeline step.
     Projection,
+    /// Rapier's own solver: each knife edge is a velocity motor (target 0, infinite damping)
+    /// on one free linear axis of an impulse joint to the ground, re-aligned every step. The
+    /// one that acts together with contacts and rapier's other joints.
+    Motor,
+    /// The paper's formulation: the knife edge at M1 and v1 · v2 = 0, linearised by
+    /// Chetayev's rule and projected (Newton iterations on the nonlinear constraint). It
+    /// loses rank as v1 → 0.
+    Chetayev,
     /// Velocities rotated onto the knife edges at the mid-step and at the end of each step,
     /// with the forces applied in two half kicks (second order).
     Geometric,

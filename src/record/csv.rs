@@ -1,4 +1,9 @@
 //! The CSV of every sample: one row per method per sample time, in full f64 precision.
+//!
+//! The last four columns are the reactions R1 = (r1x, r1y) and R2 = (r2x, r2y) the method
+//! reports at the sample; they are empty (not NaN) where it reports none, e.g. an engine method
+//! at t = 0 before its first step (or, which a finite state should never give, where they are
+//! not finite).
 
 use std::io::Write;
 
@@ -6,7 +11,7 @@ use super::OutputFile;
 use crate::run::{Metrics, ScenarioRun};
 
 /// The columns after `method` (and before them `scenario`, with several scenarios).
-pub const COLUMNS: &str = "t,x1,y1,x2,y2,vx1,vy1,vx2,vy2,xi,phi,energy";
+pub const COLUMNS: &str = "t,x1,y1,x2,y2,vx1,vy1,vx2,vy2,xi,phi,energy,r1x,r1y,r2x,r2y";
 
 /// Shortest text that reads back as the same f64.
 pub fn number(x: f64) -> String {
@@ -64,6 +69,18 @@ fn write_rows(
                 write!(w, "{}", method_run.method.name)?;
                 for v in values {
                     write!(w, ",{}", number(v))?;
+                }
+                let reactions = s
+                    .reactions
+                    .map(|(r1, r2)| [r1.x, r1.y, r2.x, r2.y])
+                    .filter(|r| r.iter().all(|v| v.is_finite()));
+                match reactions {
+                    Some(r) => {
+                        for v in r {
+                            write!(w, ",{}", number(v))?;
+                        }
+                    }
+                    None => write!(w, ",,,,")?,
                 }
                 writeln!(w)?;
             }

@@ -5,6 +5,9 @@
 //! `-2`, `-3`… for a name that comes again), and holds, for each method `<m>`:
 //!
 //! - `world/<m>/masses`, `world/<m>/rod`, `world/<m>/velocity`: the fork at each sample;
+//! - `world/<m>/reaction`: the reactions R1 from M1 and R2 from M2 at each sample where the
+//!   method reports them, drawn at [`REACTION_SCALE`] (0.2 m per N), thicker and darker than
+//!   the velocities;
 //! - `world/<m>/trajectory/m1`, `.../m2`: one segment per sample, from the previous position.
 //!   The blueprint shows these two entities over the time range from the beginning to the time
 //!   cursor (a per-entity visible time range), so the segments add up to the path so far;
@@ -70,7 +73,7 @@ struct Metric {
 }
 
 /// The metrics recorded, in the order of their views.
-const METRICS: [Metric; 6] = [
+const METRICS: [Metric; 8] = [
     Metric {
         key: "position_error",
         title: "position error vs reference",
@@ -101,6 +104,16 @@ const METRICS: [Metric; 6] = [
         title: "ξ dφ/dt (first integral)",
         value: |m| Some(m.integrals.xi_phi_dot),
     },
+    Metric {
+        key: "reaction_error",
+        title: "reactions vs formula: max |R − R_f| (N)",
+        value: |m| m.reaction_error,
+    },
+    Metric {
+        key: "reaction_orthogonality",
+        title: "reactions: |R1·R2| / (|R1| |R2|)",
+        value: |m| m.reaction_orthogonality,
+    },
 ];
 
 /// The two masses, as trajectory entity names.
@@ -124,7 +137,15 @@ const GREY: (u8, u8, u8) = (150, 150, 150);
 const MASS_RADIUS: f32 = 5.0;
 const ROD_RADIUS: f32 = 1.5;
 const ARROW_RADIUS: f32 = 1.0;
+const REACTION_RADIUS: f32 = 2.0;
 const TRAJECTORY_RADIUS: f32 = 1.0;
+
+/// The length a reaction's arrow is drawn with per newton of force: 0.2 m per N (the paper's
+/// reactions are about 1 N, its fork about 1 m).
+const REACTION_SCALE: f64 = 0.2;
+
+/// How much darker than its method's colour a reaction's arrow is (each channel times this).
+const REACTION_SHADE: f32 = 0.55;
 
 /// Writes one recording per scenario run into one .rrd file (whole or absent).
 pub fn write_rrd(out: OutputFile, runs: &[(ScenarioRun, Vec<Metrics>)]) -> Result<(), String> {
@@ -193,6 +214,13 @@ fn method_color(method: &str) -> Color {
     let position = all_methods().iter().position(|m| m.name == method);
     let (r, g, b) = position.map_or(GREY, |i| PALETTE[i % PALETTE.len()]);
     Color::from_rgb(r, g, b)
+}
+
+/// The colour of a method's reaction arrows: the method's colour, darker.
+fn reaction_color(method: &str) -> Color {
+    let [r, g, b, _] = method_color(method).to_array();
+    let shade = |c: u8| (f32::from(c) * REACTION_SHADE).round() as u8;
+    Color::from_rgb(shade(r), shade(g), shade(b))
 }
 
 /// The entity of a mass's trajectory (`mass` is `m1` or `m2`).
@@ -314,6 +342,9 @@ fn log_method(
                 log_trajectory_segments(rec, name, color, &from, &sample.state)?;
             }
             previous = Some(sample.state);
+            if let Some(reactions) = sample.reactions {
+                log_reactions(rec, name, &sample.state, reactions)?;
+            }
         }
         for metric in &METRICS {
             log_scalar(
@@ -359,6 +390,27 @@ fn log_fork(
     rec.log(format!("world/{method}/rod"), &rod)
         .map_err(rerun_error)?;
     rec.log(format!("world/{method}/velocity"), &velocity)
+        .map_err(rerun_error)
+}
+
+/// The reactions at the current time: R1 from M1 and R2 from M2, at [`REACTION_SCALE`]; left
+/// out if not finite.
+fn log_reactions(
+    rec: &RecordingStream,
+    method: &str,
+    s: &ForkState,
+    (r1, r2): (Vector2<f64>, Vector2<f64>),
+) -> Result<(), String> {
+    if !(r1.iter().chain(r2.iter()).all(|v| v.is_finite())) {
+        return Ok(());
+    }
+    let arrows =
+        Arrows2D::from_vectors([point(&(r1 * REACTION_SCALE)), point(&(r2 * REACTION_SCALE))])
+            .with_origins([point(&s.r1), point(&s.r2)])
+            .with_radii([Radius::new_ui_points(REACTION_RADIUS)])
+            .with_colors([reaction_color(method)])
+            .with_labels(["R1", "R2"]);
+    rec.log(format!("world/{method}/reaction"), &arrows)
         .map_err(rerun_error)
 }
 

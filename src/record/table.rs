@@ -8,7 +8,14 @@ fn sci(x: f64) -> String {
     format!("{x:.2e}")
 }
 
+/// Columns of the table: the method, then its figures, then the verdict.
+const COLUMNS: usize = 11;
+
 /// The table for one scenario run, as printed by `nhfork run`.
+///
+/// `reaction err` is the largest |R − R_formula| (N) against physics.md's reactions at the
+/// reference's state, and `R1·R2` the largest |cos| of the angle between the two reactions
+/// (0 when perpendicular); "-" for a method that reports no reactions.
 pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
     let s = &run.scenario;
     let mut out = String::new();
@@ -27,9 +34,11 @@ pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
         "energy",
         "ξ̇ drift",
         "ξφ̇ drift",
+        "reaction err",
+        "R1·R2",
         "verdict",
     ];
-    let mut rows: Vec<[String; 9]> = vec![header.map(String::from)];
+    let mut rows: Vec<[String; COLUMNS]> = vec![header.map(String::from)];
     let mut notes = Vec::new();
     for (r, m) in run.runs.iter().zip(metrics) {
         let verdict = match &m.verdict {
@@ -46,6 +55,8 @@ pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
             sci(m.max_energy_drift),
             sci(m.drifts.xi_dot),
             sci(m.drifts.xi_phi_dot),
+            m.max_reaction_error.map_or("-".into(), sci),
+            m.max_reaction_orthogonality.map_or("-".into(), sci),
             verdict,
         ]);
         if let Some(stop) = &r.stop {
@@ -55,7 +66,7 @@ pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
             notes.push(format!("  {} fails: {}", r.method.name, why.join("; ")));
         }
     }
-    let widths: Vec<usize> = (0..9)
+    let widths: Vec<usize> = (0..COLUMNS)
         .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
         .collect();
     for (i, row) in rows.iter().enumerate() {

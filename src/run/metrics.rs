@@ -1,8 +1,11 @@
 //! What is measured from samples: errors against the reference, constraint residuals, energy
-//! drift and drift of the first integrals, and the verdict against the scenario's tolerances.
+//! drift, drift of the first integrals, the reactions against the formula, and the verdict
+//! against the scenario's tolerances.
+
+use nalgebra::Vector2;
 
 use super::MethodRun;
-use crate::fork::{Integrals, Residuals};
+use crate::fork::{ForkState, Integrals, Residuals};
 use crate::method::StopReason;
 use crate::scenario::{Scenario, Tolerances};
 
@@ -21,6 +24,16 @@ pub struct SampleMetrics {
     pub energy_drift: f64,
     /// ξ̇, ξφ̇ and ξ²φ̇.
     pub integrals: Integrals,
+    /// The reactions (R1, R2) the method reports at this sample, if any (as reported; the two
+    /// reaction metrics leave out an engine method's sample at t = 0, before any step).
+    pub reactions: Option<(Vector2<f64>, Vector2<f64>)>,
+    /// max(|R1 − R1f|, |R2 − R2f|), where (R1f, R2f) are the formula's reactions
+    /// ([`crate::fork::reactions`]) at the reference's state of this sample; None where the
+    /// method reports no reactions or the reference has no such sample.
+    pub reaction_error: Option<f64>,
+    /// |R1·R2| / (|R1| |R2|), the cosine of the angle between the reactions (0 when either is
+    /// zero: orthogonality holds trivially); None where the method reports no reactions.
+    pub reaction_orthogonality: Option<f64>,
 }
 
 /// Largest departures of the first integrals from their initial values.
@@ -63,12 +76,46 @@ pub struct Metrics {
     pub max_energy_drift: f64,
     /// Drift of the first integrals.
     pub drifts: Drifts,
+    /// Max reaction error against the formula over the samples that have one (None if none).
+    pub max_reaction_error: Option<f64>,
+    /// Max |cos| of the angle between R1 and R2 over the samples with reactions (None if none).
+    pub max_reaction_orthogonality: Option<f64>,
     /// Against the tolerances.
     pub verdict: Verdict,
 }
 
 fn max_of(values: impl Iterator<Item = f64>) -> f64 {
     values.fold(0.0, f64::max)
+}
+
+/// The max of the values present, or None if there are none. A NaN is kept (it must not pass a
+/// check as a small number).
+fn max_present(values: impl Iterator<Item = Option<f64>>) -> Option<f64> {
+    values.flatten().fold(None, |acc, v| match acc {
+        None => Some(v),
+        Some(a) if a.is_nan() || v.is_nan() => Some(f64::NAN),
+        Some(a) => Some(a.max(v)),
+    })
+}
+
+/// |R1·R2| / (|R1| |R2|), or 0 when either reaction is zero.
+fn orthogonality((r1, r2): (Vector2<f64>, Vector2<f64>)) -> f64 {
+    let norms = r1.norm() * r2.norm();
+    if norms == 0.0 {
+        0.0
+    } else {
+        r1.dot(&r2).abs() / norms
+    }
+}
+
+/// max(|R1 − R1f|, |R2 − R2f|) against the formula's reactions at the reference state.
+fn reaction_error(
+    scenario: &Scenario,
+    (r1, r2): (Vector2<f64>, Vector2<f64>),
+    reference: &ForkState,
+) -> f64 {
+    let (f1, f2) = crate::fork::reactions(&scenario.masses, &scenario.forces, reference);
+    (r1 - f1).norm().max((r2 - f2).norm())
 }
 
 impl Metrics {
@@ -90,6 +137,12 @@ impl Metrics {
                         .max((s.state.r2 - r.state.r2).norm())
                 });
                 let energy = scenario.forces.energy(&scenario.masses, &s.state);
+                // An engine method has applied no step at t = 0: nothing to compare there.
+                let compared = s.reactions.filter(|_| !(run.method.engine && s.t == 0.0));
+                let reaction_error = compared.and_then(|rs| {
+                    let r = reference.samples.get(k)?;
+                    Some(reaction_error(scenario, rs, &r.state))
+                });
                 SampleMetrics {
                     t: s.t,
                     position_error,
@@ -97,6 +150,9 @@ impl Metrics {
                     energy,
                     energy_drift: (energy - e0).abs() / scale,
                     integrals: Integrals::of(&s.state),
+                    reactions: s.reactions,
+                    reaction_error,
+                    reaction_orthogonality: compared.map(orthogonality),
                 }
             })
             .collect();
@@ -116,12 +172,17 @@ impl Metrics {
                     .map(|m| (m.integrals.xi_phi_dot - i0.xi_phi_dot).abs()),
             ),
         };
+        let max_reaction_error = max_present(series.iter().map(|m| m.reaction_error));
+        let max_reaction_orthogonality =
+            max_present(series.iter().map(|m| m.reaction_orthogonality));
         let mut metrics = Self {
             series,
             max_position_error,
             max_constraint_violation,
             max_energy_drift,
             drifts,
+            max_reaction_error,
+            max_reaction_orthogonality,
             verdict: Verdict::Unchecked,
         };
         metrics.verdict = metrics.judge(&scenario.tolerances_for(run.method.name), run, reference);

@@ -7,7 +7,7 @@ use std::path::Path;
 use nalgebra::Vector2;
 
 use super::schema::{At, RawScenario};
-use super::{Scenario, ScenarioError, Tolerances};
+use super::{RapierSettings, Scenario, ScenarioError, Tolerances};
 use crate::fork::{Forces, Masses, PaperCoords, Spring};
 use crate::method::{MethodInfo, MethodName};
 
@@ -266,6 +266,7 @@ impl Checker<'_> {
             );
         }
 
+        let rapier = self.rapier(raw.rapier.as_ref())?;
         let stem = Path::new(self.origin.trim_matches(['<', '>']))
             .file_stem()
             .map(|s| s.to_string_lossy().replace("embedded ", ""))
@@ -283,7 +284,53 @@ impl Checker<'_> {
             initial,
             forces,
             tolerances,
+            rapier,
         })
+    }
+
+    fn count(&self, v: &At<i64>, field: &str) -> Result<usize, ScenarioError> {
+        let n = *v.get_ref();
+        if (1..=1000).contains(&n) {
+            Ok(n as usize)
+        } else {
+            Err(self.error(
+                v.span(),
+                field,
+                format!("must be a whole number from 1 to 1000, got {n}"),
+            ))
+        }
+    }
+
+    fn rapier(
+        &self,
+        raw: Option<&super::schema::RawRapier>,
+    ) -> Result<RapierSettings, ScenarioError> {
+        let mut r = RapierSettings::default();
+        let Some(raw) = raw else { return Ok(r) };
+        if let Some(v) = &raw.substeps {
+            r.substeps = self.count(v, "rapier.substeps")?;
+        }
+        if let Some(v) = &raw.pgs_iterations {
+            r.pgs_iterations = self.count(v, "rapier.pgs_iterations")?;
+        }
+        if let Some(v) = &raw.warmstart {
+            let w = self.non_negative(v, "rapier.warmstart")?;
+            if w > 1.0 {
+                return Err(self.error(
+                    v.span(),
+                    "rapier.warmstart",
+                    format!("must lie in [0, 1], got {w}"),
+                ));
+            }
+            r.warmstart = w;
+        }
+        if let Some(v) = &raw.max_linear_velocity {
+            r.max_linear_velocity = Some(self.positive(v, "rapier.max_linear_velocity")?);
+        }
+        if let Some(v) = &raw.length_unit {
+            r.length_unit = self.positive(v, "rapier.length_unit")?;
+        }
+        Ok(r)
     }
 
     fn inertial_only_error(&self, name: &At<String>, field: &str) -> ScenarioError {

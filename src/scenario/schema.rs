@@ -24,6 +24,18 @@ pub struct RawScenario {
     pub initial: RawInitial,
     pub forces: Option<RawForces>,
     pub tolerances: Option<BTreeMap<At<String>, RawTolerances>>,
+    pub rapier: Option<RawRapier>,
+}
+
+/// `[rapier]`: the IntegrationParameters a user would tune.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawRapier {
+    pub substeps: Option<At<i64>>,
+    pub pgs_iterations: Option<At<i64>>,
+    pub warmstart: Option<At<f64>>,
+    pub max_linear_velocity: Option<At<f64>>,
+    pub length_unit: Option<At<f64>>,
 }
 
 /// `[bodies]`.

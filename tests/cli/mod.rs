@@ -43,14 +43,47 @@ fn run_writes_a_csv_with_one_row_per_method_per_sample() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next(),
-        Some("method,t,x1,y1,x2,y2,vx1,vy1,vx2,vy2,xi,phi,energy")
+        Some("method,t,x1,y1,x2,y2,vx1,vy1,vx2,vy2,xi,phi,energy,r1x,r1y,r2x,r2y")
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     let s = nhfork::scenario::Scenario::from_file(Path::new(&comparisons("paper.toml"))).unwrap();
     assert_eq!(rows.len(), s.methods.len() * (s.sample_intervals() + 1));
-    assert!(
-        rows.iter()
-            .all(|r| r.len() == 13 && r[1..].iter().all(|v| v.parse::<f64>().unwrap().is_finite()))
+    // 17 fields: the state columns are always numbers, the reactions are four numbers or four
+    // empty fields (a method that reports none there).
+    for r in &rows {
+        assert_eq!(r.len(), 17, "{r:?}");
+        assert!(
+            r[1..13]
+                .iter()
+                .all(|v| v.parse::<f64>().unwrap().is_finite()),
+            "{r:?}"
+        );
+        let reactions = &r[13..];
+        assert!(
+            reactions.iter().all(|v| v.is_empty())
+                || reactions
+                    .iter()
+                    .all(|v| v.parse::<f64>().unwrap().is_finite()),
+            "{r:?}"
+        );
+    }
+    assert!(!csv.contains("NaN"));
+    // The reference solver reports the formula's reactions, in full precision.
+    let row = rows
+        .iter()
+        .find(|r| r[0] == "chaplygin" && r[1] == "5.0")
+        .unwrap();
+    let state = |i: usize| row[i].parse::<f64>().unwrap();
+    let at = nhfork::fork::ForkState {
+        r1: nalgebra::Vector2::new(state(2), state(3)),
+        r2: nalgebra::Vector2::new(state(4), state(5)),
+        v1: nalgebra::Vector2::new(state(6), state(7)),
+        v2: nalgebra::Vector2::new(state(8), state(9)),
+    };
+    let (r1, r2) = nhfork::fork::reactions(&s.masses, &s.forces, &at);
+    assert_eq!(
+        [state(13), state(14), state(15), state(16)],
+        [r1.x, r1.y, r2.x, r2.y]
     );
     // Full precision: the values read back to the exact closed form at t = 5.
     let last = rows

@@ -10,26 +10,32 @@ use nhfork::record::OutputFile;
 use nhfork::record::rrd::write_rrd;
 use nhfork::run::{Metrics, ScenarioRun, run_scenario};
 use nhfork::scenario::Scenario;
-use rerun::blueprint::components::ViewClass;
-use rerun::components::{LineStrip2D, Position2D, Scalar, Text, TextLogLevel};
+use rerun::blueprint::components::{ViewClass, ViewOrigin};
+use rerun::components::{Color, LineStrip2D, Position2D, Scalar, Text, TextLogLevel, Vector2D};
 use rerun::external::arrow::array::Array as _;
 use rerun::external::re_log_encoding::{DecoderApp, RawRrdManifest};
 use rerun::external::re_log_types::{BlueprintActivationCommand, StoreInfo};
 use rerun::external::re_sdk_types::blueprint::archetypes::{ViewBlueprint, VisibleTimeRanges};
 use rerun::log::{Chunk, LogMsg};
 use rerun::{
-    Component, ComponentIdentifier, Points2D, Scalars, StoreId, StoreKind, TextLog, TimelineName,
+    Arrows2D, Component, ComponentIdentifier, Points2D, Scalars, StoreId, StoreKind, TextLog,
+    TimelineName,
 };
 
 const METHODS: [&str; 3] = ["closed-form", "chaplygin", "chaplygin-rk4"];
-const METRICS: [&str; 6] = [
+const METRICS: [&str; 8] = [
     "position_error",
     "knife1",
     "knife2",
     "energy_drift",
     "xi_dot",
     "xi_phi_dot",
+    "reaction_error",
+    "reaction_orthogonality",
 ];
+
+/// The length of a reaction's arrow per newton, as the recording draws it.
+const REACTION_SCALE: f64 = 0.2;
 
 /// A scenario of the three reference methods from the given initial state.
 fn scenario(name: &str, duration: f64, initial: &str) -> Scenario {
@@ -226,9 +232,15 @@ impl Decoded {
     }
 }
 
-fn expected_entities(methods: &[&str]) -> BTreeSet<String> {
+/// The entities of a run: those of every method, and `world/<m>/reaction` for the methods that
+/// report reactions somewhere.
+fn expected_entities(run: &ScenarioRun) -> BTreeSet<String> {
     let mut paths = BTreeSet::from(["log".to_owned()]);
-    for m in methods {
+    for r in &run.runs {
+        let m = r.method.name;
+        if r.samples.iter().any(|s| s.reactions.is_some()) {
+            paths.insert(format!("world/{m}/reaction"));
+        }
         for leaf in [
             "masses",
             "rod",
@@ -282,7 +294,18 @@ fn one_recording_per_scenario_with_entities_rows_and_values() {
             .filter(|p| !p.starts_with("/__"))
             .map(|p| p.trim_start_matches('/').to_owned())
             .collect();
-        assert_eq!(entities, expected_entities(&METHODS), "{}", scenario.name);
+        assert_eq!(
+            entities,
+            expected_entities(scenario_run),
+            "{}",
+            scenario.name
+        );
+        let names: Vec<&str> = scenario_run.runs.iter().map(|r| r.method.name).collect();
+        assert_eq!(names, METHODS);
+        assert!(
+            entities.contains("world/chaplygin/reaction"),
+            "a reference solver reports the formula's reactions"
+        );
 
         // No timeline but ours: no wall-clock `log_time`, no `log_tick`.
         for chunk in file.chunks_of(&store).filter(|c| !c.is_static()) {
@@ -367,6 +390,72 @@ fn one_recording_per_scenario_with_entities_rows_and_values() {
                 ]
             );
             assert!((f64::from(positions[0][0]) - s.r1.x).abs() <= 1e-6 * s.r1.x.abs().max(1.0));
+
+            // Reactions: one pair of arrows per sample that has them, from the masses, scaled.
+            let with_reactions: Vec<_> = samples
+                .iter()
+                .filter_map(|x| x.reactions.map(|r| (x, r)))
+                .collect();
+            let vectors = file.rows::<Vector2D>(
+                &store,
+                &format!("world/{name}/reaction"),
+                Arrows2D::descriptor_vectors().component,
+            );
+            let origins = file.rows::<Position2D>(
+                &store,
+                &format!("world/{name}/reaction"),
+                Arrows2D::descriptor_origins().component,
+            );
+            assert_eq!(vectors.len(), with_reactions.len(), "{name}");
+            assert_eq!(origins.len(), with_reactions.len(), "{name}");
+            if let (Some((x, (r1, r2))), Some((step, _, arrows)), Some((_, _, from))) =
+                (with_reactions.last(), vectors.last(), origins.last())
+            {
+                assert_eq!(*step, step_of(scenario, x.t), "{name}");
+                let arrows: Vec<[f32; 2]> = arrows.iter().map(|v| v.0.0).collect();
+                let scaled = |r: &nalgebra::Vector2<f64>| {
+                    [(r.x * REACTION_SCALE) as f32, (r.y * REACTION_SCALE) as f32]
+                };
+                assert_eq!(arrows, [scaled(r1), scaled(r2)], "{name}");
+                let from: Vec<[f32; 2]> = from.iter().map(|p| p.0.0).collect();
+                let s = x.state;
+                assert_eq!(
+                    from,
+                    [
+                        [s.r1.x as f32, s.r1.y as f32],
+                        [s.r2.x as f32, s.r2.y as f32]
+                    ],
+                    "{name}"
+                );
+                // Drawn in another colour than the velocities.
+                let colors = |entity: &str, component| {
+                    file.rows::<Color>(&store, &format!("world/{name}/{entity}"), component)
+                        .last()
+                        .map(|r| r.2.clone())
+                };
+                let reaction = colors("reaction", Arrows2D::descriptor_colors().component);
+                let velocity = colors("velocity", Arrows2D::descriptor_colors().component);
+                assert!(reaction.is_some() && velocity.is_some(), "{name}");
+                assert_ne!(reaction, velocity, "{name}");
+                // And the reaction metrics where they exist: the error against the formula at
+                // the reference's state.
+                let errors = file.rows::<Scalar>(
+                    &store,
+                    &format!("metrics/reaction_error/{name}"),
+                    Scalars::descriptor_scalars().component,
+                );
+                let expected: Vec<f64> = method_metrics
+                    .series
+                    .iter()
+                    .filter_map(|m| m.reaction_error)
+                    .collect();
+                assert!(!expected.is_empty(), "{name}");
+                assert_eq!(
+                    errors.iter().map(|r| r.2[0].0.0).collect::<Vec<_>>(),
+                    expected,
+                    "{name}"
+                );
+            }
 
             // Trajectories: one segment per sample after the first, each from where the last ended.
             for (mass, pick) in [("m1", 0), ("m2", 1)] {
@@ -492,10 +581,26 @@ fn the_blueprint_lays_out_the_views_and_accumulates_trajectories() {
         views,
         BTreeMap::from([
             ("2D".to_owned(), 1),
-            ("TimeSeries".to_owned(), 6),
+            ("TimeSeries".to_owned(), 8),
             ("TextLog".to_owned(), 1)
         ])
     );
+    let origins: BTreeSet<String> = file
+        .chunks_of(&store)
+        .flat_map(|chunk| {
+            chunk
+                .iter_component::<ViewOrigin>(ViewBlueprint::descriptor_space_origin().component)
+                .flat_map(|o| {
+                    o.iter()
+                        .map(|o| o.0.0.as_str().trim_start_matches('/').to_owned())
+                        .collect::<Vec<_>>()
+                })
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    let mut expected = BTreeSet::from(["world".to_owned(), "log".to_owned()]);
+    expected.extend(METRICS.map(|m| format!("metrics/{m}")));
+    assert_eq!(origins, expected);
 
     // Each trajectory is shown from the beginning to the cursor on both timelines.
     let ranges = VisibleTimeRanges::descriptor_ranges().component;

@@ -62,10 +62,16 @@ fn every_engine_method_stops_with_a_report_before_the_masses_meet() {
             .stop
             .as_ref()
             .unwrap_or_else(|| panic!("{} did not stop", m.name));
-        let StopReason::MassesMeet { xi, .. } = stop.reason else {
-            panic!("{}: {stop}", m.name)
-        };
-        assert!(xi > 0.0, "{}: ξ = {xi}", m.name);
+        // The meeting itself, or (Chetayev's formulation) the rank loss that the unresolved
+        // spin of M1 about M2 causes in the last steps before it.
+        match &stop.reason {
+            StopReason::MassesMeet { xi, .. } => assert!(*xi > 0.0, "{}: ξ = {xi}", m.name),
+            StopReason::LostRank { .. } => {
+                assert!(m.name.contains("chetayev"), "{}: {stop}", m.name)
+            }
+            _ => panic!("{}: {stop}", m.name),
+        }
+        assert!(stop.t > 1.9 && stop.t < s.duration, "{}: {stop}", m.name);
         assert!(
             run.samples
                 .iter()

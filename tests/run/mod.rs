@@ -1,2 +1,3 @@
 mod collapse;
 mod metrics;
+mod reactions;

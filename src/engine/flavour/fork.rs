@@ -1,16 +1,24 @@
 //! The fork as two rapier dynamic bodies (point masses, no colliders) with two knife edges
-//! from [`super::joints`], stepped through rapier's own pipeline.
+//! from [`super::joints`], stepped through rapier's own pipeline. A world may hold many
+//! independent forks, for benchmarks; the [`Method`] reports the first.
 
 use nalgebra::Vector2;
 
-use super::joints::{Blade, KnifeEdge, NonholonomicJointSet, ProjectionError};
+use super::joints::{Blade, KnifeEdge, NonholonomicJointSet, Orthogonality, ProjectionError};
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
 use super::{Real, real};
 use crate::engine::Scheme;
 use crate::fork::{Forces, ForkState, MEETING_FRACTION, Masses, contact_ahead};
 use crate::method::{Method, Sample, Stop, StopReason};
-use crate::scenario::Scenario;
+use crate::scenario::{RapierSettings, Scenario};
+
+/// Damping of the motors: infinite in effect (rapier's constraint-force mixing goes to 0),
+/// which makes each motor a hard velocity constraint.
+const MOTOR_DAMPING: Real = Real::MAX;
+
+/// Newton iterations on v1 · v2 = 0 for [`Scheme::Chetayev`].
+const CHETAYEV_ITERATIONS: usize = 20;
 
 fn to64(v: Vector) -> Vector2<f64> {
     Vector2::new(super::wide(v.x), super::wide(v.y))
@@ -36,13 +44,17 @@ struct World {
 }
 
 impl World {
-    fn new(dt: f64) -> Self {
-        let mut params = IntegrationParameters {
+    fn new(dt: f64, settings: &RapierSettings) -> Self {
+        let params = IntegrationParameters {
             dt: real(dt),
+            num_solver_iterations: settings.substeps,
+            num_internal_pgs_iterations: settings.pgs_iterations,
+            warmstart_coefficient: real(settings.warmstart),
+            length_unit: real(settings.length_unit),
+            // No speed cap unless set: the fork's speeds are physics, not a tunnelling risk.
+            normalized_max_linear_velocity: settings.max_linear_velocity.map_or(Real::MAX, real),
             ..Default::default()
         };
-        // No speed cap: the fork's speeds are physics, not a tunnelling risk.
-        params.normalized_max_linear_velocity = Real::MAX;
         Self {
             pipeline: PhysicsPipeline::new(),
             params,
@@ -77,16 +89,333 @@ impl World {
     }
 }
 
-/// The fork in rapier, advanced by one of the [`Scheme`]s.
-pub struct RapierFork {
-    scheme: Scheme,
-    world: World,
-    joints: NonholonomicJointSet,
+/// The two bodies of one fork, and its motors under [`Scheme::Motor`].
+#[derive(Clone, Copy, Debug)]
+struct ForkBodies {
     m1: RigidBodyHandle,
     m2: RigidBodyHandle,
+    motors: Option<[ImpulseJointHandle; 2]>,
+}
+
+/// One or more forks in one rapier world, advanced together by a [`Scheme`], or by bare
+/// pipeline steps without joints (`scheme = None`, the cost baseline of the benchmarks).
+pub struct RapierForks {
+    scheme: Option<Scheme>,
+    world: World,
+    joints: NonholonomicJointSet,
+    forks: Vec<ForkBodies>,
     masses: Masses,
     forces: Forces,
     dt: f64,
+    /// The projections' impulses on the first fork's M1 and M2, summed over the current step.
+    step_impulse: [Vector2<f64>; 2],
+}
+
+impl RapierForks {
+    /// `count` copies of the scenario's fork, side by side, stepping at `dt`.
+    pub fn new(scenario: &Scenario, scheme: Option<Scheme>, dt: f64, count: usize) -> Self {
+        let mut world = World::new(dt, &scenario.rapier);
+        let mut joints = NonholonomicJointSet::new();
+        let s = scenario.initial_state();
+        let spacing = 4.0 * (scenario.initial.xi + 1.0);
+        let ground =
+            (scheme == Some(Scheme::Motor)).then(|| world.bodies.insert(RigidBodyBuilder::fixed()));
+        let forks = (0..count)
+            .map(|k| {
+                let shift = Vector2::new(k as f64 * spacing, 0.0);
+                let mut body = |r: Vector2<f64>, v: Vector2<f64>, m: f64| {
+                    let h = world.bodies.insert(
+                        RigidBodyBuilder::dynamic()
+                            .translation(from64(r + shift))
+                            .linvel(from64(v))
+                            .additional_mass(real(m))
+                            .can_sleep(false),
+                    );
+                    // Rapier applies additional mass inside its first step; joints need it before.
+                    world.bodies[h].recompute_mass_properties_from_colliders(&world.colliders);
+                    h
+                };
+                let (m1, m2) = (
+                    body(s.r1, s.v1, scenario.masses.m1),
+                    body(s.r2, s.v2, scenario.masses.m2),
+                );
+                if scheme.is_some() {
+                    // M1's blade lies across the rod (v1 · e_r = 0), M2's along it (v2 · e_φ = 0);
+                    // the paper's formulation keeps the first and replaces the second by v1 · v2 = 0.
+                    joints.insert(KnifeEdge {
+                        body: m1,
+                        local_point: Vector::ZERO,
+                        blade: Blade::AcrossLineTo(m2),
+                    });
+                    if scheme == Some(Scheme::Chetayev) {
+                        joints.insert(Orthogonality {
+                            body1: m1,
+                            body2: m2,
+                        });
+                    } else {
+                        joints.insert(KnifeEdge {
+                            body: m2,
+                            local_point: Vector::ZERO,
+                            blade: Blade::AlongLineTo(m1),
+                        });
+                    }
+                }
+                let motors = ground.map(|g| {
+                    [m1, m2].map(|m| {
+                        let joint = GenericJointBuilder::new(JointAxesMask::empty())
+                            .motor_velocity(JointAxis::LinX, 0.0, MOTOR_DAMPING)
+                            .motor_max_force(JointAxis::LinX, Real::MAX)
+                            .build();
+                        world.impulse_joints.insert(g, m, joint, true)
+                    })
+                });
+                ForkBodies { m1, m2, motors }
+            })
+            .collect();
+        let mut forks = Self {
+            scheme,
+            world,
+            joints,
+            forks,
+            masses: scenario.masses,
+            forces: scenario.forces,
+            dt,
+            step_impulse: [Vector2::zeros(); 2],
+        };
+        forks.align_motors();
+        forks
+    }
+
+    /// How many forks the world holds.
+    pub fn count(&self) -> usize {
+        self.forks.len()
+    }
+
+    /// The state of fork `k` as the engine holds it.
+    pub fn state(&self, k: usize) -> ForkState {
+        let f = &self.forks[k];
+        let (b1, b2) = (&self.world.bodies[f.m1], &self.world.bodies[f.m2]);
+        ForkState {
+            r1: to64(b1.translation()),
+            r2: to64(b2.translation()),
+            v1: to64(b1.linvel()),
+            v2: to64(b2.linvel()),
+        }
+    }
+
+    /// The nonholonomic joints.
+    pub fn joints(&self) -> &NonholonomicJointSet {
+        &self.joints
+    }
+
+    /// The bodies.
+    pub fn bodies(&self) -> &RigidBodySet {
+        &self.world.bodies
+    }
+
+    /// The colliders (none: nothing in the scene collides).
+    pub fn colliders(&self) -> &ColliderSet {
+        &self.world.colliders
+    }
+
+    /// The largest constraint residual against the constraints as the last solve saw them:
+    /// for the motors, each mass's velocity along its motor axis (set at the step's start);
+    /// for the projections, the joints' residuals now.
+    pub fn solve_residual(&self) -> f64 {
+        match self.scheme {
+            Some(Scheme::Motor) => self
+                .forks
+                .iter()
+                .flat_map(|f| f.motors.into_iter().flatten().zip([f.m1, f.m2]))
+                .filter_map(|(j, m)| {
+                    let j = self.world.impulse_joints.get(j)?;
+                    let axis = to64(j.data.local_frame1.rotation * Vector::X);
+                    Some(axis.dot(&to64(self.world.bodies[m].linvel())).abs())
+                })
+                .fold(0.0, f64::max),
+            _ => super::wide(self.joints.max_residual(&self.world.bodies)),
+        }
+    }
+
+    /// The applied forces other than gravity (the spring), set as rapier user forces.
+    fn set_spring_forces(&mut self) {
+        let no_gravity = Forces {
+            gravity: Vector2::zeros(),
+            ..self.forces
+        };
+        for k in 0..self.forks.len() {
+            let s = self.state(k);
+            let (f1, f2) = no_gravity.at(&self.masses, s.r1, s.r2);
+            let f = self.forks[k];
+            for (h, f) in [(f.m1, f1), (f.m2, f2)] {
+                let b = &mut self.world.bodies[h];
+                b.reset_forces(false);
+                b.add_force(from64(f), false);
+            }
+        }
+    }
+
+    /// Velocities changed by `dt` times the applied forces at the current positions.
+    fn kick(&mut self, dt: f64) {
+        for k in 0..self.forks.len() {
+            let s = self.state(k);
+            let (f1, f2) = self.forces.at(&self.masses, s.r1, s.r2);
+            let f = self.forks[k];
+            for (h, f, m) in [(f.m1, f1, self.masses.m1), (f.m2, f2, self.masses.m2)] {
+                let b = &mut self.world.bodies[h];
+                b.set_linvel(b.linvel() + from64(f * (dt / m)), false);
+            }
+        }
+    }
+
+    /// Projects the velocities onto the joints and adds the first fork's impulses to the step's.
+    fn project(&mut self) -> Result<(), ProjectionError> {
+        self.joints.project(&mut self.world.bodies, real(self.dt))?;
+        let first = self.forks[0];
+        for imp in self.joints.impulses() {
+            for (body, linear) in [(imp.body1, imp.linear1), (imp.body2, imp.linear2)] {
+                if body == Some(first.m1) {
+                    self.step_impulse[0] += to64(linear);
+                } else if body == Some(first.m2) {
+                    self.step_impulse[1] += to64(linear);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Turns each motor's free linear axis X onto its knife edge's normal: e_r at M1, e_φ at M2.
+    /// Re-aligning through `get_mut` makes rapier rebuild the joint's constraint.
+    fn align_motors(&mut self) {
+        for f in &self.forks {
+            let Some(handles) = f.motors else { continue };
+            let (p1, p2) = (
+                self.world.bodies[f.m1].translation(),
+                self.world.bodies[f.m2].translation(),
+            );
+            let e_r = (p2 - p1).normalize();
+            let angle = e_r.y.atan2(e_r.x);
+            let quarter = real(std::f64::consts::FRAC_PI_2);
+            for (h, (p, a)) in handles.iter().zip([(p1, angle), (p2, angle + quarter)]) {
+                if let Some(j) = self.world.impulse_joints.get_mut(*h, false) {
+                    j.data.set_local_frame1(Pose::new(p, a));
+                    j.data.set_local_frame2(Pose::IDENTITY);
+                }
+            }
+        }
+    }
+
+    fn pair(&self, k: usize, of: impl Fn(&RigidBody) -> Vector) -> [Vector; 2] {
+        let f = &self.forks[k];
+        [of(&self.world.bodies[f.m1]), of(&self.world.bodies[f.m2])]
+    }
+
+    /// Velocities `v` of fork `k` (along its blades at positions `from`) turned onto its blades
+    /// at positions `to`: M1 moves across the rod, M2 along it. Turning keeps each speed.
+    fn turn_between(&mut self, k: usize, from: [Vector; 2], to: [Vector; 2], v: [Vector; 2]) {
+        let e_from = (from[1] - from[0]).normalize();
+        let e_to = (to[1] - to[0]).normalize();
+        let f = self.forks[k];
+        self.world.bodies[f.m1].set_linvel(e_to.perp() * v[0].dot(e_from.perp()), false);
+        self.world.bodies[f.m2].set_linvel(e_to * v[1].dot(e_from), false);
+    }
+
+    /// One step of every fork.
+    pub fn step(&mut self) -> Result<(), ProjectionError> {
+        self.step_impulse = [Vector2::zeros(); 2];
+        let gravity = from64(self.forces.gravity);
+        match self.scheme {
+            None => {
+                self.set_spring_forces();
+                self.world.step(gravity);
+            }
+            Some(Scheme::Projection) => {
+                self.set_spring_forces();
+                self.world.step(gravity);
+                self.project()?;
+            }
+            Some(Scheme::Motor) => {
+                self.align_motors();
+                self.set_spring_forces();
+                self.world.step(gravity);
+            }
+            Some(Scheme::Chetayev) => {
+                self.set_spring_forces();
+                self.world.step(gravity);
+                let scale = (0..self.count())
+                    .map(|k| self.state(k))
+                    .map(|s| s.v1.norm_squared() + s.v2.norm_squared())
+                    .fold(1.0, f64::max);
+                for _ in 0..CHETAYEV_ITERATIONS {
+                    self.project()?;
+                    if super::wide(self.joints.max_residual(&self.world.bodies)) <= 1e-15 * scale {
+                        break;
+                    }
+                }
+            }
+            Some(Scheme::Geometric) => {
+                // Kick (half), drift along the mid-step blades, kick (half): Strang splitting.
+                self.kick(0.5 * self.dt);
+                self.project()?;
+                // Turn the velocities onto the blades at the predicted mid-step positions, let
+                // rapier move the bodies, then turn them onto the blades where they arrived.
+                let half = real(0.5 * self.dt);
+                let mut mids = Vec::with_capacity(self.count());
+                for k in 0..self.count() {
+                    let (p, v) = (
+                        self.pair(k, |b| b.translation()),
+                        self.pair(k, |b| b.linvel()),
+                    );
+                    let mid = [p[0] + v[0] * half, p[1] + v[1] * half];
+                    self.turn_between(k, p, mid, v);
+                    mids.push(mid);
+                }
+                self.world.step(Vector::ZERO);
+                for (k, mid) in mids.into_iter().enumerate() {
+                    let (end, v) = (
+                        self.pair(k, |b| b.translation()),
+                        self.pair(k, |b| b.linvel()),
+                    );
+                    self.turn_between(k, mid, end, v);
+                }
+                self.kick(0.5 * self.dt);
+                self.project()?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The first fork's reactions (R1, R2) over the step from `before`: the projections'
+    /// impulses over dt; for the motors (whose impulses rapier keeps per substep, the last one
+    /// only) and for the geometric scheme (which turns velocities rather than applying
+    /// impulses), the velocity change that the applied forces do not explain.
+    fn reactions_since(&self, before: &ForkState) -> Option<(Vector2<f64>, Vector2<f64>)> {
+        let dt = self.dt;
+        let after = self.state(0);
+        let unexplained = |f1: Vector2<f64>, f2: Vector2<f64>| {
+            (
+                self.masses.m1 * (after.v1 - before.v1) / dt - f1,
+                self.masses.m2 * (after.v2 - before.v2) / dt - f2,
+            )
+        };
+        let (f1a, f2a) = self.forces.at(&self.masses, before.r1, before.r2);
+        match self.scheme? {
+            // Rapier holds the forces at their start-of-step values.
+            Scheme::Motor => Some(unexplained(f1a, f2a)),
+            Scheme::Projection | Scheme::Chetayev => {
+                Some((self.step_impulse[0] / dt, self.step_impulse[1] / dt))
+            }
+            Scheme::Geometric => {
+                let (f1b, f2b) = self.forces.at(&self.masses, after.r1, after.r2);
+                Some(unexplained(0.5 * (f1a + f1b), 0.5 * (f2a + f2b)))
+            }
+        }
+    }
+}
+
+/// The fork in rapier as a [`Method`], advanced by one of the [`Scheme`]s.
+pub struct RapierFork {
+    forks: RapierForks,
     step: u64,
     xi_meet: f64,
     reactions: Option<(Vector2<f64>, Vector2<f64>)>,
@@ -100,211 +429,74 @@ impl RapierFork {
 
     /// The scenario's fork with another step.
     pub fn with_dt(scenario: &Scenario, scheme: Scheme, dt: f64) -> Self {
-        let mut world = World::new(dt);
-        let s = scenario.initial_state();
-        let body = |r: Vector2<f64>, v: Vector2<f64>, m: f64| {
-            RigidBodyBuilder::dynamic()
-                .translation(from64(r))
-                .linvel(from64(v))
-                .additional_mass(real(m))
-                .can_sleep(false)
-        };
-        let m1 = world.bodies.insert(body(s.r1, s.v1, scenario.masses.m1));
-        let m2 = world.bodies.insert(body(s.r2, s.v2, scenario.masses.m2));
-        // Rapier applies additional mass inside its first step; the plugin needs it before.
-        for h in [m1, m2] {
-            world.bodies[h].recompute_mass_properties_from_colliders(&world.colliders);
-        }
-        let mut joints = NonholonomicJointSet::new();
-        // M1's blade lies across the rod (v1 · e_r = 0), M2's along it (v2 · e_φ = 0).
-        joints.insert(KnifeEdge {
-            body: m1,
-            local_point: Vector::ZERO,
-            blade: Blade::AcrossLineTo(m2),
-        });
-        joints.insert(KnifeEdge {
-            body: m2,
-            local_point: Vector::ZERO,
-            blade: Blade::AlongLineTo(m1),
-        });
         Self {
-            scheme,
-            world,
-            joints,
-            m1,
-            m2,
-            masses: scenario.masses,
-            forces: scenario.forces,
-            dt,
+            forks: RapierForks::new(scenario, Some(scheme), dt, 1),
             step: 0,
             xi_meet: scenario.initial.xi * MEETING_FRACTION,
             reactions: None,
         }
     }
 
-    /// The fork's state as the engine holds it.
-    pub fn state(&self) -> ForkState {
-        let (b1, b2) = (&self.world.bodies[self.m1], &self.world.bodies[self.m2]);
-        ForkState {
-            r1: to64(b1.translation()),
-            r2: to64(b2.translation()),
-            v1: to64(b1.linvel()),
-            v2: to64(b2.linvel()),
-        }
-    }
-
-    /// The joints, for residual checks.
-    pub fn joints(&self) -> &NonholonomicJointSet {
-        &self.joints
-    }
-
-    /// The bodies.
-    pub fn bodies(&self) -> &RigidBodySet {
-        &self.world.bodies
+    /// The world, for inspection.
+    pub fn world(&self) -> &RapierForks {
+        &self.forks
     }
 
     fn time(&self) -> f64 {
-        self.step as f64 * self.dt
-    }
-
-    /// The applied forces other than gravity (the spring), set as rapier user forces.
-    fn set_spring_forces(&mut self) {
-        let s = self.state();
-        let no_gravity = Forces {
-            gravity: Vector2::zeros(),
-            ..self.forces
-        };
-        let (f1, f2) = no_gravity.at(&self.masses, s.r1, s.r2);
-        for (h, f) in [(self.m1, f1), (self.m2, f2)] {
-            let b = &mut self.world.bodies[h];
-            b.reset_forces(false);
-            b.add_force(from64(f), false);
-        }
-    }
-
-    /// Velocities changed by `dt` times the applied forces at the current positions.
-    fn kick(&mut self, dt: f64) {
-        let s = self.state();
-        let (f1, f2) = self.forces.at(&self.masses, s.r1, s.r2);
-        for (h, f, m) in [(self.m1, f1, self.masses.m1), (self.m2, f2, self.masses.m2)] {
-            let b = &mut self.world.bodies[h];
-            b.set_linvel(b.linvel() + from64(f * (dt / m)), false);
-        }
-    }
-
-    fn positions(&self) -> [Vector; 2] {
-        [
-            self.world.bodies[self.m1].translation(),
-            self.world.bodies[self.m2].translation(),
-        ]
-    }
-
-    fn velocities(&self) -> [Vector; 2] {
-        [
-            self.world.bodies[self.m1].linvel(),
-            self.world.bodies[self.m2].linvel(),
-        ]
-    }
-
-    /// One step of the scheme.
-    fn step_once(&mut self) -> Result<(), ProjectionError> {
-        let before = self.state();
-        let dt = self.dt;
-        match self.scheme {
-            Scheme::Projection => {
-                self.set_spring_forces();
-                self.world.step(from64(self.forces.gravity));
-                self.joints.project(&mut self.world.bodies, real(dt))?;
-            }
-            Scheme::Geometric => {
-                // Kick (half) – drift along the mid-step blades – kick (half): Strang splitting.
-                self.kick(0.5 * dt);
-                self.joints.project(&mut self.world.bodies, real(dt))?;
-                // Turn the velocities onto the blades at the predicted mid-step positions, let
-                // rapier move the bodies, then turn them onto the blades where they arrived.
-                // Turning keeps each speed, so the drift conserves energy exactly.
-                let (p, v) = (self.positions(), self.velocities());
-                let half = real(0.5 * dt);
-                let p_mid = [p[0] + v[0] * half, p[1] + v[1] * half];
-                self.turn_between(p, p_mid, v);
-                self.world.step(Vector::ZERO);
-                let (end, v_mid) = (self.positions(), self.velocities());
-                self.turn_between(p_mid, end, v_mid);
-                self.kick(0.5 * dt);
-                self.joints.project(&mut self.world.bodies, real(dt))?;
-            }
-        }
-        // Reaction: the velocity change not explained by the applied forces, over the step.
-        let after = self.state();
-        let (f1a, f2a) = self.forces.at(&self.masses, before.r1, before.r2);
-        let (f1b, f2b) = self.forces.at(&self.masses, after.r1, after.r2);
-        let r1 = self.masses.m1 * (after.v1 - before.v1) / dt - 0.5 * (f1a + f1b);
-        let r2 = self.masses.m2 * (after.v2 - before.v2) / dt - 0.5 * (f2a + f2b);
-        self.reactions = Some((r1, r2));
-        Ok(())
-    }
-
-    /// Velocities `v` (along the blades at positions `from`) turned onto the blades at
-    /// positions `to`.
-    fn turn_between(&mut self, from: [Vector; 2], to: [Vector; 2], v: [Vector; 2]) {
-        let e_from = (from[1] - from[0]).normalize();
-        let e_to = (to[1] - to[0]).normalize();
-        // M1 moves across the rod, M2 along it.
-        let v1 = e_to.perp() * v[0].dot(e_from.perp());
-        let v2 = e_to * v[1].dot(e_from);
-        self.world.bodies[self.m1].set_linvel(v1, false);
-        self.world.bodies[self.m2].set_linvel(v2, false);
+        self.step as f64 * self.forks.dt
     }
 }
 
 impl Method for RapierFork {
     fn advance_to(&mut self, t: f64) -> Result<Sample, Stop> {
-        let target = (t / self.dt).round() as u64;
+        let dt = self.forks.dt;
+        let target = (t / dt).round() as u64;
         while self.step < target {
             let now = self.time();
-            let s = self.state();
-            if let Some(left) = contact_ahead(
-                s.xi(),
-                s.xi_dot(),
-                (s.v2 - s.v1).norm(),
-                self.xi_meet,
-                self.dt,
-            ) {
-                return Err(Stop {
-                    t: now,
-                    reason: StopReason::MassesMeet {
-                        xi: s.xi(),
-                        t_meet: now + left,
-                    },
-                });
-            }
-            if let Err(e) = self.step_once() {
-                let reason = match e {
-                    ProjectionError::LostRank { relative_pivot } => StopReason::LostRank {
-                        detail: format!(
-                            "J M⁻¹ Jᵀ has relative eigenvalue {relative_pivot:.2e} in the step after t = {now}"
-                        ),
-                    },
-                    other => StopReason::Diverged {
-                        detail: format!("{other:?} in the step after t = {now}"),
-                    },
+            let before = self.forks.state(0);
+            let closing = (before.v2 - before.v1).norm();
+            if let Some(left) =
+                contact_ahead(before.xi(), before.xi_dot(), closing, self.xi_meet, dt)
+            {
+                let reason = StopReason::MassesMeet {
+                    xi: before.xi(),
+                    t_meet: now + left,
                 };
                 return Err(Stop { t: now, reason });
             }
-            let s = self.state();
-            if !s.is_finite() || s.v1.norm() > 1e12 || s.v2.norm() > 1e12 {
+            if let Err(e) = self.forks.step() {
+                let detail = match e {
+                    ProjectionError::LostRank { relative_pivot } => {
+                        let detail = format!(
+                            "J M⁻¹ Jᵀ has relative eigenvalue {relative_pivot:.2e} in the step after t = {now}"
+                        );
+                        return Err(Stop {
+                            t: now,
+                            reason: StopReason::LostRank { detail },
+                        });
+                    }
+                    other => format!("{other:?} in the step after t = {now}"),
+                };
                 return Err(Stop {
                     t: now,
-                    reason: StopReason::Diverged {
-                        detail: format!("state blew up in the step after t = {now}"),
-                    },
+                    reason: StopReason::Diverged { detail },
                 });
             }
+            let s = self.forks.state(0);
+            // Rapier zeroes non-finite velocities silently; catch trouble before it does.
+            if !s.is_finite() || s.v1.norm() > 1e12 || s.v2.norm() > 1e12 {
+                let detail = format!("state blew up in the step after t = {now}");
+                return Err(Stop {
+                    t: now,
+                    reason: StopReason::Diverged { detail },
+                });
+            }
+            self.reactions = self.forks.reactions_since(&before);
             self.step += 1;
         }
         Ok(Sample {
             t: self.time(),
-            state: self.state(),
+            state: self.forks.state(0),
             reactions: self.reactions,
         })
     }

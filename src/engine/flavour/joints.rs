@@ -116,6 +116,10 @@ pub enum ProjectionError {
 pub struct JointImpulse {
     /// The joint.
     pub joint: NonholonomicJointHandle,
+    /// The first (or only) body.
+    pub body1: Option<RigidBodyHandle>,
+    /// The second body, for a two-body joint.
+    pub body2: Option<RigidBodyHandle>,
     /// Linear impulse on the first (or only) body.
     pub linear1: Vector,
     /// Angular impulse on the first body.
@@ -140,6 +144,8 @@ pub const RANK_TOLERANCE: f64 = 1e-9;
 pub struct NonholonomicJointSet {
     joints: Vec<NonholonomicJoint>,
     impulses: Vec<JointImpulse>,
+    /// The joints grouped by shared bodies, kept until a joint is added.
+    groups: Vec<Vec<usize>>,
 }
 
 /// The blade's unit direction of a knife edge in the bodies' current configuration.
@@ -169,6 +175,7 @@ impl NonholonomicJointSet {
     /// Adds a joint.
     pub fn insert(&mut self, joint: impl Into<NonholonomicJoint>) -> NonholonomicJointHandle {
         self.joints.push(joint.into());
+        self.groups.clear();
         NonholonomicJointHandle(self.joints.len() - 1)
     }
 
@@ -235,72 +242,134 @@ impl NonholonomicJointSet {
     pub fn project(&mut self, bodies: &mut RigidBodySet, dt: Real) -> Result<(), ProjectionError> {
         let _ = dt;
         let rows: Vec<Row> = self.joints.iter().map(|j| self.row(bodies, j)).collect();
-        let m = rows.len();
         self.impulses.clear();
-        if m == 0 {
-            return Ok(());
+        // Joints that share no body are independent: solve each connected group on its own.
+        if self.groups.is_empty() {
+            self.groups = groups(&rows);
         }
-        // Work in f64 whatever the engine's precision: the system is tiny.
-        let mut gram = nalgebra::DMatrix::<f64>::zeros(m, m);
-        let mut rhs = nalgebra::DVector::<f64>::zeros(m);
-        let dot = |a: Vector, b: Vector| {
-            super::wide(a.x) * super::wide(b.x) + super::wide(a.y) * super::wide(b.y)
-        };
-        for (i, ri) in rows.iter().enumerate() {
-            let b1 = &bodies[ri.body1];
-            let mut jv =
-                dot(ri.lin1, b1.linvel()) + super::wide(ri.ang1) * super::wide(b1.angvel());
-            if let Some((h2, l2)) = ri.body2 {
-                jv += dot(l2, bodies[h2].linvel());
-            }
-            rhs[i] = -jv;
-            for (j, rj) in rows.iter().enumerate() {
-                let mut g = 0.0;
-                let pairs = [(ri.body1, ri.lin1, ri.ang1)]
-                    .into_iter()
-                    .chain(ri.body2.map(|(h, l)| (h, l, 0.0)));
-                for (hi, li, ai) in pairs {
-                    let others = [(rj.body1, rj.lin1, rj.ang1)]
-                        .into_iter()
-                        .chain(rj.body2.map(|(h, l)| (h, l, 0.0)));
-                    for (hj, lj, aj) in others {
-                        if hi == hj {
-                            let (im, ii) = inverse_mass(bodies, hi)?;
-                            g += im * dot(li, lj) + ii * super::wide(ai) * super::wide(aj);
-                        }
-                    }
-                }
-                gram[(i, j)] = g;
+        for group in &self.groups {
+            let lambda = group_multipliers(bodies, &rows, group)?;
+            for (&i, l) in group.iter().zip(lambda) {
+                self.impulses
+                    .push(apply(bodies, &rows[i], NonholonomicJointHandle(i), l)?);
             }
         }
-        if !gram.iter().chain(rhs.iter()).all(|v| v.is_finite()) {
-            return Err(ProjectionError::NonFinite);
-        }
-        let lambda = solve_spd(gram, rhs)?;
-        for (i, r) in rows.iter().enumerate() {
-            let l = lambda[i];
-            let scale = |v: Vector| v * super::real(l);
-            let (im1, ii1) = inverse_mass(bodies, r.body1)?;
-            let b1 = &mut bodies[r.body1];
-            let (lin1, ang1) = (scale(r.lin1), super::real(l * super::wide(r.ang1)));
-            b1.set_linvel(b1.linvel() + lin1 * super::real(im1), false);
-            b1.set_angvel(b1.angvel() + ang1 * super::real(ii1), false);
-            let mut linear2 = Vector::ZERO;
-            if let Some((h2, l2)) = r.body2 {
-                let (im2, _) = inverse_mass(bodies, h2)?;
-                linear2 = scale(l2);
-                let b2 = &mut bodies[h2];
-                b2.set_linvel(b2.linvel() + linear2 * super::real(im2), false);
-            }
-            self.impulses.push(JointImpulse {
-                joint: NonholonomicJointHandle(i),
-                linear1: lin1,
-                angular1: ang1,
-                linear2,
-            });
-        }
+        self.impulses.sort_by_key(|imp| imp.joint.0);
         Ok(())
     }
+}
+
+/// The rows grouped into sets that share bodies (union–find over the rows).
+fn groups(rows: &[Row]) -> Vec<Vec<usize>> {
+    let mut parent: Vec<usize> = (0..rows.len()).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    let mut owner: std::collections::HashMap<RigidBodyHandle, usize> =
+        std::collections::HashMap::new();
+    for (i, r) in rows.iter().enumerate() {
+        for b in std::iter::once(r.body1).chain(r.body2.map(|(h, _)| h)) {
+            if let Some(&j) = owner.get(&b) {
+                let (ri, rj) = (root(&mut parent, i), root(&mut parent, j));
+                parent[ri] = rj;
+            } else {
+                owner.insert(b, i);
+            }
+        }
+    }
+    let mut by_root: std::collections::BTreeMap<usize, Vec<usize>> =
+        std::collections::BTreeMap::new();
+    for i in 0..rows.len() {
+        by_root.entry(root(&mut parent, i)).or_default().push(i);
+    }
+    by_root.into_values().collect()
+}
+
+fn dot(a: Vector, b: Vector) -> f64 {
+    super::wide(a.x) * super::wide(b.x) + super::wide(a.y) * super::wide(b.y)
+}
+
+/// The entries of a row for each of its bodies: (body, linear part, angular part).
+fn parts(r: &Row) -> impl Iterator<Item = (RigidBodyHandle, Vector, Real)> {
+    std::iter::once((r.body1, r.lin1, r.ang1)).chain(r.body2.map(|(h, l)| (h, l, 0.0)))
+}
+
+/// The multipliers λ of one group: J M⁻¹ Jᵀ λ = −J v, in f64 whatever the engine's precision.
+fn group_multipliers(
+    bodies: &RigidBodySet,
+    rows: &[Row],
+    group: &[usize],
+) -> Result<Vec<f64>, ProjectionError> {
+    let n = group.len();
+    let mut gram = nalgebra::DMatrix::<f64>::zeros(n, n);
+    let mut rhs = nalgebra::DVector::<f64>::zeros(n);
+    for (a, &i) in group.iter().enumerate() {
+        rhs[a] = -parts(&rows[i])
+            .map(|(h, l, w)| {
+                dot(l, bodies[h].linvel()) + super::wide(w) * super::wide(bodies[h].angvel())
+            })
+            .sum::<f64>();
+        for (b, &j) in group.iter().enumerate() {
+            let mut g = 0.0;
+            for (hi, li, ai) in parts(&rows[i]) {
+                for (hj, lj, aj) in parts(&rows[j]) {
+                    if hi == hj {
+                        let (im, ii) = inverse_mass(bodies, hi)?;
+                        g += im * dot(li, lj) + ii * super::wide(ai) * super::wide(aj);
+                    }
+                }
+            }
+            gram[(a, b)] = g;
+        }
+    }
+    if !gram.iter().chain(rhs.iter()).all(|v| v.is_finite()) {
+        return Err(ProjectionError::NonFinite);
+    }
+    if n == 1 {
+        // One row alone loses rank only if it vanishes.
+        let g = gram[(0, 0)];
+        if g.is_nan() || g <= 0.0 {
+            return Err(ProjectionError::LostRank {
+                relative_pivot: 0.0,
+            });
+        }
+        return Ok(vec![rhs[0] / g]);
+    }
+    Ok(solve_spd(gram, rhs)?.iter().copied().collect())
+}
+
+/// Applies Δv = M⁻¹ Jᵀ λ for one row and returns its impulse.
+fn apply(
+    bodies: &mut RigidBodySet,
+    r: &Row,
+    joint: NonholonomicJointHandle,
+    l: f64,
+) -> Result<JointImpulse, ProjectionError> {
+    let scale = |v: Vector| v * super::real(l);
+    let (im1, ii1) = inverse_mass(bodies, r.body1)?;
+    let (lin1, ang1) = (scale(r.lin1), super::real(l * super::wide(r.ang1)));
+    let b1 = &mut bodies[r.body1];
+    b1.set_linvel(b1.linvel() + lin1 * super::real(im1), false);
+    b1.set_angvel(b1.angvel() + ang1 * super::real(ii1), false);
+    let mut linear2 = Vector::ZERO;
+    if let Some((h2, l2)) = r.body2 {
+        let (im2, _) = inverse_mass(bodies, h2)?;
+        linear2 = scale(l2);
+        let b2 = &mut bodies[h2];
+        b2.set_linvel(b2.linvel() + linear2 * super::real(im2), false);
+    }
+    Ok(JointImpulse {
+        joint,
+        body1: Some(r.body1),
+        body2: r.body2.map(|b| b.0),
+        linear1: lin1,
+        angular1: ang1,
+        linear2,
+    })
 }
 
 /// The inverse mass and inverse angular inertia of a body.
