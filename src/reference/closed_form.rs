@@ -2,7 +2,9 @@
 
 use nalgebra::Vector2;
 
-use crate::fork::{ForkState, MEETING_FRACTION, PaperCoords, e_phi, e_r};
+use crate::fork::{
+    Forces, ForkState, MEETING_FRACTION, Masses, PaperCoords, e_phi, e_r, reactions,
+};
 use crate::method::{Method, Sample, Stop, StopReason};
 use crate::scenario::Scenario;
 
@@ -19,17 +21,16 @@ fn ln1p_over_x(x: f64) -> f64 {
 #[derive(Clone, Debug)]
 pub struct ClosedForm {
     start: PaperCoords,
+    masses: Masses,
 }
 
 impl ClosedForm {
     /// At the scenario's initial state. Scenario validation refuses forces for this method.
     pub fn new(scenario: &Scenario) -> Self {
-        Self::from_initial(scenario.initial)
-    }
-
-    /// From initial paper coordinates.
-    pub fn from_initial(start: PaperCoords) -> Self {
-        Self { start }
+        Self {
+            start: scenario.initial,
+            masses: scenario.masses,
+        }
     }
 
     /// Time at which ξ reaches the meeting distance, if the masses approach.
@@ -106,7 +107,7 @@ impl Method for ClosedForm {
         Ok(Sample {
             t,
             state,
-            reactions: None,
+            reactions: Some(reactions(&self.masses, &Forces::default(), &state)),
         })
     }
 

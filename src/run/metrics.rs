@@ -6,7 +6,6 @@ use nalgebra::Vector2;
 
 use super::MethodRun;
 use crate::fork::{ForkState, Integrals, Residuals};
-use crate::method::StopReason;
 use crate::scenario::{Scenario, Tolerances};
 
 /// The metrics at one sample.
@@ -31,8 +30,9 @@ pub struct SampleMetrics {
     /// ([`crate::fork::reactions`]) at the reference's state of this sample; None where the
     /// method reports no reactions or the reference has no such sample.
     pub reaction_error: Option<f64>,
-    /// |R1·R2| / (|R1| |R2|), the cosine of the angle between the reactions (0 when either is
-    /// zero: orthogonality holds trivially); None where the method reports no reactions.
+    /// |R1·R2| / max(|R1|, |R2|)²: R1·R2 relative to the larger reaction, steady where one
+    /// reaction passes through zero (the cosine is not); 0 when both are zero; None where the
+    /// method reports no reactions.
     pub reaction_orthogonality: Option<f64>,
 }
 
@@ -98,13 +98,13 @@ fn max_present(values: impl Iterator<Item = Option<f64>>) -> Option<f64> {
     })
 }
 
-/// |R1·R2| / (|R1| |R2|), or 0 when either reaction is zero.
+/// |R1·R2| / max(|R1|, |R2|)², or 0 when both reactions are zero.
 fn orthogonality((r1, r2): (Vector2<f64>, Vector2<f64>)) -> f64 {
-    let norms = r1.norm() * r2.norm();
-    if norms == 0.0 {
+    let scale = r1.norm().max(r2.norm()).powi(2);
+    if scale == 0.0 {
         0.0
     } else {
-        r1.dot(&r2).abs() / norms
+        r1.dot(&r2).abs() / scale
     }
 }
 
@@ -185,11 +185,22 @@ impl Metrics {
             max_reaction_orthogonality,
             verdict: Verdict::Unchecked,
         };
-        metrics.verdict = metrics.judge(&scenario.tolerances_for(run.method.name), run, reference);
+        metrics.verdict = metrics.judge(
+            &scenario.tolerances_for(run.method.name),
+            run,
+            reference,
+            scenario.sample_every,
+        );
         metrics
     }
 
-    fn judge(&self, tol: &Tolerances, run: &MethodRun, reference: &MethodRun) -> Verdict {
+    fn judge(
+        &self,
+        tol: &Tolerances,
+        run: &MethodRun,
+        reference: &MethodRun,
+        sample_every: f64,
+    ) -> Verdict {
         let mut failures = Vec::new();
         let mut check = |name: &str, value: Option<f64>, limit: Option<f64>| {
             // NaN never passes: `v <= l` is false for it.
@@ -217,15 +228,16 @@ impl Metrics {
             Some(self.max_energy_drift),
             tol.max_energy_drift,
         );
+        // A method must run as far as the reference does, to within one sample interval.
         if let Some(stop) = &run.stop {
-            let reference_met = matches!(
-                reference.stop.as_ref().map(|s| &s.reason),
-                Some(StopReason::MassesMeet { .. })
-            );
-            let met = matches!(stop.reason, StopReason::MassesMeet { .. });
-            if !(met && reference_met) {
+            let reference_end = reference.stop.as_ref().map_or(f64::INFINITY, |s| s.t);
+            if stop.t < reference_end - sample_every {
+                let until = match &reference.stop {
+                    Some(s) => format!("the reference ran to {:.6}", s.t),
+                    None => "the reference ran to the end".to_string(),
+                };
                 failures.push(format!(
-                    "stopped at t = {:.6} ({}) where the reference did not",
+                    "stopped at t = {:.6} ({}); {until}",
                     stop.t,
                     stop.reason.tag()
                 ));

@@ -1,0 +1,127 @@
+//! The joint set and the fork's world: residuals right after the solve, rank loss, no colliders.
+
+use nhfork::engine::Scheme;
+use nhfork::engine::{f32, f64};
+use nhfork::method::StopReason;
+use nhfork::run::run_method;
+use nhfork::scenario::Scenario;
+
+fn comparison(name: &str) -> Scenario {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("comparisons")
+        .join(name);
+    Scenario::from_file(&path).unwrap()
+}
+
+#[test]
+fn projection_and_motor_residuals_vanish_right_after_the_solve() {
+    for file in ["paper.toml", "gravity.toml", "spring.toml"] {
+        let s = comparison(file);
+        for scheme in [Scheme::Projection, Scheme::Motor, Scheme::Geometric] {
+            let mut world = f64::fork::RapierForks::new(&s, Some(scheme), 1.0 / 60.0, 1);
+            let mut worst: ::core::primitive::f64 = 0.0;
+            for _ in 0..200 {
+                world.step().unwrap();
+                worst = worst.max(world.solve_residual());
+            }
+            assert!(worst <= 1e-12, "{file} {scheme:?}: {worst:e}");
+            // The motor's velocities sit on the axes it solved for, which the step then turned:
+            // the residual at the new configuration is of order |v| Δφ, not round-off.
+            if scheme == Scheme::Motor {
+                let off = nhfork::fork::Residuals::of(&world.state(0)).max_knife();
+                assert!(
+                    off > 1e-4,
+                    "{file}: the motor's end-of-step residual {off:e}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_f32_flavour_solves_to_single_precision() {
+    let s = comparison("paper.toml");
+    let mut world = f32::fork::RapierForks::new(&s, Some(Scheme::Projection), 1.0 / 60.0, 1);
+    for _ in 0..200 {
+        world.step().unwrap();
+    }
+    let r = world.solve_residual();
+    assert!(r <= 1e-6, "{r:e}");
+}
+
+#[test]
+fn chetayev_loses_rank_where_v1_vanishes_and_says_so() {
+    let s = comparison("line.toml");
+    assert_eq!(s.initial.u, 0.0, "line.toml starts with v1 = 0");
+    for name in ["rapier-chetayev-f64", "rapier-chetayev-f32"] {
+        let m = nhfork::method::MethodName::find(name).unwrap();
+        let run = run_method(&s, m);
+        let stop = run.stop.expect("Chetayev's rows are dependent at v1 = 0");
+        assert!(
+            matches!(stop.reason, StopReason::LostRank { .. }),
+            "{name}: {stop}"
+        );
+        assert_eq!(stop.t, 0.0);
+        assert!(stop.to_string().contains("lost constraint rank"), "{stop}");
+        assert!(run.samples.iter().all(|smp| smp.state.is_finite()));
+    }
+    // The knife-edge formulation has no such trouble on the same scene.
+    let m = nhfork::method::MethodName::find("rapier-projection-f64").unwrap();
+    assert!(run_method(&s, m).stop.is_none());
+}
+
+#[test]
+fn the_forks_bodies_carry_no_colliders() {
+    let s = comparison("paper.toml");
+    for scheme in [
+        Scheme::Projection,
+        Scheme::Motor,
+        Scheme::Chetayev,
+        Scheme::Geometric,
+    ] {
+        let world = f64::fork::RapierForks::new(&s, Some(scheme), s.dt, 3);
+        assert_eq!(world.colliders().len(), 0);
+        assert!(world.bodies().iter().all(|(_, b)| b.colliders().is_empty()));
+        let dynamic = world
+            .bodies()
+            .iter()
+            .filter(|(_, b)| b.is_dynamic())
+            .count();
+        assert_eq!(dynamic, 6, "{scheme:?}: two point masses per fork");
+    }
+}
+
+#[test]
+fn forks_in_one_world_move_independently_and_alike() {
+    let s = comparison("paper.toml");
+    for scheme in [Scheme::Projection, Scheme::Motor, Scheme::Geometric] {
+        let mut world = f64::fork::RapierForks::new(&s, Some(scheme), 1.0 / 60.0, 4);
+        for _ in 0..120 {
+            world.step().unwrap();
+        }
+        let first = world.state(0);
+        for k in 1..world.count() {
+            let other = world.state(k);
+            let shift = other.r1 - first.r1;
+            assert!(
+                (other.r2 - first.r2 - shift).norm() < 1e-9,
+                "{scheme:?} fork {k}"
+            );
+            assert!((other.v1 - first.v1).norm() < 1e-9 && (other.v2 - first.v2).norm() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn a_bare_world_ignores_the_knife_edges() {
+    let s = comparison("paper.toml");
+    let mut world = f64::fork::RapierForks::new(&s, None, 1.0 / 60.0, 1);
+    for _ in 0..60 {
+        world.step().unwrap();
+    }
+    let st = world.state(0);
+    // Free particles: straight lines at the initial velocities.
+    let s0 = s.initial_state();
+    assert!((st.r1 - (s0.r1 + s0.v1 * 1.0)).norm() < 1e-12);
+    assert_eq!(world.joints().iter().count(), 0);
+}
