@@ -2,6 +2,7 @@
 
 mod cli;
 mod common;
+mod engine;
 mod fork;
 mod record;
 mod reference;
