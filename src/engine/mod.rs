@@ -57,8 +57,8 @@ pub enum Scheme {
     /// one that acts together with contacts and rapier's other joints.
     Motor,
     /// The paper's formulation: the knife edge at M1 and v1 · v2 = 0, linearised by
-    /// Chetayev's rule and projected (Newton iterations on the nonlinear constraint). It
-    /// loses rank as v1 → 0.
+    /// Chetayev's rule (row [v2ᵀ, v1ᵀ]) and projected once per step. It loses rank as
+    /// v1 → 0.
     Chetayev,
     /// Velocities rotated onto the knife edges at the mid-step and at the end of each step,
     /// with the forces applied in two half kicks (second order).

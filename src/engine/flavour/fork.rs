@@ -17,9 +17,6 @@ use crate::scenario::{RapierSettings, Scenario};
 /// which makes each motor a hard velocity constraint.
 const MOTOR_DAMPING: Real = Real::MAX;
 
-/// Newton iterations on v1 · v2 = 0 for [`Scheme::Chetayev`].
-const CHETAYEV_ITERATIONS: usize = 20;
-
 fn to64(v: Vector) -> Vector2<f64> {
     Vector2::new(super::wide(v.x), super::wide(v.y))
 }
@@ -340,18 +337,13 @@ impl RapierForks {
                 self.world.step(gravity);
             }
             Some(Scheme::Chetayev) => {
+                // One projection onto the constraints linearised at the current velocities, as
+                // Chetayev's rule gives them. Iterating it to convergence on v1 · v2 = 0 drifts
+                // onto the other branch of that constraint, v1 = 0, and loses rank within 0.13 s
+                // in gravity.toml and spring.toml.
                 self.set_spring_forces();
                 self.world.step(gravity);
-                let scale = (0..self.count())
-                    .map(|k| self.state(k))
-                    .map(|s| s.v1.norm_squared() + s.v2.norm_squared())
-                    .fold(1.0, f64::max);
-                for _ in 0..CHETAYEV_ITERATIONS {
-                    self.project()?;
-                    if super::wide(self.joints.max_residual(&self.world.bodies)) <= 1e-15 * scale {
-                        break;
-                    }
-                }
+                self.project()?;
             }
             Some(Scheme::Geometric) => {
                 // Kick (half), drift along the mid-step blades, kick (half): Strang splitting.
