@@ -111,7 +111,7 @@ const METRICS: [Metric; 8] = [
     },
     Metric {
         key: "reaction_orthogonality",
-        title: "reactions: |R1·R2| / (|R1| |R2|)",
+        title: "reactions: |R1·R2| / max(|R1|, |R2|)²",
         value: |m| m.reaction_orthogonality,
     },
 ];
@@ -152,10 +152,11 @@ pub fn write_rrd(out: OutputFile, runs: &[(ScenarioRun, Vec<Metrics>)]) -> Resul
     let fail =
         |e: EncodeError| format!("{}: cannot write the recording: {e}", out.path().display());
     let mut encoder = open_rrd(out.partial_path()).map_err(fail)?;
+    // The blueprint comes first, so the viewer has it before it lays out any data.
+    append(&mut encoder, &blueprint_messages(&method_names(runs))?).map_err(fail)?;
     for ((run, metrics), id) in runs.iter().zip(recording_ids(runs)) {
         append(&mut encoder, &record_scenario(&id, run, metrics)?).map_err(fail)?;
     }
-    append(&mut encoder, &blueprint_messages(&method_names(runs))?).map_err(fail)?;
     close_rrd(encoder).map_err(fail)?;
     out.commit()
 }
@@ -493,7 +494,7 @@ fn blueprint_messages(methods: &[&str]) -> Result<Vec<LogMsg>, String> {
     // carries it only, and its own (empty) recording is left out.
     let carrier = Recording::start(&format!("{APPLICATION_ID}-blueprint-carrier"))?;
     let activation = BlueprintActivation {
-        make_active: false,
+        make_active: true,
         make_default: true,
     };
     blueprint

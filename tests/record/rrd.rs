@@ -553,10 +553,24 @@ fn the_blueprint_lays_out_the_views_and_accumulates_trajectories() {
     let store = blueprints[0].store_id.clone();
     assert_eq!(store.application_id().as_str(), "nhfork");
 
-    // Activated as the application's default blueprint, after all of its data.
+    // Activated as the application's default and active blueprint, after all of its data and
+    // before any recording, so the viewer lays out the recording with it (seen in a headless
+    // viewer screenshot: a blueprint sent after the data was ignored for the heuristic one).
     assert_eq!(file.activations.len(), 1);
     assert_eq!(file.activations[0].blueprint_id, store);
-    assert!(file.activations[0].make_default);
+    assert!(file.activations[0].make_default && file.activations[0].make_active);
+    let first_recording = file
+        .sequence
+        .iter()
+        .position(|(_, s)| s.kind() == StoreKind::Recording);
+    let activation_at = file
+        .sequence
+        .iter()
+        .position(|(k, s)| *k == Kind::Activation && *s == store);
+    assert!(
+        activation_at < first_recording,
+        "{activation_at:?} {first_recording:?}"
+    );
     let position = |kind: Kind| {
         file.sequence
             .iter()
