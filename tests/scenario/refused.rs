@@ -194,3 +194,34 @@ fn a_file_that_cannot_be_read_is_named() {
         "{e}"
     );
 }
+
+#[test]
+fn impossible_rapier_settings() {
+    for (line, field) in [
+        ("substeps = 0", "rapier.substeps"),
+        ("substeps = 1.5", "rapier.substeps"),
+        ("pgs_iterations = -1", "rapier.pgs_iterations"),
+        ("warmstart = 1.5", "rapier.warmstart"),
+        ("max_linear_velocity = 0.0", "rapier.max_linear_velocity"),
+        ("length_unit = nan", "rapier.length_unit"),
+        ("substep = 2", "rapier.substep"),
+    ] {
+        let t = format!("{GOOD}\n[rapier]\n{line}\n");
+        let key = line.split(' ').next().unwrap();
+        refused_at(&t, line_of(&t, key), field);
+    }
+    let s = Scenario::parse(
+        &format!("{GOOD}\n[rapier]\nsubsteps = 2\nmax_linear_velocity = 50.0\n"),
+        "ok.toml",
+    )
+    .unwrap();
+    assert_eq!(s.rapier.substeps, 2);
+    assert_eq!(s.rapier.max_linear_velocity, Some(50.0));
+    assert_eq!(
+        Scenario::parse(GOOD, "ok.toml")
+            .unwrap()
+            .rapier
+            .max_linear_velocity,
+        None
+    );
+}
