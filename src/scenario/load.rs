@@ -53,6 +53,13 @@ fn field_at(text: &str, offset: usize) -> Option<String> {
     })
 }
 
+/// `whole / part` as an integer, if it is one to within rounding of the decimal inputs.
+pub(super) fn whole_multiple(whole: f64, part: f64) -> Option<usize> {
+    let ratio = whole / part;
+    let n = ratio.round();
+    (n >= 1.0 && (ratio - n).abs() <= 1e-9 * n.max(1.0)).then_some(n as usize)
+}
+
 struct Checker<'a> {
     text: &'a str,
     origin: &'a str,
@@ -96,13 +103,6 @@ impl Checker<'_> {
         }
     }
 
-    /// `whole / part` as an integer, if it is one to within rounding of the decimal inputs.
-    fn whole_multiple(whole: f64, part: f64) -> Option<usize> {
-        let ratio = whole / part;
-        let n = ratio.round();
-        (n >= 1.0 && (ratio - n).abs() <= 1e-9 * n.max(1.0)).then_some(n as usize)
-    }
-
     fn method(&self, name: &At<String>, field: &str) -> Result<&'static MethodInfo, ScenarioError> {
         MethodName::find(name.get_ref()).ok_or_else(|| {
             self.error(
@@ -121,14 +121,14 @@ impl Checker<'_> {
         let duration = self.positive(&raw.duration, "duration")?;
         let dt = self.positive(&raw.dt, "dt")?;
         let sample_every = self.positive(&raw.sample_every, "sample_every")?;
-        if Self::whole_multiple(sample_every, dt).is_none() {
+        if whole_multiple(sample_every, dt).is_none() {
             return Err(self.error(
                 raw.sample_every.span(),
                 "sample_every",
                 format!("must be a whole multiple of dt = {dt}, got {sample_every}"),
             ));
         }
-        if Self::whole_multiple(duration, sample_every).is_none() {
+        if whole_multiple(duration, sample_every).is_none() {
             return Err(self.error(
                 raw.duration.span(),
                 "duration",

@@ -131,6 +131,31 @@ impl Scenario {
         }
     }
 
+    /// The same scenario with another step and sampling interval (for sweeps and stability
+    /// maps); refused unless `sample_every` is a whole multiple of `dt` and the duration of
+    /// `sample_every`, as a scenario file must be.
+    pub fn with_timing(&self, dt: f64, sample_every: f64) -> Result<Self, String> {
+        if !(dt > 0.0 && dt.is_finite() && sample_every.is_finite()) {
+            return Err(format!("dt = {dt} must be positive and finite"));
+        }
+        if load::whole_multiple(sample_every, dt).is_none() {
+            return Err(format!(
+                "sample_every = {sample_every} is not a whole multiple of dt = {dt}"
+            ));
+        }
+        if load::whole_multiple(self.duration, sample_every).is_none() {
+            return Err(format!(
+                "duration {} is not a whole multiple of sample_every = {sample_every}",
+                self.duration
+            ));
+        }
+        Ok(Self {
+            dt,
+            sample_every,
+            ..self.clone()
+        })
+    }
+
     /// Tolerances for a method (all unchecked if the file gives none).
     pub fn tolerances_for(&self, method: &str) -> Tolerances {
         self.tolerances.get(method).copied().unwrap_or_default()
