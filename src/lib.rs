@@ -17,6 +17,9 @@
 //!    [`method::Sample`]s, from which [`run::Metrics`] are measured;
 //! 4. [`record`]: the table, the CSV and the Rerun recording are made from those samples.
 //!
+//! - [`bench`], beside that flow: the cost per step of each rapier method against a bare
+//!   rapier step, with 1 to 10000 forks per world (`nhfork bench`).
+//!
 //! The reference side and the engine side share only the method interface and the fork model,
 //! [`fork`]: state, constraints, forces, energy, first integrals and reactions.
 //!
@@ -33,6 +36,7 @@
 //! }
 //! ```
 
+pub mod bench;
 pub mod cli;
 pub mod engine;
 pub mod fork;

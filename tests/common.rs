@@ -2,6 +2,14 @@
 
 use nhfork::scenario::Scenario;
 
+/// A file of comparisons/, loaded and validated.
+pub fn comparison(name: &str) -> Scenario {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("comparisons")
+        .join(name);
+    Scenario::from_file(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
 /// A scenario from TOML text; panics with the error if the text is refused.
 pub fn scenario(text: &str) -> Scenario {
     Scenario::parse(text, "test.toml").unwrap_or_else(|e| panic!("{e}"))

@@ -1,5 +1,6 @@
 //! nhfork's tests, laid out like src/.
 
+mod bench;
 mod cli;
 mod common;
 mod engine;

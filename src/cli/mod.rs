@@ -1,6 +1,7 @@
 //! The command line: `nhfork` with no arguments runs the embedded paper scenario; the
 //! subcommands are listed by `nhfork --help`.
 
+mod bench;
 mod run;
 
 use std::path::PathBuf;
@@ -30,6 +31,8 @@ pub struct Cli {
 enum Command {
     /// Run every method of each scenario and print a table of errors against the reference.
     Run(RunArgs),
+    /// Time each rapier method's step against a bare rapier step, with 1 to 10000 forks.
+    Bench(bench::BenchArgs),
 }
 
 /// Arguments of `nhfork run`.
@@ -54,6 +57,7 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let code = match cli.command {
         Some(Command::Run(args)) => run::run(&args),
+        Some(Command::Bench(args)) => bench::bench(&args),
         None => run::run_default(),
     };
     ExitCode::from(code)

@@ -5,12 +5,7 @@ use nhfork::method::MethodName;
 use nhfork::run::{Metrics, run_method};
 use nhfork::scenario::Scenario;
 
-fn comparison(name: &str) -> Scenario {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("comparisons")
-        .join(name);
-    Scenario::from_file(&path).unwrap()
-}
+use crate::common::comparison;
 
 /// The scenario at step `dt`, sampled every 1/6 s over [0, 5].
 fn at_dt(s: &Scenario, dt: f64) -> Scenario {

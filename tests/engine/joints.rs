@@ -4,14 +4,8 @@ use nhfork::engine::Scheme;
 use nhfork::engine::{f32, f64};
 use nhfork::method::StopReason;
 use nhfork::run::run_method;
-use nhfork::scenario::Scenario;
 
-fn comparison(name: &str) -> Scenario {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("comparisons")
-        .join(name);
-    Scenario::from_file(&path).unwrap()
-}
+use crate::common::comparison;
 
 #[test]
 fn projection_and_motor_residuals_vanish_right_after_the_solve() {

@@ -3,12 +3,10 @@
 use nhfork::fork::MEETING_FRACTION;
 use nhfork::method::{StopReason, all_methods};
 use nhfork::run::run_method;
-use nhfork::scenario::Scenario;
 
 #[test]
 fn every_reference_method_stops_within_one_step_of_the_meeting() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("comparisons/collapse.toml");
-    let s = Scenario::from_file(&path).unwrap();
+    let s = crate::common::comparison("collapse.toml");
     assert!(s.initial.xi_dot < 0.0);
     let t_star = s.initial.xi / -s.initial.xi_dot;
     assert!(t_star < s.duration, "the meeting must fall inside the run");
@@ -52,8 +50,7 @@ fn every_reference_method_stops_within_one_step_of_the_meeting() {
 
 #[test]
 fn every_engine_method_stops_with_a_report_before_the_masses_meet() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("comparisons/collapse.toml");
-    let s = Scenario::from_file(&path).unwrap();
+    let s = crate::common::comparison("collapse.toml");
     let engines: Vec<_> = all_methods().iter().filter(|m| m.engine).collect();
     assert!(engines.len() >= 4);
     for m in engines {

@@ -1,0 +1,622 @@
+//! The cost of a step: each rapier method against a bare rapier step of the same bodies with
+//! no joints, measured in one run and interleaved, and how that cost grows with the number of
+//! forks in one world.
+//!
+//! # How it measures
+//!
+//! The machines this runs on are shared and noisy, so nothing rests on one timing:
+//!
+//! - every measurement builds its world afresh (not timed), warms it up with untimed steps,
+//!   then times one batch of steps with [`std::time::Instant`]; a world that reaches the
+//!   scenario's duration is rebuilt and warmed up again off the clock, so every timed step is
+//!   a step of the scenario as written;
+//! - a *round* measures every method and the bare world of each precision once, in an order
+//!   that rotates from round to round, so a slow spell of the machine falls on all of them;
+//! - the report gives, over the rounds, the median cost, the minimum and the quartiles, and
+//!   the **ratio to the bare world as the median of the per-round ratios** (method / bare of
+//!   the same precision in the same round), which cancels most of the machine's drift;
+//! - with N forks in one world the batch has `max(min_steps, steps / N)` steps, so a batch
+//!   lasts about as long whatever N, and the cost is reported per fork-step
+//!   (batch time / (steps · N)).
+//!
+//! A world can stop being valid during a long batch (the Chetayev scheme loses rank as
+//! v1 → 0; masses that meet make the blades undefined). When a step fails, the clock stops,
+//! the world is rebuilt from the scenario, and timing goes on; the report counts the rebuilds.
+//! A method whose fresh world fails on its very first step cannot be measured on that
+//! scenario: its row says why and has no numbers. Nothing here panics on a failed step.
+//!
+//! ```
+//! use nhfork::bench::{BenchConfig, run_bench};
+//! use nhfork::scenario::Scenario;
+//!
+//! let config = BenchConfig { rounds: 3, steps: 20, warmup: 5, counts: vec![1, 4], ..BenchConfig::quick() };
+//! let report = run_bench(&Scenario::embedded_default(), &config, &mut |_| {}).unwrap();
+//! let bare = report.row("bare-f64").unwrap();
+//! assert!(bare.single.unwrap().median > 0.0);
+//! let motor = report.row("rapier-motor-f64").unwrap();
+//! assert!(motor.ratio.unwrap().median.is_finite());
+//! ```
+
+mod stats;
+mod world;
+
+use std::time::{Duration, Instant};
+
+pub use stats::Stats;
+pub use world::{Flavour, engine_info, engine_method, scheme_word};
+
+use crate::engine::{self, Scheme};
+use crate::method::{MethodInfo, MethodName, all_methods};
+use crate::scenario::Scenario;
+use world::BenchWorld;
+
+/// What to measure and how long.
+#[derive(Clone, Debug)]
+pub struct BenchConfig {
+    /// The rapier methods, in the registry's order (see [`engine_methods`]).
+    pub methods: Vec<&'static MethodInfo>,
+    /// Rounds of the one-fork measurement.
+    pub rounds: usize,
+    /// Timed steps per batch with one fork.
+    pub steps: usize,
+    /// Untimed steps before each batch with one fork.
+    pub warmup: usize,
+    /// The numbers of forks per world for the scaling table.
+    pub counts: Vec<usize>,
+    /// Rounds of each scaling measurement with more than one fork.
+    pub scale_rounds: usize,
+    /// The fewest timed steps in a batch, however many forks.
+    pub min_steps: usize,
+}
+
+impl Default for BenchConfig {
+    /// Every rapier method; 15 rounds of 20000 steps with one fork, 15 rounds for each N of
+    /// 10, 100, 1000 and 10000 forks (max(20, 20000 / N) steps).
+    fn default() -> Self {
+        Self {
+            methods: all_methods().iter().filter(|m| m.engine).collect(),
+            rounds: 15,
+            steps: 20000,
+            warmup: 300,
+            counts: vec![1, 10, 100, 1000, 10000],
+            scale_rounds: 15,
+            min_steps: 20,
+        }
+    }
+}
+
+impl BenchConfig {
+    /// A configuration that runs in well under a second, for tests: 3 rounds of 50 steps,
+    /// 1 and 10 forks.
+    pub fn quick() -> Self {
+        Self {
+            rounds: 3,
+            steps: 50,
+            warmup: 10,
+            counts: vec![1, 10],
+            scale_rounds: 3,
+            min_steps: 5,
+            ..Self::default()
+        }
+    }
+
+    /// Timed steps per batch with `count` forks: `max(min_steps, steps / count)`.
+    pub fn steps_for(&self, count: usize) -> usize {
+        (self.steps / count.max(1)).max(self.min_steps).max(1)
+    }
+
+    /// Untimed warm-up steps with `count` forks: `max(2, warmup / count)`, or none if the
+    /// configuration asks for none.
+    pub fn warmup_for(&self, count: usize) -> usize {
+        if self.warmup == 0 {
+            0
+        } else {
+            (self.warmup / count.max(1)).max(2)
+        }
+    }
+
+    /// Rounds with `count` forks: [`BenchConfig::rounds`] for one, else
+    /// [`BenchConfig::scale_rounds`].
+    pub fn rounds_for(&self, count: usize) -> usize {
+        if count == 1 {
+            self.rounds
+        } else {
+            self.scale_rounds
+        }
+    }
+}
+
+/// The rapier methods of these names, in the registry's order, without repeats; refuses an
+/// unknown name or a reference solver with a message that lists the rapier methods.
+pub fn engine_methods(names: &[String]) -> Result<Vec<&'static MethodInfo>, String> {
+    let engine_names = || {
+        all_methods()
+            .iter()
+            .filter(|m| m.engine)
+            .map(|m| m.name)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut chosen: Vec<&'static MethodInfo> = Vec::new();
+    for name in names {
+        let name = name.trim();
+        let m = MethodName::find(name).ok_or_else(|| {
+            format!(
+                "--methods: unknown method `{name}`; known methods: {}",
+                MethodName::list()
+            )
+        })?;
+        if engine_info(m).is_none() {
+            return Err(format!(
+                "--methods: `{name}` is a reference solver, not a rapier method; the benchmark \
+                 measures only rapier methods: {}",
+                engine_names()
+            ));
+        }
+        if !chosen.iter().any(|c| c.name == m.name) {
+            chosen.push(m);
+        }
+    }
+    if chosen.is_empty() {
+        return Err(format!(
+            "--methods: no method given; rapier methods: {}",
+            engine_names()
+        ));
+    }
+    chosen.sort_by_key(|c| all_methods().iter().position(|m| m.name == c.name));
+    Ok(chosen)
+}
+
+/// The machine the numbers come from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Machine {
+    /// The CPU's "model name" from /proc/cpuinfo ("unknown" if unreadable).
+    pub cpu: String,
+    /// [`std::thread::available_parallelism`] (1 if unknown).
+    pub threads: usize,
+}
+
+impl Machine {
+    /// This machine.
+    pub fn detect() -> Self {
+        let cpu = std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(|text| {
+                text.lines()
+                    .filter_map(|l| l.split_once(':'))
+                    .find(|(k, _)| k.trim() == "model name")
+                    .map(|(_, v)| v.trim().to_string())
+            })
+            .unwrap_or_else(|| "unknown".to_string());
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        Self { cpu, threads }
+    }
+}
+
+/// One method's (or bare world's) cost with `count` forks per world.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scaling {
+    /// Forks in the world.
+    pub count: usize,
+    /// Timed steps per batch.
+    pub steps: usize,
+    /// Nanoseconds per fork-step over the rounds (`None` if it could not be measured).
+    pub ns_per_fork_step: Option<Stats>,
+    /// Per-round ratio to the bare world of the same precision (`None` for a bare row).
+    pub ratio: Option<Stats>,
+}
+
+/// One row of the report: a rapier method, or a bare world.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// The method's name, or `bare-f64` / `bare-f32`.
+    pub name: String,
+    /// The world's precision.
+    pub flavour: Flavour,
+    /// The method's scheme; `None` for a bare world.
+    pub scheme: Option<Scheme>,
+    /// Nanoseconds per step with one fork over [`BenchConfig::rounds`] rounds.
+    pub single: Option<Stats>,
+    /// With one fork, the per-round ratio to the bare world of the same precision (`None`
+    /// for a bare row).
+    pub ratio: Option<Stats>,
+    /// One entry per [`BenchConfig::counts`], in that order.
+    pub scaling: Vec<Scaling>,
+    /// Worlds rebuilt after a failed step, over all measurements.
+    pub rebuilds: usize,
+    /// The first step error that caused a rebuild.
+    pub first_error: Option<String>,
+    /// Why the row has no numbers (for some N or all), if it has not.
+    pub failure: Option<String>,
+}
+
+/// A ratio of two methods' costs per round, such as geometric / motor.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PairRatio {
+    /// The numerator's method name.
+    pub numerator: String,
+    /// The denominator's method name.
+    pub denominator: String,
+    /// With one fork, over the rounds.
+    pub single: Option<Stats>,
+    /// One entry (count, ratio) per [`BenchConfig::counts`].
+    pub scaling: Vec<(usize, Option<Stats>)>,
+}
+
+/// Everything one benchmark run measured.
+#[derive(Clone, Debug)]
+pub struct BenchReport {
+    /// Where it ran.
+    pub machine: Machine,
+    /// The scenario's name and origin.
+    pub scenario: String,
+    /// The step, the scenario's `dt`.
+    pub dt: f64,
+    /// What was asked.
+    pub config: BenchConfig,
+    /// For each precision (f64 first), its bare world and then its methods in the registry's
+    /// order.
+    pub rows: Vec<Row>,
+    /// `rapier-geometric-<f> / rapier-motor-<f>` for each precision that has both: the issue's
+    /// goal is at most 1.3 per step.
+    pub geometric_vs_motor: Vec<PairRatio>,
+    /// The steps a world lives before it is rebuilt: the scenario's duration over `dt`.
+    pub world_life: usize,
+    /// Wall time of the whole run, construction included.
+    pub wall: Duration,
+}
+
+impl BenchReport {
+    /// The row of that name.
+    pub fn row(&self, name: &str) -> Option<&Row> {
+        self.rows.iter().find(|r| r.name == name)
+    }
+}
+
+/// What one row measures.
+#[derive(Clone, Copy, Debug)]
+struct Subject {
+    flavour: Flavour,
+    scheme: Option<Scheme>,
+    method: Option<&'static MethodInfo>,
+}
+
+impl Subject {
+    fn name(&self) -> String {
+        self.method
+            .map_or_else(|| self.flavour.bare_name(), |m| m.name.to_string())
+    }
+}
+
+/// One timed batch.
+struct Batch {
+    ns_per_fork_step: f64,
+    rebuilds: usize,
+    first_error: Option<String>,
+}
+
+/// A world being timed: rebuilt when a step fails or when it reaches the scenario's duration.
+struct Timed<'a, W> {
+    scenario: &'a Scenario,
+    scheme: Option<Scheme>,
+    count: usize,
+    world: W,
+    /// Steps since the world was built.
+    age: usize,
+    rebuilds: usize,
+    first_error: Option<String>,
+}
+
+impl<'a, W: BenchWorld> Timed<'a, W> {
+    fn new(scenario: &'a Scenario, scheme: Option<Scheme>, count: usize) -> Self {
+        Self {
+            scenario,
+            scheme,
+            count,
+            world: W::build(scenario, scheme, scenario.dt, count),
+            age: 0,
+            rebuilds: 0,
+            first_error: None,
+        }
+    }
+
+    /// A new world at the scenario's initial state.
+    fn renew(&mut self) {
+        self.world = W::build(self.scenario, self.scheme, self.scenario.dt, self.count);
+        self.age = 0;
+    }
+
+    /// After a failed step: an error if the world had not made one good step, else a rebuild.
+    fn failed(&mut self, e: String) -> Result<(), String> {
+        if self.age == 0 {
+            return Err(format!("a fresh world fails on its first step: {e}"));
+        }
+        self.rebuilds += 1;
+        self.first_error.get_or_insert(e);
+        self.renew();
+        Ok(())
+    }
+
+    /// Up to `n` untimed steps, best effort: a world that fails while warming up is rebuilt
+    /// and left cold.
+    fn warm_up(&mut self, n: usize) -> Result<(), String> {
+        for _ in 0..n {
+            if let Err(e) = self.world.step() {
+                return self.failed(e);
+            }
+            self.age += 1;
+        }
+        Ok(())
+    }
+
+    /// Up to `n` steps on the clock; the time taken, the steps made (a failed step counts: its
+    /// time is on the clock) and the error, if one stopped it.
+    fn run(&mut self, n: usize) -> (Duration, usize, Option<String>) {
+        let mut made = 0;
+        let mut error = None;
+        let start = Instant::now();
+        while made < n {
+            made += 1;
+            if let Err(e) = self.world.step() {
+                error = Some(e);
+                break;
+            }
+        }
+        let elapsed = start.elapsed();
+        (elapsed, made, error)
+    }
+}
+
+/// The steps a world lives: the scenario's duration, so every timed step is a step of the
+/// scenario as it is written (at least 1).
+fn life(scenario: &Scenario) -> usize {
+    ((scenario.duration / scenario.dt).round() as usize).max(1)
+}
+
+/// Builds a world of `count` forks, warms it up, and times `steps` steps of it. A failed step
+/// stops the clock, rebuilds the world and goes on; so does a world reaching the scenario's
+/// duration, warmed up again. An error only if a fresh world fails on its first step.
+fn time_batch<W: BenchWorld>(
+    scenario: &Scenario,
+    scheme: Option<Scheme>,
+    count: usize,
+    warmup: usize,
+    steps: usize,
+) -> Result<Batch, String> {
+    let life = life(scenario);
+    let warmup = warmup.min(life / 2);
+    let mut t = Timed::<W>::new(scenario, scheme, count);
+    t.warm_up(warmup)?;
+    let mut elapsed = Duration::ZERO;
+    let mut done = 0;
+    while done < steps {
+        if t.age >= life {
+            t.renew();
+            t.warm_up(warmup)?;
+            continue;
+        }
+        let (time, made, error) = t.run((steps - done).min(life - t.age));
+        elapsed += time;
+        done += made;
+        match error {
+            Some(e) => {
+                // The good steps before the failed one.
+                t.age += made - 1;
+                t.failed(e)?;
+            }
+            None => t.age += made,
+        }
+    }
+    let Timed {
+        rebuilds,
+        first_error,
+        ..
+    } = t;
+    Ok(Batch {
+        ns_per_fork_step: elapsed.as_nanos() as f64 / (steps * count) as f64,
+        rebuilds,
+        first_error,
+    })
+}
+
+fn measure(
+    scenario: &Scenario,
+    s: &Subject,
+    count: usize,
+    warmup: usize,
+    steps: usize,
+) -> Result<Batch, String> {
+    match s.flavour {
+        Flavour::F64 => {
+            time_batch::<engine::f64::fork::RapierForks>(scenario, s.scheme, count, warmup, steps)
+        }
+        Flavour::F32 => {
+            time_batch::<engine::f32::fork::RapierForks>(scenario, s.scheme, count, warmup, steps)
+        }
+    }
+}
+
+/// Per-round values of one subject with one count (`None`: not measured in that round).
+type Rounds = Vec<Option<f64>>;
+
+/// Per round, a / b where both were measured.
+fn ratios(a: &Rounds, b: &Rounds) -> Vec<f64> {
+    a.iter()
+        .zip(b)
+        .filter_map(|(x, y)| Some((*x)? / (*y)?))
+        .collect()
+}
+
+fn stats(values: &Rounds) -> Option<Stats> {
+    Stats::of(&values.iter().flatten().copied().collect::<Vec<_>>())
+}
+
+/// Runs the benchmark on `scenario`'s fork (its `dt` and `[rapier]` settings). `progress` is
+/// told what is being measured, for a progress line. An error only for an unusable
+/// configuration (no method, no rounds, a count of 0).
+pub fn run_bench(
+    scenario: &Scenario,
+    config: &BenchConfig,
+    progress: &mut dyn FnMut(&str),
+) -> Result<BenchReport, String> {
+    let started = Instant::now();
+    if config.methods.is_empty() {
+        return Err("no method to measure".to_string());
+    }
+    if config.rounds == 0 || config.scale_rounds == 0 || config.steps == 0 {
+        return Err("rounds and steps must be at least 1".to_string());
+    }
+    if let Some(m) = config.methods.iter().find(|m| engine_info(m).is_none()) {
+        return Err(format!("`{}` is not a rapier method", m.name));
+    }
+    if config.counts.contains(&0) {
+        return Err("--counts: a world holds at least 1 fork".to_string());
+    }
+    let mut subjects = Vec::new();
+    for flavour in [Flavour::F64, Flavour::F32] {
+        let methods: Vec<_> = config
+            .methods
+            .iter()
+            .filter_map(|m| {
+                let (f, scheme) = engine_info(m)?;
+                (f == flavour).then_some((m, scheme))
+            })
+            .collect();
+        if methods.is_empty() {
+            continue;
+        }
+        subjects.push(Subject {
+            flavour,
+            scheme: None,
+            method: None,
+        });
+        for (m, scheme) in methods {
+            subjects.push(Subject {
+                flavour,
+                scheme: Some(scheme),
+                method: Some(m),
+            });
+        }
+    }
+
+    // Sizes: one fork first (the first section), then the counts asked for.
+    let mut sizes = vec![1];
+    for &n in &config.counts {
+        if !sizes.contains(&n) {
+            sizes.push(n);
+        }
+    }
+    let mut values: Vec<Vec<Rounds>> = Vec::new(); // [size][subject][round]
+    let mut rebuilds = vec![0; subjects.len()];
+    let mut first_error: Vec<Option<String>> = vec![None; subjects.len()];
+    let mut failure: Vec<Option<String>> = vec![None; subjects.len()];
+    for &n in &sizes {
+        let (rounds, steps, warmup) = (
+            config.rounds_for(n),
+            config.steps_for(n),
+            config.warmup_for(n),
+        );
+        // Each subject gets one entry per round (None if it could not be measured).
+        let mut by_subject: Vec<Rounds> = vec![Vec::with_capacity(rounds); subjects.len()];
+        for round in 0..rounds {
+            for k in 0..subjects.len() {
+                let i = (k + round) % subjects.len();
+                let s = &subjects[i];
+                if failure[i].is_some() {
+                    by_subject[i].push(None);
+                    continue;
+                }
+                progress(&format!(
+                    "N = {n}, round {}/{rounds}: {}",
+                    round + 1,
+                    s.name()
+                ));
+                let value = match measure(scenario, s, n, warmup, steps) {
+                    Ok(b) => {
+                        rebuilds[i] += b.rebuilds;
+                        if first_error[i].is_none() {
+                            first_error[i] = b.first_error.map(|e| format!("{e} (N = {n})"));
+                        }
+                        Some(b.ns_per_fork_step)
+                    }
+                    Err(e) => {
+                        failure[i] = Some(format!("{e} (N = {n})"));
+                        None
+                    }
+                };
+                by_subject[i].push(value);
+            }
+        }
+        values.push(by_subject);
+    }
+
+    let at = |n: usize| {
+        sizes
+            .iter()
+            .position(|&m| m == n)
+            .expect("every size is measured")
+    };
+    let bare_of = |f: Flavour| {
+        subjects
+            .iter()
+            .position(|s| s.flavour == f && s.method.is_none())
+            .expect("each flavour has its bare world")
+    };
+    let ratio_to_bare = |size: usize, i: usize| {
+        subjects[i].method?;
+        let v = &values[size];
+        Stats::of(&ratios(&v[i], &v[bare_of(subjects[i].flavour)]))
+    };
+    let rows = subjects
+        .iter()
+        .enumerate()
+        .map(|(i, s)| Row {
+            name: s.name(),
+            flavour: s.flavour,
+            scheme: s.scheme,
+            single: stats(&values[0][i]),
+            ratio: ratio_to_bare(0, i),
+            scaling: config
+                .counts
+                .iter()
+                .map(|&n| Scaling {
+                    count: n,
+                    steps: config.steps_for(n),
+                    ns_per_fork_step: stats(&values[at(n)][i]),
+                    ratio: ratio_to_bare(at(n), i),
+                })
+                .collect(),
+            rebuilds: rebuilds[i],
+            first_error: first_error[i].clone(),
+            failure: failure[i].clone(),
+        })
+        .collect();
+
+    let find = |name: &str| subjects.iter().position(|s| s.name() == name);
+    let geometric_vs_motor = [Flavour::F64, Flavour::F32]
+        .into_iter()
+        .filter_map(|f| {
+            let name = |scheme| format!("rapier-{}-{}", scheme_word(scheme), f.suffix());
+            let (num, den) = (name(Scheme::Geometric), name(Scheme::Motor));
+            let (a, b) = (find(&num)?, find(&den)?);
+            let pair = |size: usize| Stats::of(&ratios(&values[size][a], &values[size][b]));
+            Some(PairRatio {
+                single: pair(0),
+                scaling: config.counts.iter().map(|&n| (n, pair(at(n)))).collect(),
+                numerator: num,
+                denominator: den,
+            })
+        })
+        .collect();
+
+    Ok(BenchReport {
+        machine: Machine::detect(),
+        scenario: format!("{} ({})", scenario.name, scenario.origin),
+        dt: scenario.dt,
+        config: config.clone(),
+        rows,
+        geometric_vs_motor,
+        world_life: life(scenario),
+        wall: started.elapsed(),
+    })
+}

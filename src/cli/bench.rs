@@ -1,0 +1,309 @@
+//! `nhfork bench`: argument checking and the printed tables; the measuring is
+//! [`crate::bench`].
+
+use std::fmt::Write as _;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+use super::{EXIT_INPUT, EXIT_PASS};
+use crate::bench::{BenchConfig, BenchReport, Stats, engine_methods, run_bench};
+use crate::scenario::Scenario;
+
+/// Arguments of `nhfork bench`.
+#[derive(clap::Args, Debug)]
+pub struct BenchArgs {
+    /// Scenario file (TOML) whose fork, dt and [rapier] settings are measured; default: the
+    /// embedded paper scenario.
+    file: Option<PathBuf>,
+    /// Measure only these rapier methods (comma-separated); default: every rapier method.
+    #[arg(long, value_delimiter = ',')]
+    methods: Option<Vec<String>>,
+    /// Rounds of the one-fork measurement [default: 15].
+    #[arg(long, value_name = "K")]
+    samples: Option<usize>,
+    /// Rounds of each measurement with more than one fork [default: 15].
+    #[arg(long, value_name = "K")]
+    scale_samples: Option<usize>,
+    /// Timed steps per batch with one fork; with N forks, max(20, S / N) [default: 20000].
+    #[arg(long, value_name = "S")]
+    steps: Option<usize>,
+    /// Numbers of forks per world for the scaling table (comma-separated)
+    /// [default: 1,10,100,1000,10000].
+    #[arg(long, value_delimiter = ',', value_name = "N")]
+    counts: Option<Vec<usize>>,
+    /// A short run (3 rounds of 50 steps, 1 and 10 forks), for tests; other options override.
+    #[arg(long)]
+    quick: bool,
+}
+
+fn fail_input(message: &str) -> u8 {
+    eprintln!("error: {message}");
+    EXIT_INPUT
+}
+
+/// `nhfork bench [FILE] [--methods] [--samples] [--scale-samples] [--steps] [--counts] [--quick]`.
+pub fn bench(args: &BenchArgs) -> u8 {
+    let (scenario, config) = match plan(args) {
+        Ok(p) => p,
+        Err(e) => return fail_input(&e),
+    };
+    let terminal = std::io::stderr().is_terminal();
+    let mut progress = |what: &str| {
+        if terminal {
+            eprint!("\r\x1b[2Kbench: {what}");
+        }
+    };
+    let report = run_bench(&scenario, &config, &mut progress);
+    if terminal {
+        eprint!("\r\x1b[2K");
+    }
+    match report {
+        Ok(r) => {
+            print!("{}", render(&r));
+            EXIT_PASS
+        }
+        Err(e) => fail_input(&e),
+    }
+}
+
+fn plan(args: &BenchArgs) -> Result<(Scenario, BenchConfig), String> {
+    let scenario = match &args.file {
+        Some(path) => Scenario::from_file(path).map_err(|e| e.to_string())?,
+        None => Scenario::embedded_default(),
+    };
+    let mut config = if args.quick {
+        BenchConfig::quick()
+    } else {
+        BenchConfig::default()
+    };
+    if let Some(names) = &args.methods {
+        config.methods = engine_methods(names)?;
+    }
+    let at_least_one = |v: Option<usize>, what: &str| match v {
+        Some(0) => Err(format!("--{what} must be at least 1")),
+        _ => Ok(v),
+    };
+    if let Some(k) = at_least_one(args.samples, "samples")? {
+        config.rounds = k;
+    }
+    if let Some(k) = at_least_one(args.scale_samples, "scale-samples")? {
+        config.scale_rounds = k;
+    }
+    if let Some(s) = at_least_one(args.steps, "steps")? {
+        config.steps = s;
+    }
+    if let Some(counts) = &args.counts {
+        if counts.is_empty() || counts.contains(&0) {
+            return Err("--counts: each count must be at least 1".to_string());
+        }
+        config.counts = counts.clone();
+    }
+    Ok((scenario, config))
+}
+
+/// A cost in nanoseconds: whole above 100, else with one decimal.
+fn ns(x: f64) -> String {
+    if x >= 100.0 {
+        format!("{x:.0}")
+    } else {
+        format!("{x:.1}")
+    }
+}
+
+fn ratio(x: f64) -> String {
+    format!("{x:.2}")
+}
+
+fn or_dash(s: Option<Stats>, f: impl Fn(&Stats) -> String) -> String {
+    s.as_ref().map_or_else(|| "-".to_string(), f)
+}
+
+/// The report as plain text tables.
+pub fn render(r: &BenchReport) -> String {
+    let c = &r.config;
+    let mut out = String::new();
+    let w = r
+        .rows
+        .iter()
+        .map(|row| row.name.len())
+        .chain(
+            r.geometric_vs_motor
+                .iter()
+                .map(|p| 3 + p.numerator.len() + p.denominator.len()),
+        )
+        .max()
+        .unwrap_or(0)
+        .max(8);
+    let _ = writeln!(
+        out,
+        "nhfork bench: cost per step of the rapier methods and of a bare rapier step"
+    );
+    let _ = writeln!(
+        out,
+        "machine:  {} ({} threads available; rapier runs single-threaded)",
+        r.machine.cpu, r.machine.threads
+    );
+    let _ = writeln!(out, "scenario: {}, dt = {}", r.scenario, r.dt);
+    let _ = writeln!(
+        out,
+        "one fork: {} rounds of {} timed steps after {} untimed",
+        c.rounds,
+        c.steps_for(1),
+        c.warmup_for(1).min(r.world_life / 2)
+    );
+    let _ = writeln!(
+        out,
+        "N forks:  {} rounds of max({}, {} / N) timed steps after max(2, {} / N) untimed",
+        c.scale_rounds, c.min_steps, c.steps, c.warmup
+    );
+    let _ = writeln!(
+        out,
+        "Each measurement builds its world afresh (not timed); a world that reaches the \
+         scenario's duration ({} steps) is rebuilt and warmed up again, off the clock.",
+        r.world_life
+    );
+    let _ = writeln!(
+        out,
+        "Each round measures every row once, in an order rotating from round to round; a ratio \
+         is the median over rounds of that round's ratio."
+    );
+    let _ = writeln!(out);
+
+    let _ = writeln!(
+        out,
+        "1. One fork (two bodies) per world: ns per step over {} rounds",
+        c.rounds
+    );
+    let _ = writeln!(
+        out,
+        "{:<w$}  {:>9}  {:>9}  {:>19}  {:>9}  {:>13}",
+        "method", "median", "min", "q1-q3 (IQR/median)", "x bare", "q1-q3"
+    );
+    for row in &r.rows {
+        let spread = or_dash(row.single, |s| {
+            format!(
+                "{}-{} ({:.0}%)",
+                ns(s.q1),
+                ns(s.q3),
+                100.0 * s.relative_iqr()
+            )
+        });
+        let (x, xq) = match (&row.scheme, row.ratio) {
+            (None, _) => ("1".to_string(), String::new()),
+            (Some(_), s) => (
+                or_dash(s, |s| ratio(s.median)),
+                or_dash(s, |s| format!("{}-{}", ratio(s.q1), ratio(s.q3))),
+            ),
+        };
+        let _ = writeln!(
+            out,
+            "{:<w$}  {:>9}  {:>9}  {:>19}  {:>9}  {:>13}",
+            row.name,
+            or_dash(row.single, |s| ns(s.median)),
+            or_dash(row.single, |s| ns(s.min)),
+            spread,
+            x,
+            xq
+        );
+    }
+    let _ = writeln!(out);
+    for p in &r.geometric_vs_motor {
+        let _ = writeln!(
+            out,
+            "{} / {} = {} per step (q1-q3 {}; the issue's goal: at most 1.3)",
+            p.numerator,
+            p.denominator,
+            or_dash(p.single, |s| ratio(s.median)),
+            or_dash(p.single, |s| format!("{}-{}", ratio(s.q1), ratio(s.q3)))
+        );
+    }
+    if !r.geometric_vs_motor.is_empty() {
+        let _ = writeln!(out);
+    }
+
+    let header = |out: &mut String, title: &str| {
+        let _ = writeln!(out, "{title}");
+        let _ = write!(out, "{:<w$}", "N forks");
+        for s in &c.counts {
+            let _ = write!(out, "  {:>8}", s);
+        }
+        let _ = writeln!(out);
+        let _ = write!(out, "{:<w$}", "steps/batch");
+        for &n in &c.counts {
+            let _ = write!(out, "  {:>8}", c.steps_for(n));
+        }
+        let _ = writeln!(out);
+    };
+    header(
+        &mut out,
+        "2. N forks per world: ns per fork-step (batch time / (steps * N)), median over rounds",
+    );
+    for row in &r.rows {
+        let _ = write!(out, "{:<w$}", row.name);
+        for s in &row.scaling {
+            let _ = write!(
+                out,
+                "  {:>8}",
+                or_dash(s.ns_per_fork_step, |s| ns(s.median))
+            );
+        }
+        let _ = writeln!(out);
+    }
+    let _ = writeln!(out);
+    header(
+        &mut out,
+        "3. N forks per world: ratio to the bare world of the same precision, median over rounds",
+    );
+    for row in r.rows.iter().filter(|row| row.scheme.is_some()) {
+        let _ = write!(out, "{:<w$}", row.name);
+        for s in &row.scaling {
+            let _ = write!(out, "  {:>8}", or_dash(s.ratio, |s| ratio(s.median)));
+        }
+        let _ = writeln!(out);
+    }
+    for p in &r.geometric_vs_motor {
+        let _ = write!(
+            out,
+            "{:<w$}",
+            format!("{} / {}", p.numerator, p.denominator)
+        );
+        for (_, s) in &p.scaling {
+            let _ = write!(out, "  {:>8}", or_dash(*s, |s| ratio(s.median)));
+        }
+        let _ = writeln!(out);
+    }
+
+    let notes: Vec<String> = r
+        .rows
+        .iter()
+        .flat_map(|row| {
+            let rebuilt = (row.rebuilds > 0).then(|| {
+                format!(
+                    "{}: world rebuilt {} time(s) after a failed step (not timed); first: {}",
+                    row.name,
+                    row.rebuilds,
+                    row.first_error.as_deref().unwrap_or("?")
+                )
+            });
+            let failed = row
+                .failure
+                .as_ref()
+                .map(|f| format!("{}: not measured from then on: {f}", row.name));
+            rebuilt.into_iter().chain(failed)
+        })
+        .collect();
+    let _ = writeln!(out);
+    if notes.is_empty() {
+        let _ = writeln!(out, "No step failed; no world was rebuilt.");
+    } else {
+        for n in notes {
+            let _ = writeln!(out, "note: {n}");
+        }
+    }
+    let _ = writeln!(
+        out,
+        "Wall time: {:.2} s (construction and warm-up included).",
+        r.wall.as_secs_f64()
+    );
+    out
+}
