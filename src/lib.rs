@@ -32,7 +32,7 @@
 //! let scenario = Scenario::embedded_default();
 //! let run = run_scenario(&scenario);
 //! for (r, m) in run.runs.iter().zip(run.metrics()) {
-//!     assert!(m.max_position_error.unwrap() < 1e-6, "{}", r.method.name);
+//!     assert!(m.verdict.ok(), "{}: {:?}", r.method.name, m.verdict);
 //! }
 //! ```
 
