@@ -80,13 +80,15 @@ fn geometric_conserves_energy_to_round_off_without_forces() {
 }
 
 #[test]
-fn geometric_energy_error_with_forces_shrinks_at_second_order() {
+fn geometric_conserves_energy_to_round_off_with_gravity_and_the_spring() {
     for file in ["gravity.toml", "spring.toml"] {
-        let (a, b) = (
-            measure(file, "rapier-geometric-f64", DT).max_energy_drift,
-            measure(file, "rapier-geometric-f64", DT / 2.0).max_energy_drift,
-        );
-        assert!(a / b >= 3.5, "{file}: {a:e} / {b:e}");
+        for dt in [DT, DT / 4.0] {
+            let drift = measure(file, "rapier-geometric-f64", dt).max_energy_drift;
+            assert!(drift <= 1e-12, "{file} at dt = {dt}: {drift:e}");
+        }
+        // In single precision, to single precision.
+        let drift = measure(file, "rapier-geometric-f32", DT).max_energy_drift;
+        assert!(drift <= 1e-4, "{file} f32: {drift:e}");
     }
 }
 

@@ -17,6 +17,9 @@ use crate::scenario::{RapierSettings, Scenario};
 /// which makes each motor a hard velocity constraint.
 const MOTOR_DAMPING: Real = Real::MAX;
 
+/// The largest change |α − 1| of the last half kick that [`RapierForks::restore_energy`] makes.
+const MAX_ENERGY_CORRECTION: f64 = 0.1;
+
 fn to64(v: Vector) -> Vector2<f64> {
     Vector2::new(super::wide(v.x), super::wide(v.y))
 }
@@ -106,6 +109,11 @@ pub struct RapierForks {
     dt: f64,
     /// The projections' impulses on the first fork's M1 and M2, summed over the current step.
     step_impulse: [Vector2<f64>; 2],
+    /// Per fork, the predicted mid-step positions, then the velocities before the last half
+    /// kick (geometric scheme); kept to spare an allocation per step.
+    mids: Vec<[Vector; 2]>,
+    /// Per fork, the energy at the start of the step (geometric scheme).
+    energies: Vec<f64>,
 }
 
 impl RapierForks {
@@ -178,6 +186,8 @@ impl RapierForks {
             forces: scenario.forces,
             dt,
             step_impulse: [Vector2::zeros(); 2],
+            mids: Vec::with_capacity(count),
+            energies: Vec::with_capacity(count),
         };
         forks.align_motors();
         forks
@@ -317,6 +327,56 @@ impl RapierForks {
         self.world.bodies[f.m2].set_linvel(e_to * v[1].dot(e_from), false);
     }
 
+    /// Total energy of fork `k`.
+    fn energy(&self, k: usize) -> f64 {
+        self.forces.energy(&self.masses, &self.state(k))
+    }
+
+    /// Scales the last (constrained) half kick of fork `k`, from velocities `v0` to the current
+    /// ones, by the factor α that makes its energy `target` again: T(v0 + α Δv) + V = target.
+    /// α = 1 + O(dt²), so the scheme stays second order while the energy is kept to round-off.
+    /// Where no α near 1 exists (the kick is nearly perpendicular to the velocities, as at a
+    /// turning point), the kick is left as it is.
+    fn restore_energy(&mut self, k: usize, v0: [Vector; 2], target: f64) {
+        let f = self.forks[k];
+        let v = self.pair(k, |b| b.linvel());
+        let m = [self.masses.m1, self.masses.m2];
+        let (v0, dv) = (
+            [to64(v0[0]), to64(v0[1])],
+            [to64(v[0] - v0[0]), to64(v[1] - v0[1])],
+        );
+        let s = self.state(k);
+        let kinetic = target - self.forces.potential(&self.masses, s.r1, s.r2);
+        let a: f64 = (0..2).map(|i| 0.5 * m[i] * dv[i].norm_squared()).sum();
+        let b: f64 = (0..2).map(|i| m[i] * v0[i].dot(&dv[i])).sum();
+        let c: f64 = (0..2)
+            .map(|i| 0.5 * m[i] * v0[i].norm_squared())
+            .sum::<f64>()
+            - kinetic;
+        // Leave an energy error at the engine's round-off alone: chasing it would only turn the
+        // rounding of the velocities (f32) into noise in the kick.
+        let round_off = 8.0 * super::wide(Real::EPSILON) * (kinetic.abs() + target.abs());
+        let disc = b * b - 4.0 * a * c;
+        if (a + b + c).abs() <= round_off || a <= 0.0 || disc < 0.0 {
+            return;
+        }
+        let roots = [
+            (-b + disc.sqrt()) / (2.0 * a),
+            (-b - disc.sqrt()) / (2.0 * a),
+        ];
+        let alpha = if (roots[0] - 1.0).abs() <= (roots[1] - 1.0).abs() {
+            roots[0]
+        } else {
+            roots[1]
+        };
+        if (alpha - 1.0).abs() > MAX_ENERGY_CORRECTION {
+            return;
+        }
+        for (i, h) in [f.m1, f.m2].into_iter().enumerate() {
+            self.world.bodies[h].set_linvel(from64(v0[i] + alpha * dv[i]), false);
+        }
+    }
+
     /// One step of every fork.
     pub fn step(&mut self) -> Result<(), ProjectionError> {
         self.step_impulse = [Vector2::zeros(); 2];
@@ -347,12 +407,16 @@ impl RapierForks {
             }
             Some(Scheme::Geometric) => {
                 // Kick (half), drift along the mid-step blades, kick (half): Strang splitting.
+                self.energies.clear();
+                for k in 0..self.count() {
+                    self.energies.push(self.energy(k));
+                }
                 self.kick(0.5 * self.dt);
                 self.project()?;
                 // Turn the velocities onto the blades at the predicted mid-step positions, let
                 // rapier move the bodies, then turn them onto the blades where they arrived.
                 let half = real(0.5 * self.dt);
-                let mut mids = Vec::with_capacity(self.count());
+                self.mids.clear();
                 for k in 0..self.count() {
                     let (p, v) = (
                         self.pair(k, |b| b.translation()),
@@ -360,18 +424,26 @@ impl RapierForks {
                     );
                     let mid = [p[0] + v[0] * half, p[1] + v[1] * half];
                     self.turn_between(k, p, mid, v);
-                    mids.push(mid);
+                    self.mids.push(mid);
                 }
                 self.world.step(Vector::ZERO);
-                for (k, mid) in mids.into_iter().enumerate() {
+                for k in 0..self.count() {
                     let (end, v) = (
                         self.pair(k, |b| b.translation()),
                         self.pair(k, |b| b.linvel()),
                     );
-                    self.turn_between(k, mid, end, v);
+                    self.turn_between(k, self.mids[k], end, v);
+                }
+                // The mid-step positions are no longer needed: keep the velocities before the
+                // last half kick in their place.
+                for k in 0..self.count() {
+                    self.mids[k] = self.pair(k, |b| b.linvel());
                 }
                 self.kick(0.5 * self.dt);
                 self.project()?;
+                for k in 0..self.count() {
+                    self.restore_energy(k, self.mids[k], self.energies[k]);
+                }
             }
         }
         Ok(())
