@@ -19,6 +19,9 @@
 //!
 //! - [`bench`], beside that flow: the cost per step of each rapier method against a bare
 //!   rapier step, with 1 to 10000 forks per world (`nhfork bench`).
+//! - [`sweep`], beside that flow: work against precision, every fixed-step method at every dt
+//!   and `chaplygin` at every tolerance, with fitted orders (`nhfork sweep`);
+//!   - [`chart`]: its work-precision, dt-convergence and energy-drift charts, as SVG.
 //!
 //! The reference side and the engine side share only the method interface and the fork model,
 //! [`fork`]: state, constraints, forces, energy, first integrals and reactions.
@@ -37,6 +40,7 @@
 //! ```
 
 pub mod bench;
+pub mod chart;
 pub mod cli;
 pub mod engine;
 pub mod fork;
@@ -45,3 +49,4 @@ pub mod record;
 pub mod reference;
 pub mod run;
 pub mod scenario;
+pub mod sweep;

@@ -9,3 +9,4 @@ mod record;
 mod reference;
 mod run;
 mod scenario;
+mod sweep;

@@ -3,6 +3,7 @@
 
 mod bench;
 mod run;
+pub mod sweep;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -33,6 +34,9 @@ enum Command {
     Run(RunArgs),
     /// Time each rapier method's step against a bare rapier step, with 1 to 10000 forks.
     Bench(bench::BenchArgs),
+    /// Sweep each fixed-step method over dt (and chaplygin over its tolerance): errors, wall
+    /// times, fitted orders, charts.
+    Sweep(sweep::SweepArgs),
 }
 
 /// Arguments of `nhfork run`.
@@ -58,6 +62,7 @@ pub fn main() -> ExitCode {
     let code = match cli.command {
         Some(Command::Run(args)) => run::run(&args),
         Some(Command::Bench(args)) => bench::bench(&args),
+        Some(Command::Sweep(args)) => sweep::sweep(&args),
         None => run::run_default(),
     };
     ExitCode::from(code)

@@ -162,10 +162,10 @@ pub fn write_rrd(out: OutputFile, runs: &[(ScenarioRun, Vec<Metrics>)]) -> Resul
 }
 
 /// An RRD stream written to a file.
-type RrdEncoder = Encoder<BufWriter<File>>;
+pub(crate) type RrdEncoder = Encoder<BufWriter<File>>;
 
 /// Starts the stream (its header) at `path`, compressed as Rerun's own file sink does.
-fn open_rrd(path: &Path) -> Result<RrdEncoder, EncodeError> {
+pub(crate) fn open_rrd(path: &Path) -> Result<RrdEncoder, EncodeError> {
     let file = BufWriter::new(File::create(path)?);
     Encoder::new_eager(
         CrateVersion::LOCAL,
@@ -174,7 +174,7 @@ fn open_rrd(path: &Path) -> Result<RrdEncoder, EncodeError> {
     )
 }
 
-fn append(encoder: &mut RrdEncoder, messages: &[LogMsg]) -> Result<(), EncodeError> {
+pub(crate) fn append(encoder: &mut RrdEncoder, messages: &[LogMsg]) -> Result<(), EncodeError> {
     for msg in messages {
         encoder.append(msg)?;
     }
@@ -183,7 +183,7 @@ fn append(encoder: &mut RrdEncoder, messages: &[LogMsg]) -> Result<(), EncodeErr
 
 /// Ends the stream with its end marker and footer (a manifest of every chunk of every store),
 /// and makes sure it is all on disk.
-fn close_rrd(mut encoder: RrdEncoder) -> Result<(), EncodeError> {
+pub(crate) fn close_rrd(mut encoder: RrdEncoder) -> Result<(), EncodeError> {
     encoder.finish()?;
     let file = encoder
         .into_inner()?
@@ -234,19 +234,27 @@ fn metric_path(metric: &str, method: &str) -> String {
     format!("metrics/{metric}/{method}")
 }
 
-fn rerun_error(e: impl Display) -> String {
+pub(crate) fn rerun_error(e: impl Display) -> String {
     format!("rerun: {e}")
 }
 
 /// A recording stream whose messages are collected in memory, in order.
-struct Recording {
-    stream: RecordingStream,
+pub(crate) struct Recording {
+    pub(crate) stream: RecordingStream,
     messages: Arc<Mutex<Vec<LogMsg>>>,
 }
 
 impl Recording {
     /// Starts a recording of [`APPLICATION_ID`] with this id, without the wall-clock timeline.
     fn start(recording_id: &str) -> Result<Self, String> {
+        Self::start_as(APPLICATION_ID, recording_id)
+    }
+
+    /// Starts a recording of `application_id` with this id, without the wall-clock timeline.
+    pub(crate) fn start_as(
+        application_id: &'static str,
+        recording_id: &str,
+    ) -> Result<Self, String> {
         let messages = Arc::new(Mutex::new(Vec::new()));
         let sink = {
             let messages = Arc::clone(&messages);
@@ -262,7 +270,7 @@ impl Recording {
             flush_tick: Duration::MAX,
             ..ChunkBatcherConfig::DEFAULT
         };
-        let stream = RecordingStreamBuilder::new(APPLICATION_ID)
+        let stream = RecordingStreamBuilder::new(application_id)
             .recording_id(recording_id)
             .batcher_config(batching)
             .enabled(true) // whatever the RERUN environment variable says
@@ -274,7 +282,7 @@ impl Recording {
     }
 
     /// Ends the stream and returns everything it sent.
-    fn finish(self) -> Vec<LogMsg> {
+    pub(crate) fn finish(self) -> Vec<LogMsg> {
         let Self { stream, messages } = self;
         // The last handle: dropping it flushes the batcher and joins the thread feeding the sink.
         drop(stream);
