@@ -19,6 +19,9 @@
 //!
 //! - [`bench`], beside that flow: the cost per step of each rapier method against a bare
 //!   rapier step, with 1 to 10000 forks per world (`nhfork bench`).
+//! - [`claims`], beside that flow: each claim of the paper measured on its data, the special
+//!   cases and random data, with verdicts computed from values against thresholds; section 4's
+//!   vakonomic motion is [`reference::vakonomic`] (`nhfork claims`).
 //! - [`sweep`], beside that flow: work against precision, every fixed-step method at every dt
 //!   and `chaplygin` at every tolerance, with fitted orders (`nhfork sweep`);
 //!   - [`chart`]: its work-precision, dt-convergence and energy-drift charts, as SVG.
@@ -41,6 +44,7 @@
 
 pub mod bench;
 pub mod chart;
+pub mod claims;
 pub mod cli;
 pub mod engine;
 pub mod fork;

@@ -1,6 +1,7 @@
 //! nhfork's tests, laid out like src/.
 
 mod bench;
+mod claims;
 mod cli;
 mod common;
 mod engine;

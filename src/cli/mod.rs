@@ -2,6 +2,7 @@
 //! subcommands are listed by `nhfork --help`.
 
 mod bench;
+mod claims;
 mod run;
 pub mod sweep;
 
@@ -34,6 +35,9 @@ enum Command {
     Run(RunArgs),
     /// Time each rapier method's step against a bare rapier step, with 1 to 10000 forks.
     Bench(bench::BenchArgs),
+    /// Measure each claim of the paper (physics.md's list) on the paper's, special and random
+    /// data, and print a table of values, thresholds and verdicts.
+    Claims(claims::ClaimsArgs),
     /// Sweep each fixed-step method over dt (and chaplygin over its tolerance): errors, wall
     /// times, fitted orders, charts.
     Sweep(sweep::SweepArgs),
@@ -62,6 +66,7 @@ pub fn main() -> ExitCode {
     let code = match cli.command {
         Some(Command::Run(args)) => run::run(&args),
         Some(Command::Bench(args)) => bench::bench(&args),
+        Some(Command::Claims(args)) => claims::claims(&args),
         Some(Command::Sweep(args)) => sweep::sweep(&args),
         None => run::run_default(),
     };

@@ -46,6 +46,14 @@ static METHODS: &[MethodInfo] = &[
         build: |s| Box::new(reference::Rk4::new(s)),
     },
     MethodInfo {
+        name: "vakonomic",
+        summary: "vakonomic motion (Euler-Lagrange of L + λ·f, section 4), λ(0) = 0, DOP853 at 1e-12",
+        fixed_step: false,
+        inertial_only: false,
+        engine: false,
+        build: |s| Box::new(reference::Vakonomic::new(s)),
+    },
+    MethodInfo {
         name: "rapier-motor-f64",
         summary: "rapier2d-f64 bodies, hard velocity motors in rapier's solver, re-aligned each step",
         fixed_step: true,

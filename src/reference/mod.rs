@@ -2,18 +2,22 @@
 //!
 //! - [`ClosedForm`]: the exact inertial motion;
 //! - [`Adaptive`]: DOP853 with dense output, the reference for scenes with forces;
-//! - [`Rk4`]: classical RK4 at a fixed step, for comparisons at equal step size.
+//! - [`Rk4`]: classical RK4 at a fixed step, for comparisons at equal step size;
+//! - [`vakonomic`]: the vakonomic motion of the paper's section 4 (Euler–Lagrange equations of
+//!   L + λ_ν f^ν), and the nonholonomic equations with multipliers in the same charts.
 
 mod adaptive;
 mod closed_form;
 pub mod dop853;
 mod equations;
 mod rk4;
+pub mod vakonomic;
 
 pub use adaptive::{Adaptive, REFERENCE_TOLERANCE};
 pub use closed_form::ClosedForm;
 pub use equations::Chaplygin;
 pub use rk4::Rk4;
+pub use vakonomic::{VAKONOMIC_TOLERANCE, Vakonomic};
 
 use crate::fork::{PaperCoords, reactions};
 use crate::method::Sample;

@@ -10,7 +10,11 @@ fn every_reference_method_stops_within_one_step_of_the_meeting() {
     assert!(s.initial.xi_dot < 0.0);
     let t_star = s.initial.xi / -s.initial.xi_dot;
     assert!(t_star < s.duration, "the meeting must fall inside the run");
-    for m in all_methods().iter().filter(|m| !m.engine) {
+    // `vakonomic` solves other equations (section 4's), whose masses do not meet here.
+    for m in all_methods()
+        .iter()
+        .filter(|m| !m.engine && m.name != "vakonomic")
+    {
         let run = run_method(&s, m);
         let stop = run
             .stop

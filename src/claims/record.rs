@@ -1,0 +1,56 @@
+//! The runs that `nhfork claims --rrd` records: on the paper's data, the circle and the line,
+//! the actual motion (closed form) beside the vakonomic motions from λ(0) = 0 and from
+//! λ(0) = −m2 v2(0), through the same run loop and recording as `nhfork run`.
+
+use super::data::{self, DataSet};
+use crate::method::{MethodInfo, MethodName};
+use crate::reference::vakonomic::{Chart, Multipliers};
+use crate::reference::{VAKONOMIC_TOLERANCE, Vakonomic};
+use crate::run::{Metrics, ScenarioRun, run_scenario};
+use crate::scenario::Scenario;
+
+/// The vakonomic motion from λ(0) = C − p(0) with C = m1 v1(0), i.e. λ(0) = −m2 v2(0) (not in
+/// the registry: recorded by `nhfork claims --rrd` only).
+pub static VAKONOMIC_PAPER_FORM: MethodInfo = MethodInfo {
+    name: "vakonomic-paper-form",
+    summary: "vakonomic motion from λ(0) = −m2 v2(0) (the paper's λ = C − v2 with C = 0)",
+    fixed_step: false,
+    inertial_only: false,
+    engine: false,
+    build: |s| {
+        Box::new(Vakonomic::with(
+            s,
+            Chart::XiPhiR2,
+            Multipliers::paper_form(&s.masses, &s.initial),
+            VAKONOMIC_TOLERANCE,
+        ))
+    },
+};
+
+/// The scenario of one data set: closed form (the reference), `vakonomic`, and
+/// [`VAKONOMIC_PAPER_FORM`].
+pub fn scenario(set: &DataSet) -> Scenario {
+    let mut s = data::scenario(set, &["closed-form", "vakonomic"], 1e-3);
+    s.name = format!("claims-{}", set.name);
+    s.description = format!(
+        "claim 6 on the {} data: the actual motion (closed-form) and the vakonomic motions from \
+         λ(0) = 0 (vakonomic) and λ(0) = −m2 v2(0) (vakonomic-paper-form)",
+        set.name
+    );
+    s.reference = MethodName::find("closed-form").expect("registered");
+    let mut methods = s.methods.clone();
+    methods.push(&VAKONOMIC_PAPER_FORM);
+    s.with_methods(methods)
+}
+
+/// The recorded runs, with their metrics.
+pub fn runs() -> Vec<(ScenarioRun, Vec<Metrics>)> {
+    [data::paper(), data::circle(), data::line()]
+        .iter()
+        .map(|set| {
+            let run = run_scenario(&scenario(set));
+            let metrics = run.metrics();
+            (run, metrics)
+        })
+        .collect()
+}
