@@ -22,6 +22,9 @@
 //! - [`claims`], beside that flow: each claim of the paper measured on its data, the special
 //!   cases and random data, with verdicts computed from values against thresholds; section 4's
 //!   vakonomic motion is [`reference::vakonomic`] (`nhfork claims`).
+//! - [`stability`], beside that flow: every fixed-step method at every dt of a list, in f32
+//!   and f64, each run classified from its numbers as passed, diverged, lost rank, met the
+//!   masses or exceeded the scene's stability limits (`nhfork stability`).
 //! - [`sweep`], beside that flow: work against precision, every fixed-step method at every dt
 //!   and `chaplygin` at every tolerance, with fitted orders (`nhfork sweep`);
 //!   - [`chart`]: its work-precision, dt-convergence and energy-drift charts, as SVG.
@@ -53,4 +56,5 @@ pub mod record;
 pub mod reference;
 pub mod run;
 pub mod scenario;
+pub mod stability;
 pub mod sweep;

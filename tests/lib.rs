@@ -10,4 +10,5 @@ mod record;
 mod reference;
 mod run;
 mod scenario;
+mod stability;
 mod sweep;

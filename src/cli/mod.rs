@@ -4,6 +4,7 @@
 mod bench;
 mod claims;
 mod run;
+mod stability;
 pub mod sweep;
 
 use std::path::PathBuf;
@@ -38,6 +39,9 @@ enum Command {
     /// Measure each claim of the paper (physics.md's list) on the paper's, special and random
     /// data, and print a table of values, thresholds and verdicts.
     Claims(claims::ClaimsArgs),
+    /// Run every scenario × fixed-step method × dt, in f32 and f64, and tabulate where each
+    /// passes, diverges, loses rank, meets the masses or exceeds the scene's stability limits.
+    Stability(stability::StabilityArgs),
     /// Sweep each fixed-step method over dt (and chaplygin over its tolerance): errors, wall
     /// times, fitted orders, charts.
     Sweep(sweep::SweepArgs),
@@ -67,6 +71,7 @@ pub fn main() -> ExitCode {
         Some(Command::Run(args)) => run::run(&args),
         Some(Command::Bench(args)) => bench::bench(&args),
         Some(Command::Claims(args)) => claims::claims(&args),
+        Some(Command::Stability(args)) => stability::stability(&args),
         Some(Command::Sweep(args)) => sweep::sweep(&args),
         None => run::run_default(),
     };
