@@ -36,6 +36,9 @@ enum Command {
     Run(RunArgs),
     /// Time each rapier method's step against a bare rapier step, with 1 to 10000 forks.
     Bench(bench::BenchArgs),
+    /// Regenerate the results under a folder (default comparisons/results): the paper scene's
+    /// sweep (charts and CSV), the stability map (markdown and CSV) and the claims table.
+    Results(ResultsArgs),
     /// Measure each claim of the paper (physics.md's list) on the paper's, special and random
     /// data, and print a table of values, thresholds and verdicts.
     Claims(claims::ClaimsArgs),
@@ -64,16 +67,77 @@ pub struct RunArgs {
     methods: Option<Vec<String>>,
 }
 
-/// Parses the command line and runs it.
-pub fn main() -> ExitCode {
-    let cli = Cli::parse();
-    let code = match cli.command {
+/// Arguments of `nhfork results`.
+#[derive(clap::Args, Debug)]
+pub struct ResultsArgs {
+    /// The folder to write into.
+    #[arg(long, default_value = "comparisons/results")]
+    dir: PathBuf,
+    /// The scene of the sweep.
+    #[arg(long, default_value = "comparisons/paper.toml")]
+    scene: PathBuf,
+}
+
+/// `nhfork results`: the three commands whose outputs the README shows, each run as if typed.
+fn results(args: &ResultsArgs) -> u8 {
+    if let Err(e) = std::fs::create_dir_all(&args.dir) {
+        eprintln!("error: {}: {e}", args.dir.display());
+        return EXIT_INPUT;
+    }
+    let at = |name: &str| args.dir.join(name).display().to_string();
+    let stem = args
+        .scene
+        .file_stem()
+        .map_or("scene".into(), |s| s.to_string_lossy().into_owned());
+    let scene = args.scene.display().to_string();
+    let commands: [Vec<String>; 3] = [
+        vec![
+            "sweep".into(),
+            scene,
+            "--svg".into(),
+            at(&stem),
+            "--csv".into(),
+            at(&format!("{stem}-sweep.csv")),
+        ],
+        vec![
+            "stability".into(),
+            "--md".into(),
+            at("stability.md"),
+            "--csv".into(),
+            at("stability.csv"),
+        ],
+        vec![
+            "claims".into(),
+            "--md".into(),
+            at("claims.md"),
+            "--csv".into(),
+            at("claims.csv"),
+        ],
+    ];
+    for words in commands {
+        eprintln!("nhfork {}", words.join(" "));
+        let cli = Cli::parse_from(std::iter::once("nhfork".to_string()).chain(words));
+        let code = dispatch(cli);
+        if code != EXIT_PASS {
+            return code;
+        }
+    }
+    EXIT_PASS
+}
+
+fn dispatch(cli: Cli) -> u8 {
+    match cli.command {
         Some(Command::Run(args)) => run::run(&args),
         Some(Command::Bench(args)) => bench::bench(&args),
+        Some(Command::Results(args)) => results(&args),
         Some(Command::Claims(args)) => claims::claims(&args),
         Some(Command::Stability(args)) => stability::stability(&args),
         Some(Command::Sweep(args)) => sweep::sweep(&args),
         None => run::run_default(),
-    };
-    ExitCode::from(code)
+    }
+}
+
+/// Parses the command line and runs it.
+pub fn main() -> ExitCode {
+    ExitCode::from(dispatch(Cli::parse()))
 }

@@ -30,3 +30,28 @@ pub fn contact_ahead(xi: f64, xi_dot: f64, v_rel: f64, xi_meet: f64, dt: f64) ->
     }
     None
 }
+
+/// A lookahead that fires while ξ is still above this fraction of ξ0 is no meeting: one step
+/// would carry the masses across a good part of the fork, so the method no longer resolves the
+/// motion (a blow-up, or a step far too long for the speeds), and it is reported as diverged.
+pub const UNRESOLVED_FRACTION: f64 = 0.1;
+
+/// Why a method must stop when a lookahead says the masses could meet within the next step:
+/// the meeting itself, or, where ξ is still large, a motion the step no longer resolves.
+pub fn meeting_or_unresolved(
+    xi: f64,
+    xi0: f64,
+    t_meet: f64,
+    speed_times_dt: f64,
+) -> crate::method::StopReason {
+    use crate::method::StopReason;
+    if xi > UNRESOLVED_FRACTION * xi0 {
+        StopReason::Diverged {
+            detail: format!(
+                "the step no longer resolves the motion: one step moves the masses {speed_times_dt:.3e} against ξ = {xi:.3e} (ξ0 = {xi0})"
+            ),
+        }
+    } else {
+        StopReason::MassesMeet { xi, t_meet }
+    }
+}

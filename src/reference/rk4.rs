@@ -2,7 +2,7 @@
 
 use super::equations::Chaplygin;
 use super::sample_of;
-use crate::fork::{MEETING_FRACTION, PaperCoords};
+use crate::fork::{MEETING_FRACTION, PaperCoords, meeting_or_unresolved};
 use crate::method::{Method, Sample, Stop, StopReason};
 use crate::scenario::Scenario;
 
@@ -82,10 +82,9 @@ impl Method for Rk4 {
                     } else {
                         now + self.dt
                     };
-                    return Err(Stop {
-                        t: now,
-                        reason: StopReason::MassesMeet { xi, t_meet },
-                    });
+                    let xi0 = self.xi_meet / MEETING_FRACTION;
+                    let reason = meeting_or_unresolved(xi, xi0, t_meet, xi_dot.abs() * self.dt);
+                    return Err(Stop { t: now, reason });
                 }
                 Some(next) if next.iter().all(|v| v.is_finite()) => {
                     self.y = next;

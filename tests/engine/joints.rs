@@ -119,3 +119,14 @@ fn a_bare_world_ignores_the_knife_edges() {
     assert!((st.r1 - (s0.r1 + s0.v1 * 1.0)).norm() < 1e-12);
     assert_eq!(world.joints().iter().count(), 0);
 }
+
+#[test]
+fn chetayev_rank_test_does_not_depend_on_the_speed_scale() {
+    // near-rest.toml: the paper's data with speeds of 1e-8. The orthogonality row [v2ᵀ, v1ᵀ]
+    // is then 1e-8 long beside the knife edge's unit row; the rows are still independent.
+    let s = comparison("near-rest.toml");
+    assert!(s.initial.xi_dot.abs() < 1e-6);
+    let m = nhfork::method::MethodName::find("rapier-chetayev-f64").unwrap();
+    let run = run_method(&s, m);
+    assert!(run.stop.is_none(), "{:?}", run.stop);
+}

@@ -67,19 +67,15 @@ fn every_class_is_detected_in_some_scene_and_no_output_holds_a_nan() {
             assert!(c.outcome.ok());
         }
     }
-    // A meeting the reference does not have: the motor's blow-up on the stiff spring, which
-    // the samples show before the stop.
+    // The motor's blow-up on the stiff spring: the lookahead sees the masses cross the fork
+    // in one step while ξ is still large, which is a motion the step no longer resolves, not a
+    // meeting; the samples show the blow-up before the stop.
     let c = cell(&report, "stiff-spring", "rapier-motor-f64", 0);
     assert!(
-        matches!(
-            c.outcome,
-            Outcome::Met {
-                expected: false,
-                ..
-            }
-        ) && !c.outcome.ok(),
+        matches!(c.outcome, Outcome::Diverged { .. }) && !c.outcome.ok(),
         "{c:?}"
     );
+    assert!(c.reason().contains("no longer resolves"), "{c:?}");
     let e = c
         .first_exceeded
         .as_ref()

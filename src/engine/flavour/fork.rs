@@ -9,7 +9,9 @@ use super::rapier::math::Vector;
 use super::rapier::prelude::*;
 use super::{Real, real};
 use crate::engine::Scheme;
-use crate::fork::{Forces, ForkState, MEETING_FRACTION, Masses, contact_ahead};
+use crate::fork::{
+    Forces, ForkState, MEETING_FRACTION, Masses, contact_ahead, meeting_or_unresolved,
+};
 use crate::method::{Method, Sample, Stop, StopReason};
 use crate::scenario::{RapierSettings, Scenario};
 
@@ -70,7 +72,9 @@ impl World {
         }
     }
 
-    fn step(&mut self, gravity: Vector) {
+    /// One pipeline step; an error if rapier quarantined a body (it would otherwise hide the
+    /// non-finite state by zeroing the velocity).
+    fn step(&mut self, gravity: Vector) -> Result<(), ProjectionError> {
         self.pipeline.step(
             gravity,
             &self.params,
@@ -86,6 +90,11 @@ impl World {
             &(),
             &(),
         );
+        if self.pipeline.quarantine().is_empty() {
+            Ok(())
+        } else {
+            Err(ProjectionError::Quarantined)
+        }
     }
 }
 
@@ -384,17 +393,17 @@ impl RapierForks {
         match self.scheme {
             None => {
                 self.set_spring_forces();
-                self.world.step(gravity);
+                self.world.step(gravity)?;
             }
             Some(Scheme::Projection) => {
                 self.set_spring_forces();
-                self.world.step(gravity);
+                self.world.step(gravity)?;
                 self.project()?;
             }
             Some(Scheme::Motor) => {
                 self.align_motors();
                 self.set_spring_forces();
-                self.world.step(gravity);
+                self.world.step(gravity)?;
             }
             Some(Scheme::Chetayev) => {
                 // One projection onto the constraints linearised at the current velocities, as
@@ -402,7 +411,7 @@ impl RapierForks {
                 // onto the other branch of that constraint, v1 = 0, and loses rank within 0.13 s
                 // in gravity.toml and spring.toml.
                 self.set_spring_forces();
-                self.world.step(gravity);
+                self.world.step(gravity)?;
                 self.project()?;
             }
             Some(Scheme::Geometric) => {
@@ -426,7 +435,7 @@ impl RapierForks {
                     self.turn_between(k, p, mid, v);
                     self.mids.push(mid);
                 }
-                self.world.step(Vector::ZERO);
+                self.world.step(Vector::ZERO)?;
                 for k in 0..self.count() {
                     let (end, v) = (
                         self.pair(k, |b| b.translation()),
@@ -481,6 +490,7 @@ impl RapierForks {
 pub struct RapierFork {
     forks: RapierForks,
     step: u64,
+    xi0: f64,
     xi_meet: f64,
     reactions: Option<(Vector2<f64>, Vector2<f64>)>,
 }
@@ -496,6 +506,7 @@ impl RapierFork {
         Self {
             forks: RapierForks::new(scenario, Some(scheme), dt, 1),
             step: 0,
+            xi0: scenario.initial.xi,
             xi_meet: scenario.initial.xi * MEETING_FRACTION,
             reactions: None,
         }
@@ -522,10 +533,7 @@ impl Method for RapierFork {
             if let Some(left) =
                 contact_ahead(before.xi(), before.xi_dot(), closing, self.xi_meet, dt)
             {
-                let reason = StopReason::MassesMeet {
-                    xi: before.xi(),
-                    t_meet: now + left,
-                };
+                let reason = meeting_or_unresolved(before.xi(), self.xi0, now + left, closing * dt);
                 return Err(Stop { t: now, reason });
             }
             if let Err(e) = self.forks.step() {

@@ -102,13 +102,16 @@ pub struct NonholonomicJointHandle(pub usize);
 pub enum ProjectionError {
     /// The constraint rows are (nearly) dependent: the reactions are undetermined.
     LostRank {
-        /// The smallest eigenvalue of J M⁻¹ Jᵀ relative to the largest.
+        /// The smallest eigenvalue of J M⁻¹ Jᵀ with its rows scaled to unit diagonal.
         relative_pivot: f64,
     },
     /// A body of a joint has no mass yet (rapier applies additional mass in its first step).
     NoMass,
     /// A velocity or a row was not finite.
     NonFinite,
+    /// Rapier quarantined a body: its state went non-finite in the step, and rapier rolled it
+    /// back, zeroed its velocity and disabled it.
+    Quarantined,
 }
 
 /// The impulse one joint applied to each of its bodies in the last projection.
@@ -136,7 +139,7 @@ struct Row {
     body2: Option<(RigidBodyHandle, Vector)>,
 }
 
-/// Relative eigenvalue of J M⁻¹ Jᵀ below which the rows count as dependent.
+/// Smallest eigenvalue of the unit-diagonal J M⁻¹ Jᵀ below which the rows count as dependent.
 pub const RANK_TOLERANCE: f64 = 1e-9;
 
 /// The nonholonomic joints of a world.
@@ -383,22 +386,33 @@ fn inverse_mass(bodies: &RigidBodySet, h: RigidBodyHandle) -> Result<(f64, f64),
 }
 
 /// Solves G λ = b for the symmetric positive semi-definite G = J M⁻¹ Jᵀ, refusing (nearly)
-/// dependent rows: the smallest eigenvalue must exceed [`RANK_TOLERANCE`] times the largest.
+/// dependent rows. The test is on G with its rows scaled to unit diagonal, so that it does not
+/// depend on the rows' units or the speeds in them (a knife edge's row is a unit vector, the
+/// orthogonality row a velocity): its smallest eigenvalue must exceed [`RANK_TOLERANCE`].
 fn solve_spd(
     g: nalgebra::DMatrix<f64>,
     b: nalgebra::DVector<f64>,
 ) -> Result<nalgebra::DVector<f64>, ProjectionError> {
-    let eig = g.clone().symmetric_eigenvalues();
-    let (min, max) = eig.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), &e| {
-        (lo.min(e), hi.max(e))
-    });
-    if min.is_nan() || min <= RANK_TOLERANCE * max {
+    let n = g.nrows();
+    let scale: Vec<f64> = (0..n).map(|i| g[(i, i)].sqrt()).collect();
+    if scale.iter().any(|d| d.is_nan() || *d <= 0.0) {
         return Err(ProjectionError::LostRank {
-            relative_pivot: min / max,
+            relative_pivot: 0.0,
+        });
+    }
+    let unit = nalgebra::DMatrix::from_fn(n, n, |i, j| g[(i, j)] / (scale[i] * scale[j]));
+    let min = unit
+        .symmetric_eigenvalues()
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    if min.is_nan() || min <= RANK_TOLERANCE {
+        return Err(ProjectionError::LostRank {
+            relative_pivot: min,
         });
     }
     let chol = g.cholesky().ok_or(ProjectionError::LostRank {
-        relative_pivot: min / max,
+        relative_pivot: min,
     })?;
     Ok(chol.solve(&b))
 }
