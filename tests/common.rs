@@ -1,6 +1,44 @@
 //! Helpers shared by the tests.
 
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
 use nhfork::scenario::Scenario;
+
+/// Runs the nhfork binary with `args` in `dir`.
+pub fn nhfork_in(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_nhfork"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+/// The absolute path of a file of comparisons/.
+pub fn comparison_path(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("comparisons")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+/// A fresh empty folder `nhfork-<name>-<pid>` under the system's temp folder.
+pub fn fresh_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("nhfork-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Standard output then standard error, as text.
+pub fn output_text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
 
 /// A file of comparisons/, loaded and validated.
 pub fn comparison(name: &str) -> Scenario {

@@ -11,6 +11,7 @@ mod closed_form;
 pub mod dop853;
 mod equations;
 mod rk4;
+pub mod track;
 pub mod vakonomic;
 
 pub use adaptive::{Adaptive, REFERENCE_TOLERANCE};

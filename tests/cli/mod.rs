@@ -1,37 +1,22 @@
 //! The binary as a user runs it: exit statuses, outputs, refusals.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn nhfork(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_nhfork"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
+    crate::common::nhfork_in(dir, args)
 }
 
 fn comparisons(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("comparisons")
-        .join(name)
-        .display()
-        .to_string()
+    crate::common::comparison_path(name)
 }
 
 fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("nhfork-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    crate::common::fresh_dir(&format!("cli-{name}"))
 }
 
 fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
+    crate::common::output_text(o)
 }
 
 #[test]

@@ -1,36 +1,22 @@
 //! `nhfork sweep` as a user runs it.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn nhfork(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_nhfork"))
-        .args(args)
-        .output()
-        .unwrap()
+    crate::common::nhfork_in(Path::new(env!("CARGO_MANIFEST_DIR")), args)
 }
 
 fn comparisons(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("comparisons")
-        .join(name)
-        .display()
-        .to_string()
+    crate::common::comparison_path(name)
 }
 
 fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("nhfork-sweep-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    crate::common::fresh_dir(&format!("sweep-{name}"))
 }
 
 fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
+    crate::common::output_text(o)
 }
 
 fn files(d: &Path) -> Vec<String> {
