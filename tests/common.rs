@@ -64,22 +64,5 @@ pub fn text(initial: [f64; 6], top: &str, rest: &str) -> String {
 /// The paper's initial data: ξ0 = 1, ξ̇0 = 1, φ0 = 0, φ̇0 = 1, r1 = (−1/2, −1/2).
 pub const PAPER: [f64; 6] = [1.0, 1.0, 0.0, 1.0, -0.5, -0.5];
 
-/// A small deterministic generator (SplitMix64), so random data is the same on every run.
-pub struct Rng(pub u64);
-
-impl Rng {
-    /// Uniform in [0, 1).
-    pub fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    /// Uniform in [a, b).
-    pub fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.unit()
-    }
-}
+/// The seeded generator the claims use (SplitMix64), so random data is the same on every run.
+pub use nhfork::claims::data::Rng;
