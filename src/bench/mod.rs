@@ -42,8 +42,9 @@ mod world;
 
 use std::time::{Duration, Instant};
 
+pub use crate::engine::Precision;
 pub use stats::Stats;
-pub use world::{Flavour, engine_info, engine_method, scheme_word};
+pub use world::{bare_name, engine_info, engine_method};
 
 use crate::engine::{self, Scheme};
 use crate::method::{MethodInfo, MethodName, all_methods};
@@ -74,7 +75,10 @@ impl Default for BenchConfig {
     /// 10, 100, 1000 and 10000 forks (max(20, 20000 / N) steps).
     fn default() -> Self {
         Self {
-            methods: all_methods().iter().filter(|m| m.engine).collect(),
+            methods: all_methods()
+                .iter()
+                .filter(|m| m.engine.is_some())
+                .collect(),
             rounds: 15,
             steps: 20000,
             warmup: 300,
@@ -132,7 +136,7 @@ pub fn engine_methods(names: &[String]) -> Result<Vec<&'static MethodInfo>, Stri
     let engine_names = || {
         all_methods()
             .iter()
-            .filter(|m| m.engine)
+            .filter(|m| m.engine.is_some())
             .map(|m| m.name)
             .collect::<Vec<_>>()
             .join(", ")
@@ -212,7 +216,7 @@ pub struct Row {
     /// The method's name, or `bare-f64` / `bare-f32`.
     pub name: String,
     /// The world's precision.
-    pub flavour: Flavour,
+    pub flavour: Precision,
     /// The method's scheme; `None` for a bare world.
     pub scheme: Option<Scheme>,
     /// Nanoseconds per step with one fork over [`BenchConfig::rounds`] rounds.
@@ -276,7 +280,7 @@ impl BenchReport {
 /// What one row measures.
 #[derive(Clone, Copy, Debug)]
 struct Subject {
-    flavour: Flavour,
+    flavour: Precision,
     scheme: Option<Scheme>,
     method: Option<&'static MethodInfo>,
 }
@@ -284,7 +288,7 @@ struct Subject {
 impl Subject {
     fn name(&self) -> String {
         self.method
-            .map_or_else(|| self.flavour.bare_name(), |m| m.name.to_string())
+            .map_or_else(|| bare_name(self.flavour), |m| m.name.to_string())
     }
 }
 
@@ -427,10 +431,10 @@ fn measure(
     steps: usize,
 ) -> Result<Batch, String> {
     match s.flavour {
-        Flavour::F64 => {
+        Precision::F64 => {
             time_batch::<engine::f64::fork::RapierForks>(scenario, s.scheme, count, warmup, steps)
         }
-        Flavour::F32 => {
+        Precision::F32 => {
             time_batch::<engine::f32::fork::RapierForks>(scenario, s.scheme, count, warmup, steps)
         }
     }
@@ -473,7 +477,7 @@ pub fn run_bench(
         return Err("--counts: a world holds at least 1 fork".to_string());
     }
     let mut subjects = Vec::new();
-    for flavour in [Flavour::F64, Flavour::F32] {
+    for flavour in [Precision::F64, Precision::F32] {
         let methods: Vec<_> = config
             .methods
             .iter()
@@ -556,7 +560,7 @@ pub fn run_bench(
             .position(|&m| m == n)
             .expect("every size is measured")
     };
-    let bare_of = |f: Flavour| {
+    let bare_of = |f: Precision| {
         subjects
             .iter()
             .position(|s| s.flavour == f && s.method.is_none())
@@ -593,11 +597,19 @@ pub fn run_bench(
         .collect();
 
     let find = |name: &str| subjects.iter().position(|s| s.name() == name);
-    let geometric_vs_motor = [Flavour::F64, Flavour::F32]
+    let geometric_vs_motor = [Precision::F64, Precision::F32]
         .into_iter()
         .filter_map(|f| {
-            let name = |scheme| format!("rapier-{}-{}", scheme_word(scheme), f.suffix());
-            let (num, den) = (name(Scheme::Geometric), name(Scheme::Motor));
+            let name = |scheme| {
+                crate::method::all_methods()
+                    .iter()
+                    .find(|m| {
+                        m.engine
+                            .is_some_and(|e| e.scheme == scheme && e.precision == f)
+                    })
+                    .map(|m| m.name.to_string())
+            };
+            let (num, den) = (name(Scheme::Geometric)?, name(Scheme::Motor)?);
             let (a, b) = (find(&num)?, find(&den)?);
             let pair = |size: usize| Stats::of(&ratios(&values[size][a], &values[size][b]));
             Some(PairRatio {

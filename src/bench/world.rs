@@ -1,72 +1,23 @@
-//! What the benchmark steps: a world of forks in either precision, and the map from a rapier
-//! method's name to its precision and [`Scheme`].
+//! What the benchmark steps: a world of forks in either precision.
 
-use crate::engine::{self, Scheme};
-use crate::method::MethodInfo;
+use crate::engine::{self, Precision, Scheme};
+use crate::method::{MethodInfo, MethodName};
 use crate::scenario::Scenario;
 
-/// The precision of a rapier world.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Flavour {
-    /// `rapier2d-f64`.
-    F64,
-    /// `rapier2d` (single precision).
-    F32,
+/// The name of a precision's bare world (two bodies per fork, no joints): `bare-f64`.
+pub fn bare_name(precision: Precision) -> String {
+    format!("bare-{}", precision.suffix())
 }
 
-impl Flavour {
-    /// The suffix of the flavour's method names: `f64` or `f32`.
-    pub fn suffix(self) -> &'static str {
-        match self {
-            Self::F64 => engine::f64::SUFFIX,
-            Self::F32 => engine::f32::SUFFIX,
-        }
-    }
-
-    /// The name of the flavour's bare world (two bodies per fork, no joints): `bare-f64`.
-    pub fn bare_name(self) -> String {
-        format!("bare-{}", self.suffix())
-    }
+/// The precision and scheme of a rapier method by name, from the registry; `None` for any
+/// other name (the reference solvers, unknown names).
+pub fn engine_method(name: &str) -> Option<(Precision, Scheme)> {
+    MethodName::find(name).and_then(engine_info)
 }
 
-/// A scheme's word in the method names `rapier-<scheme>-<flavour>`.
-pub fn scheme_word(scheme: Scheme) -> &'static str {
-    match scheme {
-        Scheme::Projection => "projection",
-        Scheme::Motor => "motor",
-        Scheme::Chetayev => "chetayev",
-        Scheme::Geometric => "geometric",
-    }
-}
-
-/// The precision and scheme of a rapier method, read from its name `rapier-<scheme>-<f32|f64>`;
-/// `None` for any other name (the reference solvers). The method registry builds each method
-/// behind a `Box<dyn Method>` and does not expose the scheme, so this is the one place that
-/// knows the naming rule; a test checks it against every engine method of the registry.
-pub fn engine_method(name: &str) -> Option<(Flavour, Scheme)> {
-    let rest = name.strip_prefix("rapier-")?;
-    let (word, suffix) = rest.rsplit_once('-')?;
-    let flavour = [Flavour::F64, Flavour::F32]
-        .into_iter()
-        .find(|f| f.suffix() == suffix)?;
-    let scheme = [
-        Scheme::Projection,
-        Scheme::Motor,
-        Scheme::Chetayev,
-        Scheme::Geometric,
-    ]
-    .into_iter()
-    .find(|s| scheme_word(*s) == word)?;
-    Some((flavour, scheme))
-}
-
-/// [`engine_method`] for a registry entry, `None` unless it is an engine method.
-pub fn engine_info(info: &MethodInfo) -> Option<(Flavour, Scheme)> {
-    if info.engine {
-        engine_method(info.name)
-    } else {
-        None
-    }
+/// The precision and scheme of a registry entry, `None` unless it is an engine method.
+pub fn engine_info(info: &MethodInfo) -> Option<(Precision, Scheme)> {
+    info.engine.map(|e| (e.precision, e.scheme))
 }
 
 /// One world of the benchmark: [`engine::f64::fork::RapierForks`] or

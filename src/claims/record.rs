@@ -16,7 +16,7 @@ pub static VAKONOMIC_PAPER_FORM: MethodInfo = MethodInfo {
     summary: "vakonomic motion from λ(0) = −m2 v2(0) (the paper's λ = C − v2 with C = 0)",
     fixed_step: false,
     inertial_only: false,
-    engine: false,
+    engine: None,
     build: |s| {
         Box::new(Vakonomic::with(
             s,

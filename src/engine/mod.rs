@@ -64,3 +64,31 @@ pub enum Scheme {
     /// with the forces applied in two half kicks (second order).
     Geometric,
 }
+
+/// The precision of a rapier world: which rapier crate it runs on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Precision {
+    /// `rapier2d-f64`.
+    F64,
+    /// `rapier2d` (single precision).
+    F32,
+}
+
+impl Precision {
+    /// The suffix of the precision's method names: `f64` or `f32`.
+    pub fn suffix(self) -> &'static str {
+        match self {
+            Self::F64 => f64::SUFFIX,
+            Self::F32 => f32::SUFFIX,
+        }
+    }
+}
+
+/// What makes a method an engine method: its scheme and its precision.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EngineMethod {
+    /// How the constraints are enforced.
+    pub scheme: Scheme,
+    /// Which rapier crate.
+    pub precision: Precision,
+}

@@ -1,5 +1,5 @@
 use super::Method;
-use crate::engine::{self, Scheme};
+use crate::engine::{self, EngineMethod, Precision, Scheme};
 use crate::reference;
 use crate::scenario::Scenario;
 
@@ -14,8 +14,8 @@ pub struct MethodInfo {
     pub fixed_step: bool,
     /// True for methods that only apply without forces.
     pub inertial_only: bool,
-    /// True for the engine's (rapier) methods, false for the reference solvers.
-    pub engine: bool,
+    /// The scheme and precision of an engine (rapier) method; None for the reference solvers.
+    pub engine: Option<EngineMethod>,
     /// Builds the method at the scenario's initial state.
     pub build: fn(&Scenario) -> Box<dyn Method>,
 }
@@ -26,7 +26,7 @@ static METHODS: &[MethodInfo] = &[
         summary: "exact inertial solution (no forces)",
         fixed_step: false,
         inertial_only: true,
-        engine: false,
+        engine: None,
         build: |s| Box::new(reference::ClosedForm::new(s)),
     },
     MethodInfo {
@@ -34,7 +34,7 @@ static METHODS: &[MethodInfo] = &[
         summary: "reduced Chaplygin equations, adaptive DOP853 at rtol = atol = 1e-12",
         fixed_step: false,
         inertial_only: false,
-        engine: false,
+        engine: None,
         build: |s| Box::new(reference::Adaptive::new(s, reference::REFERENCE_TOLERANCE)),
     },
     MethodInfo {
@@ -42,7 +42,7 @@ static METHODS: &[MethodInfo] = &[
         summary: "reduced Chaplygin equations, classical RK4 at the scenario's dt",
         fixed_step: true,
         inertial_only: false,
-        engine: false,
+        engine: None,
         build: |s| Box::new(reference::Rk4::new(s)),
     },
     MethodInfo {
@@ -50,7 +50,7 @@ static METHODS: &[MethodInfo] = &[
         summary: "vakonomic motion (Euler-Lagrange of L + λ·f, section 4), λ(0) = 0, DOP853 at 1e-12",
         fixed_step: false,
         inertial_only: false,
-        engine: false,
+        engine: None,
         build: |s| Box::new(reference::Vakonomic::new(s)),
     },
     MethodInfo {
@@ -58,7 +58,10 @@ static METHODS: &[MethodInfo] = &[
         summary: "rapier2d-f64 bodies, hard velocity motors in rapier's solver, re-aligned each step",
         fixed_step: true,
         inertial_only: false,
-        engine: true,
+        engine: Some(EngineMethod {
+            scheme: Scheme::Motor,
+            precision: Precision::F64,
+        }),
         build: |s| Box::new(engine::f64::fork::RapierFork::new(s, Scheme::Motor)),
     },
     MethodInfo {
@@ -66,7 +69,10 @@ static METHODS: &[MethodInfo] = &[
         summary: "rapier2d (f32) bodies, hard velocity motors in rapier's solver, re-aligned each step",
         fixed_step: true,
         inertial_only: false,
-        engine: true,
+        engine: Some(EngineMethod {
+            scheme: Scheme::Motor,
+            precision: Precision::F32,
+        }),
         build: |s| Box::new(engine::f32::fork::RapierFork::new(s, Scheme::Motor)),
     },
     MethodInfo {
@@ -74,7 +80,10 @@ static METHODS: &[MethodInfo] = &[
         summary: "rapier2d-f64 bodies, the paper's (1.1) with the first of (1.2), Chetayev's rule, projected",
         fixed_step: true,
         inertial_only: false,
-        engine: true,
+        engine: Some(EngineMethod {
+            scheme: Scheme::Chetayev,
+            precision: Precision::F64,
+        }),
         build: |s| Box::new(engine::f64::fork::RapierFork::new(s, Scheme::Chetayev)),
     },
     MethodInfo {
@@ -82,7 +91,10 @@ static METHODS: &[MethodInfo] = &[
         summary: "rapier2d (f32) bodies, the paper's (1.1) with the first of (1.2), Chetayev's rule, projected",
         fixed_step: true,
         inertial_only: false,
-        engine: true,
+        engine: Some(EngineMethod {
+            scheme: Scheme::Chetayev,
+            precision: Precision::F32,
+        }),
         build: |s| Box::new(engine::f32::fork::RapierFork::new(s, Scheme::Chetayev)),
     },
     MethodInfo {
@@ -90,7 +102,10 @@ static METHODS: &[MethodInfo] = &[
         summary: "rapier2d-f64 bodies, exact velocity projection after each step",
         fixed_step: true,
         inertial_only: false,
-        engine: true,
+        engine: Some(EngineMethod {
+            scheme: Scheme::Projection,
+            precision: Precision::F64,
+        }),
         build: |s| Box::new(engine::f64::fork::RapierFork::new(s, Scheme::Projection)),
     },
     MethodInfo {
@@ -98,7 +113,10 @@ static METHODS: &[MethodInfo] = &[
         summary: "rapier2d (f32) bodies, exact velocity projection after each step",
         fixed_step: true,
         inertial_only: false,
-        engine: true,
+        engine: Some(EngineMethod {
+            scheme: Scheme::Projection,
+            precision: Precision::F32,
+        }),
         build: |s| Box::new(engine::f32::fork::RapierFork::new(s, Scheme::Projection)),
     },
     MethodInfo {
@@ -106,7 +124,10 @@ static METHODS: &[MethodInfo] = &[
         summary: "rapier2d-f64 bodies, velocities turned onto mid-step blades, half kicks (2nd order)",
         fixed_step: true,
         inertial_only: false,
-        engine: true,
+        engine: Some(EngineMethod {
+            scheme: Scheme::Geometric,
+            precision: Precision::F64,
+        }),
         build: |s| Box::new(engine::f64::fork::RapierFork::new(s, Scheme::Geometric)),
     },
     MethodInfo {
@@ -114,7 +135,10 @@ static METHODS: &[MethodInfo] = &[
         summary: "rapier2d (f32) bodies, velocities turned onto mid-step blades, half kicks (2nd order)",
         fixed_step: true,
         inertial_only: false,
-        engine: true,
+        engine: Some(EngineMethod {
+            scheme: Scheme::Geometric,
+            precision: Precision::F32,
+        }),
         build: |s| Box::new(engine::f32::fork::RapierFork::new(s, Scheme::Geometric)),
     },
 ];

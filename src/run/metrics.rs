@@ -138,7 +138,9 @@ impl Metrics {
                 });
                 let energy = scenario.forces.energy(&scenario.masses, &s.state);
                 // An engine method has applied no step at t = 0: nothing to compare there.
-                let compared = s.reactions.filter(|_| !(run.method.engine && s.t == 0.0));
+                let compared = s
+                    .reactions
+                    .filter(|_| !(run.method.engine.is_some() && s.t == 0.0));
                 let reaction_error = compared.and_then(|rs| {
                     let r = reference.samples.get(k)?;
                     Some(reaction_error(scenario, rs, &r.state))

@@ -76,7 +76,7 @@ pub fn cell_text(cell: &Cell) -> String {
 }
 
 fn row_label(row: &Row) -> (String, String) {
-    let precision = if row.method.engine {
+    let precision = if row.method.engine.is_some() {
         row.precision.label().to_string()
     } else {
         format!("{} only", row.precision.label())

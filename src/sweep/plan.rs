@@ -29,7 +29,7 @@ macro_rules! adaptive_table {
                 summary: concat!("reduced Chaplygin equations, adaptive DOP853 at rtol = atol = ", stringify!($tol)),
                 fixed_step: false,
                 inertial_only: false,
-                engine: false,
+                engine: None,
                 build: |s| Box::new(Adaptive::new(s, $tol)),
             }),
         )*]

@@ -2,7 +2,9 @@
 
 use std::process::{Command, Output};
 
-use nhfork::bench::{BenchConfig, BenchReport, Flavour, engine_method, engine_methods, run_bench};
+use nhfork::bench::{
+    BenchConfig, BenchReport, Precision, engine_method, engine_methods, run_bench,
+};
 use nhfork::engine::Scheme;
 use nhfork::method::all_methods;
 use nhfork::scenario::Scenario;
@@ -47,18 +49,18 @@ fn positive(x: f64) -> bool {
 fn every_engine_method_has_a_flavour_and_a_scheme_and_no_reference_solver_has() {
     for m in all_methods() {
         let parsed = engine_method(m.name);
-        assert_eq!(parsed.is_some(), m.engine, "{}", m.name);
+        assert_eq!(parsed.is_some(), m.engine.is_some(), "{}", m.name);
         if let Some((f, _)) = parsed {
             assert!(m.name.ends_with(f.suffix()), "{}", m.name);
         }
     }
     assert_eq!(
         engine_method("rapier-geometric-f32"),
-        Some((Flavour::F32, Scheme::Geometric))
+        Some((Precision::F32, Scheme::Geometric))
     );
     assert_eq!(
         engine_method("rapier-motor-f64"),
-        Some((Flavour::F64, Scheme::Motor))
+        Some((Precision::F64, Scheme::Motor))
     );
     assert_eq!(engine_method("rapier-motor-f16"), None);
     assert_eq!(engine_method("chaplygin"), None);
@@ -69,7 +71,7 @@ fn the_report_has_a_sane_row_for_every_engine_method_and_both_bare_worlds() {
     let r = tiny_report(&Scenario::embedded_default());
     let mut expected: Vec<String> = all_methods()
         .iter()
-        .filter(|m| m.engine)
+        .filter(|m| m.engine.is_some())
         .map(|m| m.name.to_string())
         .collect();
     expected.extend(["bare-f64".to_string(), "bare-f32".to_string()]);

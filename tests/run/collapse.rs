@@ -13,7 +13,7 @@ fn every_reference_method_stops_within_one_step_of_the_meeting() {
     // `vakonomic` solves other equations (section 4's), whose masses do not meet here.
     for m in all_methods()
         .iter()
-        .filter(|m| !m.engine && m.name != "vakonomic")
+        .filter(|m| m.engine.is_none() && m.name != "vakonomic")
     {
         let run = run_method(&s, m);
         let stop = run
@@ -55,7 +55,10 @@ fn every_reference_method_stops_within_one_step_of_the_meeting() {
 #[test]
 fn every_engine_method_stops_with_a_report_before_the_masses_meet() {
     let s = crate::common::comparison("collapse.toml");
-    let engines: Vec<_> = all_methods().iter().filter(|m| m.engine).collect();
+    let engines: Vec<_> = all_methods()
+        .iter()
+        .filter(|m| m.engine.is_some())
+        .collect();
     assert!(engines.len() >= 4);
     for m in engines {
         let run = run_method(&s, m);

@@ -188,9 +188,9 @@ fn the_csv_has_the_reaction_columns_and_no_nan() {
             }
             None => assert_eq!(&fields[13..], ["", "", "", ""], "{line}"),
         }
-        if r.method.engine && x.t == 0.0 {
+        if r.method.engine.is_some() && x.t == 0.0 {
             assert!(x.reactions.is_none(), "{line}");
-        } else if r.method.engine {
+        } else if r.method.engine.is_some() {
             assert!(x.reactions.is_some(), "{line}");
         }
     }
