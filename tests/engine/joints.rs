@@ -130,3 +130,25 @@ fn chetayev_rank_test_does_not_depend_on_the_speed_scale() {
     let run = run_method(&s, m);
     assert!(run.stop.is_none(), "{:?}", run.stop);
 }
+
+#[test]
+fn a_body_rapier_quarantines_is_reported_as_diverged() {
+    // Masses of 1e-300 on a spring of 1e308: the first step's velocities overflow inside
+    // rapier, which rolls the bodies back, zeroes their velocities and disables them. That
+    // state is finite, so only the quarantine report can tell; the method must stop on it.
+    let s = crate::common::scenario(&crate::common::text(
+        [1.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+        "duration = 0.1\ndt = 0.01\nsample_every = 0.01\nmethods = [\"rapier-projection-f64\", \"rapier-motor-f64\"]\nreference = \"rapier-projection-f64\"\n[bodies]\nm1 = 1e-300\nm2 = 1e-300",
+        "[forces]\nspring = { stiffness = 1e308, rest_length = 0.0 }",
+    ));
+    for name in ["rapier-projection-f64", "rapier-motor-f64"] {
+        let run = run_method(&s, nhfork::method::MethodName::find(name).unwrap());
+        let stop = run.stop.expect("the overflow stops the method");
+        assert!(
+            matches!(stop.reason, StopReason::Diverged { .. }),
+            "{name}: {stop}"
+        );
+        assert!(stop.to_string().contains("Quarantined"), "{name}: {stop}");
+        assert!(run.samples.iter().all(|smp| smp.state.is_finite()));
+    }
+}
