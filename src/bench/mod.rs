@@ -144,12 +144,7 @@ pub fn engine_methods(names: &[String]) -> Result<Vec<&'static MethodInfo>, Stri
     let mut chosen: Vec<&'static MethodInfo> = Vec::new();
     for name in names {
         let name = name.trim();
-        let m = MethodName::find(name).ok_or_else(|| {
-            format!(
-                "--methods: unknown method `{name}`; known methods: {}",
-                MethodName::list()
-            )
-        })?;
+        let m = MethodName::lookup(name).map_err(|e| format!("--methods: {e}"))?;
         if engine_info(m).is_none() {
             return Err(format!(
                 "--methods: `{name}` is a reference solver, not a rapier method; the benchmark \

@@ -76,12 +76,7 @@ fn plan(args: &RunArgs) -> Result<Plan, String> {
 fn with_methods(s: Scenario, names: &[String]) -> Result<Scenario, String> {
     let mut methods = Vec::new();
     for name in names {
-        let m = MethodName::find(name.trim()).ok_or_else(|| {
-            format!(
-                "--methods: unknown method `{name}`; known methods: {}",
-                MethodName::list()
-            )
-        })?;
+        let m = MethodName::lookup(name.trim()).map_err(|e| format!("--methods: {e}"))?;
         if m.inertial_only && !s.forces.is_inertial() {
             return Err(format!(
                 "--methods: `{}` is the inertial closed form and cannot run {} ({}), which has forces",

@@ -94,12 +94,7 @@ fn default_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
 fn methods(names: &[String]) -> Result<Vec<&'static MethodInfo>, String> {
     let mut out: Vec<&'static MethodInfo> = Vec::new();
     for name in names {
-        let m = MethodName::find(name.trim()).ok_or_else(|| {
-            format!(
-                "--methods: unknown method `{name}`; known methods: {}",
-                MethodName::list()
-            )
-        })?;
+        let m = MethodName::lookup(name.trim()).map_err(|e| format!("--methods: {e}"))?;
         if !m.fixed_step {
             return Err(format!(
                 "--methods: `{}` takes no dt; the map is over dt, so only fixed-step methods \

@@ -157,6 +157,17 @@ impl MethodName {
         METHODS.iter().find(|m| m.name == name)
     }
 
+    /// The method of that name, or the message that names the unknown one and lists the rest.
+    pub fn lookup(name: &str) -> Result<&'static MethodInfo, String> {
+        Self::find(name.trim()).ok_or_else(|| {
+            format!(
+                "unknown method `{}`; known methods: {}",
+                name.trim(),
+                Self::list()
+            )
+        })
+    }
+
     /// All names, comma-separated, for error messages.
     pub fn list() -> String {
         METHODS

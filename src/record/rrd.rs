@@ -498,27 +498,8 @@ fn blueprint_messages(methods: &[&str]) -> Result<Vec<LogMsg>, String> {
         .with_auto_views(false)
         .with_auto_layout(false);
 
-    // The SDK builds the blueprint's store and sends it through a recording stream; this one
-    // carries it only, and its own (empty) recording is left out.
-    let carrier = Recording::start(&format!("{APPLICATION_ID}-blueprint-carrier"))?;
-    let activation = BlueprintActivation {
-        make_active: true,
-        make_default: true,
-    };
-    blueprint
-        .send(&carrier.stream, activation)
-        .map_err(rerun_error)?;
-    let mut messages: Vec<LogMsg> = carrier
-        .finish()
-        .into_iter()
-        .filter(|m| m.store_id().is_blueprint())
-        .collect();
-    // The SDK announces the blueprint's store twice (once per sink it sets); once is enough.
-    let mut announced = false;
-    messages.retain(|m| match m {
-        LogMsg::SetStoreInfo(_) => !std::mem::replace(&mut announced, true),
-        _ => true,
-    });
+    let messages = blueprint_store(blueprint, APPLICATION_ID)?;
+    let mut messages = messages;
     let store = match messages.first() {
         Some(m) => m.store_id().clone(),
         None => return Err("rerun: the blueprint came out empty".into()),
@@ -530,6 +511,37 @@ fn blueprint_messages(methods: &[&str]) -> Result<Vec<LogMsg>, String> {
         .unwrap_or(messages.len());
     messages.splice(at..at, trajectory_time_ranges(&store, world_id, methods)?);
     Ok(messages)
+}
+
+/// A blueprint as the messages of its own store for `application_id`, made the default and
+/// active blueprint. The SDK builds the store and sends it through a recording stream; this
+/// one carries it only, and its own (empty) recording is left out. The SDK announces the
+/// blueprint's store twice (once per sink it sets); once is enough.
+pub(crate) fn blueprint_store(
+    blueprint: Blueprint,
+    application_id: &'static str,
+) -> Result<Vec<LogMsg>, String> {
+    let carrier = Recording::start_as(
+        application_id,
+        &format!("{application_id}-blueprint-carrier"),
+    )?;
+    let activation = BlueprintActivation {
+        make_active: true,
+        make_default: true,
+    };
+    blueprint
+        .send(&carrier.stream, activation)
+        .map_err(rerun_error)?;
+    let mut announced = false;
+    Ok(carrier
+        .finish()
+        .into_iter()
+        .filter(|m| m.store_id().is_blueprint())
+        .filter(|m| match m {
+            LogMsg::SetStoreInfo(_) => !std::mem::replace(&mut announced, true),
+            _ => true,
+        })
+        .collect())
 }
 
 /// The id of a view, from its blueprint path `view/<uuid>`.

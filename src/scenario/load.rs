@@ -104,17 +104,7 @@ impl Checker<'_> {
     }
 
     fn method(&self, name: &At<String>, field: &str) -> Result<&'static MethodInfo, ScenarioError> {
-        MethodName::find(name.get_ref()).ok_or_else(|| {
-            self.error(
-                name.span(),
-                field,
-                format!(
-                    "unknown method `{}`; known methods: {}",
-                    name.get_ref(),
-                    MethodName::list()
-                ),
-            )
-        })
+        MethodName::lookup(name.get_ref()).map_err(|e| self.error(name.span(), field, e))
     }
 
     fn scenario(&self, raw: RawScenario) -> Result<Scenario, ScenarioError> {

@@ -120,13 +120,7 @@ pub fn methods_by_name(
 ) -> Result<Vec<&'static MethodInfo>, String> {
     let mut methods: Vec<&'static MethodInfo> = Vec::new();
     for name in names {
-        let m = MethodName::find(name.trim()).ok_or_else(|| {
-            format!(
-                "--methods: unknown method `{}`; known methods: {}",
-                name.trim(),
-                MethodName::list()
-            )
-        })?;
+        let m = MethodName::lookup(name.trim()).map_err(|e| format!("--methods: {e}"))?;
         if !(m.fixed_step || m.name == ADAPTIVE) {
             return Err(format!(
                 "--methods: `{}` has neither a step nor a tolerance to sweep",

@@ -9,9 +9,7 @@
 //! decades). A failed point logs no scalar (a gap) and a warning in `sweep/log` naming the
 //! failure. A default blueprint shows the log10 series, one view per metric, and the log.
 
-use rerun::blueprint::{
-    Blueprint, BlueprintActivation, ContainerLike, Grid, TextLogView, TimeSeriesView, Vertical,
-};
+use rerun::blueprint::{Blueprint, ContainerLike, Grid, TextLogView, TimeSeriesView, Vertical};
 use rerun::log::LogMsg;
 use rerun::{
     AsComponents, Color, RecordingStream, Scalars, SeriesLines, SeriesPoints, TextLog, TextLogLevel,
@@ -20,7 +18,7 @@ use rerun::{
 use super::{Measured, Outcome, Precision, SweepReport};
 use crate::chart::method_rgb;
 use crate::record::OutputFile;
-use crate::record::rrd::{Recording, append, close_rrd, open_rrd, rerun_error};
+use crate::record::rrd::{Recording, append, blueprint_store, close_rrd, open_rrd, rerun_error};
 
 /// The application id of sweep recordings.
 pub const APPLICATION_ID: &str = "nhfork-sweep";
@@ -181,24 +179,5 @@ fn blueprint_messages() -> Result<Vec<LogMsg>, String> {
     let blueprint = Blueprint::new(root)
         .with_auto_views(false)
         .with_auto_layout(false);
-    // As in `record::rrd`: the SDK sends the blueprint through a recording stream; only the
-    // blueprint store's messages are kept, announced once.
-    let carrier = Recording::start_as(APPLICATION_ID, &format!("{APPLICATION_ID}-carrier"))?;
-    let activation = BlueprintActivation {
-        make_active: true,
-        make_default: true,
-    };
-    blueprint
-        .send(&carrier.stream, activation)
-        .map_err(rerun_error)?;
-    let mut announced = false;
-    Ok(carrier
-        .finish()
-        .into_iter()
-        .filter(|m| m.store_id().is_blueprint())
-        .filter(|m| match m {
-            LogMsg::SetStoreInfo(_) => !std::mem::replace(&mut announced, true),
-            _ => true,
-        })
-        .collect())
+    blueprint_store(blueprint, APPLICATION_ID)
 }
