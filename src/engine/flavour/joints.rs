@@ -132,6 +132,7 @@ pub struct JointImpulse {
 }
 
 /// A constraint row: J for at most two bodies (linear and angular parts).
+#[derive(Clone, Copy, Debug)]
 struct Row {
     body1: RigidBodyHandle,
     lin1: Vector,
@@ -149,6 +150,10 @@ pub struct NonholonomicJointSet {
     impulses: Vec<JointImpulse>,
     /// The joints grouped by shared bodies, kept until a joint is added.
     groups: Vec<Vec<usize>>,
+    /// Scratch for each projection (rows and one group's multipliers), kept to spare
+    /// allocations in every step.
+    rows: Vec<Row>,
+    lambda: Vec<f64>,
 }
 
 /// The blade's unit direction of a knife edge in the bodies' current configuration.
@@ -195,7 +200,7 @@ impl NonholonomicJointSet {
         &self.impulses
     }
 
-    fn row(&self, bodies: &RigidBodySet, joint: &NonholonomicJoint) -> Row {
+    fn row(bodies: &RigidBodySet, joint: &NonholonomicJoint) -> Row {
         match joint {
             NonholonomicJoint::KnifeEdge(k) => {
                 let n = blade_direction(bodies, k).perp();
@@ -244,17 +249,20 @@ impl NonholonomicJointSet {
     /// [`NonholonomicJointSet::impulses`]; the reaction forces are impulse / `dt`.
     pub fn project(&mut self, bodies: &mut RigidBodySet, dt: Real) -> Result<(), ProjectionError> {
         let _ = dt;
-        let rows: Vec<Row> = self.joints.iter().map(|j| self.row(bodies, j)).collect();
+        self.rows.clear();
+        for j in &self.joints {
+            self.rows.push(Self::row(bodies, j));
+        }
         self.impulses.clear();
         // Joints that share no body are independent: solve each connected group on its own.
         if self.groups.is_empty() {
-            self.groups = groups(&rows);
+            self.groups = groups(&self.rows);
         }
         for group in &self.groups {
-            let lambda = group_multipliers(bodies, &rows, group)?;
-            for (&i, l) in group.iter().zip(lambda) {
+            group_multipliers(bodies, &self.rows, group, &mut self.lambda)?;
+            for (&i, &l) in group.iter().zip(&self.lambda) {
                 self.impulses
-                    .push(apply(bodies, &rows[i], NonholonomicJointHandle(i), l)?);
+                    .push(apply(bodies, &self.rows[i], NonholonomicJointHandle(i), l)?);
             }
         }
         self.impulses.sort_by_key(|imp| imp.joint.0);
@@ -301,48 +309,62 @@ fn parts(r: &Row) -> impl Iterator<Item = (RigidBodyHandle, Vector, Real)> {
     std::iter::once((r.body1, r.lin1, r.ang1)).chain(r.body2.map(|(h, l)| (h, l, 0.0)))
 }
 
-/// The multipliers λ of one group: J M⁻¹ Jᵀ λ = −J v, in f64 whatever the engine's precision.
+/// The multipliers λ of one group into `out`: J M⁻¹ Jᵀ λ = −J v, in f64 whatever the engine's
+/// precision. A group of one row (every knife edge on a body of its own) needs no matrix.
 fn group_multipliers(
     bodies: &RigidBodySet,
     rows: &[Row],
     group: &[usize],
-) -> Result<Vec<f64>, ProjectionError> {
-    let n = group.len();
-    let mut gram = nalgebra::DMatrix::<f64>::zeros(n, n);
-    let mut rhs = nalgebra::DVector::<f64>::zeros(n);
-    for (a, &i) in group.iter().enumerate() {
-        rhs[a] = -parts(&rows[i])
+    out: &mut Vec<f64>,
+) -> Result<(), ProjectionError> {
+    let rhs = |i: usize| {
+        -parts(&rows[i])
             .map(|(h, l, w)| {
                 dot(l, bodies[h].linvel()) + super::wide(w) * super::wide(bodies[h].angvel())
             })
-            .sum::<f64>();
-        for (b, &j) in group.iter().enumerate() {
-            let mut g = 0.0;
-            for (hi, li, ai) in parts(&rows[i]) {
-                for (hj, lj, aj) in parts(&rows[j]) {
-                    if hi == hj {
-                        let (im, ii) = inverse_mass(bodies, hi)?;
-                        g += im * dot(li, lj) + ii * super::wide(ai) * super::wide(aj);
-                    }
+            .sum::<f64>()
+    };
+    let gram = |i: usize, j: usize| -> Result<f64, ProjectionError> {
+        let mut g = 0.0;
+        for (hi, li, ai) in parts(&rows[i]) {
+            for (hj, lj, aj) in parts(&rows[j]) {
+                if hi == hj {
+                    let (im, ii) = inverse_mass(bodies, hi)?;
+                    g += im * dot(li, lj) + ii * super::wide(ai) * super::wide(aj);
                 }
             }
-            gram[(a, b)] = g;
         }
-    }
-    if !gram.iter().chain(rhs.iter()).all(|v| v.is_finite()) {
-        return Err(ProjectionError::NonFinite);
-    }
-    if n == 1 {
+        Ok(g)
+    };
+    out.clear();
+    if let [i] = *group {
+        let (g, b) = (gram(i, i)?, rhs(i));
+        if !(g.is_finite() && b.is_finite()) {
+            return Err(ProjectionError::NonFinite);
+        }
         // One row alone loses rank only if it vanishes.
-        let g = gram[(0, 0)];
-        if g.is_nan() || g <= 0.0 {
+        if g <= 0.0 {
             return Err(ProjectionError::LostRank {
                 relative_pivot: 0.0,
             });
         }
-        return Ok(vec![rhs[0] / g]);
+        out.push(b / g);
+        return Ok(());
     }
-    Ok(solve_spd(gram, rhs)?.iter().copied().collect())
+    let n = group.len();
+    let mut g = nalgebra::DMatrix::<f64>::zeros(n, n);
+    let mut b = nalgebra::DVector::<f64>::zeros(n);
+    for (a, &i) in group.iter().enumerate() {
+        b[a] = rhs(i);
+        for (c, &j) in group.iter().enumerate() {
+            g[(a, c)] = gram(i, j)?;
+        }
+    }
+    if !g.iter().chain(b.iter()).all(|v| v.is_finite()) {
+        return Err(ProjectionError::NonFinite);
+    }
+    out.extend(solve_spd(g, b)?.iter());
+    Ok(())
 }
 
 /// Applies Δv = M⁻¹ Jᵀ λ for one row and returns its impulse.
