@@ -286,7 +286,7 @@ impl RapierForks {
 
     /// Projects the velocities onto the joints and adds the first fork's impulses to the step's.
     fn project(&mut self) -> Result<(), ProjectionError> {
-        self.joints.project(&mut self.world.bodies, real(self.dt))?;
+        self.joints.project(&mut self.world.bodies)?;
         let first = self.forks[0];
         for imp in self.joints.impulses() {
             for (body, linear) in [(imp.body1, imp.linear1), (imp.body2, imp.linear2)] {

@@ -29,7 +29,7 @@
 //! for _ in 0..120 {
 //!     pipeline.step(Vector::ZERO, &params, &mut islands, &mut broad, &mut narrow, &mut bodies,
 //!         &mut colliders, &mut ij, &mut mj, &mut soft, &mut ccd, &(), &());
-//!     joints.project(&mut bodies, params.dt).unwrap();
+//!     joints.project(&mut bodies).unwrap();
 //! }
 //! // The blade point never slips sideways: its velocity across the blade is zero after each
 //! // projection, and the lever arm makes the body turn as it goes.
@@ -246,9 +246,9 @@ impl NonholonomicJointSet {
     /// Projects the velocities onto the constraints in the metric of the masses: solves
     /// J M⁻¹ Jᵀ λ = −J v and applies Δv = M⁻¹ Jᵀ λ. This is the least kinetic-energy change
     /// that satisfies every joint (Gauss's principle). The impulses are kept for
-    /// [`NonholonomicJointSet::impulses`]; the reaction forces are impulse / `dt`.
-    pub fn project(&mut self, bodies: &mut RigidBodySet, dt: Real) -> Result<(), ProjectionError> {
-        let _ = dt;
+    /// [`NonholonomicJointSet::impulses`]; the reaction forces over a step are the impulses
+    /// divided by the step.
+    pub fn project(&mut self, bodies: &mut RigidBodySet) -> Result<(), ProjectionError> {
         self.rows.clear();
         for j in &self.joints {
             self.rows.push(Self::row(bodies, j));
