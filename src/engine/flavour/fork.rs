@@ -538,9 +538,9 @@ impl Method for RapierFork {
             }
             if let Err(e) = self.forks.step() {
                 let detail = match e {
-                    ProjectionError::LostRank { relative_pivot } => {
+                    ProjectionError::LostRank { min_eigenvalue } => {
                         let detail = format!(
-                            "J M⁻¹ Jᵀ has relative eigenvalue {relative_pivot:.2e} in the step after t = {now}"
+                            "J M⁻¹ Jᵀ (unit diagonal) has smallest eigenvalue {min_eigenvalue:.2e} in the step after t = {now}"
                         );
                         return Err(Stop {
                             t: now,

@@ -103,7 +103,7 @@ pub enum ProjectionError {
     /// The constraint rows are (nearly) dependent: the reactions are undetermined.
     LostRank {
         /// The smallest eigenvalue of J M⁻¹ Jᵀ with its rows scaled to unit diagonal.
-        relative_pivot: f64,
+        min_eigenvalue: f64,
     },
     /// A body of a joint has no mass yet (rapier applies additional mass in its first step).
     NoMass,
@@ -345,7 +345,7 @@ fn group_multipliers(
         // One row alone loses rank only if it vanishes.
         if g <= 0.0 {
             return Err(ProjectionError::LostRank {
-                relative_pivot: 0.0,
+                min_eigenvalue: 0.0,
             });
         }
         out.push(b / g);
@@ -419,7 +419,7 @@ fn solve_spd(
     let scale: Vec<f64> = (0..n).map(|i| g[(i, i)].sqrt()).collect();
     if scale.iter().any(|d| d.is_nan() || *d <= 0.0) {
         return Err(ProjectionError::LostRank {
-            relative_pivot: 0.0,
+            min_eigenvalue: 0.0,
         });
     }
     let unit = nalgebra::DMatrix::from_fn(n, n, |i, j| g[(i, j)] / (scale[i] * scale[j]));
@@ -430,11 +430,11 @@ fn solve_spd(
         .fold(f64::INFINITY, f64::min);
     if min.is_nan() || min <= RANK_TOLERANCE {
         return Err(ProjectionError::LostRank {
-            relative_pivot: min,
+            min_eigenvalue: min,
         });
     }
     let chol = g.cholesky().ok_or(ProjectionError::LostRank {
-        relative_pivot: min,
+        min_eigenvalue: min,
     })?;
     Ok(chol.solve(&b))
 }
