@@ -92,3 +92,14 @@ pub struct EngineMethod {
     /// Which rapier crate.
     pub precision: Precision,
 }
+
+/// The fork in rapier with `e`'s scheme and precision, as a method of the run loop.
+pub fn build(
+    e: EngineMethod,
+    scenario: &crate::scenario::Scenario,
+) -> Box<dyn crate::method::Method> {
+    match e.precision {
+        Precision::F64 => Box::new(f64::fork::RapierFork::new(scenario, e.scheme)),
+        Precision::F32 => Box::new(f32::fork::RapierFork::new(scenario, e.scheme)),
+    }
+}

@@ -3,10 +3,12 @@
 //! A method is built from a [`Scenario`](crate::scenario::Scenario), then asked to advance to
 //! each sample time in turn. It answers with a [`Sample`] or, once, with a [`Stop`].
 
+mod colour;
 mod name;
 mod sample;
 mod stop;
 
+pub use colour::method_rgb;
 pub use name::{MethodInfo, MethodName, all_methods};
 pub use sample::Sample;
 pub use stop::{Stop, StopReason};

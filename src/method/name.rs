@@ -20,6 +20,32 @@ pub struct MethodInfo {
     pub build: fn(&Scenario) -> Box<dyn Method>,
 }
 
+/// An engine method's entry: its `build` comes from the same scheme and precision as its
+/// `engine` field, so the two cannot disagree.
+macro_rules! engine_method {
+    ($name:literal, $summary:literal, $scheme:ident, $precision:ident) => {
+        MethodInfo {
+            name: $name,
+            summary: $summary,
+            fixed_step: true,
+            inertial_only: false,
+            engine: Some(EngineMethod {
+                scheme: Scheme::$scheme,
+                precision: Precision::$precision,
+            }),
+            build: |s| {
+                engine::build(
+                    EngineMethod {
+                        scheme: Scheme::$scheme,
+                        precision: Precision::$precision,
+                    },
+                    s,
+                )
+            },
+        }
+    };
+}
+
 static METHODS: &[MethodInfo] = &[
     MethodInfo {
         name: "closed-form",
@@ -53,94 +79,54 @@ static METHODS: &[MethodInfo] = &[
         engine: None,
         build: |s| Box::new(reference::Vakonomic::new(s)),
     },
-    MethodInfo {
-        name: "rapier-motor-f64",
-        summary: "rapier2d-f64 bodies, hard velocity motors in rapier's solver, re-aligned each step",
-        fixed_step: true,
-        inertial_only: false,
-        engine: Some(EngineMethod {
-            scheme: Scheme::Motor,
-            precision: Precision::F64,
-        }),
-        build: |s| Box::new(engine::f64::fork::RapierFork::new(s, Scheme::Motor)),
-    },
-    MethodInfo {
-        name: "rapier-motor-f32",
-        summary: "rapier2d (f32) bodies, hard velocity motors in rapier's solver, re-aligned each step",
-        fixed_step: true,
-        inertial_only: false,
-        engine: Some(EngineMethod {
-            scheme: Scheme::Motor,
-            precision: Precision::F32,
-        }),
-        build: |s| Box::new(engine::f32::fork::RapierFork::new(s, Scheme::Motor)),
-    },
-    MethodInfo {
-        name: "rapier-chetayev-f64",
-        summary: "rapier2d-f64 bodies, the paper's (1.1) with the first of (1.2), Chetayev's rule, projected",
-        fixed_step: true,
-        inertial_only: false,
-        engine: Some(EngineMethod {
-            scheme: Scheme::Chetayev,
-            precision: Precision::F64,
-        }),
-        build: |s| Box::new(engine::f64::fork::RapierFork::new(s, Scheme::Chetayev)),
-    },
-    MethodInfo {
-        name: "rapier-chetayev-f32",
-        summary: "rapier2d (f32) bodies, the paper's (1.1) with the first of (1.2), Chetayev's rule, projected",
-        fixed_step: true,
-        inertial_only: false,
-        engine: Some(EngineMethod {
-            scheme: Scheme::Chetayev,
-            precision: Precision::F32,
-        }),
-        build: |s| Box::new(engine::f32::fork::RapierFork::new(s, Scheme::Chetayev)),
-    },
-    MethodInfo {
-        name: "rapier-projection-f64",
-        summary: "rapier2d-f64 bodies, exact velocity projection after each step",
-        fixed_step: true,
-        inertial_only: false,
-        engine: Some(EngineMethod {
-            scheme: Scheme::Projection,
-            precision: Precision::F64,
-        }),
-        build: |s| Box::new(engine::f64::fork::RapierFork::new(s, Scheme::Projection)),
-    },
-    MethodInfo {
-        name: "rapier-projection-f32",
-        summary: "rapier2d (f32) bodies, exact velocity projection after each step",
-        fixed_step: true,
-        inertial_only: false,
-        engine: Some(EngineMethod {
-            scheme: Scheme::Projection,
-            precision: Precision::F32,
-        }),
-        build: |s| Box::new(engine::f32::fork::RapierFork::new(s, Scheme::Projection)),
-    },
-    MethodInfo {
-        name: "rapier-geometric-f64",
-        summary: "rapier2d-f64 bodies, velocities turned onto mid-step blades, half kicks (2nd order)",
-        fixed_step: true,
-        inertial_only: false,
-        engine: Some(EngineMethod {
-            scheme: Scheme::Geometric,
-            precision: Precision::F64,
-        }),
-        build: |s| Box::new(engine::f64::fork::RapierFork::new(s, Scheme::Geometric)),
-    },
-    MethodInfo {
-        name: "rapier-geometric-f32",
-        summary: "rapier2d (f32) bodies, velocities turned onto mid-step blades, half kicks (2nd order)",
-        fixed_step: true,
-        inertial_only: false,
-        engine: Some(EngineMethod {
-            scheme: Scheme::Geometric,
-            precision: Precision::F32,
-        }),
-        build: |s| Box::new(engine::f32::fork::RapierFork::new(s, Scheme::Geometric)),
-    },
+    engine_method!(
+        "rapier-motor-f64",
+        "rapier2d-f64 bodies, hard velocity motors in rapier's solver, re-aligned each step",
+        Motor,
+        F64
+    ),
+    engine_method!(
+        "rapier-motor-f32",
+        "rapier2d (f32) bodies, hard velocity motors in rapier's solver, re-aligned each step",
+        Motor,
+        F32
+    ),
+    engine_method!(
+        "rapier-chetayev-f64",
+        "rapier2d-f64 bodies, the paper's (1.1) with the first of (1.2), Chetayev's rule, projected",
+        Chetayev,
+        F64
+    ),
+    engine_method!(
+        "rapier-chetayev-f32",
+        "rapier2d (f32) bodies, the paper's (1.1) with the first of (1.2), Chetayev's rule, projected",
+        Chetayev,
+        F32
+    ),
+    engine_method!(
+        "rapier-projection-f64",
+        "rapier2d-f64 bodies, exact velocity projection after each step",
+        Projection,
+        F64
+    ),
+    engine_method!(
+        "rapier-projection-f32",
+        "rapier2d (f32) bodies, exact velocity projection after each step",
+        Projection,
+        F32
+    ),
+    engine_method!(
+        "rapier-geometric-f64",
+        "rapier2d-f64 bodies, velocities turned onto mid-step blades, half kicks (2nd order)",
+        Geometric,
+        F64
+    ),
+    engine_method!(
+        "rapier-geometric-f32",
+        "rapier2d (f32) bodies, velocities turned onto mid-step blades, half kicks (2nd order)",
+        Geometric,
+        F32
+    ),
 ];
 
 /// Every method, in the order tables list them.

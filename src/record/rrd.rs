@@ -48,7 +48,7 @@ use rerun::{
 
 use super::OutputFile;
 use crate::fork::ForkState;
-use crate::method::{Stop, all_methods};
+use crate::method::{Stop, method_rgb};
 use crate::run::{MethodRun, Metrics, SampleMetrics, ScenarioRun};
 use crate::scenario::Scenario;
 
@@ -118,20 +118,6 @@ const METRICS: [Metric; 8] = [
 
 /// The two masses, as trajectory entity names.
 const MASSES: [&str; 2] = ["m1", "m2"];
-
-/// Colours by position in [`all_methods`], cycling (Okabe–Ito, colour-blind safe).
-const PALETTE: [(u8, u8, u8); 7] = [
-    (230, 159, 0),
-    (86, 180, 233),
-    (0, 158, 115),
-    (204, 121, 167),
-    (0, 114, 178),
-    (213, 94, 0),
-    (240, 228, 66),
-];
-
-/// The colour of a method that is not in [`all_methods`].
-const GREY: (u8, u8, u8) = (150, 150, 150);
 
 /// Sizes in UI points, so that they do not depend on the scene's extent.
 const MASS_RADIUS: f32 = 5.0;
@@ -212,8 +198,7 @@ fn recording_ids(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Vec<String> {
 
 /// The colour of a method, the same in every view and every file.
 fn method_color(method: &str) -> Color {
-    let position = all_methods().iter().position(|m| m.name == method);
-    let (r, g, b) = position.map_or(GREY, |i| PALETTE[i % PALETTE.len()]);
+    let (r, g, b) = method_rgb(method);
     Color::from_rgb(r, g, b)
 }
 

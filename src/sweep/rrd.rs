@@ -16,7 +16,7 @@ use rerun::{
 };
 
 use super::{Measured, Outcome, Precision, SweepReport};
-use crate::chart::method_rgb;
+use crate::method::method_rgb;
 use crate::record::OutputFile;
 use crate::record::rrd::{Recording, append, blueprint_store, close_rrd, open_rrd, rerun_error};
 
