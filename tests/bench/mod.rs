@@ -46,14 +46,8 @@ fn positive(x: f64) -> bool {
 }
 
 #[test]
-fn every_engine_method_has_a_flavour_and_a_scheme_and_no_reference_solver_has() {
-    for m in all_methods() {
-        let parsed = engine_method(m.name);
-        assert_eq!(parsed.is_some(), m.engine.is_some(), "{}", m.name);
-        if let Some((f, _)) = parsed {
-            assert!(m.name.ends_with(f.suffix()), "{}", m.name);
-        }
-    }
+fn engine_method_finds_the_registry_entries_and_nothing_else() {
+    // The registry's own consistency (names against schemes) is tests/method's.
     assert_eq!(
         engine_method("rapier-geometric-f32"),
         Some((Precision::F32, Scheme::Geometric))
