@@ -5,6 +5,8 @@
 //! `flavour/` are compiled once against `rapier2d` (module [`f32`]) and once against
 //! `rapier2d-f64` (module [`f64`]). Clippy's `duplicate_mod` is allowed for exactly that.
 
+pub mod dense;
+
 /// The plugin and the fork against `rapier2d` (single precision).
 #[allow(clippy::duplicate_mod)]
 #[path = "flavour"]

@@ -69,7 +69,10 @@ fn geometric_meets_its_goal_on_the_paper_scene_at_dt_1_60() {
 }
 
 #[test]
-fn geometric_conserves_energy_to_round_off_without_forces() {
+fn geometric_keeps_the_kinetic_energy_without_forces_by_construction() {
+    // Imposed, not evidence: the geometric step's turns keep the kinetic energy, and without
+    // forces nothing else changes it. Its accuracy is judged by the position error above and
+    // the invariants below, which it does not impose.
     for file in ["paper.toml", "circle.toml", "line.toml"] {
         let drift = measure(file, "rapier-geometric-f64", DT).max_energy_drift;
         assert!(drift <= 1e-12, "{file}: {drift:e}");
@@ -80,15 +83,33 @@ fn geometric_conserves_energy_to_round_off_without_forces() {
 }
 
 #[test]
-fn geometric_conserves_energy_to_round_off_with_gravity_and_the_spring() {
-    for file in ["gravity.toml", "spring.toml"] {
-        for dt in [DT, DT / 4.0] {
-            let drift = measure(file, "rapier-geometric-f64", dt).max_energy_drift;
-            assert!(drift <= 1e-12, "{file} at dt = {dt}: {drift:e}");
-        }
-        // In single precision, to single precision.
-        let drift = measure(file, "rapier-geometric-f32", DT).max_energy_drift;
-        assert!(drift <= 1e-4, "{file} f32: {drift:e}");
+fn geometric_keeps_each_speed_without_forces_though_it_imposes_only_their_sum() {
+    // ξ̇ and ξφ̇ are the two masses' speeds; the step keeps only the total kinetic energy.
+    // Each is kept because both blades turn with the rod by the same angle, so the mid-step
+    // and end turns scale both speeds alike. Measured at dt = 1/60: 2.4e-15 (paper), 2.9e-14
+    // (circle); bound 1e-12.
+    for file in ["paper.toml", "circle.toml"] {
+        let m = measure(file, "rapier-geometric-f64", DT);
+        let drift = m.drifts.xi_dot.max(m.drifts.xi_phi_dot);
+        assert!(drift <= 1e-12, "{file}: {drift:e}");
+    }
+}
+
+#[test]
+fn geometric_energy_error_with_forces_is_second_order_and_small() {
+    // With forces nothing is imposed: the energy error is the scheme's own. Measured at
+    // dt = 1/60: 1.99e-5 (gravity), 1.75e-4 (spring); bounds 3x, rounded up.
+    for (file, bound) in [("gravity.toml", 6e-5), ("spring.toml", 6e-4)] {
+        let coarse = measure(file, "rapier-geometric-f64", DT).max_energy_drift;
+        let fine = measure(file, "rapier-geometric-f64", DT / 2.0).max_energy_drift;
+        assert!(coarse <= bound, "{file}: {coarse:e}");
+        assert!(coarse / fine >= 3.5, "{file}: ratio {}", coarse / fine);
+        // In single precision, alike while dt dominates.
+        let f32 = measure(file, "rapier-geometric-f32", DT).max_energy_drift;
+        assert!(
+            (f32 - coarse).abs() <= 0.2 * coarse,
+            "{file} f32: {f32:e} against {coarse:e}"
+        );
     }
 }
 

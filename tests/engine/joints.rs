@@ -148,7 +148,7 @@ fn a_body_rapier_quarantines_is_reported_as_diverged() {
             matches!(stop.reason, StopReason::Diverged { .. }),
             "{name}: {stop}"
         );
-        assert!(stop.to_string().contains("Quarantined"), "{name}: {stop}");
+        assert!(stop.to_string().contains("quarantined"), "{name}: {stop}");
         assert!(run.samples.iter().all(|smp| smp.state.is_finite()));
     }
 }

@@ -1,0 +1,143 @@
+//! Small dense solves on caller-owned buffers, in f64 whatever the engine's precision.
+//!
+//! nalgebra's decompositions take their matrix by value, so a solve per step would allocate a
+//! matrix per step; these work in place on row-major slices that the joint set keeps between
+//! steps. The groups they serve have a handful of rows, where these loops are the whole cost.
+
+/// A row that is (nearly) a combination of earlier rows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dependent {
+    /// Index of the dependent row within the system.
+    pub row: usize,
+    /// Its pivot in the unit-diagonal factorisation: the squared sine of the angle between the
+    /// row and the span of the rows before it (in the metric of the inverse masses).
+    pub pivot: f64,
+}
+
+/// Factors a symmetric positive definite `g` (n × n, row-major) in place for
+/// [`solve_factored`], refusing (nearly) dependent rows. `g` is scaled to unit diagonal first,
+/// so the test does not depend on the rows' units (a unit normal or a velocity); a pivot at
+/// most `tolerance` names the row. The scales go to `scales` (length ≥ n).
+pub fn factor_spd(
+    g: &mut [f64],
+    scales: &mut [f64],
+    n: usize,
+    tolerance: f64,
+) -> Result<(), Dependent> {
+    for i in 0..n {
+        let d = g[i * n + i];
+        if !(d > 0.0 && d.is_finite()) {
+            return Err(Dependent { row: i, pivot: 0.0 });
+        }
+        scales[i] = d.sqrt();
+    }
+    for i in 0..n {
+        for j in 0..n {
+            g[i * n + j] /= scales[i] * scales[j];
+        }
+    }
+    cholesky_in_place(g, n, tolerance)
+}
+
+/// Solves `g x = b` in place (`b` becomes x) with the factor and scales of [`factor_spd`].
+pub fn solve_factored(factor: &[f64], scales: &[f64], b: &mut [f64], n: usize) {
+    for i in 0..n {
+        b[i] /= scales[i];
+    }
+    forward_back(factor, b, n);
+    for i in 0..n {
+        b[i] /= scales[i];
+    }
+}
+
+/// The rows that a dependent row is a combination of: the coefficients of row `dep.row` in
+/// the rows before it, from the partial factor [`factor_spd`] left, into `out[..dep.row]`.
+pub fn dependency(factor: &[f64], dep: Dependent, n: usize, out: &mut [f64]) {
+    let j = dep.row;
+    // The factor's row j holds L⁻¹ g_{0..j, j} (unit-diagonal units); back-substitute Lᵀ.
+    for i in (0..j).rev() {
+        let mut s = factor[j * n + i];
+        for k in (i + 1)..j {
+            s -= factor[k * n + i] * out[k];
+        }
+        out[i] = s / factor[i * n + i];
+    }
+}
+
+/// Lower Cholesky factor of an SPD matrix in place (row-major, lower triangle); a pivot at
+/// most `tolerance` is a dependent row.
+fn cholesky_in_place(g: &mut [f64], n: usize, tolerance: f64) -> Result<(), Dependent> {
+    for j in 0..n {
+        let mut d = g[j * n + j];
+        for k in 0..j {
+            d -= g[j * n + k] * g[j * n + k];
+        }
+        if d.is_nan() || d <= tolerance {
+            return Err(Dependent { row: j, pivot: d });
+        }
+        let l = d.sqrt();
+        g[j * n + j] = l;
+        for i in (j + 1)..n {
+            let mut s = g[i * n + j];
+            for k in 0..j {
+                s -= g[i * n + k] * g[j * n + k];
+            }
+            g[i * n + j] = s / l;
+        }
+    }
+    Ok(())
+}
+
+/// Solves L Lᵀ x = b in place with the lower factor L.
+fn forward_back(l: &[f64], b: &mut [f64], n: usize) {
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[i * n + k] * b[k];
+        }
+        b[i] = s / l[i * n + i];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in (i + 1)..n {
+            s -= l[k * n + i] * b[k];
+        }
+        b[i] = s / l[i * n + i];
+    }
+}
+
+/// Solves `a x = b` in place (`b` becomes x) for a general square `a` (n × n, row-major) by
+/// Gaussian elimination with partial pivoting; `a` is overwritten. None if `a` is singular to
+/// working precision.
+pub fn solve_general(a: &mut [f64], b: &mut [f64], n: usize) -> Option<()> {
+    let size = (0..n * n).map(|i| a[i].abs()).fold(0.0, f64::max);
+    for col in 0..n {
+        let pivot =
+            (col..n).max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))?;
+        let p = a[pivot * n + col].abs();
+        if p.is_nan() || p <= 1e-14 * size {
+            return None;
+        }
+        if pivot != col {
+            for k in 0..n {
+                a.swap(pivot * n + k, col * n + k);
+            }
+            b.swap(pivot, col);
+        }
+        for i in (col + 1)..n {
+            let f = a[i * n + col] / a[col * n + col];
+            for k in col..n {
+                a[i * n + k] -= f * a[col * n + k];
+            }
+            b[i] -= f * b[col];
+        }
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in (i + 1)..n {
+            s -= a[i * n + k] * b[k];
+        }
+        b[i] = s / a[i * n + i];
+    }
+    Some(())
+}

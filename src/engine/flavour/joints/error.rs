@@ -1,0 +1,105 @@
+//! Why a solve could not be made.
+
+use super::super::rapier::prelude::RigidBodyHandle;
+use super::NonholonomicJointHandle;
+
+/// Why [`NonholonomicJointSet::project`](super::NonholonomicJointSet::project) or
+/// [`NonholonomicJointSet::step`](super::NonholonomicJointSet::step) failed. The bodies keep
+/// the velocities they had before the failing group's solve.
+#[derive(Clone, Debug, PartialEq)]
+pub enum NonholonomicError {
+    /// The rows of these joints are (nearly) dependent, so their reactions are undetermined.
+    LostRank {
+        /// The joints whose rows are dependent: the one found dependent and those it is a
+        /// combination of.
+        joints: Vec<NonholonomicJointHandle>,
+        /// The dependent row's pivot in the unit-diagonal J M⁻¹ Jᵀ: the squared sine of its
+        /// angle to the span of the others (at most [`RANK_TOLERANCE`](super::RANK_TOLERANCE)).
+        pivot: f64,
+    },
+    /// A joint names a body that is not in the rigid-body set (it was removed without
+    /// [`NonholonomicJointSet::remove_joints_attached_to_rigid_body`](super::NonholonomicJointSet::remove_joints_attached_to_rigid_body)).
+    MissingBody {
+        /// The joint.
+        joint: NonholonomicJointHandle,
+        /// The body it names.
+        body: RigidBodyHandle,
+    },
+    /// A dynamic body has no mass yet: rapier applies `additional_mass` in its first step, or
+    /// after `recompute_mass_properties_from_colliders`.
+    NoMass {
+        /// The body.
+        body: RigidBodyHandle,
+    },
+    /// A velocity, a position or a row became non-finite.
+    NonFinite {
+        /// The body where it showed.
+        body: RigidBodyHandle,
+    },
+    /// Rapier quarantined a body during the step: its state went non-finite, and rapier rolled
+    /// it back, zeroed its velocity and disabled it.
+    Quarantined {
+        /// The body.
+        body: RigidBodyHandle,
+    },
+    /// The geometric step's mid-step equations did not converge.
+    NotConverged {
+        /// The joints of the group.
+        joints: Vec<NonholonomicJointHandle>,
+        /// The largest residual left, in the rows' units (m/s for a knife edge).
+        residual: f64,
+    },
+    /// The joint has no geometric step: an [`Orthogonality`](super::Orthogonality) row depends
+    /// on velocities, not on positions. Use the projection integrator for it.
+    Unsupported {
+        /// The joint.
+        joint: NonholonomicJointHandle,
+    },
+}
+
+impl std::fmt::Display for NonholonomicError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let ids = |js: &[NonholonomicJointHandle]| {
+            js.iter()
+                .map(|j| j.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        match self {
+            Self::LostRank { joints, pivot } => write!(
+                f,
+                "the rows of joints {} are dependent (pivot {pivot:.2e} in the unit-diagonal J M⁻¹ Jᵀ)",
+                ids(joints)
+            ),
+            Self::MissingBody { joint, body } => write!(
+                f,
+                "joint {joint} names body {:?}, which is not in the rigid-body set",
+                body.into_raw_parts()
+            ),
+            Self::NoMass { body } => write!(
+                f,
+                "dynamic body {:?} has no mass yet (rapier applies additional mass in its first step)",
+                body.into_raw_parts()
+            ),
+            Self::NonFinite { body } => {
+                write!(f, "body {:?} went non-finite", body.into_raw_parts())
+            }
+            Self::Quarantined { body } => write!(
+                f,
+                "rapier quarantined body {:?} (its state went non-finite in the step)",
+                body.into_raw_parts()
+            ),
+            Self::NotConverged { joints, residual } => write!(
+                f,
+                "the mid-step equations of joints {} did not converge (residual {residual:.2e})",
+                ids(joints)
+            ),
+            Self::Unsupported { joint } => write!(
+                f,
+                "joint {joint} (v1 · v2 = 0) has no geometric step; use the projection integrator"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for NonholonomicError {}

@@ -1,0 +1,131 @@
+//! Joints grouped by the dynamic bodies they share: each group is solved on its own. Kept
+//! until a joint is added, removed or changed, or a body changes type.
+
+use std::ops::Range;
+
+use super::super::rapier::data::{Arena, Index};
+use super::super::rapier::prelude::{RigidBodyHandle, RigidBodySet};
+use super::NonholonomicJointHandle;
+use super::error::NonholonomicError;
+use super::joint::NonholonomicJoint;
+use super::snapshot::JointSlots;
+
+/// One group: its joints and its bodies, as ranges into [`Groups`]' lists.
+#[derive(Clone, Debug)]
+pub(super) struct Group {
+    pub joints: Range<usize>,
+    pub bodies: Range<usize>,
+}
+
+/// The groups of a joint set.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Groups {
+    pub valid: bool,
+    pub list: Vec<Group>,
+    /// Each grouped joint's handle, and its slots, group by group.
+    pub handles: Vec<NonholonomicJointHandle>,
+    pub joints: Vec<JointSlots>,
+    /// Each group's bodies (its slots), group by group, and whether each was dynamic.
+    pub bodies: Vec<RigidBodyHandle>,
+    pub dynamic: Vec<bool>,
+}
+
+fn root(parent: &mut [usize], mut i: usize) -> usize {
+    while parent[i] != i {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    i
+}
+
+impl Groups {
+    /// True while every grouped body is still there with the type it had.
+    pub fn still_valid(&self, bodies: &RigidBodySet) -> bool {
+        self.valid
+            && self.bodies.iter().zip(&self.dynamic).all(|(h, d)| {
+                bodies
+                    .get(*h)
+                    .is_some_and(|b| b.is_dynamic() == *d && b.is_enabled())
+            })
+    }
+
+    /// Groups the enabled joints whose bodies are all enabled; a missing body is an error.
+    pub fn rebuild(
+        &mut self,
+        joints: &Arena<NonholonomicJoint>,
+        bodies: &RigidBodySet,
+    ) -> Result<(), NonholonomicError> {
+        let mut active: Vec<(Index, &NonholonomicJoint)> = Vec::new();
+        for (i, j) in joints.iter().filter(|(_, j)| j.enabled) {
+            let mut enabled = true;
+            for body in j.kind.bodies().into_iter().flatten() {
+                let Some(b) = bodies.get(body) else {
+                    return Err(NonholonomicError::MissingBody {
+                        joint: NonholonomicJointHandle(i),
+                        body,
+                    });
+                };
+                enabled &= b.is_enabled();
+            }
+            if enabled {
+                active.push((i, j));
+            }
+        }
+        // Union–find over the joints, through the dynamic bodies they share.
+        let mut parent: Vec<usize> = (0..active.len()).collect();
+        let mut owner = std::collections::HashMap::new();
+        for (k, (_, j)) in active.iter().enumerate() {
+            for body in j.kind.bodies().into_iter().flatten() {
+                if !bodies[body].is_dynamic() {
+                    continue;
+                }
+                if let Some(&first) = owner.get(&body) {
+                    let (a, b) = (root(&mut parent, k), root(&mut parent, first));
+                    parent[a] = b;
+                } else {
+                    owner.insert(body, k);
+                }
+            }
+        }
+        let mut by_root: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
+        for k in 0..active.len() {
+            by_root.entry(root(&mut parent, k)).or_default().push(k);
+        }
+        self.list.clear();
+        self.joints.clear();
+        self.handles.clear();
+        self.bodies.clear();
+        self.dynamic.clear();
+        for members in by_root.into_values() {
+            let (j0, b0) = (self.joints.len(), self.bodies.len());
+            for k in members {
+                let (i, j) = active[k];
+                let mut slots = [None, None];
+                for (slot, body) in slots.iter_mut().zip(j.kind.bodies()) {
+                    *slot = body.map(|h| self.slot_of(h, b0, bodies));
+                }
+                self.handles.push(NonholonomicJointHandle(i));
+                self.joints.push(JointSlots {
+                    kind: j.kind,
+                    slots,
+                });
+            }
+            self.list.push(Group {
+                joints: j0..self.joints.len(),
+                bodies: b0..self.bodies.len(),
+            });
+        }
+        self.valid = true;
+        Ok(())
+    }
+
+    /// The slot of `body` in the group whose bodies start at `first`, adding it if new.
+    fn slot_of(&mut self, body: RigidBodyHandle, first: usize, bodies: &RigidBodySet) -> usize {
+        if let Some(k) = self.bodies[first..].iter().position(|h| *h == body) {
+            return k;
+        }
+        self.bodies.push(body);
+        self.dynamic.push(bodies[body].is_dynamic());
+        self.bodies.len() - 1 - first
+    }
+}

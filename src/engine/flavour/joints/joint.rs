@@ -1,0 +1,181 @@
+//! The joints themselves: what each constrains, built the way rapier builds its joints.
+
+use super::super::Real;
+use super::super::rapier::math::Vector;
+use super::super::rapier::prelude::RigidBodyHandle;
+
+/// The direction of a knife edge's blade.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Blade {
+    /// A direction fixed in the body's frame (normalised when the joint is built).
+    Fixed(Vector),
+    /// Along the line from this body's centre of mass to the other body's centre of mass.
+    AlongLineTo(RigidBodyHandle),
+    /// Across (perpendicular to) the line from this body's centre of mass to the other's.
+    AcrossLineTo(RigidBodyHandle),
+}
+
+impl Blade {
+    /// The other body whose position sets the blade, if any.
+    pub fn other_body(&self) -> Option<RigidBodyHandle> {
+        match *self {
+            Blade::Fixed(_) => None,
+            Blade::AlongLineTo(h) | Blade::AcrossLineTo(h) => Some(h),
+        }
+    }
+}
+
+/// A knife edge: the body's point `local_point` may move only along the blade,
+/// n · (v + ω × (p − c)) = 0 with n the blade's normal and c the centre of mass.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KnifeEdge {
+    /// The body that carries the blade.
+    pub body: RigidBodyHandle,
+    /// Where the blade touches, in the body's frame (from the body's origin, as rapier's
+    /// joint anchors are).
+    pub local_point: Vector,
+    /// The blade's direction.
+    pub blade: Blade,
+}
+
+impl KnifeEdge {
+    /// A knife edge on `body` at its origin; move it with [`KnifeEdge::local_point`].
+    /// A fixed blade direction is normalised here (a zero one makes the joint's row vanish,
+    /// which the solve reports as lost rank).
+    #[must_use]
+    pub fn new(body: RigidBodyHandle, blade: Blade) -> Self {
+        let blade = match blade {
+            Blade::Fixed(d) => Blade::Fixed(d.normalize_or_zero()),
+            other => other,
+        };
+        Self {
+            body,
+            local_point: Vector::ZERO,
+            blade,
+        }
+    }
+
+    /// Where the blade touches, in the body's frame.
+    #[must_use]
+    pub fn local_point(mut self, point: Vector) -> Self {
+        self.local_point = point;
+        self
+    }
+}
+
+/// The paper's nonlinear constraint v1 · v2 = 0 between two bodies' centre velocities,
+/// linearised by Chetayev's rule: its row is [v2ᵀ, v1ᵀ] at the velocities of the moment.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Orthogonality {
+    /// The first body.
+    pub body1: RigidBodyHandle,
+    /// The second body.
+    pub body2: RigidBodyHandle,
+}
+
+impl Orthogonality {
+    /// v1 · v2 = 0 between the centres of mass of `body1` and `body2`.
+    #[must_use]
+    pub fn new(body1: RigidBodyHandle, body2: RigidBodyHandle) -> Self {
+        Self { body1, body2 }
+    }
+}
+
+/// What a joint constrains.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum JointKind {
+    /// A knife edge.
+    KnifeEdge(KnifeEdge),
+    /// v1 · v2 = 0 (Chetayev's rule).
+    Orthogonality(Orthogonality),
+}
+
+impl JointKind {
+    /// Every body the joint's row depends on: through its velocity or its geometry.
+    pub fn bodies(&self) -> [Option<RigidBodyHandle>; 2] {
+        match self {
+            JointKind::KnifeEdge(k) => [Some(k.body), k.blade.other_body()],
+            JointKind::Orthogonality(o) => [Some(o.body1), Some(o.body2)],
+        }
+    }
+}
+
+/// The impulse a joint applied to each of its bodies in the last solve.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JointImpulse {
+    /// Linear impulse on the first (or only) body.
+    pub linear1: Vector,
+    /// Angular impulse on the first body.
+    pub angular1: Real,
+    /// Linear impulse on the second body of a two-body row (zero for a knife edge).
+    pub linear2: Vector,
+}
+
+/// A nonholonomic joint as the set keeps it: its kind, whether it acts, the user's data, and
+/// the impulse of the last solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NonholonomicJoint {
+    /// What it constrains.
+    pub kind: JointKind,
+    /// A disabled joint is left out of every solve.
+    pub enabled: bool,
+    /// Free for the user, as rapier's `user_data`.
+    pub user_data: u128,
+    pub(super) impulse: JointImpulse,
+}
+
+impl NonholonomicJoint {
+    /// An enabled joint of `kind`, with no user data.
+    #[must_use]
+    pub fn new(kind: impl Into<JointKind>) -> Self {
+        Self {
+            kind: kind.into(),
+            enabled: true,
+            user_data: 0,
+            impulse: JointImpulse::default(),
+        }
+    }
+
+    /// Sets whether the joint acts.
+    #[must_use]
+    pub fn enabled(mut self, enabled: bool) -> Self {
+        self.enabled = enabled;
+        self
+    }
+
+    /// Sets the user data.
+    #[must_use]
+    pub fn user_data(mut self, data: u128) -> Self {
+        self.user_data = data;
+        self
+    }
+
+    /// The impulse of the last solve (zero before the first, and for a disabled joint).
+    pub fn impulse(&self) -> JointImpulse {
+        self.impulse
+    }
+}
+
+impl From<KnifeEdge> for JointKind {
+    fn from(k: KnifeEdge) -> Self {
+        Self::KnifeEdge(k)
+    }
+}
+
+impl From<Orthogonality> for JointKind {
+    fn from(o: Orthogonality) -> Self {
+        Self::Orthogonality(o)
+    }
+}
+
+impl From<KnifeEdge> for NonholonomicJoint {
+    fn from(k: KnifeEdge) -> Self {
+        Self::new(k)
+    }
+}
+
+impl From<Orthogonality> for NonholonomicJoint {
+    fn from(o: Orthogonality) -> Self {
+        Self::new(o)
+    }
+}

@@ -1,0 +1,215 @@
+//! The joint set a user keeps beside rapier's sets: storage with generational handles, and the
+//! two ways of applying the joints (a projection after a step the user makes, or a whole step).
+
+use nalgebra::Vector2;
+
+use super::super::Real;
+use super::super::rapier::data::{Arena, Index};
+use super::super::rapier::math::Vector;
+use super::super::rapier::prelude::{RigidBodyHandle, RigidBodySet};
+use super::group::GroupSolver;
+use super::groups::Groups;
+use super::joint::{JointImpulse, JointKind, NonholonomicJoint};
+use super::snapshot::{BodyState, JointSlots, Pose, Vel};
+
+/// Handle of a joint in a [`NonholonomicJointSet`]: an index with a generation, so that the
+/// handle of a removed joint never names a later one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct NonholonomicJointHandle(pub Index);
+
+impl NonholonomicJointHandle {
+    /// Its (index, generation) parts.
+    pub fn into_raw_parts(self) -> (u32, u32) {
+        self.0.into_raw_parts()
+    }
+
+    /// A handle from its (index, generation) parts.
+    pub fn from_raw_parts(index: u32, generation: u32) -> Self {
+        Self(Index::from_raw_parts(index, generation))
+    }
+
+    /// A handle that names no joint.
+    pub fn invalid() -> Self {
+        Self::from_raw_parts(u32::MAX, u32::MAX)
+    }
+}
+
+impl std::fmt::Display for NonholonomicJointHandle {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (i, g) = self.into_raw_parts();
+        write!(f, "#{i}")?;
+        if g > 0 {
+            write!(f, "(generation {g})")?;
+        }
+        Ok(())
+    }
+}
+
+/// How [`NonholonomicJointSet::step`] advances the bodies.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Integrator {
+    /// Rapier's step, then the velocities projected onto the joints: first order, and each
+    /// step's turn of the blades costs kinetic energy.
+    Projection,
+    /// The geometric step (second order; see the module's guide): forces in two half kicks,
+    /// the velocities turned onto the blades at mid-step and at the end, keeping their kinetic
+    /// energy; rapier moves the bodies.
+    #[default]
+    Geometric,
+}
+
+/// Smallest pivot of the unit-diagonal J M⁻¹ Jᵀ (the squared sine of a row's angle to the span
+/// of the rows before it) below which the rows count as dependent.
+pub const RANK_TOLERANCE: f64 = 1e-9;
+
+/// Per grouped body, what must survive rapier's step: where it started and the forces the
+/// step set aside.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Saved {
+    pub gravity_scale: Real,
+    pub force: Vector,
+    pub torque: Real,
+}
+
+/// The nonholonomic joints of a world.
+#[derive(Clone, Debug, Default)]
+pub struct NonholonomicJointSet {
+    pub(super) joints: Arena<NonholonomicJoint>,
+    integrator: Integrator,
+    pub(super) groups: Groups,
+    pub(super) solver: GroupSolver,
+    /// Per grouped body: the new velocity, written once every group has succeeded.
+    pub(super) out: Vec<Vel>,
+    /// Per grouped body: the step's half kick, and the forces it set aside for rapier's drift.
+    pub(super) kicks: Vec<Vel>,
+    pub(super) saved: Vec<Saved>,
+    /// Per grouped joint: its impulse over the step, stored once every group has succeeded.
+    pub(super) impulses: Vec<JointImpulse>,
+    /// Per group: false when all its bodies sleep (it is left alone).
+    pub(super) active: Vec<bool>,
+}
+
+impl NonholonomicJointSet {
+    /// An empty set; its integrator is [`Integrator::Geometric`].
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// An empty set that steps with `integrator`.
+    pub fn with_integrator(integrator: Integrator) -> Self {
+        Self {
+            integrator,
+            ..Self::default()
+        }
+    }
+
+    /// How [`Self::step`] advances the bodies.
+    pub fn integrator(&self) -> Integrator {
+        self.integrator
+    }
+
+    /// Sets how [`Self::step`] advances the bodies.
+    pub fn set_integrator(&mut self, integrator: Integrator) {
+        self.integrator = integrator;
+    }
+
+    /// Adds a joint and returns its handle.
+    pub fn insert(&mut self, joint: impl Into<NonholonomicJoint>) -> NonholonomicJointHandle {
+        self.groups.valid = false;
+        NonholonomicJointHandle(self.joints.insert(joint.into()))
+    }
+
+    /// Removes a joint; None if the handle names none.
+    pub fn remove(&mut self, handle: NonholonomicJointHandle) -> Option<NonholonomicJoint> {
+        let removed = self.joints.remove(handle.0);
+        self.groups.valid &= removed.is_none();
+        removed
+    }
+
+    /// Removes every joint that names `body` (through its velocity or its blade) and returns
+    /// their handles. Call it when removing the body from the rigid-body set.
+    pub fn remove_joints_attached_to_rigid_body(
+        &mut self,
+        body: RigidBodyHandle,
+    ) -> Vec<NonholonomicJointHandle> {
+        let attached: Vec<_> = self
+            .joints
+            .iter()
+            .filter(|(_, j)| j.kind.bodies().contains(&Some(body)))
+            .map(|(i, _)| NonholonomicJointHandle(i))
+            .collect();
+        for h in &attached {
+            self.remove(*h);
+        }
+        attached
+    }
+
+    /// The joint, if the handle names one.
+    pub fn get(&self, handle: NonholonomicJointHandle) -> Option<&NonholonomicJoint> {
+        self.joints.get(handle.0)
+    }
+
+    /// The joint, to change; the groups are rebuilt at the next solve.
+    pub fn get_mut(&mut self, handle: NonholonomicJointHandle) -> Option<&mut NonholonomicJoint> {
+        self.groups.valid = false;
+        self.joints.get_mut(handle.0)
+    }
+
+    /// True if the handle names a joint.
+    pub fn contains(&self, handle: NonholonomicJointHandle) -> bool {
+        self.joints.contains(handle.0)
+    }
+
+    /// How many joints the set holds.
+    pub fn len(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// True if the set holds none.
+    pub fn is_empty(&self) -> bool {
+        self.joints.is_empty()
+    }
+
+    /// The joints with their handles.
+    pub fn iter(&self) -> impl Iterator<Item = (NonholonomicJointHandle, &NonholonomicJoint)> {
+        self.joints
+            .iter()
+            .map(|(i, j)| (NonholonomicJointHandle(i), j))
+    }
+
+    /// The residual of a joint now: its blade point's velocity across the blade, or v1 · v2.
+    /// None if the joint or one of its bodies is missing.
+    pub fn residual(&self, bodies: &RigidBodySet, handle: NonholonomicJointHandle) -> Option<f64> {
+        let joint = self.get(handle)?;
+        let mut states = [None, None];
+        for (s, h) in states.iter_mut().zip(joint.kind.bodies()) {
+            if let Some(h) = h {
+                *s = Some(BodyState::of(h, bodies.get(h)?, Vector2::zeros()));
+            }
+        }
+        let states: Vec<BodyState> = states.into_iter().flatten().collect();
+        let poses: Vec<Pose> = states.iter().map(|s| s.pose).collect();
+        let vel: Vec<Vel> = states.iter().map(|s| s.vel).collect();
+        if let JointKind::Orthogonality(_) = joint.kind {
+            return Some(vel[0].lin.dot(&vel[1].lin));
+        }
+        let slots = JointSlots {
+            kind: joint.kind,
+            slots: [Some(0), (states.len() > 1).then_some(1)],
+        };
+        Some(slots.row(&states, &poses, &vel).apply(&vel))
+    }
+
+    /// The largest |residual| over the enabled joints.
+    pub fn max_residual(&self, bodies: &RigidBodySet) -> f64 {
+        self.iter()
+            .filter(|(_, j)| j.enabled)
+            .filter_map(|(h, _)| self.residual(bodies, h))
+            .fold(0.0, |a, r| a.max(r.abs()))
+    }
+
+    /// The impulses of the last solve, per joint.
+    pub fn impulses(&self) -> impl Iterator<Item = (NonholonomicJointHandle, JointImpulse)> + '_ {
+        self.iter().map(|(h, j)| (h, j.impulse))
+    }
+}

@@ -1,0 +1,377 @@
+//! A group's bodies as the solver sees them, in f64, and the joints' rows at any configuration
+//! of them: the rows where the bodies are, and where a step predicts them.
+
+use nalgebra::Vector2;
+
+use super::super::rapier::prelude::{RigidBody, RigidBodyHandle};
+use super::super::wide;
+use super::joint::{Blade, JointKind};
+
+/// A velocity of one body: linear (of the centre of mass) and angular.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct Vel {
+    pub lin: Vector2<f64>,
+    pub ang: f64,
+}
+
+impl Vel {
+    pub fn scaled(self, s: f64) -> Self {
+        Self {
+            lin: self.lin * s,
+            ang: self.ang * s,
+        }
+    }
+
+    pub fn plus(self, o: Self) -> Self {
+        Self {
+            lin: self.lin + o.lin,
+            ang: self.ang + o.ang,
+        }
+    }
+
+    pub fn is_finite(&self) -> bool {
+        self.lin.x.is_finite() && self.lin.y.is_finite() && self.ang.is_finite()
+    }
+}
+
+/// Where a body is: its centre of mass and its rotation as (cos, sin).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Pose {
+    pub com: Vector2<f64>,
+    pub cos: f64,
+    pub sin: f64,
+}
+
+impl Default for Pose {
+    fn default() -> Self {
+        Self {
+            com: Vector2::zeros(),
+            cos: 1.0,
+            sin: 0.0,
+        }
+    }
+}
+
+impl Pose {
+    /// The pose after moving with `vel` for `dt` (a drift, as rapier's position update).
+    pub fn drifted(&self, vel: Vel, dt: f64) -> Self {
+        let (s, c) = (vel.ang * dt).sin_cos();
+        Self {
+            com: self.com + vel.lin * dt,
+            cos: self.cos * c - self.sin * s,
+            sin: self.sin * c + self.cos * s,
+        }
+    }
+
+    pub fn rotate(&self, v: Vector2<f64>) -> Vector2<f64> {
+        Vector2::new(
+            self.cos * v.x - self.sin * v.y,
+            self.sin * v.x + self.cos * v.y,
+        )
+    }
+}
+
+/// One body of a group: its pose, velocity and inverse mass, in f64. A fixed or kinematic body
+/// has zero inverse mass: it moves as it is told and takes no impulse.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct BodyState {
+    pub handle: RigidBodyHandle,
+    pub pose: Pose,
+    pub vel: Vel,
+    /// Inverse mass per axis (zero on a locked axis or a non-dynamic body).
+    pub inv_mass: Vector2<f64>,
+    pub inv_inertia: f64,
+    /// The centre of mass in the body's frame, from its origin.
+    pub local_com: Vector2<f64>,
+    pub dynamic: bool,
+    /// The forces rapier would apply over the step, held constant: gravity (with the body's
+    /// scale) and the user force, on the centre of mass; and the user torque.
+    pub force: Vector2<f64>,
+    pub torque: f64,
+}
+
+fn v64(v: super::super::rapier::math::Vector) -> Vector2<f64> {
+    Vector2::new(wide(v.x), wide(v.y))
+}
+
+impl BodyState {
+    /// The body now, under `gravity`.
+    pub fn of(handle: RigidBodyHandle, rb: &RigidBody, gravity: Vector2<f64>) -> Self {
+        let rot = rb.rotation();
+        let mp = rb.mass_properties();
+        let dynamic = rb.is_dynamic();
+        let (inv_mass, inv_inertia) = if dynamic {
+            (
+                v64(mp.effective_inv_mass),
+                wide(mp.effective_world_inv_inertia),
+            )
+        } else {
+            (Vector2::zeros(), 0.0)
+        };
+        let angle = wide(rot.angle());
+        Self {
+            handle,
+            pose: Pose {
+                com: v64(rb.center_of_mass()),
+                cos: angle.cos(),
+                sin: angle.sin(),
+            },
+            vel: Vel {
+                lin: v64(rb.linvel()),
+                ang: wide(rb.angvel()),
+            },
+            inv_mass,
+            inv_inertia,
+            local_com: v64(mp.local_mprops.local_com),
+            dynamic,
+            force: if dynamic {
+                gravity * (wide(rb.mass()) * wide(rb.gravity_scale())) + v64(rb.user_force())
+            } else {
+                Vector2::zeros()
+            },
+            torque: if dynamic { wide(rb.user_torque()) } else { 0.0 },
+        }
+    }
+
+    /// M⁻¹ applied to an impulse.
+    pub fn respond(&self, lin: Vector2<f64>, ang: f64) -> Vel {
+        Vel {
+            lin: self.inv_mass.component_mul(&lin),
+            ang: self.inv_inertia * ang,
+        }
+    }
+
+    /// ½ vᵀ M v over the axes that have mass.
+    pub fn kinetic(&self, vel: Vel) -> f64 {
+        let inv = |im: f64, v: f64| if im > 0.0 { v * v / im } else { 0.0 };
+        0.5 * (inv(self.inv_mass.x, vel.lin.x)
+            + inv(self.inv_mass.y, vel.lin.y)
+            + inv(self.inv_inertia, vel.ang))
+    }
+
+    /// True when the body has no mass at all although it is dynamic.
+    pub fn massless(&self) -> bool {
+        self.dynamic && self.inv_mass == Vector2::zeros() && self.inv_inertia == 0.0
+    }
+}
+
+/// One body's part of a row: J's linear and angular entries for that body's velocity.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Entry {
+    pub slot: usize,
+    pub lin: Vector2<f64>,
+    pub ang: f64,
+}
+
+/// A constraint row: at most two bodies' entries.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Row {
+    pub entries: [Option<Entry>; 2],
+}
+
+impl Row {
+    pub fn parts(&self) -> impl Iterator<Item = &Entry> {
+        self.entries.iter().flatten()
+    }
+
+    /// Σ |J| |v|: the size of J v's terms, against which its round-off is judged.
+    pub fn magnitude(&self, vel: &[Vel]) -> f64 {
+        self.parts()
+            .map(|e| e.lin.norm() * vel[e.slot].lin.norm() + (e.ang * vel[e.slot].ang).abs())
+            .sum()
+    }
+
+    /// J v for the velocities `vel` (indexed by slot).
+    pub fn apply(&self, vel: &[Vel]) -> f64 {
+        self.parts()
+            .map(|e| e.lin.dot(&vel[e.slot].lin) + e.ang * vel[e.slot].ang)
+            .sum()
+    }
+}
+
+/// The derivative of a knife-edge row's value n · u_P with respect to the poses, for a fixed
+/// velocity: ∂/∂θ of the blade body and ∂/∂x of its centre and of the other body's centre.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct RowGradient {
+    pub slot: usize,
+    pub d_angle: f64,
+    pub d_com: Vector2<f64>,
+    pub other: Option<(usize, Vector2<f64>)>,
+}
+
+impl RowGradient {
+    /// The change of the row's value when body `slot` moves by `d` (δx = d.lin, δθ = d.ang).
+    pub fn apply_slot(&self, slot: usize, d: Vel) -> f64 {
+        let mut s = 0.0;
+        if slot == self.slot {
+            s += self.d_com.dot(&d.lin) + self.d_angle * d.ang;
+        }
+        if let Some((o, g)) = self.other
+            && o == slot
+        {
+            s += g.dot(&d.lin);
+        }
+        s
+    }
+
+    /// The change of the row's value when every body moves by `d` (only the dynamic ones with
+    /// `dynamic_only`).
+    pub fn apply(&self, states: &[BodyState], d: &[Vel], dynamic_only: bool) -> f64 {
+        let part = |slot: usize| {
+            if dynamic_only && !states[slot].dynamic {
+                0.0
+            } else {
+                self.apply_slot(slot, d[slot])
+            }
+        };
+        match self.other {
+            Some((o, _)) if o != self.slot => part(self.slot) + part(o),
+            _ => part(self.slot),
+        }
+    }
+}
+
+/// Which slots a joint's bodies take in its group.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct JointSlots {
+    pub kind: JointKind,
+    pub slots: [Option<usize>; 2],
+}
+
+fn perp(v: Vector2<f64>) -> Vector2<f64> {
+    Vector2::new(-v.y, v.x)
+}
+
+/// A knife edge's unit normal, its lever arm from the centre of mass to the blade point, and
+/// for a blade along or across a line, the line's unit direction and length.
+type KnifeGeometry = (Vector2<f64>, Vector2<f64>, Option<(Vector2<f64>, f64)>);
+
+/// The geometry of a knife edge at `pose`.
+fn knife_geometry(
+    local_point: Vector2<f64>,
+    blade: &Blade,
+    body: &BodyState,
+    pose: &Pose,
+    other: Option<&Pose>,
+) -> KnifeGeometry {
+    let lever = pose.rotate(local_point - body.local_com);
+    match (*blade, other) {
+        (Blade::Fixed(d), _) => (perp(pose.rotate(v64(d))), lever, None),
+        (Blade::AlongLineTo(_), Some(o)) | (Blade::AcrossLineTo(_), Some(o)) => {
+            let d = o.com - pose.com;
+            let len = d.norm();
+            let e = d / len;
+            let n = if matches!(blade, Blade::AlongLineTo(_)) {
+                perp(e)
+            } else {
+                -e
+            };
+            (n, lever, Some((e, len)))
+        }
+        _ => (Vector2::new(f64::NAN, f64::NAN), lever, None),
+    }
+}
+
+impl JointSlots {
+    /// True for rows that depend only on positions (knife edges), which the geometric step
+    /// can turn.
+    pub fn is_geometric(&self) -> bool {
+        matches!(self.kind, JointKind::KnifeEdge(_))
+    }
+
+    /// The row at the poses `poses` (indexed by slot), for velocities `vel` where the row
+    /// depends on them (the orthogonality row).
+    pub fn row(&self, states: &[BodyState], poses: &[Pose], vel: &[Vel]) -> Row {
+        let [s0, s1] = self.slots;
+        match &self.kind {
+            JointKind::KnifeEdge(k) => {
+                let b = s0.expect("a knife edge has its body");
+                let other = s1.map(|o| &poses[o]);
+                let (n, lever, _) =
+                    knife_geometry(v64(k.local_point), &k.blade, &states[b], &poses[b], other);
+                let lever_cross_n = lever.x * n.y - lever.y * n.x;
+                Row {
+                    entries: [
+                        Some(Entry {
+                            slot: b,
+                            lin: n,
+                            ang: lever_cross_n,
+                        }),
+                        None,
+                    ],
+                }
+            }
+            JointKind::Orthogonality(_) => {
+                let (a, b) = (s0.expect("body1"), s1.expect("body2"));
+                Row {
+                    entries: [
+                        Some(Entry {
+                            slot: a,
+                            lin: vel[b].lin,
+                            ang: 0.0,
+                        }),
+                        Some(Entry {
+                            slot: b,
+                            lin: vel[a].lin,
+                            ang: 0.0,
+                        }),
+                    ],
+                }
+            }
+        }
+    }
+
+    /// A knife edge's row at `poses` and the gradient of its value at the velocity `vel`
+    /// with respect to the poses; None for a row without a geometric derivative.
+    pub fn knife_row_and_gradient(
+        &self,
+        states: &[BodyState],
+        poses: &[Pose],
+        vel: &[Vel],
+    ) -> Option<(Row, RowGradient)> {
+        let JointKind::KnifeEdge(k) = &self.kind else {
+            return None;
+        };
+        let b = self.slots[0]?;
+        let other = self.slots[1].map(|o| &poses[o]);
+        let (n, lever, line) =
+            knife_geometry(v64(k.local_point), &k.blade, &states[b], &poses[b], other);
+        let lever_cross_n = lever.x * n.y - lever.y * n.x;
+        let row = Row {
+            entries: [
+                Some(Entry {
+                    slot: b,
+                    lin: n,
+                    ang: lever_cross_n,
+                }),
+                None,
+            ],
+        };
+        // u_P = v + ω perp(lever); rotating the body turns the lever (and a fixed blade).
+        let w = vel[b].ang;
+        let point_vel = vel[b].lin + perp(lever) * w;
+        let mut d_angle = -w * n.dot(&lever);
+        let mut grad = RowGradient {
+            slot: b,
+            ..Default::default()
+        };
+        match (line, self.slots[1]) {
+            (Some((e, len)), Some(o)) => {
+                // δe = perp(e) (perp(e) · δd) / |d|, δd = δx_other − δx_body.
+                let along = matches!(k.blade, Blade::AlongLineTo(_));
+                let across_speed = if along {
+                    e.dot(&point_vel)
+                } else {
+                    perp(e).dot(&point_vel)
+                };
+                let c = -across_speed / len;
+                let g = perp(e) * c;
+                grad.d_com = -g;
+                grad.other = Some((o, g));
+            }
+            _ => d_angle += perp(n).dot(&point_vel),
+        }
+        grad.d_angle = d_angle;
+        Some((row, grad))
+    }
+}
