@@ -1,4 +1,5 @@
-//! `nhfork claims`: the claims of Zeković (2008), listed in physics.md, each decided by numbers
+//! `nhfork claims`: the claims of Zeković (2008), listed in
+//! [the fork's docs](crate::fork#the-papers-claims-and-misprints), each decided by numbers
 //! measured on the paper's data, on the special cases it names and on random data from a fixed
 //! seed.
 //!
@@ -102,9 +103,11 @@ impl Row {
 /// One of the paper's statements.
 #[derive(Debug)]
 pub struct Statement {
-    /// Id: the claim's number in physics.md and a letter.
+    /// Id: the claim's number in [the fork's list](crate::fork#the-papers-claims-and-misprints)
+    /// and a letter.
     pub id: &'static str,
-    /// The claim's number in physics.md's list (1–6).
+    /// The claim's number in [the fork's list](crate::fork#the-papers-claims-and-misprints)
+    /// (1–6).
     pub claim: u8,
     /// Where in the paper.
     pub location: &'static str,

@@ -39,8 +39,8 @@ enum Command {
     /// Regenerate the results under a folder (default comparisons/results): the paper scene's
     /// sweep (charts and CSV), the stability map (markdown and CSV) and the claims table.
     Results(ResultsArgs),
-    /// Measure each claim of the paper (physics.md's list) on the paper's, special and random
-    /// data, and print a table of values, thresholds and verdicts.
+    /// Measure each claim of the paper (listed in the docs of nhfork::fork) on the paper's,
+    /// special and random data, and print a table of values, thresholds and verdicts.
     Claims(claims::ClaimsArgs),
     /// Run every scenario × fixed-step method × dt, in f32 and f64, and tabulate where each
     /// passes, diverges, loses rank, meets the masses or exceeds the scene's stability limits.

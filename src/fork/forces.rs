@@ -1,4 +1,5 @@
-//! The scene's applied forces: uniform gravity and a spring between the masses.
+//! The scene's applied forces: uniform gravity and a spring between the masses (see
+//! [forced scenes](crate::fork#forced-scenes)).
 
 use nalgebra::Vector2;
 

@@ -1,11 +1,13 @@
-//! Constraint residuals, first integrals and constraint reactions of the fork.
+//! Constraint residuals, first integrals and constraint reactions of the fork, as derived in
+//! [`crate::fork`].
 
 use nalgebra::Vector2;
 
 use super::forces::Forces;
 use super::state::{ForkState, Masses, e_phi, e_r};
 
-/// The three constraint residuals of a state.
+/// The three constraint residuals of a state (see
+/// [configuration and constraints](crate::fork#configuration-and-constraints)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Residuals {
     /// Knife edge at M1, across the rod: v1 · e_r.
@@ -33,7 +35,9 @@ impl Residuals {
     }
 }
 
-/// The paper's first integrals (2.5), and the quantity of its section 3 claim.
+/// The paper's first integrals (2.5) (see
+/// [inertial motion](crate::fork#inertial-motion-the-closed-form)), and the quantity of its
+/// section 3 claim (see [misprints](crate::fork#the-papers-claims-and-misprints)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Integrals {
     /// ξ̇ (conserved without forces).
@@ -56,8 +60,8 @@ impl Integrals {
     }
 }
 
-/// The ideal constraint reactions (R1 on M1, R2 on M2) that keep the motion on the constraints:
-/// R1 = (m1 u φ̇ − F1·e_r) e_r and R2 = (m2 ξ̇ φ̇ − F2·e_φ) e_φ.
+/// The ideal constraint reactions (R1 on M1, R2 on M2) that keep the motion on the constraints,
+/// from the state's ξ̇ and u: the formula of [reactions](crate::fork#reactions).
 pub fn reactions(masses: &Masses, forces: &Forces, s: &ForkState) -> (Vector2<f64>, Vector2<f64>) {
     let phi = s.phi();
     let (er, ep) = (e_r(phi), e_phi(phi));

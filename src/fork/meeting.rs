@@ -1,4 +1,5 @@
-//! When the masses meet (ξ → 0) the equations are singular; every method stops there.
+//! When the masses meet (ξ → 0) the equations are singular; every method stops there (see
+//! [the meeting of the masses](crate::fork#the-meeting-of-the-masses)).
 
 /// The masses are taken to have met once ξ ≤ `MEETING_FRACTION` · ξ0.
 pub const MEETING_FRACTION: f64 = 1e-6;

@@ -42,7 +42,8 @@ pub struct ForkState {
 
 /// The paper's coordinates (x1, y1, ξ, φ) and independent velocities (ξ̇, u = ξφ̇).
 ///
-/// This is also the state vector of the reduced Chaplygin equations.
+/// This is also the state vector of the reduced Chaplygin equations
+/// ([equations of motion](crate::fork#equations-of-motion)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PaperCoords {
     /// x of M1.

@@ -13,7 +13,7 @@ const COLUMNS: usize = 11;
 
 /// The table for one scenario run, as printed by `nhfork run`.
 ///
-/// `reaction err` is the largest |R − R_formula| (N) against physics.md's reactions at the
+/// `reaction err` is the largest |R − R_formula| (N) against [`crate::fork::reactions`] at the
 /// reference's state, and `R1·R2` the largest |cos| of the angle between the two reactions
 /// (0 when perpendicular); "-" for a method that reports no reactions.
 pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {

@@ -1,4 +1,5 @@
-//! The exact inertial motion for any initial data (physics.md, "closed form").
+//! The exact inertial motion for any initial data: the formulas of
+//! [the closed form](crate::fork#inertial-motion-the-closed-form).
 
 use nalgebra::Vector2;
 
@@ -33,7 +34,8 @@ impl ClosedForm {
         }
     }
 
-    /// Time at which ξ reaches the meeting distance, if the masses approach.
+    /// Time at which ξ reaches the meeting distance, if the masses approach
+    /// ([the meeting](crate::fork#the-meeting-of-the-masses)).
     pub fn meeting_time(&self) -> Option<f64> {
         let c1 = self.start.xi_dot;
         (c1 < 0.0).then(|| self.start.xi * (1.0 - MEETING_FRACTION) / -c1)

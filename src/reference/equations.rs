@@ -1,12 +1,12 @@
-//! The six reduced Chaplygin equations of the fork, with the scene's forces.
+//! The six reduced Chaplygin equations of the fork, with the scene's forces, as derived in
+//! [equations of motion](crate::fork#equations-of-motion).
 
 use nalgebra::Vector2;
 
 use crate::fork::{Forces, Masses, e_phi, e_r};
 
-/// Right-hand side of the equations for the state `[x1, y1, ξ, φ, ξ̇, u]`:
-///
-/// ẋ1 = u sin φ, ẏ1 = −u cos φ, ξ̇ = ξ̇, φ̇ = u/ξ, m2 ξ̈ = F2·e_r, m1 u̇ = −F1·e_φ.
+/// Right-hand side of the [equations of motion](crate::fork#equations-of-motion) for the state
+/// `[x1, y1, ξ, φ, ξ̇, u]` ([`crate::fork::PaperCoords::to_array`]).
 #[derive(Clone, Copy, Debug)]
 pub struct Chaplygin {
     /// Masses.

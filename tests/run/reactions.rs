@@ -1,4 +1,5 @@
-//! The reactions every method reports, against physics.md's formula along the reference, and
+//! The reactions every method reports, against the formula of `nhfork::fork` (section
+//! "Reactions", [`nhfork::fork::reactions`]) along the reference, and
 //! R1 ⊥ R2.
 //!
 //! On the paper's data (m1 = m2, no forces) R2 is R1 turned by a right angle, in every method,
