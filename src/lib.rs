@@ -11,13 +11,13 @@
 //!
 //! 1. [`scenario`]: a TOML file is loaded and validated into a [`scenario::Scenario`];
 //! 2. [`method`]: every solver implements one [`method::Method`] interface;
-//!    - [`reference`]: the closed form, adaptive DOP853 and RK4 on the Chaplygin equations;
+//!    - [`reference`](mod@reference): the closed form, adaptive DOP853 and RK4 on the Chaplygin equations;
 //!    - [`engine`]: the fork as two rapier bodies with nonholonomic joints, in f32 and f64;
 //! 3. [`run`]: the run loop advances each method through the sample times and collects
 //!    [`method::Sample`]s, from which [`run::Metrics`] are measured;
 //! 4. [`record`]: the table, the CSV and the Rerun recording are made from those samples.
 //!
-//! - [`bench`], beside that flow: the cost per step of each rapier method against a bare
+//! - [`bench`](mod@bench), beside that flow: the cost per step of each rapier method against a bare
 //!   rapier step, with 1 to 10000 forks per world (`nhfork bench`).
 //! - [`claims`], beside that flow: each claim of the paper measured on its data, the special
 //!   cases and random data, with verdicts computed from values against thresholds; section 4's
@@ -30,7 +30,8 @@
 //!   - [`chart`]: its work-precision, dt-convergence and energy-drift charts, as SVG.
 //!
 //! The reference side and the engine side share only the method interface and the fork model,
-//! [`fork`]: state, constraints, forces, energy, first integrals and reactions.
+//! [`fork`]: state, constraints, forces, energy, first integrals and reactions. Its docs derive
+//! the physics and list the paper's claims and misprints.
 //!
 //! ## Example
 //!
