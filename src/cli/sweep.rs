@@ -30,7 +30,7 @@ pub struct SweepArgs {
     methods: Option<Vec<String>>,
     /// Write three SVG charts: PATH is a prefix (`--svg out/paper` writes
     /// out/paper-work-precision.svg, out/paper-convergence.svg, out/paper-energy.svg) or an
-    /// existing directory (or one ending in `/`), which gets <scenario>-work-precision.svg etc.
+    /// existing directory (or one ending in `/`), which gets `<scenario>-work-precision.svg` etc.
     #[arg(long, value_name = "PATH")]
     svg: Option<PathBuf>,
     /// Write every point (failures included, with their reasons) to this CSV file.

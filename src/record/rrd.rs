@@ -6,7 +6,7 @@
 //!
 //! - `world/<m>/masses`, `world/<m>/rod`, `world/<m>/velocity`: the fork at each sample;
 //! - `world/<m>/reaction`: the reactions R1 from M1 and R2 from M2 at each sample where the
-//!   method reports them, drawn at [`REACTION_SCALE`] (0.2 m per N), thicker and darker than
+//!   method reports them, drawn at `REACTION_SCALE` (0.2 m per N), thicker and darker than
 //!   the velocities;
 //! - `world/<m>/trajectory/m1`, `.../m2`: one segment per sample, from the previous position.
 //!   The blueprint shows these two entities over the time range from the beginning to the time
