@@ -11,6 +11,7 @@ pub fn method_rgb(method: &str) -> (u8, u8, u8) {
         "chaplygin" => (60, 60, 60),
         "chaplygin-rk4" => (177, 89, 40),
         "closed-form" => (128, 128, 128),
+        "mclachlan-perlmutter" => (0, 158, 115),
         "vakonomic" => (230, 159, 0),
         "rapier-motor" => pick((31, 120, 180), (166, 206, 227)),
         "rapier-chetayev" => pick((106, 61, 154), (202, 178, 214)),

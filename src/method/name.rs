@@ -72,6 +72,14 @@ static METHODS: &[MethodInfo] = &[
         build: |s| Box::new(reference::Rk4::new(s)),
     },
     MethodInfo {
+        name: "mclachlan-perlmutter",
+        summary: "Cartesian fork, McLachlan & Perlmutter's (4.18) at the scenario's dt, λ by Newton",
+        fixed_step: true,
+        inertial_only: false,
+        engine: None,
+        build: |s| Box::new(reference::McLachlan::new(s)),
+    },
+    MethodInfo {
         name: "vakonomic",
         summary: "vakonomic motion (Euler-Lagrange of L + λ·f, section 4), λ(0) = 0, DOP853 at 1e-12",
         fixed_step: false,

@@ -3,20 +3,29 @@
 //! - [`ClosedForm`]: the exact inertial motion;
 //! - [`Adaptive`]: DOP853 with dense output, the reference for scenes with forces;
 //! - [`Rk4`]: classical RK4 at a fixed step, for comparisons at equal step size;
+//! - [`McLachlan`]: McLachlan & Perlmutter's discrete Lagrange–d'Alembert integrator (4.18) at
+//!   a fixed step, on the fork in Cartesian coordinates ([`CartesianFork`]), generic over a
+//!   [`ConstrainedSystem`];
 //! - [`vakonomic`]: the vakonomic motion of the paper's section 4 (Euler–Lagrange equations of
 //!   L + λ_ν f^ν), and the nonholonomic equations with multipliers in the same charts.
 
 mod adaptive;
+mod cartesian_fork;
 mod closed_form;
+mod constrained;
 pub mod dop853;
 mod equations;
+pub mod mclachlan;
 mod rk4;
 pub mod track;
 pub mod vakonomic;
 
 pub use adaptive::{Adaptive, REFERENCE_TOLERANCE};
+pub use cartesian_fork::CartesianFork;
 pub use closed_form::ClosedForm;
+pub use constrained::ConstrainedSystem;
 pub use equations::Chaplygin;
+pub use mclachlan::McLachlan;
 pub use rk4::Rk4;
 pub use vakonomic::{VAKONOMIC_TOLERANCE, Vakonomic};
 

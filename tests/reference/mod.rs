@@ -1,5 +1,6 @@
 mod adaptive;
 mod closed_form;
+mod mclachlan;
 mod paper_law;
 mod rk4;
 mod vakonomic;
