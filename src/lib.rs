@@ -11,7 +11,8 @@
 //!
 //! 1. [`scenario`]: a TOML file is loaded and validated into a [`scenario::Scenario`];
 //! 2. [`method`]: every solver implements one [`method::Method`] interface;
-//!    - [`reference`]: the closed form, adaptive DOP853 and RK4 on the Chaplygin equations;
+//!    - [`reference`]: the closed form, adaptive DOP853 and RK4 on the Chaplygin equations, and
+//!      McLachlan & Perlmutter's discrete Lagrange–d'Alembert step on the Cartesian fork;
 //!    - [`engine`]: the fork as two rapier bodies with nonholonomic joints, in f32 and f64;
 //! 3. [`run`]: the run loop advances each method through the sample times and collects
 //!    [`method::Sample`]s, from which [`run::Metrics`] are measured;

@@ -148,8 +148,8 @@ fn legend(report: &StabilityReport, out: &mut String) {
         out,
         "Rows: every fixed-step method that applies to the scene, whatever the file's `methods` \
          list says (the lists leave out methods that fail at the file's own dt, which is what \
-         this map is for). `chaplygin-rk4` is a reference solver and exists in f64 only; the \
-         rapier methods run in both. Methods without a dt (`closed-form`, `chaplygin`) are no \
+         this map is for). `chaplygin-rk4` and `mclachlan-perlmutter` are reference solvers and \
+         exist in f64 only; the rapier methods run in both. Methods without a dt (`closed-form`, `chaplygin`) are no \
          rows: each scene names its reference.\n"
     );
     let _ = writeln!(

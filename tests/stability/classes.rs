@@ -31,6 +31,7 @@ fn every_class_is_detected_in_some_scene_and_no_output_holds_a_nan() {
         ],
         methods(&[
             "chaplygin-rk4",
+            "mclachlan-perlmutter",
             "rapier-motor-f64",
             "rapier-projection-f64",
             "rapier-projection-f32",
@@ -55,7 +56,11 @@ fn every_class_is_detected_in_some_scene_and_no_output_holds_a_nan() {
         );
     }
     // The meeting of the masses, where the reference has it too (t* = 2).
-    for m in ["chaplygin-rk4", "rapier-geometric-f64"] {
+    for m in [
+        "chaplygin-rk4",
+        "mclachlan-perlmutter",
+        "rapier-geometric-f64",
+    ] {
         for column in [0, 1] {
             let c = cell(&report, "collapse", m, column);
             match &c.outcome {

@@ -21,6 +21,7 @@ fn fitted_orders_on_the_paper_scene_match_theory() {
         ("rapier-projection-f32", 1.0),
         ("rapier-geometric-f64", 2.0),
         ("chaplygin-rk4", 4.0),
+        ("mclachlan-perlmutter", 2.0),
     ];
     let mut methods: Vec<&str> = expected.iter().map(|(m, _)| *m).collect();
     methods.push("rapier-geometric-f32");

@@ -114,6 +114,6 @@ where
     }
     let v1 = free + b * lambda;
     Err(StepFailure::NotConverged {
-        update: last_update / v1.amax(),
+        update: last_update / v1.amax().max(f64::MIN_POSITIVE),
     })
 }
