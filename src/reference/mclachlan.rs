@@ -19,6 +19,10 @@ use crate::method::{Method, Sample, Stop, StopReason};
 use crate::scenario::Scenario;
 
 /// The fork integrated by (4.18) at a fixed step.
+///
+/// A sample's reactions are A(q½)ᵀλ of the last step, per mass (λ1 e_r on M1, λ2 e_φ on M2):
+/// the constraint forces over the step, which act at its midpoint, so against the formula at
+/// the sample's time they differ by O(dt) (none at t = 0, before any step).
 pub struct McLachlan {
     system: CartesianFork,
     q: Vector4<f64>,
@@ -77,7 +81,8 @@ impl McLachlan {
             now + self.dt
         };
         let xi0 = self.xi_meet / MEETING_FRACTION;
-        let reason = meeting_or_unresolved(xi, xi0, t_meet, xi_dot.abs() * self.dt);
+        let swept = (state.v2 - state.v1).norm() * self.dt;
+        let reason = meeting_or_unresolved(xi, xi0, t_meet, swept);
         Stop { t: now, reason }
     }
 
