@@ -25,6 +25,8 @@
 //! - [`stability`], beside that flow: every fixed-step method at every dt of a list, in f32
 //!   and f64, each run classified from its numbers as passed, diverged, lost rank, met the
 //!   masses or exceeded the scene's stability limits (`nhfork stability`).
+//! - [`sleigh`], the second system: the Chaplygin sleigh's model, its equations, its DOP853
+//!   reference and its closed form, with the physics in the module docs.
 //! - [`sweep`], beside that flow: work against precision, every fixed-step method at every dt
 //!   and `chaplygin` at every tolerance, with fitted orders (`nhfork sweep`);
 //!   - [`chart`]: its work-precision, dt-convergence and energy-drift charts, as SVG.
@@ -56,5 +58,6 @@ pub mod record;
 pub mod reference;
 pub mod run;
 pub mod scenario;
+pub mod sleigh;
 pub mod stability;
 pub mod sweep;

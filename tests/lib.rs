@@ -11,5 +11,6 @@ mod record;
 mod reference;
 mod run;
 mod scenario;
+mod sleigh;
 mod stability;
 mod sweep;

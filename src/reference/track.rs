@@ -1,5 +1,6 @@
 //! A DOP853 integration advanced to requested sample times by its dense output, stopping where
-//! the masses meet: what [`super::Adaptive`] and the vakonomic motions share.
+//! the masses meet: what [`super::Adaptive`], the vakonomic motions and the sleigh's reference
+//! ([`crate::sleigh::SleighReference`], which never meets anything) share.
 
 use super::dop853::{Dop853, StepError, System};
 use crate::fork::MEETING_FRACTION;
@@ -33,6 +34,12 @@ impl<const N: usize, S: System<N>> Track<N, S> {
             xi_meet: xi0 * MEETING_FRACTION,
             pending: None,
         }
+    }
+
+    /// Starts at y0 (t = 0) for a system with no meeting: it stops only when the integrator
+    /// gives up.
+    pub fn unstopped(sys: S, y0: [f64; N], tolerance: f64) -> Self {
+        Self::new(sys, y0, tolerance, |_, _| (1.0, 0.0))
     }
 
     /// The system.
