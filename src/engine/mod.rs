@@ -26,6 +26,7 @@ pub mod f32 {
     pub const SUFFIX: &str = "f32";
     pub mod fork;
     pub mod joints;
+    pub mod sleigh;
 }
 
 /// The plugin and the fork against `rapier2d-f64` (double precision).
@@ -47,6 +48,7 @@ pub mod f64 {
     pub const SUFFIX: &str = "f64";
     pub mod fork;
     pub mod joints;
+    pub mod sleigh;
 }
 
 /// How a rapier method enforces the fork's constraints.

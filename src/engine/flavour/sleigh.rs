@@ -1,0 +1,274 @@
+//! The Chaplygin sleigh as one rapier dynamic body (its mass and inertia, no collider) with a
+//! knife edge from [`super::joints`], stepped through rapier's own pipeline by a [`Scheme`].
+
+use nalgebra::Vector2;
+
+use super::joints::{Blade, Integrator, KnifeEdge, NonholonomicError, NonholonomicJointSet};
+use super::rapier::math::Vector;
+use super::rapier::prelude::*;
+use super::{Real, real, wide};
+use crate::engine::Scheme;
+use crate::scenario::RapierSettings;
+use crate::sleigh::{SleighForces, SleighParams, SleighState};
+
+/// Damping of the motor: infinite in effect, which makes it a hard velocity constraint.
+const MOTOR_DAMPING: Real = Real::MAX;
+
+fn from64(v: Vector2<f64>) -> Vector {
+    Vector::new(real(v.x), real(v.y))
+}
+
+fn to64(v: Vector) -> Vector2<f64> {
+    Vector2::new(wide(v.x), wide(v.y))
+}
+
+/// The sleigh in a rapier world of its own.
+pub struct RapierSleigh {
+    scheme: Scheme,
+    params: SleighParams,
+    forces: SleighForces,
+    pipeline: PhysicsPipeline,
+    integration: IntegrationParameters,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+    joints: NonholonomicJointSet,
+    body: RigidBodyHandle,
+    /// The motor from the ground to the blade point, under [`Scheme::Motor`].
+    motor: Option<ImpulseJointHandle>,
+    dt: f64,
+    /// The blade's reaction over the last step, from the body's change of momentum.
+    reaction: Option<Vector2<f64>>,
+}
+
+impl RapierSleigh {
+    /// The sleigh `params` at `initial` under `forces`, advanced by `scheme` at step `dt`.
+    /// [`Scheme::Chetayev`] is the fork's formulation (v1 · v2 = 0 between two bodies); a
+    /// single body has no such row, so it is the projection here.
+    pub fn new(
+        params: &SleighParams,
+        initial: &SleighState,
+        forces: &SleighForces,
+        scheme: Scheme,
+        dt: f64,
+        settings: &RapierSettings,
+    ) -> Self {
+        let integration = IntegrationParameters {
+            dt: real(dt),
+            num_solver_iterations: settings.substeps,
+            num_internal_pgs_iterations: settings.pgs_iterations,
+            warmstart_coefficient: real(settings.warmstart),
+            length_unit: real(settings.length_unit),
+            normalized_max_linear_velocity: settings.max_linear_velocity.map_or(Real::MAX, real),
+            ..Default::default()
+        };
+        let mut bodies = RigidBodySet::new();
+        let colliders = ColliderSet::new();
+        let body = bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .pose(Pose::new(from64(initial.position()), real(initial.theta)))
+                .linvel(from64(initial.velocity()))
+                .angvel(real(initial.omega))
+                .additional_mass_properties(MassProperties::new(
+                    Vector::ZERO,
+                    real(params.mass),
+                    real(params.inertia),
+                ))
+                .can_sleep(false),
+        );
+        // Rapier applies additional mass inside its first step; the joints need it before.
+        bodies[body].recompute_mass_properties_from_colliders(&colliders);
+        let integrator = match scheme {
+            Scheme::Geometric => Integrator::Geometric,
+            _ => Integrator::Projection,
+        };
+        let mut joints = NonholonomicJointSet::with_integrator(integrator);
+        let mut impulse_joints = ImpulseJointSet::new();
+        let motor = if scheme == Scheme::Motor {
+            let ground = bodies.insert(RigidBodyBuilder::fixed());
+            let joint = GenericJointBuilder::new(JointAxesMask::empty())
+                .motor_velocity(JointAxis::LinX, 0.0, MOTOR_DAMPING)
+                .motor_max_force(JointAxis::LinX, Real::MAX)
+                .build();
+            Some(impulse_joints.insert(ground, body, joint, true))
+        } else {
+            joints.insert(
+                KnifeEdge::new(body, Blade::Fixed(from64(params.blade)))
+                    .local_point(from64(params.blade_point)),
+            );
+            None
+        };
+        let mut sleigh = Self {
+            scheme,
+            params: *params,
+            forces: *forces,
+            pipeline: PhysicsPipeline::new(),
+            integration,
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            bodies,
+            colliders,
+            impulse_joints,
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            joints,
+            body,
+            motor,
+            dt,
+            reaction: None,
+        };
+        sleigh.align_motor();
+        sleigh
+    }
+
+    /// The sleigh's state as the engine holds it (its centre of mass).
+    pub fn state(&self) -> SleighState {
+        let b = &self.bodies[self.body];
+        let (p, v) = (to64(b.translation()), to64(b.linvel()));
+        SleighState {
+            x: p.x,
+            y: p.y,
+            theta: wide(b.rotation().angle()),
+            vx: v.x,
+            vy: v.y,
+            omega: wide(b.angvel()),
+        }
+    }
+
+    /// The blade's reaction force over the last step: the change of the body's momentum that
+    /// the applied force does not explain (None before the first step).
+    pub fn reaction(&self) -> Option<Vector2<f64>> {
+        self.reaction
+    }
+
+    /// The joints (none under [`Scheme::Motor`]).
+    pub fn joints(&self) -> &NonholonomicJointSet {
+        &self.joints
+    }
+
+    /// The bodies.
+    pub fn bodies(&self) -> &RigidBodySet {
+        &self.bodies
+    }
+
+    /// The colliders (none: nothing in the scene collides).
+    pub fn colliders(&self) -> &ColliderSet {
+        &self.colliders
+    }
+
+    /// The blade point's velocity across the blade, against the blade as the last solve saw
+    /// it: the motor's axis (set at the step's start), or the joint now.
+    pub fn solve_residual(&self) -> f64 {
+        let b = &self.bodies[self.body];
+        match self.motor.and_then(|m| self.impulse_joints.get(m)) {
+            Some(j) => {
+                let axis = to64(j.data.local_frame1.rotation * Vector::X);
+                let point = b.position() * from64(self.params.blade_point);
+                let v = to64(b.velocity_at_point(point));
+                axis.dot(&v).abs()
+            }
+            None => self.joints.max_residual(&self.bodies),
+        }
+    }
+
+    /// Turns the motor's free axis X onto the blade's normal at the blade point.
+    fn align_motor(&mut self) {
+        let Some(m) = self.motor else { return };
+        let s = self.state();
+        let (point, normal) = (s.blade_point(&self.params), s.normal(&self.params));
+        if let Some(j) = self.impulse_joints.get_mut(m, false) {
+            j.data
+                .set_local_frame1(Pose::new(from64(point), real(normal.y.atan2(normal.x))));
+            j.data
+                .set_local_frame2(Pose::from_translation(from64(self.params.blade_point)));
+        }
+    }
+
+    /// One pipeline step of the bodies with `gravity`.
+    fn rapier_step(&mut self, gravity: Vector) {
+        self.pipeline.step(
+            gravity,
+            &self.integration,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd,
+            &(),
+            &(),
+        );
+    }
+
+    /// One step.
+    pub fn step(&mut self) -> Result<(), NonholonomicError> {
+        let before = self.state();
+        let gravity = from64(self.forces.gravity);
+        match self.scheme {
+            Scheme::Motor => {
+                self.align_motor();
+                self.rapier_step(gravity);
+            }
+            Scheme::Projection | Scheme::Chetayev => {
+                self.rapier_step(gravity);
+                self.joints.project(&mut self.bodies)?;
+            }
+            Scheme::Geometric => {
+                let Self {
+                    joints,
+                    bodies,
+                    pipeline,
+                    integration,
+                    islands,
+                    broad_phase,
+                    narrow_phase,
+                    colliders,
+                    impulse_joints,
+                    multibody_joints,
+                    soft_bodies,
+                    ccd,
+                    ..
+                } = self;
+                joints.step(bodies, integration, gravity, &(), |bodies, g| {
+                    pipeline.step(
+                        g,
+                        integration,
+                        islands,
+                        broad_phase,
+                        narrow_phase,
+                        bodies,
+                        colliders,
+                        impulse_joints,
+                        multibody_joints,
+                        soft_bodies,
+                        ccd,
+                        &(),
+                        &(),
+                    )
+                })?;
+            }
+        }
+        if let Some(&body) = self.pipeline.quarantine().bodies().first() {
+            return Err(NonholonomicError::Quarantined { body });
+        }
+        let after = self.state();
+        if !after.is_finite() {
+            return Err(NonholonomicError::NonFinite { body: self.body });
+        }
+        let force = self.forces.force(&self.params);
+        self.reaction =
+            Some(self.params.mass * (after.velocity() - before.velocity()) / self.dt - force);
+        Ok(())
+    }
+}
