@@ -171,7 +171,7 @@ impl RapierSleigh {
         match self.motor.and_then(|m| self.impulse_joints.get(m)) {
             Some(j) => {
                 let axis = to64(j.data.local_frame1.rotation * Vector::X);
-                let point = b.position() * from64(self.params.blade_point);
+                let point = b.translation() + *b.rotation() * from64(self.params.blade_point);
                 let v = to64(b.velocity_at_point(point));
                 axis.dot(&v).abs()
             }

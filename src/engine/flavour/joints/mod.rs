@@ -1,5 +1,191 @@
-//! Nonholonomic velocity joints for rapier: a set a user keeps beside rapier's own sets.
-//! (Guide below is being written.)
+//! Nonholonomic velocity joints for rapier: a [`NonholonomicJointSet`] that a user keeps
+//! beside rapier's own sets, as [`ImpulseJointSet`](super::rapier::prelude::ImpulseJointSet)
+//! is kept.
+//!
+//! # The joints
+//!
+//! - [`KnifeEdge`]: the point `local_point` of a body may move only along its blade,
+//!   n · (v + ω × (p − c)) = 0, with n the blade's unit normal and c the centre of mass. The
+//!   blade is fixed in the body ([`Blade::Fixed`]: a skate, a sleigh's runner, a wheel that
+//!   cannot slip sideways), or lies along or across the line to another body's centre of mass
+//!   ([`Blade::AlongLineTo`], [`Blade::AcrossLineTo`]: the two knife edges of Zeković's fork).
+//! - [`Orthogonality`]: v1 · v2 = 0 between two bodies' centres, the paper's form of the fork,
+//!   linearised by Chetayev's rule (its row is [v2ᵀ, v1ᵀ] at the velocities of the moment).
+//!
+//! Fixed and kinematic bodies act as infinite masses: a joint may name one (a blade along the
+//! line to a fixed pivot), and it moves as rapier moves it, taking no impulse. Joints that
+//! share no dynamic body are solved independently, each group on its own.
+//!
+//! # Two ways to apply them
+//!
+//! - [`NonholonomicJointSet::step`] advances rapier's world and the joints in the order the
+//!   set's [`Integrator`] needs: give it a closure that makes one `PhysicsPipeline::step`.
+//! - [`NonholonomicJointSet::project`] projects the velocities onto the joints, for users who
+//!   call `PhysicsPipeline::step` themselves: call it after each step.
+//!
+//! # The integrators
+//!
+//! With M the bodies' mass matrix, A(q) the joints' rows (A(q) v = 0) and
+//! P_q v = v − M⁻¹A(q)ᵀ(A M⁻¹Aᵀ)⁻¹A(q) v the projection onto the joints at q:
+//!
+//! - [`Integrator::Projection`]: rapier's step, then v ← P_q v. It is Gauss's least change of
+//!   the kinetic energy that satisfies the joints, first order, and each step's turn of the
+//!   blades costs kinetic energy (the cosine of the turn).
+//! - [`Integrator::Geometric`] (the default), second order. With h the step, T the kinetic
+//!   energy and F the forces (rapier's gravity with each body's scale, the bodies' user forces
+//!   and torques, and a [`ForceField`]):
+//!   1. k = h/2 M⁻¹F(q₀ + h/2 v₀), with the forces at the predicted mid-step;
+//!   2. w = P_q₀(v₀ + k);
+//!   3. the mid-step turn: u = w + M⁻¹A(q₀)ᵀμ, v_d = u √(T(w)/T(u)), with
+//!      ½(A(q₀) + A(q₀ + h v_d)) u = 0, solved for μ by Newton's method;
+//!   4. rapier's step drifts the bodies, q₁ = q₀ + h v_d (their gravity scale and user forces
+//!      are set aside for it and restored after; rapier's own joints and contacts act as usual);
+//!   5. the end: v₁ = P_q₁(v_r + k) with v_r the velocity rapier left, scaled so that
+//!      T(v₁) = T(s P_q₁ v_r + P_q₁ k) with s = √(T(v_r)/T(P_q₁ v_r)): the turn keeps the
+//!      drift's kinetic energy, the kick adds its own projected part.
+//!
+//!   The turns keep the kinetic energy, so without forces the energy is kept to round-off by
+//!   construction: it is not evidence of accuracy there. With forces nothing is imposed.
+//!   The scheme generalises the fork's mid-step turn (which it reproduces to 1 % on the fork's
+//!   scenes) to any set of knife edges. It is a RATTLE-type step: the half-step constraint on
+//!   the average of the rows at both ends makes it symmetric in the constraint, and the kicks
+//!   at the predicted mid-step make it the position-Verlet step without joints. On the
+//!   fork's and the sleigh's scenes it is 0.06–0.89 times the error of McLachlan &
+//!   Perlmutter's (4.18) at equal step (`nhfork run` and the tests in `tests/engine`).
+//!
+//! Rapier's own joints and contacts act inside its step: the geometric step carries their
+//! impulses through the end turn, at first order.
+//!
+//! # Example: a Chaplygin sleigh
+//!
+//! A body with a knife edge 0.5 behind its centre of mass, blade along its x axis, pushed
+//! forward and spun; gravity tilts the plane.
+//!
+//! ```
+//! use nhfork::engine::f64::joints::{Blade, KnifeEdge, NonholonomicJointSet};
+//! use nhfork::engine::f64::rapier::prelude::*;
+//!
+//! let mut bodies = RigidBodySet::new();
+//! let sleigh = bodies.insert(
+//!     RigidBodyBuilder::dynamic()
+//!         .additional_mass_properties(MassProperties::new(Vector::ZERO, 1.0, 0.2))
+//!         .linvel(Vector::new(1.0, -0.25))
+//!         .angvel(0.5)
+//!         .can_sleep(false),
+//! );
+//! let colliders = ColliderSet::new();
+//! // Rapier applies additional mass in its first step; the joints need it now.
+//! bodies[sleigh].recompute_mass_properties_from_colliders(&colliders);
+//!
+//! let mut joints = NonholonomicJointSet::new();
+//! let blade = joints.insert(
+//!     KnifeEdge::new(sleigh, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.5, 0.0)),
+//! );
+//!
+//! let params = IntegrationParameters { dt: 1.0 / 60.0, ..Default::default() };
+//! let gravity = Vector::new(0.0, -1.0);
+//! let (mut islands, mut broad, mut narrow) = (IslandManager::new(), BroadPhaseBvh::new(), NarrowPhase::new());
+//! let (mut colliders, mut ij, mut mj) = (colliders, ImpulseJointSet::new(), MultibodyJointSet::new());
+//! let (mut soft, mut ccd, mut pipeline) = (SoftBodySet::new(), CCDSolver::new(), PhysicsPipeline::new());
+//! for _ in 0..120 {
+//!     joints
+//!         .step(&mut bodies, &params, gravity, &(), |bodies, gravity| {
+//!             pipeline.step(gravity, &params, &mut islands, &mut broad, &mut narrow, bodies,
+//!                 &mut colliders, &mut ij, &mut mj, &mut soft, &mut ccd, &(), &());
+//!         })
+//!         .unwrap();
+//! }
+//! // The blade point never slips sideways, and the lever arm makes the body turn.
+//! assert!(joints.residual(&bodies, blade).unwrap().abs() < 1e-12);
+//! assert!(bodies[sleigh].rotation().angle().abs() > 0.1);
+//! ```
+//!
+//! # Example: rapier's joints and ours in one world
+//!
+//! The same sleigh towed by a revolute joint from rapier's own set: a kinematic tractor moves
+//! at constant speed and pulls the sleigh's front through the joint.
+//!
+//! ```
+//! use nhfork::engine::f64::joints::{Blade, KnifeEdge, NonholonomicJointSet};
+//! use nhfork::engine::f64::rapier::prelude::*;
+//!
+//! let mut bodies = RigidBodySet::new();
+//! let colliders = ColliderSet::new();
+//! let sleigh = bodies.insert(
+//!     RigidBodyBuilder::dynamic()
+//!         .additional_mass_properties(MassProperties::new(Vector::ZERO, 1.0, 0.2))
+//!         .can_sleep(false),
+//! );
+//! bodies[sleigh].recompute_mass_properties_from_colliders(&colliders);
+//! let tractor = bodies.insert(
+//!     RigidBodyBuilder::kinematic_velocity_based()
+//!         .translation(Vector::new(1.0, 0.0))
+//!         .linvel(Vector::new(0.6, 0.8)),
+//! );
+//! let mut ij = ImpulseJointSet::new();
+//! let rope = RevoluteJointBuilder::new()
+//!     .local_anchor1(Vector::new(0.5, 0.0))
+//!     .local_anchor2(Vector::new(-0.5, 0.0));
+//! ij.insert(sleigh, tractor, rope, true);
+//!
+//! let mut joints = NonholonomicJointSet::new();
+//! let blade = joints.insert(
+//!     KnifeEdge::new(sleigh, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.5, 0.0)),
+//! );
+//! let params = IntegrationParameters { dt: 1.0 / 60.0, ..Default::default() };
+//! let (mut islands, mut broad, mut narrow) = (IslandManager::new(), BroadPhaseBvh::new(), NarrowPhase::new());
+//! let (mut colliders, mut mj) = (colliders, MultibodyJointSet::new());
+//! let (mut soft, mut ccd, mut pipeline) = (SoftBodySet::new(), CCDSolver::new(), PhysicsPipeline::new());
+//! for _ in 0..300 {
+//!     joints
+//!         .step(&mut bodies, &params, Vector::ZERO, &(), |bodies, gravity| {
+//!             pipeline.step(gravity, &params, &mut islands, &mut broad, &mut narrow, bodies,
+//!                 &mut colliders, &mut ij, &mut mj, &mut soft, &mut ccd, &(), &());
+//!         })
+//!         .unwrap();
+//! }
+//! // The sleigh has swung round behind the tractor, its blade along the pull.
+//! assert!(joints.residual(&bodies, blade).unwrap().abs() < 1e-12);
+//! let heading = bodies[sleigh].rotation().angle();
+//! assert!((heading - 0.8f64.atan2(0.6)).abs() < 0.05, "{heading}");
+//! ```
+//!
+//! # Example: driving the pipeline yourself
+//!
+//! A point mass whose velocity must stay across the line to a fixed pivot: it runs round the
+//! pivot. The pivot is a fixed body, so it is an infinite mass and takes no impulse.
+//!
+//! ```
+//! use nhfork::engine::f64::joints::{Blade, KnifeEdge, NonholonomicJointSet};
+//! use nhfork::engine::f64::rapier::prelude::*;
+//!
+//! let mut bodies = RigidBodySet::new();
+//! let colliders = ColliderSet::new();
+//! let pivot = bodies.insert(RigidBodyBuilder::fixed());
+//! let mass = bodies.insert(
+//!     RigidBodyBuilder::dynamic()
+//!         .translation(Vector::new(1.0, 0.0))
+//!         .linvel(Vector::new(0.0, 1.0))
+//!         .additional_mass(1.0)
+//!         .can_sleep(false),
+//! );
+//! bodies[mass].recompute_mass_properties_from_colliders(&colliders);
+//! let mut joints = NonholonomicJointSet::new();
+//! joints.insert(KnifeEdge::new(mass, Blade::AcrossLineTo(pivot)));
+//!
+//! let params = IntegrationParameters { dt: 1.0 / 240.0, ..Default::default() };
+//! let (mut islands, mut broad, mut narrow) = (IslandManager::new(), BroadPhaseBvh::new(), NarrowPhase::new());
+//! let (mut colliders, mut ij, mut mj) = (colliders, ImpulseJointSet::new(), MultibodyJointSet::new());
+//! let (mut soft, mut ccd, mut pipeline) = (SoftBodySet::new(), CCDSolver::new(), PhysicsPipeline::new());
+//! for _ in 0..240 {
+//!     pipeline.step(Vector::ZERO, &params, &mut islands, &mut broad, &mut narrow, &mut bodies,
+//!         &mut colliders, &mut ij, &mut mj, &mut soft, &mut ccd, &(), &());
+//!     joints.project(&mut bodies).unwrap();
+//! }
+//! // The projection keeps the mass on the joint but bleeds its speed a little each step.
+//! assert!(joints.max_residual(&bodies) < 1e-12);
+//! assert!(bodies[mass].linvel().length() < 1.0);
+//! ```
 
 mod apply;
 mod error;

@@ -111,8 +111,10 @@ impl BodyState {
         let angle = wide(rot.angle());
         Self {
             handle,
+            // From the pose, not rapier's cached world centre of mass, which a body without
+            // mass (a fixed pivot) leaves at the origin until a step.
             pose: Pose {
-                com: v64(rb.center_of_mass()),
+                com: v64(rb.translation() + *rot * mp.local_mprops.local_com),
                 cos: angle.cos(),
                 sin: angle.sin(),
             },

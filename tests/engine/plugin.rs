@@ -1,0 +1,288 @@
+//! The joint set as a rapier user meets it: handles, the set's operations, joint properties,
+//! infinite masses, removed bodies, dependent rows and the errors' messages.
+
+use nhfork::engine::f64::joints::{
+    Blade, Integrator, JointKind, KnifeEdge, NonholonomicError, NonholonomicJoint,
+    NonholonomicJointHandle, NonholonomicJointSet, Orthogonality,
+};
+use nhfork::engine::f64::rapier::prelude::*;
+
+/// Everything rapier needs besides the bodies.
+struct Rest {
+    islands: IslandManager,
+    broad: BroadPhaseBvh,
+    narrow: NarrowPhase,
+    colliders: ColliderSet,
+    ij: ImpulseJointSet,
+    mj: MultibodyJointSet,
+    soft: SoftBodySet,
+    ccd: CCDSolver,
+    pipeline: PhysicsPipeline,
+    params: IntegrationParameters,
+}
+
+impl Rest {
+    fn new(dt: f64) -> Self {
+        Self {
+            islands: IslandManager::new(),
+            broad: BroadPhaseBvh::new(),
+            narrow: NarrowPhase::new(),
+            colliders: ColliderSet::new(),
+            ij: ImpulseJointSet::new(),
+            mj: MultibodyJointSet::new(),
+            soft: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            pipeline: PhysicsPipeline::new(),
+            params: IntegrationParameters {
+                dt,
+                ..Default::default()
+            },
+        }
+    }
+
+    fn step(
+        &mut self,
+        joints: &mut NonholonomicJointSet,
+        bodies: &mut RigidBodySet,
+        gravity: Vector,
+    ) -> Result<(), NonholonomicError> {
+        let params = self.params;
+        joints.step(bodies, &params, gravity, &(), |bodies, g| {
+            self.pipeline.step(
+                g,
+                &params,
+                &mut self.islands,
+                &mut self.broad,
+                &mut self.narrow,
+                bodies,
+                &mut self.colliders,
+                &mut self.ij,
+                &mut self.mj,
+                &mut self.soft,
+                &mut self.ccd,
+                &(),
+                &(),
+            )
+        })
+    }
+}
+
+fn point_mass(bodies: &mut RigidBodySet, at: Vector, v: Vector) -> RigidBodyHandle {
+    let h = bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(at)
+            .linvel(v)
+            .additional_mass(1.0)
+            .can_sleep(false),
+    );
+    bodies[h].recompute_mass_properties_from_colliders(&ColliderSet::new());
+    h
+}
+
+#[test]
+fn handles_are_generational_and_the_set_is_complete() {
+    let mut bodies = RigidBodySet::new();
+    let a = point_mass(&mut bodies, Vector::ZERO, Vector::X);
+    let mut joints = NonholonomicJointSet::new();
+    assert!(joints.is_empty());
+    let first = joints.insert(KnifeEdge::new(a, Blade::Fixed(Vector::new(2.0, 0.0))));
+    let second = joints
+        .insert(NonholonomicJoint::new(KnifeEdge::new(a, Blade::Fixed(Vector::Y))).user_data(7));
+    assert_eq!(joints.len(), 2);
+    assert!(joints.contains(first) && joints.contains(second));
+    assert_eq!(joints.get(second).unwrap().user_data, 7);
+    // The builder normalised the blade.
+    let JointKind::KnifeEdge(k) = joints.get(first).unwrap().kind else {
+        panic!("a knife edge")
+    };
+    assert_eq!(k.blade, Blade::Fixed(Vector::X));
+    assert_eq!(joints.iter().count(), 2);
+    let removed = joints.remove(first).expect("it was there");
+    assert!(matches!(removed.kind, JointKind::KnifeEdge(_)));
+    assert!(
+        !joints.contains(first) && joints.get(first).is_none() && joints.remove(first).is_none()
+    );
+    // The slot is reused with a new generation: the old handle names nothing.
+    let third = joints.insert(KnifeEdge::new(a, Blade::Fixed(Vector::X)));
+    assert_eq!(third.into_raw_parts().0, first.into_raw_parts().0);
+    assert_ne!(third, first);
+    assert!(!joints.contains(first));
+    joints.get_mut(third).unwrap().user_data = 9;
+    assert_eq!(joints.get(third).unwrap().user_data, 9);
+    assert!(!joints.contains(NonholonomicJointHandle::invalid()));
+}
+
+#[test]
+fn a_removed_body_is_an_error_not_a_panic_and_its_joints_can_be_removed() {
+    let mut bodies = RigidBodySet::new();
+    let mut rest = Rest::new(1.0 / 60.0);
+    let (a, b) = (
+        point_mass(&mut bodies, Vector::ZERO, Vector::Y),
+        point_mass(&mut bodies, Vector::X, Vector::X),
+    );
+    let mut joints = NonholonomicJointSet::new();
+    let across = joints.insert(KnifeEdge::new(a, Blade::AcrossLineTo(b)));
+    let along = joints.insert(KnifeEdge::new(b, Blade::AlongLineTo(a)));
+    let alone = joints.insert(KnifeEdge::new(a, Blade::Fixed(Vector::Y)));
+    joints.remove(alone);
+    rest.step(&mut joints, &mut bodies, Vector::ZERO).unwrap();
+    bodies.remove(
+        b,
+        &mut rest.islands,
+        &mut rest.colliders,
+        &mut rest.ij,
+        &mut rest.mj,
+        &mut rest.soft,
+        true,
+    );
+    for integrator in [Integrator::Geometric, Integrator::Projection] {
+        joints.set_integrator(integrator);
+        let err = rest
+            .step(&mut joints, &mut bodies, Vector::ZERO)
+            .unwrap_err();
+        assert!(
+            matches!(err, NonholonomicError::MissingBody { body, .. } if body == b),
+            "{err:?}"
+        );
+        assert!(
+            err.to_string().contains("not in the rigid-body set"),
+            "{err}"
+        );
+        assert!(joints.project(&mut bodies).is_err());
+    }
+    let mut gone = joints.remove_joints_attached_to_rigid_body(b);
+    gone.sort();
+    assert_eq!(gone, vec![across, along]);
+    assert!(joints.is_empty());
+    rest.step(&mut joints, &mut bodies, Vector::ZERO).unwrap();
+}
+
+#[test]
+fn a_fixed_body_is_an_infinite_mass() {
+    // A point mass that must move across the line to a fixed pivot runs round it: the pivot
+    // takes no impulse and stays put; the geometric step keeps the radius and the speed.
+    let mut bodies = RigidBodySet::new();
+    let pivot = bodies.insert(RigidBodyBuilder::fixed().translation(Vector::new(2.0, 1.0)));
+    let mass = point_mass(&mut bodies, Vector::new(3.0, 1.0), Vector::new(0.0, 1.0));
+    let mut joints = NonholonomicJointSet::new();
+    let edge = joints.insert(KnifeEdge::new(mass, Blade::AcrossLineTo(pivot)));
+    let mut rest = Rest::new(1.0 / 120.0);
+    for _ in 0..240 {
+        rest.step(&mut joints, &mut bodies, Vector::ZERO).unwrap();
+        assert!(joints.residual(&bodies, edge).unwrap().abs() < 1e-12);
+    }
+    let radius = (bodies[mass].translation() - bodies[pivot].translation()).length();
+    // Two seconds at speed 1 on a circle of radius 1. The mid-step turn makes each chord
+    // perpendicular to the line to the pivot at the chord's middle, so the chord keeps the
+    // radius (measured 1 − 2.3e-15); the speed is kept by the turns (imposed).
+    assert!((radius - 1.0).abs() < 1e-12, "{radius}");
+    assert!((bodies[mass].linvel().length() - 1.0).abs() < 1e-12);
+    assert_eq!(bodies[pivot].translation(), Vector::new(2.0, 1.0));
+    assert_eq!(joints.get(edge).unwrap().impulse().linear2, Vector::ZERO);
+}
+
+#[test]
+fn a_disabled_joint_does_not_act() {
+    let mut bodies = RigidBodySet::new();
+    let a = point_mass(&mut bodies, Vector::ZERO, Vector::new(1.0, 1.0));
+    let mut joints = NonholonomicJointSet::new();
+    let h = joints
+        .insert(NonholonomicJoint::new(KnifeEdge::new(a, Blade::Fixed(Vector::X))).enabled(false));
+    let mut rest = Rest::new(1.0 / 60.0);
+    rest.step(&mut joints, &mut bodies, Vector::ZERO).unwrap();
+    assert_eq!(bodies[a].linvel(), Vector::new(1.0, 1.0));
+    joints.get_mut(h).unwrap().enabled = true;
+    rest.step(&mut joints, &mut bodies, Vector::ZERO).unwrap();
+    assert!(bodies[a].linvel().y.abs() < 1e-15);
+}
+
+#[test]
+fn dependent_rows_are_named() {
+    let mut bodies = RigidBodySet::new();
+    let a = point_mass(&mut bodies, Vector::ZERO, Vector::new(1.0, 0.0));
+    let b = point_mass(&mut bodies, Vector::new(3.0, 0.0), Vector::new(0.0, 1.0));
+    let mut joints = NonholonomicJointSet::with_integrator(Integrator::Projection);
+    let independent = joints.insert(KnifeEdge::new(b, Blade::Fixed(Vector::Y)));
+    let one = joints.insert(KnifeEdge::new(a, Blade::Fixed(Vector::X)));
+    let twin = joints.insert(KnifeEdge::new(a, Blade::Fixed(Vector::new(-3.0, 0.0))));
+    let err = joints.project(&mut bodies).unwrap_err();
+    let NonholonomicError::LostRank {
+        joints: named,
+        pivot,
+    } = &err
+    else {
+        panic!("{err:?}")
+    };
+    let mut named = named.clone();
+    named.sort();
+    assert_eq!(named, vec![one, twin], "{err}");
+    assert!(!named.contains(&independent));
+    assert!(*pivot <= 1e-9);
+    assert!(err.to_string().contains("are dependent"), "{err}");
+    // Nothing moved.
+    assert_eq!(bodies[b].linvel(), Vector::new(0.0, 1.0));
+}
+
+#[test]
+fn the_orthogonality_row_has_no_geometric_step_and_says_so() {
+    let mut bodies = RigidBodySet::new();
+    let a = point_mass(&mut bodies, Vector::ZERO, Vector::new(1.0, 0.2));
+    let b = point_mass(&mut bodies, Vector::X, Vector::new(0.1, 1.0));
+    let mut joints = NonholonomicJointSet::new();
+    let o = joints.insert(Orthogonality::new(a, b));
+    let err = Rest::new(1.0 / 60.0)
+        .step(&mut joints, &mut bodies, Vector::ZERO)
+        .unwrap_err();
+    assert_eq!(err, NonholonomicError::Unsupported { joint: o });
+    assert!(err.to_string().contains("projection"), "{err}");
+    // The projection takes it: v1 · v2 as Chetayev's rule linearises it.
+    joints.set_integrator(Integrator::Projection);
+    Rest::new(1.0 / 60.0)
+        .step(&mut joints, &mut bodies, Vector::ZERO)
+        .unwrap();
+}
+
+#[test]
+fn a_kinematic_body_moves_as_told_and_the_mass_follows_its_blade() {
+    // The blade across the line to a kinematic body that moves on: the mass's velocity stays
+    // across the moving line, and the kinematic body is not pushed.
+    let mut bodies = RigidBodySet::new();
+    let carrier =
+        bodies.insert(RigidBodyBuilder::kinematic_velocity_based().linvel(Vector::new(0.5, 0.0)));
+    let mass = point_mass(&mut bodies, Vector::new(0.0, 1.0), Vector::new(1.0, 0.0));
+    let mut joints = NonholonomicJointSet::new();
+    let edge = joints.insert(KnifeEdge::new(mass, Blade::AcrossLineTo(carrier)));
+    let mut rest = Rest::new(1.0 / 120.0);
+    for _ in 0..120 {
+        rest.step(&mut joints, &mut bodies, Vector::ZERO).unwrap();
+        assert!(joints.residual(&bodies, edge).unwrap().abs() < 1e-12);
+    }
+    assert!((bodies[carrier].linvel() - Vector::new(0.5, 0.0)).length() < 1e-15);
+    assert!((bodies[carrier].translation().x - 0.5).abs() < 1e-12);
+}
+
+#[test]
+fn gravity_and_user_forces_are_the_steps_own_and_come_back_after_it() {
+    let mut bodies = RigidBodySet::new();
+    let a = point_mass(&mut bodies, Vector::ZERO, Vector::X);
+    bodies[a].set_gravity_scale(2.0, false);
+    bodies[a].add_force(Vector::new(0.0, 0.25), false);
+    let mut joints = NonholonomicJointSet::new();
+    joints.insert(KnifeEdge::new(a, Blade::Fixed(Vector::new(1.0, 1.0))));
+    let mut rest = Rest::new(1.0 / 60.0);
+    let g = Vector::new(0.0, -1.0);
+    for _ in 0..60 {
+        rest.step(&mut joints, &mut bodies, g).unwrap();
+    }
+    // Along the blade (1, 1)/√2 the force is (2 g + 0.25 ŷ) · b = −1.75/√2 per unit mass:
+    // uniform acceleration from v₀ · b = 1/√2, so after 1 s the speed along it is exact.
+    let b = Vector::new(1.0, 1.0).normalize();
+    let expected = 1.0 / 2f64.sqrt() - 1.75 / 2f64.sqrt();
+    assert!(
+        (bodies[a].linvel().dot(b) - expected).abs() < 1e-12,
+        "{:?}",
+        bodies[a].linvel()
+    );
+    assert_eq!(bodies[a].gravity_scale(), 2.0);
+    assert_eq!(bodies[a].user_force(), Vector::new(0.0, 0.25));
+}
