@@ -58,10 +58,23 @@ fn geometric_is_second_order_in_every_scene() {
 }
 
 #[test]
+fn geometric_is_at_least_as_accurate_as_mclachlan_perlmutter_at_equal_dt() {
+    // Measured at dt = 1/60 (geometric / (4.18)): paper 7.78e-5 / 9.55e-5, circle
+    // 5.79e-5 / 1.16e-4, gravity 7.26e-5 / 9.80e-5, spring 4.59e-4 / 5.18e-4.
+    for file in ["paper.toml", "circle.toml", "gravity.toml", "spring.toml"] {
+        for dt in [DT, DT / 2.0] {
+            let ours = error(file, "rapier-geometric-f64", dt);
+            let theirs = error(file, "mclachlan-perlmutter", dt);
+            assert!(ours <= theirs, "{file} at dt = {dt}: {ours:e} > {theirs:e}");
+        }
+    }
+}
+
+#[test]
 fn geometric_meets_its_goal_on_the_paper_scene_at_dt_1_60() {
     let geometric = error("paper.toml", "rapier-geometric-f64", DT);
     let motor = error("paper.toml", "rapier-motor-f64", DT);
-    assert!(geometric <= 5e-4, "{geometric:e}");
+    assert!(geometric <= 1e-4, "{geometric:e}");
     assert!(
         motor / geometric >= 100.0,
         "motor {motor:e} / geometric {geometric:e}"
