@@ -14,37 +14,56 @@ pub struct Dependent {
     pub pivot: f64,
 }
 
+/// How [`factor_spd`] left the matrix.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Factor {
+    /// Diagonal (rows on different bodies): the scales hold the diagonal, nothing was factored.
+    #[default]
+    Diagonal,
+    /// The lower Cholesky factor of the unit-diagonal matrix, with the scales.
+    Cholesky,
+}
+
 /// Factors a symmetric positive definite `g` (n × n, row-major) in place for
 /// [`solve_factored`], refusing (nearly) dependent rows. `g` is scaled to unit diagonal first,
 /// so the test does not depend on the rows' units (a unit normal or a velocity); a pivot at
-/// most `tolerance` names the row. The scales go to `scales` (length ≥ n).
+/// most `tolerance` names the row. The scales go to `scales` (length ≥ n). A diagonal `g`
+/// (rows that share no body) needs no factor: its rows are independent.
 pub fn factor_spd(
     g: &mut [f64],
     scales: &mut [f64],
     n: usize,
     tolerance: f64,
-) -> Result<(), Dependent> {
+) -> Result<Factor, Dependent> {
+    let mut diagonal = true;
     for i in 0..n {
         let d = g[i * n + i];
         if !(d > 0.0 && d.is_finite()) {
             return Err(Dependent { row: i, pivot: 0.0 });
         }
         scales[i] = d.sqrt();
+        diagonal &= (0..n).all(|j| j == i || g[i * n + j] == 0.0);
+    }
+    if diagonal {
+        return Ok(Factor::Diagonal);
     }
     for i in 0..n {
         for j in 0..n {
             g[i * n + j] /= scales[i] * scales[j];
         }
     }
-    cholesky_in_place(g, n, tolerance)
+    cholesky_in_place(g, n, tolerance)?;
+    Ok(Factor::Cholesky)
 }
 
-/// Solves `g x = b` in place (`b` becomes x) with the factor and scales of [`factor_spd`].
-pub fn solve_factored(factor: &[f64], scales: &[f64], b: &mut [f64], n: usize) {
+/// Solves `g x = b` in place (`b` becomes x) with what [`factor_spd`] left.
+pub fn solve_factored(factor: &[f64], scales: &[f64], kind: Factor, b: &mut [f64], n: usize) {
     for i in 0..n {
         b[i] /= scales[i];
     }
-    forward_back(factor, b, n);
+    if kind == Factor::Cholesky {
+        forward_back(factor, b, n);
+    }
     for i in 0..n {
         b[i] /= scales[i];
     }
@@ -110,6 +129,11 @@ fn forward_back(l: &[f64], b: &mut [f64], n: usize) {
 /// Gaussian elimination with partial pivoting; `a` is overwritten. None if `a` is singular to
 /// working precision.
 pub fn solve_general(a: &mut [f64], b: &mut [f64], n: usize) -> Option<()> {
+    if n == 1 {
+        let x = b[0] / a[0];
+        b[0] = x;
+        return x.is_finite().then_some(());
+    }
     let size = (0..n * n).map(|i| a[i].abs()).fold(0.0, f64::max);
     for col in 0..n {
         let pivot =

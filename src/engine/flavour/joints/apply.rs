@@ -89,9 +89,7 @@ impl NonholonomicJointSet {
         gravity: Vector2<f64>,
         field: &dyn ForceField,
     ) -> Result<(), NonholonomicError> {
-        if !self.groups.still_valid(bodies) {
-            self.groups.rebuild(&self.joints, bodies)?;
-        }
+        self.regroup_if_needed(bodies)?;
         let (nb, nj) = (self.groups.bodies.len(), self.groups.joints.len());
         self.out.resize(nb, Vel::default());
         if stage != Stage::End {
@@ -127,7 +125,10 @@ impl NonholonomicJointSet {
             let joints = &self.groups.joints[group.joints.clone()];
             let result = match stage {
                 Stage::Project => self.solver.project(joints),
-                Stage::Start => self.solver.start(joints, h, field),
+                Stage::Start => {
+                    self.solver
+                        .start(joints, h, field, &mut self.mus[group.joints.clone()])
+                }
                 Stage::End => self.solver.end(joints, &self.kicks[flat.clone()]),
             };
             result.map_err(|f| self.failure(gi, f))?;
@@ -151,6 +152,21 @@ impl NonholonomicJointSet {
                 }
             }
         }
+        Ok(())
+    }
+
+    /// Rebuilds the groups if a joint or a body changed; the joints' impulses and the turn's
+    /// multipliers start again from zero.
+    fn regroup_if_needed(&mut self, bodies: &RigidBodySet) -> Result<(), NonholonomicError> {
+        if self.groups.still_valid(bodies) {
+            return Ok(());
+        }
+        self.groups.rebuild(&self.joints, bodies)?;
+        for (_, j) in self.joints.iter_mut() {
+            j.impulse = JointImpulse::default();
+        }
+        self.mus.clear();
+        self.mus.resize(self.groups.joints.len(), 0.0);
         Ok(())
     }
 
@@ -194,9 +210,6 @@ impl NonholonomicJointSet {
             }
         }
         if impulses {
-            for (_, j) in self.joints.iter_mut() {
-                j.impulse = JointImpulse::default();
-            }
             for (h, imp) in self.groups.handles.iter().zip(&self.impulses) {
                 if let Some(j) = self.joints.get_mut(h.0) {
                     j.impulse = *imp;
@@ -263,9 +276,7 @@ impl NonholonomicJointSet {
         h: f64,
         field: &dyn ForceField,
     ) -> Result<(), NonholonomicError> {
-        if !self.groups.still_valid(bodies) {
-            self.groups.rebuild(&self.joints, bodies)?;
-        }
+        self.regroup_if_needed(bodies)?;
         for group in &self.groups.list {
             self.solver.states.clear();
             for &hb in &self.groups.bodies[group.bodies.clone()] {

@@ -51,6 +51,7 @@ pub(super) struct GroupSolver {
     jac: Vec<f64>,
     rhs: Vec<f64>,
     scales: Vec<f64>,
+    factor: dense::Factor,
     mu: Vec<f64>,
     col: Vec<f64>,
 }
@@ -60,9 +61,11 @@ fn kinetic(states: &[BodyState], vel: &[Vel]) -> f64 {
     states.iter().zip(vel).map(|(s, v)| s.kinetic(*v)).sum()
 }
 
-fn refill<T: Clone + Default>(v: &mut Vec<T>, n: usize) {
-    v.clear();
-    v.resize(n, T::default());
+/// Makes `v` n long, keeping what it holds (every buffer is written before it is read).
+fn fit<T: Clone + Default>(v: &mut Vec<T>, n: usize) {
+    if v.len() != n {
+        v.resize(n, T::default());
+    }
 }
 
 /// G = J M⁻¹ Kᵀ of two row lists into `g` (row-major, rows.len() × other.len()).
@@ -71,13 +74,15 @@ fn gram(states: &[BodyState], rows: &[Row], other: &[Row], g: &mut [f64]) {
     for (i, ri) in rows.iter().enumerate() {
         for (j, rj) in other.iter().enumerate() {
             let mut s = 0.0;
-            for a in ri.parts() {
-                for b in rj.parts().filter(|b| b.slot == a.slot) {
-                    let st = &states[a.slot];
-                    s += a.lin.dot(&st.inv_mass.component_mul(&b.lin))
-                        + st.inv_inertia * a.ang * b.ang;
-                }
-            }
+            ri.each(|a| {
+                let st = &states[a.slot];
+                let (wl, wa) = (st.inv_mass.component_mul(&a.lin), st.inv_inertia * a.ang);
+                rj.each(|b| {
+                    if b.slot == a.slot {
+                        s += wl.dot(&b.lin) + wa * b.ang;
+                    }
+                });
+            });
             g[i * m + j] = s;
         }
     }
@@ -86,10 +91,10 @@ fn gram(states: &[BodyState], rows: &[Row], other: &[Row], g: &mut [f64]) {
 /// vel += M⁻¹ Jᵀ λ.
 fn respond(states: &[BodyState], rows: &[Row], lambda: &[f64], vel: &mut [Vel]) {
     for (r, &l) in rows.iter().zip(lambda) {
-        for e in r.parts() {
+        r.each(|e| {
             let d = states[e.slot].respond(e.lin * l, e.ang * l);
             vel[e.slot] = vel[e.slot].plus(d);
-        }
+        });
     }
 }
 
@@ -115,23 +120,19 @@ impl GroupSolver {
         self.poses.extend(self.states.iter().map(|s| s.pose));
         self.vel.clear();
         self.vel.extend(self.states.iter().map(|s| s.vel));
-        refill(&mut self.u, k);
-        refill(&mut self.kick, k);
-        refill(&mut self.rows, m);
-        refill(&mut self.rows0, m);
-        refill(&mut self.grads, m);
+        fit(&mut self.u, k);
+        fit(&mut self.kick, k);
+        fit(&mut self.rows, m);
+        fit(&mut self.rows0, m);
+        fit(&mut self.grads, m);
         for v in [&mut self.g, &mut self.g0, &mut self.jac] {
-            refill(v, m * m);
+            fit(v, m * m);
         }
-        for v in [
-            &mut self.rhs,
-            &mut self.scales,
-            &mut self.impulse,
-            &mut self.mu,
-            &mut self.col,
-        ] {
-            refill(v, m);
+        for v in [&mut self.rhs, &mut self.scales, &mut self.mu, &mut self.col] {
+            fit(v, m);
         }
+        fit(&mut self.impulse, m);
+        self.impulse.iter_mut().for_each(|x| *x = 0.0);
     }
 
     /// Rows of `joints` at `poses` and the current `vel` into `rows`; G factored into `g`.
@@ -142,23 +143,25 @@ impl GroupSolver {
         let m = joints.len();
         gram(&self.states, &self.rows, &self.rows, &mut self.g);
         if let Some(i) = self.g.iter().position(|x| !x.is_finite()) {
-            let slot = self.rows[i / m.max(1)].parts().next().map_or(0, |e| e.slot);
+            let slot = self.rows[i / m.max(1)].entries[0].map_or(0, |e| e.slot);
             return Err(GroupFailure::NonFinite { slot });
         }
         self.g0.copy_from_slice(&self.g);
-        dense::factor_spd(&mut self.g, &mut self.scales, m, RANK_TOLERANCE).map_err(|dep| {
-            let mut coef = vec![0.0; m];
-            dense::dependency(&self.g, dep, m, &mut coef);
-            let big = coef.iter().fold(0.0f64, |a, c| a.max(c.abs()));
-            let mut rows: Vec<usize> = (0..dep.row)
-                .filter(|&i| coef[i].abs() > 1e-6 * big)
-                .collect();
-            rows.push(dep.row);
-            GroupFailure::Dependent {
-                rows,
-                pivot: dep.pivot,
-            }
-        })
+        self.factor =
+            dense::factor_spd(&mut self.g, &mut self.scales, m, RANK_TOLERANCE).map_err(|dep| {
+                let mut coef = vec![0.0; m];
+                dense::dependency(&self.g, dep, m, &mut coef);
+                let big = coef.iter().fold(0.0f64, |a, c| a.max(c.abs()));
+                let mut rows: Vec<usize> = (0..dep.row)
+                    .filter(|&i| coef[i].abs() > 1e-6 * big)
+                    .collect();
+                rows.push(dep.row);
+                GroupFailure::Dependent {
+                    rows,
+                    pivot: dep.pivot,
+                }
+            })?;
+        Ok(())
     }
 
     /// Projects `vel` (or `kick`) M-orthogonally onto the factored rows; the multipliers are
@@ -169,7 +172,7 @@ impl GroupSolver {
         for (i, r) in self.rows.iter().enumerate() {
             self.rhs[i] = -r.apply(v);
         }
-        dense::solve_factored(&self.g, &self.scales, &mut self.rhs, m);
+        dense::solve_factored(&self.g, &self.scales, self.factor, &mut self.rhs, m);
         respond(&self.states, &self.rows, &self.rhs, v);
         for (imp, l) in self.impulse.iter_mut().zip(&self.rhs) {
             *imp += l;
@@ -207,11 +210,14 @@ impl GroupSolver {
     /// Start of the geometric step: half a kick with the forces at the predicted mid-step
     /// poses q₀ + h/2 v₀ (kept in `kick` for the end), projected onto the blades here; then
     /// the mid-step turn (see [`Self::turn`]). Leaves the drift velocity in `vel`.
+    /// `mu` is the mid-step turn's multipliers of the group's last step (zeros at first): the
+    /// start of Newton's method, and where its result goes.
     pub fn start(
         &mut self,
         joints: &[JointSlots],
         h: f64,
         field: &dyn ForceField,
+        mu: &mut [f64],
     ) -> Result<(), GroupFailure> {
         if let Some(row) = joints.iter().position(|j| !j.is_geometric()) {
             return Err(GroupFailure::Unsupported { row });
@@ -229,10 +235,12 @@ impl GroupSolver {
         }
         self.rows_and_factor(joints)?;
         self.project_onto_rows(false);
-        self.rows0.copy_from_slice(&self.rows);
+        std::mem::swap(&mut self.rows0, &mut self.rows);
+        self.mu.copy_from_slice(mu);
         self.turn(joints, h)?;
+        mu.copy_from_slice(&self.mu);
         // The impulses lie along the rows where the step started.
-        self.rows.copy_from_slice(&self.rows0);
+        std::mem::swap(&mut self.rows0, &mut self.rows);
         self.check_finite()
     }
 
@@ -241,22 +249,14 @@ impl GroupSolver {
     fn turn(&mut self, joints: &[JointSlots], h: f64) -> Result<(), GroupFailure> {
         let m = joints.len();
         let kinetic_w = kinetic(&self.states, &self.vel);
-        self.mu.iter_mut().for_each(|x| *x = 0.0);
         let mut residual = f64::INFINITY;
-        for _ in 0..MAX_NEWTON {
-            self.u.copy_from_slice(&self.vel);
-            respond(&self.states, &self.rows0, &self.mu, &mut self.u);
-            let kinetic_u = kinetic(&self.states, &self.u);
-            let s = ratio_root(kinetic_w, kinetic_u);
-            for (slot, (p, st)) in self.poses.iter_mut().zip(&self.states).enumerate() {
-                let vd = if st.dynamic {
-                    self.u[slot].scaled(s)
-                } else {
-                    self.u[slot]
-                };
+        let mut scale = 0.0f64;
+        for iteration in 0..MAX_NEWTON {
+            let (s, kinetic_u) = self.drift_velocity(kinetic_w);
+            for (p, (st, u)) in self.poses.iter_mut().zip(self.states.iter().zip(&self.u)) {
+                let vd = if st.dynamic { u.scaled(s) } else { *u };
                 *p = st.pose.drifted(vd, h);
             }
-            let mut scale = 0.0f64;
             for (i, joint) in joints.iter().enumerate() {
                 let (row, grad) = joint
                     .knife_row_and_gradient(&self.states, &self.poses, &self.u)
@@ -266,34 +266,57 @@ impl GroupSolver {
                 let a0u = self.rows0[i].apply(&self.u);
                 self.rhs[i] = -(a0u + row.apply(&self.u));
                 self.col[i] = a0u;
-                scale = scale.max(row.magnitude(&self.u));
+                if iteration == 0 {
+                    scale = scale.max(row.magnitude(&self.u));
+                }
             }
             residual = self.rhs.iter().fold(0.0f64, |a, r| a.max(r.abs()));
             if !residual.is_finite() {
                 return Err(GroupFailure::NonFinite { slot: 0 });
             }
-            if residual <= NEWTON_TOLERANCE * scale.max(f64::MIN_POSITIVE) {
-                for (slot, st) in self.states.iter().enumerate() {
-                    self.vel[slot] = if st.dynamic {
-                        self.u[slot].scaled(s)
-                    } else {
-                        self.u[slot]
-                    };
-                }
-                for (imp, l) in self.impulse.iter_mut().zip(&self.mu) {
-                    *imp += s * l;
-                }
+            let tolerance = NEWTON_TOLERANCE * scale.max(f64::MIN_POSITIVE);
+            if residual <= tolerance {
+                self.accept(s);
                 return Ok(());
             }
             self.jacobian(h, s, kinetic_u);
             if dense::solve_general(&mut self.jac, &mut self.rhs, m).is_none() {
                 break;
             }
-            for (mu, d) in self.mu.iter_mut().zip(&self.rhs) {
+            // The update's own effect on the rows, G₀ δμ. Newton converges quadratically: once
+            // the update is below √tolerance of the terms, the residual after it is below the
+            // tolerance, and needs no second evaluation (the test `the_turn_converges` checks).
+            let mut change = 0.0f64;
+            for (i, (mu, d)) in self.mu.iter_mut().zip(&self.rhs).enumerate() {
                 *mu += d;
+                change = change.max((self.g0[i * m + i] * d).abs());
+            }
+            if change <= NEWTON_TOLERANCE.sqrt() * scale.max(f64::MIN_POSITIVE) {
+                let (s, _) = self.drift_velocity(kinetic_w);
+                self.accept(s);
+                return Ok(());
             }
         }
         Err(GroupFailure::NotConverged { residual })
+    }
+
+    /// u = w + M⁻¹ A₀ᵀ μ into `u` (w in `vel`), and the scale s that gives it w's kinetic
+    /// energy.
+    fn drift_velocity(&mut self, kinetic_w: f64) -> (f64, f64) {
+        self.u.copy_from_slice(&self.vel);
+        respond(&self.states, &self.rows0, &self.mu, &mut self.u);
+        let kinetic_u = kinetic(&self.states, &self.u);
+        (ratio_root(kinetic_w, kinetic_u), kinetic_u)
+    }
+
+    /// The drift velocity s u into `vel`, and the turn's impulses.
+    fn accept(&mut self, s: f64) {
+        for (v, (st, u)) in self.vel.iter_mut().zip(self.states.iter().zip(&self.u)) {
+            *v = if st.dynamic { u.scaled(s) } else { *u };
+        }
+        for (imp, l) in self.impulse.iter_mut().zip(&self.mu) {
+            *imp += s * l;
+        }
     }
 
     /// ∂/∂μ of (A₀ + A(q₁)) u into `jac`: A₀ M⁻¹ A₀ᵀ + A₁ M⁻¹ A₀ᵀ, plus the rows' turn with
@@ -310,10 +333,10 @@ impl GroupSolver {
             let along_u = grad.apply(&self.states, &self.u, true);
             for j in 0..m {
                 let mut turn = 0.0;
-                for e in self.rows0[j].parts() {
+                self.rows0[j].each(|e| {
                     let d = self.states[e.slot].respond(e.lin, e.ang);
                     turn += s * grad.apply_slot(e.slot, d);
-                }
+                });
                 if kinetic_u > 0.0 {
                     turn += -s * self.col[j] / (2.0 * kinetic_u) * along_u;
                 }

@@ -85,6 +85,9 @@ pub struct NonholonomicJointSet {
     pub(super) saved: Vec<Saved>,
     /// Per grouped joint: its impulse over the step, stored once every group has succeeded.
     pub(super) impulses: Vec<JointImpulse>,
+    /// Per grouped joint: the mid-step turn's multiplier of the last step, where the next
+    /// step's Newton iteration starts.
+    pub(super) mus: Vec<f64>,
     /// Per group: false when all its bodies sleep (it is left alone).
     pub(super) active: Vec<bool>,
 }

@@ -55,6 +55,13 @@ impl Default for Pose {
 impl Pose {
     /// The pose after moving with `vel` for `dt` (a drift, as rapier's position update).
     pub fn drifted(&self, vel: Vel, dt: f64) -> Self {
+        if vel.ang == 0.0 {
+            // Point masses never turn: spare the sine and cosine.
+            return Self {
+                com: self.com + vel.lin * dt,
+                ..*self
+            };
+        }
         let (s, c) = (vel.ang * dt).sin_cos();
         Self {
             com: self.com + vel.lin * dt,
@@ -108,15 +115,14 @@ impl BodyState {
         } else {
             (Vector2::zeros(), 0.0)
         };
-        let angle = wide(rot.angle());
         Self {
             handle,
             // From the pose, not rapier's cached world centre of mass, which a body without
             // mass (a fixed pivot) leaves at the origin until a step.
             pose: Pose {
                 com: v64(rb.translation() + *rot * mp.local_mprops.local_com),
-                cos: angle.cos(),
-                sin: angle.sin(),
+                cos: wide(rot.cos()),
+                sin: wide(rot.sin()),
             },
             vel: Vel {
                 lin: v64(rb.linvel()),
@@ -172,22 +178,33 @@ pub(super) struct Row {
 }
 
 impl Row {
-    pub fn parts(&self) -> impl Iterator<Item = &Entry> {
-        self.entries.iter().flatten()
+    /// Calls `f` on each body's entry (one or two), without an iterator's overhead: these
+    /// loops run several times per row per step.
+    #[inline]
+    pub fn each(&self, mut f: impl FnMut(&Entry)) {
+        if let Some(e) = &self.entries[0] {
+            f(e);
+        }
+        if let Some(e) = &self.entries[1] {
+            f(e);
+        }
     }
 
     /// Σ |J| |v|: the size of J v's terms, against which its round-off is judged.
     pub fn magnitude(&self, vel: &[Vel]) -> f64 {
-        self.parts()
-            .map(|e| e.lin.norm() * vel[e.slot].lin.norm() + (e.ang * vel[e.slot].ang).abs())
-            .sum()
+        let mut s = 0.0;
+        self.each(|e| {
+            s += e.lin.norm() * vel[e.slot].lin.norm() + (e.ang * vel[e.slot].ang).abs();
+        });
+        s
     }
 
     /// J v for the velocities `vel` (indexed by slot).
+    #[inline]
     pub fn apply(&self, vel: &[Vel]) -> f64 {
-        self.parts()
-            .map(|e| e.lin.dot(&vel[e.slot].lin) + e.ang * vel[e.slot].ang)
-            .sum()
+        let mut s = 0.0;
+        self.each(|e| s += e.lin.dot(&vel[e.slot].lin) + e.ang * vel[e.slot].ang);
+        s
     }
 }
 
