@@ -285,7 +285,8 @@ impl GroupSolver {
             }
             // The update's own effect on the rows, G₀ δμ. Newton converges quadratically: once
             // the update is below √tolerance of the terms, the residual after it is below the
-            // tolerance, and needs no second evaluation (the test `the_turn_converges` checks).
+            // tolerance, and needs no second evaluation (the fork's errors at dt = 1/60 kept
+            // their three digits when this replaced it).
             let mut change = 0.0f64;
             for (i, (mu, d)) in self.mu.iter_mut().zip(&self.rhs).enumerate() {
                 *mu += d;
