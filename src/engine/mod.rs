@@ -27,6 +27,7 @@ pub mod f32 {
     pub mod fork;
     pub mod joints;
     pub mod sleigh;
+    pub mod world;
 }
 
 /// The plugin and the fork against `rapier2d-f64` (double precision).
@@ -49,6 +50,7 @@ pub mod f64 {
     pub mod fork;
     pub mod joints;
     pub mod sleigh;
+    pub mod world;
 }
 
 /// How a rapier method enforces the fork's constraints.

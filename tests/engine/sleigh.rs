@@ -75,35 +75,32 @@ fn error_with(
     worst
 }
 
-pub fn error64(sc: &Scene, scheme: Scheme, dt: ::core::primitive::f64) -> ::core::primitive::f64 {
-    let mut w = f64::sleigh::RapierSleigh::new(
-        &sc.params,
-        &sc.start,
-        &sc.forces,
-        scheme,
-        dt,
-        &RapierSettings::default(),
-    );
-    error_with(sc, dt, || {
-        w.step().expect("the sleigh steps");
-        w.state()
-    })
+/// The error of the sleigh in one flavour's rapier world (`f64` or `f32`).
+macro_rules! error_in {
+    ($name:ident, $flavour:ident) => {
+        pub fn $name(
+            sc: &Scene,
+            scheme: Scheme,
+            dt: ::core::primitive::f64,
+        ) -> ::core::primitive::f64 {
+            let mut w = $flavour::sleigh::RapierSleigh::new(
+                &sc.params,
+                &sc.start,
+                &sc.forces,
+                scheme,
+                dt,
+                &RapierSettings::default(),
+            );
+            error_with(sc, dt, || {
+                w.step().expect("the sleigh steps");
+                w.state()
+            })
+        }
+    };
 }
 
-fn error32(sc: &Scene, scheme: Scheme, dt: ::core::primitive::f64) -> ::core::primitive::f64 {
-    let mut w = f32::sleigh::RapierSleigh::new(
-        &sc.params,
-        &sc.start,
-        &sc.forces,
-        scheme,
-        dt,
-        &RapierSettings::default(),
-    );
-    error_with(sc, dt, || {
-        w.step().expect("the sleigh steps");
-        w.state()
-    })
-}
+error_in!(error64, f64);
+error_in!(error32, f32);
 
 const DT: ::core::primitive::f64 = 1.0 / 60.0;
 

@@ -10,13 +10,14 @@ use super::joints::{
 };
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
+use super::world::Sets;
 use super::{Real, real};
 use crate::engine::Scheme;
 use crate::fork::{
     Forces, ForkState, MEETING_FRACTION, Masses, contact_ahead, meeting_or_unresolved,
 };
 use crate::method::{Method, Sample, Stop, StopReason};
-use crate::scenario::{RapierSettings, Scenario};
+use crate::scenario::Scenario;
 
 /// Damping of the motors: infinite in effect (rapier's constraint-force mixing goes to 0),
 /// which makes each motor a hard velocity constraint.
@@ -28,80 +29,6 @@ fn to64(v: Vector) -> Vector2<f64> {
 
 fn from64(v: Vector2<f64>) -> Vector {
     Vector::new(real(v.x), real(v.y))
-}
-
-/// Everything rapier needs to step a world, but the bodies (which the joints' step hands to
-/// the pipeline).
-struct Sets {
-    pipeline: PhysicsPipeline,
-    params: IntegrationParameters,
-    islands: IslandManager,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
-    colliders: ColliderSet,
-    impulse_joints: ImpulseJointSet,
-    multibody_joints: MultibodyJointSet,
-    soft_bodies: SoftBodySet,
-    ccd: CCDSolver,
-}
-
-impl Sets {
-    fn new(dt: f64, settings: &RapierSettings) -> Self {
-        let params = IntegrationParameters {
-            dt: real(dt),
-            num_solver_iterations: settings.substeps,
-            num_internal_pgs_iterations: settings.pgs_iterations,
-            warmstart_coefficient: real(settings.warmstart),
-            length_unit: real(settings.length_unit),
-            // No speed cap unless set: the fork's speeds are physics, not a tunnelling risk.
-            normalized_max_linear_velocity: settings.max_linear_velocity.map_or(Real::MAX, real),
-            ..Default::default()
-        };
-        Self {
-            pipeline: PhysicsPipeline::new(),
-            params,
-            islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::new(),
-            narrow_phase: NarrowPhase::new(),
-            colliders: ColliderSet::new(),
-            impulse_joints: ImpulseJointSet::new(),
-            multibody_joints: MultibodyJointSet::new(),
-            soft_bodies: SoftBodySet::new(),
-            ccd: CCDSolver::new(),
-        }
-    }
-
-    /// One pipeline step of `bodies`.
-    fn step(&mut self, bodies: &mut RigidBodySet, gravity: Vector) {
-        self.pipeline.step(
-            gravity,
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            bodies,
-            &mut self.colliders,
-            &mut self.impulse_joints,
-            &mut self.multibody_joints,
-            &mut self.soft_bodies,
-            &mut self.ccd,
-            &(),
-            &(),
-        );
-    }
-
-    /// An error if rapier quarantined a body in the last step (it would otherwise hide the
-    /// non-finite state by zeroing the velocity).
-    fn quarantined(&self) -> Result<(), NonholonomicError> {
-        let q = self.pipeline.quarantine();
-        match q.bodies().first() {
-            Some(&body) => Err(NonholonomicError::Quarantined { body }),
-            None if q.is_empty() => Ok(()),
-            None => Err(NonholonomicError::Quarantined {
-                body: RigidBodyHandle::invalid(),
-            }),
-        }
-    }
 }
 
 /// The two bodies of one fork, its joints, and its motors under [`Scheme::Motor`].

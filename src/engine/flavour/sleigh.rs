@@ -6,6 +6,7 @@ use nalgebra::Vector2;
 use super::joints::{Blade, Integrator, KnifeEdge, NonholonomicError, NonholonomicJointSet};
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
+use super::world::Sets;
 use super::{Real, real, wide};
 use crate::engine::Scheme;
 use crate::scenario::RapierSettings;
@@ -27,17 +28,8 @@ pub struct RapierSleigh {
     scheme: Scheme,
     params: SleighParams,
     forces: SleighForces,
-    pipeline: PhysicsPipeline,
-    integration: IntegrationParameters,
-    islands: IslandManager,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
+    sets: Sets,
     bodies: RigidBodySet,
-    colliders: ColliderSet,
-    impulse_joints: ImpulseJointSet,
-    multibody_joints: MultibodyJointSet,
-    soft_bodies: SoftBodySet,
-    ccd: CCDSolver,
     joints: NonholonomicJointSet,
     body: RigidBodyHandle,
     /// The motor from the ground to the blade point, under [`Scheme::Motor`].
@@ -59,17 +51,8 @@ impl RapierSleigh {
         dt: f64,
         settings: &RapierSettings,
     ) -> Self {
-        let integration = IntegrationParameters {
-            dt: real(dt),
-            num_solver_iterations: settings.substeps,
-            num_internal_pgs_iterations: settings.pgs_iterations,
-            warmstart_coefficient: real(settings.warmstart),
-            length_unit: real(settings.length_unit),
-            normalized_max_linear_velocity: settings.max_linear_velocity.map_or(Real::MAX, real),
-            ..Default::default()
-        };
+        let mut sets = Sets::new(dt, settings);
         let mut bodies = RigidBodySet::new();
-        let colliders = ColliderSet::new();
         let body = bodies.insert(
             RigidBodyBuilder::dynamic()
                 .pose(Pose::new(from64(initial.position()), real(initial.theta)))
@@ -83,20 +66,19 @@ impl RapierSleigh {
                 .can_sleep(false),
         );
         // Rapier applies additional mass inside its first step; the joints need it before.
-        bodies[body].recompute_mass_properties_from_colliders(&colliders);
+        bodies[body].recompute_mass_properties_from_colliders(&sets.colliders);
         let integrator = match scheme {
             Scheme::Geometric => Integrator::Geometric,
             _ => Integrator::Projection,
         };
         let mut joints = NonholonomicJointSet::with_integrator(integrator);
-        let mut impulse_joints = ImpulseJointSet::new();
         let motor = if scheme == Scheme::Motor {
             let ground = bodies.insert(RigidBodyBuilder::fixed());
             let joint = GenericJointBuilder::new(JointAxesMask::empty())
                 .motor_velocity(JointAxis::LinX, 0.0, MOTOR_DAMPING)
                 .motor_max_force(JointAxis::LinX, Real::MAX)
                 .build();
-            Some(impulse_joints.insert(ground, body, joint, true))
+            Some(sets.impulse_joints.insert(ground, body, joint, true))
         } else {
             joints.insert(
                 KnifeEdge::new(body, Blade::Fixed(from64(params.blade)))
@@ -108,17 +90,8 @@ impl RapierSleigh {
             scheme,
             params: *params,
             forces: *forces,
-            pipeline: PhysicsPipeline::new(),
-            integration,
-            islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::new(),
-            narrow_phase: NarrowPhase::new(),
+            sets,
             bodies,
-            colliders,
-            impulse_joints,
-            multibody_joints: MultibodyJointSet::new(),
-            soft_bodies: SoftBodySet::new(),
-            ccd: CCDSolver::new(),
             joints,
             body,
             motor,
@@ -161,14 +134,14 @@ impl RapierSleigh {
 
     /// The colliders (none: nothing in the scene collides).
     pub fn colliders(&self) -> &ColliderSet {
-        &self.colliders
+        &self.sets.colliders
     }
 
     /// The blade point's velocity across the blade, against the blade as the last solve saw
     /// it: the motor's axis (set at the step's start), or the joint now.
     pub fn solve_residual(&self) -> f64 {
         let b = &self.bodies[self.body];
-        match self.motor.and_then(|m| self.impulse_joints.get(m)) {
+        match self.motor.and_then(|m| self.sets.impulse_joints.get(m)) {
             Some(j) => {
                 let axis = to64(j.data.local_frame1.rotation * Vector::X);
                 let point = b.translation() + *b.rotation() * from64(self.params.blade_point);
@@ -184,31 +157,12 @@ impl RapierSleigh {
         let Some(m) = self.motor else { return };
         let s = self.state();
         let (point, normal) = (s.blade_point(&self.params), s.normal(&self.params));
-        if let Some(j) = self.impulse_joints.get_mut(m, false) {
+        if let Some(j) = self.sets.impulse_joints.get_mut(m, false) {
             j.data
                 .set_local_frame1(Pose::new(from64(point), real(normal.y.atan2(normal.x))));
             j.data
                 .set_local_frame2(Pose::from_translation(from64(self.params.blade_point)));
         }
-    }
-
-    /// One pipeline step of the bodies with `gravity`.
-    fn rapier_step(&mut self, gravity: Vector) {
-        self.pipeline.step(
-            gravity,
-            &self.integration,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            &mut self.bodies,
-            &mut self.colliders,
-            &mut self.impulse_joints,
-            &mut self.multibody_joints,
-            &mut self.soft_bodies,
-            &mut self.ccd,
-            &(),
-            &(),
-        );
     }
 
     /// One step.
@@ -218,50 +172,22 @@ impl RapierSleigh {
         match self.scheme {
             Scheme::Motor => {
                 self.align_motor();
-                self.rapier_step(gravity);
+                self.sets.step(&mut self.bodies, gravity);
             }
             Scheme::Projection | Scheme::Chetayev => {
-                self.rapier_step(gravity);
+                self.sets.step(&mut self.bodies, gravity);
                 self.joints.project(&mut self.bodies)?;
             }
             Scheme::Geometric => {
-                let Self {
-                    joints,
-                    bodies,
-                    pipeline,
-                    integration,
-                    islands,
-                    broad_phase,
-                    narrow_phase,
-                    colliders,
-                    impulse_joints,
-                    multibody_joints,
-                    soft_bodies,
-                    ccd,
-                    ..
-                } = self;
-                joints.step(bodies, integration, gravity, &(), |bodies, g| {
-                    pipeline.step(
-                        g,
-                        integration,
-                        islands,
-                        broad_phase,
-                        narrow_phase,
-                        bodies,
-                        colliders,
-                        impulse_joints,
-                        multibody_joints,
-                        soft_bodies,
-                        ccd,
-                        &(),
-                        &(),
-                    )
-                })?;
+                let params = self.sets.params;
+                let sets = &mut self.sets;
+                self.joints
+                    .step(&mut self.bodies, &params, gravity, &(), |bodies, g| {
+                        sets.step(bodies, g)
+                    })?;
             }
         }
-        if let Some(&body) = self.pipeline.quarantine().bodies().first() {
-            return Err(NonholonomicError::Quarantined { body });
-        }
+        self.sets.quarantined()?;
         let after = self.state();
         if !after.is_finite() {
             return Err(NonholonomicError::NonFinite { body: self.body });

@@ -250,6 +250,20 @@ impl RowGradient {
     }
 }
 
+/// A knife edge's row: its normal n for the body's velocity and lever × n for its spin.
+fn knife_row(slot: usize, n: Vector2<f64>, lever: Vector2<f64>) -> Row {
+    Row {
+        entries: [
+            Some(Entry {
+                slot,
+                lin: n,
+                ang: lever.x * n.y - lever.y * n.x,
+            }),
+            None,
+        ],
+    }
+}
+
 /// Which slots a joint's bodies take in its group.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct JointSlots {
@@ -299,45 +313,42 @@ impl JointSlots {
     }
 
     /// The row at the poses `poses` (indexed by slot), for velocities `vel` where the row
-    /// depends on them (the orthogonality row).
+    /// depends on them (the orthogonality row). A joint without its slots (which the groups
+    /// never build) gets an empty row, which the solve reports as dependent.
     pub fn row(&self, states: &[BodyState], poses: &[Pose], vel: &[Vel]) -> Row {
-        let [s0, s1] = self.slots;
-        match &self.kind {
-            JointKind::KnifeEdge(k) => {
-                let b = s0.expect("a knife edge has its body");
-                let other = s1.map(|o| &poses[o]);
-                let (n, lever, _) =
-                    knife_geometry(v64(k.local_point), &k.blade, &states[b], &poses[b], other);
-                let lever_cross_n = lever.x * n.y - lever.y * n.x;
-                Row {
-                    entries: [
-                        Some(Entry {
-                            slot: b,
-                            lin: n,
-                            ang: lever_cross_n,
-                        }),
-                        None,
-                    ],
-                }
-            }
-            JointKind::Orthogonality(_) => {
-                let (a, b) = (s0.expect("body1"), s1.expect("body2"));
-                Row {
-                    entries: [
-                        Some(Entry {
-                            slot: a,
-                            lin: vel[b].lin,
-                            ang: 0.0,
-                        }),
-                        Some(Entry {
-                            slot: b,
-                            lin: vel[a].lin,
-                            ang: 0.0,
-                        }),
-                    ],
-                }
-            }
+        match (&self.kind, self.slots) {
+            (JointKind::KnifeEdge(_), _) => self
+                .knife(states, poses)
+                .map_or_else(Row::default, |(b, (n, lever, _))| knife_row(b, n, lever)),
+            (JointKind::Orthogonality(_), [Some(a), Some(b)]) => Row {
+                entries: [
+                    Some(Entry {
+                        slot: a,
+                        lin: vel[b].lin,
+                        ang: 0.0,
+                    }),
+                    Some(Entry {
+                        slot: b,
+                        lin: vel[a].lin,
+                        ang: 0.0,
+                    }),
+                ],
+            },
+            _ => Row::default(),
         }
+    }
+
+    /// A knife edge's body slot, normal, lever arm and line (see [`knife_geometry`]).
+    fn knife(&self, states: &[BodyState], poses: &[Pose]) -> Option<(usize, KnifeGeometry)> {
+        let JointKind::KnifeEdge(k) = &self.kind else {
+            return None;
+        };
+        let b = self.slots[0]?;
+        let other = self.slots[1].map(|o| &poses[o]);
+        Some((
+            b,
+            knife_geometry(v64(k.local_point), &k.blade, &states[b], &poses[b], other),
+        ))
     }
 
     /// A knife edge's row at `poses` and the gradient of its value at the velocity `vel`
@@ -348,24 +359,11 @@ impl JointSlots {
         poses: &[Pose],
         vel: &[Vel],
     ) -> Option<(Row, RowGradient)> {
+        let (b, (n, lever, line)) = self.knife(states, poses)?;
         let JointKind::KnifeEdge(k) = &self.kind else {
             return None;
         };
-        let b = self.slots[0]?;
-        let other = self.slots[1].map(|o| &poses[o]);
-        let (n, lever, line) =
-            knife_geometry(v64(k.local_point), &k.blade, &states[b], &poses[b], other);
-        let lever_cross_n = lever.x * n.y - lever.y * n.x;
-        let row = Row {
-            entries: [
-                Some(Entry {
-                    slot: b,
-                    lin: n,
-                    ang: lever_cross_n,
-                }),
-                None,
-            ],
-        };
+        let row = knife_row(b, n, lever);
         // u_P = v + ω perp(lever); rotating the body turns the lever (and a fixed blade).
         let w = vel[b].ang;
         let point_vel = vel[b].lin + perp(lever) * w;

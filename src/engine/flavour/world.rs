@@ -1,0 +1,93 @@
+//! A rapier world without its bodies: what the fork and the sleigh step through, and the
+//! joints' step hands the bodies to.
+
+use super::joints::NonholonomicError;
+use super::rapier::math::Vector;
+use super::rapier::prelude::*;
+use super::{Real, real};
+use crate::scenario::RapierSettings;
+
+/// Everything rapier needs to step a world, but the bodies (which the joints' step hands to
+/// the pipeline).
+pub struct Sets {
+    /// The pipeline.
+    pub pipeline: PhysicsPipeline,
+    /// The step and solver settings.
+    pub params: IntegrationParameters,
+    /// Rapier's island manager.
+    pub islands: IslandManager,
+    /// The broad phase.
+    pub broad_phase: BroadPhaseBvh,
+    /// The narrow phase.
+    pub narrow_phase: NarrowPhase,
+    /// The colliders (none in nhfork's scenes).
+    pub colliders: ColliderSet,
+    /// Rapier's impulse joints (the motors).
+    pub impulse_joints: ImpulseJointSet,
+    /// Rapier's multibody joints (none).
+    pub multibody_joints: MultibodyJointSet,
+    /// Rapier's soft bodies (none).
+    pub soft_bodies: SoftBodySet,
+    /// The CCD solver.
+    pub ccd: CCDSolver,
+}
+
+impl Sets {
+    /// Empty sets stepping at `dt` with the scenario's `[rapier]` settings.
+    pub fn new(dt: f64, settings: &RapierSettings) -> Self {
+        let params = IntegrationParameters {
+            dt: real(dt),
+            num_solver_iterations: settings.substeps,
+            num_internal_pgs_iterations: settings.pgs_iterations,
+            warmstart_coefficient: real(settings.warmstart),
+            length_unit: real(settings.length_unit),
+            // No speed cap unless set: the fork's speeds are physics, not a tunnelling risk.
+            normalized_max_linear_velocity: settings.max_linear_velocity.map_or(Real::MAX, real),
+            ..Default::default()
+        };
+        Self {
+            pipeline: PhysicsPipeline::new(),
+            params,
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            colliders: ColliderSet::new(),
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+        }
+    }
+
+    /// One pipeline step of `bodies`.
+    pub fn step(&mut self, bodies: &mut RigidBodySet, gravity: Vector) {
+        self.pipeline.step(
+            gravity,
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd,
+            &(),
+            &(),
+        );
+    }
+
+    /// An error if rapier quarantined a body in the last step (it would otherwise hide the
+    /// non-finite state by zeroing the velocity).
+    pub fn quarantined(&self) -> Result<(), NonholonomicError> {
+        let q = self.pipeline.quarantine();
+        match q.bodies().first() {
+            Some(&body) => Err(NonholonomicError::Quarantined { body }),
+            None if q.is_empty() => Ok(()),
+            None => Err(NonholonomicError::Quarantined {
+                body: RigidBodyHandle::invalid(),
+            }),
+        }
+    }
+}
