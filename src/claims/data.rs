@@ -273,6 +273,6 @@ pub fn scenario(set: &DataSet, methods: &[&str], dt: f64) -> Scenario {
     }
     let mut s = Scenario::parse(&text, "claims.toml").expect("claims data make a valid scenario");
     // The text rounds nothing ({:?} is round-trip), but u = ξ φ̇ is recomputed: keep it exact.
-    s.initial = set.initial;
+    s.fork_mut().initial = set.initial;
     s
 }

@@ -150,7 +150,7 @@ fn engine_reaction_angle(set: &DataSet) -> f64 {
         run.samples
             .iter()
             .filter(|x| x.t > 0.0)
-            .map(|x| x.reactions.map_or(f64::NAN, reaction_angle)),
+            .map(|x| x.fork_reactions().map_or(f64::NAN, reaction_angle)),
     )
 }
 

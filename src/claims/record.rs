@@ -17,14 +17,15 @@ pub static VAKONOMIC_PAPER_FORM: MethodInfo = MethodInfo {
     fixed_step: false,
     inertial_only: false,
     engine: None,
-    build: |s| {
+    fork: Some(|s| {
         Box::new(Vakonomic::with(
             s,
             Chart::XiPhiR2,
-            Multipliers::paper_form(&s.masses, &s.initial),
+            Multipliers::paper_form(&s.fork().masses, &s.fork().initial),
             VAKONOMIC_TOLERANCE,
         ))
-    },
+    }),
+    sleigh: None,
 };
 
 /// The scenario of one data set: closed form (the reference), `vakonomic`, and

@@ -71,6 +71,14 @@ fn plan(args: &BenchArgs) -> Result<(Scenario, BenchConfig), String> {
         Some(path) => Scenario::from_file(path).map_err(|e| e.to_string())?,
         None => Scenario::embedded_default(),
     };
+    if scenario.kind() != crate::scenario::SystemKind::Fork {
+        return Err(format!(
+            "{} ({}) is a {} scenario; the bench times the fork's rapier methods only",
+            scenario.name,
+            scenario.origin,
+            scenario.kind()
+        ));
+    }
     let mut config = if args.quick {
         BenchConfig::quick()
     } else {

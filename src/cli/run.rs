@@ -63,6 +63,9 @@ fn plan(args: &RunArgs) -> Result<Plan, String> {
             None => s,
         });
     }
+    if args.csv.is_some() {
+        csv::system_of(&scenarios.iter().collect::<Vec<_>>())?;
+    }
     let reserve =
         |p: &Option<std::path::PathBuf>| p.as_deref().map(OutputFile::reserve).transpose();
     Ok(Plan {
@@ -77,7 +80,16 @@ fn with_methods(s: Scenario, names: &[String]) -> Result<Scenario, String> {
     let mut methods = Vec::new();
     for name in names {
         let m = MethodName::lookup(name.trim()).map_err(|e| format!("--methods: {e}"))?;
-        if m.inertial_only && !s.forces.is_inertial() {
+        if !m.applies_to(s.kind()) {
+            return Err(format!(
+                "--methods: {} ({}) is a {} scenario: {}",
+                s.name,
+                s.origin,
+                s.kind(),
+                m.check(&s.system).err().unwrap_or_default()
+            ));
+        }
+        if m.inertial_only && !s.is_inertial() {
             return Err(format!(
                 "--methods: `{}` is the inertial closed form and cannot run {} ({}), which has forces",
                 m.name, s.name, s.origin

@@ -2,6 +2,10 @@
 //!
 //! A method is built from a [`Scenario`](crate::scenario::Scenario), then asked to advance to
 //! each sample time in turn. It answers with a [`Sample`] or, once, with a [`Stop`].
+//!
+//! One interface serves both systems: a [`Sample`] holds a [`SystemState`] (the fork's or the
+//! sleigh's) and the matching [`Reactions`], and each [`MethodInfo`] of the registry has a
+//! builder for each system it applies to ([`MethodInfo::systems`]).
 
 mod colour;
 mod name;
@@ -9,11 +13,11 @@ mod sample;
 mod stop;
 
 pub use colour::method_rgb;
-pub use name::{MethodInfo, MethodName, all_methods};
-pub use sample::Sample;
+pub use name::{Build, MethodInfo, MethodName, all_methods};
+pub use sample::{Reactions, Sample, SystemState};
 pub use stop::{Stop, StopReason};
 
-/// A solver of the fork's motion.
+/// A solver of a system's motion (the fork's or the sleigh's).
 pub trait Method {
     /// Advance to simulated time `t` (never earlier than the last time reached) and report the
     /// state there, or the reason the method cannot go on. After a `Stop`, the method is done.

@@ -1,9 +1,17 @@
 use super::Method;
 use crate::engine::{self, EngineMethod, Precision, Scheme};
 use crate::reference;
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, SystemKind, SystemScene};
+
+/// Builds a method at a scenario's initial state.
+pub type Build = fn(&Scenario) -> Box<dyn Method>;
 
 /// A method that scenarios and the CLI can name.
+///
+/// It declares the systems it applies to by its builders: [`MethodInfo::fork`] builds it on a
+/// fork scenario and [`MethodInfo::sleigh`] on a sleigh scenario, each `None` where the method
+/// does not run that system. An engine method for the sleigh is one more builder in
+/// `engine_method!`: `sleigh: Some(|s| engine::build_sleigh(e, s))`.
 #[derive(Debug)]
 pub struct MethodInfo {
     /// The name used in scenario files and on the command line.
@@ -16,8 +24,72 @@ pub struct MethodInfo {
     pub inertial_only: bool,
     /// The scheme and precision of an engine (rapier) method; None for the reference solvers.
     pub engine: Option<EngineMethod>,
-    /// Builds the method at the scenario's initial state.
-    pub build: fn(&Scenario) -> Box<dyn Method>,
+    /// Builds the method on a fork scenario; None where it does not run the fork.
+    pub fork: Option<Build>,
+    /// Builds the method on a sleigh scenario; None where it does not run the sleigh.
+    pub sleigh: Option<Build>,
+}
+
+impl MethodInfo {
+    /// The builder for a system, if the method runs it.
+    pub fn builder(&self, kind: SystemKind) -> Option<Build> {
+        match kind {
+            SystemKind::Fork => self.fork,
+            SystemKind::Sleigh => self.sleigh,
+        }
+    }
+
+    /// True when the method runs the system.
+    pub fn applies_to(&self, kind: SystemKind) -> bool {
+        self.builder(kind).is_some()
+    }
+
+    /// The systems the method runs.
+    pub fn systems(&self) -> Vec<SystemKind> {
+        SystemKind::ALL
+            .into_iter()
+            .filter(|&k| self.applies_to(k))
+            .collect()
+    }
+
+    /// Whether the method can run a scene of this system with these forces, or why not.
+    pub fn check(&self, system: &SystemScene) -> Result<(), String> {
+        let kind = system.kind();
+        if !self.applies_to(kind) {
+            let runs: Vec<&str> = self.systems().iter().map(|k| k.name()).collect();
+            return Err(format!(
+                "`{}` does not apply to the {kind} (it runs the {}); the {kind}'s methods are: {}",
+                self.name,
+                runs.join(" and the "),
+                MethodName::list_for(kind)
+            ));
+        }
+        if self.inertial_only && !system.is_inertial() {
+            return Err(format!(
+                "`{}` is the inertial closed form and cannot run a scene with forces; use \
+                 `chaplygin`",
+                self.name
+            ));
+        }
+        Ok(())
+    }
+
+    /// The method at the scenario's initial state.
+    ///
+    /// # Panics
+    ///
+    /// If the method does not run the scenario's system: the loader, the CLI and
+    /// [`MethodInfo::check`] refuse that pairing before anything runs.
+    pub fn build(&self, scenario: &Scenario) -> Box<dyn Method> {
+        let kind = scenario.kind();
+        let build = self.builder(kind).unwrap_or_else(|| {
+            panic!(
+                "`{}` does not run the {kind} of scenario {}",
+                self.name, scenario.name
+            )
+        });
+        build(scenario)
+    }
 }
 
 /// An engine method's entry: its `build` comes from the same scheme and precision as its
@@ -33,7 +105,7 @@ macro_rules! engine_method {
                 scheme: Scheme::$scheme,
                 precision: Precision::$precision,
             }),
-            build: |s| {
+            fork: Some(|s| {
                 engine::build(
                     EngineMethod {
                         scheme: Scheme::$scheme,
@@ -41,7 +113,8 @@ macro_rules! engine_method {
                     },
                     s,
                 )
-            },
+            }),
+            sleigh: None,
         }
     };
 }
@@ -49,19 +122,26 @@ macro_rules! engine_method {
 static METHODS: &[MethodInfo] = &[
     MethodInfo {
         name: "closed-form",
-        summary: "exact inertial solution (no forces)",
+        summary: "exact inertial solution (no forces); the sleigh's speeds and heading exact, its path by Gauss-Legendre quadrature",
         fixed_step: false,
         inertial_only: true,
         engine: None,
-        build: |s| Box::new(reference::ClosedForm::new(s)),
+        fork: Some(|s| Box::new(reference::ClosedForm::new(s))),
+        sleigh: Some(|s| Box::new(reference::sleigh::SleighExact::new(s))),
     },
     MethodInfo {
         name: "chaplygin",
-        summary: "reduced Chaplygin equations, adaptive DOP853 at rtol = atol = 1e-12",
+        summary: "Chaplygin equations (the fork's six reduced, the sleigh's six with λ), adaptive DOP853 at rtol = atol = 1e-12",
         fixed_step: false,
         inertial_only: false,
         engine: None,
-        build: |s| Box::new(reference::Adaptive::new(s, reference::REFERENCE_TOLERANCE)),
+        fork: Some(|s| Box::new(reference::Adaptive::new(s, reference::REFERENCE_TOLERANCE))),
+        sleigh: Some(|s| {
+            Box::new(reference::sleigh::SleighChaplygin::new(
+                s,
+                reference::REFERENCE_TOLERANCE,
+            ))
+        }),
     },
     MethodInfo {
         name: "chaplygin-rk4",
@@ -69,15 +149,17 @@ static METHODS: &[MethodInfo] = &[
         fixed_step: true,
         inertial_only: false,
         engine: None,
-        build: |s| Box::new(reference::Rk4::new(s)),
+        fork: Some(|s| Box::new(reference::Rk4::new(s))),
+        sleigh: None,
     },
     MethodInfo {
         name: "mclachlan-perlmutter",
-        summary: "Cartesian fork, McLachlan & Perlmutter's (4.18) at the scenario's dt, λ by Newton",
+        summary: "Cartesian fork or sleigh (x, y, θ), McLachlan & Perlmutter's (4.18) at the scenario's dt, λ by Newton",
         fixed_step: true,
         inertial_only: false,
         engine: None,
-        build: |s| Box::new(reference::McLachlan::new(s)),
+        fork: Some(|s| Box::new(reference::McLachlan::new(s))),
+        sleigh: Some(|s| Box::new(reference::sleigh::SleighMcLachlan::new(s))),
     },
     MethodInfo {
         name: "vakonomic",
@@ -85,7 +167,8 @@ static METHODS: &[MethodInfo] = &[
         fixed_step: false,
         inertial_only: false,
         engine: None,
-        build: |s| Box::new(reference::Vakonomic::new(s)),
+        fork: Some(|s| Box::new(reference::Vakonomic::new(s))),
+        sleigh: None,
     },
     engine_method!(
         "rapier-motor-f64",
@@ -166,6 +249,16 @@ impl MethodName {
     pub fn list() -> String {
         METHODS
             .iter()
+            .map(|m| m.name)
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// The names of the methods that run a system, comma-separated, for error messages.
+    pub fn list_for(kind: SystemKind) -> String {
+        METHODS
+            .iter()
+            .filter(|m| m.applies_to(kind))
             .map(|m| m.name)
             .collect::<Vec<_>>()
             .join(", ")

@@ -2,7 +2,8 @@
 //! default blueprint (the viewer's layout).
 //!
 //! Every recording has application id `nhfork` and recording id `nhfork-<scenario name>` (with
-//! `-2`, `-3`… for a name that comes again), and holds, for each method `<m>`:
+//! `-2`, `-3`… for a name that comes again), and holds, for each method `<m>` of a fork
+//! scenario:
 //!
 //! - `world/<m>/masses`, `world/<m>/rod`, `world/<m>/velocity`: the fork at each sample;
 //! - `world/<m>/reaction`: the reactions R1 from M1 and R2 from M2 at each sample where the
@@ -13,7 +14,11 @@
 //!   cursor (a per-entity visible time range), so the segments add up to the path so far;
 //! - `metrics/<metric>/<m>`: one scalar series per metric, styled once with the method's colour;
 //!
-//! and `log`: the scenario at t = 0 and every early stop.
+//! for each method of a sleigh scenario, the same under `world/<m>/` as [`sleigh`] draws it
+//! (`body`, `blade`, `centre`, `velocity`, `reaction`, `trajectory/centre`,
+//! `trajectory/blade_point`) and the sleigh's metrics (its position error, `blade` for the
+//! knife edge's residual, energy drift, reaction error); and `log`: the scenario at t = 0 and
+//! every early stop. The blueprint has a chart for each metric of the systems in the file.
 //!
 //! The timelines are `sim_time` (seconds) and `step` (the fixed-step index, t / dt rounded). The
 //! wall-clock `log_time` timeline is off and chunks are cut by size, not by time, so two writes
@@ -46,11 +51,13 @@ use rerun::{
     Scalars, SeriesLines, StoreId, TextLog, TextLogLevel, TimePoint, Timeline,
 };
 
+mod sleigh;
+
 use super::OutputFile;
 use crate::fork::ForkState;
-use crate::method::{Stop, method_rgb};
+use crate::method::{Sample, Stop, method_rgb};
 use crate::run::{MethodRun, Metrics, SampleMetrics, ScenarioRun};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, SystemKind, SystemScene};
 
 /// The application id of every recording.
 const APPLICATION_ID: &str = "nhfork";
@@ -64,60 +71,92 @@ const STEP: &str = "step";
 /// The entity of the text log.
 const LOG_ENTITY: &str = "log";
 
-/// A time series of the recording: its key in `metrics/<key>/<method>`, a title, and its value
-/// at a sample (None where there is none).
+/// A time series of the recording: its key in `metrics/<key>/<method>`, a title, its value at
+/// a sample (None where there is none), and the systems that have it.
 struct Metric {
     key: &'static str,
     title: &'static str,
     value: fn(&SampleMetrics) -> Option<f64>,
+    systems: &'static [SystemKind],
 }
 
+const BOTH: &[SystemKind] = &[SystemKind::Fork, SystemKind::Sleigh];
+const FORK: &[SystemKind] = &[SystemKind::Fork];
+const SLEIGH: &[SystemKind] = &[SystemKind::Sleigh];
+
 /// The metrics recorded, in the order of their views.
-const METRICS: [Metric; 8] = [
+const METRICS: [Metric; 9] = [
     Metric {
         key: "position_error",
         title: "position error vs reference",
         value: |m| m.position_error,
+        systems: BOTH,
     },
     Metric {
         key: "knife1",
         title: "knife edge 1: v1·e_r",
-        value: |m| Some(m.residuals.knife1),
+        value: |m| m.residuals.fork().map(|r| r.knife1),
+        systems: FORK,
     },
     Metric {
         key: "knife2",
         title: "knife edge 2: v2·e_φ",
-        value: |m| Some(m.residuals.knife2),
+        value: |m| m.residuals.fork().map(|r| r.knife2),
+        systems: FORK,
+    },
+    Metric {
+        key: "blade",
+        title: "sleigh's knife edge: n·v_P",
+        value: |m| m.residuals.sleigh(),
+        systems: SLEIGH,
     },
     Metric {
         key: "energy_drift",
         title: "relative energy drift",
         value: |m| Some(m.energy_drift),
+        systems: BOTH,
     },
     Metric {
         key: "xi_dot",
         title: "dξ/dt (first integral)",
-        value: |m| Some(m.integrals.xi_dot),
+        value: |m| m.integrals.map(|i| i.xi_dot),
+        systems: FORK,
     },
     Metric {
         key: "xi_phi_dot",
         title: "ξ dφ/dt (first integral)",
-        value: |m| Some(m.integrals.xi_phi_dot),
+        value: |m| m.integrals.map(|i| i.xi_phi_dot),
+        systems: FORK,
     },
     Metric {
         key: "reaction_error",
         title: "reactions vs formula: max |R − R_f| (N)",
         value: |m| m.reaction_error,
+        systems: BOTH,
     },
     Metric {
         key: "reaction_orthogonality",
         title: "reactions: |R1·R2| / max(|R1|, |R2|)²",
         value: |m| m.reaction_orthogonality,
+        systems: FORK,
     },
 ];
 
+/// The metrics a system has, in the order of their views.
+fn metrics_of(kind: SystemKind) -> impl Iterator<Item = &'static Metric> {
+    METRICS.iter().filter(move |m| m.systems.contains(&kind))
+}
+
 /// The two masses, as trajectory entity names.
 const MASSES: [&str; 2] = ["m1", "m2"];
+
+/// The trajectories a system's methods draw, under `world/<method>/trajectory/`.
+fn trajectories_of(kind: SystemKind) -> &'static [&'static str] {
+    match kind {
+        SystemKind::Fork => &MASSES,
+        SystemKind::Sleigh => &sleigh::TRAJECTORIES,
+    }
+}
 
 /// Sizes in UI points, so that they do not depend on the scene's extent.
 const MASS_RADIUS: f32 = 5.0;
@@ -139,7 +178,7 @@ pub fn write_rrd(out: OutputFile, runs: &[(ScenarioRun, Vec<Metrics>)]) -> Resul
         |e: EncodeError| format!("{}: cannot write the recording: {e}", out.path().display());
     let mut encoder = open_rrd(out.partial_path()).map_err(fail)?;
     // The blueprint comes first, so the viewer has it before it lays out any data.
-    append(&mut encoder, &blueprint_messages(&method_names(runs))?).map_err(fail)?;
+    append(&mut encoder, &blueprint_messages(runs)?).map_err(fail)?;
     for ((run, metrics), id) in runs.iter().zip(recording_ids(runs)) {
         append(&mut encoder, &record_scenario(&id, run, metrics)?).map_err(fail)?;
     }
@@ -209,9 +248,10 @@ fn reaction_color(method: &str) -> Color {
     Color::from_rgb(shade(r), shade(g), shade(b))
 }
 
-/// The entity of a mass's trajectory (`mass` is `m1` or `m2`).
-fn trajectory_path(method: &str, mass: &str) -> String {
-    format!("world/{method}/trajectory/{mass}")
+/// The entity of a trajectory (`what` is `m1` or `m2` of the fork, `centre` or `blade_point`
+/// of the sleigh).
+fn trajectory_path(method: &str, what: &str) -> String {
+    format!("world/{method}/trajectory/{what}")
 }
 
 /// The entity of a metric's series for a method.
@@ -322,25 +362,25 @@ fn log_method(
 ) -> Result<(), String> {
     let name = run.method.name;
     let color = method_color(name);
-    for metric in &METRICS {
+    let kind = scenario.kind();
+    for metric in metrics_of(kind) {
         let style = SeriesLines::new().with_names([name]).with_colors([color]);
         rec.log_static(metric_path(metric.key, name), &style)
             .map_err(rerun_error)?;
     }
-    let mut previous: Option<ForkState> = None;
+    let mut previous: Option<&Sample> = None;
     for (sample, sample_metrics) in run.samples.iter().zip(&metrics.series) {
         set_time(rec, scenario, sample.t);
         if sample.state.is_finite() {
-            log_fork(rec, name, color, &sample.state)?;
-            if let Some(from) = previous {
-                log_trajectory_segments(rec, name, color, &from, &sample.state)?;
+            match &scenario.system {
+                SystemScene::Fork(_) => log_fork_sample(rec, name, color, previous, sample)?,
+                SystemScene::Sleigh(s) => {
+                    sleigh::log_sample(rec, name, color, &s.params, previous, sample)?
+                }
             }
-            previous = Some(sample.state);
-            if let Some(reactions) = sample.reactions {
-                log_reactions(rec, name, &sample.state, reactions)?;
-            }
+            previous = Some(sample);
         }
-        for metric in &METRICS {
+        for metric in metrics_of(kind) {
             log_scalar(
                 rec,
                 &metric_path(metric.key, name),
@@ -350,6 +390,28 @@ fn log_method(
     }
     if let Some(stop) = &run.stop {
         log_stop(rec, scenario, name, stop)?;
+    }
+    Ok(())
+}
+
+/// The fork at one sample: the masses, rod and velocities, the new pieces of the
+/// trajectories from the `previous` sample, and the reactions.
+fn log_fork_sample(
+    rec: &RecordingStream,
+    method: &str,
+    color: Color,
+    previous: Option<&Sample>,
+    sample: &Sample,
+) -> Result<(), String> {
+    let Some(state) = sample.fork_state() else {
+        return Ok(());
+    };
+    log_fork(rec, method, color, state)?;
+    if let Some(from) = previous.and_then(Sample::fork_state) {
+        log_trajectory_segments(rec, method, color, from, state)?;
+    }
+    if let Some(reactions) = sample.fork_reactions() {
+        log_reactions(rec, method, state, reactions)?;
     }
     Ok(())
 }
@@ -450,27 +512,32 @@ fn log_stop(
     .map_err(rerun_error)
 }
 
-/// The methods of all runs, each once, in order of first appearance.
-fn method_names(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Vec<&'static str> {
+/// The methods of all runs with the system each runs, each pair once, in order of first
+/// appearance.
+fn method_names(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Vec<(&'static str, SystemKind)> {
     let mut names = Vec::new();
-    for method in runs
-        .iter()
-        .flat_map(|(run, _)| &run.runs)
-        .map(|r| r.method.name)
-    {
-        if !names.contains(&method) {
-            names.push(method);
+    for (run, _) in runs {
+        for method in run.runs.iter().map(|r| (r.method.name, run.scenario.kind())) {
+            if !names.contains(&method) {
+                names.push(method);
+            }
         }
     }
     names
 }
 
 /// The default blueprint of application `nhfork`, as the messages of its own blueprint store:
-/// the 2D world view left of a grid of time series, the text log below.
-fn blueprint_messages(methods: &[&str]) -> Result<Vec<LogMsg>, String> {
+/// the 2D world view left of a grid of time series (one per metric of the systems in `runs`),
+/// the text log below.
+fn blueprint_messages(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Result<Vec<LogMsg>, String> {
+    let methods = method_names(runs);
+    let systems: Vec<SystemKind> = runs.iter().map(|(r, _)| r.scenario.kind()).collect();
     let world: ContainerLike = Spatial2DView::new("world").with_origin("world").into();
     let world_id = view_id(&world)?;
-    let charts = METRICS.iter().map(|m| {
+    let shown = METRICS
+        .iter()
+        .filter(|m| m.systems.iter().any(|k| systems.contains(k)));
+    let charts = shown.map(|m| {
         TimeSeriesView::new(m.title)
             .with_origin(format!("metrics/{}", m.key))
             .into()
@@ -494,7 +561,7 @@ fn blueprint_messages(methods: &[&str]) -> Result<Vec<LogMsg>, String> {
         .iter()
         .position(|m| matches!(m, LogMsg::BlueprintActivationCommand(_)))
         .unwrap_or(messages.len());
-    messages.splice(at..at, trajectory_time_ranges(&store, world_id, methods)?);
+    messages.splice(at..at, trajectory_time_ranges(&store, world_id, &methods)?);
     Ok(messages)
 }
 
@@ -548,7 +615,7 @@ fn view_id(view: &ContainerLike) -> Result<Uuid, String> {
 fn trajectory_time_ranges(
     store: &StoreId,
     view: Uuid,
-    methods: &[&str],
+    methods: &[(&str, SystemKind)],
 ) -> Result<Vec<LogMsg>, String> {
     let up_to_cursor = TimeRange {
         start: TimeRangeBoundary::Infinite,
@@ -561,9 +628,9 @@ fn trajectory_time_ranges(
     // Blueprint data is logged at time 0 of the `blueprint` timeline, as the SDK does.
     let at = TimePoint::default().with(Timeline::new_sequence("blueprint"), 0);
     let mut messages = Vec::new();
-    for method in methods {
-        for mass in MASSES {
-            let entity = EntityPath::from(trajectory_path(method, mass));
+    for (method, kind) in methods {
+        for what in trajectories_of(*kind) {
+            let entity = EntityPath::from(trajectory_path(method, what));
             let path = ViewContents::blueprint_base_visualizer_path_for_entity(view, &entity);
             let chunk = Chunk::builder(path)
                 .with_archetype(RowId::new(), at.clone(), &ranges)

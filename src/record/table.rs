@@ -13,9 +13,11 @@ const COLUMNS: usize = 11;
 
 /// The table for one scenario run, as printed by `nhfork run`.
 ///
-/// `reaction err` is the largest |R − R_formula| (N) against [`crate::fork::reactions`] at the
-/// reference's state, and `R1·R2` the largest |cos| of the angle between the two reactions
-/// (0 when perpendicular); "-" for a method that reports no reactions.
+/// `constraint` is the largest constraint violation (the fork's max(|v1·e_r|, |v2·e_φ|), the
+/// sleigh's |n·v_P|), `reaction err` the largest |R − R_formula| (N) against
+/// [`crate::fork::reactions`] or [`crate::sleigh::reaction`] at the reference's state, and
+/// `R1·R2` the fork's largest |R1·R2| / max(|R1|, |R2|)² (0 when perpendicular); "-" for a
+/// method that reports no reactions. The sleigh has no ξ̇, ξφ̇ or R1·R2: "-" there.
 pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
     let s = &run.scenario;
     let mut out = String::new();
@@ -25,6 +27,21 @@ pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
         "  duration {} s, dt {}, sample every {}, reference {}",
         s.duration, s.dt, s.sample_every, s.reference.name
     );
+    if let crate::scenario::SystemScene::Sleigh(sleigh) = &s.system {
+        let p = &sleigh.params;
+        let _ = writeln!(
+            out,
+            "  system sleigh: m {}, I {}, blade point [{}, {}], blade [{}, {}], gravity [{}, {}]",
+            p.mass,
+            p.inertia,
+            p.blade_point.x,
+            p.blade_point.y,
+            p.blade.x,
+            p.blade.y,
+            sleigh.forces.gravity.x,
+            sleigh.forces.gravity.y
+        );
+    }
     let header = [
         "method",
         "steps",
@@ -53,8 +70,8 @@ pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
             m.max_position_error.map_or("-".into(), sci),
             sci(m.max_constraint_violation),
             sci(m.max_energy_drift),
-            sci(m.drifts.xi_dot),
-            sci(m.drifts.xi_phi_dot),
+            m.drifts.map_or("-".into(), |d| sci(d.xi_dot)),
+            m.drifts.map_or("-".into(), |d| sci(d.xi_phi_dot)),
             m.max_reaction_error.map_or("-".into(), sci),
             m.max_reaction_orthogonality.map_or("-".into(), sci),
             verdict,

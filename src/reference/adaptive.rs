@@ -26,11 +26,11 @@ impl Adaptive {
     /// At the scenario's initial state.
     pub fn new(scenario: &Scenario, tolerance: f64) -> Self {
         let eq = Chaplygin {
-            masses: scenario.masses,
-            forces: scenario.forces,
+            masses: scenario.fork().masses,
+            forces: scenario.fork().forces,
         };
         Self {
-            track: Track::new(eq, scenario.initial.to_array(), tolerance, |_, y| {
+            track: Track::new(eq, scenario.fork().initial.to_array(), tolerance, |_, y| {
                 (y[2], y[4])
             }),
         }

@@ -29,8 +29,8 @@ impl ClosedForm {
     /// At the scenario's initial state. Scenario validation refuses forces for this method.
     pub fn new(scenario: &Scenario) -> Self {
         Self {
-            start: scenario.initial,
-            masses: scenario.masses,
+            start: scenario.fork().initial,
+            masses: scenario.fork().masses,
         }
     }
 
@@ -106,11 +106,11 @@ impl Method for ClosedForm {
                 },
             });
         }
-        Ok(Sample {
+        Ok(Sample::fork(
             t,
             state,
-            reactions: Some(reactions(&self.masses, &Forces::default(), &state)),
-        })
+            Some(reactions(&self.masses, &Forces::default(), &state)),
+        ))
     }
 
     fn steps(&self) -> u64 {

@@ -43,11 +43,11 @@ impl McLachlan {
 
     /// At the scenario's initial state, with another step (for convergence studies).
     pub fn with_dt(scenario: &Scenario, dt: f64) -> Self {
-        let (q, v) = CartesianFork::coordinates(&scenario.initial_state());
+        let (q, v) = CartesianFork::coordinates(&scenario.fork().initial_state());
         Self {
             system: CartesianFork {
-                masses: scenario.masses,
-                forces: scenario.forces,
+                masses: scenario.fork().masses,
+                forces: scenario.fork().forces,
             },
             q,
             v,
@@ -55,7 +55,7 @@ impl McLachlan {
             reactions: None,
             dt,
             step: 0,
-            xi_meet: scenario.initial.xi * MEETING_FRACTION,
+            xi_meet: scenario.fork().initial.xi * MEETING_FRACTION,
             most_iterations: 0,
         }
     }
@@ -162,11 +162,11 @@ impl Method for McLachlan {
         while self.step < target {
             self.try_step()?;
         }
-        Ok(Sample {
-            t: self.time(),
-            state: CartesianFork::state(&self.q, &self.v),
-            reactions: self.reactions,
-        })
+        Ok(Sample::fork(
+            self.time(),
+            CartesianFork::state(&self.q, &self.v),
+            self.reactions,
+        ))
     }
 
     fn steps(&self) -> u64 {

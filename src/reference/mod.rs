@@ -6,6 +6,7 @@
 //! - [`McLachlan`]: McLachlan & Perlmutter's discrete Lagrange–d'Alembert integrator (4.18) at
 //!   a fixed step, on the fork in Cartesian coordinates ([`CartesianFork`]), generic over a
 //!   [`ConstrainedSystem`];
+//! - [`sleigh`](mod@sleigh): the sleigh's reference, closed form and (4.18) as methods;
 //! - [`vakonomic`]: the vakonomic motion of the paper's section 4 (Euler–Lagrange equations of
 //!   L + λ_ν f^ν), and the nonholonomic equations with multipliers in the same charts.
 
@@ -17,6 +18,7 @@ pub mod dop853;
 mod equations;
 pub mod mclachlan;
 mod rk4;
+pub mod sleigh;
 pub mod track;
 pub mod vakonomic;
 
@@ -35,9 +37,5 @@ use crate::method::Sample;
 /// A sample from paper coordinates, with the reactions of the formula.
 fn sample_of(eq: &Chaplygin, t: f64, p: PaperCoords) -> Sample {
     let state = p.to_state();
-    Sample {
-        t,
-        state,
-        reactions: Some(reactions(&eq.masses, &eq.forces, &state)),
-    }
+    Sample::fork(t, state, Some(reactions(&eq.masses, &eq.forces, &state)))
 }

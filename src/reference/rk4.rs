@@ -29,13 +29,13 @@ impl Rk4 {
     pub fn with_dt(scenario: &Scenario, dt: f64) -> Self {
         Self {
             eq: Chaplygin {
-                masses: scenario.masses,
-                forces: scenario.forces,
+                masses: scenario.fork().masses,
+                forces: scenario.fork().forces,
             },
-            y: scenario.initial.to_array(),
+            y: scenario.fork().initial.to_array(),
             dt,
             step: 0,
-            xi_meet: scenario.initial.xi * MEETING_FRACTION,
+            xi_meet: scenario.fork().initial.xi * MEETING_FRACTION,
         }
     }
 

@@ -1,42 +1,89 @@
 //! What is measured from samples: errors against the reference, constraint residuals, energy
 //! drift, drift of the first integrals, the reactions against the formula, and the verdict
-//! against the scenario's tolerances.
-
-use nalgebra::Vector2;
+//! against the scenario's tolerances. The per-sample figures of each system are in
+//! [`super::measure`].
 
 use super::MethodRun;
-use crate::fork::{ForkState, Integrals, Residuals};
+use super::measure::Measure;
+use crate::fork::{Integrals, Residuals};
+use crate::method::Reactions;
 use crate::scenario::{Scenario, Tolerances};
+
+/// The constraint residuals of a sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ConstraintResiduals {
+    /// The fork's knife edges v1·e_r and v2·e_φ (and the paper's v1·v2).
+    Fork(Residuals),
+    /// The sleigh's knife edge: the blade point's velocity across the blade, n · v_P.
+    Sleigh(f64),
+}
+
+impl ConstraintResiduals {
+    /// The constraint violation: max(|v1·e_r|, |v2·e_φ|) for the fork, |n · v_P| for the
+    /// sleigh.
+    pub fn violation(&self) -> f64 {
+        match self {
+            Self::Fork(r) => r.max_knife(),
+            Self::Sleigh(r) => r.abs(),
+        }
+    }
+
+    /// The fork's residuals, if these are the fork's.
+    pub fn fork(&self) -> Option<&Residuals> {
+        match self {
+            Self::Fork(r) => Some(r),
+            Self::Sleigh(_) => None,
+        }
+    }
+
+    /// The sleigh's residual n · v_P, if this is the sleigh's.
+    pub fn sleigh(&self) -> Option<f64> {
+        match self {
+            Self::Sleigh(r) => Some(*r),
+            Self::Fork(_) => None,
+        }
+    }
+}
 
 /// The metrics at one sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SampleMetrics {
     /// Simulated time.
     pub t: f64,
-    /// max(|r1 − r1_ref|, |r2 − r2_ref|), where the reference has this sample.
+    /// The distance from the reference, where the reference has this sample: for the fork
+    /// max(|r1 − r1_ref|, |r2 − r2_ref|) over the two masses, for the sleigh
+    /// max(|r_C − r_C,ref|, |r_P − r_P,ref|) over the centre of mass C and the blade point P.
     pub position_error: Option<f64>,
     /// The constraint residuals.
-    pub residuals: Residuals,
+    pub residuals: ConstraintResiduals,
     /// Total energy.
     pub energy: f64,
     /// |E − E0| / |E0| (absolute where E0 = 0).
     pub energy_drift: f64,
-    /// ξ̇, ξφ̇ and ξ²φ̇.
-    pub integrals: Integrals,
-    /// The reactions (R1, R2) the method reports at this sample, if any (as reported; the two
+    /// The fork's ξ̇, ξφ̇ and ξ²φ̇; None for the sleigh, which has no such integrals.
+    pub integrals: Option<Integrals>,
+    /// The reactions the method reports at this sample, if any (as reported; the two
     /// reaction metrics leave out an engine method's sample at t = 0, before any step).
-    pub reactions: Option<(Vector2<f64>, Vector2<f64>)>,
-    /// max(|R1 − R1f|, |R2 − R2f|), where (R1f, R2f) are the formula's reactions
-    /// ([`crate::fork::reactions`]) at the reference's state of this sample; None where the
-    /// method reports no reactions or the reference has no such sample.
+    pub reactions: Option<Reactions>,
+    /// The largest distance of a reported reaction from the formula's at the reference's state
+    /// of this sample: max(|R1 − R1f|, |R2 − R2f|) for the fork ([`crate::fork::reactions`]),
+    /// |R − Rf| for the sleigh ([`crate::sleigh::reaction`]); None where the method reports
+    /// no reactions or the reference has no such sample.
     pub reaction_error: Option<f64>,
-    /// |R1·R2| / max(|R1|, |R2|)²: R1·R2 relative to the larger reaction, steady where one
-    /// reaction passes through zero (the cosine is not); 0 when both are zero; None where the
-    /// method reports no reactions.
+    /// The fork's |R1·R2| / max(|R1|, |R2|)²: R1·R2 relative to the larger reaction, steady
+    /// where one reaction passes through zero (the cosine is not); 0 when both are zero; None
+    /// where the method reports no reactions, and for the sleigh.
     pub reaction_orthogonality: Option<f64>,
 }
 
-/// Largest departures of the first integrals from their initial values.
+impl SampleMetrics {
+    /// The constraint violation ([`ConstraintResiduals::violation`]).
+    pub fn constraint_violation(&self) -> f64 {
+        self.residuals.violation()
+    }
+}
+
+/// Largest departures of the fork's first integrals from their initial values.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Drifts {
     /// max |ξ̇ − ξ̇0|.
@@ -70,15 +117,16 @@ pub struct Metrics {
     pub series: Vec<SampleMetrics>,
     /// Max position error over the samples both have (None if none).
     pub max_position_error: Option<f64>,
-    /// Max of max(|v1·e_r|, |v2·e_φ|).
+    /// Max constraint violation ([`SampleMetrics::constraint_violation`]).
     pub max_constraint_violation: f64,
     /// Max relative energy drift.
     pub max_energy_drift: f64,
-    /// Drift of the first integrals.
-    pub drifts: Drifts,
+    /// Drift of the fork's first integrals; None for the sleigh.
+    pub drifts: Option<Drifts>,
     /// Max reaction error against the formula over the samples that have one (None if none).
     pub max_reaction_error: Option<f64>,
-    /// Max |cos| of the angle between R1 and R2 over the samples with reactions (None if none).
+    /// Max of the fork's |R1·R2| / max(|R1|, |R2|)² over the samples with reactions (None if
+    /// none, and for the sleigh).
     pub max_reaction_orthogonality: Option<f64>,
     /// Against the tolerances.
     pub verdict: Verdict,
@@ -98,82 +146,36 @@ fn max_present(values: impl Iterator<Item = Option<f64>>) -> Option<f64> {
     })
 }
 
-/// |R1·R2| / max(|R1|, |R2|)², or 0 when both reactions are zero.
-fn orthogonality((r1, r2): (Vector2<f64>, Vector2<f64>)) -> f64 {
-    let scale = r1.norm().max(r2.norm()).powi(2);
-    if scale == 0.0 {
-        0.0
-    } else {
-        r1.dot(&r2).abs() / scale
-    }
-}
-
-/// max(|R1 − R1f|, |R2 − R2f|) against the formula's reactions at the reference state.
-fn reaction_error(
-    scenario: &Scenario,
-    (r1, r2): (Vector2<f64>, Vector2<f64>),
-    reference: &ForkState,
-) -> f64 {
-    let (f1, f2) = crate::fork::reactions(&scenario.masses, &scenario.forces, reference);
-    (r1 - f1).norm().max((r2 - f2).norm())
+/// The largest drifts of the fork's first integrals over the series, None if the series has
+/// none (the sleigh's).
+fn drifts(series: &[SampleMetrics], i0: Option<Integrals>) -> Option<Drifts> {
+    let i0 = i0?;
+    let all: Vec<Integrals> = series.iter().filter_map(|m| m.integrals).collect();
+    Some(Drifts {
+        xi_dot: max_of(all.iter().map(|i| (i.xi_dot - i0.xi_dot).abs())),
+        xi_phi_dot: max_of(all.iter().map(|i| (i.xi_phi_dot - i0.xi_phi_dot).abs())),
+    })
 }
 
 impl Metrics {
     /// Measures `run` against `reference` in `scenario`.
     pub fn of(scenario: &Scenario, run: &MethodRun, reference: &MethodRun) -> Self {
-        let initial = scenario.initial_state();
-        let e0 = scenario.forces.energy(&scenario.masses, &initial);
-        let scale = if e0 != 0.0 { e0.abs() } else { 1.0 };
-        let i0 = Integrals::of(&initial);
+        let measure = Measure::new(&scenario.system, run.method.engine.is_some());
         let series: Vec<SampleMetrics> = run
             .samples
             .iter()
             .enumerate()
-            .map(|(k, s)| {
-                let position_error = reference.samples.get(k).map(|r| {
-                    debug_assert_eq!(r.t, s.t);
-                    (s.state.r1 - r.state.r1)
-                        .norm()
-                        .max((s.state.r2 - r.state.r2).norm())
-                });
-                let energy = scenario.forces.energy(&scenario.masses, &s.state);
-                // An engine method has applied no step at t = 0: nothing to compare there.
-                let compared = s
-                    .reactions
-                    .filter(|_| !(run.method.engine.is_some() && s.t == 0.0));
-                let reaction_error = compared.and_then(|rs| {
-                    let r = reference.samples.get(k)?;
-                    Some(reaction_error(scenario, rs, &r.state))
-                });
-                SampleMetrics {
-                    t: s.t,
-                    position_error,
-                    residuals: Residuals::of(&s.state),
-                    energy,
-                    energy_drift: (energy - e0).abs() / scale,
-                    integrals: Integrals::of(&s.state),
-                    reactions: s.reactions,
-                    reaction_error,
-                    reaction_orthogonality: compared.map(orthogonality),
-                }
-            })
+            .map(|(k, s)| measure.sample(s, reference.samples.get(k)))
             .collect();
+        let i0 = match &scenario.system {
+            crate::scenario::SystemScene::Fork(f) => Some(Integrals::of(&f.initial_state())),
+            crate::scenario::SystemScene::Sleigh(_) => None,
+        };
         let errors: Vec<f64> = series.iter().filter_map(|m| m.position_error).collect();
         let max_position_error = (!errors.is_empty()).then(|| max_of(errors.iter().copied()));
-        let max_constraint_violation = max_of(series.iter().map(|m| m.residuals.max_knife()));
+        let max_constraint_violation = max_of(series.iter().map(|m| m.constraint_violation()));
         let max_energy_drift = max_of(series.iter().map(|m| m.energy_drift));
-        let drifts = Drifts {
-            xi_dot: max_of(
-                series
-                    .iter()
-                    .map(|m| (m.integrals.xi_dot - i0.xi_dot).abs()),
-            ),
-            xi_phi_dot: max_of(
-                series
-                    .iter()
-                    .map(|m| (m.integrals.xi_phi_dot - i0.xi_phi_dot).abs()),
-            ),
-        };
+        let drifts = drifts(&series, i0);
         let max_reaction_error = max_present(series.iter().map(|m| m.reaction_error));
         let max_reaction_orthogonality =
             max_present(series.iter().map(|m| m.reaction_orthogonality));

@@ -1,11 +1,12 @@
 //! The run loop: every method of a scenario is advanced through the same sample times, and
 //! what comes out is a [`ScenarioRun`] of samples. Metrics and all outputs are made from it.
 
+mod measure;
 mod metrics;
 
 use std::time::{Duration, Instant};
 
-pub use metrics::{Drifts, Metrics, SampleMetrics, Verdict};
+pub use metrics::{ConstraintResiduals, Drifts, Metrics, SampleMetrics, Verdict};
 
 use crate::method::{MethodInfo, Sample, Stop};
 use crate::scenario::Scenario;
@@ -37,15 +38,29 @@ pub struct ScenarioRun {
 }
 
 /// Runs one method through every sample time of the scenario.
+///
+/// # Panics
+///
+/// If the method does not run the scenario's system ([`MethodInfo::build`]), or reports a
+/// sample of another system.
 pub fn run_method(scenario: &Scenario, method: &'static MethodInfo) -> MethodRun {
     let n = scenario.sample_intervals();
     let mut samples = Vec::with_capacity(n + 1);
     let start = Instant::now();
-    let mut solver = (method.build)(scenario);
+    let mut solver = method.build(scenario);
     let mut stop = None;
     for k in 0..=n {
         match solver.advance_to(scenario.sample_time(k)) {
-            Ok(s) if s.state.is_finite() => samples.push(s),
+            Ok(s) if s.state.is_finite() => {
+                assert!(
+                    s.state.kind() == scenario.kind() && s.is_consistent(),
+                    "{} reported a sample of another system in the {} scenario {}",
+                    method.name,
+                    scenario.kind(),
+                    scenario.name
+                );
+                samples.push(s);
+            }
             Ok(s) => {
                 stop = Some(Stop {
                     t: s.t,

@@ -4,11 +4,16 @@ use std::collections::BTreeMap;
 use std::ops::Range;
 use std::path::Path;
 
-use nalgebra::Vector2;
+mod fork;
+mod sleigh;
 
-use super::schema::{At, RawScenario};
-use super::{RapierSettings, Scenario, ScenarioError, Tolerances};
-use crate::fork::{Forces, Masses, PaperCoords, Spring};
+use serde::de::DeserializeOwned;
+
+use super::schema::{
+    At, FORK_KEYS, RawForces, RawInitial, RawScenario, RawSleighForces, RawSleighInitial,
+    RawSystem, SLEIGH_KEYS,
+};
+use super::{RapierSettings, Scenario, ScenarioError, SystemKind, SystemScene, Tolerances};
 use crate::method::{MethodInfo, MethodName};
 
 /// Reads and validates a scenario file.
@@ -19,14 +24,21 @@ pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
     parse(&text, &origin)
 }
 
-/// Validates scenario text.
+/// Validates scenario text: the `system` key first, then the whole file as that system's.
 pub fn parse(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
-    let raw: RawScenario = toml::from_str(text).map_err(|e| {
-        let span = e.span();
-        let field = span.clone().and_then(|s| field_at(text, s.start));
-        ScenarioError::at(origin, text, span, field, e.message().trim().to_string())
-    })?;
-    Checker { text, origin }.scenario(raw)
+    let checker = Checker { text, origin };
+    let head: RawSystem = checker.toml(None)?;
+    let kind = checker.system(head.system.as_ref())?;
+    match kind {
+        SystemKind::Fork => {
+            let raw: RawScenario<RawInitial, RawForces> = checker.toml(Some(kind))?;
+            checker.scenario(raw, |c, raw| Ok(SystemScene::Fork(c.fork_scene(raw)?)))
+        }
+        SystemKind::Sleigh => {
+            let raw: RawScenario<RawSleighInitial, RawSleighForces> = checker.toml(Some(kind))?;
+            checker.scenario(raw, |c, raw| Ok(SystemScene::Sleigh(c.sleigh_scene(raw)?)))
+        }
+    }
 }
 
 /// The dotted key written on the line of `offset` (with its `[table]` prefix), if the line is a
@@ -107,7 +119,111 @@ impl Checker<'_> {
         MethodName::lookup(name.get_ref()).map_err(|e| self.error(name.span(), field, e))
     }
 
-    fn scenario(&self, raw: RawScenario) -> Result<Scenario, ScenarioError> {
+    /// `text` as `T`, with toml's errors placed and named; `kind` adds, to an unknown key that
+    /// belongs to the other system, which system it belongs to.
+    fn toml<T: DeserializeOwned>(&self, kind: Option<SystemKind>) -> Result<T, ScenarioError> {
+        toml::from_str(self.text).map_err(|e| {
+            let span = e.span();
+            let field = span.clone().and_then(|s| field_at(self.text, s.start));
+            let mut message = e.message().trim().to_string();
+            if let (Some(kind), Some(field)) = (kind, &field)
+                && message.starts_with("unknown field")
+                && let Some(owner) = other_system_of(kind, field)
+            {
+                message = format!(
+                    "{message}; `{field}` is a key of the {owner}, and this is a {kind} scenario \
+                     (system = \"{kind}\")"
+                );
+            }
+            ScenarioError::at(self.origin, self.text, span, field, message)
+        })
+    }
+
+    /// The `system` key: `fork` when absent.
+    fn system(&self, system: Option<&At<String>>) -> Result<SystemKind, ScenarioError> {
+        let Some(name) = system else {
+            return Ok(SystemKind::Fork);
+        };
+        SystemKind::from_name(name.get_ref().trim()).ok_or_else(|| {
+            let known: Vec<&str> = SystemKind::ALL.iter().map(|k| k.name()).collect();
+            self.error(
+                name.span(),
+                "system",
+                format!(
+                    "unknown system `{}`; known systems: {}",
+                    name.get_ref(),
+                    known.join(", ")
+                ),
+            )
+        })
+    }
+
+    /// A table of the other system (`[bodies]` in a sleigh file, `[sleigh]` in a fork file),
+    /// refused at its header.
+    fn foreign_table<T>(
+        &self,
+        table: &Option<At<T>>,
+        field: &str,
+        message: &str,
+    ) -> Result<(), ScenarioError> {
+        match table {
+            Some(t) => Err(self.error(t.span(), field, message)),
+            None => Ok(()),
+        }
+    }
+
+    /// Two finite numbers.
+    fn pair(&self, v: &At<[f64; 2]>, field: &str) -> Result<nalgebra::Vector2<f64>, ScenarioError> {
+        let [x, y] = *v.get_ref();
+        if x.is_finite() && y.is_finite() {
+            Ok(nalgebra::Vector2::new(x, y))
+        } else {
+            Err(self.error(v.span(), field, "must hold two finite numbers"))
+        }
+    }
+
+    /// The whole scenario: the timing, then the system's own tables (`scene`), then what runs
+    /// on them.
+    fn scenario<I, F>(
+        &self,
+        raw: RawScenario<I, F>,
+        scene: impl FnOnce(&Self, &RawScenario<I, F>) -> Result<SystemScene, ScenarioError>,
+    ) -> Result<Scenario, ScenarioError> {
+        let (duration, dt, sample_every) = self.timing(&raw)?;
+        let system = scene(self, &raw)?;
+        let methods = self.methods(raw.methods.as_ref(), &system)?;
+        let reference = match &raw.reference {
+            Some(name) => self.applicable(name, "reference", &system)?,
+            None => MethodName::find(if system.is_inertial() {
+                "closed-form"
+            } else {
+                "chaplygin"
+            })
+            .expect("the reference methods are registered"),
+        };
+        let tolerances = self.tolerances(&raw, &methods, reference)?;
+        let rapier = self.rapier(raw.rapier.as_ref())?;
+        let stem = Path::new(self.origin.trim_matches(['<', '>']))
+            .file_stem()
+            .map(|s| s.to_string_lossy().replace("embedded ", ""))
+            .unwrap_or_else(|| "scenario".to_string());
+        Ok(Scenario {
+            name: raw.name.map(|n| n.into_inner()).unwrap_or(stem),
+            description: raw.description.map(|d| d.into_inner()).unwrap_or_default(),
+            origin: self.origin.to_string(),
+            duration,
+            dt,
+            sample_every,
+            methods,
+            reference,
+            system,
+            tolerances,
+            rapier,
+        })
+    }
+
+    /// `duration`, `dt` and `sample_every`, each a whole multiple of the next.
+    fn timing<I, F>(&self, raw: &RawScenario<I, F>) -> Result<(f64, f64, f64), ScenarioError> {
         let duration = self.positive(&raw.duration, "duration")?;
         let dt = self.positive(&raw.dt, "dt")?;
         let sample_every = self.positive(&raw.sample_every, "sample_every")?;
@@ -135,98 +251,59 @@ impl Checker<'_> {
                 format!("gives {steps:.3e} steps over the duration; at most 1e9 are allowed"),
             ));
         }
+        Ok((duration, dt, sample_every))
+    }
 
-        let mut masses = Masses::default();
-        if let Some(b) = &raw.bodies {
-            if let Some(m) = &b.m1 {
-                masses.m1 = self.positive(m, "bodies.m1")?;
-            }
-            if let Some(m) = &b.m2 {
-                masses.m2 = self.positive(m, "bodies.m2")?;
-            }
-        }
+    /// A method named at `field` that runs on the scenario's system (and its forces).
+    fn applicable(
+        &self,
+        name: &At<String>,
+        field: &str,
+        system: &SystemScene,
+    ) -> Result<&'static MethodInfo, ScenarioError> {
+        let m = self.method(name, field)?;
+        m.check(system)
+            .map_err(|e| self.error(name.span(), field, e))?;
+        Ok(m)
+    }
 
-        let i = &raw.initial;
-        let xi = self.positive(&i.xi, "initial.xi")?;
-        let phi_dot = self.finite(&i.phi_dot, "initial.phi_dot")?;
-        let initial = PaperCoords {
-            x1: self.finite(&i.x1, "initial.x1")?,
-            y1: self.finite(&i.y1, "initial.y1")?,
-            xi,
-            phi: self.finite(&i.phi, "initial.phi")?,
-            xi_dot: self.finite(&i.xi_dot, "initial.xi_dot")?,
-            u: xi * phi_dot,
-        };
-
-        let mut forces = Forces::default();
-        if let Some(f) = &raw.forces {
-            if let Some(g) = &f.gravity {
-                let [gx, gy] = *g.get_ref();
-                if !(gx.is_finite() && gy.is_finite()) {
-                    return Err(self.error(
-                        g.span(),
-                        "forces.gravity",
-                        "must hold two finite numbers",
-                    ));
-                }
-                forces.gravity = Vector2::new(gx, gy);
-            }
-            if let Some(s) = &f.spring {
-                forces.spring = Some(Spring {
-                    stiffness: self.non_negative(&s.stiffness, "forces.spring.stiffness")?,
-                    rest_length: self.non_negative(&s.rest_length, "forces.spring.rest_length")?,
-                });
-            }
-        }
-
-        let methods = match &raw.methods {
-            Some(list) => {
-                if list.get_ref().is_empty() {
-                    return Err(self.error(
-                        list.span(),
-                        "methods",
-                        "must name at least one method",
-                    ));
-                }
-                let mut methods: Vec<&'static MethodInfo> = Vec::new();
-                for name in list.get_ref() {
-                    let m = self.method(name, "methods")?;
-                    if methods.iter().any(|k| k.name == m.name) {
-                        return Err(self.error(
-                            name.span(),
-                            "methods",
-                            format!("`{}` is listed twice", m.name),
-                        ));
-                    }
-                    if m.inertial_only && !forces.is_inertial() {
-                        return Err(self.inertial_only_error(name, "methods"));
-                    }
-                    methods.push(m);
-                }
-                methods
-            }
-            None => crate::method::all_methods()
+    /// `methods`, or every method that applies to the system and its forces.
+    fn methods(
+        &self,
+        list: Option<&At<Vec<At<String>>>>,
+        system: &SystemScene,
+    ) -> Result<Vec<&'static MethodInfo>, ScenarioError> {
+        let Some(list) = list else {
+            return Ok(crate::method::all_methods()
                 .iter()
-                .filter(|m| !m.inertial_only || forces.is_inertial())
-                .collect(),
+                .filter(|m| m.check(system).is_ok())
+                .collect());
         };
-
-        let reference = match &raw.reference {
-            Some(name) => {
-                let m = self.method(name, "reference")?;
-                if m.inertial_only && !forces.is_inertial() {
-                    return Err(self.inertial_only_error(name, "reference"));
-                }
-                m
+        if list.get_ref().is_empty() {
+            return Err(self.error(list.span(), "methods", "must name at least one method"));
+        }
+        let mut methods: Vec<&'static MethodInfo> = Vec::new();
+        for name in list.get_ref() {
+            let m = self.applicable(name, "methods", system)?;
+            if methods.iter().any(|k| k.name == m.name) {
+                return Err(self.error(
+                    name.span(),
+                    "methods",
+                    format!("`{}` is listed twice", m.name),
+                ));
             }
-            None => MethodName::find(if forces.is_inertial() {
-                "closed-form"
-            } else {
-                "chaplygin"
-            })
-            .expect("the reference methods are registered"),
-        };
+            methods.push(m);
+        }
+        Ok(methods)
+    }
 
+    /// `[tolerances.<method>]`, each for a method of the scenario or its reference.
+    fn tolerances<I, F>(
+        &self,
+        raw: &RawScenario<I, F>,
+        methods: &[&'static MethodInfo],
+        reference: &'static MethodInfo,
+    ) -> Result<BTreeMap<String, Tolerances>, ScenarioError> {
         let mut tolerances = BTreeMap::new();
         for (name, t) in raw.tolerances.iter().flatten() {
             let field = format!("tolerances.{}", name.get_ref());
@@ -255,27 +332,7 @@ impl Checker<'_> {
                 },
             );
         }
-
-        let rapier = self.rapier(raw.rapier.as_ref())?;
-        let stem = Path::new(self.origin.trim_matches(['<', '>']))
-            .file_stem()
-            .map(|s| s.to_string_lossy().replace("embedded ", ""))
-            .unwrap_or_else(|| "scenario".to_string());
-        Ok(Scenario {
-            name: raw.name.map(|n| n.into_inner()).unwrap_or(stem),
-            description: raw.description.map(|d| d.into_inner()).unwrap_or_default(),
-            origin: self.origin.to_string(),
-            duration,
-            dt,
-            sample_every,
-            methods,
-            reference,
-            masses,
-            initial,
-            forces,
-            tolerances,
-            rapier,
-        })
+        Ok(tolerances)
     }
 
     fn count(&self, v: &At<i64>, field: &str) -> Result<usize, ScenarioError> {
@@ -322,15 +379,19 @@ impl Checker<'_> {
         }
         Ok(r)
     }
+}
 
-    fn inertial_only_error(&self, name: &At<String>, field: &str) -> ScenarioError {
-        self.error(
-            name.span(),
-            field,
-            format!(
-                "`{}` is the inertial closed form and cannot run a scene with forces; use `chaplygin`",
-                name.get_ref()
-            ),
-        )
+/// The system other than `kind` that has the key `field` (a dotted path such as `initial.xi`),
+/// where `kind` has no such key.
+fn other_system_of(kind: SystemKind, field: &str) -> Option<SystemKind> {
+    let keys = |k: SystemKind| match k {
+        SystemKind::Fork => FORK_KEYS,
+        SystemKind::Sleigh => SLEIGH_KEYS,
+    };
+    if keys(kind).contains(&field) {
+        return None;
     }
+    SystemKind::ALL
+        .into_iter()
+        .find(|&other| other != kind && keys(other).contains(&field))
 }

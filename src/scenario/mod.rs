@@ -4,12 +4,13 @@
 mod error;
 mod load;
 mod schema;
+mod system;
 
 use std::collections::BTreeMap;
 
 pub use error::ScenarioError;
+pub use system::{ForkScene, SleighScene, SystemKind, SystemScene};
 
-use crate::fork::{Forces, ForkState, Masses, PaperCoords};
 use crate::method::MethodInfo;
 
 /// The default scenario, compiled into the binary.
@@ -21,9 +22,10 @@ pub const EMBEDDED_ORIGIN: &str = "<embedded paper.toml>";
 /// Per-method limits from `[tolerances.<method>]`; an absent key is not checked.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Tolerances {
-    /// Max over samples of max(|r1 − r1_ref|, |r2 − r2_ref|).
+    /// Max over samples of the position error ([`crate::run::SampleMetrics::position_error`]).
     pub max_position_error: Option<f64>,
-    /// Max over samples of max(|v1·e_r|, |v2·e_φ|).
+    /// Max over samples of the constraint violation
+    /// ([`crate::run::SampleMetrics::constraint_violation`]).
     pub max_constraint_violation: Option<f64>,
     /// Max over samples of |E − E0| / |E0|.
     pub max_energy_drift: Option<f64>,
@@ -75,12 +77,8 @@ pub struct Scenario {
     pub methods: Vec<&'static MethodInfo>,
     /// The method every other is compared with.
     pub reference: &'static MethodInfo,
-    /// Masses of M1 and M2.
-    pub masses: Masses,
-    /// Initial state in the paper's coordinates.
-    pub initial: PaperCoords,
-    /// Applied forces.
-    pub forces: Forces,
+    /// The system (`system = "fork"` or `"sleigh"`) with its bodies, initial data and forces.
+    pub system: SystemScene,
     /// Tolerances by method name.
     pub tolerances: BTreeMap<String, Tolerances>,
     /// Engine settings for the rapier methods.
@@ -118,9 +116,51 @@ impl Scenario {
         (self.sample_every / self.dt).round() as usize
     }
 
-    /// The initial Cartesian state.
-    pub fn initial_state(&self) -> ForkState {
-        self.initial.to_state()
+    /// Which system the scenario runs.
+    pub fn kind(&self) -> SystemKind {
+        self.system.kind()
+    }
+
+    /// True when no force acts, so that a closed form applies.
+    pub fn is_inertial(&self) -> bool {
+        self.system.is_inertial()
+    }
+
+    /// The fork of a fork scenario.
+    ///
+    /// # Panics
+    ///
+    /// On a sleigh scenario: a fork method built on one is a bug of its caller, since the
+    /// registry and the loader only pair methods with the systems they apply to.
+    pub fn fork(&self) -> &ForkScene {
+        match &self.system {
+            SystemScene::Fork(f) => f,
+            SystemScene::Sleigh(_) => panic!("{} is a sleigh scenario, not a fork", self.name),
+        }
+    }
+
+    /// The fork of a fork scenario, to change.
+    ///
+    /// # Panics
+    ///
+    /// On a sleigh scenario, as [`Scenario::fork`].
+    pub fn fork_mut(&mut self) -> &mut ForkScene {
+        match &mut self.system {
+            SystemScene::Fork(f) => f,
+            SystemScene::Sleigh(_) => panic!("{} is a sleigh scenario, not a fork", self.name),
+        }
+    }
+
+    /// The sleigh of a sleigh scenario.
+    ///
+    /// # Panics
+    ///
+    /// On a fork scenario, as [`Scenario::fork`] on a sleigh.
+    pub fn sleigh(&self) -> &SleighScene {
+        match &self.system {
+            SystemScene::Sleigh(s) => s,
+            SystemScene::Fork(_) => panic!("{} is a fork scenario, not a sleigh", self.name),
+        }
     }
 
     /// The same scenario running other methods.

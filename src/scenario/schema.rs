@@ -9,10 +9,20 @@ use toml::Spanned;
 /// A value with its byte range in the file.
 pub type At<T> = Spanned<T>;
 
-/// The top level of a scenario file.
+/// The `system` key alone, read before the rest: it decides which `[initial]` and `[forces]`
+/// the file has.
+#[derive(Debug, Deserialize)]
+pub struct RawSystem {
+    pub system: Option<At<String>>,
+}
+
+/// The top level of a scenario file, with the `[initial]` table `I` and the `[forces]` table
+/// `F` of its system. Both systems' body tables are read, so that one in the wrong file is
+/// refused with its place and a message, not as an unknown key.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct RawScenario {
+pub struct RawScenario<I, F> {
+    pub system: Option<At<String>>,
     pub name: Option<At<String>>,
     pub description: Option<At<String>>,
     pub duration: At<f64>,
@@ -20,9 +30,10 @@ pub struct RawScenario {
     pub sample_every: At<f64>,
     pub methods: Option<At<Vec<At<String>>>>,
     pub reference: Option<At<String>>,
-    pub bodies: Option<RawBodies>,
-    pub initial: RawInitial,
-    pub forces: Option<RawForces>,
+    pub bodies: Option<At<RawBodies>>,
+    pub sleigh: Option<At<RawSleighBody>>,
+    pub initial: I,
+    pub forces: Option<F>,
     pub tolerances: Option<BTreeMap<At<String>, RawTolerances>>,
     pub rapier: Option<RawRapier>,
 }
@@ -38,7 +49,7 @@ pub struct RawRapier {
     pub length_unit: Option<At<f64>>,
 }
 
-/// `[bodies]`.
+/// The fork's `[bodies]`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawBodies {
@@ -46,7 +57,7 @@ pub struct RawBodies {
     pub m2: Option<At<f64>>,
 }
 
-/// `[initial]`.
+/// The fork's `[initial]`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawInitial {
@@ -58,13 +69,63 @@ pub struct RawInitial {
     pub y1: At<f64>,
 }
 
-/// `[forces]`.
+/// The fork's `[forces]`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawForces {
     pub gravity: Option<At<[f64; 2]>>,
     pub spring: Option<RawSpring>,
 }
+
+/// The sleigh's `[sleigh]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSleighBody {
+    pub mass: At<f64>,
+    pub inertia: At<f64>,
+    pub blade_point: At<[f64; 2]>,
+    pub blade: At<[f64; 2]>,
+}
+
+/// The sleigh's `[initial]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSleighInitial {
+    pub x: At<f64>,
+    pub y: At<f64>,
+    pub theta: At<f64>,
+    pub speed: At<f64>,
+    pub omega: At<f64>,
+}
+
+/// The sleigh's `[forces]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSleighForces {
+    pub gravity: Option<At<[f64; 2]>>,
+}
+
+/// The keys of the fork's `[initial]` and `[forces]`, as dotted paths.
+pub const FORK_KEYS: &[&str] = &[
+    "initial.xi",
+    "initial.xi_dot",
+    "initial.phi",
+    "initial.phi_dot",
+    "initial.x1",
+    "initial.y1",
+    "forces.gravity",
+    "forces.spring",
+];
+
+/// The keys of the sleigh's `[initial]` and `[forces]`, as dotted paths.
+pub const SLEIGH_KEYS: &[&str] = &[
+    "initial.x",
+    "initial.y",
+    "initial.theta",
+    "initial.speed",
+    "initial.omega",
+    "forces.gravity",
+];
 
 /// `[forces] spring = { ... }`.
 #[derive(Debug, Deserialize)]

@@ -19,7 +19,7 @@ use std::fmt;
 
 use crate::method::StopReason;
 use crate::run::{MethodRun, Metrics};
-use crate::scenario::Scenario;
+use crate::scenario::{ForkScene, Scenario, SleighScene, SystemScene};
 
 /// The stability limits, as fractions of the scene's own scales; the same at every dt.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -53,34 +53,60 @@ impl Default for Thresholds {
 /// A scene's scales, measured on the reference motion.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SceneScale {
-    /// The largest displacement of either mass from its start, max over the reference's samples
-    /// of max(|r1 − r1(0)|, |r2 − r2(0)|); ξ0 where nothing moves.
+    /// The largest displacement of a tracked point from its start, max over the reference's
+    /// samples: the fork's masses, max(|r1 − r1(0)|, |r2 − r2(0)|), ξ0 where nothing moves; the
+    /// sleigh's centre of mass and blade point, |p| (or 1 m for p = 0) where nothing moves.
     pub extent: f64,
-    /// The largest speed of either mass, max over the reference's samples of max(|v1|, |v2|);
-    /// extent / duration where nothing moves.
+    /// The largest speed of a tracked point, max over the reference's samples (the fork's
+    /// max(|v1|, |v2|), the sleigh's max(|v_C|, |v_P|)); extent / duration where nothing moves.
     pub speed: f64,
 }
 
 impl SceneScale {
     /// The scales of `scenario` from its reference's samples.
     pub fn of(scenario: &Scenario, reference: &MethodRun) -> Self {
-        let start = scenario.initial_state();
-        let (mut extent, mut speed) = (0.0_f64, 0.0_f64);
-        for s in &reference.samples {
-            let st = &s.state;
-            extent = extent
-                .max((st.r1 - start.r1).norm())
-                .max((st.r2 - start.r2).norm());
-            speed = speed.max(st.v1.norm()).max(st.v2.norm());
-        }
+        let (mut extent, mut speed, still) = match &scenario.system {
+            SystemScene::Fork(f) => fork_scale(f, reference),
+            SystemScene::Sleigh(s) => sleigh_scale(s, reference),
+        };
         if !(extent.is_finite() && extent > 0.0) {
-            extent = scenario.initial.xi;
+            extent = still;
         }
         if !(speed.is_finite() && speed > 0.0) {
             speed = extent / scenario.duration;
         }
         Self { extent, speed }
     }
+}
+
+/// The fork's (extent, speed, extent where nothing moves).
+fn fork_scale(f: &ForkScene, reference: &MethodRun) -> (f64, f64, f64) {
+    let start = f.initial_state();
+    let (mut extent, mut speed) = (0.0_f64, 0.0_f64);
+    for st in reference.samples.iter().filter_map(|s| s.fork_state()) {
+        extent = extent
+            .max((st.r1 - start.r1).norm())
+            .max((st.r2 - start.r2).norm());
+        speed = speed.max(st.v1.norm()).max(st.v2.norm());
+    }
+    (extent, speed, f.initial.xi)
+}
+
+/// The sleigh's (extent, speed, extent where nothing moves).
+fn sleigh_scale(s: &SleighScene, reference: &MethodRun) -> (f64, f64, f64) {
+    let p = &s.params;
+    let start = s.initial_state();
+    let (mut extent, mut speed) = (0.0_f64, 0.0_f64);
+    for st in reference.samples.iter().filter_map(|s| s.sleigh_state()) {
+        extent = extent
+            .max((st.position() - start.position()).norm())
+            .max((st.blade_point(p) - start.blade_point(p)).norm());
+        speed = speed
+            .max(st.velocity().norm())
+            .max(st.blade_point_velocity(p).norm());
+    }
+    let size = p.blade_point.norm();
+    (extent, speed, if size > 0.0 { size } else { 1.0 })
 }
 
 /// The limits of one scene: a sample passes a limit when its value is above it (or not a
@@ -118,9 +144,9 @@ impl Limits {
 /// A quantity with a limit.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Quantity {
-    /// max(|r1 − r1_ref|, |r2 − r2_ref|).
+    /// The position error ([`crate::run::SampleMetrics::position_error`]).
     PositionError,
-    /// max(|v1·e_r|, |v2·e_φ|).
+    /// The constraint violation ([`crate::run::SampleMetrics::constraint_violation`]).
     ConstraintViolation,
     /// |E − E0| / |E0|.
     EnergyDrift,
@@ -258,7 +284,7 @@ pub fn first_exceedance(metrics: &Metrics, limits: &Limits) -> Option<Exceedance
     metrics.series.iter().find_map(|m| {
         let values = [
             (Quantity::PositionError, m.position_error),
-            (Quantity::ConstraintViolation, Some(m.residuals.max_knife())),
+            (Quantity::ConstraintViolation, Some(m.constraint_violation())),
             (Quantity::EnergyDrift, Some(m.energy_drift)),
         ];
         let crossed: Vec<(Quantity, f64, f64)> = values

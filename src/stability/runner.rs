@@ -46,7 +46,7 @@ fn plan(scenarios: &[Scenario], config: &StabilityConfig) -> Result<Vec<Planned>
                 .methods
                 .iter()
                 .copied()
-                .filter(|m| !m.inertial_only || s.forces.is_inertial())
+                .filter(|m| m.check(&s.system).is_ok())
                 .collect();
             Ok(Planned {
                 scenario: s.clone(),

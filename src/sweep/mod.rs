@@ -57,10 +57,10 @@ pub use plan::{
     default_dts, default_tolerances, methods_by_name, sample_interval,
 };
 
-use crate::method::MethodInfo;
+use crate::method::{MethodInfo, SystemState};
 use crate::reference::REFERENCE_TOLERANCE;
 use crate::run::{MethodRun, run_method};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, SystemScene};
 
 /// The numbers of a point that ran as far as its reference.
 #[derive(Clone, Debug, PartialEq)]
@@ -245,11 +245,19 @@ fn references(plan: &SweepPlan, smallest_dt: f64) -> (Reference, Option<Referenc
     (scene, tight)
 }
 
-/// The largest |r1|, |r2| over a run's samples, at least 1.
-fn length_scale(run: &MethodRun) -> f64 {
+/// The largest distance from the origin of the points whose error is measured (the fork's
+/// |r1|, |r2|; the sleigh's centre of mass and blade point) over a run's samples, at least 1.
+fn length_scale(scenario: &Scenario, run: &MethodRun) -> f64 {
     run.samples
         .iter()
-        .map(|s| s.state.r1.norm().max(s.state.r2.norm()))
+        .map(|s| match (&s.state, &scenario.system) {
+            (SystemState::Fork(st), _) => st.r1.norm().max(st.r2.norm()),
+            (SystemState::Sleigh(st), SystemScene::Sleigh(scene)) => st
+                .position()
+                .norm()
+                .max(st.blade_point(&scene.params).norm()),
+            (SystemState::Sleigh(st), SystemScene::Fork(_)) => st.position().norm(),
+        })
         .fold(1.0, f64::max)
 }
 
@@ -304,7 +312,7 @@ pub fn run_sweep(plan: &SweepPlan, progress: &mut dyn FnMut(usize, &str)) -> Swe
             methods.push(m);
         }
     }
-    let length_scale = length_scale(&scene.run);
+    let length_scale = length_scale(&plan.scenario, &scene.run);
     let orders = methods
         .iter()
         .filter(|m| m.fixed_step)

@@ -5,6 +5,7 @@ use std::time::Duration;
 
 use crate::method::{MethodInfo, MethodName};
 use crate::reference::Adaptive;
+use crate::reference::sleigh::SleighChaplygin;
 use crate::scenario::Scenario;
 
 /// The name of the adaptive method, swept over its tolerance instead of dt.
@@ -26,11 +27,12 @@ macro_rules! adaptive_table {
         [$(
             ($tol, MethodInfo {
                 name: ADAPTIVE,
-                summary: concat!("reduced Chaplygin equations, adaptive DOP853 at rtol = atol = ", stringify!($tol)),
+                summary: concat!("Chaplygin equations, adaptive DOP853 at rtol = atol = ", stringify!($tol)),
                 fixed_step: false,
                 inertial_only: false,
                 engine: None,
-                build: |s| Box::new(Adaptive::new(s, $tol)),
+                fork: Some(|s| Box::new(Adaptive::new(s, $tol))),
+                sleigh: Some(|s| Box::new(SleighChaplygin::new(s, $tol))),
             }),
         )*]
     };
@@ -127,10 +129,10 @@ pub fn methods_by_name(
                 m.name
             ));
         }
-        if m.inertial_only && !scenario.forces.is_inertial() {
+        if let Err(why) = m.check(&scenario.system) {
             return Err(format!(
-                "--methods: `{}` cannot run {} ({}), which has forces",
-                m.name, scenario.name, scenario.origin
+                "--methods: {} ({}): {why}",
+                scenario.name, scenario.origin
             ));
         }
         if !methods.iter().any(|k| k.name == m.name) {

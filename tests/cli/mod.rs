@@ -65,7 +65,7 @@ fn run_writes_a_csv_with_one_row_per_method_per_sample() {
         v1: nalgebra::Vector2::new(state(6), state(7)),
         v2: nalgebra::Vector2::new(state(8), state(9)),
     };
-    let (r1, r2) = nhfork::fork::reactions(&s.masses, &s.forces, &at);
+    let (r1, r2) = nhfork::fork::reactions(&s.fork().masses, &s.fork().forces, &at);
     assert_eq!(
         [state(13), state(14), state(15), state(16)],
         [r1.x, r1.y, r2.x, r2.y]

@@ -90,7 +90,8 @@ fn geometric_keeps_each_speed_without_forces_though_it_imposes_only_their_sum() 
     // (circle); bound 1e-12.
     for file in ["paper.toml", "circle.toml"] {
         let m = measure(file, "rapier-geometric-f64", DT);
-        let drift = m.drifts.xi_dot.max(m.drifts.xi_phi_dot);
+        let d = m.drifts.expect("the fork has first integrals");
+        let drift = d.xi_dot.max(d.xi_phi_dot);
         assert!(drift <= 1e-12, "{file}: {drift:e}");
     }
 }

@@ -46,7 +46,7 @@ fn the_f32_flavour_solves_to_single_precision() {
 #[test]
 fn chetayev_loses_rank_where_v1_vanishes_and_says_so() {
     let s = comparison("line.toml");
-    assert_eq!(s.initial.u, 0.0, "line.toml starts with v1 = 0");
+    assert_eq!(s.fork().initial.u, 0.0, "line.toml starts with v1 = 0");
     for name in ["rapier-chetayev-f64", "rapier-chetayev-f32"] {
         let m = nhfork::method::MethodName::find(name).unwrap();
         let run = run_method(&s, m);
@@ -115,7 +115,7 @@ fn a_bare_world_ignores_the_knife_edges() {
     }
     let st = world.state(0);
     // Free particles: straight lines at the initial velocities.
-    let s0 = s.initial_state();
+    let s0 = s.fork().initial_state();
     assert!((st.r1 - (s0.r1 + s0.v1 * 1.0)).norm() < 1e-12);
     assert_eq!(world.joints().iter().count(), 0);
 }
@@ -125,7 +125,7 @@ fn chetayev_rank_test_does_not_depend_on_the_speed_scale() {
     // near-rest.toml: the paper's data with speeds of 1e-8. The orthogonality row [v2ᵀ, v1ᵀ]
     // is then 1e-8 long beside the knife edge's unit row; the rows are still independent.
     let s = comparison("near-rest.toml");
-    assert!(s.initial.xi_dot.abs() < 1e-6);
+    assert!(s.fork().initial.xi_dot.abs() < 1e-6);
     let m = nhfork::method::MethodName::find("rapier-chetayev-f64").unwrap();
     let run = run_method(&s, m);
     assert!(run.stop.is_none(), "{:?}", run.stop);

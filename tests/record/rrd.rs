@@ -381,7 +381,7 @@ fn one_recording_per_scenario_with_entities_rows_and_values() {
                 .iter()
                 .map(|p| p.0.0)
                 .collect();
-            let s = last.state;
+            let s = *last.fork_state().unwrap();
             assert_eq!(
                 positions,
                 [
@@ -394,7 +394,7 @@ fn one_recording_per_scenario_with_entities_rows_and_values() {
             // Reactions: one pair of arrows per sample that has them, from the masses, scaled.
             let with_reactions: Vec<_> = samples
                 .iter()
-                .filter_map(|x| x.reactions.map(|r| (x, r)))
+                .filter_map(|x| x.fork_reactions().map(|r| (x, r)))
                 .collect();
             let vectors = file.rows::<Vector2D>(
                 &store,
@@ -418,7 +418,7 @@ fn one_recording_per_scenario_with_entities_rows_and_values() {
                 };
                 assert_eq!(arrows, [scaled(r1), scaled(r2)], "{name}");
                 let from: Vec<[f32; 2]> = from.iter().map(|p| p.0.0).collect();
-                let s = x.state;
+                let s = *x.fork_state().unwrap();
                 assert_eq!(
                     from,
                     [
@@ -468,7 +468,7 @@ fn one_recording_per_scenario_with_entities_rows_and_values() {
                 let points: Vec<[f32; 2]> = samples
                     .iter()
                     .map(|x| {
-                        let r = if pick == 0 { x.state.r1 } else { x.state.r2 };
+                        let r = if pick == 0 { x.fork_state().unwrap().r1 } else { x.fork_state().unwrap().r2 };
                         [r.x as f32, r.y as f32]
                     })
                     .collect();

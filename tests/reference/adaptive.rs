@@ -20,16 +20,16 @@ fn run(forces: &str) -> (nhfork::scenario::Scenario, Vec<nhfork::method::Sample>
 #[test]
 fn chaplygin_holds_the_first_integrals_without_forces() {
     let (s, samples) = run("");
-    let i0 = Integrals::of(&s.initial_state());
+    let i0 = Integrals::of(&s.fork().initial_state());
     for smp in &samples {
-        let i = Integrals::of(&smp.state);
+        let i = Integrals::of(smp.fork_state().unwrap());
         assert!((i.xi_dot - i0.xi_dot).abs() < 1e-10, "t = {}", smp.t);
         assert!(
             (i.xi_phi_dot - i0.xi_phi_dot).abs() < 1e-10,
             "t = {}",
             smp.t
         );
-        assert!(Residuals::of(&smp.state).max_knife() < 1e-12);
+        assert!(Residuals::of(smp.fork_state().unwrap()).max_knife() < 1e-12);
     }
 }
 
@@ -40,9 +40,9 @@ fn chaplygin_conserves_energy_with_gravity_and_with_the_spring() {
         "[forces]\nspring = { stiffness = 4.0, rest_length = 1.0 }",
     ] {
         let (s, samples) = run(forces);
-        let e0 = s.forces.energy(&s.masses, &s.initial_state());
+        let e0 = s.fork().forces.energy(&s.fork().masses, &s.fork().initial_state());
         for smp in &samples {
-            let e = s.forces.energy(&s.masses, &smp.state);
+            let e = s.fork().forces.energy(&s.fork().masses, smp.fork_state().unwrap());
             assert!(
                 ((e - e0) / e0).abs() < 1e-9,
                 "{forces}: t = {}: {e} vs {e0}",
@@ -51,7 +51,7 @@ fn chaplygin_conserves_energy_with_gravity_and_with_the_spring() {
         }
         let moved = samples
             .iter()
-            .map(|m| (m.state.r1 - samples[0].state.r1).norm())
+            .map(|m| (m.fork_state().unwrap().r1 - samples[0].fork_state().unwrap().r1).norm())
             .fold(0.0, f64::max);
         assert!(moved > 0.5, "{forces}: the scene must move");
     }
@@ -61,11 +61,11 @@ fn chaplygin_conserves_energy_with_gravity_and_with_the_spring() {
 fn spring_keeps_xi_phi_dot_and_makes_xi_harmonic() {
     let (s, samples) = run("[forces]\nspring = { stiffness = 4.0, rest_length = 1.0 }");
     for smp in &samples {
-        let i = Integrals::of(&smp.state);
-        assert!((i.xi_phi_dot - s.initial.u).abs() < 1e-10);
+        let i = Integrals::of(smp.fork_state().unwrap());
+        assert!((i.xi_phi_dot - s.fork().initial.u).abs() < 1e-10);
         // ξ = L + (ξ̇0 / ω) sin ωt with ω = 2.
         let xi = 1.0 + 0.5 * (2.0 * smp.t).sin();
-        assert!((smp.state.xi() - xi).abs() < 1e-10, "t = {}", smp.t);
+        assert!((smp.fork_state().unwrap().xi() - xi).abs() < 1e-10, "t = {}", smp.t);
     }
 }
 

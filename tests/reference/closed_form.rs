@@ -15,8 +15,8 @@ fn max_difference(initial: [f64; 6]) -> f64 {
         let t = s.sample_time(k);
         let (a, b) = (exact.advance_to(t).unwrap(), numeric.advance_to(t).unwrap());
         worst = worst
-            .max((a.state.r1 - b.state.r1).norm())
-            .max((a.state.r2 - b.state.r2).norm());
+            .max((a.fork_state().unwrap().r1 - b.fork_state().unwrap().r1).norm())
+            .max((a.fork_state().unwrap().r2 - b.fork_state().unwrap().r2).norm());
     }
     worst
 }

@@ -104,7 +104,7 @@ fn newton_reaches_round_off_in_few_iterations() {
             let mut m = McLachlan::new(&s);
             for k in 0..=s.sample_intervals() {
                 let smp = m.advance_to(s.sample_time(k)).unwrap();
-                let r = Residuals::of(&smp.state).max_knife();
+                let r = Residuals::of(smp.fork_state().unwrap()).max_knife();
                 assert!(r <= 2e-15, "{file}, dt = {dt}: residual {r:e}");
             }
             let n = m.most_newton_iterations();
@@ -155,7 +155,7 @@ fn the_fork_rows_derivative_matches_central_differences() {
 fn the_collapse_stops_with_the_meeting_report_at_every_dt() {
     for dt in default_dts() {
         let s = at("collapse.toml", dt);
-        let t_star = s.initial.xi / -s.initial.xi_dot;
+        let t_star = s.fork().initial.xi / -s.fork().initial.xi_dot;
         let run = run_method(&s, MethodName::find("mclachlan-perlmutter").unwrap());
         let stop = run.stop.expect("the masses meet inside the run");
         assert!(

@@ -44,7 +44,7 @@ fn printed_law_with_t_plus_1_matches_the_closed_form() {
     let mut cf = ClosedForm::new(&s);
     for k in 0..=s.sample_intervals() {
         let t = s.sample_time(k);
-        let st = cf.advance_to(t).unwrap().state;
+        let st = cf.advance_to(t).unwrap().fork_state().copied().unwrap();
         let (r1, r2) = corrected(t);
         assert!(
             (st.r1 - r1).norm() < 1e-10 && (st.r2 - r2).norm() < 1e-10,

@@ -77,10 +77,10 @@ fn scenes() -> Vec<Scenario> {
 #[test]
 fn the_vakonomic_motion_keeps_its_constraints_and_its_energy() {
     for s in scenes() {
-        let e0 = s.forces.energy(&s.masses, &s.initial_state());
+        let e0 = s.fork().forces.energy(&s.fork().masses, &s.fork().initial_state());
         for mult in [
             Multipliers::Zero,
-            Multipliers::paper_form(&s.masses, &s.initial),
+            Multipliers::paper_form(&s.fork().masses, &s.fork().initial),
             Multipliers::Given(Vector2::new(0.7, -1.3)),
         ] {
             let mut m = Vakonomic::with(&s, Chart::XiPhiR2, mult, 1e-12);
@@ -88,9 +88,9 @@ fn the_vakonomic_motion_keeps_its_constraints_and_its_energy() {
             let mut moved = 0.0f64;
             for k in 0..=s.sample_intervals() {
                 let x = m.advance_to(s.sample_time(k)).expect("no stop");
-                knife = knife.max(Residuals::of(&x.state).max_knife());
-                energy = energy.max((s.forces.energy(&s.masses, &x.state) - e0).abs() / e0.abs());
-                moved = moved.max((x.state.r1 - s.initial_state().r1).norm());
+                knife = knife.max(Residuals::of(x.fork_state().unwrap()).max_knife());
+                energy = energy.max((s.fork().forces.energy(&s.fork().masses, x.fork_state().unwrap()) - e0).abs() / e0.abs());
+                moved = moved.max((x.fork_state().unwrap().r1 - s.fork().initial_state().r1).norm());
             }
             println!(
                 "{} {mult:?}: constraint {knife:.2e}, energy {energy:.2e}",
@@ -255,8 +255,8 @@ fn the_nonholonomic_equations_in_every_chart_are_the_actual_motion() {
         let s = inertial(d, "\"closed-form\"");
         let exact = ClosedForm::new(&s);
         for chart in CHARTS {
-            let eq = Equations::nonholonomic(chart, s.masses, s.forces);
-            let mut tr = track(eq, &s.initial, Vector2::zeros(), 1e-12);
+            let eq = Equations::nonholonomic(chart, s.fork().masses, s.fork().forces);
+            let mut tr = track(eq, &s.fork().initial, Vector2::zeros(), 1e-12);
             for k in 1..=50 {
                 let t = 0.1 * k as f64;
                 let x = eq.fork_state(&tr.advance_to(t).unwrap());
@@ -272,11 +272,11 @@ fn the_nonholonomic_equations_in_every_chart_are_the_actual_motion() {
     );
     let mut reduced = Adaptive::new(&s, 1e-12);
     for chart in CHARTS {
-        let eq = Equations::nonholonomic(chart, s.masses, s.forces);
-        let mut tr = track(eq, &s.initial, Vector2::zeros(), 1e-12);
+        let eq = Equations::nonholonomic(chart, s.fork().masses, s.fork().forces);
+        let mut tr = track(eq, &s.fork().initial, Vector2::zeros(), 1e-12);
         let y = tr.advance_to(5.0).unwrap();
         let x = eq.fork_state(&y);
-        let r = reduced.advance_to(5.0).unwrap().state;
+        let r = reduced.advance_to(5.0).unwrap().fork_state().copied().unwrap();
         assert!((x.r1 - r.r1).norm().max((x.r2 - r.r2).norm()) <= 1e-9);
     }
 }
@@ -333,7 +333,7 @@ fn on_the_line_lambda_along_the_rod_gives_the_actual_motion() {
     let s = inertial(LINE, "\"closed-form\"");
     let exact = ClosedForm::new(&s);
     let times = [1.0, 2.0, 5.0];
-    let (m, f, p) = (s.masses, s.forces, s.initial);
+    let (m, f, p) = (s.fork().masses, s.fork().forces, s.fork().initial);
     for (l0, parts) in [
         (0.0 * e_r(p.phi), false),
         (-2.0 * e_r(p.phi), false),
@@ -454,9 +454,9 @@ fn the_search_finds_the_line_and_no_lambda_for_the_paper() {
             })
             .collect();
         let r = search_lambda0(
-            s.masses,
-            s.forces,
-            &s.initial,
+            s.fork().masses,
+            s.fork().forces,
+            &s.fork().initial,
             &times,
             &reference,
             (-3.0, 3.0),
@@ -472,9 +472,9 @@ fn the_search_finds_the_line_and_no_lambda_for_the_paper() {
             // No worse than λ(0) = 0, which is on the grid.
             let zero = vakonomic_positions(
                 Chart::XiPhiR2,
-                s.masses,
-                s.forces,
-                &s.initial,
+                s.fork().masses,
+                s.fork().forces,
+                &s.fork().initial,
                 Vector2::zeros(),
                 &times,
                 1e-12,

@@ -7,8 +7,8 @@ use nhfork::run::run_method;
 #[test]
 fn every_reference_method_stops_within_one_step_of_the_meeting() {
     let s = crate::common::comparison("collapse.toml");
-    assert!(s.initial.xi_dot < 0.0);
-    let t_star = s.initial.xi / -s.initial.xi_dot;
+    assert!(s.fork().initial.xi_dot < 0.0);
+    let t_star = s.fork().initial.xi / -s.fork().initial.xi_dot;
     assert!(t_star < s.duration, "the meeting must fall inside the run");
     // `vakonomic` solves other equations (section 4's), whose masses do not meet here.
     for m in all_methods()
@@ -79,7 +79,7 @@ fn every_engine_method_stops_with_a_report_before_the_masses_meet() {
         assert!(
             run.samples
                 .iter()
-                .all(|smp| smp.state.is_finite() && smp.state.xi() > 0.0 && smp.t <= stop.t)
+                .all(|smp| smp.state.is_finite() && smp.fork_state().unwrap().xi() > 0.0 && smp.t <= stop.t)
         );
     }
 }

@@ -119,10 +119,10 @@ fn the_geometric_reaction_is_the_mid_step_reaction_to_second_order() {
         run.runs[0]
             .samples
             .iter()
-            .filter_map(|x| x.reactions.map(|r| (x.t, r)))
+            .filter_map(|x| x.fork_reactions().map(|r| (x.t, r)))
             .map(|(t, (r1, r2))| {
                 let mid = exact.state_at(t - 0.5 * dt);
-                let (f1, f2) = reactions(&s.masses, &s.forces, &mid);
+                let (f1, f2) = reactions(&s.fork().masses, &s.fork().forces, &mid);
                 (r1 - f1).norm().max((r2 - f2).norm())
             })
             .fold(0.0, f64::max)
@@ -144,7 +144,7 @@ fn the_engine_reactions_are_perpendicular_with_unequal_masses() {
         assert!(orthogonality <= 1e-9, "{name}: {orthogonality:e}");
         // Not trivially: both reactions are well away from zero.
         assert!(m.series[1..].iter().all(|x| {
-            let (r1, r2) = x.reactions.expect("reactions");
+            let (r1, r2) = x.reactions.and_then(|r| r.fork()).expect("reactions");
             r1.norm() > 0.1 && r2.norm() > 0.1 && (r2.norm() - r1.norm()).abs() > 0.1
         }));
     }
@@ -182,7 +182,7 @@ fn the_csv_has_the_reaction_columns_and_no_nan() {
         let fields: Vec<&str> = line.split(',').collect();
         assert_eq!(fields.len(), 17, "{line}");
         assert_eq!(fields[0], r.method.name);
-        match x.reactions {
+        match x.fork_reactions() {
             Some((r1, r2)) => {
                 let read: Vec<f64> = fields[13..].iter().map(|v| v.parse().unwrap()).collect();
                 assert_eq!(read, [r1.x, r1.y, r2.x, r2.y], "{line}");

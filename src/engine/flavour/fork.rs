@@ -168,8 +168,8 @@ impl RapierForks {
             _ => Integrator::Projection,
         };
         let mut joints = NonholonomicJointSet::with_integrator(integrator);
-        let s = scenario.initial_state();
-        let spacing = 4.0 * (scenario.initial.xi + 1.0);
+        let s = scenario.fork().initial_state();
+        let spacing = 4.0 * (scenario.fork().initial.xi + 1.0);
         let ground =
             (scheme == Some(Scheme::Motor)).then(|| bodies.insert(RigidBodyBuilder::fixed()));
         let mut impulse_joints = ImpulseJointSet::new();
@@ -189,8 +189,8 @@ impl RapierForks {
                     h
                 };
                 let (m1, m2) = (
-                    body(s.r1, s.v1, scenario.masses.m1),
-                    body(s.r2, s.v2, scenario.masses.m2),
+                    body(s.r1, s.v1, scenario.fork().masses.m1),
+                    body(s.r2, s.v2, scenario.fork().masses.m2),
                 );
                 let joints = scheme.map_or([None, None], |scheme| {
                     fork_joints(&mut joints, scheme, m1, m2)
@@ -226,8 +226,8 @@ impl RapierForks {
             joints,
             forks,
             field: SpringField {
-                forces: scenario.forces,
-                masses: scenario.masses,
+                forces: scenario.fork().forces,
+                masses: scenario.fork().masses,
                 is_m1,
             },
             dt,
@@ -461,8 +461,8 @@ impl RapierFork {
         Self {
             forks: RapierForks::new(scenario, Some(scheme), dt, 1),
             step: 0,
-            xi0: scenario.initial.xi,
-            xi_meet: scenario.initial.xi * MEETING_FRACTION,
+            xi0: scenario.fork().initial.xi,
+            xi_meet: scenario.fork().initial.xi * MEETING_FRACTION,
             reactions: None,
         }
     }
@@ -511,11 +511,11 @@ impl Method for RapierFork {
             self.reactions = self.forks.reactions_since(&before);
             self.step += 1;
         }
-        Ok(Sample {
-            t: self.time(),
-            state: self.forks.state(0),
-            reactions: self.reactions,
-        })
+        Ok(Sample::fork(
+            self.time(),
+            self.forks.state(0),
+            self.reactions,
+        ))
     }
 
     fn steps(&self) -> u64 {

@@ -159,10 +159,10 @@ impl Vakonomic {
         multipliers: Multipliers,
         tolerance: f64,
     ) -> Self {
-        let eq = Equations::vakonomic(chart, scenario.masses, scenario.forces);
-        let lambda0 = multipliers.initial(&scenario.masses, &scenario.initial);
+        let eq = Equations::vakonomic(chart, scenario.fork().masses, scenario.fork().forces);
+        let lambda0 = multipliers.initial(&scenario.fork().masses, &scenario.fork().initial);
         Self {
-            track: track(eq, &scenario.initial, lambda0, tolerance),
+            track: track(eq, &scenario.fork().initial, lambda0, tolerance),
         }
     }
 }
@@ -171,11 +171,11 @@ impl Method for Vakonomic {
     fn advance_to(&mut self, t: f64) -> Result<Sample, Stop> {
         let y = self.track.advance_to(t)?;
         let eq = self.track.system();
-        Ok(Sample {
+        Ok(Sample::fork(
             t,
-            state: eq.fork_state(&y),
-            reactions: eq.constraint_forces(&y),
-        })
+            eq.fork_state(&y),
+            eq.constraint_forces(&y),
+        ))
     }
 
     fn steps(&self) -> u64 {

@@ -1,0 +1,134 @@
+//! The metrics of one sample, per system: the position error against the reference's sample,
+//! the constraint residuals, the energy, the first integrals and the reactions.
+
+use nalgebra::Vector2;
+
+use super::metrics::{ConstraintResiduals, SampleMetrics};
+use crate::fork::{Integrals, Residuals};
+use crate::method::{Reactions, Sample, SystemState};
+use crate::scenario::{ForkScene, SleighScene, SystemScene};
+use crate::sleigh::SleighForces;
+
+/// |R1·R2| / max(|R1|, |R2|)², or 0 when both reactions are zero.
+fn orthogonality(r1: Vector2<f64>, r2: Vector2<f64>) -> f64 {
+    let scale = r1.norm().max(r2.norm()).powi(2);
+    if scale == 0.0 {
+        0.0
+    } else {
+        r1.dot(&r2).abs() / scale
+    }
+}
+
+/// Measures the samples of one run of a scene.
+pub(super) struct Measure<'a> {
+    /// The scene's system.
+    pub system: &'a SystemScene,
+    /// The energy at t = 0.
+    pub e0: f64,
+    /// True for an engine method, whose sample at t = 0 comes before any step: its reactions
+    /// there are not compared.
+    pub engine: bool,
+}
+
+impl<'a> Measure<'a> {
+    /// For the runs of a scene with this system.
+    pub fn new(system: &'a SystemScene, engine: bool) -> Self {
+        let e0 = match system {
+            SystemScene::Fork(f) => f.energy(&f.initial_state()),
+            SystemScene::Sleigh(s) => s.energy(&s.initial_state()),
+        };
+        Self { system, e0, engine }
+    }
+
+    /// |E − E0| / |E0|, absolute where E0 = 0.
+    fn drift(&self, energy: f64) -> f64 {
+        let scale = if self.e0 != 0.0 { self.e0.abs() } else { 1.0 };
+        (energy - self.e0).abs() / scale
+    }
+
+    /// The reactions to compare with the formula: none at an engine method's t = 0.
+    fn compared(&self, s: &Sample) -> Option<Reactions> {
+        s.reactions.filter(|_| !(self.engine && s.t == 0.0))
+    }
+
+    /// The metrics of `s`, against the reference's sample at the same time where there is one.
+    pub fn sample(&self, s: &Sample, reference: Option<&Sample>) -> SampleMetrics {
+        debug_assert!(reference.is_none_or(|r| r.t == s.t));
+        match (self.system, &s.state) {
+            (SystemScene::Fork(scene), SystemState::Fork(_)) => self.fork(scene, s, reference),
+            (SystemScene::Sleigh(scene), SystemState::Sleigh(_)) => {
+                self.sleigh(scene, s, reference)
+            }
+            _ => panic!(
+                "a {} sample in a {} scene",
+                s.state.kind(),
+                self.system.kind()
+            ),
+        }
+    }
+
+    /// The fork: position error max(|r1 − r1_ref|, |r2 − r2_ref|), the two knife edges, ξ̇ and
+    /// ξφ̇, and the reactions against [`crate::fork::reactions`] at the reference's state.
+    fn fork(&self, scene: &ForkScene, s: &Sample, reference: Option<&Sample>) -> SampleMetrics {
+        let st = s.fork_state().expect("a fork sample");
+        let at_reference = reference.and_then(Sample::fork_state);
+        let position_error =
+            at_reference.map(|r| (st.r1 - r.r1).norm().max((st.r2 - r.r2).norm()));
+        let energy = scene.energy(st);
+        let compared = self.compared(s).and_then(|r| match r {
+            Reactions::Fork(r1, r2) => Some((r1, r2)),
+            Reactions::Sleigh(_) => None,
+        });
+        let reaction_error = compared.zip(at_reference).map(|((r1, r2), r)| {
+            let (f1, f2) = crate::fork::reactions(&scene.masses, &scene.forces, r);
+            (r1 - f1).norm().max((r2 - f2).norm())
+        });
+        SampleMetrics {
+            t: s.t,
+            position_error,
+            residuals: ConstraintResiduals::Fork(Residuals::of(st)),
+            energy,
+            energy_drift: self.drift(energy),
+            integrals: Some(Integrals::of(st)),
+            reactions: s.reactions,
+            reaction_error,
+            reaction_orthogonality: compared.map(|(r1, r2)| orthogonality(r1, r2)),
+        }
+    }
+
+    /// The sleigh: position error max(|r_C − r_C,ref|, |r_P − r_P,ref|) over the centre of
+    /// mass and the blade point (so a heading error counts as |p| times itself), the blade
+    /// point's velocity across the blade, and the reaction against
+    /// [`crate::sleigh::reaction`] at the reference's state. No first integrals.
+    fn sleigh(&self, scene: &SleighScene, s: &Sample, reference: Option<&Sample>) -> SampleMetrics {
+        let st = s.sleigh_state().expect("a sleigh sample");
+        let p = &scene.params;
+        let at_reference = reference.and_then(Sample::sleigh_state);
+        let position_error = at_reference.map(|r| {
+            let centre = (st.position() - r.position()).norm();
+            let blade_point = (st.blade_point(p) - r.blade_point(p)).norm();
+            centre.max(blade_point)
+        });
+        let energy = scene.energy(st);
+        let forces: &SleighForces = &scene.forces;
+        let reaction_error = self
+            .compared(s)
+            .and_then(|r| match r {
+                Reactions::Sleigh(r) => Some(r),
+                Reactions::Fork(..) => None,
+            })
+            .zip(at_reference)
+            .map(|(r, at)| (r - crate::sleigh::reaction(p, forces, at)).norm());
+        SampleMetrics {
+            t: s.t,
+            position_error,
+            residuals: ConstraintResiduals::Sleigh(crate::sleigh::residual(p, st)),
+            energy,
+            energy_drift: self.drift(energy),
+            integrals: None,
+            reactions: s.reactions,
+            reaction_error,
+            reaction_orthogonality: None,
+        }
+    }
+}
