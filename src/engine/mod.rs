@@ -99,6 +99,18 @@ pub struct EngineMethod {
     pub precision: Precision,
 }
 
+/// The sleigh in rapier with `e`'s scheme and precision, as a method of the run loop (on a
+/// sleigh scenario).
+pub fn build_sleigh(
+    e: EngineMethod,
+    scenario: &crate::scenario::Scenario,
+) -> Box<dyn crate::method::Method> {
+    match e.precision {
+        Precision::F64 => Box::new(f64::sleigh::RapierSleighMethod::new(scenario, e.scheme)),
+        Precision::F32 => Box::new(f32::sleigh::RapierSleighMethod::new(scenario, e.scheme)),
+    }
+}
+
 /// The fork in rapier with `e`'s scheme and precision, as a method of the run loop.
 pub fn build(
     e: EngineMethod,

@@ -96,6 +96,20 @@ impl MethodInfo {
 /// `engine` field, so the two cannot disagree.
 macro_rules! engine_method {
     ($name:literal, $summary:literal, $scheme:ident, $precision:ident) => {
+        engine_method!($name, $summary, $scheme, $precision, sleigh: None)
+    };
+    ($name:literal, $summary:literal, $scheme:ident, $precision:ident, sleigh) => {
+        engine_method!($name, $summary, $scheme, $precision, sleigh: Some(|s| {
+            engine::build_sleigh(
+                EngineMethod {
+                    scheme: Scheme::$scheme,
+                    precision: Precision::$precision,
+                },
+                s,
+            )
+        }))
+    };
+    ($name:literal, $summary:literal, $scheme:ident, $precision:ident, sleigh: $sleigh:expr) => {
         MethodInfo {
             name: $name,
             summary: $summary,
@@ -114,7 +128,7 @@ macro_rules! engine_method {
                     s,
                 )
             }),
-            sleigh: None,
+            sleigh: $sleigh,
         }
     };
 }
@@ -172,15 +186,17 @@ static METHODS: &[MethodInfo] = &[
     },
     engine_method!(
         "rapier-motor-f64",
-        "rapier2d-f64 bodies, hard velocity motors in rapier's solver, re-aligned each step",
+        "rapier2d-f64 bodies, hard velocity motors at the blade points in rapier's solver, re-aligned each step",
         Motor,
-        F64
+        F64,
+        sleigh
     ),
     engine_method!(
         "rapier-motor-f32",
-        "rapier2d (f32) bodies, hard velocity motors in rapier's solver, re-aligned each step",
+        "rapier2d (f32) bodies, hard velocity motors at the blade points in rapier's solver, re-aligned each step",
         Motor,
-        F32
+        F32,
+        sleigh
     ),
     engine_method!(
         "rapier-chetayev-f64",
@@ -198,25 +214,29 @@ static METHODS: &[MethodInfo] = &[
         "rapier-projection-f64",
         "rapier2d-f64 bodies, exact velocity projection after each step",
         Projection,
-        F64
+        F64,
+        sleigh
     ),
     engine_method!(
         "rapier-projection-f32",
         "rapier2d (f32) bodies, exact velocity projection after each step",
         Projection,
-        F32
+        F32,
+        sleigh
     ),
     engine_method!(
         "rapier-geometric-f64",
-        "rapier2d-f64 bodies, velocities turned onto mid-step blades, half kicks (2nd order)",
+        "rapier2d-f64 bodies, the plugin's geometric step: half kicks at the predicted mid-step, energy-keeping turns onto the blades (2nd order)",
         Geometric,
-        F64
+        F64,
+        sleigh
     ),
     engine_method!(
         "rapier-geometric-f32",
-        "rapier2d (f32) bodies, velocities turned onto mid-step blades, half kicks (2nd order)",
+        "rapier2d (f32) bodies, the plugin's geometric step: half kicks at the predicted mid-step, energy-keeping turns onto the blades (2nd order)",
         Geometric,
-        F32
+        F32,
+        sleigh
     ),
 ];
 

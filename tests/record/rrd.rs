@@ -468,7 +468,11 @@ fn one_recording_per_scenario_with_entities_rows_and_values() {
                 let points: Vec<[f32; 2]> = samples
                     .iter()
                     .map(|x| {
-                        let r = if pick == 0 { x.fork_state().unwrap().r1 } else { x.fork_state().unwrap().r2 };
+                        let r = if pick == 0 {
+                            x.fork_state().unwrap().r1
+                        } else {
+                            x.fork_state().unwrap().r2
+                        };
                         [r.x as f32, r.y as f32]
                     })
                     .collect();

@@ -198,3 +198,89 @@ impl RapierSleigh {
         Ok(())
     }
 }
+
+/// The sleigh in rapier as a [`Method`](crate::method::Method), advanced by a [`Scheme`].
+pub struct RapierSleighMethod {
+    sleigh: RapierSleigh,
+    dt: f64,
+    step: u64,
+}
+
+impl RapierSleighMethod {
+    /// The scenario's sleigh with `scheme` at the scenario's `dt`.
+    ///
+    /// # Panics
+    ///
+    /// On a fork scenario (the registry builds it only on sleigh scenarios).
+    pub fn new(scenario: &crate::scenario::Scenario, scheme: Scheme) -> Self {
+        Self::with_dt(scenario, scheme, scenario.dt)
+    }
+
+    /// The scenario's sleigh with another step.
+    ///
+    /// # Panics
+    ///
+    /// On a fork scenario.
+    pub fn with_dt(scenario: &crate::scenario::Scenario, scheme: Scheme, dt: f64) -> Self {
+        let scene = scenario.sleigh();
+        let start = scene.initial_state();
+        Self {
+            sleigh: RapierSleigh::new(
+                &scene.params,
+                &start,
+                &scene.forces,
+                scheme,
+                dt,
+                &scenario.rapier,
+            ),
+            dt,
+            step: 0,
+        }
+    }
+
+    /// The world, for inspection.
+    pub fn world(&self) -> &RapierSleigh {
+        &self.sleigh
+    }
+}
+
+impl crate::method::Method for RapierSleighMethod {
+    fn advance_to(&mut self, t: f64) -> Result<crate::method::Sample, crate::method::Stop> {
+        use crate::method::{Stop, StopReason};
+        let target = (t / self.dt).round() as u64;
+        while self.step < target {
+            let now = self.step as f64 * self.dt;
+            let diverged = |detail: String| Stop {
+                t: now,
+                reason: StopReason::Diverged { detail },
+            };
+            if let Err(e) = self.sleigh.step() {
+                let detail = format!("{e} in the step after t = {now}");
+                return Err(match e {
+                    NonholonomicError::LostRank { .. } => Stop {
+                        t: now,
+                        reason: StopReason::LostRank { detail },
+                    },
+                    _ => diverged(detail),
+                });
+            }
+            let s = self.sleigh.state();
+            // Rapier zeroes non-finite velocities silently; catch trouble before it does.
+            if !s.is_finite() || s.velocity().norm() > 1e12 || s.omega.abs() > 1e12 {
+                return Err(diverged(format!(
+                    "state blew up in the step after t = {now}"
+                )));
+            }
+            self.step += 1;
+        }
+        Ok(crate::method::Sample::sleigh(
+            self.step as f64 * self.dt,
+            self.sleigh.state(),
+            self.sleigh.reaction(),
+        ))
+    }
+
+    fn steps(&self) -> u64 {
+        self.step
+    }
+}
