@@ -48,7 +48,7 @@ pub use world::{bare_name, engine_info, engine_method};
 
 use crate::engine::{self, Scheme};
 use crate::method::{MethodInfo, MethodName, all_methods};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, SystemKind};
 use world::BenchWorld;
 
 /// What to measure and how long.
@@ -249,6 +249,8 @@ pub struct BenchReport {
     pub machine: Machine,
     /// The scenario's name and origin.
     pub scenario: String,
+    /// Its system: what one world holds N of.
+    pub system: SystemKind,
     /// The step, the scenario's `dt`.
     pub dt: f64,
     /// What was asked.
@@ -425,12 +427,20 @@ fn measure(
     warmup: usize,
     steps: usize,
 ) -> Result<Batch, String> {
-    match s.flavour {
-        Precision::F64 => {
-            time_batch::<engine::f64::fork::RapierForks>(scenario, s.scheme, count, warmup, steps)
+    use engine::{f32, f64};
+    let (scheme, n) = (s.scheme, count);
+    match (scenario.kind(), s.flavour) {
+        (SystemKind::Fork, Precision::F64) => {
+            time_batch::<f64::fork::RapierForks>(scenario, scheme, n, warmup, steps)
         }
-        Precision::F32 => {
-            time_batch::<engine::f32::fork::RapierForks>(scenario, s.scheme, count, warmup, steps)
+        (SystemKind::Fork, Precision::F32) => {
+            time_batch::<f32::fork::RapierForks>(scenario, scheme, n, warmup, steps)
+        }
+        (SystemKind::Sleigh, Precision::F64) => {
+            time_batch::<f64::sleigh::RapierSleigh>(scenario, scheme, n, warmup, steps)
+        }
+        (SystemKind::Sleigh, Precision::F32) => {
+            time_batch::<f32::sleigh::RapierSleigh>(scenario, scheme, n, warmup, steps)
         }
     }
 }
@@ -467,6 +477,18 @@ pub fn run_bench(
     }
     if let Some(m) = config.methods.iter().find(|m| engine_info(m).is_none()) {
         return Err(format!("`{}` is not a rapier method", m.name));
+    }
+    if let Some(m) = config
+        .methods
+        .iter()
+        .find(|m| !m.applies_to(scenario.kind()))
+    {
+        return Err(format!(
+            "`{}` does not run the {} (scenario {})",
+            m.name,
+            scenario.kind(),
+            scenario.name
+        ));
     }
     if config.counts.contains(&0) {
         return Err("--counts: a world holds at least 1 fork".to_string());
@@ -619,6 +641,7 @@ pub fn run_bench(
     Ok(BenchReport {
         machine: Machine::detect(),
         scenario: format!("{} ({})", scenario.name, scenario.origin),
+        system: scenario.kind(),
         dt: scenario.dt,
         config: config.clone(),
         rows,

@@ -21,10 +21,10 @@ pub fn engine_info(info: &MethodInfo) -> Option<(Precision, Scheme)> {
 }
 
 /// One world of the benchmark: [`engine::f64::fork::RapierForks`] or
-/// [`engine::f32::fork::RapierForks`], behind one interface so the timing loop is generic
+/// [`engine::f32::fork::RapierForks`] (or the sleigh's), behind one interface so the timing loop is generic
 /// (monomorphised, no dynamic dispatch inside a timed batch).
 pub(crate) trait BenchWorld: Sized {
-    /// `count` forks of the scenario at `dt`, with `scheme` (None: bare bodies).
+    /// `count` forks (or sleighs) of the scenario at `dt`, with `scheme` (None: bare bodies).
     fn build(scenario: &Scenario, scheme: Option<Scheme>, dt: f64, count: usize) -> Self;
     /// One step of every fork; the error is described for the report.
     fn step(&mut self) -> Result<(), String>;
@@ -47,3 +47,31 @@ macro_rules! bench_world {
 
 bench_world!(f32);
 bench_world!(f64);
+
+/// The sleigh's world: N sleighs side by side, on a sleigh scenario.
+macro_rules! bench_sleigh {
+    ($flavour:ident) => {
+        impl BenchWorld for engine::$flavour::sleigh::RapierSleigh {
+            fn build(scenario: &Scenario, scheme: Option<Scheme>, dt: f64, count: usize) -> Self {
+                let scene = scenario.sleigh();
+                Self::with_count(
+                    &scene.params,
+                    &scene.initial_state(),
+                    &scene.forces,
+                    scheme,
+                    dt,
+                    &scenario.rapier,
+                    count,
+                )
+            }
+
+            #[inline]
+            fn step(&mut self) -> Result<(), String> {
+                engine::$flavour::sleigh::RapierSleigh::step(self).map_err(|e| e.to_string())
+            }
+        }
+    };
+}
+
+bench_sleigh!(f32);
+bench_sleigh!(f64);

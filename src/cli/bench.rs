@@ -8,6 +8,7 @@ use std::path::PathBuf;
 use super::{EXIT_INPUT, EXIT_PASS};
 use crate::bench::{BenchConfig, BenchReport, Stats, engine_methods, run_bench};
 use crate::scenario::Scenario;
+use crate::scenario::SystemKind;
 
 /// Arguments of `nhfork bench`.
 #[derive(clap::Args, Debug)]
@@ -71,19 +72,13 @@ fn plan(args: &BenchArgs) -> Result<(Scenario, BenchConfig), String> {
         Some(path) => Scenario::from_file(path).map_err(|e| e.to_string())?,
         None => Scenario::embedded_default(),
     };
-    if scenario.kind() != crate::scenario::SystemKind::Fork {
-        return Err(format!(
-            "{} ({}) is a {} scenario; the bench times the fork's rapier methods only",
-            scenario.name,
-            scenario.origin,
-            scenario.kind()
-        ));
-    }
     let mut config = if args.quick {
         BenchConfig::quick()
     } else {
         BenchConfig::default()
     };
+    // The rapier methods of the scenario's system (the sleigh has no Chetayev formulation).
+    config.methods.retain(|m| m.applies_to(scenario.kind()));
     if let Some(names) = &args.methods {
         config.methods = engine_methods(names)?;
     }
@@ -129,6 +124,10 @@ fn or_dash(s: Option<Stats>, f: impl Fn(&Stats) -> String) -> String {
 /// The report as plain text tables.
 pub fn render(r: &BenchReport) -> String {
     let c = &r.config;
+    let (unit, units, bodies) = match r.system {
+        SystemKind::Fork => ("fork", "forks", "two bodies"),
+        SystemKind::Sleigh => ("sleigh", "sleighs", "one body"),
+    };
     let mut out = String::new();
     let w = r
         .rows
@@ -154,14 +153,14 @@ pub fn render(r: &BenchReport) -> String {
     let _ = writeln!(out, "scenario: {}, dt = {}", r.scenario, r.dt);
     let _ = writeln!(
         out,
-        "one fork: {} rounds of {} timed steps after {} untimed",
+        "one {unit}: {} rounds of {} timed steps after {} untimed",
         c.rounds,
         c.steps_for(1),
         c.warmup_for(1).min(r.world_life / 2)
     );
     let _ = writeln!(
         out,
-        "N forks:  {} rounds of max({}, {} / N) timed steps after max(2, {} / N) untimed",
+        "N {units}: {} rounds of max({}, {} / N) timed steps after max(2, {} / N) untimed",
         c.scale_rounds, c.min_steps, c.steps, c.warmup
     );
     let _ = writeln!(
@@ -179,7 +178,7 @@ pub fn render(r: &BenchReport) -> String {
 
     let _ = writeln!(
         out,
-        "1. One fork (two bodies) per world: ns per step over {} rounds",
+        "1. One {unit} ({bodies}) per world: ns per step over {} rounds",
         c.rounds
     );
     let _ = writeln!(
@@ -231,7 +230,7 @@ pub fn render(r: &BenchReport) -> String {
 
     let header = |out: &mut String, title: &str| {
         let _ = writeln!(out, "{title}");
-        let _ = write!(out, "{:<w$}", "N forks");
+        let _ = write!(out, "{:<w$}", format!("N {units}"));
         for s in &c.counts {
             let _ = write!(out, "  {:>8}", s);
         }
@@ -244,7 +243,9 @@ pub fn render(r: &BenchReport) -> String {
     };
     header(
         &mut out,
-        "2. N forks per world: ns per fork-step (batch time / (steps * N)), median over rounds",
+        &format!(
+            "2. N {units} per world: ns per {unit}-step (batch time / (steps * N)), median over rounds"
+        ),
     );
     for row in &r.rows {
         let _ = write!(out, "{:<w$}", row.name);
@@ -260,7 +261,9 @@ pub fn render(r: &BenchReport) -> String {
     let _ = writeln!(out);
     header(
         &mut out,
-        "3. N forks per world: ratio to the bare world of the same precision, median over rounds",
+        &format!(
+            "3. N {units} per world: ratio to the bare world of the same precision, median over rounds"
+        ),
     );
     for row in r.rows.iter().filter(|row| row.scheme.is_some()) {
         let _ = write!(out, "{:<w$}", row.name);

@@ -251,3 +251,27 @@ fn a_world_that_fails_mid_batch_is_rebuilt_and_timing_goes_on() {
     assert!(positive(row.ratio.unwrap().median));
     assert_eq!(r.row("bare-f64").unwrap().rebuilds, 0);
 }
+
+#[test]
+fn a_sleigh_scenario_is_timed_with_the_sleighs_rapier_methods() {
+    let s = crate::common::comparison("sleigh.toml");
+    let mut config = BenchConfig::quick();
+    config.methods.retain(|m| m.applies_to(s.kind()));
+    let report = run_bench(&s, &config, &mut |_| {}).unwrap();
+    assert!(report.row("rapier-chetayev-f64").is_none());
+    for name in [
+        "bare-f64",
+        "rapier-motor-f64",
+        "rapier-projection-f64",
+        "rapier-geometric-f32",
+    ] {
+        let row = report.row(name).unwrap_or_else(|| panic!("{name}"));
+        assert!(row.failure.is_none(), "{name}: {:?}", row.failure);
+        assert!(row.single.unwrap().median > 0.0, "{name}");
+    }
+    // Chetayev's formulation is the fork's: asked on the sleigh, it is refused.
+    let mut all = BenchConfig::quick();
+    all.methods = nhfork::bench::engine_methods(&["rapier-chetayev-f64".to_string()]).unwrap();
+    let err = run_bench(&s, &all, &mut |_| {}).unwrap_err();
+    assert!(err.contains("does not run the sleigh"), "{err}");
+}

@@ -23,16 +23,20 @@ fn to64(v: Vector) -> Vector2<f64> {
     Vector2::new(wide(v.x), wide(v.y))
 }
 
-/// The sleigh in a rapier world of its own.
+/// The sleigh in a rapier world of its own: one or more copies side by side (for
+/// benchmarks; the first is the one reported), advanced by a [`Scheme`] or, with none, by bare
+/// pipeline steps (the cost baseline).
 pub struct RapierSleigh {
-    scheme: Scheme,
+    scheme: Option<Scheme>,
     params: SleighParams,
     forces: SleighForces,
     sets: Sets,
     bodies: RigidBodySet,
     joints: NonholonomicJointSet,
     body: RigidBodyHandle,
-    /// The motor from the ground to the blade point, under [`Scheme::Motor`].
+    /// Every sleigh's body and, under [`Scheme::Motor`], its motor from the ground to its
+    /// blade point.
+    sleighs: Vec<(RigidBodyHandle, Option<ImpulseJointHandle>)>,
     motor: Option<ImpulseJointHandle>,
     dt: f64,
     /// The blade's reaction over the last step, from the body's change of momentum.
@@ -51,41 +55,63 @@ impl RapierSleigh {
         dt: f64,
         settings: &RapierSettings,
     ) -> Self {
+        Self::with_count(params, initial, forces, Some(scheme), dt, settings, 1)
+    }
+
+    /// `count` copies of the sleigh side by side, with `scheme` (None: bare bodies, no joint).
+    pub fn with_count(
+        params: &SleighParams,
+        initial: &SleighState,
+        forces: &SleighForces,
+        scheme: Option<Scheme>,
+        dt: f64,
+        settings: &RapierSettings,
+        count: usize,
+    ) -> Self {
         let mut sets = Sets::new(dt, settings);
         let mut bodies = RigidBodySet::new();
-        let body = bodies.insert(
-            RigidBodyBuilder::dynamic()
-                .pose(Pose::new(from64(initial.position()), real(initial.theta)))
-                .linvel(from64(initial.velocity()))
-                .angvel(real(initial.omega))
-                .additional_mass_properties(MassProperties::new(
-                    Vector::ZERO,
-                    real(params.mass),
-                    real(params.inertia),
-                ))
-                .can_sleep(false),
-        );
-        // Rapier applies additional mass inside its first step; the joints need it before.
-        bodies[body].recompute_mass_properties_from_colliders(&sets.colliders);
         let integrator = match scheme {
-            Scheme::Geometric => Integrator::Geometric,
+            Some(Scheme::Geometric) => Integrator::Geometric,
             _ => Integrator::Projection,
         };
         let mut joints = NonholonomicJointSet::with_integrator(integrator);
-        let motor = if scheme == Scheme::Motor {
-            let ground = bodies.insert(RigidBodyBuilder::fixed());
-            let joint = GenericJointBuilder::new(JointAxesMask::empty())
-                .motor_velocity(JointAxis::LinX, 0.0, MOTOR_DAMPING)
-                .motor_max_force(JointAxis::LinX, Real::MAX)
-                .build();
-            Some(sets.impulse_joints.insert(ground, body, joint, true))
-        } else {
-            joints.insert(
-                KnifeEdge::new(body, Blade::Fixed(from64(params.blade)))
-                    .local_point(from64(params.blade_point)),
-            );
-            None
-        };
+        let ground =
+            (scheme == Some(Scheme::Motor)).then(|| bodies.insert(RigidBodyBuilder::fixed()));
+        let spacing = 4.0 * (params.blade_point.norm() + 1.0);
+        let sleighs: Vec<_> = (0..count)
+            .map(|k| {
+                let at = initial.position() + Vector2::new(k as f64 * spacing, 0.0);
+                let body = bodies.insert(
+                    RigidBodyBuilder::dynamic()
+                        .pose(Pose::new(from64(at), real(initial.theta)))
+                        .linvel(from64(initial.velocity()))
+                        .angvel(real(initial.omega))
+                        .additional_mass_properties(MassProperties::new(
+                            Vector::ZERO,
+                            real(params.mass),
+                            real(params.inertia),
+                        ))
+                        .can_sleep(false),
+                );
+                // Rapier applies additional mass inside its first step; the joints need it
+                // before.
+                bodies[body].recompute_mass_properties_from_colliders(&sets.colliders);
+                let motor = ground.map(|g| {
+                    let joint = GenericJointBuilder::new(JointAxesMask::empty())
+                        .motor_velocity(JointAxis::LinX, 0.0, MOTOR_DAMPING)
+                        .motor_max_force(JointAxis::LinX, Real::MAX)
+                        .build();
+                    sets.impulse_joints.insert(g, body, joint, true)
+                });
+                if scheme.is_some() && motor.is_none() {
+                    joints.insert(
+                        KnifeEdge::new(body, Blade::Fixed(from64(params.blade)))
+                            .local_point(from64(params.blade_point)),
+                    );
+                }
+                (body, motor)
+            })
+            .collect();
         let mut sleigh = Self {
             scheme,
             params: *params,
@@ -93,12 +119,13 @@ impl RapierSleigh {
             sets,
             bodies,
             joints,
-            body,
-            motor,
+            body: sleighs[0].0,
+            motor: sleighs[0].1,
+            sleighs,
             dt,
             reaction: None,
         };
-        sleigh.align_motor();
+        sleigh.align_motors();
         sleigh
     }
 
@@ -152,16 +179,21 @@ impl RapierSleigh {
         }
     }
 
-    /// Turns the motor's free axis X onto the blade's normal at the blade point.
-    fn align_motor(&mut self) {
-        let Some(m) = self.motor else { return };
-        let s = self.state();
-        let (point, normal) = (s.blade_point(&self.params), s.normal(&self.params));
-        if let Some(j) = self.sets.impulse_joints.get_mut(m, false) {
-            j.data
-                .set_local_frame1(Pose::new(from64(point), real(normal.y.atan2(normal.x))));
-            j.data
-                .set_local_frame2(Pose::from_translation(from64(self.params.blade_point)));
+    /// Turns each motor's free axis X onto its blade's normal at its blade point.
+    fn align_motors(&mut self) {
+        for &(body, motor) in &self.sleighs {
+            let Some(m) = motor else { continue };
+            let b = &self.bodies[body];
+            let angle = wide(b.rotation().angle());
+            let point =
+                to64(b.translation()) + crate::sleigh::rotate(angle, self.params.blade_point);
+            let normal = crate::sleigh::rotate(angle, self.params.normal());
+            if let Some(j) = self.sets.impulse_joints.get_mut(m, false) {
+                j.data
+                    .set_local_frame1(Pose::new(from64(point), real(normal.y.atan2(normal.x))));
+                j.data
+                    .set_local_frame2(Pose::from_translation(from64(self.params.blade_point)));
+            }
         }
     }
 
@@ -170,15 +202,16 @@ impl RapierSleigh {
         let before = self.state();
         let gravity = from64(self.forces.gravity);
         match self.scheme {
-            Scheme::Motor => {
-                self.align_motor();
+            None => self.sets.step(&mut self.bodies, gravity),
+            Some(Scheme::Motor) => {
+                self.align_motors();
                 self.sets.step(&mut self.bodies, gravity);
             }
-            Scheme::Projection | Scheme::Chetayev => {
+            Some(Scheme::Projection | Scheme::Chetayev) => {
                 self.sets.step(&mut self.bodies, gravity);
                 self.joints.project(&mut self.bodies)?;
             }
-            Scheme::Geometric => {
+            Some(Scheme::Geometric) => {
                 let params = self.sets.params;
                 let sets = &mut self.sets;
                 self.joints
