@@ -66,3 +66,13 @@ pub const PAPER: [f64; 6] = [1.0, 1.0, 0.0, 1.0, -0.5, -0.5];
 
 /// The seeded generator the claims use (SplitMix64), so random data is the same on every run.
 pub use nhfork::claims::data::Rng;
+
+/// The scenario schema's sleigh (m = 1, I = 0.2, p = (−0.5, 0), b = (1, 0), at the origin with
+/// speed 1 and ω = 0.5), over 1 s; `methods` is the methods line (empty for the default).
+pub fn sleigh_text(methods: &str, rest: &str) -> String {
+    format!(
+        "system = \"sleigh\"\nduration = 1.0\ndt = 0.001\nsample_every = 0.01\n{methods}\n\n\
+         [sleigh]\nmass = 1.0\ninertia = 0.2\nblade_point = [-0.5, 0.0]\nblade = [1.0, 0.0]\n\n\
+         [initial]\nx = 0.0\ny = 0.0\ntheta = 0.0\nspeed = 1.0\nomega = 0.5\n{rest}\n"
+    )
+}

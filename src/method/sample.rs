@@ -149,7 +149,6 @@ impl Sample {
 
     /// True when the state and the reactions (if any) are of the same system.
     pub fn is_consistent(&self) -> bool {
-        self.reactions
-            .is_none_or(|r| r.kind() == self.state.kind())
+        self.reactions.is_none_or(|r| r.kind() == self.state.kind())
     }
 }

@@ -84,13 +84,23 @@ fn state_values(s: &Sample, sm: &SampleMetrics, phi: &mut f64) -> Vec<f64> {
         SystemState::Fork(st) => {
             *phi = st.to_paper_near(*phi).phi;
             vec![
-                s.t, st.r1.x, st.r1.y, st.r2.x, st.r2.y, st.v1.x, st.v1.y, st.v2.x, st.v2.y,
-                st.xi(), *phi, sm.energy,
+                s.t,
+                st.r1.x,
+                st.r1.y,
+                st.r2.x,
+                st.r2.y,
+                st.v1.x,
+                st.v1.y,
+                st.v2.x,
+                st.v2.y,
+                st.xi(),
+                *phi,
+                sm.energy,
             ]
         }
-        SystemState::Sleigh(st) => vec![
-            s.t, st.x, st.y, st.theta, st.vx, st.vy, st.omega, sm.energy,
-        ],
+        SystemState::Sleigh(st) => {
+            vec![s.t, st.x, st.y, st.theta, st.vx, st.vy, st.omega, sm.energy]
+        }
     }
 }
 

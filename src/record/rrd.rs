@@ -517,7 +517,11 @@ fn log_stop(
 fn method_names(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Vec<(&'static str, SystemKind)> {
     let mut names = Vec::new();
     for (run, _) in runs {
-        for method in run.runs.iter().map(|r| (r.method.name, run.scenario.kind())) {
+        for method in run
+            .runs
+            .iter()
+            .map(|r| (r.method.name, run.scenario.kind()))
+        {
             if !names.contains(&method) {
                 names.push(method);
             }

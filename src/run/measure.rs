@@ -72,8 +72,7 @@ impl<'a> Measure<'a> {
     fn fork(&self, scene: &ForkScene, s: &Sample, reference: Option<&Sample>) -> SampleMetrics {
         let st = s.fork_state().expect("a fork sample");
         let at_reference = reference.and_then(Sample::fork_state);
-        let position_error =
-            at_reference.map(|r| (st.r1 - r.r1).norm().max((st.r2 - r.r2).norm()));
+        let position_error = at_reference.map(|r| (st.r1 - r.r1).norm().max((st.r2 - r.r2).norm()));
         let energy = scene.energy(st);
         let compared = self.compared(s).and_then(|r| match r {
             Reactions::Fork(r1, r2) => Some((r1, r2)),

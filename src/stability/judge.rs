@@ -284,7 +284,10 @@ pub fn first_exceedance(metrics: &Metrics, limits: &Limits) -> Option<Exceedance
     metrics.series.iter().find_map(|m| {
         let values = [
             (Quantity::PositionError, m.position_error),
-            (Quantity::ConstraintViolation, Some(m.constraint_violation())),
+            (
+                Quantity::ConstraintViolation,
+                Some(m.constraint_violation()),
+            ),
             (Quantity::EnergyDrift, Some(m.energy_drift)),
         ];
         let crossed: Vec<(Quantity, f64, f64)> = values

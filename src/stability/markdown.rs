@@ -120,7 +120,8 @@ fn legend(report: &StabilityReport, out: &mut String) {
     let _ = writeln!(
         out,
         "4. `ok err`: ran to the end within the limits.\n\n`err` is the max position error \
-         max(|r1 − r1_ref|, |r2 − r2_ref|) against the scene's reference over all samples."
+         max(|r1 − r1_ref|, |r2 − r2_ref|) (a sleigh's: over its centre of mass and blade point) \
+         against the scene's reference over all samples."
     );
     let _ = writeln!(
         out,
@@ -129,14 +130,15 @@ fn legend(report: &StabilityReport, out: &mut String) {
     );
     let _ = writeln!(
         out,
-        "- position error > {} × the scene's extent (the largest displacement of either mass \
-         from its start in the reference motion);",
+        "- position error > {} × the scene's extent (the largest displacement of either mass, \
+         or of a sleigh's centre of mass or blade point, from its start in the reference motion);",
         short_number(th.position_fraction)
     );
     let _ = writeln!(
         out,
-        "- constraint violation max(|v1·e_r|, |v2·e_φ|) > {} × the scene's top speed (the \
-         largest speed of either mass in the reference motion);",
+        "- constraint violation max(|v1·e_r|, |v2·e_φ|) (a sleigh's |n·v_P|) > {} × the scene's \
+         top speed (the largest speed of either mass, or of a sleigh's centre of mass or blade \
+         point, in the reference motion);",
         short_number(th.constraint_fraction)
     );
     let _ = writeln!(

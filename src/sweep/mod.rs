@@ -4,9 +4,11 @@
 //!
 //! # What a point measures
 //!
-//! - **Error**: the max over the samples of max(|r1 − r1_ref|, |r2 − r2_ref|) (L∞ over the
-//!   samples), against the scene's reference ([`Scenario::reference`]: the closed form without
-//!   forces, `chaplygin` at rtol = atol = 1e-12 with forces). The adaptive sweep reaches
+//! - **Error**: the max over the samples of the position error (L∞ over the samples; the
+//!   fork's max(|r1 − r1_ref|, |r2 − r2_ref|), the sleigh's the same over its centre of mass
+//!   and blade point, [`crate::run::SampleMetrics::position_error`]), against the scene's
+//!   reference ([`Scenario::reference`]: the closed form without forces, `chaplygin` at
+//!   rtol = atol = 1e-12 with forces). The adaptive sweep reaches
 //!   1e-12 itself, so where the scene's reference is `chaplygin` the adaptive points are
 //!   measured against DOP853 at [`TIGHT_REFERENCE_TOLERANCE`] instead (each point names its
 //!   reference). Also the error at the final time, the max constraint violation and the max
@@ -69,7 +71,8 @@ pub struct Measured {
     pub max_position_error: f64,
     /// The position error at the last sample the run and the reference share.
     pub final_position_error: f64,
-    /// Max of max(|v1·e_r|, |v2·e_φ|).
+    /// Max of the constraint violation (the fork's max(|v1·e_r|, |v2·e_φ|), the sleigh's
+    /// |n·v_P|).
     pub max_constraint_violation: f64,
     /// Max of |E − E0| / |E0|.
     pub max_energy_drift: f64,
@@ -164,8 +167,9 @@ pub struct SweepReport {
     pub scenario: String,
     /// The sampling interval of every run.
     pub sample_every: f64,
-    /// The length scale L of the order fit: the largest |r1|, |r2| of the reference, at
-    /// least 1.
+    /// The length scale L of the order fit: the largest distance from the origin of a point
+    /// whose error is measured (the fork's masses, the sleigh's centre of mass and blade
+    /// point) in the reference, at least 1.
     pub length_scale: f64,
     /// The methods in the sweep's order.
     pub methods: Vec<&'static MethodInfo>,

@@ -1,5 +1,7 @@
 //! The binary as a user runs it: exit statuses, outputs, refusals.
 
+mod sleigh;
+
 use std::path::{Path, PathBuf};
 use std::process::Output;
 

@@ -32,3 +32,58 @@ fn an_engine_methods_name_says_its_scheme_and_precision() {
         assert!(m.fixed_step && !m.inertial_only, "{}", m.name);
     }
 }
+
+#[test]
+fn every_method_runs_some_system_and_the_sleighs_are_named() {
+    use nhfork::method::MethodName;
+    use nhfork::scenario::SystemKind;
+    for m in all_methods() {
+        assert!(!m.systems().is_empty(), "{} runs nothing", m.name);
+        assert!(
+            m.applies_to(SystemKind::Fork),
+            "{}: every method runs the fork",
+            m.name
+        );
+        for kind in SystemKind::ALL {
+            assert_eq!(m.builder(kind).is_some(), m.systems().contains(&kind));
+        }
+    }
+    let sleigh = MethodName::list_for(SystemKind::Sleigh);
+    for name in ["closed-form", "chaplygin", "mclachlan-perlmutter"] {
+        let m = MethodName::find(name).unwrap();
+        assert_eq!(m.systems(), SystemKind::ALL, "{name}");
+        assert!(sleigh.contains(name), "{sleigh}");
+    }
+    for name in ["chaplygin-rk4", "vakonomic"] {
+        assert!(
+            !MethodName::find(name)
+                .unwrap()
+                .applies_to(SystemKind::Sleigh),
+            "{name}"
+        );
+        assert!(!sleigh.contains(name), "{sleigh}");
+    }
+}
+
+#[test]
+fn check_says_why_a_method_cannot_run_a_scene() {
+    use nhfork::method::MethodName;
+    let sleigh = crate::common::scenario(&crate::common::sleigh_text("", ""));
+    let incline = crate::common::scenario(&crate::common::sleigh_text(
+        "methods = [\"chaplygin\"]",
+        "\n[forces]\ngravity = [0.0, -1.0]\n",
+    ));
+    let vakonomic = MethodName::find("vakonomic").unwrap();
+    let why = vakonomic.check(&sleigh.system).unwrap_err();
+    assert!(
+        why.contains("does not apply to the sleigh") && why.contains("runs the fork"),
+        "{why}"
+    );
+    let closed = MethodName::find("closed-form").unwrap();
+    assert!(closed.check(&sleigh.system).is_ok());
+    let why = closed.check(&incline.system).unwrap_err();
+    assert!(
+        why.contains("closed form") && why.contains("forces"),
+        "{why}"
+    );
+}

@@ -1,1 +1,3 @@
 mod rrd;
+mod rrd_sleigh;
+mod sleigh;

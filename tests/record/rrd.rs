@@ -65,24 +65,24 @@ fn collapse() -> Scenario {
     )
 }
 
-fn run(scenario: &Scenario) -> (ScenarioRun, Vec<Metrics>) {
+pub(super) fn run(scenario: &Scenario) -> (ScenarioRun, Vec<Metrics>) {
     let run = run_scenario(scenario);
     let metrics = run.metrics();
     (run, metrics)
 }
 
 /// A directory removed when dropped.
-struct TempDir(PathBuf);
+pub(super) struct TempDir(PathBuf);
 
 impl TempDir {
-    fn new(name: &str) -> Self {
+    pub(super) fn new(name: &str) -> Self {
         let dir = std::env::temp_dir().join(format!("nhfork-rrd-{}-{name}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).expect("temp dir");
         Self(dir)
     }
 
-    fn join(&self, file: &str) -> PathBuf {
+    pub(super) fn join(&self, file: &str) -> PathBuf {
         self.0.join(file)
     }
 }
@@ -94,21 +94,21 @@ impl Drop for TempDir {
 }
 
 /// Writes the runs to `path` as the CLI does.
-fn write(path: &Path, runs: &[(ScenarioRun, Vec<Metrics>)]) {
+pub(super) fn write(path: &Path, runs: &[(ScenarioRun, Vec<Metrics>)]) {
     let out = OutputFile::reserve(path).expect("reserve");
     write_rrd(out, runs).expect("write_rrd");
 }
 
 /// Everything a file holds, as Rerun's decoder reads it.
-struct Decoded {
-    stores: Vec<StoreInfo>,
-    chunks: Vec<(StoreId, Chunk)>,
-    activations: Vec<BlueprintActivationCommand>,
+pub(super) struct Decoded {
+    pub(super) stores: Vec<StoreInfo>,
+    pub(super) chunks: Vec<(StoreId, Chunk)>,
+    pub(super) activations: Vec<BlueprintActivationCommand>,
     /// The store of each message, in order, with its kind.
     sequence: Vec<(Kind, StoreId)>,
-    manifests: Vec<RawRrdManifest>,
-    bytes_read: u64,
-    file_len: u64,
+    pub(super) manifests: Vec<RawRrdManifest>,
+    pub(super) bytes_read: u64,
+    pub(super) file_len: u64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -118,7 +118,7 @@ enum Kind {
     Activation,
 }
 
-fn decode(path: &Path) -> Decoded {
+pub(super) fn decode(path: &Path) -> Decoded {
     let file_len = std::fs::metadata(path).expect("file exists").len();
     let mut messages = DecoderApp::decode_lazy(BufReader::new(File::open(path).expect("open")));
     let mut decoded = Decoded {
@@ -155,7 +155,7 @@ fn decode(path: &Path) -> Decoded {
 
 impl Decoded {
     /// The store of a recording, by recording id.
-    fn recording(&self, id: &str) -> StoreId {
+    pub(super) fn recording(&self, id: &str) -> StoreId {
         let store = self
             .stores
             .iter()
@@ -167,21 +167,24 @@ impl Decoded {
         store.store_id.clone()
     }
 
-    fn chunks_of<'a>(&'a self, store: &'a StoreId) -> impl Iterator<Item = &'a Chunk> + 'a {
+    pub(super) fn chunks_of<'a>(
+        &'a self,
+        store: &'a StoreId,
+    ) -> impl Iterator<Item = &'a Chunk> + 'a {
         self.chunks
             .iter()
             .filter(move |(s, _)| s == store)
             .map(|(_, c)| c)
     }
 
-    fn entity_paths(&self, store: &StoreId) -> BTreeSet<String> {
+    pub(super) fn entity_paths(&self, store: &StoreId) -> BTreeSet<String> {
         self.chunks_of(store)
             .map(|c| c.entity_path().to_string())
             .collect()
     }
 
     /// The temporal rows of one component of an entity, as (step, sim_time in ns, values), by step.
-    fn rows<C: Component>(
+    pub(super) fn rows<C: Component>(
         &self,
         store: &StoreId,
         entity: &str,
@@ -257,7 +260,7 @@ fn expected_entities(run: &ScenarioRun) -> BTreeSet<String> {
     paths
 }
 
-fn step_of(scenario: &Scenario, t: f64) -> i64 {
+pub(super) fn step_of(scenario: &Scenario, t: f64) -> i64 {
     (t / scenario.dt).round() as i64
 }
 
@@ -468,7 +471,11 @@ fn one_recording_per_scenario_with_entities_rows_and_values() {
                 let points: Vec<[f32; 2]> = samples
                     .iter()
                     .map(|x| {
-                        let r = if pick == 0 { x.fork_state().unwrap().r1 } else { x.fork_state().unwrap().r2 };
+                        let r = if pick == 0 {
+                            x.fork_state().unwrap().r1
+                        } else {
+                            x.fork_state().unwrap().r2
+                        };
                         [r.x as f32, r.y as f32]
                     })
                     .collect();

@@ -40,9 +40,15 @@ fn chaplygin_conserves_energy_with_gravity_and_with_the_spring() {
         "[forces]\nspring = { stiffness = 4.0, rest_length = 1.0 }",
     ] {
         let (s, samples) = run(forces);
-        let e0 = s.fork().forces.energy(&s.fork().masses, &s.fork().initial_state());
+        let e0 = s
+            .fork()
+            .forces
+            .energy(&s.fork().masses, &s.fork().initial_state());
         for smp in &samples {
-            let e = s.fork().forces.energy(&s.fork().masses, smp.fork_state().unwrap());
+            let e = s
+                .fork()
+                .forces
+                .energy(&s.fork().masses, smp.fork_state().unwrap());
             assert!(
                 ((e - e0) / e0).abs() < 1e-9,
                 "{forces}: t = {}: {e} vs {e0}",
@@ -65,7 +71,11 @@ fn spring_keeps_xi_phi_dot_and_makes_xi_harmonic() {
         assert!((i.xi_phi_dot - s.fork().initial.u).abs() < 1e-10);
         // ξ = L + (ξ̇0 / ω) sin ωt with ω = 2.
         let xi = 1.0 + 0.5 * (2.0 * smp.t).sin();
-        assert!((smp.fork_state().unwrap().xi() - xi).abs() < 1e-10, "t = {}", smp.t);
+        assert!(
+            (smp.fork_state().unwrap().xi() - xi).abs() < 1e-10,
+            "t = {}",
+            smp.t
+        );
     }
 }
 

@@ -3,4 +3,5 @@ mod closed_form;
 mod mclachlan;
 mod paper_law;
 mod rk4;
+mod sleigh;
 mod vakonomic;

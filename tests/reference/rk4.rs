@@ -14,7 +14,10 @@ fn error(dt: f64) -> f64 {
     (0..=s.sample_intervals())
         .map(|k| {
             let t = s.sample_time(k);
-            let (a, b) = (rk.advance_to(t).unwrap().fork_state().copied().unwrap(), exact.state_at(t));
+            let (a, b) = (
+                rk.advance_to(t).unwrap().fork_state().copied().unwrap(),
+                exact.state_at(t),
+            );
             (a.r1 - b.r1).norm().max((a.r2 - b.r2).norm())
         })
         .fold(0.0, f64::max)

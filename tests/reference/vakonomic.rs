@@ -77,7 +77,10 @@ fn scenes() -> Vec<Scenario> {
 #[test]
 fn the_vakonomic_motion_keeps_its_constraints_and_its_energy() {
     for s in scenes() {
-        let e0 = s.fork().forces.energy(&s.fork().masses, &s.fork().initial_state());
+        let e0 = s
+            .fork()
+            .forces
+            .energy(&s.fork().masses, &s.fork().initial_state());
         for mult in [
             Multipliers::Zero,
             Multipliers::paper_form(&s.fork().masses, &s.fork().initial),
@@ -89,8 +92,16 @@ fn the_vakonomic_motion_keeps_its_constraints_and_its_energy() {
             for k in 0..=s.sample_intervals() {
                 let x = m.advance_to(s.sample_time(k)).expect("no stop");
                 knife = knife.max(Residuals::of(x.fork_state().unwrap()).max_knife());
-                energy = energy.max((s.fork().forces.energy(&s.fork().masses, x.fork_state().unwrap()) - e0).abs() / e0.abs());
-                moved = moved.max((x.fork_state().unwrap().r1 - s.fork().initial_state().r1).norm());
+                energy = energy.max(
+                    (s.fork()
+                        .forces
+                        .energy(&s.fork().masses, x.fork_state().unwrap())
+                        - e0)
+                        .abs()
+                        / e0.abs(),
+                );
+                moved =
+                    moved.max((x.fork_state().unwrap().r1 - s.fork().initial_state().r1).norm());
             }
             println!(
                 "{} {mult:?}: constraint {knife:.2e}, energy {energy:.2e}",
@@ -276,7 +287,12 @@ fn the_nonholonomic_equations_in_every_chart_are_the_actual_motion() {
         let mut tr = track(eq, &s.fork().initial, Vector2::zeros(), 1e-12);
         let y = tr.advance_to(5.0).unwrap();
         let x = eq.fork_state(&y);
-        let r = reduced.advance_to(5.0).unwrap().fork_state().copied().unwrap();
+        let r = reduced
+            .advance_to(5.0)
+            .unwrap()
+            .fork_state()
+            .copied()
+            .unwrap();
         assert!((x.r1 - r.r1).norm().max((x.r2 - r.r2).norm()) <= 1e-9);
     }
 }

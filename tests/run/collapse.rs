@@ -76,10 +76,8 @@ fn every_engine_method_stops_with_a_report_before_the_masses_meet() {
             _ => panic!("{}: {stop}", m.name),
         }
         assert!(stop.t > 1.9 && stop.t < s.duration, "{}: {stop}", m.name);
-        assert!(
-            run.samples
-                .iter()
-                .all(|smp| smp.state.is_finite() && smp.fork_state().unwrap().xi() > 0.0 && smp.t <= stop.t)
-        );
+        assert!(run.samples.iter().all(|smp| smp.state.is_finite()
+            && smp.fork_state().unwrap().xi() > 0.0
+            && smp.t <= stop.t));
     }
 }

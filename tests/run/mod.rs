@@ -1,3 +1,4 @@
 mod collapse;
 mod metrics;
 mod reactions;
+mod sleigh;

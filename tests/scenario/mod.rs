@@ -1,2 +1,3 @@
 mod comparisons;
 mod refused;
+mod sleigh;

@@ -5,6 +5,7 @@ mod classes;
 mod cli;
 mod quarantine;
 mod sampling;
+mod sleigh;
 mod thresholds;
 
 use nhfork::method::{MethodInfo, MethodName};

@@ -14,7 +14,12 @@ use crate::sleigh::{SleighClosedForm, SleighForces, SleighReference, SleighState
 
 /// A sample of `scene`'s sleigh at `state`, with the reaction of the formula
 /// ([`crate::sleigh::reaction`]) under `forces`.
-fn formula_sample(scene: &SleighScene, forces: &SleighForces, t: f64, state: SleighState) -> Sample {
+fn formula_sample(
+    scene: &SleighScene,
+    forces: &SleighForces,
+    t: f64,
+    state: SleighState,
+) -> Sample {
     Sample::sleigh(t, state, Some(reaction(&scene.params, forces, &state)))
 }
 
@@ -82,7 +87,12 @@ impl SleighExact {
 impl Method for SleighExact {
     fn advance_to(&mut self, t: f64) -> Result<Sample, Stop> {
         let state = self.exact.advance_to(t);
-        Ok(formula_sample(&self.scene, &SleighForces::default(), t, state))
+        Ok(formula_sample(
+            &self.scene,
+            &SleighForces::default(),
+            t,
+            state,
+        ))
     }
 
     fn steps(&self) -> u64 {

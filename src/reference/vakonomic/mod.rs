@@ -171,11 +171,7 @@ impl Method for Vakonomic {
     fn advance_to(&mut self, t: f64) -> Result<Sample, Stop> {
         let y = self.track.advance_to(t)?;
         let eq = self.track.system();
-        Ok(Sample::fork(
-            t,
-            eq.fork_state(&y),
-            eq.constraint_forces(&y),
-        ))
+        Ok(Sample::fork(t, eq.fork_state(&y), eq.constraint_forces(&y)))
     }
 
     fn steps(&self) -> u64 {

@@ -35,7 +35,10 @@ impl Checker<'_> {
             return Err(self.error(
                 b.blade.span(),
                 "sleigh.blade",
-                format!("must be a non-zero direction (the blade's, in the body frame), got [{}, {}]", blade.x, blade.y),
+                format!(
+                    "must be a non-zero direction (the blade's, in the body frame), got [{}, {}]",
+                    blade.x, blade.y
+                ),
             ));
         }
         let params = SleighParams::new(mass, inertia, blade_point, blade)
