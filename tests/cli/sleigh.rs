@@ -64,7 +64,7 @@ fn fork_and_sleigh_files_run_together_but_refuse_one_csv() {
 }
 
 #[test]
-fn fork_only_methods_and_the_bench_refuse_a_sleigh() {
+fn fork_only_methods_are_refused_on_a_sleigh_and_the_bench_times_the_sleighs() {
     let d = fresh_dir("cli-sleigh-refused");
     let sleigh = comparisons("sleigh.toml");
     let o = nhfork(&["run", &sleigh, "--methods", "vakonomic"], &d);
@@ -86,12 +86,25 @@ fn fork_only_methods_and_the_bench_refuse_a_sleigh() {
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("closed form"), "{}", text(&o));
     let o = nhfork(&["bench", &sleigh, "--quick"], &d);
-    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     assert!(
-        text(&o).contains("the bench times the fork's rapier methods only"),
+        text(&o).contains("1. One sleigh (one body)"),
         "{}",
         text(&o)
     );
+    assert!(!text(&o).contains("chetayev"), "{}", text(&o));
+    let o = nhfork(
+        &[
+            "bench",
+            &sleigh,
+            "--quick",
+            "--methods",
+            "rapier-chetayev-f64",
+        ],
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("does not run the sleigh"), "{}", text(&o));
 }
 
 #[test]
@@ -145,7 +158,16 @@ fn stability_maps_the_sleighs_fixed_step_methods() {
         .unwrap_or_else(|| panic!("{md}"));
     // Passed at both steps (errors 9.7e-4 and 2.4e-4 against chaplygin).
     assert_eq!(row.matches("| ok ").count(), 2, "{row}");
-    // The only row: no fork-only method runs the sleigh.
+    // Beside it the sleigh's rapier methods in both precisions, and no fork-only method.
     let rows: Vec<&str> = md.lines().filter(|l| l.starts_with("| `")).collect();
-    assert_eq!(rows, [row], "{md}");
+    for name in ["rapier-motor", "rapier-projection", "rapier-geometric"] {
+        assert_eq!(
+            rows.iter()
+                .filter(|l| l.starts_with(&format!("| `{name}`")))
+                .count(),
+            2,
+            "{md}"
+        );
+    }
+    assert_eq!(rows.len(), 7, "{md}");
 }

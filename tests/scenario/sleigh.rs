@@ -214,7 +214,7 @@ fn a_missing_sleigh_table_or_key_is_refused() {
 
 #[test]
 fn methods_that_do_not_apply_to_the_sleigh_are_refused() {
-    for name in ["vakonomic", "chaplygin-rk4", "rapier-geometric-f64"] {
+    for name in ["vakonomic", "chaplygin-rk4", "rapier-chetayev-f64"] {
         let t = sleigh_text(&format!("methods = [\"chaplygin\", \"{name}\"]"), "");
         let msg = refused_at(&t, line_of(&t, "methods"), "methods");
         assert!(
