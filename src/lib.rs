@@ -27,7 +27,9 @@
 //!   and f64, each run classified from its numbers as passed, diverged, lost rank, met the
 //!   masses or exceeded the scene's stability limits (`nhfork stability`).
 //! - [`sleigh`], the second system: the Chaplygin sleigh's model, its equations, its DOP853
-//!   reference and its closed form, with the physics in the module docs.
+//!   reference and its closed form, with the physics in the module docs. A scenario with
+//!   `system = "sleigh"` runs it through the same flow ([`scenario::SystemScene`],
+//!   [`method::SystemState`]; its methods in [`reference::sleigh`]).
 //! - [`sweep`], beside that flow: work against precision, every fixed-step method at every dt
 //!   and `chaplygin` at every tolerance, with fitted orders (`nhfork sweep`);
 //!   - [`chart`]: its work-precision, dt-convergence and energy-drift charts, as SVG.

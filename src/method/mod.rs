@@ -10,11 +10,13 @@
 mod colour;
 mod name;
 mod sample;
+mod stepped;
 mod stop;
 
 pub use colour::method_rgb;
 pub use name::{Build, MethodInfo, MethodName, all_methods};
 pub use sample::{Reactions, Sample, SystemState};
+pub use stepped::{Stepped, Stepper};
 pub use stop::{Stop, StopReason};
 
 /// A solver of a system's motion (the fork's or the sleigh's).

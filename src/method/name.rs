@@ -159,7 +159,7 @@ static METHODS: &[MethodInfo] = &[
         inertial_only: false,
         engine: None,
         fork: Some(|s| Box::new(reference::McLachlan::new(s))),
-        sleigh: Some(|s| Box::new(reference::sleigh::SleighMcLachlan::new(s))),
+        sleigh: Some(|s| Box::new(reference::sleigh::SleighMcLachlan::method(s))),
     },
     MethodInfo {
         name: "vakonomic",

@@ -14,7 +14,7 @@
 //!   cursor (a per-entity visible time range), so the segments add up to the path so far;
 //! - `metrics/<metric>/<m>`: one scalar series per metric, styled once with the method's colour;
 //!
-//! for each method of a sleigh scenario, the same under `world/<m>/` as [`sleigh`] draws it
+//! for each method of a sleigh scenario, the same under `world/<m>/` as `rrd/sleigh.rs` draws it
 //! (`body`, `blade`, `centre`, `velocity`, `reaction`, `trajectory/centre`,
 //! `trajectory/blade_point`) and the sleigh's metrics (its position error, `blade` for the
 //! knife edge's residual, energy drift, reaction error); and `log`: the scenario at t = 0 and

@@ -1,5 +1,7 @@
 //! The registry: one colour per method, the engine methods' names and schemes.
 
+mod stepped;
+
 use nhfork::engine::Scheme;
 use nhfork::method::{all_methods, method_rgb};
 

@@ -135,7 +135,7 @@ fn mclachlan_reaction_is_the_mid_step_reaction_to_second_order() {
         let closed =
             nhfork::sleigh::SleighClosedForm::new(scene.params, scene.forces, &scene.initial)
                 .unwrap();
-        let mut m = SleighMcLachlan::new(&s);
+        let mut m = SleighMcLachlan::method(&s);
         let mut worst = 0.0_f64;
         for k in 1..=30 {
             let t = k as f64 * 0.1;
