@@ -7,7 +7,6 @@ use super::metrics::{ConstraintResiduals, SampleMetrics};
 use crate::fork::{Integrals, Residuals};
 use crate::method::{Reactions, Sample, SystemState};
 use crate::scenario::{ForkScene, SleighScene, SystemScene};
-use crate::sleigh::SleighForces;
 
 /// |R1·R2| / max(|R1|, |R2|)², or 0 when both reactions are zero.
 fn orthogonality(r1: Vector2<f64>, r2: Vector2<f64>) -> f64 {
@@ -109,7 +108,6 @@ impl<'a> Measure<'a> {
             centre.max(blade_point)
         });
         let energy = scene.energy(st);
-        let forces: &SleighForces = &scene.forces;
         let reaction_error = self
             .compared(s)
             .and_then(|r| match r {
@@ -117,7 +115,7 @@ impl<'a> Measure<'a> {
                 Reactions::Fork(..) => None,
             })
             .zip(at_reference)
-            .map(|(r, at)| (r - crate::sleigh::reaction(p, forces, at)).norm());
+            .map(|(r, at)| (r - crate::sleigh::reaction(p, &scene.forces, at)).norm());
         SampleMetrics {
             t: s.t,
             position_error,

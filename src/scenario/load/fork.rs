@@ -1,7 +1,5 @@
 //! The fork's tables: `[bodies]`, the fork's `[initial]` and `[forces]`.
 
-use nalgebra::Vector2;
-
 use super::Checker;
 use crate::fork::{Forces, Masses, PaperCoords, Spring};
 use crate::scenario::ForkScene;
@@ -46,8 +44,7 @@ impl Checker<'_> {
         let mut forces = Forces::default();
         if let Some(f) = &raw.forces {
             if let Some(g) = &f.gravity {
-                let g = self.pair(g, "forces.gravity")?;
-                forces.gravity = Vector2::new(g.x, g.y);
+                forces.gravity = self.pair(g, "forces.gravity")?;
             }
             if let Some(s) = &f.spring {
                 forces.spring = Some(Spring {
