@@ -105,9 +105,27 @@ pub fn build_sleigh(
     e: EngineMethod,
     scenario: &crate::scenario::Scenario,
 ) -> Box<dyn crate::method::Method> {
+    use crate::method::Stepped;
+    let scene = scenario.sleigh();
+    let (start, dt) = (scene.initial_state(), scenario.dt);
+    macro_rules! sleigh {
+        ($flavour:ident) => {
+            Box::new(Stepped::new(
+                $flavour::sleigh::RapierSleigh::new(
+                    &scene.params,
+                    &start,
+                    &scene.forces,
+                    e.scheme,
+                    dt,
+                    &scenario.rapier,
+                ),
+                dt,
+            ))
+        };
+    }
     match e.precision {
-        Precision::F64 => Box::new(f64::sleigh::RapierSleighMethod::new(scenario, e.scheme)),
-        Precision::F32 => Box::new(f32::sleigh::RapierSleighMethod::new(scenario, e.scheme)),
+        Precision::F64 => sleigh!(f64),
+        Precision::F32 => sleigh!(f32),
     }
 }
 

@@ -232,88 +232,47 @@ impl RapierSleigh {
     }
 }
 
-/// The sleigh in rapier as a [`Method`](crate::method::Method), advanced by a [`Scheme`].
-pub struct RapierSleighMethod {
-    sleigh: RapierSleigh,
-    dt: f64,
-    step: u64,
+/// Why the sleigh's step could not go on.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SleighStepError {
+    /// The joints' solve or rapier's step failed.
+    Joint(NonholonomicError),
+    /// The state became too large to trust (|v| or |ω| above 1e12) or non-finite.
+    BlewUp,
 }
 
-impl RapierSleighMethod {
-    /// The scenario's sleigh with `scheme` at the scenario's `dt`.
-    ///
-    /// # Panics
-    ///
-    /// On a fork scenario (the registry builds it only on sleigh scenarios).
-    pub fn new(scenario: &crate::scenario::Scenario, scheme: Scheme) -> Self {
-        Self::with_dt(scenario, scheme, scenario.dt)
-    }
+/// The sleigh in rapier as a fixed-step solver of the run loop: a state that blows up (rapier
+/// would zero non-finite velocities silently) is caught here, after each step.
+impl crate::method::Stepper for RapierSleigh {
+    type Error = SleighStepError;
 
-    /// The scenario's sleigh with another step.
-    ///
-    /// # Panics
-    ///
-    /// On a fork scenario.
-    pub fn with_dt(scenario: &crate::scenario::Scenario, scheme: Scheme, dt: f64) -> Self {
-        let scene = scenario.sleigh();
-        let start = scene.initial_state();
-        Self {
-            sleigh: RapierSleigh::new(
-                &scene.params,
-                &start,
-                &scene.forces,
-                scheme,
-                dt,
-                &scenario.rapier,
-            ),
-            dt,
-            step: 0,
+    fn step(&mut self) -> Result<(), SleighStepError> {
+        RapierSleigh::step(self).map_err(SleighStepError::Joint)?;
+        let s = self.state();
+        if !s.is_finite() || s.velocity().norm() > 1e12 || s.omega.abs() > 1e12 {
+            return Err(SleighStepError::BlewUp);
         }
+        Ok(())
     }
 
-    /// The world, for inspection.
-    pub fn world(&self) -> &RapierSleigh {
-        &self.sleigh
+    fn sample(&self, t: f64) -> crate::method::Sample {
+        crate::method::Sample::sleigh(t, self.state(), self.reaction())
     }
-}
 
-impl crate::method::Method for RapierSleighMethod {
-    fn advance_to(&mut self, t: f64) -> Result<crate::method::Sample, crate::method::Stop> {
-        use crate::method::{Stop, StopReason};
-        let target = (t / self.dt).round() as u64;
-        while self.step < target {
-            let now = self.step as f64 * self.dt;
-            let diverged = |detail: String| Stop {
-                t: now,
-                reason: StopReason::Diverged { detail },
-            };
-            if let Err(e) = self.sleigh.step() {
-                let detail = format!("{e} in the step after t = {now}");
-                return Err(match e {
-                    NonholonomicError::LostRank { .. } => Stop {
-                        t: now,
-                        reason: StopReason::LostRank { detail },
-                    },
-                    _ => diverged(detail),
-                });
+    fn stop_reason(&self, error: SleighStepError, t: f64) -> crate::method::StopReason {
+        use crate::method::StopReason;
+        match error {
+            SleighStepError::Joint(e @ NonholonomicError::LostRank { .. }) => {
+                StopReason::LostRank {
+                    detail: format!("{e} in the step after t = {t}"),
+                }
             }
-            let s = self.sleigh.state();
-            // Rapier zeroes non-finite velocities silently; catch trouble before it does.
-            if !s.is_finite() || s.velocity().norm() > 1e12 || s.omega.abs() > 1e12 {
-                return Err(diverged(format!(
-                    "state blew up in the step after t = {now}"
-                )));
-            }
-            self.step += 1;
+            SleighStepError::Joint(e) => StopReason::Diverged {
+                detail: format!("{e} in the step after t = {t}"),
+            },
+            SleighStepError::BlewUp => StopReason::Diverged {
+                detail: format!("state blew up in the step after t = {t}"),
+            },
         }
-        Ok(crate::method::Sample::sleigh(
-            self.step as f64 * self.dt,
-            self.sleigh.state(),
-            self.sleigh.reaction(),
-        ))
-    }
-
-    fn steps(&self) -> u64 {
-        self.step
     }
 }
