@@ -5,9 +5,76 @@
 //! (2008): two point masses whose velocities stay perpendicular, because a weightless fork
 //! carries two knife edges.
 //!
+//! ## Features
+//!
+//! | feature | what it adds | dependencies it brings |
+//! |---|---|---|
+//! | (none) | the joints plugin [`engine::f64::joints`] and [`engine::f32::joints`], the fork in rapier ([`engine::f64::fork::RapierForks`], built from the model's types), the fork's model [`fork`] and the sleigh's model [`sleigh`] (parameters, state, constraint, energy, reaction) | `rapier2d`, `rapier2d-f64`, `nalgebra` |
+//! | `serde` | `Serialize`/`Deserialize` on the plugin's joints, handles, impulses, kinds and integrator, on the joint set (without its caches, rebuilt at the next solve) and on [`engine::RapierSettings`] | `serde`, rapier's `serde-serialize` |
+//! | `reference` | the science the engine is checked against, with no output: TOML scenarios, the method interface, the reference solvers, the run loop and metrics, the fork in rapier as a method, the sleigh's equations, reference and closed form | `serde`, `toml`, `differential-equations`, `gauss-quad` |
+//! | `cli` (implies `reference`) | the `nhfork` binary and all it writes: the table, CSV and Rerun recordings, the charts, sweeps, stability maps, the paper's claims and the benchmarks | `rerun`, `plotters`, `clap`, `indicatif`, `ryu` |
+//!
+//! The default is `cli` and `serde`: everything. A rapier project that wants the joints alone
+//! depends on nhfork with `default-features = false`.
+//!
+//! ## The joints alone
+//!
+//! A Chaplygin sleigh: one rapier body with a knife edge behind its centre of mass, stepped by
+//! [`NonholonomicJointSet::step`](engine::f64::joints::NonholonomicJointSet::step) together
+//! with rapier's pipeline. This needs no feature.
+//!
+//! ```
+//! use nhfork::engine::f64::joints::{Blade, KnifeEdge, NonholonomicJointSet};
+//! use rapier2d_f64::prelude::*;
+//!
+//! // Mass 1, inertia 0.2 about the centre of mass, the blade 0.5 behind it along the body's
+//! // x axis; C moves at (1, 0.25) and turns at 0.5, so the blade point moves along x only.
+//! let mut bodies = RigidBodySet::new();
+//! let mut colliders = ColliderSet::new();
+//! let sleigh = bodies.insert(
+//!     RigidBodyBuilder::dynamic()
+//!         .additional_mass_properties(MassProperties::new(Vector::ZERO, 1.0, 0.2))
+//!         .linvel(Vector::new(1.0, 0.25))
+//!         .angvel(0.5),
+//! );
+//! // Rapier applies additional mass in its first step; the joints need it before.
+//! bodies[sleigh].recompute_mass_properties_from_colliders(&colliders);
+//!
+//! let mut joints = NonholonomicJointSet::new();
+//! let knife = joints.insert(
+//!     KnifeEdge::new(sleigh, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.5, 0.0)),
+//! );
+//!
+//! let params = IntegrationParameters { dt: 1.0 / 60.0, ..Default::default() };
+//! let mut pipeline = PhysicsPipeline::new();
+//! let mut islands = IslandManager::new();
+//! let mut broad_phase = BroadPhaseBvh::new();
+//! let mut narrow_phase = NarrowPhase::new();
+//! let mut impulse_joints = ImpulseJointSet::new();
+//! let mut multibody_joints = MultibodyJointSet::new();
+//! let mut soft_bodies = SoftBodySet::new();
+//! let mut ccd = CCDSolver::new();
+//! let energy = |b: &RigidBody| 0.5 * b.linvel().length_squared() + 0.1 * b.angvel().powi(2);
+//! let e0 = energy(&bodies[sleigh]);
+//! for _ in 0..600 {
+//!     // Rapier's step inside the joints' step: second order, energy kept without forces.
+//!     joints.step(&mut bodies, &params, Vector::ZERO, &(), |bodies, gravity| {
+//!         pipeline.step(
+//!             gravity, &params, &mut islands, &mut broad_phase, &mut narrow_phase, bodies,
+//!             &mut colliders, &mut impulse_joints, &mut multibody_joints, &mut soft_bodies,
+//!             &mut ccd, &(), &(),
+//!         );
+//!     })?;
+//! }
+//! // Measured: residual 1.7e-16, energy drift 5.3e-14 (E0 = 0.556).
+//! assert!(joints.residual(&bodies, knife).unwrap().abs() < 6e-16);
+//! assert!((energy(&bodies[sleigh]) - e0).abs() < 2e-13);
+//! # Ok::<(), nhfork::engine::f64::joints::NonholonomicError>(())
+//! ```
+//!
 //! ## How the crate is laid out
 //!
-//! Data flows one way:
+//! Data flows one way (feature `reference`; the last step needs `cli`):
 //!
 //! 1. [`scenario`]: a TOML file is loaded and validated into a [`scenario::Scenario`];
 //! 2. [`method`]: every solver implements one [`method::Method`] interface;
@@ -18,6 +85,8 @@
 //!    [`method::Sample`]s, from which [`run::Metrics`] are measured;
 //! 4. [`record`]: the table, the CSV and the Rerun recording are made from those samples.
 //!
+//! The modules beside that flow need `cli`, but for the sleigh:
+//!
 //! - [`bench`](mod@bench), beside that flow: the cost per step of each rapier method against a bare
 //!   rapier step, with 1 to 10000 forks per world (`nhfork bench`).
 //! - [`claims`], beside that flow: each claim of the paper measured on its data, the special
@@ -26,8 +95,9 @@
 //! - [`stability`], beside that flow: every fixed-step method at every dt of a list, in f32
 //!   and f64, each run classified from its numbers as passed, diverged, lost rank, met the
 //!   masses or exceeded the scene's stability limits (`nhfork stability`).
-//! - [`sleigh`], the second system: the Chaplygin sleigh's model, its equations, its DOP853
-//!   reference and its closed form, with the physics in the module docs.
+//! - [`sleigh`], the second system: the Chaplygin sleigh's model (with no feature), its
+//!   equations, its DOP853 reference and its closed form (`reference`), with the physics in the
+//!   module docs.
 //! - [`sweep`], beside that flow: work against precision, every fixed-step method at every dt
 //!   and `chaplygin` at every tolerance, with fitted orders (`nhfork sweep`);
 //!   - [`chart`]: its work-precision, dt-convergence and energy-drift charts, as SVG.
@@ -38,7 +108,10 @@
 //!
 //! ## Example
 //!
+//! A scenario run (feature `reference`):
+//!
 //! ```
+//! # #[cfg(feature = "reference")] {
 //! use nhfork::scenario::Scenario;
 //! use nhfork::run::run_scenario;
 //!
@@ -47,19 +120,35 @@
 //! for (r, m) in run.runs.iter().zip(run.metrics()) {
 //!     assert!(m.verdict.ok(), "{}: {:?}", r.method.name, m.verdict);
 //! }
+//! # }
 //! ```
 
+// The guide and the models' docs link to modules of the default features; without them those
+// links have no target.
+#![cfg_attr(not(feature = "cli"), allow(rustdoc::broken_intra_doc_links))]
+
+#[cfg(feature = "cli")]
 pub mod bench;
+#[cfg(feature = "cli")]
 pub mod chart;
+#[cfg(feature = "cli")]
 pub mod claims;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod engine;
 pub mod fork;
+#[cfg(feature = "reference")]
 pub mod method;
+#[cfg(feature = "cli")]
 pub mod record;
+#[cfg(feature = "reference")]
 pub mod reference;
+#[cfg(feature = "reference")]
 pub mod run;
+#[cfg(feature = "reference")]
 pub mod scenario;
 pub mod sleigh;
+#[cfg(feature = "cli")]
 pub mod stability;
+#[cfg(feature = "cli")]
 pub mod sweep;

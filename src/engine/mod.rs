@@ -6,6 +6,9 @@
 //! `rapier2d-f64` (module [`f64`]). Clippy's `duplicate_mod` is allowed for exactly that.
 
 pub mod dense;
+mod settings;
+
+pub use settings::RapierSettings;
 
 /// The plugin and the fork against `rapier2d` (single precision).
 #[allow(clippy::duplicate_mod)]
@@ -96,6 +99,7 @@ pub struct EngineMethod {
 }
 
 /// The fork in rapier with `e`'s scheme and precision, as a method of the run loop.
+#[cfg(feature = "reference")]
 pub fn build(
     e: EngineMethod,
     scenario: &crate::scenario::Scenario,

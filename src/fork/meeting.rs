@@ -39,6 +39,7 @@ pub const UNRESOLVED_FRACTION: f64 = 0.1;
 
 /// Why a method must stop when a lookahead says the masses could meet within the next step:
 /// the meeting itself, or, where ξ is still large, a motion the step no longer resolves.
+#[cfg(feature = "reference")]
 pub fn meeting_or_unresolved(
     xi: f64,
     xi0: f64,

@@ -243,7 +243,7 @@ mod state;
 
 pub use forces::{Forces, Spring, kinetic_energy};
 pub use invariants::{Integrals, Residuals, reactions};
-pub use meeting::{
-    MEETING_FRACTION, UNRESOLVED_FRACTION, contact_ahead, meeting_ahead, meeting_or_unresolved,
-};
+#[cfg(feature = "reference")]
+pub use meeting::meeting_or_unresolved;
+pub use meeting::{MEETING_FRACTION, UNRESOLVED_FRACTION, contact_ahead, meeting_ahead};
 pub use state::{ForkState, Masses, PaperCoords, e_phi, e_r, unwrap_angle};

@@ -8,6 +8,8 @@ mod schema;
 use std::collections::BTreeMap;
 
 pub use error::ScenarioError;
+// Defined in the engine, which needs it without scenarios; re-exported under its old path.
+pub use crate::engine::RapierSettings;
 
 use crate::fork::{Forces, ForkState, Masses, PaperCoords};
 use crate::method::MethodInfo;
@@ -27,33 +29,6 @@ pub struct Tolerances {
     pub max_constraint_violation: Option<f64>,
     /// Max over samples of |E − E0| / |E0|.
     pub max_energy_drift: Option<f64>,
-}
-
-/// Engine settings from `[rapier]`, with rapier's defaults; the speed cap is off unless set.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RapierSettings {
-    /// Solver substeps per step (`IntegrationParameters::num_solver_iterations`, default 4).
-    pub substeps: usize,
-    /// PGS iterations per substep (`num_internal_pgs_iterations`, default 1).
-    pub pgs_iterations: usize,
-    /// Warm-start coefficient in [0, 1] (default 1).
-    pub warmstart: f64,
-    /// Speed cap per substep (`normalized_max_linear_velocity`); None: no cap.
-    pub max_linear_velocity: Option<f64>,
-    /// Length unit (default 1).
-    pub length_unit: f64,
-}
-
-impl Default for RapierSettings {
-    fn default() -> Self {
-        Self {
-            substeps: 4,
-            pgs_iterations: 1,
-            warmstart: 1.0,
-            max_linear_velocity: None,
-            length_unit: 1.0,
-        }
-    }
 }
 
 /// A validated scenario.

@@ -91,6 +91,8 @@
 //! # Example
 //!
 //! ```
+//! # #[cfg(feature = "reference")]
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! use nalgebra::Vector2;
 //! use nhfork::reference::REFERENCE_TOLERANCE;
 //! use nhfork::sleigh::{
@@ -106,22 +108,35 @@
 //! let e = exact.advance_to(2.0);
 //! assert!((r.position() - e.position()).norm() < 1e-10);
 //! assert!(residual(&params, &r).abs() < 1e-10);
-//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! # Ok(())
+//! # }
+//! # #[cfg(not(feature = "reference"))]
+//! # fn main() {}
 //! ```
 
-mod closed_form;
 mod constraint;
 mod energy;
-mod equations;
 mod params;
-mod quadrature;
-mod reference;
 mod state;
 
-pub use closed_form::{ClosedFormRefusal, SleighClosedForm, Spin};
 pub use constraint::{constraint_row, multiplier, reaction, residual};
 pub use energy::{kinetic_energy, potential_energy, total_energy};
-pub use equations::SleighEquations;
 pub use params::{SleighError, SleighForces, SleighParams, perp, rotate};
-pub use reference::SleighReference;
 pub use state::{SleighInitial, SleighState};
+
+// The equations, the reference and the closed form need the reference solvers and gauss-quad.
+#[cfg(feature = "reference")]
+mod closed_form;
+#[cfg(feature = "reference")]
+mod equations;
+#[cfg(feature = "reference")]
+mod quadrature;
+#[cfg(feature = "reference")]
+mod reference;
+
+#[cfg(feature = "reference")]
+pub use closed_form::{ClosedFormRefusal, SleighClosedForm, Spin};
+#[cfg(feature = "reference")]
+pub use equations::SleighEquations;
+#[cfg(feature = "reference")]
+pub use reference::SleighReference;

@@ -1,6 +1,7 @@
 //! The fork as two rapier dynamic bodies (point masses, no colliders) with two knife edges
 //! from [`super::joints`], stepped through rapier's own pipeline. A world may hold many
-//! independent forks, for benchmarks; the [`Method`] reports the first.
+//! independent forks, for benchmarks; the run loop's method (`RapierFork`, with the
+//! `reference` feature) reports the first.
 
 use nalgebra::Vector2;
 
@@ -11,12 +12,13 @@ use super::joints::{
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
 use super::{Real, real};
-use crate::engine::Scheme;
-use crate::fork::{
-    Forces, ForkState, MEETING_FRACTION, Masses, contact_ahead, meeting_or_unresolved,
-};
-use crate::method::{Method, Sample, Stop, StopReason};
-use crate::scenario::{RapierSettings, Scenario};
+use crate::engine::{RapierSettings, Scheme};
+use crate::fork::{Forces, ForkState, Masses};
+
+#[cfg(feature = "reference")]
+mod method;
+#[cfg(feature = "reference")]
+pub use method::RapierFork;
 
 /// Damping of the motors: infinite in effect (rapier's constraint-force mixing goes to 0),
 /// which makes each motor a hard velocity constraint.
@@ -159,17 +161,27 @@ pub struct RapierForks {
 }
 
 impl RapierForks {
-    /// `count` copies of the scenario's fork, side by side, stepping at `dt`.
-    pub fn new(scenario: &Scenario, scheme: Option<Scheme>, dt: f64, count: usize) -> Self {
-        let sets = Sets::new(dt, &scenario.rapier);
+    /// `count` copies of the fork of `masses` under `forces`, starting from `initial`, side by
+    /// side in one world of `settings` stepping at `dt`; `scheme` None makes bare pipeline
+    /// steps without joints.
+    pub fn from_model(
+        masses: Masses,
+        forces: Forces,
+        initial: &ForkState,
+        settings: &RapierSettings,
+        scheme: Option<Scheme>,
+        dt: f64,
+        count: usize,
+    ) -> Self {
+        let sets = Sets::new(dt, settings);
         let mut bodies = RigidBodySet::new();
         let integrator = match scheme {
             Some(Scheme::Geometric) => Integrator::Geometric,
             _ => Integrator::Projection,
         };
         let mut joints = NonholonomicJointSet::with_integrator(integrator);
-        let s = scenario.initial_state();
-        let spacing = 4.0 * (scenario.initial.xi + 1.0);
+        let s = initial;
+        let spacing = 4.0 * (s.xi() + 1.0);
         let ground =
             (scheme == Some(Scheme::Motor)).then(|| bodies.insert(RigidBodyBuilder::fixed()));
         let mut impulse_joints = ImpulseJointSet::new();
@@ -188,10 +200,7 @@ impl RapierForks {
                     bodies[h].recompute_mass_properties_from_colliders(&sets.colliders);
                     h
                 };
-                let (m1, m2) = (
-                    body(s.r1, s.v1, scenario.masses.m1),
-                    body(s.r2, s.v2, scenario.masses.m2),
-                );
+                let (m1, m2) = (body(s.r1, s.v1, masses.m1), body(s.r2, s.v2, masses.m2));
                 let joints = scheme.map_or([None, None], |scheme| {
                     fork_joints(&mut joints, scheme, m1, m2)
                 });
@@ -226,8 +235,8 @@ impl RapierForks {
             joints,
             forks,
             field: SpringField {
-                forces: scenario.forces,
-                masses: scenario.masses,
+                forces,
+                masses,
                 is_m1,
             },
             dt,
@@ -235,6 +244,11 @@ impl RapierForks {
         };
         forks.align_motors();
         forks
+    }
+
+    /// The step.
+    pub fn dt(&self) -> f64 {
+        self.dt
     }
 
     /// How many forks the world holds.
@@ -390,11 +404,12 @@ impl RapierForks {
         Ok(())
     }
 
-    /// The first fork's reactions (R1, R2) over the step from `before`: the projections'
-    /// impulses over dt; for the motors (whose impulses rapier keeps per substep, the last one
-    /// only) and for the geometric step (whose turns keep the kinetic energy, so its impulses
-    /// are not the whole change), the velocity change that the applied forces do not explain.
-    fn reactions_since(&self, before: &ForkState) -> Option<(Vector2<f64>, Vector2<f64>)> {
+    /// The first fork's reactions (R1, R2) over the last step, from its state `before` it: the
+    /// projections' impulses over dt; for the motors (whose impulses rapier keeps per substep,
+    /// the last one only) and for the geometric step (whose turns keep the kinetic energy, so
+    /// its impulses are not the whole change), the velocity change that the applied forces do
+    /// not explain. None for bare steps.
+    pub fn reactions_since(&self, before: &ForkState) -> Option<(Vector2<f64>, Vector2<f64>)> {
         let dt = self.dt;
         let after = self.state(0);
         let masses = &self.field.masses;
@@ -439,86 +454,4 @@ fn fork_joints(
         joints.insert(KnifeEdge::new(m2, Blade::AlongLineTo(m1)))
     };
     [Some(first), Some(second)]
-}
-
-/// The fork in rapier as a [`Method`], advanced by one of the [`Scheme`]s.
-pub struct RapierFork {
-    forks: RapierForks,
-    step: u64,
-    xi0: f64,
-    xi_meet: f64,
-    reactions: Option<(Vector2<f64>, Vector2<f64>)>,
-}
-
-impl RapierFork {
-    /// The scenario's fork with `scheme`, stepping at the scenario's `dt`.
-    pub fn new(scenario: &Scenario, scheme: Scheme) -> Self {
-        Self::with_dt(scenario, scheme, scenario.dt)
-    }
-
-    /// The scenario's fork with another step.
-    pub fn with_dt(scenario: &Scenario, scheme: Scheme, dt: f64) -> Self {
-        Self {
-            forks: RapierForks::new(scenario, Some(scheme), dt, 1),
-            step: 0,
-            xi0: scenario.initial.xi,
-            xi_meet: scenario.initial.xi * MEETING_FRACTION,
-            reactions: None,
-        }
-    }
-
-    /// The world, for inspection.
-    pub fn world(&self) -> &RapierForks {
-        &self.forks
-    }
-
-    fn time(&self) -> f64 {
-        self.step as f64 * self.forks.dt
-    }
-}
-
-impl Method for RapierFork {
-    fn advance_to(&mut self, t: f64) -> Result<Sample, Stop> {
-        let dt = self.forks.dt;
-        let target = (t / dt).round() as u64;
-        while self.step < target {
-            let now = self.time();
-            let before = self.forks.state(0);
-            let closing = (before.v2 - before.v1).norm();
-            if let Some(left) =
-                contact_ahead(before.xi(), before.xi_dot(), closing, self.xi_meet, dt)
-            {
-                let reason = meeting_or_unresolved(before.xi(), self.xi0, now + left, closing * dt);
-                return Err(Stop { t: now, reason });
-            }
-            if let Err(e) = self.forks.step() {
-                let detail = format!("{e} in the step after t = {now}");
-                let reason = match e {
-                    NonholonomicError::LostRank { .. } => StopReason::LostRank { detail },
-                    _ => StopReason::Diverged { detail },
-                };
-                return Err(Stop { t: now, reason });
-            }
-            let s = self.forks.state(0);
-            // Rapier zeroes non-finite velocities silently; catch trouble before it does.
-            if !s.is_finite() || s.v1.norm() > 1e12 || s.v2.norm() > 1e12 {
-                let detail = format!("state blew up in the step after t = {now}");
-                return Err(Stop {
-                    t: now,
-                    reason: StopReason::Diverged { detail },
-                });
-            }
-            self.reactions = self.forks.reactions_since(&before);
-            self.step += 1;
-        }
-        Ok(Sample {
-            t: self.time(),
-            state: self.forks.state(0),
-            reactions: self.reactions,
-        })
-    }
-
-    fn steps(&self) -> u64 {
-        self.step
-    }
 }

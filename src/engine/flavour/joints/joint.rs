@@ -6,6 +6,7 @@ use super::super::rapier::prelude::RigidBodyHandle;
 
 /// The direction of a knife edge's blade.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Blade {
     /// A direction fixed in the body's frame (normalised when the joint is built).
     Fixed(Vector),
@@ -28,6 +29,7 @@ impl Blade {
 /// A knife edge: the body's point `local_point` may move only along the blade,
 /// n · (v + ω × (p − c)) = 0 with n the blade's normal and c the centre of mass.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct KnifeEdge {
     /// The body that carries the blade.
     pub body: RigidBodyHandle,
@@ -66,6 +68,7 @@ impl KnifeEdge {
 /// The paper's nonlinear constraint v1 · v2 = 0 between two bodies' centre velocities,
 /// linearised by Chetayev's rule: its row is [v2ᵀ, v1ᵀ] at the velocities of the moment.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Orthogonality {
     /// The first body.
     pub body1: RigidBodyHandle,
@@ -83,6 +86,7 @@ impl Orthogonality {
 
 /// What a joint constrains.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum JointKind {
     /// A knife edge.
     KnifeEdge(KnifeEdge),
@@ -102,6 +106,7 @@ impl JointKind {
 
 /// The impulse a joint applied to each of its bodies in the last solve.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct JointImpulse {
     /// Linear impulse on the first (or only) body.
     pub linear1: Vector,
@@ -114,6 +119,7 @@ pub struct JointImpulse {
 /// A nonholonomic joint as the set keeps it: its kind, whether it acts, the user's data, and
 /// the impulse of the last solve.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct NonholonomicJoint {
     /// What it constrains.
     pub kind: JointKind,

@@ -15,6 +15,7 @@ use super::snapshot::{BodyState, JointSlots, Pose, Vel};
 /// Handle of a joint in a [`NonholonomicJointSet`]: an index with a generation, so that the
 /// handle of a removed joint never names a later one.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct NonholonomicJointHandle(pub Index);
 
 impl NonholonomicJointHandle {
@@ -47,6 +48,7 @@ impl std::fmt::Display for NonholonomicJointHandle {
 
 /// How [`NonholonomicJointSet::step`] advances the bodies.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Integrator {
     /// Rapier's step, then the velocities projected onto the joints: first order, and each
     /// step's turn of the blades costs kinetic energy.
@@ -71,21 +73,30 @@ pub(super) struct Saved {
     pub torque: Real,
 }
 
-/// The nonholonomic joints of a world.
+/// The nonholonomic joints of a world. With the `serde` feature it serializes its joints and
+/// its integrator; the caches of the solve are left out and rebuilt at the next solve.
 #[derive(Clone, Debug, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct NonholonomicJointSet {
     pub(super) joints: Arena<NonholonomicJoint>,
     integrator: Integrator,
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) groups: Groups,
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) solver: GroupSolver,
     /// Per grouped body: the new velocity, written once every group has succeeded.
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) out: Vec<Vel>,
     /// Per grouped body: the step's half kick, and the forces it set aside for rapier's drift.
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) kicks: Vec<Vel>,
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) saved: Vec<Saved>,
     /// Per grouped joint: its impulse over the step, stored once every group has succeeded.
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) impulses: Vec<JointImpulse>,
     /// Per group: false when all its bodies sleep (it is left alone).
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) active: Vec<bool>,
 }
 

@@ -1,0 +1,107 @@
+//! The fork in rapier built from a [`Scenario`], and as a [`Method`] of the run loop.
+
+use nalgebra::Vector2;
+
+use super::super::joints::NonholonomicError;
+use super::RapierForks;
+use crate::engine::Scheme;
+use crate::fork::{MEETING_FRACTION, contact_ahead, meeting_or_unresolved};
+use crate::method::{Method, Sample, Stop, StopReason};
+use crate::scenario::Scenario;
+
+impl RapierForks {
+    /// `count` copies of the scenario's fork, side by side, stepping at `dt`.
+    pub fn new(scenario: &Scenario, scheme: Option<Scheme>, dt: f64, count: usize) -> Self {
+        Self::from_model(
+            scenario.masses,
+            scenario.forces,
+            &scenario.initial_state(),
+            &scenario.rapier,
+            scheme,
+            dt,
+            count,
+        )
+    }
+}
+
+/// The fork in rapier as a [`Method`], advanced by one of the [`Scheme`]s.
+pub struct RapierFork {
+    forks: RapierForks,
+    step: u64,
+    xi0: f64,
+    xi_meet: f64,
+    reactions: Option<(Vector2<f64>, Vector2<f64>)>,
+}
+
+impl RapierFork {
+    /// The scenario's fork with `scheme`, stepping at the scenario's `dt`.
+    pub fn new(scenario: &Scenario, scheme: Scheme) -> Self {
+        Self::with_dt(scenario, scheme, scenario.dt)
+    }
+
+    /// The scenario's fork with another step.
+    pub fn with_dt(scenario: &Scenario, scheme: Scheme, dt: f64) -> Self {
+        Self {
+            forks: RapierForks::new(scenario, Some(scheme), dt, 1),
+            step: 0,
+            xi0: scenario.initial.xi,
+            xi_meet: scenario.initial.xi * MEETING_FRACTION,
+            reactions: None,
+        }
+    }
+
+    /// The world, for inspection.
+    pub fn world(&self) -> &RapierForks {
+        &self.forks
+    }
+
+    fn time(&self) -> f64 {
+        self.step as f64 * self.forks.dt()
+    }
+}
+
+impl Method for RapierFork {
+    fn advance_to(&mut self, t: f64) -> Result<Sample, Stop> {
+        let dt = self.forks.dt();
+        let target = (t / dt).round() as u64;
+        while self.step < target {
+            let now = self.time();
+            let before = self.forks.state(0);
+            let closing = (before.v2 - before.v1).norm();
+            if let Some(left) =
+                contact_ahead(before.xi(), before.xi_dot(), closing, self.xi_meet, dt)
+            {
+                let reason = meeting_or_unresolved(before.xi(), self.xi0, now + left, closing * dt);
+                return Err(Stop { t: now, reason });
+            }
+            if let Err(e) = self.forks.step() {
+                let detail = format!("{e} in the step after t = {now}");
+                let reason = match e {
+                    NonholonomicError::LostRank { .. } => StopReason::LostRank { detail },
+                    _ => StopReason::Diverged { detail },
+                };
+                return Err(Stop { t: now, reason });
+            }
+            let s = self.forks.state(0);
+            // Rapier zeroes non-finite velocities silently; catch trouble before it does.
+            if !s.is_finite() || s.v1.norm() > 1e12 || s.v2.norm() > 1e12 {
+                let detail = format!("state blew up in the step after t = {now}");
+                return Err(Stop {
+                    t: now,
+                    reason: StopReason::Diverged { detail },
+                });
+            }
+            self.reactions = self.forks.reactions_since(&before);
+            self.step += 1;
+        }
+        Ok(Sample {
+            t: self.time(),
+            state: self.forks.state(0),
+            reactions: self.reactions,
+        })
+    }
+
+    fn steps(&self) -> u64 {
+        self.step
+    }
+}
