@@ -8,8 +8,8 @@ use super::rapier::math::Vector;
 use super::rapier::prelude::*;
 use super::world::Sets;
 use super::{Real, real, wide};
+use crate::engine::RapierSettings;
 use crate::engine::Scheme;
-use crate::scenario::RapierSettings;
 use crate::sleigh::{SleighForces, SleighParams, SleighState};
 
 /// Damping of the motor: infinite in effect, which makes it a hard velocity constraint.
@@ -233,6 +233,7 @@ impl RapierSleigh {
 }
 
 /// Why the sleigh's step could not go on.
+#[cfg(feature = "reference")]
 #[derive(Clone, Debug, PartialEq)]
 pub enum SleighStepError {
     /// The joints' solve or rapier's step failed.
@@ -243,6 +244,7 @@ pub enum SleighStepError {
 
 /// The sleigh in rapier as a fixed-step solver of the run loop: a state that blows up (rapier
 /// would zero non-finite velocities silently) is caught here, after each step.
+#[cfg(feature = "reference")]
 impl crate::method::Stepper for RapierSleigh {
     type Error = SleighStepError;
 

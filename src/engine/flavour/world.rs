@@ -5,7 +5,7 @@ use super::joints::NonholonomicError;
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
 use super::{Real, real};
-use crate::scenario::RapierSettings;
+use crate::engine::RapierSettings;
 
 /// Everything rapier needs to step a world, but the bodies (which the joints' step hands to
 /// the pipeline).
