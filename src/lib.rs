@@ -9,7 +9,7 @@
 //!
 //! | feature | what it adds | dependencies it brings |
 //! |---|---|---|
-//! | (none) | the joints plugin [`engine::f64::joints`] and [`engine::f32::joints`], the fork in rapier ([`engine::f64::fork::RapierForks`], built from the model's types), the fork's model [`fork`] and the sleigh's model [`sleigh`] (parameters, state, constraint, energy, reaction) | `rapier2d`, `rapier2d-f64`, `nalgebra` |
+//! | (none) | the joints plugin [`engine::f64::joints`] and [`engine::f32::joints`], the fork in rapier ([`engine::f64::fork::RapierForks`], built from the model's types), the sleigh in rapier ([`engine::f64::sleigh::RapierSleigh`]), the fork's model [`fork`] and the sleigh's model [`sleigh`] (parameters, state, constraint, energy, reaction) | `rapier2d`, `rapier2d-f64`, `nalgebra` |
 //! | `serde` | `Serialize`/`Deserialize` on the plugin's joints, handles, impulses, kinds and integrator, on the joint set (without its caches, rebuilt at the next solve) and on [`engine::RapierSettings`] | `serde`, rapier's `serde-serialize` |
 //! | `reference` | the science the engine is checked against, with no output: TOML scenarios, the method interface, the reference solvers, the run loop and metrics, the fork in rapier as a method, the sleigh's equations, reference and closed form | `serde`, `toml`, `differential-equations`, `gauss-quad` |
 //! | `cli` (implies `reference`) | the `nhfork` binary and all it writes: the table, CSV and Rerun recordings, the charts, sweeps, stability maps, the paper's claims and the benchmarks | `rerun`, `plotters`, `clap`, `indicatif`, `ryu` |
@@ -80,7 +80,9 @@
 //! 2. [`method`]: every solver implements one [`method::Method`] interface;
 //!    - [`reference`](mod@reference): the closed form, adaptive DOP853 and RK4 on the Chaplygin equations, and
 //!      McLachlan & Perlmutter's discrete Lagrange–d'Alembert step on the Cartesian fork;
-//!    - [`engine`]: the fork as two rapier bodies with nonholonomic joints, in f32 and f64;
+//!    - [`engine`]: the joints plugin (one second-order geometric step for any set of knife
+//!      edges, or a projection), the fork as two rapier bodies and the sleigh as one, in f32
+//!      and f64;
 //! 3. [`run`]: the run loop advances each method through the sample times and collects
 //!    [`method::Sample`]s, from which [`run::Metrics`] are measured;
 //! 4. [`record`]: the table, the CSV and the Rerun recording are made from those samples.
@@ -103,9 +105,9 @@
 //!   and `chaplygin` at every tolerance, with fitted orders (`nhfork sweep`);
 //!   - [`chart`]: its work-precision, dt-convergence and energy-drift charts, as SVG.
 //!
-//! The reference side and the engine side share only the method interface and the fork model,
-//! [`fork`]: state, constraints, forces, energy, first integrals and reactions. Its docs derive
-//! the physics and list the paper's claims and misprints.
+//! The reference side and the engine side share only the method interface and the systems'
+//! models: [`fork`] (state, constraints, forces, energy, first integrals and reactions; its
+//! docs derive the physics and list the paper's claims and misprints) and [`sleigh`].
 //!
 //! ## Example
 //!

@@ -1,9 +1,9 @@
-//! The engine side: nonholonomic velocity joints for rapier2d, and the fork built from two
-//! rapier bodies.
+//! The engine side: nonholonomic velocity joints for rapier2d, the fork built from two
+//! rapier bodies and the sleigh built from one.
 //!
 //! One source serves both precisions, the way rapier builds its own flavours: the files in
-//! `flavour/` are compiled once against `rapier2d` (module [`f32`]) and once against
-//! `rapier2d-f64` (module [`f64`]). Clippy's `duplicate_mod` is allowed for exactly that.
+//! `flavour/` are compiled once against `rapier2d` (module [`f32`](mod@f32)) and once against
+//! `rapier2d-f64` (module [`f64`](mod@f64)). Clippy's `duplicate_mod` is allowed for exactly that.
 
 pub mod dense;
 mod settings;
