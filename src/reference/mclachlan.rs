@@ -15,7 +15,7 @@ use super::CartesianFork;
 use crate::fork::{
     MEETING_FRACTION, UNRESOLVED_FRACTION, contact_ahead, meeting_ahead, meeting_or_unresolved,
 };
-use crate::method::{Method, Sample, Stop, StopReason};
+use crate::method::{Method, Sample, Stop};
 use crate::scenario::Scenario;
 
 /// The fork integrated by (4.18) at a fixed step.
@@ -107,28 +107,10 @@ impl McLachlan {
     /// The stop for a step Newton could not take.
     fn failure_stop(&self, failure: StepFailure) -> Stop {
         let now = self.time();
-        let reason = match failure {
-            StepFailure::NotConverged { update } => StopReason::Integrator {
-                detail: format!(
-                    "Newton for λ did not converge in {MAX_NEWTON_ITERATIONS} iterations in the \
-                     step after t = {now} (last update {update:.3e} of |v1|)"
-                ),
-            },
-            // Not a loss of rank of the fork's rows, which stay independent: the Jacobian tends to
-            // h A M⁻¹ Aᵀ as h → 0, and only a step too long for the motion makes it singular.
-            StepFailure::Singular { iteration } => StopReason::Integrator {
-                detail: format!(
-                    "singular Newton Jacobian of A(q1) v1 in λ at iteration {iteration}, in the \
-                     step after t = {now}"
-                ),
-            },
-            StepFailure::NonFinite { iteration } => StopReason::Diverged {
-                detail: format!(
-                    "non-finite value at Newton iteration {iteration}, in the step after t = {now}"
-                ),
-            },
-        };
-        Stop { t: now, reason }
+        Stop {
+            t: now,
+            reason: failure.stop_reason(now),
+        }
     }
 
     /// One step, or the reason it cannot be taken.

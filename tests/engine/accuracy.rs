@@ -35,6 +35,17 @@ fn error(file: &str, method: &str, dt: f64) -> f64 {
 
 const DT: f64 = 1.0 / 60.0;
 
+/// The fork's and the sleigh's scenes of the general step's order and accuracy goals.
+const SCENES: [&str; 7] = [
+    "paper.toml",
+    "circle.toml",
+    "gravity.toml",
+    "spring.toml",
+    "sleigh.toml",
+    "sleigh-incline.toml",
+    "sleigh-offset.toml",
+];
+
 #[test]
 fn motor_and_projection_are_first_order() {
     for method in ["rapier-motor-f64", "rapier-projection-f64"] {
@@ -50,15 +61,7 @@ fn motor_and_projection_are_first_order() {
 
 #[test]
 fn geometric_is_second_order_in_every_scene() {
-    for file in [
-        "paper.toml",
-        "circle.toml",
-        "gravity.toml",
-        "spring.toml",
-        "sleigh.toml",
-        "sleigh-incline.toml",
-        "sleigh-offset.toml",
-    ] {
+    for file in SCENES {
         let ratio =
             error(file, "rapier-geometric-f64", DT) / error(file, "rapier-geometric-f64", DT / 2.0);
         assert!(ratio >= 3.5, "{file}: ratio {ratio}");
@@ -70,15 +73,7 @@ fn geometric_is_at_least_as_accurate_as_mclachlan_perlmutter_at_equal_dt() {
     // Measured at dt = 1/60 (geometric / (4.18)): paper 7.78e-5 / 9.55e-5, circle
     // 5.79e-5 / 1.16e-4, gravity 7.26e-5 / 9.80e-5, spring 4.59e-4 / 5.18e-4; the sleighs in
     // the README's table.
-    for file in [
-        "paper.toml",
-        "circle.toml",
-        "gravity.toml",
-        "spring.toml",
-        "sleigh.toml",
-        "sleigh-incline.toml",
-        "sleigh-offset.toml",
-    ] {
+    for file in SCENES {
         for dt in [DT, DT / 2.0] {
             let ours = error(file, "rapier-geometric-f64", dt);
             let theirs = error(file, "mclachlan-perlmutter", dt);

@@ -53,6 +53,34 @@ pub enum StepFailure {
     },
 }
 
+impl StepFailure {
+    /// The stop the run loop reports for this failure in the step after `now`. A singular
+    /// Jacobian is not a loss of the rows' rank (the Jacobian tends to h A M⁻¹ Aᵀ as h → 0):
+    /// only a step too long for the motion makes it singular.
+    pub fn stop_reason(self, now: f64) -> crate::method::StopReason {
+        use crate::method::StopReason;
+        match self {
+            StepFailure::NotConverged { update } => StopReason::Integrator {
+                detail: format!(
+                    "Newton for λ did not converge in {MAX_NEWTON_ITERATIONS} iterations in the \
+                     step after t = {now} (last update {update:.3e} of |v1|)"
+                ),
+            },
+            StepFailure::Singular { iteration } => StopReason::Integrator {
+                detail: format!(
+                    "singular Newton Jacobian of A(q1) v1 in λ at iteration {iteration}, in the \
+                     step after t = {now}"
+                ),
+            },
+            StepFailure::NonFinite { iteration } => StopReason::Diverged {
+                detail: format!(
+                    "non-finite value at Newton iteration {iteration}, in the step after t = {now}"
+                ),
+            },
+        }
+    }
+}
+
 /// One step of length `h` from (`q0`, `v0`), Newton started at `lambda_guess`:
 ///
 /// q½ = q0 + h/2 v0, M v1 = M v0 + h (F(q½) + A(q½)ᵀ λ), q1 = q½ + h/2 v1, A(q1) v1 = 0.

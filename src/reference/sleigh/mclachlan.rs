@@ -4,7 +4,7 @@ use nalgebra::{Vector1, Vector2, Vector3};
 
 use super::ConstrainedSleigh;
 use crate::method::{Sample, Stepped, Stepper, StopReason};
-use crate::reference::mclachlan::{MAX_NEWTON_ITERATIONS, StepFailure, mclachlan_step};
+use crate::reference::mclachlan::{StepFailure, mclachlan_step};
 use crate::scenario::Scenario;
 
 /// The sleigh integrated by (4.18) at a fixed step: the generic [`mclachlan_step`] on
@@ -77,26 +77,6 @@ impl Stepper for SleighMcLachlan {
     }
 
     fn stop_reason(&self, failure: StepFailure, now: f64) -> StopReason {
-        match failure {
-            StepFailure::NotConverged { update } => StopReason::Integrator {
-                detail: format!(
-                    "Newton for λ did not converge in {MAX_NEWTON_ITERATIONS} iterations in the \
-                     step after t = {now} (last update {update:.3e} of |v1|)"
-                ),
-            },
-            // The one row never vanishes (|n| = 1), so only a step too long for the motion
-            // makes the Newton Jacobian singular.
-            StepFailure::Singular { iteration } => StopReason::Integrator {
-                detail: format!(
-                    "singular Newton Jacobian of A(q1) v1 in λ at iteration {iteration}, in the \
-                     step after t = {now}"
-                ),
-            },
-            StepFailure::NonFinite { iteration } => StopReason::Diverged {
-                detail: format!(
-                    "non-finite value at Newton iteration {iteration}, in the step after t = {now}"
-                ),
-            },
-        }
+        failure.stop_reason(now)
     }
 }
