@@ -1,7 +1,8 @@
-//! The engine side: the fork as rapier bodies with nonholonomic joints.
+//! The engine side: the plugin's joint set, and the fork and the sleigh as rapier bodies with
+//! nonholonomic joints.
 
 mod accuracy;
 mod allocations;
+mod joint_set;
 mod joints;
-mod plugin;
 mod sleigh;
