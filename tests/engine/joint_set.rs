@@ -286,3 +286,45 @@ fn gravity_and_user_forces_are_the_steps_own_and_come_back_after_it() {
     assert_eq!(bodies[a].gravity_scale(), 2.0);
     assert_eq!(bodies[a].user_force(), Vector::new(0.0, 0.25));
 }
+
+#[test]
+fn a_force_field_acts_under_both_integrators() {
+    // A constant field force (0.5, 0.5) on a mass whose blade lies along x: only its x part
+    // acts, so after 1 s the speed along x is 1 + 0.5 under either integrator (a constant
+    // force is integrated exactly by both), and nothing moves across the blade.
+    let field = |_: RigidBodyHandle, _: &nhfork::engine::f64::joints::BodyPoses| {
+        (nalgebra::Vector2::new(0.5, 0.5), 0.0)
+    };
+    for integrator in [Integrator::Geometric, Integrator::Projection] {
+        let mut bodies = RigidBodySet::new();
+        let a = point_mass(&mut bodies, Vector::ZERO, Vector::X);
+        let mut joints = NonholonomicJointSet::with_integrator(integrator);
+        joints.insert(KnifeEdge::new(a, Blade::Fixed(Vector::X)));
+        let mut rest = Rest::new(1.0 / 60.0);
+        let params = rest.params;
+        for _ in 0..60 {
+            joints
+                .step(&mut bodies, &params, Vector::ZERO, &field, |bodies, g| {
+                    rest.pipeline.step(
+                        g,
+                        &params,
+                        &mut rest.islands,
+                        &mut rest.broad,
+                        &mut rest.narrow,
+                        bodies,
+                        &mut rest.colliders,
+                        &mut rest.ij,
+                        &mut rest.mj,
+                        &mut rest.soft,
+                        &mut rest.ccd,
+                        &(),
+                        &(),
+                    )
+                })
+                .unwrap();
+        }
+        let v = bodies[a].linvel();
+        assert!((v.x - 1.5).abs() < 1e-12, "{integrator:?}: {v:?}");
+        assert!(v.y.abs() < 1e-15, "{integrator:?}: {v:?}");
+    }
+}

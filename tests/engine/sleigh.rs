@@ -104,6 +104,24 @@ error_in!(error32, f32);
 
 const DT: ::core::primitive::f64 = 1.0 / 60.0;
 
+/// The largest residual right after each solve over 480 steps of 1/60 (8 s).
+fn worst_solve_residual(sc: &Scene, scheme: Scheme) -> ::core::primitive::f64 {
+    let mut w = f64::sleigh::RapierSleigh::new(
+        &sc.params,
+        &sc.start,
+        &sc.forces,
+        scheme,
+        DT,
+        &RapierSettings::default(),
+    );
+    let mut worst: ::core::primitive::f64 = 0.0;
+    for _ in 0..480 {
+        w.step().unwrap();
+        worst = worst.max(w.solve_residual());
+    }
+    worst
+}
+
 #[test]
 fn the_geometric_step_is_second_order_on_every_sleigh() {
     for (name, sc) in scenes() {
@@ -147,19 +165,7 @@ fn f32_agrees_with_f64_on_the_sleigh_where_dt_dominates() {
 fn the_blade_point_does_not_slip_right_after_each_solve() {
     for (name, sc) in scenes() {
         for scheme in [Scheme::Projection, Scheme::Geometric] {
-            let mut w = f64::sleigh::RapierSleigh::new(
-                &sc.params,
-                &sc.start,
-                &sc.forces,
-                scheme,
-                DT,
-                &RapierSettings::default(),
-            );
-            let mut worst: ::core::primitive::f64 = 0.0;
-            for _ in 0..480 {
-                w.step().unwrap();
-                worst = worst.max(w.solve_residual());
-            }
+            let worst = worst_solve_residual(&sc, scheme);
             assert!(worst <= 1e-12, "{name} {scheme:?}: {worst:e}");
         }
     }
@@ -190,19 +196,7 @@ fn the_motor_solves_for_the_blade_point_within_rapiers_substeps() {
     // steps at dt = 1/60: 3.8e-6 (sleigh), 9.8e-6 (incline), 2.04e-4 (offset); bounds 3x,
     // rounded up.
     for ((name, sc), bound) in scenes().into_iter().zip([2e-5, 3e-5, 7e-4]) {
-        let mut w = f64::sleigh::RapierSleigh::new(
-            &sc.params,
-            &sc.start,
-            &sc.forces,
-            Scheme::Motor,
-            DT,
-            &RapierSettings::default(),
-        );
-        let mut worst: ::core::primitive::f64 = 0.0;
-        for _ in 0..480 {
-            w.step().unwrap();
-            worst = worst.max(w.solve_residual());
-        }
+        let worst = worst_solve_residual(&sc, Scheme::Motor);
         assert!(worst <= bound, "{name}: {worst:e}");
     }
 }

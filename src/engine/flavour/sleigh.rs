@@ -33,11 +33,9 @@ pub struct RapierSleigh {
     sets: Sets,
     bodies: RigidBodySet,
     joints: NonholonomicJointSet,
-    body: RigidBodyHandle,
     /// Every sleigh's body and, under [`Scheme::Motor`], its motor from the ground to its
     /// blade point.
     sleighs: Vec<(RigidBodyHandle, Option<ImpulseJointHandle>)>,
-    motor: Option<ImpulseJointHandle>,
     dt: f64,
     /// The blade's reaction over the last step, from the body's change of momentum.
     reaction: Option<Vector2<f64>>,
@@ -119,8 +117,6 @@ impl RapierSleigh {
             sets,
             bodies,
             joints,
-            body: sleighs[0].0,
-            motor: sleighs[0].1,
             sleighs,
             dt,
             reaction: None,
@@ -131,7 +127,7 @@ impl RapierSleigh {
 
     /// The sleigh's state as the engine holds it (its centre of mass).
     pub fn state(&self) -> SleighState {
-        let b = &self.bodies[self.body];
+        let b = &self.bodies[self.sleighs[0].0];
         let (p, v) = (to64(b.translation()), to64(b.linvel()));
         SleighState {
             x: p.x,
@@ -167,8 +163,11 @@ impl RapierSleigh {
     /// The blade point's velocity across the blade, against the blade as the last solve saw
     /// it: the motor's axis (set at the step's start), or the joint now.
     pub fn solve_residual(&self) -> f64 {
-        let b = &self.bodies[self.body];
-        match self.motor.and_then(|m| self.sets.impulse_joints.get(m)) {
+        let b = &self.bodies[self.sleighs[0].0];
+        match self.sleighs[0]
+            .1
+            .and_then(|m| self.sets.impulse_joints.get(m))
+        {
             Some(j) => {
                 let axis = to64(j.data.local_frame1.rotation * Vector::X);
                 let point = b.translation() + *b.rotation() * from64(self.params.blade_point);
@@ -223,7 +222,9 @@ impl RapierSleigh {
         self.sets.quarantined()?;
         let after = self.state();
         if !after.is_finite() {
-            return Err(NonholonomicError::NonFinite { body: self.body });
+            return Err(NonholonomicError::NonFinite {
+                body: self.sleighs[0].0,
+            });
         }
         let force = self.forces.force(&self.params);
         self.reaction =

@@ -331,7 +331,7 @@ impl GroupSolver {
         }
         for i in 0..m {
             let grad = &self.grads[i];
-            let along_u = grad.apply(&self.states, &self.u, true);
+            let along_u = grad.apply(&self.states, &self.u);
             for j in 0..m {
                 let mut turn = 0.0;
                 self.rows0[j].each(|e| {

@@ -233,14 +233,14 @@ impl RowGradient {
         s
     }
 
-    /// The change of the row's value when every body moves by `d` (only the dynamic ones with
-    /// `dynamic_only`).
-    pub fn apply(&self, states: &[BodyState], d: &[Vel], dynamic_only: bool) -> f64 {
+    /// The change of the row's value when every dynamic body moves by `d` (the others move
+    /// as they are told, whatever the solve does).
+    pub fn apply(&self, states: &[BodyState], d: &[Vel]) -> f64 {
         let part = |slot: usize| {
-            if dynamic_only && !states[slot].dynamic {
-                0.0
-            } else {
+            if states[slot].dynamic {
                 self.apply_slot(slot, d[slot])
+            } else {
+                0.0
             }
         };
         match self.other {
