@@ -69,8 +69,9 @@ pub enum Scheme {
     /// Chetayev's rule (row [v2ᵀ, v1ᵀ]) and projected once per step. It loses rank as
     /// v1 → 0.
     Chetayev,
-    /// Velocities rotated onto the knife edges at the mid-step and at the end of each step,
-    /// with the forces applied in two half kicks (second order).
+    /// The plugin's geometric step, McLachlan & Perlmutter's (4.18): a half kick with the
+    /// reactions at the predicted mid-step, solved so that the step ends on the knife edges,
+    /// rapier's drift, and the half kick again (second order).
     Geometric,
 }
 

@@ -226,14 +226,14 @@ static METHODS: &[MethodInfo] = &[
     ),
     engine_method!(
         "rapier-geometric-f64",
-        "rapier2d-f64 bodies, the plugin's geometric step: half kicks at the predicted mid-step, energy-keeping turns onto the blades (2nd order)",
+        "rapier2d-f64 bodies, the plugin's geometric step: McLachlan & Perlmutter's (4.18), rapier drifting the bodies (2nd order)",
         Geometric,
         F64,
         sleigh
     ),
     engine_method!(
         "rapier-geometric-f32",
-        "rapier2d (f32) bodies, the plugin's geometric step: half kicks at the predicted mid-step, energy-keeping turns onto the blades (2nd order)",
+        "rapier2d (f32) bodies, the plugin's geometric step: McLachlan & Perlmutter's (4.18), rapier drifting the bodies (2nd order)",
         Geometric,
         F32,
         sleigh

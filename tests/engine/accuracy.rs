@@ -69,15 +69,21 @@ fn geometric_is_second_order_in_every_scene() {
 }
 
 #[test]
-fn geometric_is_at_least_as_accurate_as_mclachlan_perlmutter_at_equal_dt() {
-    // Measured at dt = 1/60 (geometric / (4.18)): paper 7.78e-5 / 9.55e-5, circle
-    // 5.79e-5 / 1.16e-4, gravity 7.26e-5 / 9.80e-5, spring 4.59e-4 / 5.18e-4; the sleighs in
-    // the README's table.
+fn geometric_is_mclachlan_perlmutter_to_round_off() {
+    // Two implementations of (4.18) that share no code: the plugin's (Newton on the rows at
+    // q½, rapier's drift) and the reference side's (nalgebra, its own drift). Their
+    // trajectories agree to the Newton tolerances, so the engine's error is (4.18)'s. A wrong
+    // row, force, rotation or order of stages would part them by the step's own error
+    // (1e-8 and more: rapier's linearised rotation alone, left uncorrected, gives 4e-8 on the
+    // sleigh). Measured: worst 1.60e-12 (gravity.toml at 1/60); bound 3x, 5e-12.
+    let geometric = MethodName::find("rapier-geometric-f64").unwrap();
+    let mp = MethodName::find("mclachlan-perlmutter").unwrap();
     for file in SCENES {
         for dt in [DT, DT / 2.0] {
-            let ours = error(file, "rapier-geometric-f64", dt);
-            let theirs = error(file, "mclachlan-perlmutter", dt);
-            assert!(ours <= theirs, "{file} at dt = {dt}: {ours:e} > {theirs:e}");
+            let s = at_dt(&comparison(file), dt);
+            let (ours, theirs) = (run_method(&s, geometric), run_method(&s, mp));
+            let apart = Metrics::of(&s, &ours, &theirs).max_position_error.unwrap();
+            assert!(apart <= 5e-12, "{file} at dt = {dt}: {apart:e} apart");
         }
     }
 }
@@ -94,13 +100,14 @@ fn geometric_meets_its_goal_on_the_paper_scene_at_dt_1_60() {
 }
 
 #[test]
-fn geometric_keeps_the_kinetic_energy_without_forces_by_construction() {
-    // Imposed, not evidence: the geometric step's turns keep the kinetic energy, and without
-    // forces nothing else changes it. Its accuracy is judged by the position error above and
-    // the invariants below, which it does not impose.
+fn geometric_keeps_the_forks_energy_without_forces_though_it_imposes_nothing() {
+    // (4.18) imposes no energy: on the sleigh it drifts by 4e-6 in 10 s (tests/plugin). On
+    // the force-free fork it keeps it to round-off, as the exact flow does (each mass keeps
+    // its speed). Measured at dt = 1/60: 1.72e-13 (paper), 1.33e-15 (circle), 7.11e-15
+    // (line); bound 3x the worst, 6e-13.
     for file in ["paper.toml", "circle.toml", "line.toml"] {
         let drift = measure(file, "rapier-geometric-f64", DT).max_energy_drift;
-        assert!(drift <= 1e-12, "{file}: {drift:e}");
+        assert!(drift <= 6e-13, "{file}: {drift:e}");
     }
     // Projection loses speed by the cosine of each step's turn: far from round-off.
     let lost = measure("paper.toml", "rapier-projection-f64", DT).max_energy_drift;
@@ -108,24 +115,23 @@ fn geometric_keeps_the_kinetic_energy_without_forces_by_construction() {
 }
 
 #[test]
-fn geometric_keeps_each_speed_without_forces_though_it_imposes_only_their_sum() {
-    // ξ̇ and ξφ̇ are the two masses' speeds; the step keeps only the total kinetic energy.
-    // Each is kept because both blades turn with the rod by the same angle, so the mid-step
-    // and end turns scale both speeds alike. Measured at dt = 1/60: 2.4e-15 (paper), 2.9e-14
-    // (circle); bound 1e-12.
+fn geometric_keeps_each_speed_without_forces_though_it_imposes_neither() {
+    // ξ̇ and ξφ̇ are the two masses' speeds, first integrals of the force-free fork that the
+    // step does not impose. Measured at dt = 1/60: 8.6e-14 (paper), 6.7e-16 (circle); bound
+    // 3x the worst, 3e-13.
     for file in ["paper.toml", "circle.toml"] {
         let m = measure(file, "rapier-geometric-f64", DT);
         let d = m.drifts.expect("the fork has first integrals");
         let drift = d.xi_dot.max(d.xi_phi_dot);
-        assert!(drift <= 1e-12, "{file}: {drift:e}");
+        assert!(drift <= 3e-13, "{file}: {drift:e}");
     }
 }
 
 #[test]
 fn geometric_energy_error_with_forces_is_second_order_and_small() {
-    // With forces nothing is imposed: the energy error is the scheme's own. Measured at
-    // dt = 1/60: 1.99e-5 (gravity), 1.75e-4 (spring); bounds 3x, rounded up.
-    for (file, bound) in [("gravity.toml", 6e-5), ("spring.toml", 6e-4)] {
+    // The energy error is the scheme's own. Measured at dt = 1/60: 1.86e-4 (gravity),
+    // 2.04e-4 (spring), both with ratio 4.00 per halving; bounds 3x, rounded up.
+    for (file, bound) in [("gravity.toml", 6e-4), ("spring.toml", 7e-4)] {
         let coarse = measure(file, "rapier-geometric-f64", DT).max_energy_drift;
         let fine = measure(file, "rapier-geometric-f64", DT / 2.0).max_energy_drift;
         assert!(coarse <= bound, "{file}: {coarse:e}");
@@ -141,13 +147,17 @@ fn geometric_energy_error_with_forces_is_second_order_and_small() {
 
 #[test]
 fn f32_agrees_with_f64_where_dt_dominates_the_error() {
-    for scheme in ["motor", "projection", "geometric"] {
+    // Relative difference of the position errors at dt = 1/60 on paper.toml, measured: motor
+    // 1.36e-4, projection 1.34e-4 (first order: the step's error is 6.7e-2), geometric
+    // 5.9e-2 (its error is 9.5e-5, and f32's round-off over 300 steps is 5.6e-6 of it).
+    // Bounds 3x, rounded up.
+    for (scheme, bound) in [("motor", 5e-4), ("projection", 5e-4), ("geometric", 0.18)] {
         let (e64, e32) = (
             error("paper.toml", &format!("rapier-{scheme}-f64"), DT),
             error("paper.toml", &format!("rapier-{scheme}-f32"), DT),
         );
         assert!(
-            (e32 - e64).abs() <= 0.05 * e64,
+            (e32 - e64).abs() <= bound * e64,
             "{scheme}: f32 {e32:e} against f64 {e64:e}"
         );
         let c32 =

@@ -172,9 +172,9 @@ fn a_fixed_body_is_an_infinite_mass() {
         assert!(joints.residual(&bodies, edge).unwrap().abs() < 1e-12);
     }
     let radius = (bodies[mass].translation() - bodies[pivot].translation()).length();
-    // Two seconds at speed 1 on a circle of radius 1. The mid-step turn makes each chord
-    // perpendicular to the line to the pivot at the chord's middle, so the chord keeps the
-    // radius (measured 1 − 2.3e-15); the speed is kept by the turns (imposed).
+    // Two seconds at speed 1 on a circle of radius 1. The step imposes neither the radius
+    // nor the speed; (4.18) keeps both here, as the exact motion does (measured: radius
+    // 1 − 5.1e-15, speed 1 + 1.1e-15).
     assert!((radius - 1.0).abs() < 1e-12, "{radius}");
     assert!((bodies[mass].linvel().length() - 1.0).abs() < 1e-12);
     assert_eq!(bodies[pivot].translation(), Vector::new(2.0, 1.0));

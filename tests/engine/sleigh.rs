@@ -144,9 +144,10 @@ fn projection_and_motor_are_first_order_on_the_sleigh() {
 
 #[test]
 fn f32_agrees_with_f64_on_the_sleigh_where_dt_dominates() {
-    // At dt = 1/30, f32 against f64: 1.83e-5 / 1.84e-5 (sleigh), 7.57e-5 / 6.20e-5 (incline),
-    // 2.00e-5 / 2.02e-5 (offset). At dt = 1/60 f32's round-off (about 5e-5 over 8 s) already
-    // exceeds the step's error on the sleigh. Bound: 3x the worst difference, 1.37e-5.
+    // At dt = 1/30, f32 against f64: 1.14e-4 / 1.26e-4 (sleigh), 9.78e-4 / 9.69e-4 (incline),
+    // 1.386e-4 / 1.385e-4 (offset). At dt = 1/60 f32's round-off (9e-5 over 8 s on the offset
+    // sleigh) already exceeds the step's error. Bounds: 3x the worst difference (1.15e-5) and
+    // 3x the worst f32 error, rounded up.
     for (name, sc) in scenes() {
         let dt = 1.0 / 30.0;
         let (e64, e32) = (
@@ -154,10 +155,10 @@ fn f32_agrees_with_f64_on_the_sleigh_where_dt_dominates() {
             error32(&sc, Scheme::Geometric, dt),
         );
         assert!(
-            (e32 - e64).abs() <= 4.2e-5,
+            (e32 - e64).abs() <= 3.5e-5,
             "{name}: f32 {e32:e} against f64 {e64:e}"
         );
-        assert!(e32 <= 1e-4, "{name}: f32 {e32:e}");
+        assert!(e32 <= 3e-3, "{name}: f32 {e32:e}");
     }
 }
 

@@ -124,7 +124,7 @@ impl World {
 }
 
 #[test]
-fn the_plugins_sleigh_keeps_its_knife_edge_and_its_energy() {
+fn the_plugins_sleigh_keeps_its_knife_edge_and_nearly_its_energy() {
     let (p, none) = (params(), SleighForces::default());
     let start = INITIAL.to_state(&p);
     let mut world = World::new(&p, &start, 1.0 / 60.0);
@@ -144,11 +144,11 @@ fn the_plugins_sleigh_keeps_its_knife_edge_and_its_energy() {
         assert!(next > u, "{next} after {u}");
         u = next;
     }
-    // Measured over 600 steps of 1/60: residual 1.7e-16, energy drift 5.3e-14 (E0 = 0.556),
-    // plugin against model residual 2.8e-17.
+    // Measured over 600 steps of 1/60: residual 1.2e-16, energy drift 4.0e-6 (E0 = 0.556: the
+    // step imposes no energy, so this drift is its own), plugin against model residual 8.3e-17.
     assert!(worst_residual < 6e-16, "{worst_residual:e}");
-    assert!(worst_energy < 2e-13, "{worst_energy:e}");
-    assert!(worst_agreement < 1e-16, "{worst_agreement:e}");
+    assert!(worst_energy < 1.2e-5, "{worst_energy:e}");
+    assert!(worst_agreement < 3e-16, "{worst_agreement:e}");
 }
 
 /// The largest distance of the plugin's centre of mass from the closed form's over t ∈ [0, 10].
@@ -175,10 +175,10 @@ fn the_plugins_sleigh_follows_the_closed_form_to_second_order() {
         max_position_error(1.0 / 120.0),
     );
     let order = (coarse / fine).log2();
-    // Measured: 4.35e-6 at dt = 1/60, 1.09e-6 at 1/120, order 2.00012.
-    assert!(coarse < 1.4e-5, "{coarse:e}");
+    // Measured: 3.94e-5 at dt = 1/60, 9.86e-6 at 1/120, order 1.9999977.
+    assert!(coarse < 1.2e-4, "{coarse:e}");
     assert!(
-        (order - 2.0).abs() < 4e-4,
+        (order - 2.0).abs() < 1e-5,
         "order {order} ({coarse:e}, {fine:e})"
     );
 }

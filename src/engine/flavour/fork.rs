@@ -333,9 +333,9 @@ impl RapierForks {
 
     /// The first fork's reactions (R1, R2) over the last step, from its state `before` it: the
     /// projections' impulses over dt; for the motors (whose impulses rapier keeps per substep,
-    /// the last one only) and for the geometric step (whose turns keep the kinetic energy, so
-    /// its impulses are not the whole change), the velocity change that the applied forces do
-    /// not explain. None for bare steps.
+    /// the last one only) and for the geometric step (whose forces and reactions act at the
+    /// predicted mid-step q₀ + dt/2 v₀), the velocity change that the applied forces do not
+    /// explain. None for bare steps.
     pub fn reactions_since(&self, before: &ForkState) -> Option<(Vector2<f64>, Vector2<f64>)> {
         let dt = self.dt;
         let after = self.state(0);
@@ -355,8 +355,13 @@ impl RapierForks {
                 Some((self.step_impulse[0] / dt, self.step_impulse[1] / dt))
             }
             Scheme::Geometric => {
-                let (f1b, f2b) = forces.at(masses, after.r1, after.r2);
-                Some(unexplained(0.5 * (f1a + f1b), 0.5 * (f2a + f2b)))
+                let half = |r: Vector2<f64>, v: Vector2<f64>| r + 0.5 * dt * v;
+                let (f1, f2) = forces.at(
+                    masses,
+                    half(before.r1, before.v1),
+                    half(before.r2, before.v2),
+                );
+                Some(unexplained(f1, f2))
             }
         }
     }

@@ -8,17 +8,23 @@ use super::super::rapier::prelude::{IntegrationParameters, RigidBodySet};
 use super::super::{real, wide};
 use super::error::NonholonomicError;
 use super::forces::ForceField;
-use super::group::GroupFailure;
+use super::group::{GroupFailure, GroupSolver};
+use super::groups::Groups;
 use super::joint::JointImpulse;
 use super::set::{Integrator, NonholonomicJointSet, Saved};
 use super::snapshot::{BodyState, Vel};
 
-/// Which stage of a step a group solve makes.
+/// Which stage of a step a group solve makes, and what is written back after it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Stage {
+    /// The projection: velocities and impulses.
     Project,
+    /// The geometric step's start: the drift velocities, with the forces set aside.
     Start,
+    /// The geometric step's end: the forces restored, the velocities and impulses.
     End,
+    /// After a failed end: the forces restored, nothing else.
+    Restore,
 }
 
 impl NonholonomicJointSet {
@@ -30,7 +36,7 @@ impl NonholonomicJointSet {
     /// On an error no velocity is changed.
     pub fn project(&mut self, bodies: &mut RigidBodySet) -> Result<(), NonholonomicError> {
         self.solve_all(bodies, Stage::Project, 0.0, Vector2::zeros(), &())?;
-        self.write_back(bodies, true);
+        self.write_back(bodies, Stage::Project);
         Ok(())
     }
 
@@ -61,139 +67,159 @@ impl NonholonomicJointSet {
             Integrator::Projection => {
                 self.kick_field(bodies, h, field)?;
                 rapier_step(bodies, gravity);
-                self.check_quarantine(bodies)?;
-                self.project(bodies)
+                self.solve_all(bodies, Stage::Project, 0.0, Vector2::zeros(), &())?;
+                self.write_back(bodies, Stage::Project);
+                Ok(())
             }
             Integrator::Geometric => {
                 self.solve_all(bodies, Stage::Start, h, g, field)?;
-                self.write_back(bodies, false);
-                self.set_forces_aside(bodies);
+                self.drift = Some((h, params.num_solver_iterations));
+                self.write_back(bodies, Stage::Start);
                 rapier_step(bodies, gravity);
-                self.restore_forces(bodies);
-                self.check_quarantine(bodies)?;
-                self.solve_all(bodies, Stage::End, h, g, field)?;
-                self.write_back(bodies, true);
-                Ok(())
+                let end = self.solve_all(bodies, Stage::End, h, g, field);
+                self.write_back(
+                    bodies,
+                    if end.is_ok() {
+                        Stage::End
+                    } else {
+                        Stage::Restore
+                    },
+                );
+                end
             }
         }
     }
 }
 
 impl NonholonomicJointSet {
-    /// One stage for every group, into `out` and `impulses`; nothing is written to the bodies.
+    /// One stage for every group, into the set's buffers; nothing is written to the bodies.
     fn solve_all(
         &mut self,
-        bodies: &RigidBodySet,
+        bodies: &mut RigidBodySet,
         stage: Stage,
         h: f64,
         gravity: Vector2<f64>,
         field: &dyn ForceField,
     ) -> Result<(), NonholonomicError> {
-        self.regroup_if_needed(bodies)?;
-        let (nb, nj) = (self.groups.bodies.len(), self.groups.joints.len());
-        self.out.resize(nb, Vel::default());
+        let stage = self.gather(bodies, stage, gravity)?;
+        if stage == Stage::End {
+            for (v, saved) in self.out.iter_mut().zip(&self.saved) {
+                v.ang -= saved.spin;
+            }
+        }
+        let nb = self.groups.bodies.len();
+        if stage == Stage::Start {
+            self.saved.clear();
+            self.saved.resize(nb, Saved::default());
+        }
         if stage != Stage::End {
+            self.kicks.clear();
             self.kicks.resize(nb, Vel::default());
             self.impulses.clear();
-            self.impulses.resize(nj, JointImpulse::default());
-            self.active.clear();
-            self.active.resize(self.groups.list.len(), true);
+            self.impulses
+                .resize(self.groups.joints.len(), JointImpulse::default());
         }
         for (gi, group) in self.groups.list.iter().enumerate() {
-            let states = &mut self.solver.states;
-            states.clear();
-            let mut awake = false;
-            for &h_body in &self.groups.bodies[group.bodies.clone()] {
-                let rb = &bodies[h_body];
-                let st = BodyState::of(h_body, rb, gravity);
-                if st.massless() {
-                    return Err(NonholonomicError::NoMass { body: h_body });
-                }
-                awake |= st.dynamic && !rb.is_sleeping();
-                states.push(st);
-            }
-            if stage != Stage::End {
-                self.active[gi] = awake;
-            }
             let flat = group.bodies.clone();
+            if stage != Stage::End {
+                let sleeping = |k: usize| !self.groups.dynamic[k] || self.sleeping[k];
+                self.active[gi] = !flat.clone().all(sleeping);
+            }
             if !self.active[gi] {
-                for (o, st) in self.out[flat].iter_mut().zip(states.iter()) {
-                    *o = st.vel;
-                }
                 continue;
             }
             let joints = &self.groups.joints[group.joints.clone()];
+            let mut solver = GroupSolver::new(
+                &mut self.solver,
+                &self.states[flat.clone()],
+                &mut self.out[flat.clone()],
+                &mut self.kicks[flat],
+            );
             let result = match stage {
-                Stage::Project => self.solver.project(joints),
-                Stage::Start => {
-                    self.solver
-                        .start(joints, h, field, &mut self.mus[group.joints.clone()])
-                }
-                Stage::End => self.solver.end(joints, &self.kicks[flat.clone()]),
+                Stage::Start => solver.start(joints, h, field, &mut self.mus[group.joints.clone()]),
+                Stage::End => solver.end(joints),
+                _ => solver.project(joints),
             };
-            result.map_err(|f| self.failure(gi, f))?;
-            if stage == Stage::Start {
-                self.kicks[flat.clone()].copy_from_slice(&self.solver.kick);
-            }
-            self.out[flat].copy_from_slice(&self.solver.vel);
-            for (k, imp) in self.impulses[group.joints.clone()].iter_mut().enumerate() {
-                let (l1, a1, l2) = self.solver.row_impulse(k);
-                let add = |v: Vector, d: Vector2<f64>| v + Vector::new(real(d.x), real(d.y));
-                if stage == Stage::End {
-                    imp.linear1 = add(imp.linear1, l1);
-                    imp.angular1 += real(a1);
-                    imp.linear2 = add(imp.linear2, l2);
-                } else {
-                    *imp = JointImpulse {
-                        linear1: add(Vector::ZERO, l1),
-                        angular1: real(a1),
-                        linear2: add(Vector::ZERO, l2),
-                    };
-                }
-            }
+            result.map_err(|f| failure(&self.groups, gi, f))?;
+            solver.add_impulses(&mut self.impulses[group.joints.clone()]);
         }
         Ok(())
     }
 
-    /// Rebuilds the groups if a joint or a body changed; the joints' impulses and the turn's
-    /// multipliers start again from zero.
-    fn regroup_if_needed(&mut self, bodies: &RigidBodySet) -> Result<(), NonholonomicError> {
-        if self.groups.still_valid(bodies) {
-            return Ok(());
+    /// Loads every grouped body into `states` and `out` (its velocity), regrouping first if a
+    /// joint changed or a body changed type or was disabled; the stage to solve. A body that
+    /// rapier's step disabled is a quarantine; a change during rapier's step ends the step with
+    /// a projection (the start's kicks belong to the old groups).
+    fn gather(
+        &mut self,
+        bodies: &mut RigidBodySet,
+        stage: Stage,
+        gravity: Vector2<f64>,
+    ) -> Result<Stage, NonholonomicError> {
+        let mut stage = stage;
+        if !self.groups.valid || !self.load(bodies, gravity) {
+            if stage == Stage::End {
+                // The forces go back to the bodies the start took them from.
+                self.write_back(bodies, Stage::Restore);
+                let disabled = self
+                    .groups
+                    .bodies
+                    .iter()
+                    .find(|h| bodies.get(**h).is_some_and(|b| !b.is_enabled()));
+                if let Some(&body) = disabled {
+                    return Err(NonholonomicError::Quarantined { body });
+                }
+                stage = Stage::Project;
+            }
+            self.regroup(bodies)?;
+            self.load(bodies, gravity);
         }
+        if let Some(k) = self.states.iter().position(BodyState::massless) {
+            return Err(NonholonomicError::NoMass {
+                body: self.groups.bodies[k],
+            });
+        }
+        Ok(stage)
+    }
+
+    /// Loads the grouped bodies; false if one is missing, changed type or is disabled.
+    fn load(&mut self, bodies: &RigidBodySet, gravity: Vector2<f64>) -> bool {
+        self.states.clear();
+        self.out.clear();
+        self.sleeping.clear();
+        for (&h, &dynamic) in self.groups.bodies.iter().zip(&self.groups.dynamic) {
+            let Some(rb) = bodies.get(h) else {
+                return false;
+            };
+            if rb.is_dynamic() != dynamic || !rb.is_enabled() {
+                return false;
+            }
+            let st = BodyState::of(h, rb, gravity);
+            self.out.push(st.vel);
+            self.states.push(st);
+            self.sleeping.push(rb.is_sleeping());
+        }
+        true
+    }
+
+    /// Rebuilds the groups; the joints' impulses and the step's multipliers start again from
+    /// zero.
+    fn regroup(&mut self, bodies: &RigidBodySet) -> Result<(), NonholonomicError> {
         self.groups.rebuild(&self.joints, bodies)?;
         for (_, j) in self.joints.iter_mut() {
             j.impulse = JointImpulse::default();
         }
         self.mus.clear();
         self.mus.resize(self.groups.joints.len(), 0.0);
+        self.active.clear();
+        self.active.resize(self.groups.list.len(), false);
         Ok(())
     }
 
-    /// A group's failure as the set reports it, with the joints' and bodies' handles.
-    fn failure(&self, group: usize, f: GroupFailure) -> NonholonomicError {
-        let g = &self.groups.list[group];
-        let handles = &self.groups.handles[g.joints.clone()];
-        let body = |slot: usize| self.groups.bodies[g.bodies.start + slot];
-        match f {
-            GroupFailure::Dependent { rows, pivot } => NonholonomicError::LostRank {
-                joints: rows.into_iter().map(|r| handles[r]).collect(),
-                pivot,
-            },
-            GroupFailure::NotConverged { residual } => NonholonomicError::NotConverged {
-                joints: handles.to_vec(),
-                residual,
-            },
-            GroupFailure::NonFinite { slot } => NonholonomicError::NonFinite { body: body(slot) },
-            GroupFailure::Unsupported { row } => NonholonomicError::Unsupported {
-                joint: handles[row],
-            },
-        }
-    }
-
-    /// The computed velocities into the dynamic bodies of the active groups, and with
-    /// `impulses`, the step's impulses into the joints.
-    fn write_back(&mut self, bodies: &mut RigidBodySet, impulses: bool) {
+    /// What a stage leaves in the bodies of the active groups, each body touched once: the
+    /// velocities (waking a sleeping body), and around rapier's drift, the forces it must not
+    /// apply (set aside at the start, restored at the end); and the impulses into the joints.
+    fn write_back(&mut self, bodies: &mut RigidBodySet, stage: Stage) {
         for (gi, group) in self.groups.list.iter().enumerate() {
             if !self.active[gi] {
                 continue;
@@ -202,70 +228,35 @@ impl NonholonomicJointSet {
                 if !self.groups.dynamic[k] {
                     continue;
                 }
-                let rb = &mut bodies[self.groups.bodies[k]];
-                let v = self.out[k];
-                let wake = rb.is_sleeping();
-                rb.set_linvel(Vector::new(real(v.lin.x), real(v.lin.y)), wake);
-                rb.set_angvel(real(v.ang), wake);
+                let Some(rb) = bodies.get_mut(self.groups.bodies[k]) else {
+                    continue;
+                };
+                match stage {
+                    Stage::Start => self.saved[k] = Saved::set_aside(rb),
+                    Stage::End | Stage::Restore if self.forces_aside => self.saved[k].restore(rb),
+                    _ => {}
+                }
+                if stage != Stage::Restore {
+                    let v = self.out[k];
+                    let mut spin = v.ang;
+                    if let (Stage::Start, Some((h, substeps))) = (stage, self.drift) {
+                        let extra = rb.additional_solver_iterations();
+                        spin = rapier_spin(v.ang, h, substeps + extra);
+                        self.saved[k].spin = spin - v.ang;
+                    }
+                    let wake = rb.is_sleeping();
+                    rb.set_linvel(Vector::new(real(v.lin.x), real(v.lin.y)), wake);
+                    rb.set_angvel(real(spin), wake);
+                }
             }
         }
-        if impulses {
+        self.forces_aside = stage == Stage::Start;
+        if matches!(stage, Stage::Project | Stage::End) {
             for (h, imp) in self.groups.handles.iter().zip(&self.impulses) {
                 if let Some(j) = self.joints.get_mut(h.0) {
                     j.impulse = *imp;
                 }
             }
-        }
-    }
-
-    /// The dynamic grouped bodies' gravity scale and user forces, set aside for rapier's step.
-    fn set_forces_aside(&mut self, bodies: &mut RigidBodySet) {
-        self.saved
-            .resize(self.groups.bodies.len(), Saved::default());
-        for (k, &h) in self.groups.bodies.iter().enumerate() {
-            if !self.groups.dynamic[k] {
-                continue;
-            }
-            let rb = &mut bodies[h];
-            self.saved[k] = Saved {
-                gravity_scale: rb.gravity_scale(),
-                force: rb.user_force(),
-                torque: rb.user_torque(),
-            };
-            rb.set_gravity_scale(0.0, false);
-            rb.reset_forces(false);
-            rb.reset_torques(false);
-        }
-    }
-
-    /// Puts back what [`Self::set_forces_aside`] took.
-    fn restore_forces(&mut self, bodies: &mut RigidBodySet) {
-        for (k, &h) in self.groups.bodies.iter().enumerate() {
-            if !self.groups.dynamic[k] {
-                continue;
-            }
-            if let Some(rb) = bodies.get_mut(h) {
-                let s = self.saved[k];
-                rb.set_gravity_scale(s.gravity_scale, false);
-                rb.add_force(s.force, false);
-                rb.add_torque(s.torque, false);
-            }
-        }
-    }
-
-    /// A grouped body that rapier's step disabled was quarantined.
-    fn check_quarantine(&self, bodies: &RigidBodySet) -> Result<(), NonholonomicError> {
-        if !self.groups.valid {
-            return Ok(());
-        }
-        match self
-            .groups
-            .bodies
-            .iter()
-            .find(|h| bodies.get(**h).is_some_and(|b| !b.is_enabled()))
-        {
-            Some(&body) => Err(NonholonomicError::Quarantined { body }),
-            None => Ok(()),
         }
     }
 
@@ -276,23 +267,60 @@ impl NonholonomicJointSet {
         h: f64,
         field: &dyn ForceField,
     ) -> Result<(), NonholonomicError> {
-        self.regroup_if_needed(bodies)?;
+        self.gather(bodies, Stage::Project, Vector2::zeros())?;
         for group in &self.groups.list {
-            self.solver.states.clear();
-            for &hb in &self.groups.bodies[group.bodies.clone()] {
-                self.solver
-                    .states
-                    .push(BodyState::of(hb, &bodies[hb], Vector2::zeros()));
-            }
-            self.solver.field_kick(h, field);
-            for (st, v) in self.solver.states.iter().zip(&self.solver.vel) {
-                if st.dynamic {
-                    let rb = &mut bodies[st.handle];
+            let flat = group.bodies.clone();
+            GroupSolver::new(
+                &mut self.solver,
+                &self.states[flat.clone()],
+                &mut self.out[flat.clone()],
+                &mut [],
+            )
+            .field_kick(h, field);
+            for k in flat {
+                if self.groups.dynamic[k] {
+                    let (rb, v) = (&mut bodies[self.groups.bodies[k]], self.out[k]);
                     rb.set_linvel(Vector::new(real(v.lin.x), real(v.lin.y)), false);
                     rb.set_angvel(real(v.ang), false);
                 }
             }
         }
         Ok(())
+    }
+}
+
+/// The angular velocity that makes rapier's drift turn a body by exactly `omega · h`.
+/// Rapier 0.36 turns a body by atan(ω h/k) in each of its k substeps (a linearised rotation,
+/// normalised), which falls short of ω h by (ω h)³/(3k²): enough to make the sleigh's step
+/// 1 % less accurate than the scheme it implements. Spins too fast for that inverse
+/// (|ω h/k| ≥ 1) are left as they are.
+fn rapier_spin(omega: f64, h: f64, substeps: usize) -> f64 {
+    let k = substeps.max(1) as f64;
+    let per_substep = omega * h / k;
+    if per_substep.abs() < 1.0 {
+        per_substep.tan() * k / h
+    } else {
+        omega
+    }
+}
+
+/// A group's failure as the set reports it, with the joints' and bodies' handles.
+fn failure(groups: &Groups, group: usize, f: GroupFailure) -> NonholonomicError {
+    let g = &groups.list[group];
+    let handles = &groups.handles[g.joints.clone()];
+    let body = |slot: usize| groups.bodies[g.bodies.start + slot];
+    match f {
+        GroupFailure::Dependent { rows, pivot } => NonholonomicError::LostRank {
+            joints: rows.into_iter().map(|r| handles[r]).collect(),
+            pivot,
+        },
+        GroupFailure::NotConverged { residual } => NonholonomicError::NotConverged {
+            joints: handles.to_vec(),
+            residual,
+        },
+        GroupFailure::NonFinite { slot } => NonholonomicError::NonFinite { body: body(slot) },
+        GroupFailure::Unsupported { row } => NonholonomicError::Unsupported {
+            joint: handles[row],
+        },
     }
 }

@@ -3,17 +3,20 @@
 
 use nalgebra::Vector2;
 
+use super::super::rapier::math::Vector;
+use super::super::real;
 use super::RANK_TOLERANCE;
 use super::forces::{BodyPoses, ForceField};
+use super::joint::JointImpulse;
 use super::snapshot::{BodyState, JointSlots, Pose, Row, RowGradient, Vel};
 use crate::engine::dense;
 
-/// Newton iterations allowed for the mid-step equations (2–4 are used).
+/// Newton iterations allowed for the step's equations (1–2 are used).
 const MAX_NEWTON: usize = 12;
 
-/// Residual of the mid-step equations, relative to the size of their terms, at which Newton
-/// stops. It only sets the drift's direction (the end of the step projects exactly), so
-/// 1e-12 moves a body by 1e-12 · h |v| per step.
+/// Residual of the step's equations, relative to the size of their terms, at which Newton
+/// stops. It only sets the drift (the end of the step projects exactly), so 1e-12 moves a
+/// body by about 1e-12 · h |v| per step.
 const NEWTON_TOLERANCE: f64 = 1e-12;
 
 /// Why a group's solve failed, in the group's own indices; the set names the joints.
@@ -31,16 +34,9 @@ pub(super) enum GroupFailure {
 
 /// Buffers for one group's solve, reused for every group and every step.
 #[derive(Clone, Debug, Default)]
-pub(super) struct GroupSolver {
-    /// The group's bodies as loaded.
-    pub states: Vec<BodyState>,
-    /// The velocities being built; the result of each stage.
-    pub vel: Vec<Vel>,
+pub(super) struct Scratch {
     /// Multipliers of the last stage, per row: the impulses along the rows.
-    pub impulse: Vec<f64>,
-    /// Half the step's kick, h/2 M⁻¹ F, with the forces at the predicted mid-step: the start
-    /// applies it before the drift and the end after it.
-    pub kick: Vec<Vel>,
+    impulse: Vec<f64>,
     poses: Vec<Pose>,
     u: Vec<Vel>,
     rows: Vec<Row>,
@@ -56,9 +52,16 @@ pub(super) struct GroupSolver {
     col: Vec<f64>,
 }
 
-/// ½ vᵀ M v of a group's velocities.
-fn kinetic(states: &[BodyState], vel: &[Vel]) -> f64 {
-    states.iter().zip(vel).map(|(s, v)| s.kinetic(*v)).sum()
+/// One group's solve: the scratch buffers, and the group's bodies as the set gathered them.
+pub(super) struct GroupSolver<'a> {
+    s: &'a mut Scratch,
+    /// The group's bodies as loaded.
+    states: &'a [BodyState],
+    /// The velocities being built (the bodies' own on entry); the result of each stage.
+    vel: &'a mut [Vel],
+    /// Half the step's kick, h/2 M⁻¹ F, with the forces at the predicted mid-step: the start
+    /// computes it before the drift and the end applies it again after it.
+    kick: &'a mut [Vel],
 }
 
 /// Makes `v` n long, keeping what it holds (every buffer is written before it is read).
@@ -98,59 +101,63 @@ fn respond(states: &[BodyState], rows: &[Row], lambda: &[f64], vel: &mut [Vel]) 
     }
 }
 
-/// Scales the dynamic bodies' velocities by `s` (the others move as they are told).
-fn scale_dynamic(states: &[BodyState], vel: &mut [Vel], s: f64) {
-    for (st, v) in states.iter().zip(vel) {
-        if st.dynamic {
-            *v = v.scaled(s);
+impl<'a> GroupSolver<'a> {
+    /// The solve of one group: its bodies `states`, their velocities `vel` (the bodies' own
+    /// on entry) and the step's half kick `kick`, with the set's scratch buffers.
+    pub fn new(
+        s: &'a mut Scratch,
+        states: &'a [BodyState],
+        vel: &'a mut [Vel],
+        kick: &'a mut [Vel],
+    ) -> Self {
+        Self {
+            s,
+            states,
+            vel,
+            kick,
         }
     }
-}
 
-/// √(a / b), or 1 where b vanishes (nothing moves: nothing to keep).
-fn ratio_root(a: f64, b: f64) -> f64 {
-    if b > 0.0 { (a / b).sqrt() } else { 1.0 }
-}
-
-impl GroupSolver {
     /// Sizes the buffers for `m` rows; the states must be loaded.
     fn prepare(&mut self, m: usize) {
         let k = self.states.len();
-        self.poses.clear();
-        self.poses.extend(self.states.iter().map(|s| s.pose));
-        self.vel.clear();
-        self.vel.extend(self.states.iter().map(|s| s.vel));
-        fit(&mut self.u, k);
-        fit(&mut self.kick, k);
-        fit(&mut self.rows, m);
-        fit(&mut self.rows0, m);
-        fit(&mut self.grads, m);
-        for v in [&mut self.g, &mut self.g0, &mut self.jac] {
+        self.s.poses.clear();
+        self.s.poses.extend(self.states.iter().map(|s| s.pose));
+        fit(&mut self.s.u, k);
+        fit(&mut self.s.rows, m);
+        fit(&mut self.s.rows0, m);
+        fit(&mut self.s.grads, m);
+        for v in [&mut self.s.g, &mut self.s.g0, &mut self.s.jac] {
             fit(v, m * m);
         }
-        for v in [&mut self.rhs, &mut self.scales, &mut self.mu, &mut self.col] {
+        for v in [
+            &mut self.s.rhs,
+            &mut self.s.scales,
+            &mut self.s.mu,
+            &mut self.s.col,
+        ] {
             fit(v, m);
         }
-        fit(&mut self.impulse, m);
-        self.impulse.iter_mut().for_each(|x| *x = 0.0);
+        fit(&mut self.s.impulse, m);
+        self.s.impulse.iter_mut().for_each(|x| *x = 0.0);
     }
 
     /// Rows of `joints` at `poses` and the current `vel` into `rows`; G factored into `g`.
     fn rows_and_factor(&mut self, joints: &[JointSlots]) -> Result<(), GroupFailure> {
-        for (r, j) in self.rows.iter_mut().zip(joints) {
-            *r = j.row(&self.states, &self.poses, &self.vel);
+        for (r, j) in self.s.rows.iter_mut().zip(joints) {
+            *r = j.row(self.states, &self.s.poses, self.vel);
         }
         let m = joints.len();
-        gram(&self.states, &self.rows, &self.rows, &mut self.g);
-        if let Some(i) = self.g.iter().position(|x| !x.is_finite()) {
-            let slot = self.rows[i / m.max(1)].entries[0].map_or(0, |e| e.slot);
+        gram(self.states, &self.s.rows, &self.s.rows, &mut self.s.g);
+        if let Some(i) = self.s.g.iter().position(|x| !x.is_finite()) {
+            let slot = self.s.rows[i / m.max(1)].entries[0].map_or(0, |e| e.slot);
             return Err(GroupFailure::NonFinite { slot });
         }
-        self.g0.copy_from_slice(&self.g);
-        self.factor =
-            dense::factor_spd(&mut self.g, &mut self.scales, m, RANK_TOLERANCE).map_err(|dep| {
+        self.s.g0.copy_from_slice(&self.s.g);
+        self.s.factor = dense::factor_spd(&mut self.s.g, &mut self.s.scales, m, RANK_TOLERANCE)
+            .map_err(|dep| {
                 let mut coef = vec![0.0; m];
-                dense::dependency(&self.g, dep, m, &mut coef);
+                dense::dependency(&self.s.g, dep, m, &mut coef);
                 let big = coef.iter().fold(0.0f64, |a, c| a.max(c.abs()));
                 let mut rows: Vec<usize> = (0..dep.row)
                     .filter(|&i| coef[i].abs() > 1e-6 * big)
@@ -167,14 +174,14 @@ impl GroupSolver {
     /// Projects `vel` (or `kick`) M-orthogonally onto the factored rows; the multipliers are
     /// added to `impulse`.
     fn project_onto_rows(&mut self, kick: bool) {
-        let m = self.rows.len();
-        let v = if kick { &mut self.kick } else { &mut self.vel };
-        for (i, r) in self.rows.iter().enumerate() {
-            self.rhs[i] = -r.apply(v);
+        let m = self.s.rows.len();
+        let v: &mut [Vel] = if kick { self.kick } else { self.vel };
+        for (i, r) in self.s.rows.iter().enumerate() {
+            self.s.rhs[i] = -r.apply(v);
         }
-        dense::solve_factored(&self.g, &self.scales, self.factor, &mut self.rhs, m);
-        respond(&self.states, &self.rows, &self.rhs, v);
-        for (imp, l) in self.impulse.iter_mut().zip(&self.rhs) {
+        dense::solve_factored(&self.s.g, &self.s.scales, self.s.factor, &mut self.s.rhs, m);
+        respond(self.states, &self.s.rows, &self.s.rhs, v);
+        for (imp, l) in self.s.impulse.iter_mut().zip(&self.s.rhs) {
             *imp += l;
         }
     }
@@ -191,7 +198,7 @@ impl GroupSolver {
     /// projection integrator's kick; rapier applies gravity and user forces itself).
     pub fn field_kick(&mut self, h: f64, field: &dyn ForceField) {
         self.prepare(0);
-        let at = BodyPoses::new(&self.states, &self.poses);
+        let at = BodyPoses::new(self.states, &self.s.poses);
         for (slot, st) in self.states.iter().enumerate() {
             let (f, t) = field.force(st.handle, &at);
             self.vel[slot] = self.vel[slot].plus(st.respond(f, t).scaled(h));
@@ -200,183 +207,173 @@ impl GroupSolver {
 
     /// `kick` = h/2 M⁻¹ F with the forces at the current `poses`.
     fn half_kick(&mut self, h: f64, field: &dyn ForceField) {
-        let at = BodyPoses::new(&self.states, &self.poses);
+        let at = BodyPoses::new(self.states, &self.s.poses);
         for (slot, st) in self.states.iter().enumerate() {
             let (f, t) = field.force(st.handle, &at);
             self.kick[slot] = st.respond(st.force + f, st.torque + t).scaled(0.5 * h);
         }
     }
 
-    /// Start of the geometric step: half a kick with the forces at the predicted mid-step
-    /// poses q₀ + h/2 v₀ (kept in `kick` for the end), projected onto the blades here; then
-    /// the mid-step turn (see [`Self::turn`]). Leaves the drift velocity in `vel`.
-    /// `mu` is the mid-step turn's multipliers of the group's last step (zeros at first): the
-    /// start of Newton's method, and where its result goes.
+    /// Start of the geometric step, McLachlan & Perlmutter's discrete Lagrange–d'Alembert
+    /// step (their (4.18)): with q½ = q₀ + h/2 v₀ and the half kick
+    /// K = h/2 M⁻¹ (F(q½) + A(q½)ᵀ λ), λ solves A(q₁)(v₀ + 2K) = 0 at q₁ = q₀ + h (v₀ + K), by
+    /// Newton's method from `lambda`, the group's λ of its last step (zeros at first), where
+    /// the result goes. Leaves the drift velocity v₀ + K in `vel` and K in `kick`.
     pub fn start(
         &mut self,
         joints: &[JointSlots],
         h: f64,
         field: &dyn ForceField,
-        mu: &mut [f64],
+        lambda: &mut [f64],
     ) -> Result<(), GroupFailure> {
         if let Some(row) = joints.iter().position(|j| !j.is_geometric()) {
             return Err(GroupFailure::Unsupported { row });
         }
         self.prepare(joints.len());
-        for (p, st) in self.poses.iter_mut().zip(&self.states) {
+        for (p, st) in self.s.poses.iter_mut().zip(self.states.iter()) {
             *p = st.pose.drifted(st.vel, 0.5 * h);
         }
         self.half_kick(h, field);
-        for (v, k) in self.vel.iter_mut().zip(&self.kick) {
-            *v = v.plus(*k);
-        }
-        for (p, st) in self.poses.iter_mut().zip(&self.states) {
-            *p = st.pose;
-        }
+        // The rows at q½, where the reactions act; their factor tests their rank.
         self.rows_and_factor(joints)?;
-        self.project_onto_rows(false);
-        std::mem::swap(&mut self.rows0, &mut self.rows);
-        self.mu.copy_from_slice(mu);
-        self.turn(joints, h)?;
-        mu.copy_from_slice(&self.mu);
-        // The impulses lie along the rows where the step started.
-        std::mem::swap(&mut self.rows0, &mut self.rows);
+        std::mem::swap(&mut self.s.rows0, &mut self.s.rows);
+        self.s.mu.copy_from_slice(lambda);
+        self.solve_mid_step(joints, h)?;
+        lambda.copy_from_slice(&self.s.mu);
+        // The impulses lie along the rows at q½.
+        std::mem::swap(&mut self.s.rows0, &mut self.s.rows);
         self.check_finite()
     }
 
-    /// The mid-step turn: u = w + M⁻¹ A₀ᵀ μ scaled back to w's kinetic energy, v_d = s u,
-    /// with ½ (A(q₀) + A(q₀ + h v_d)) u = 0, by Newton's method on μ.
-    fn turn(&mut self, joints: &[JointSlots], h: f64) -> Result<(), GroupFailure> {
+    /// Newton's method on λ for A(q₁) u = 0, u = v₀ + 2K(λ); on success `vel` holds v₀ + K,
+    /// `kick` K, and the impulses h λ.
+    fn solve_mid_step(&mut self, joints: &[JointSlots], h: f64) -> Result<(), GroupFailure> {
         let m = joints.len();
-        let kinetic_w = kinetic(&self.states, &self.vel);
         let mut residual = f64::INFINITY;
         let mut scale = 0.0f64;
         for iteration in 0..MAX_NEWTON {
-            let (s, kinetic_u) = self.drift_velocity(kinetic_w);
-            for (p, (st, u)) in self.poses.iter_mut().zip(self.states.iter().zip(&self.u)) {
-                let vd = if st.dynamic { u.scaled(s) } else { *u };
-                *p = st.pose.drifted(vd, h);
+            self.end_velocity(h);
+            for (p, (st, u)) in self
+                .s
+                .poses
+                .iter_mut()
+                .zip(self.states.iter().zip(&self.s.u))
+            {
+                *p = st.pose.drifted(st.vel.plus(*u).scaled(0.5), h);
             }
             for (i, joint) in joints.iter().enumerate() {
                 let (row, grad) = joint
-                    .knife_row_and_gradient(&self.states, &self.poses, &self.u)
+                    .knife_row_and_gradient(self.states, &self.s.poses, &self.s.u)
                     .ok_or(GroupFailure::Unsupported { row: i })?;
-                self.rows[i] = row;
-                self.grads[i] = grad;
-                let a0u = self.rows0[i].apply(&self.u);
-                self.rhs[i] = -(a0u + row.apply(&self.u));
-                self.col[i] = a0u;
+                self.s.rows[i] = row;
+                self.s.grads[i] = grad;
+                self.s.rhs[i] = -row.apply(&self.s.u);
                 if iteration == 0 {
-                    scale = scale.max(row.magnitude(&self.u));
+                    scale = scale.max(row.magnitude(&self.s.u));
                 }
             }
-            residual = self.rhs.iter().fold(0.0f64, |a, r| a.max(r.abs()));
+            residual = self.s.rhs.iter().fold(0.0f64, |a, r| a.max(r.abs()));
             if !residual.is_finite() {
                 return Err(GroupFailure::NonFinite { slot: 0 });
             }
             let tolerance = NEWTON_TOLERANCE * scale.max(f64::MIN_POSITIVE);
             if residual <= tolerance {
-                self.accept(s);
+                self.accept(h);
                 return Ok(());
             }
-            self.jacobian(h, s, kinetic_u);
-            if dense::solve_general(&mut self.jac, &mut self.rhs, m).is_none() {
+            self.jacobian(h);
+            if dense::solve_general(&mut self.s.jac, &mut self.s.rhs, m).is_none() {
                 break;
             }
-            // The update's own effect on the rows, G₀ δμ. Newton converges quadratically: once
-            // the update is below √tolerance of the terms, the residual after it is below the
-            // tolerance, and needs no second evaluation (the fork's errors at dt = 1/60 kept
-            // their three digits when this replaced it).
+            // The update's own effect on the rows, h G½ δλ. Newton converges quadratically: once
+            // it is below √tolerance of the terms, the residual after it is below the
+            // tolerance, and needs no second evaluation.
             let mut change = 0.0f64;
-            for (i, (mu, d)) in self.mu.iter_mut().zip(&self.rhs).enumerate() {
-                *mu += d;
-                change = change.max((self.g0[i * m + i] * d).abs());
+            for (i, (l, d)) in self.s.mu.iter_mut().zip(&self.s.rhs).enumerate() {
+                *l += d;
+                change = change.max((h * self.s.g0[i * m + i] * d).abs());
             }
             if change <= NEWTON_TOLERANCE.sqrt() * scale.max(f64::MIN_POSITIVE) {
-                let (s, _) = self.drift_velocity(kinetic_w);
-                self.accept(s);
+                self.accept(h);
                 return Ok(());
             }
         }
         Err(GroupFailure::NotConverged { residual })
     }
 
-    /// u = w + M⁻¹ A₀ᵀ μ into `u` (w in `vel`), and the scale s that gives it w's kinetic
-    /// energy.
-    fn drift_velocity(&mut self, kinetic_w: f64) -> (f64, f64) {
-        self.u.copy_from_slice(&self.vel);
-        respond(&self.states, &self.rows0, &self.mu, &mut self.u);
-        let kinetic_u = kinetic(&self.states, &self.u);
-        (ratio_root(kinetic_w, kinetic_u), kinetic_u)
+    /// u = v₀ + 2K(λ) = v₀ + h M⁻¹ (F(q½) + A(q½)ᵀ λ) into `u` (`kick` holds h/2 M⁻¹ F(q½)).
+    fn end_velocity(&mut self, h: f64) {
+        for (u, (v, k)) in self
+            .s
+            .u
+            .iter_mut()
+            .zip(self.vel.iter().zip(self.kick.iter()))
+        {
+            *u = v.plus(k.scaled(2.0));
+        }
+        for (c, l) in self.s.col.iter_mut().zip(&self.s.mu) {
+            *c = h * l;
+        }
+        respond(self.states, &self.s.rows0, &self.s.col, &mut self.s.u);
     }
 
-    /// The drift velocity s u into `vel`, and the turn's impulses.
-    fn accept(&mut self, s: f64) {
-        for (v, (st, u)) in self.vel.iter_mut().zip(self.states.iter().zip(&self.u)) {
-            *v = if st.dynamic { u.scaled(s) } else { *u };
+    /// The converged λ: K into `kick`, v₀ + K into `vel`, h λ into the impulses.
+    fn accept(&mut self, h: f64) {
+        for (i, l) in self.s.mu.iter().enumerate() {
+            self.s.col[i] = 0.5 * h * l;
+            self.s.impulse[i] = h * l;
         }
-        for (imp, l) in self.impulse.iter_mut().zip(&self.mu) {
-            *imp += s * l;
+        respond(self.states, &self.s.rows0, &self.s.col, self.kick);
+        for (v, k) in self.vel.iter_mut().zip(self.kick.iter()) {
+            *v = v.plus(*k);
         }
     }
 
-    /// ∂/∂μ of (A₀ + A(q₁)) u into `jac`: A₀ M⁻¹ A₀ᵀ + A₁ M⁻¹ A₀ᵀ, plus the rows' turn with
-    /// q₁ = q₀ + h s u, where ∂(s u)/∂μ_j = s M⁻¹ A₀ᵀ e_j + u ∂s/∂μ_j and
-    /// ∂s/∂μ_j = −s (A₀ u)_j / (2 T(u)). `col` holds A₀ u.
-    fn jacobian(&mut self, h: f64, s: f64, kinetic_u: f64) {
-        let m = self.rows.len();
-        gram(&self.states, &self.rows, &self.rows0, &mut self.jac);
-        for (j, g) in self.jac.iter_mut().zip(&self.g0) {
-            *j += g;
-        }
+    /// ∂/∂λ of A(q₁) u into `jac`: h A₁ M⁻¹ A½ᵀ, plus the rows' turn with q₁, which moves by
+    /// h²/2 M⁻¹ A½ᵀ per unit of λ.
+    fn jacobian(&mut self, h: f64) {
+        let m = self.s.rows.len();
+        gram(self.states, &self.s.rows, &self.s.rows0, &mut self.s.jac);
         for i in 0..m {
-            let grad = &self.grads[i];
-            let along_u = grad.apply(&self.states, &self.u);
+            let grad = &self.s.grads[i];
             for j in 0..m {
                 let mut turn = 0.0;
-                self.rows0[j].each(|e| {
+                self.s.rows0[j].each(|e| {
                     let d = self.states[e.slot].respond(e.lin, e.ang);
-                    turn += s * grad.apply_slot(e.slot, d);
+                    turn += grad.apply_slot(e.slot, d);
                 });
-                if kinetic_u > 0.0 {
-                    turn += -s * self.col[j] / (2.0 * kinetic_u) * along_u;
-                }
-                self.jac[i * m + j] += h * turn;
+                let jac = &mut self.s.jac[i * m + j];
+                *jac = h * *jac + 0.5 * h * h * turn;
             }
         }
     }
 
     /// End of the geometric step, where rapier's drift took the bodies: the start's half kick
-    /// `kick` again, and the turn onto the blades here. The velocity is projected onto the
-    /// blades and scaled to the kinetic energy of "turn, then kick": the turn keeps the kinetic
-    /// energy of the drift, the kick adds its projected part.
-    pub fn end(&mut self, joints: &[JointSlots], kick: &[Vel]) -> Result<(), GroupFailure> {
+    /// `kick` again, and the velocities projected onto the rows here (a correction of the
+    /// order of Newton's tolerance, or of what rapier's own joints and contacts did).
+    pub fn end(&mut self, joints: &[JointSlots]) -> Result<(), GroupFailure> {
         self.prepare(joints.len());
-        self.kick.copy_from_slice(kick);
-        self.rows_and_factor(joints)?;
-        let kinetic_drift = kinetic(&self.states, &self.vel);
-        self.project_onto_rows(false);
-        self.project_onto_rows(true);
-        let s1 = ratio_root(kinetic_drift, kinetic(&self.states, &self.vel));
-        for (u, (v, k)) in self.u.iter_mut().zip(self.vel.iter().zip(&self.kick)) {
-            *u = v.scaled(s1).plus(*k);
-        }
-        let target = kinetic(&self.states, &self.u);
-        for (v, k) in self.vel.iter_mut().zip(&self.kick) {
+        for (v, k) in self.vel.iter_mut().zip(self.kick.iter()) {
             *v = v.plus(*k);
         }
-        let s = ratio_root(target, kinetic(&self.states, &self.vel));
-        scale_dynamic(&self.states, &mut self.vel, s);
+        self.rows_and_factor(joints)?;
+        self.project_onto_rows(false);
         self.check_finite()
     }
 
-    /// The impulse of row `i` in the last stage: on its first body (linear, angular) and on
-    /// its second (linear).
-    pub fn row_impulse(&self, i: usize) -> (Vector2<f64>, f64, Vector2<f64>) {
-        let l = self.impulse[i];
-        let [a, b] = self.rows[i].entries;
-        let (lin1, ang1) = a.map_or((Vector2::zeros(), 0.0), |e| (e.lin * l, e.ang * l));
-        (lin1, ang1, b.map_or(Vector2::zeros(), |e| e.lin * l))
+    /// Adds the last stage's impulses to `out`, row by row: on each row's first body (linear,
+    /// angular) and on its second (linear).
+    pub fn add_impulses(&self, out: &mut [JointImpulse]) {
+        let add = |v: Vector, d: Vector2<f64>| v + Vector::new(real(d.x), real(d.y));
+        for ((imp, row), &l) in out.iter_mut().zip(&self.s.rows).zip(&self.s.impulse) {
+            if let Some(e) = &row.entries[0] {
+                imp.linear1 = add(imp.linear1, e.lin * l);
+                imp.angular1 += real(e.ang * l);
+            }
+            if let Some(e) = &row.entries[1] {
+                imp.linear2 = add(imp.linear2, e.lin * l);
+            }
+        }
     }
 
     fn check_finite(&self) -> Result<(), GroupFailure> {

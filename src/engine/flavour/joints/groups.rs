@@ -39,16 +39,6 @@ fn root(parent: &mut [usize], mut i: usize) -> usize {
 }
 
 impl Groups {
-    /// True while every grouped body is still there with the type it had.
-    pub fn still_valid(&self, bodies: &RigidBodySet) -> bool {
-        self.valid
-            && self.bodies.iter().zip(&self.dynamic).all(|(h, d)| {
-                bodies
-                    .get(*h)
-                    .is_some_and(|b| b.is_dynamic() == *d && b.is_enabled())
-            })
-    }
-
     /// Groups the enabled joints whose bodies are all enabled; a missing body is an error.
     pub fn rebuild(
         &mut self,

@@ -31,30 +31,33 @@
 //! - [`Integrator::Projection`]: rapier's step, then v ← P_q v. It is Gauss's least change of
 //!   the kinetic energy that satisfies the joints, first order, and each step's turn of the
 //!   blades costs kinetic energy (the cosine of the turn).
-//! - [`Integrator::Geometric`] (the default), second order. With h the step, T the kinetic
-//!   energy and F the forces (rapier's gravity with each body's scale, the bodies' user forces
-//!   and torques, and a [`ForceField`]):
-//!   1. k = h/2 M⁻¹F(q₀ + h/2 v₀), with the forces at the predicted mid-step;
-//!   2. w = P_q₀(v₀ + k);
-//!   3. the mid-step turn: u = w + M⁻¹A(q₀)ᵀμ, v_d = u √(T(w)/T(u)), with
-//!      ½(A(q₀) + A(q₀ + h v_d)) u = 0, solved for μ by Newton's method;
-//!   4. rapier's step drifts the bodies, q₁ = q₀ + h v_d (their gravity scale and user forces
-//!      are set aside for it and restored after; rapier's own joints and contacts act as usual);
-//!   5. the end: v₁ = P_q₁(v_r + k) with v_r the velocity rapier left, scaled so that
-//!      T(v₁) = T(s P_q₁ v_r + P_q₁ k) with s = √(T(v_r)/T(P_q₁ v_r)): the turn keeps the
-//!      drift's kinetic energy, the kick adds its own projected part.
+//! - [`Integrator::Geometric`] (the default): McLachlan & Perlmutter's discrete
+//!   Lagrange–d'Alembert step, their (4.18) ("Integrators for nonholonomic mechanical
+//!   systems", 2006), second order. With h the step and F the forces (rapier's gravity with
+//!   each body's scale, the bodies' user forces and torques, and a [`ForceField`]):
+//!   1. q½ = q₀ + h/2 v₀ and the half kick K = h/2 M⁻¹(F(q½) + A(q½)ᵀλ), where λ solves
+//!      A(q₁)(v₀ + 2K) = 0 at q₁ = q₀ + h(v₀ + K), by Newton's method (warm-started from the
+//!      last step's λ; one or two iterations);
+//!   2. rapier's step drifts the bodies with v₀ + K, to q₁ (their gravity scale and user
+//!      forces are set aside for it and restored after; rapier's own joints and contacts act
+//!      as usual);
+//!   3. the end: v₁ = P_q₁(v_r + K), with v_r the velocity rapier left. Without rapier's
+//!      joints and contacts v_r + K = v₀ + 2K already satisfies the joints at q₁, and the
+//!      projection only removes the Newton tolerance.
 //!
-//!   The turns keep the kinetic energy, so without forces the energy is kept to round-off by
-//!   construction: it is not evidence of accuracy there. With forces nothing is imposed.
-//!   The scheme generalises the fork's mid-step turn (which it reproduces to 1 % on the fork's
-//!   scenes) to any set of knife edges. It is a RATTLE-type step: the half-step constraint on
-//!   the average of the rows at both ends makes it symmetric in the constraint, and the kicks
-//!   at the predicted mid-step make it the position-Verlet step without joints. On the
-//!   fork's and the sleigh's scenes it is 0.06–0.89 times the error of McLachlan &
-//!   Perlmutter's (4.18) at equal step (`nhfork run` and the tests in `tests/engine`).
+//!   It imposes nothing: neither the energy (on the force-free sleigh it drifts by 4e-6 of
+//!   0.556 in 10 s at dt = 1/60) nor any first integral. Being a discrete Lagrange–d'Alembert
+//!   step, its energy error stays bounded over long runs (at most 7.4e-5 over 10⁵ steps of the
+//!   spring fork in `comparisons/long.toml`). The plugin's trajectories match the reference
+//!   side's independent implementation of (4.18) to 2e-12 on the fork's and the sleigh's
+//!   scenes (`tests/engine/accuracy.rs`).
+//!
+//!   Rapier 0.36 turns a body by atan(ω h/k) in each of its k substeps, short of ω h by
+//!   (ω h)³/(3k²); the step gives rapier the angular velocity that turns the body by exactly
+//!   ω h, and takes the difference off again after the drift.
 //!
 //! Rapier's own joints and contacts act inside its step: the geometric step carries their
-//! impulses through the end turn, at first order.
+//! impulses through the end's projection, at first order.
 //!
 //! # Example: a Chaplygin sleigh
 //!

@@ -6,8 +6,8 @@ use nalgebra::Vector2;
 use super::super::Real;
 use super::super::rapier::data::{Arena, Index};
 use super::super::rapier::math::Vector;
-use super::super::rapier::prelude::{RigidBodyHandle, RigidBodySet};
-use super::group::GroupSolver;
+use super::super::rapier::prelude::{RigidBody, RigidBodyHandle, RigidBodySet};
+use super::group::Scratch;
 use super::groups::Groups;
 use super::joint::{JointImpulse, JointKind, NonholonomicJoint};
 use super::snapshot::{BodyState, JointSlots, Pose, Vel};
@@ -53,9 +53,9 @@ pub enum Integrator {
     /// Rapier's step, then the velocities projected onto the joints: first order, and each
     /// step's turn of the blades costs kinetic energy.
     Projection,
-    /// The geometric step (second order; see the module's guide): forces in two half kicks,
-    /// the velocities turned onto the blades at mid-step and at the end, keeping their kinetic
-    /// energy; rapier moves the bodies.
+    /// The geometric step, McLachlan & Perlmutter's (4.18) (second order; see the module's
+    /// guide): half kicks with the forces and the reactions at the predicted mid-step,
+    /// around rapier's drift of the bodies.
     #[default]
     Geometric,
 }
@@ -64,13 +64,40 @@ pub enum Integrator {
 /// of the rows before it) below which the rows count as dependent.
 pub const RANK_TOLERANCE: f64 = 1e-9;
 
-/// Per grouped body, what must survive rapier's step: where it started and the forces the
-/// step set aside.
+/// Per grouped body, the forces the geometric step sets aside for rapier's drift.
 #[derive(Clone, Copy, Debug, Default)]
 pub(super) struct Saved {
-    pub gravity_scale: Real,
-    pub force: Vector,
-    pub torque: Real,
+    gravity_scale: Real,
+    force: Vector,
+    torque: Real,
+    /// How much faster rapier was told to spin the body than the drift's angular velocity
+    /// (see [`super::apply`]'s `rapier_spin`); taken off again after the drift.
+    pub spin: f64,
+}
+
+impl Saved {
+    /// Takes the body's gravity scale and user force and torque away, and keeps them.
+    pub fn set_aside(rb: &mut RigidBody) -> Self {
+        let saved = Self {
+            gravity_scale: rb.gravity_scale(),
+            force: rb.user_force(),
+            torque: rb.user_torque(),
+            spin: 0.0,
+        };
+        rb.set_gravity_scale(0.0, false);
+        rb.reset_forces(false);
+        rb.reset_torques(false);
+        saved
+    }
+
+    /// Gives them back (as they were, whatever the body holds now).
+    pub fn restore(&self, rb: &mut RigidBody) {
+        rb.set_gravity_scale(self.gravity_scale, false);
+        rb.reset_forces(false);
+        rb.reset_torques(false);
+        rb.add_force(self.force, false);
+        rb.add_torque(self.torque, false);
+    }
 }
 
 /// The nonholonomic joints of a world. With the `serde` feature it serializes its joints and
@@ -83,7 +110,13 @@ pub struct NonholonomicJointSet {
     #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) groups: Groups,
     #[cfg_attr(feature = "serde", serde(skip))]
-    pub(super) solver: GroupSolver,
+    pub(super) solver: Scratch,
+    /// Per grouped body, group by group: the body as loaded for the current stage, and
+    /// whether it sleeps.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub(super) states: Vec<BodyState>,
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub(super) sleeping: Vec<bool>,
     /// Per grouped body: the new velocity, written once every group has succeeded.
     #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) out: Vec<Vel>,
@@ -92,10 +125,16 @@ pub struct NonholonomicJointSet {
     pub(super) kicks: Vec<Vel>,
     #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) saved: Vec<Saved>,
+    /// True between a geometric start and its end: `saved` holds forces to give back.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub(super) forces_aside: bool,
+    /// The geometric step's h and rapier's substeps, for the start's write-back.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub(super) drift: Option<(f64, usize)>,
     /// Per grouped joint: its impulse over the step, stored once every group has succeeded.
     #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) impulses: Vec<JointImpulse>,
-    /// Per grouped joint: the mid-step turn's multiplier of the last step, where the next
+    /// Per grouped joint: the geometric step's multiplier λ of the last step, where the next
     /// step's Newton iteration starts.
     pub(super) mus: Vec<f64>,
     /// Per group: false when all its bodies sleep (it is left alone).

@@ -149,14 +149,6 @@ impl BodyState {
         }
     }
 
-    /// ½ vᵀ M v over the axes that have mass.
-    pub fn kinetic(&self, vel: Vel) -> f64 {
-        let inv = |im: f64, v: f64| if im > 0.0 { v * v / im } else { 0.0 };
-        0.5 * (inv(self.inv_mass.x, vel.lin.x)
-            + inv(self.inv_mass.y, vel.lin.y)
-            + inv(self.inv_inertia, vel.ang))
-    }
-
     /// True when the body has no mass at all although it is dynamic.
     pub fn massless(&self) -> bool {
         self.dynamic && self.inv_mass == Vector2::zeros() && self.inv_inertia == 0.0
@@ -231,22 +223,6 @@ impl RowGradient {
             s += g.dot(&d.lin);
         }
         s
-    }
-
-    /// The change of the row's value when every dynamic body moves by `d` (the others move
-    /// as they are told, whatever the solve does).
-    pub fn apply(&self, states: &[BodyState], d: &[Vel]) -> f64 {
-        let part = |slot: usize| {
-            if states[slot].dynamic {
-                self.apply_slot(slot, d[slot])
-            } else {
-                0.0
-            }
-        };
-        match self.other {
-            Some((o, _)) if o != self.slot => part(self.slot) + part(o),
-            _ => part(self.slot),
-        }
     }
 }
 
