@@ -134,6 +134,21 @@ pub fn solve_general(a: &mut [f64], b: &mut [f64], n: usize) -> Option<()> {
         b[0] = x;
         return x.is_finite().then_some(());
     }
+    if n == 2 {
+        // Cramer's rule: the fork's two rows, without the elimination's loops.
+        let size = a[..4].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let det = a[0] * a[3] - a[1] * a[2];
+        if det.is_nan() || det.abs() <= 1e-14 * size * size {
+            return None;
+        }
+        let (x0, x1) = (
+            (b[0] * a[3] - a[1] * b[1]) / det,
+            (a[0] * b[1] - a[2] * b[0]) / det,
+        );
+        b[0] = x0;
+        b[1] = x1;
+        return Some(());
+    }
     let size = (0..n * n).map(|i| a[i].abs()).fold(0.0, f64::max);
     for col in 0..n {
         let pivot =

@@ -194,11 +194,10 @@ impl NonholonomicJointSet {
             if rb.is_dynamic() != dynamic || !rb.is_enabled() {
                 return false;
             }
-            let st = BodyState::of(h, rb, gravity);
-            self.out.push(st.vel);
-            self.states.push(st);
+            self.states.push(BodyState::of(h, rb, gravity));
             self.sleeping.push(rb.is_sleeping());
         }
+        self.out.extend(self.states.iter().map(|s| s.vel));
         true
     }
 

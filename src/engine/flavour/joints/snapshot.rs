@@ -103,6 +103,7 @@ fn v64(v: super::super::rapier::math::Vector) -> Vector2<f64> {
 
 impl BodyState {
     /// The body now, under `gravity`.
+    #[inline]
     pub fn of(handle: RigidBodyHandle, rb: &RigidBody, gravity: Vector2<f64>) -> Self {
         let rot = rb.rotation();
         let mp = rb.mass_properties();
@@ -256,6 +257,7 @@ fn perp(v: Vector2<f64>) -> Vector2<f64> {
 type KnifeGeometry = (Vector2<f64>, Vector2<f64>, Option<(Vector2<f64>, f64)>);
 
 /// The geometry of a knife edge at `pose`.
+#[inline]
 fn knife_geometry(
     local_point: Vector2<f64>,
     blade: &Blade,
@@ -315,6 +317,7 @@ impl JointSlots {
     }
 
     /// A knife edge's body slot, normal, lever arm and line (see [`knife_geometry`]).
+    #[inline]
     fn knife(&self, states: &[BodyState], poses: &[Pose]) -> Option<(usize, KnifeGeometry)> {
         let JointKind::KnifeEdge(k) = &self.kind else {
             return None;
