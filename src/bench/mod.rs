@@ -44,7 +44,7 @@ use std::time::{Duration, Instant};
 
 pub use crate::engine::Precision;
 pub use stats::Stats;
-pub use world::{bare_name, engine_info, engine_method};
+pub use world::{bare_name, engine_info, engine_method, floor_name};
 
 use crate::engine::{self, Scheme};
 use crate::method::{MethodInfo, MethodName, all_methods};
@@ -212,8 +212,10 @@ pub struct Row {
     pub name: String,
     /// The world's precision.
     pub flavour: Precision,
-    /// The method's scheme; `None` for a bare world.
+    /// The method's scheme; `None` for a bare or a floor world.
     pub scheme: Option<Scheme>,
+    /// The floor world: bare bodies whose velocities are written back once per step.
+    pub floor: bool,
     /// Nanoseconds per step with one fork over [`BenchConfig::rounds`] rounds.
     pub single: Option<Stats>,
     /// With one fork, the per-round ratio to the bare world of the same precision (`None`
@@ -280,12 +282,21 @@ struct Subject {
     flavour: Precision,
     scheme: Option<Scheme>,
     method: Option<&'static MethodInfo>,
+    floor: bool,
 }
 
 impl Subject {
     fn name(&self) -> String {
-        self.method
-            .map_or_else(|| bare_name(self.flavour), |m| m.name.to_string())
+        match (self.method, self.floor) {
+            (Some(m), _) => m.name.to_string(),
+            (None, true) => floor_name(self.flavour),
+            (None, false) => bare_name(self.flavour),
+        }
+    }
+
+    /// The bare world of a precision, which every other row is divided by.
+    fn is_bare(&self) -> bool {
+        self.method.is_none() && !self.floor
     }
 }
 
@@ -300,6 +311,7 @@ struct Batch {
 struct Timed<'a, W> {
     scenario: &'a Scenario,
     scheme: Option<Scheme>,
+    floor: bool,
     count: usize,
     world: W,
     /// Steps since the world was built.
@@ -309,10 +321,11 @@ struct Timed<'a, W> {
 }
 
 impl<'a, W: BenchWorld> Timed<'a, W> {
-    fn new(scenario: &'a Scenario, scheme: Option<Scheme>, count: usize) -> Self {
+    fn new(scenario: &'a Scenario, scheme: Option<Scheme>, floor: bool, count: usize) -> Self {
         Self {
             scenario,
             scheme,
+            floor,
             count,
             world: W::build(scenario, scheme, scenario.dt, count),
             age: 0,
@@ -342,12 +355,21 @@ impl<'a, W: BenchWorld> Timed<'a, W> {
     /// and left cold.
     fn warm_up(&mut self, n: usize) -> Result<(), String> {
         for _ in 0..n {
-            if let Err(e) = self.world.step() {
+            if let Err(e) = self.step() {
                 return self.failed(e);
             }
             self.age += 1;
         }
         Ok(())
+    }
+
+    /// One step of the world (the floor's with its velocities written back first).
+    #[inline]
+    fn step(&mut self) -> Result<(), String> {
+        if self.floor {
+            self.world.rewrite_velocities();
+        }
+        self.world.step()
     }
 
     /// Up to `n` steps on the clock; the time taken, the steps made (a failed step counts: its
@@ -358,7 +380,7 @@ impl<'a, W: BenchWorld> Timed<'a, W> {
         let start = Instant::now();
         while made < n {
             made += 1;
-            if let Err(e) = self.world.step() {
+            if let Err(e) = self.step() {
                 error = Some(e);
                 break;
             }
@@ -379,14 +401,14 @@ fn life(scenario: &Scenario) -> usize {
 /// duration, warmed up again. An error only if a fresh world fails on its first step.
 fn time_batch<W: BenchWorld>(
     scenario: &Scenario,
-    scheme: Option<Scheme>,
+    (scheme, floor): (Option<Scheme>, bool),
     count: usize,
     warmup: usize,
     steps: usize,
 ) -> Result<Batch, String> {
     let life = life(scenario);
     let warmup = warmup.min(life / 2);
-    let mut t = Timed::<W>::new(scenario, scheme, count);
+    let mut t = Timed::<W>::new(scenario, scheme, floor, count);
     t.warm_up(warmup)?;
     let mut elapsed = Duration::ZERO;
     let mut done = 0;
@@ -428,7 +450,7 @@ fn measure(
     steps: usize,
 ) -> Result<Batch, String> {
     use engine::{f32, f64};
-    let (scheme, n) = (s.scheme, count);
+    let (scheme, n) = ((s.scheme, s.floor), count);
     match (scenario.kind(), s.flavour) {
         (SystemKind::Fork, Precision::F64) => {
             time_batch::<f64::fork::RapierForks>(scenario, scheme, n, warmup, steps)
@@ -506,16 +528,20 @@ pub fn run_bench(
         if methods.is_empty() {
             continue;
         }
-        subjects.push(Subject {
-            flavour,
-            scheme: None,
-            method: None,
-        });
+        for floor in [false, true] {
+            subjects.push(Subject {
+                flavour,
+                scheme: None,
+                method: None,
+                floor,
+            });
+        }
         for (m, scheme) in methods {
             subjects.push(Subject {
                 flavour,
                 scheme: Some(scheme),
                 method: Some(m),
+                floor: false,
             });
         }
     }
@@ -580,11 +606,13 @@ pub fn run_bench(
     let bare_of = |f: Precision| {
         subjects
             .iter()
-            .position(|s| s.flavour == f && s.method.is_none())
+            .position(|s| s.flavour == f && s.is_bare())
             .expect("each flavour has its bare world")
     };
     let ratio_to_bare = |size: usize, i: usize| {
-        subjects[i].method?;
+        if subjects[i].is_bare() {
+            return None;
+        }
         let v = &values[size];
         Stats::of(&ratios(&v[i], &v[bare_of(subjects[i].flavour)]))
     };
@@ -595,6 +623,7 @@ pub fn run_bench(
             name: s.name(),
             flavour: s.flavour,
             scheme: s.scheme,
+            floor: s.floor,
             single: stats(&values[0][i]),
             ratio: ratio_to_bare(0, i),
             scaling: config

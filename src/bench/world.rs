@@ -28,6 +28,14 @@ pub(crate) trait BenchWorld: Sized {
     fn build(scenario: &Scenario, scheme: Option<Scheme>, dt: f64, count: usize) -> Self;
     /// One step of every fork; the error is described for the report.
     fn step(&mut self) -> Result<(), String>;
+    /// Every body's velocity written back unchanged, as a plugin would write it.
+    fn rewrite_velocities(&mut self);
+}
+
+/// The name of a precision's floor world: the bare world with every body's velocity written
+/// back once per step (`floor-f64`), what any plugin that sets velocities pays inside rapier.
+pub fn floor_name(precision: Precision) -> String {
+    format!("floor-{}", precision.suffix())
 }
 
 macro_rules! bench_world {
@@ -40,6 +48,10 @@ macro_rules! bench_world {
             #[inline]
             fn step(&mut self) -> Result<(), String> {
                 engine::$flavour::fork::RapierForks::step(self).map_err(|e| format!("{e:?}"))
+            }
+
+            fn rewrite_velocities(&mut self) {
+                engine::$flavour::fork::RapierForks::rewrite_velocities(self);
             }
         }
     };
@@ -68,6 +80,10 @@ macro_rules! bench_sleigh {
             #[inline]
             fn step(&mut self) -> Result<(), String> {
                 engine::$flavour::sleigh::RapierSleigh::step(self).map_err(|e| e.to_string())
+            }
+
+            fn rewrite_velocities(&mut self) {
+                engine::$flavour::sleigh::RapierSleigh::rewrite_velocities(self);
             }
         }
     };

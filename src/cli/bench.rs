@@ -174,6 +174,12 @@ pub fn render(r: &BenchReport) -> String {
         "Each round measures every row once, in an order rotating from round to round; a ratio \
          is the median over rounds of that round's ratio."
     );
+    let _ = writeln!(
+        out,
+        "floor-*: the bare world with each body's velocity written back unchanged through \
+         RigidBodySet::get_mut before every step: what rapier charges any plugin that sets \
+         velocities (it handles each such body as a user change)."
+    );
     let _ = writeln!(out);
 
     let _ = writeln!(
@@ -195,9 +201,9 @@ pub fn render(r: &BenchReport) -> String {
                 100.0 * s.relative_iqr()
             )
         });
-        let (x, xq) = match (&row.scheme, row.ratio) {
-            (None, _) => ("1".to_string(), String::new()),
-            (Some(_), s) => (
+        let (x, xq) = match (row.scheme.is_some() || row.floor, row.ratio) {
+            (false, _) => ("1".to_string(), String::new()),
+            (true, s) => (
                 or_dash(s, |s| ratio(s.median)),
                 or_dash(s, |s| format!("{}-{}", ratio(s.q1), ratio(s.q3))),
             ),
@@ -265,7 +271,11 @@ pub fn render(r: &BenchReport) -> String {
             "3. N {units} per world: ratio to the bare world of the same precision, median over rounds"
         ),
     );
-    for row in r.rows.iter().filter(|row| row.scheme.is_some()) {
+    for row in r
+        .rows
+        .iter()
+        .filter(|row| row.scheme.is_some() || row.floor)
+    {
         let _ = write!(out, "{:<w$}", row.name);
         for s in &row.scaling {
             let _ = write!(out, "  {:>8}", or_dash(s.ratio, |s| ratio(s.median)));

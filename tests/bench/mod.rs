@@ -68,7 +68,7 @@ fn the_report_has_a_sane_row_for_every_engine_method_and_both_bare_worlds() {
         .filter(|m| m.engine.is_some())
         .map(|m| m.name.to_string())
         .collect();
-    expected.extend(["bare-f64".to_string(), "bare-f32".to_string()]);
+    expected.extend(["bare-f64", "bare-f32", "floor-f64", "floor-f32"].map(String::from));
     assert_eq!(r.rows.len(), expected.len());
     for name in &expected {
         let row = r.row(name).unwrap_or_else(|| panic!("no row {name}"));
@@ -84,7 +84,8 @@ fn the_report_has_a_sane_row_for_every_engine_method_and_both_bare_worlds() {
             single.median <= single.q3 && single.q3 <= single.max,
             "{name}"
         );
-        assert_eq!(row.ratio.is_some(), row.scheme.is_some(), "{name}");
+        let divided = row.scheme.is_some() || row.floor;
+        assert_eq!(row.ratio.is_some(), divided, "{name}");
         if let Some(ratio) = row.ratio {
             assert!(positive(ratio.median), "{name}: {ratio:?}");
         }
@@ -95,7 +96,7 @@ fn the_report_has_a_sane_row_for_every_engine_method_and_both_bare_worlds() {
         );
         for s in &row.scaling {
             assert!(positive(s.ns_per_fork_step.unwrap().median), "{name}");
-            if row.scheme.is_some() {
+            if divided {
                 assert!(positive(s.ratio.unwrap().median), "{name}");
             }
         }
@@ -138,7 +139,12 @@ fn a_scenario_whose_fork_fails_is_reported_not_panicked_on() {
     let names: Vec<_> = r.rows.iter().map(|r| r.name.as_str()).collect();
     assert_eq!(
         names,
-        ["bare-f64", "rapier-chetayev-f64", "rapier-projection-f64"]
+        [
+            "bare-f64",
+            "floor-f64",
+            "rapier-chetayev-f64",
+            "rapier-projection-f64"
+        ]
     );
     let chetayev = r.row("rapier-chetayev-f64").unwrap();
     assert!(chetayev.single.is_none() && chetayev.ratio.is_none());

@@ -229,8 +229,18 @@ impl RapierForks {
         }
     }
 
-    /// The applied forces other than gravity (the spring), set as rapier user forces.
+    /// Writes every body's velocity back unchanged (see [`super::world::rewrite_velocities`]).
+    pub fn rewrite_velocities(&mut self) {
+        let handles = self.forks.iter().flat_map(|f| [f.m1, f.m2]);
+        super::world::rewrite_velocities(&mut self.bodies, handles);
+    }
+
+    /// The applied forces other than gravity (the spring), set as rapier user forces; a fork
+    /// without a spring leaves its bodies alone (each write costs rapier a user change).
     fn set_spring_forces(&mut self) {
+        if self.field.forces.spring.is_none() {
+            return;
+        }
         let no_gravity = Forces {
             gravity: Vector2::zeros(),
             ..self.field.forces

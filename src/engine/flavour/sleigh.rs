@@ -125,6 +125,12 @@ impl RapierSleigh {
         sleigh
     }
 
+    /// Writes every body's velocity back unchanged (see [`super::world::rewrite_velocities`]).
+    pub fn rewrite_velocities(&mut self) {
+        let handles = self.sleighs.iter().map(|(h, _)| *h);
+        super::world::rewrite_velocities(&mut self.bodies, handles);
+    }
+
     /// The sleigh's state as the engine holds it (its centre of mass).
     pub fn state(&self) -> SleighState {
         let b = &self.bodies[self.sleighs[0].0];

@@ -32,6 +32,23 @@ pub struct Sets {
     pub ccd: CCDSolver,
 }
 
+/// Writes each body's own velocity back through [`RigidBodySet::get_mut`], changing nothing:
+/// what any plugin that sets velocities between pipeline steps pays inside rapier's next step
+/// (rapier handles every body taken through `get_mut` as a user change). The floor row of the
+/// benchmarks.
+pub fn rewrite_velocities(
+    bodies: &mut RigidBodySet,
+    handles: impl IntoIterator<Item = RigidBodyHandle>,
+) {
+    for h in handles {
+        if let Some(rb) = bodies.get_mut(h) {
+            let (v, w) = (rb.linvel(), rb.angvel());
+            rb.set_linvel(v, false);
+            rb.set_angvel(w, false);
+        }
+    }
+}
+
 impl Sets {
     /// Empty sets stepping at `dt` with the scenario's `[rapier]` settings.
     pub fn new(dt: f64, settings: &RapierSettings) -> Self {

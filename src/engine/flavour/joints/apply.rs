@@ -73,7 +73,7 @@ impl NonholonomicJointSet {
             }
             Integrator::Geometric => {
                 self.solve_all(bodies, Stage::Start, h, g, field)?;
-                self.drift = Some((h, params.num_solver_iterations));
+                self.drift = Some((h, params.num_solver_iterations, g != Vector2::zeros()));
                 self.write_back(bodies, Stage::Start);
                 rapier_step(bodies, gravity);
                 let end = self.solve_all(bodies, Stage::End, h, g, field);
@@ -230,15 +230,19 @@ impl NonholonomicJointSet {
                 let Some(rb) = bodies.get_mut(self.groups.bodies[k]) else {
                     continue;
                 };
-                match stage {
-                    Stage::Start => self.saved[k] = Saved::set_aside(rb),
-                    Stage::End | Stage::Restore if self.forces_aside => self.saved[k].restore(rb),
+                match (stage, self.drift) {
+                    (Stage::Start, Some((_, _, gravity))) => {
+                        self.saved[k] = Saved::set_aside(rb, gravity);
+                    }
+                    (Stage::End | Stage::Restore, _) if self.forces_aside => {
+                        self.saved[k].restore(rb);
+                    }
                     _ => {}
                 }
                 if stage != Stage::Restore {
                     let v = self.out[k];
                     let mut spin = v.ang;
-                    if let (Stage::Start, Some((h, substeps))) = (stage, self.drift) {
+                    if let (Stage::Start, Some((h, substeps, _))) = (stage, self.drift) {
                         let extra = rb.additional_solver_iterations();
                         spin = rapier_spin(v.ang, h, substeps + extra);
                         self.saved[k].spin = spin - v.ang;

@@ -67,36 +67,47 @@ pub const RANK_TOLERANCE: f64 = 1e-9;
 /// Per grouped body, the forces the geometric step sets aside for rapier's drift.
 #[derive(Clone, Copy, Debug, Default)]
 pub(super) struct Saved {
-    gravity_scale: Real,
-    force: Vector,
-    torque: Real,
+    /// The gravity scale, if it was set aside (under a non-zero gravity).
+    gravity_scale: Option<Real>,
+    /// The user force and torque, if they were set aside (if either is non-zero).
+    forces: Option<(Vector, Real)>,
     /// How much faster rapier was told to spin the body than the drift's angular velocity
     /// (see [`super::apply`]'s `rapier_spin`); taken off again after the drift.
     pub spin: f64,
 }
 
 impl Saved {
-    /// Takes the body's gravity scale and user force and torque away, and keeps them.
-    pub fn set_aside(rb: &mut RigidBody) -> Self {
+    /// Takes the body's gravity scale (if `gravity` acts) and its user force and torque (if it
+    /// has any) away, and keeps them.
+    pub fn set_aside(rb: &mut RigidBody, gravity: bool) -> Self {
+        let scale = rb.gravity_scale();
+        let (force, torque) = (rb.user_force(), rb.user_torque());
         let saved = Self {
-            gravity_scale: rb.gravity_scale(),
-            force: rb.user_force(),
-            torque: rb.user_torque(),
+            gravity_scale: (gravity && scale != 0.0).then_some(scale),
+            forces: (force != Vector::ZERO || torque != 0.0).then_some((force, torque)),
             spin: 0.0,
         };
-        rb.set_gravity_scale(0.0, false);
-        rb.reset_forces(false);
-        rb.reset_torques(false);
+        if saved.gravity_scale.is_some() {
+            rb.set_gravity_scale(0.0, false);
+        }
+        if saved.forces.is_some() {
+            rb.reset_forces(false);
+            rb.reset_torques(false);
+        }
         saved
     }
 
-    /// Gives them back (as they were, whatever the body holds now).
+    /// Gives back what was set aside (as it was, whatever the body holds now).
     pub fn restore(&self, rb: &mut RigidBody) {
-        rb.set_gravity_scale(self.gravity_scale, false);
-        rb.reset_forces(false);
-        rb.reset_torques(false);
-        rb.add_force(self.force, false);
-        rb.add_torque(self.torque, false);
+        if let Some(scale) = self.gravity_scale {
+            rb.set_gravity_scale(scale, false);
+        }
+        if let Some((force, torque)) = self.forces {
+            rb.reset_forces(false);
+            rb.reset_torques(false);
+            rb.add_force(force, false);
+            rb.add_torque(torque, false);
+        }
     }
 }
 
@@ -128,9 +139,10 @@ pub struct NonholonomicJointSet {
     /// True between a geometric start and its end: `saved` holds forces to give back.
     #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) forces_aside: bool,
-    /// The geometric step's h and rapier's substeps, for the start's write-back.
+    /// The geometric step's h, rapier's substeps and whether gravity acts, for the start's
+    /// write-back.
     #[cfg_attr(feature = "serde", serde(skip))]
-    pub(super) drift: Option<(f64, usize)>,
+    pub(super) drift: Option<(f64, usize, bool)>,
     /// Per grouped joint: its impulse over the step, stored once every group has succeeded.
     #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) impulses: Vec<JointImpulse>,
