@@ -134,6 +134,7 @@ impl NonholonomicJointSet {
                 &self.states[flat.clone()],
                 &mut self.out[flat.clone()],
                 &mut self.kicks[flat],
+                group.diagonal,
             );
             let result = match stage {
                 Stage::Start => solver.start(joints, h, field, &mut self.mus[group.joints.clone()]),
@@ -278,6 +279,7 @@ impl NonholonomicJointSet {
                 &self.states[flat.clone()],
                 &mut self.out[flat.clone()],
                 &mut [],
+                group.diagonal,
             )
             .field_kick(h, field);
             for k in flat {
@@ -300,7 +302,7 @@ impl NonholonomicJointSet {
 fn rapier_spin(omega: f64, h: f64, substeps: usize) -> f64 {
     let k = substeps.max(1) as f64;
     let per_substep = omega * h / k;
-    if per_substep.abs() < 1.0 {
+    if per_substep != 0.0 && per_substep.abs() < 1.0 {
         per_substep.tan() * k / h
     } else {
         omega

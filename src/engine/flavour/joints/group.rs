@@ -50,6 +50,8 @@ pub(super) struct Scratch {
     factor: dense::Factor,
     mu: Vec<f64>,
     col: Vec<f64>,
+    /// The (bodies, rows) the buffers were last sized for.
+    sized: (usize, usize),
 }
 
 /// One group's solve: the scratch buffers, and the group's bodies as the set gathered them.
@@ -62,6 +64,8 @@ pub(super) struct GroupSolver<'a> {
     /// Half the step's kick, h/2 M⁻¹ F, with the forces at the predicted mid-step: the start
     /// computes it before the drift and the end applies it again after it.
     kick: &'a mut [Vel],
+    /// Every row on a body of its own (see [`super::groups::Group`]).
+    diagonal: bool,
 }
 
 /// Makes `v` n long, keeping what it holds (every buffer is written before it is read).
@@ -109,12 +113,14 @@ impl<'a> GroupSolver<'a> {
         states: &'a [BodyState],
         vel: &'a mut [Vel],
         kick: &'a mut [Vel],
+        diagonal: bool,
     ) -> Self {
         Self {
             s,
             states,
             vel,
             kick,
+            diagonal,
         }
     }
 
@@ -123,6 +129,12 @@ impl<'a> GroupSolver<'a> {
         let k = self.states.len();
         self.s.poses.clear();
         self.s.poses.extend(self.states.iter().map(|s| s.pose));
+        self.s.impulse.clear();
+        self.s.impulse.resize(m, 0.0);
+        if self.s.sized == (k, m) {
+            return;
+        }
+        self.s.sized = (k, m);
         fit(&mut self.s.u, k);
         fit(&mut self.s.rows, m);
         fit(&mut self.s.rows0, m);
@@ -138,8 +150,6 @@ impl<'a> GroupSolver<'a> {
         ] {
             fit(v, m);
         }
-        fit(&mut self.s.impulse, m);
-        self.s.impulse.iter_mut().for_each(|x| *x = 0.0);
     }
 
     /// Rows of `joints` at `poses` and the current `vel` into `rows`; G factored into `g`.
@@ -148,6 +158,9 @@ impl<'a> GroupSolver<'a> {
             *r = j.row(self.states, &self.s.poses, self.vel);
         }
         let m = joints.len();
+        if self.diagonal {
+            return self.diagonal_factor(m);
+        }
         gram(self.states, &self.s.rows, &self.s.rows, &mut self.s.g);
         if let Some(i) = self.s.g.iter().position(|x| !x.is_finite()) {
             let slot = self.s.rows[i / m.max(1)].entries[0].map_or(0, |e| e.slot);
@@ -168,6 +181,31 @@ impl<'a> GroupSolver<'a> {
                     pivot: dep.pivot,
                 }
             })?;
+        Ok(())
+    }
+
+    /// J M⁻¹ Jᵀ's diagonal, all there is of it for rows on bodies of their own.
+    fn diagonal_factor(&mut self, m: usize) -> Result<(), GroupFailure> {
+        for (i, row) in self.s.rows.iter().enumerate() {
+            let mut d = 0.0;
+            row.each(|e| {
+                let st = &self.states[e.slot];
+                d += e.lin.dot(&st.inv_mass.component_mul(&e.lin)) + st.inv_inertia * e.ang * e.ang;
+            });
+            if !d.is_finite() {
+                let slot = row.entries[0].map_or(0, |e| e.slot);
+                return Err(GroupFailure::NonFinite { slot });
+            }
+            if d <= 0.0 {
+                return Err(GroupFailure::Dependent {
+                    rows: vec![i],
+                    pivot: 0.0,
+                });
+            }
+            self.s.g0[i * m + i] = d;
+            self.s.scales[i] = d.sqrt();
+        }
+        self.s.factor = dense::Factor::Diagonal;
         Ok(())
     }
 
@@ -333,17 +371,26 @@ impl<'a> GroupSolver<'a> {
     /// h²/2 M⁻¹ A½ᵀ per unit of λ.
     fn jacobian(&mut self, h: f64) {
         let m = self.s.rows.len();
-        gram(self.states, &self.s.rows, &self.s.rows0, &mut self.s.jac);
-        for i in 0..m {
-            let grad = &self.s.grads[i];
-            for j in 0..m {
-                let mut turn = 0.0;
-                self.s.rows0[j].each(|e| {
-                    let d = self.states[e.slot].respond(e.lin, e.ang);
-                    turn += grad.apply_slot(e.slot, d);
-                });
-                let jac = &mut self.s.jac[i * m + j];
-                *jac = h * *jac + 0.5 * h * h * turn;
+        for j in 0..m {
+            // Row j's response M⁻¹ A½ⱼᵀ, on its one or two bodies.
+            let mut response = [(0, Vel::default()); 2];
+            let mut bodies = 0;
+            self.s.rows0[j].each(|e| {
+                response[bodies] = (e.slot, self.states[e.slot].respond(e.lin, e.ang));
+                bodies += 1;
+            });
+            for i in 0..m {
+                let (row, grad) = (&self.s.rows[i], &self.s.grads[i]);
+                let (mut value, mut turn) = (0.0, 0.0);
+                for &(slot, d) in &response[..bodies] {
+                    row.each(|e| {
+                        if e.slot == slot {
+                            value += e.lin.dot(&d.lin) + e.ang * d.ang;
+                        }
+                    });
+                    turn += grad.apply_slot(slot, d);
+                }
+                self.s.jac[i * m + j] = h * value + 0.5 * h * h * turn;
             }
         }
     }

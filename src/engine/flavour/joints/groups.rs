@@ -15,6 +15,9 @@ use super::snapshot::JointSlots;
 pub(super) struct Group {
     pub joints: Range<usize>,
     pub bodies: Range<usize>,
+    /// Every row is a knife edge on a body of its own: J M⁻¹ Jᵀ is diagonal, and the rows
+    /// are independent.
+    pub diagonal: bool,
 }
 
 /// The groups of a joint set.
@@ -100,9 +103,16 @@ impl Groups {
                     slots,
                 });
             }
+            let rows = &self.joints[j0..];
+            let diagonal = rows.iter().enumerate().all(|(i, j)| {
+                j.is_geometric()
+                    && j.slots[0].is_some()
+                    && rows[..i].iter().all(|k| k.slots[0] != j.slots[0])
+            });
             self.list.push(Group {
                 joints: j0..self.joints.len(),
                 bodies: b0..self.bodies.len(),
+                diagonal,
             });
         }
         self.valid = true;
