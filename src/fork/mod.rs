@@ -240,6 +240,7 @@ mod forces;
 mod invariants;
 mod meeting;
 mod state;
+mod walls;
 
 pub use forces::{Forces, Spring, kinetic_energy};
 pub use invariants::{Integrals, Residuals, reactions};
@@ -247,3 +248,4 @@ pub use invariants::{Integrals, Residuals, reactions};
 pub use meeting::meeting_or_unresolved;
 pub use meeting::{MEETING_FRACTION, UNRESOLVED_FRACTION, contact_ahead, meeting_ahead};
 pub use state::{ForkState, Masses, PaperCoords, e_phi, e_r, unwrap_angle};
+pub use walls::{Wall, Walls};

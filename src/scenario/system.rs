@@ -3,7 +3,7 @@
 
 use std::fmt;
 
-use crate::fork::{Forces, ForkState, Masses, PaperCoords};
+use crate::fork::{Forces, ForkState, Masses, PaperCoords, Walls};
 use crate::sleigh::{SleighForces, SleighInitial, SleighParams, SleighState, total_energy};
 
 /// Which system a scenario, a method or a sample is about.
@@ -39,8 +39,8 @@ impl fmt::Display for SystemKind {
     }
 }
 
-/// The fork of a scenario: `[bodies]`, the fork's `[initial]` and `[forces]`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The fork of a scenario: `[bodies]`, the fork's `[initial]` and `[forces]`, and its walls.
+#[derive(Clone, Debug, PartialEq)]
 pub struct ForkScene {
     /// Masses of M1 and M2.
     pub masses: Masses,
@@ -48,6 +48,9 @@ pub struct ForkScene {
     pub initial: PaperCoords,
     /// Applied forces.
     pub forces: Forces,
+    /// The walls, with the disks' radii and the restitution; None for a scene without walls
+    /// (the masses are points, and nothing collides).
+    pub walls: Option<Walls>,
 }
 
 impl ForkScene {
@@ -86,7 +89,7 @@ impl SleighScene {
 }
 
 /// The system of a scenario, with its data.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum SystemScene {
     /// The fork.
     Fork(ForkScene),

@@ -57,6 +57,7 @@ impl Checker<'_> {
             masses,
             initial,
             forces,
+            walls: None,
         })
     }
 }
