@@ -237,12 +237,14 @@
 //!   [`crate::reference::vakonomic`] has the equations; `nhfork claims` integrates them.
 
 mod forces;
+mod impact;
 mod invariants;
 mod meeting;
 mod state;
 mod walls;
 
 pub use forces::{Forces, Spring, kinetic_energy};
+pub use impact::{Impact, NoImpact, Touching, constrained_inverse_mass, impact, knife_rows};
 pub use invariants::{Integrals, Residuals, reactions};
 #[cfg(feature = "reference")]
 pub use meeting::meeting_or_unresolved;

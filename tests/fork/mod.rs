@@ -1,2 +1,3 @@
+mod impact;
 mod invariants;
 mod state;
