@@ -25,6 +25,17 @@ pub enum StopReason {
         /// The integrator's message.
         detail: String,
     },
+    /// A disk's impacts on a wall accumulate (it comes to rest on it): the motion after is a
+    /// contact the impact law does not describe.
+    RestingContact {
+        /// Which mass, which wall, when.
+        detail: String,
+    },
+    /// Two impacts at once: the law of one wall at a time does not decide them.
+    SimultaneousImpacts {
+        /// Which masses and walls, when.
+        detail: String,
+    },
 }
 
 /// An early stop: when and why.
@@ -37,13 +48,16 @@ pub struct Stop {
 }
 
 impl StopReason {
-    /// A short tag for tables and CSV: `meet`, `diverged`, `rank`, `integrator`.
+    /// A short tag for tables and CSV: `meet`, `diverged`, `rank`, `integrator`, `resting`,
+    /// `simultaneous`.
     pub fn tag(&self) -> &'static str {
         match self {
             Self::MassesMeet { .. } => "meet",
             Self::Diverged { .. } => "diverged",
             Self::LostRank { .. } => "rank",
             Self::Integrator { .. } => "integrator",
+            Self::RestingContact { .. } => "resting",
+            Self::SimultaneousImpacts { .. } => "simultaneous",
         }
     }
 }
@@ -57,6 +71,9 @@ impl fmt::Display for StopReason {
             Self::Diverged { detail } => write!(f, "diverged: {detail}"),
             Self::LostRank { detail } => write!(f, "lost constraint rank: {detail}"),
             Self::Integrator { detail } => write!(f, "integrator stopped: {detail}"),
+            Self::RestingContact { detail } | Self::SimultaneousImpacts { detail } => {
+                write!(f, "{detail}")
+            }
         }
     }
 }

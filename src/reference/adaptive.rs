@@ -1,5 +1,6 @@
 //! The Chaplygin equations with adaptive DOP853, sampled by its dense output.
 
+use super::bounce::{Bouncing, ImpactEvent};
 use super::dop853::System;
 use super::equations::Chaplygin;
 use super::sample_of;
@@ -17,9 +18,15 @@ impl System<6> for Chaplygin {
     }
 }
 
-/// DOP853 (8th order, dense output of order 7) at rtol = atol = `tolerance`.
+/// DOP853 (8th order, dense output of order 7) at rtol = atol = `tolerance`; with walls,
+/// from impact to impact ([`Bouncing`]).
 pub struct Adaptive {
-    track: Track<6, Chaplygin>,
+    motion: Motion,
+}
+
+enum Motion {
+    Free(Track<6, Chaplygin>),
+    Walls(Bouncing),
 }
 
 impl Adaptive {
@@ -29,25 +36,43 @@ impl Adaptive {
             masses: scenario.fork().masses,
             forces: scenario.fork().forces,
         };
-        Self {
-            track: Track::new(eq, scenario.fork().initial.to_array(), tolerance, |_, y| {
-                (y[2], y[4])
-            }),
+        let y0 = scenario.fork().initial.to_array();
+        let motion = match &scenario.fork().walls {
+            Some(walls) => Motion::Walls(Bouncing::new(eq, walls.clone(), y0, tolerance)),
+            None => Motion::Free(Track::new(eq, y0, tolerance, |_, y| (y[2], y[4]))),
+        };
+        Self { motion }
+    }
+
+    /// The impacts so far (none without walls).
+    pub fn impacts(&self) -> &[ImpactEvent] {
+        match &self.motion {
+            Motion::Free(_) => &[],
+            Motion::Walls(b) => b.impacts(),
+        }
+    }
+
+    fn system(&self) -> &Chaplygin {
+        match &self.motion {
+            Motion::Free(t) => t.system(),
+            Motion::Walls(b) => b.system(),
         }
     }
 }
 
 impl Method for Adaptive {
     fn advance_to(&mut self, t: f64) -> Result<Sample, Stop> {
-        let y = self.track.advance_to(t)?;
-        Ok(sample_of(
-            self.track.system(),
-            t,
-            PaperCoords::from_array(y),
-        ))
+        let y = match &mut self.motion {
+            Motion::Free(track) => track.advance_to(t)?,
+            Motion::Walls(bouncing) => bouncing.advance_to(t)?,
+        };
+        Ok(sample_of(self.system(), t, PaperCoords::from_array(y)))
     }
 
     fn steps(&self) -> u64 {
-        self.track.steps()
+        match &self.motion {
+            Motion::Free(t) => t.steps(),
+            Motion::Walls(b) => b.steps(),
+        }
     }
 }

@@ -11,6 +11,7 @@
 //!   L + λ_ν f^ν), and the nonholonomic equations with multipliers in the same charts.
 
 mod adaptive;
+pub mod bounce;
 mod cartesian_fork;
 mod closed_form;
 mod constrained;
@@ -23,6 +24,7 @@ pub mod track;
 pub mod vakonomic;
 
 pub use adaptive::{Adaptive, REFERENCE_TOLERANCE};
+pub use bounce::{Bouncing, ImpactEvent};
 pub use cartesian_fork::CartesianFork;
 pub use closed_form::ClosedForm;
 pub use constrained::ConstrainedSystem;

@@ -340,7 +340,10 @@ pub fn classify(
                 t,
                 detail: stop.reason.to_string(),
             },
-            StopReason::Integrator { .. } => Outcome::Integrator {
+            // No scene of the map has walls yet; a stop at a wall reads as the integrator's.
+            StopReason::Integrator { .. }
+            | StopReason::RestingContact { .. }
+            | StopReason::SimultaneousImpacts { .. } => Outcome::Integrator {
                 t,
                 detail: stop.reason.to_string(),
             },

@@ -1,4 +1,5 @@
 mod adaptive;
+mod bounce;
 mod closed_form;
 mod mclachlan;
 mod paper_law;
