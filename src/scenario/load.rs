@@ -6,6 +6,7 @@ use std::path::Path;
 
 mod fork;
 mod sleigh;
+mod walls;
 
 use serde::de::DeserializeOwned;
 
@@ -54,15 +55,44 @@ fn field_at(text: &str, offset: usize) -> Option<String> {
     if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
         return None;
     }
-    let table = text[..line_start].lines().rev().find_map(|l| {
-        let l = l.trim();
-        (l.starts_with('[') && !l.starts_with("[["))
-            .then(|| l.trim_matches(['[', ']']).trim().to_string())
-    });
+    let before = &text[..line_start];
+    let table = before
+        .lines()
+        .rev()
+        .find_map(|l| header(l).map(|h| table_path(h, before)));
     Some(match table {
         Some(t) if !t.is_empty() => format!("{t}.{key}"),
         _ => key.to_string(),
     })
+}
+
+/// The header of a `[table]` or `[[array]]` line, without its comment.
+fn header(line: &str) -> Option<&str> {
+    let l = line.split('#').next().unwrap_or_default().trim();
+    (l.starts_with('[') && l.ends_with(']')).then_some(l)
+}
+
+/// The name of the array a `[[name]]` header adds an entry to.
+fn array_name(header_line: &str) -> Option<&str> {
+    header_line
+        .strip_prefix("[[")
+        .and_then(|h| h.strip_suffix("]]"))
+        .map(str::trim)
+}
+
+/// The dotted path of the table a header opens: `bodies` for `[bodies]`, and `walls[k]` for the
+/// `k`-th (from 0) `[[walls]]` in `before`, the text up to the key's line.
+fn table_path(header_line: &str, before: &str) -> String {
+    match array_name(header_line) {
+        Some(name) => {
+            let entries = before
+                .lines()
+                .filter(|l| header(l).and_then(array_name) == Some(name))
+                .count();
+            format!("{name}[{}]", entries.saturating_sub(1))
+        }
+        None => header_line.trim_matches(['[', ']']).trim().to_string(),
+    }
 }
 
 /// `whole / part` as an integer, if it is one to within rounding of the decimal inputs.
@@ -194,12 +224,7 @@ impl Checker<'_> {
         let methods = self.methods(raw.methods.as_ref(), &system)?;
         let reference = match &raw.reference {
             Some(name) => self.applicable(name, "reference", &system)?,
-            None => MethodName::find(if system.is_inertial() {
-                "closed-form"
-            } else {
-                "chaplygin"
-            })
-            .expect("the reference methods are registered"),
+            None => default_reference(&system),
         };
         let tolerances = self.tolerances(&raw, &methods, reference)?;
         let rapier = self.rapier(raw.rapier.as_ref())?;
@@ -379,6 +404,16 @@ impl Checker<'_> {
         }
         Ok(r)
     }
+}
+
+/// The reference when the file names none: the closed form where it applies (no forces, no
+/// walls), else `chaplygin`.
+fn default_reference(system: &SystemScene) -> &'static MethodInfo {
+    ["closed-form", "chaplygin"]
+        .into_iter()
+        .filter_map(MethodName::find)
+        .find(|m| m.check(system).is_ok())
+        .expect("chaplygin runs every scene")
 }
 
 /// The system other than `kind` that has the key `field` (a dotted path such as `initial.xi`),

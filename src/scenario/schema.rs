@@ -17,8 +17,9 @@ pub struct RawSystem {
 }
 
 /// The top level of a scenario file, with the `[initial]` table `I` and the `[forces]` table
-/// `F` of its system. Both systems' body tables are read, so that one in the wrong file is
-/// refused with its place and a message, not as an unknown key.
+/// `F` of its system. Both systems' body tables, and the fork's `[[walls]]` and `[contacts]`,
+/// are read in either file, so that one in the wrong file is refused with its place and a
+/// message, not as an unknown key.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawScenario<I, F> {
@@ -34,6 +35,8 @@ pub struct RawScenario<I, F> {
     pub sleigh: Option<At<RawSleighBody>>,
     pub initial: I,
     pub forces: Option<F>,
+    pub walls: Option<At<Vec<At<RawWall>>>>,
+    pub contacts: Option<At<RawContacts>>,
     pub tolerances: Option<BTreeMap<At<String>, RawTolerances>>,
     pub rapier: Option<RawRapier>,
 }
@@ -49,12 +52,29 @@ pub struct RawRapier {
     pub length_unit: Option<At<f64>>,
 }
 
-/// The fork's `[bodies]`.
+/// The fork's `[bodies]`: the masses and, for walls, the radii of their disks.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawBodies {
     pub m1: Option<At<f64>>,
     pub m2: Option<At<f64>>,
+    pub r1: Option<At<f64>>,
+    pub r2: Option<At<f64>>,
+}
+
+/// One of the fork's `[[walls]]`: a half-plane through `point`, free along `normal`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawWall {
+    pub point: At<[f64; 2]>,
+    pub normal: At<[f64; 2]>,
+}
+
+/// The fork's `[contacts]`: how the disks bounce off the walls.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawContacts {
+    pub restitution: Option<At<f64>>,
 }
 
 /// The fork's `[initial]`.

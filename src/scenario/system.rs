@@ -106,11 +106,20 @@ impl SystemScene {
         }
     }
 
-    /// True when no force acts, so that a closed form applies.
+    /// True when no force acts. The walls are not forces here: a fork with walls and no forces
+    /// is inertial between impacts, but no closed form applies to it (see [`Self::walls`]).
     pub fn is_inertial(&self) -> bool {
         match self {
             Self::Fork(f) => f.forces.is_inertial(),
             Self::Sleigh(s) => s.forces.is_inertial(),
+        }
+    }
+
+    /// The fork's walls, if it has any (a sleigh has none).
+    pub fn walls(&self) -> Option<&Walls> {
+        match self {
+            Self::Fork(f) => f.walls.as_ref(),
+            Self::Sleigh(_) => None,
         }
     }
 }

@@ -1,4 +1,5 @@
-//! The fork's tables: `[bodies]`, the fork's `[initial]` and `[forces]`.
+//! The fork's tables: `[bodies]`, the fork's `[initial]` and `[forces]` (the walls are
+//! `walls.rs`'s).
 
 use super::Checker;
 use crate::fork::{Forces, Masses, PaperCoords, Spring};
@@ -53,11 +54,12 @@ impl Checker<'_> {
                 });
             }
         }
+        let walls = self.fork_walls(raw, &initial)?;
         Ok(ForkScene {
             masses,
             initial,
             forces,
-            walls: None,
+            walls,
         })
     }
 }

@@ -6,7 +6,8 @@ use crate::scenario::{ScenarioError, SleighScene};
 use crate::sleigh::{SleighForces, SleighInitial, SleighParams};
 
 impl Checker<'_> {
-    /// The sleigh of a sleigh file; the fork's `[bodies]` is refused, and `[sleigh]` required.
+    /// The sleigh of a sleigh file; the fork's `[bodies]`, `[[walls]]` and `[contacts]` are
+    /// refused, and `[sleigh]` required.
     pub(super) fn sleigh_scene(
         &self,
         raw: &RawScenario<RawSleighInitial, RawSleighForces>,
@@ -16,6 +17,18 @@ impl Checker<'_> {
             "bodies",
             "the fork's [bodies] in a sleigh scenario: the sleigh's body is its [sleigh] table \
              (mass, inertia, blade_point, blade)",
+        )?;
+        self.foreign_table(
+            &raw.walls,
+            "walls",
+            "[[walls]] in a sleigh scenario: walls are the fork's (its masses' disks bounce off \
+             them); the sleigh has none",
+        )?;
+        self.foreign_table(
+            &raw.contacts,
+            "contacts",
+            "[contacts] in a sleigh scenario: it is the restitution of the fork's [[walls]]; the \
+             sleigh has none",
         )?;
         let Some(body) = &raw.sleigh else {
             let span = raw.system.as_ref().map(|s| s.span()).unwrap_or(0..0);
