@@ -512,6 +512,14 @@ pub fn run_bench(
             scenario.name
         ));
     }
+    // Whatever else keeps a method off the scene (walls, for now).
+    if let Some(why) = config
+        .methods
+        .iter()
+        .find_map(|m| m.check(&scenario.system).err())
+    {
+        return Err(format!("scenario {}: {why}", scenario.name));
+    }
     if config.counts.contains(&0) {
         return Err("--counts: a world holds at least 1 fork".to_string());
     }

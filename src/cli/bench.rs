@@ -77,10 +77,22 @@ fn plan(args: &BenchArgs) -> Result<(Scenario, BenchConfig), String> {
     } else {
         BenchConfig::default()
     };
-    // The rapier methods of the scenario's system (the sleigh has no Chetayev formulation).
-    config.methods.retain(|m| m.applies_to(scenario.kind()));
+    // The rapier methods that run the scenario (the sleigh has no Chetayev formulation, and
+    // walls only run where `MethodInfo::handles_walls` says so).
+    config.methods.retain(|m| m.check(&scenario.system).is_ok());
     if let Some(names) = &args.methods {
         config.methods = engine_methods(names)?;
+    }
+    if config.methods.is_empty() {
+        let why = BenchConfig::default()
+            .methods
+            .iter()
+            .find_map(|m| m.check(&scenario.system).err())
+            .unwrap_or_default();
+        return Err(format!(
+            "{} ({}): no rapier method runs this scenario: {why}",
+            scenario.name, scenario.origin
+        ));
     }
     let at_least_one = |v: Option<usize>, what: &str| match v {
         Some(0) => Err(format!("--{what} must be at least 1")),

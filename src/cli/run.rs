@@ -80,19 +80,13 @@ fn with_methods(s: Scenario, names: &[String]) -> Result<Scenario, String> {
     let mut methods = Vec::new();
     for name in names {
         let m = MethodName::lookup(name.trim()).map_err(|e| format!("--methods: {e}"))?;
-        if !m.applies_to(s.kind()) {
+        // The loader's rule: the system, the forces and the walls.
+        if let Err(why) = m.check(&s.system) {
             return Err(format!(
-                "--methods: {} ({}) is a {} scenario: {}",
+                "--methods: {} ({}), a {} scenario: {why}",
                 s.name,
                 s.origin,
-                s.kind(),
-                m.check(&s.system).err().unwrap_or_default()
-            ));
-        }
-        if m.inertial_only && !s.is_inertial() {
-            return Err(format!(
-                "--methods: `{}` is the inertial closed form and cannot run {} ({}), which has forces",
-                m.name, s.name, s.origin
+                s.kind()
             ));
         }
         if !methods

@@ -71,7 +71,32 @@ impl MethodInfo {
                 self.name
             ));
         }
+        if system.walls().is_some() {
+            if self.inertial_only {
+                return Err(format!(
+                    "`{}` is the force-free, wall-free motion and cannot run a scene with walls; \
+                     use `chaplygin`",
+                    self.name
+                ));
+            }
+            if !self.handles_walls() {
+                let handle = METHODS.iter().filter(|m| m.handles_walls()).count();
+                return Err(format!(
+                    "`{}` does not handle walls yet (only {} {})",
+                    self.name,
+                    MethodName::list_walls(),
+                    if handle == 1 { "does" } else { "do" }
+                ));
+            }
+        }
         Ok(())
+    }
+
+    /// True for the methods that run a fork with walls: the one list to extend as the engine
+    /// and the other references learn the walls (issue 9). [`MethodInfo::check`] refuses the
+    /// others on a scene with walls, so that a walls file's default `methods` leave them out.
+    pub fn handles_walls(&self) -> bool {
+        matches!(self.name, "chaplygin")
     }
 
     /// The method at the scenario's initial state.
@@ -270,6 +295,17 @@ impl MethodName {
         METHODS
             .iter()
             .map(|m| m.name)
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// The names of the methods that run a fork with walls, each in backquotes,
+    /// comma-separated, for error messages.
+    pub fn list_walls() -> String {
+        METHODS
+            .iter()
+            .filter(|m| m.handles_walls())
+            .map(|m| format!("`{}`", m.name))
             .collect::<Vec<_>>()
             .join(", ")
     }
