@@ -76,3 +76,36 @@ pub fn sleigh_text(methods: &str, rest: &str) -> String {
          [initial]\nx = 0.0\ny = 0.0\ntheta = 0.0\nspeed = 1.0\nomega = 0.5\n{rest}\n"
     )
 }
+
+/// A fork with two walls: M1 at (−0.5, −0.5) with radius 0.1, M2 at (0.5, −0.5) with radius 0.2,
+/// a floor at y = −1.2 and a slanted wall through (3, 0); the normals as written are not unit.
+pub const WALLS: &str = r#"name = "walls"
+duration = 1.0
+dt = 0.001
+sample_every = 0.01
+
+[bodies]
+m1 = 1.0
+m2 = 1.0
+r1 = 0.1
+r2 = 0.2
+
+[initial]
+xi = 1.0
+xi_dot = 1.0
+phi = 0.0
+phi_dot = 1.0
+x1 = -0.5
+y1 = -0.5
+
+[[walls]]
+point = [0.0, -1.2]
+normal = [0.0, 2.0]
+
+[[walls]]
+point = [3.0, 0.0]
+normal = [-3.0, 4.0]
+
+[contacts]
+restitution = 0.5
+"#;

@@ -1,6 +1,7 @@
 //! The binary as a user runs it: exit statuses, outputs, refusals.
 
 mod sleigh;
+mod walls;
 
 use std::path::{Path, PathBuf};
 use std::process::Output;

@@ -1,3 +1,4 @@
 mod comparisons;
 mod refused;
 mod sleigh;
+mod walls;
