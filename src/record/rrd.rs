@@ -54,10 +54,10 @@ use rerun::{
 mod sleigh;
 
 use super::OutputFile;
-use crate::fork::ForkState;
+use crate::fork::{ForkState, Walls};
 use crate::method::{Sample, Stop, method_rgb};
 use crate::run::{MethodRun, Metrics, SampleMetrics, ScenarioRun};
-use crate::scenario::{Scenario, SystemKind, SystemScene};
+use crate::scenario::{ForkScene, Scenario, SystemKind, SystemScene};
 
 /// The application id of every recording.
 const APPLICATION_ID: &str = "nhfork";
@@ -341,10 +341,54 @@ fn record_scenario(
         &TextLog::new(intro).with_level(TextLogLevel::INFO),
     )
     .map_err(rerun_error)?;
+    if let SystemScene::Fork(ForkScene {
+        walls: Some(walls), ..
+    }) = &scenario.system
+    {
+        log_walls(rec, walls, &motion_extent(run))?;
+    }
     for (method_run, method_metrics) in run.runs.iter().zip(metrics) {
         log_method(rec, scenario, method_run, method_metrics)?;
     }
     Ok(recording.finish())
+}
+
+/// The centre and radius of a circle round every position the methods' samples reach.
+fn motion_extent(run: &ScenarioRun) -> (Vector2<f64>, f64) {
+    let points: Vec<Vector2<f64>> = run
+        .runs
+        .iter()
+        .flat_map(|m| m.samples.iter().filter_map(Sample::fork_state))
+        .flat_map(|s| [s.r1, s.r2])
+        .filter(|p| p.x.is_finite() && p.y.is_finite())
+        .collect();
+    let n = points.len().max(1) as f64;
+    let centre = points.iter().sum::<Vector2<f64>>() / n;
+    let radius = points
+        .iter()
+        .map(|p| (p - centre).norm())
+        .fold(0.0, f64::max);
+    (centre, radius)
+}
+
+/// The walls, once: each a segment of its line across the region the motion covers
+/// (`extent`: a centre and a radius), so that the view keeps the masses' scale.
+fn log_walls(
+    rec: &RecordingStream,
+    walls: &Walls,
+    extent: &(Vector2<f64>, f64),
+) -> Result<(), String> {
+    let (centre, radius) = *extent;
+    let lines = walls.walls.iter().map(|w| {
+        let along = Vector2::new(-w.normal.y, w.normal.x);
+        let foot = w.point + along * along.dot(&(centre - w.point));
+        let half = along * (1.2 * radius + 0.5);
+        [point(&(foot - half)), point(&(foot + half))]
+    });
+    let strips = LineStrips2D::new(lines)
+        .with_radii([Radius::new_ui_points(ROD_RADIUS)])
+        .with_colors([Color::from_rgb(160, 160, 160)]);
+    rec.log_static("world/walls", &strips).map_err(rerun_error)
 }
 
 /// Sets both timelines to simulated time `t`.
@@ -373,7 +417,10 @@ fn log_method(
         set_time(rec, scenario, sample.t);
         if sample.state.is_finite() {
             match &scenario.system {
-                SystemScene::Fork(_) => log_fork_sample(rec, name, color, previous, sample)?,
+                SystemScene::Fork(f) => {
+                    let radii = f.walls.as_ref().map(|w| w.radii);
+                    log_fork_sample(rec, name, color, radii, previous, sample)?;
+                }
                 SystemScene::Sleigh(s) => {
                     sleigh::log_sample(rec, name, color, &s.params, previous, sample)?
                 }
@@ -400,13 +447,14 @@ fn log_fork_sample(
     rec: &RecordingStream,
     method: &str,
     color: Color,
+    radii: Option<[f64; 2]>,
     previous: Option<&Sample>,
     sample: &Sample,
 ) -> Result<(), String> {
     let Some(state) = sample.fork_state() else {
         return Ok(());
     };
-    log_fork(rec, method, color, state)?;
+    log_fork(rec, method, color, radii, state)?;
     if let Some(from) = previous.and_then(Sample::fork_state) {
         log_trajectory_segments(rec, method, color, from, state)?;
     }
@@ -421,16 +469,24 @@ fn point(v: &Vector2<f64>) -> [f32; 2] {
     [v.x as f32, v.y as f32]
 }
 
-/// The masses, the rod and the velocities at the current time.
+/// The masses, the rod and the velocities at the current time; the masses as disks of their
+/// `radii` in a scene with walls, else as dots.
 fn log_fork(
     rec: &RecordingStream,
     method: &str,
     color: Color,
+    radii: Option<[f64; 2]>,
     s: &ForkState,
 ) -> Result<(), String> {
     let (r1, r2) = (point(&s.r1), point(&s.r2));
+    let sizes = radii.map_or(vec![Radius::new_ui_points(MASS_RADIUS)], |[a, b]| {
+        vec![
+            Radius::new_scene_units(a as f32),
+            Radius::new_scene_units(b as f32),
+        ]
+    });
     let masses = Points2D::new([r1, r2])
-        .with_radii([Radius::new_ui_points(MASS_RADIUS)])
+        .with_radii(sizes)
         .with_colors([color])
         .with_labels(["M1", "M2"]);
     let rod = LineStrips2D::new([[r1, r2]])

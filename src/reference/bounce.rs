@@ -51,6 +51,8 @@ pub struct Bouncing {
     solver: Dop853<6>,
     xi_meet: f64,
     impacts: Vec<ImpactEvent>,
+    /// Steps of the integrations before the current one (each impact restarts it).
+    earlier_steps: u64,
     /// A touch found in the current step, resolved once no sample before it is wanted: the
     /// step's dense output serves those.
     touch: Option<((usize, usize), f64)>,
@@ -79,6 +81,7 @@ impl Bouncing {
             walls,
             tolerance,
             impacts: Vec::new(),
+            earlier_steps: 0,
             touch: None,
             pending: None,
         }
@@ -94,9 +97,9 @@ impl Bouncing {
         &self.eq
     }
 
-    /// Accepted steps.
+    /// Accepted steps, over every integration since t = 0.
     pub fn steps(&self) -> u64 {
-        self.solver.accepted()
+        self.earlier_steps + self.solver.accepted()
     }
 
     /// Each (mass, wall) gap at `y`.
@@ -228,6 +231,7 @@ impl Bouncing {
             energy_before: kinetic_energy(&self.eq.masses, &s),
             energy_after: kinetic_energy(&self.eq.masses, &s_after),
         });
+        self.earlier_steps += self.solver.accepted();
         self.solver = Dop853::new(&self.eq, t, y_after, self.tolerance, self.tolerance);
         Ok(())
     }

@@ -167,9 +167,12 @@ impl Metrics {
             .enumerate()
             .map(|(k, s)| measure.sample(s, reference.samples.get(k)))
             .collect();
+        // ξ̇ and ξφ̇ are first integrals between impacts only: a wall reverses one of them.
         let i0 = match &scenario.system {
-            crate::scenario::SystemScene::Fork(f) => Some(Integrals::of(&f.initial_state())),
-            crate::scenario::SystemScene::Sleigh(_) => None,
+            crate::scenario::SystemScene::Fork(f) if f.walls.is_none() => {
+                Some(Integrals::of(&f.initial_state()))
+            }
+            _ => None,
         };
         let errors: Vec<f64> = series.iter().filter_map(|m| m.position_error).collect();
         let max_position_error = (!errors.is_empty()).then(|| max_of(errors.iter().copied()));

@@ -54,6 +54,8 @@ fn plan(scenarios: &[Scenario], config: &StabilityConfig) -> Result<Vec<Planned>
                 methods,
             })
         })
+        // A scene that no method of the map runs (today, the walls') has no row to show.
+        .filter(|p| p.as_ref().map_or(true, |p| !p.methods.is_empty()))
         .collect()
 }
 
