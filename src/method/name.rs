@@ -96,7 +96,10 @@ impl MethodInfo {
     /// and the other references learn the walls (issue 9). [`MethodInfo::check`] refuses the
     /// others on a scene with walls, so that a walls file's default `methods` leave them out.
     pub fn handles_walls(&self) -> bool {
-        matches!(self.name, "chaplygin")
+        matches!(
+            self.name,
+            "chaplygin" | "rapier-motor-f64" | "rapier-motor-f32"
+        )
     }
 
     /// The method at the scenario's initial state.

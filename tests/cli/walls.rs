@@ -8,32 +8,39 @@ use crate::common::WALLS;
 fn run_and_bench_refuse_methods_that_do_not_handle_walls() {
     let d = temp_dir("walls");
     std::fs::write(d.join("walls.toml"), WALLS).unwrap();
-    let o = nhfork(&["run", "walls.toml", "--methods", "rapier-motor-f64"], &d);
+    let o = nhfork(
+        &["run", "walls.toml", "--methods", "rapier-projection-f64"],
+        &d,
+    );
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(
-        text(&o).contains("`rapier-motor-f64` does not handle walls yet"),
+        text(&o).contains("`rapier-projection-f64` does not handle walls yet"),
         "{}",
         text(&o)
     );
     let o = nhfork(&["run", "walls.toml", "--methods", "closed-form"], &d);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("wall-free"), "{}", text(&o));
-    for args in [
-        &["bench", "walls.toml", "--quick"][..],
-        &[
-            "bench",
-            "walls.toml",
-            "--quick",
-            "--methods",
-            "rapier-geometric-f64",
-        ],
-    ] {
-        let o = nhfork(args, &d);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o));
-        assert!(
-            text(&o).contains("does not handle walls yet"),
-            "{args:?}: {}",
-            text(&o)
-        );
-    }
+    let args = [
+        "bench",
+        "walls.toml",
+        "--quick",
+        "--methods",
+        "rapier-geometric-f64",
+    ];
+    let o = nhfork(&args, &d);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o));
+    assert!(
+        text(&o).contains("does not handle walls yet"),
+        "{args:?}: {}",
+        text(&o)
+    );
+    // By default the bench times the methods that run walls: the motors, in rapier's solve.
+    let o = nhfork(&["bench", "walls.toml", "--quick"], &d);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let out = text(&o);
+    assert!(
+        out.contains("rapier-motor-f64") && !out.contains("rapier-geometric"),
+        "{out}"
+    );
 }

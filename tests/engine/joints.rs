@@ -152,3 +152,32 @@ fn a_body_rapier_quarantines_is_reported_as_diverged() {
         assert!(run.samples.iter().all(|smp| smp.state.is_finite()));
     }
 }
+
+#[test]
+fn a_scene_with_walls_gives_the_masses_disks_and_the_walls_half_spaces() {
+    // wall.toml: one floor, disks of radius 0.1. Two forks: four balls (no density: the masses
+    // stay the model's) and one fixed body with a half-space.
+    let s = comparison("wall.toml");
+    let world = f64::fork::RapierForks::new(&s, Some(Scheme::Motor), s.dt, 2);
+    let colliders = world.colliders();
+    assert_eq!(colliders.len(), 5);
+    let balls: Vec<_> = colliders
+        .iter()
+        .filter_map(|(_, c)| c.shape().as_ball())
+        .collect();
+    assert_eq!(balls.len(), 4);
+    assert!(balls.iter().all(|b| (b.radius - 0.1).abs() < 1e-15));
+    let walls = colliders
+        .iter()
+        .filter(|(_, c)| c.shape().as_halfspace().is_some())
+        .count();
+    assert_eq!(walls, 1);
+    assert!(
+        colliders
+            .iter()
+            .all(|(_, c)| c.friction() == 0.0 && c.restitution() == 1.0)
+    );
+    for (_, b) in world.bodies().iter().filter(|(_, b)| b.is_dynamic()) {
+        assert!((b.mass() - 1.0).abs() < 1e-15, "{}", b.mass());
+    }
+}

@@ -77,9 +77,12 @@ fn a_walls_file_loads_with_unit_normals_radii_and_restitution() {
             "{wall:?}"
         );
     }
-    // Only `chaplygin` handles walls: it is the reference and the one default method.
+    // `chaplygin` is the reference; the default methods are those that handle walls.
     assert_eq!(s.reference.name, "chaplygin");
-    assert_eq!(names(&s), ["chaplygin"]);
+    assert_eq!(
+        names(&s),
+        ["chaplygin", "rapier-motor-f64", "rapier-motor-f32"]
+    );
 }
 
 #[test]
@@ -246,7 +249,10 @@ fn every_method_but_those_that_handle_walls_is_refused_with_walls() {
         "methods",
     );
     assert!(
-        msg.contains("`rapier-geometric-f64` does not handle walls yet (only `chaplygin` does)"),
+        msg.contains(
+            "`rapier-geometric-f64` does not handle walls yet (only `chaplygin`, \
+             `rapier-motor-f64`, `rapier-motor-f32` do)"
+        ),
         "{msg}"
     );
     // Each method of the registry: accepted in `methods` exactly when it handles walls, and

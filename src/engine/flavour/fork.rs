@@ -14,7 +14,7 @@ use super::rapier::prelude::*;
 use super::world::Sets;
 use super::{Real, real};
 use crate::engine::{RapierSettings, Scheme};
-use crate::fork::{Forces, ForkState, Masses};
+use crate::fork::{Forces, ForkState, Masses, Walls};
 
 #[cfg(feature = "reference")]
 mod method;
@@ -205,9 +205,40 @@ impl RapierForks {
         &self.bodies
     }
 
-    /// The colliders (none: nothing in the scene collides).
+    /// The colliders: none unless [`Self::with_walls`] gave the masses disks and the walls
+    /// half-spaces.
     pub fn colliders(&self) -> &ColliderSet {
         &self.sets.colliders
+    }
+
+    /// The same world with walls: each mass a ball collider of its disk's radius (no density:
+    /// the mass stays the model's), each wall a fixed body with a half-space collider, all
+    /// frictionless with the walls' restitution. Rapier's own solve resolves the contacts,
+    /// together with its joints (the motors).
+    #[must_use]
+    pub fn with_walls(mut self, walls: &Walls) -> Self {
+        let e = real(walls.restitution);
+        let collider = |shape: ColliderBuilder| shape.friction(0.0).restitution(e);
+        for f in &self.forks {
+            for (body, radius) in [(f.m1, walls.radii[0]), (f.m2, walls.radii[1])] {
+                let ball = collider(ColliderBuilder::ball(real(radius))).density(0.0);
+                self.sets
+                    .colliders
+                    .insert_with_parent(ball, body, &mut self.bodies);
+            }
+        }
+        for w in &walls.walls {
+            let wall = self
+                .bodies
+                .insert(RigidBodyBuilder::fixed().translation(from64(w.point)));
+            // The model normalised it: rapier takes it as it is.
+            let normal = super::rapier::na::Unit::new_unchecked(from64(w.normal));
+            let half_space = collider(ColliderBuilder::halfspace(normal));
+            self.sets
+                .colliders
+                .insert_with_parent(half_space, wall, &mut self.bodies);
+        }
+        self
     }
 
     /// The largest constraint residual against the constraints as the last solve saw them:

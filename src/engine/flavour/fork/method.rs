@@ -12,7 +12,7 @@ use crate::scenario::Scenario;
 impl RapierForks {
     /// `count` copies of the scenario's fork, side by side, stepping at `dt`.
     pub fn new(scenario: &Scenario, scheme: Option<Scheme>, dt: f64, count: usize) -> Self {
-        Self::from_model(
+        let forks = Self::from_model(
             scenario.fork().masses,
             scenario.fork().forces,
             &scenario.fork().initial_state(),
@@ -20,7 +20,11 @@ impl RapierForks {
             scheme,
             dt,
             count,
-        )
+        );
+        match &scenario.fork().walls {
+            Some(walls) => forks.with_walls(walls),
+            None => forks,
+        }
     }
 }
 
