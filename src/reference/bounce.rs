@@ -4,8 +4,9 @@
 
 use nalgebra::Vector2;
 
-use super::dop853::{Dop853, StepError};
+use super::dop853::Dop853;
 use super::equations::Chaplygin;
+use super::track::integrator_stop;
 use crate::fork::{
     ForkState, MEETING_FRACTION, NoImpact, PaperCoords, Touching, Walls, e_phi, e_r, impact,
     kinetic_energy,
@@ -336,27 +337,6 @@ impl Bouncing {
         if self.pending.is_none() {
             self.cover(t)?;
         }
-        Ok(if t == self.solver.t() {
-            *self.solver.y()
-        } else {
-            self.solver.interpolate(t)
-        })
-    }
-}
-
-fn integrator_stop(e: &StepError) -> Stop {
-    match *e {
-        StepError::StepTooSmall { t } => Stop {
-            t,
-            reason: StopReason::Integrator {
-                detail: format!("step size too small at t = {t}"),
-            },
-        },
-        StepError::NonFinite { t } => Stop {
-            t,
-            reason: StopReason::Diverged {
-                detail: format!("non-finite state in the step after t = {t}"),
-            },
-        },
+        Ok(self.solver.state_at(t))
     }
 }

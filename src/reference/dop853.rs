@@ -240,6 +240,16 @@ impl<const N: usize> Dop853<N> {
         }
     }
 
+    /// The state at `t` in the last step [t_prev, t]: the step's end exactly, else its dense
+    /// output.
+    pub fn state_at(&self, t: f64) -> [f64; N] {
+        if t == self.t {
+            self.y
+        } else {
+            self.interpolate(t)
+        }
+    }
+
     /// The dense output at `t` in the last step [t_prev, t] (clamped to it).
     pub fn interpolate(&self, t: f64) -> [f64; N] {
         if self.h_prev == 0.0 {

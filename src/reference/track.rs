@@ -73,20 +73,9 @@ impl<const N: usize, S: System<N>> Track<N, S> {
             } else {
                 f64::INFINITY
             };
-            self.solver.step(&self.sys, h_max).map_err(|e| match e {
-                StepError::StepTooSmall { t } => Stop {
-                    t,
-                    reason: StopReason::Integrator {
-                        detail: format!("step size too small at t = {t}"),
-                    },
-                },
-                StepError::NonFinite { t } => Stop {
-                    t,
-                    reason: StopReason::Diverged {
-                        detail: format!("non-finite state in the step after t = {t}"),
-                    },
-                },
-            })?;
+            self.solver
+                .step(&self.sys, h_max)
+                .map_err(|e| integrator_stop(&e))?;
             if (self.xi_of)(&self.sys, self.solver.y()).0 <= self.xi_meet {
                 let t_meet = self.meeting_in_last_step();
                 let xi = (self.xi_of)(&self.sys, &self.solver.interpolate(t_meet)).0;
@@ -112,10 +101,24 @@ impl<const N: usize, S: System<N>> Track<N, S> {
         if self.pending.is_none() {
             self.cover(t)?;
         }
-        Ok(if t == self.solver.t() {
-            *self.solver.y()
-        } else {
-            self.solver.interpolate(t)
-        })
+        Ok(self.solver.state_at(t))
+    }
+}
+
+/// The stop a failed DOP853 step makes: the integrator's, or a divergence.
+pub fn integrator_stop(e: &StepError) -> Stop {
+    match *e {
+        StepError::StepTooSmall { t } => Stop {
+            t,
+            reason: StopReason::Integrator {
+                detail: format!("step size too small at t = {t}"),
+            },
+        },
+        StepError::NonFinite { t } => Stop {
+            t,
+            reason: StopReason::Diverged {
+                detail: format!("non-finite state in the step after t = {t}"),
+            },
+        },
     }
 }
