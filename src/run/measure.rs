@@ -73,6 +73,17 @@ impl<'a> Measure<'a> {
         let at_reference = reference.and_then(Sample::fork_state);
         let position_error = at_reference.map(|r| (st.r1 - r.r1).norm().max((st.r2 - r.r2).norm()));
         let energy = scene.energy(st);
+        // With walls the energy changes at each impact as the law says (by (1 − e²) of the
+        // touching mass's kinetic energy): the drift is then taken from the reference's energy
+        // at the same time, which carries those changes; past the reference's end (a resting
+        // contact) nothing is judged.
+        let energy_drift = match (&scene.walls, at_reference) {
+            (Some(_), Some(r)) => {
+                (energy - scene.energy(r)).abs() / self.e0.abs().max(f64::MIN_POSITIVE)
+            }
+            (Some(_), None) => 0.0,
+            (None, _) => self.drift(energy),
+        };
         let compared = self.compared(s).and_then(|r| match r {
             Reactions::Fork(r1, r2) => Some((r1, r2)),
             Reactions::Sleigh(_) => None,
@@ -86,7 +97,7 @@ impl<'a> Measure<'a> {
             position_error,
             residuals: ConstraintResiduals::Fork(Residuals::of(st)),
             energy,
-            energy_drift: self.drift(energy),
+            energy_drift,
             integrals: Some(Integrals::of(st)),
             reactions: s.reactions,
             reaction_error,
