@@ -42,7 +42,9 @@ use rerun::components::Radius;
 use rerun::datatypes::{TimeRange, TimeRangeBoundary, VisibleTimeRange};
 use rerun::external::re_build_info::CrateVersion;
 use rerun::external::re_log_encoding::{EncodeError, Encoder, EncodingOptions};
-use rerun::external::re_sdk_types::blueprint::archetypes::{ViewContents, VisibleTimeRanges};
+use rerun::external::re_sdk_types::blueprint::archetypes::{
+    PlotLegend, ViewContents, VisibleTimeRanges,
+};
 use rerun::external::uuid::Uuid;
 use rerun::log::{Chunk, ChunkBatcherConfig, LogMsg, RowId};
 use rerun::sink::{CallbackSink, LogSink};
@@ -491,7 +493,8 @@ fn log_fork(
         .with_labels(["M1", "M2"]);
     let rod = LineStrips2D::new([[r1, r2]])
         .with_radii([Radius::new_ui_points(ROD_RADIUS)])
-        .with_colors([color]);
+        .with_colors([color])
+        .with_labels([method]);
     // Each velocity drawn as the displacement it makes in one second.
     let velocity = Arrows2D::from_vectors([point(&s.v1), point(&s.v2)])
         .with_origins([r1, r2])
@@ -597,11 +600,14 @@ fn blueprint_messages(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Result<Vec<LogMsg
     let shown = METRICS
         .iter()
         .filter(|m| m.systems.iter().any(|k| systems.contains(k)));
-    let charts = shown.map(|m| {
-        TimeSeriesView::new(m.title)
-            .with_origin(format!("metrics/{}", m.key))
-            .into()
-    });
+    let charts: Vec<ContainerLike> = shown
+        .map(|m| {
+            TimeSeriesView::new(m.title)
+                .with_origin(format!("metrics/{}", m.key))
+                .into()
+        })
+        .collect();
+    let chart_ids = charts.iter().map(view_id).collect::<Result<Vec<_>, _>>()?;
     let top = Horizontal::new([world, Grid::new(charts).with_grid_columns(2).into()])
         .with_column_shares([1.0, 1.0]);
     let log = TextLogView::new("log").with_origin(LOG_ENTITY);
@@ -621,7 +627,9 @@ fn blueprint_messages(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Result<Vec<LogMsg
         .iter()
         .position(|m| matches!(m, LogMsg::BlueprintActivationCommand(_)))
         .unwrap_or(messages.len());
-    messages.splice(at..at, trajectory_time_ranges(&store, world_id, &methods)?);
+    let mut properties = trajectory_time_ranges(&store, world_id, &methods)?;
+    properties.extend(hidden_legends(&store, &chart_ids)?);
+    messages.splice(at..at, properties);
     Ok(messages)
 }
 
@@ -665,6 +673,28 @@ fn view_id(view: &ContainerLike) -> Result<Uuid, String> {
     path.last()
         .and_then(|part| Uuid::parse_str(part.unescaped_str()).ok())
         .ok_or_else(|| format!("rerun: no view id in {path}"))
+}
+
+/// The time series' legends turned off: in the grid's small charts a legend of a dozen methods
+/// covers the curves. The world view names each method at its rod, in its colour, and the
+/// viewer names a curve under the pointer.
+fn hidden_legends(store: &StoreId, views: &[Uuid]) -> Result<Vec<LogMsg>, String> {
+    let at = TimePoint::default().with(Timeline::new_sequence("blueprint"), 0);
+    let legend = PlotLegend::new().with_visible(false);
+    views
+        .iter()
+        .map(|view| {
+            let path = EntityPath::from(format!("view/{view}/PlotLegend"));
+            let chunk = Chunk::builder(path)
+                .with_archetype(RowId::new(), at.clone(), &legend)
+                .build()
+                .map_err(rerun_error)?;
+            Ok(LogMsg::ArrowMsg(
+                store.clone(),
+                chunk.to_arrow_msg().map_err(rerun_error)?,
+            ))
+        })
+        .collect()
 }
 
 /// Per-entity visible time ranges for the trajectories in the world view: from the beginning

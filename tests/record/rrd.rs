@@ -15,7 +15,9 @@ use rerun::components::{Color, LineStrip2D, Position2D, Scalar, Text, TextLogLev
 use rerun::external::arrow::array::Array as _;
 use rerun::external::re_log_encoding::{DecoderApp, RawRrdManifest};
 use rerun::external::re_log_types::{BlueprintActivationCommand, StoreInfo};
-use rerun::external::re_sdk_types::blueprint::archetypes::{ViewBlueprint, VisibleTimeRanges};
+use rerun::external::re_sdk_types::blueprint::archetypes::{
+    PlotLegend, ViewBlueprint, VisibleTimeRanges,
+};
 use rerun::log::{Chunk, LogMsg};
 use rerun::{
     Arrows2D, Component, ComponentIdentifier, Points2D, Scalars, StoreId, StoreKind, TextLog,
@@ -650,6 +652,19 @@ fn the_blueprint_lays_out_the_views_and_accumulates_trajectories() {
         .filter(|c| c.components().contains_component(ranges))
         .count();
     assert_eq!(overridden, 2 * METHODS.len());
+
+    // Each time series hides its legend, which would cover the curves in the grid's cells.
+    let visible = PlotLegend::descriptor_visible().component;
+    let legends: Vec<bool> = file
+        .chunks_of(&store)
+        .filter(|c| c.entity_path().to_string().ends_with("/PlotLegend"))
+        .flat_map(|c| {
+            c.iter_component::<rerun::components::Visible>(visible)
+                .flat_map(|v| v.iter().map(|v| v.0.0).collect::<Vec<_>>())
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    assert_eq!(legends, vec![false; 8]);
 }
 
 /// Rerun gives rows and chunks time-based ids and the blueprint random view ids, so two files
