@@ -43,6 +43,24 @@ pub enum NoImpact {
     Grazing,
 }
 
+/// One impact in a method's run: when, which disk on which wall, and the kinetic energy
+/// around it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ImpactEvent {
+    /// When.
+    pub t: f64,
+    /// Which mass.
+    pub touching: Touching,
+    /// Which wall (its index in the scene's list).
+    pub wall: usize,
+    /// Where the disk touches the wall.
+    pub point: Vector2<f64>,
+    /// Kinetic energy just before and just after.
+    pub energy_before: f64,
+    /// See `energy_before`.
+    pub energy_after: f64,
+}
+
 /// The velocities just after an impact, and the impulse the wall gave.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Impact {

@@ -244,7 +244,9 @@ mod state;
 mod walls;
 
 pub use forces::{Forces, Spring, kinetic_energy};
-pub use impact::{Impact, NoImpact, Touching, constrained_inverse_mass, impact, knife_rows};
+pub use impact::{
+    Impact, ImpactEvent, NoImpact, Touching, constrained_inverse_mass, impact, knife_rows,
+};
 pub use invariants::{Integrals, Residuals, reactions};
 #[cfg(feature = "reference")]
 pub use meeting::meeting_or_unresolved;

@@ -19,6 +19,8 @@ pub use sample::{Reactions, Sample, SystemState};
 pub use stepped::{Stepped, Stepper};
 pub use stop::{Stop, StopReason};
 
+use crate::fork::ImpactEvent;
+
 /// A solver of a system's motion (the fork's or the sleigh's).
 pub trait Method {
     /// Advance to simulated time `t` (never earlier than the last time reached) and report the
@@ -28,4 +30,9 @@ pub trait Method {
     /// Steps taken so far: integrator steps, or engine pipeline steps (accepted steps for an
     /// adaptive integrator).
     fn steps(&self) -> u64;
+
+    /// The impacts on walls so far, for the methods that locate them (none by default).
+    fn impacts(&self) -> Vec<ImpactEvent> {
+        Vec::new()
+    }
 }

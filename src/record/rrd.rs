@@ -56,7 +56,7 @@ use rerun::{
 mod sleigh;
 
 use super::OutputFile;
-use crate::fork::{ForkState, Walls};
+use crate::fork::{ForkState, ImpactEvent, Walls};
 use crate::method::{Sample, Stop, method_rgb};
 use crate::run::{MethodRun, Metrics, SampleMetrics, ScenarioRun};
 use crate::scenario::{ForkScene, Scenario, SystemKind, SystemScene};
@@ -437,10 +437,38 @@ fn log_method(
             )?;
         }
     }
+    for impact in &run.impacts {
+        log_impact(rec, scenario, name, color, impact)?;
+    }
     if let Some(stop) = &run.stop {
         log_stop(rec, scenario, name, stop)?;
     }
     Ok(())
+}
+
+/// An impact at its time: a mark where the disk touched, and a log entry.
+fn log_impact(
+    rec: &RecordingStream,
+    scenario: &Scenario,
+    method: &str,
+    color: Color,
+    impact: &ImpactEvent,
+) -> Result<(), String> {
+    set_time(rec, scenario, impact.t);
+    let mark = Points2D::new([point(&impact.point)])
+        .with_radii([Radius::new_ui_points(MASS_RADIUS)])
+        .with_colors([color]);
+    rec.log(format!("world/{method}/impacts"), &mark)
+        .map_err(rerun_error)?;
+    let text = format!(
+        "{method}: {:?} hits wall {} at t = {:.12}; kinetic energy {:.6} -> {:.6}",
+        impact.touching, impact.wall, impact.t, impact.energy_before, impact.energy_after
+    );
+    rec.log(
+        LOG_ENTITY,
+        &TextLog::new(text).with_level(TextLogLevel::INFO),
+    )
+    .map_err(rerun_error)
 }
 
 /// The fork at one sample: the masses, rod and velocities, the new pieces of the

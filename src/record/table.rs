@@ -76,6 +76,19 @@ pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
             m.max_reaction_orthogonality.map_or("-".into(), sci),
             verdict,
         ]);
+        if !r.impacts.is_empty() {
+            let list: Vec<String> = r
+                .impacts
+                .iter()
+                .map(|i| format!("{:?} on wall {} at t = {:.6}", i.touching, i.wall, i.t))
+                .collect();
+            notes.push(format!(
+                "  {}: {} impacts: {}",
+                r.method.name,
+                r.impacts.len(),
+                list.join(", ")
+            ));
+        }
         if let Some(stop) = &r.stop {
             notes.push(format!("  {}: {}", r.method.name, stop));
         }

@@ -1,10 +1,11 @@
 //! The Chaplygin equations with adaptive DOP853, sampled by its dense output.
 
-use super::bounce::{Bouncing, ImpactEvent};
+use super::bounce::Bouncing;
 use super::dop853::System;
 use super::equations::Chaplygin;
 use super::sample_of;
 use super::track::Track;
+use crate::fork::ImpactEvent;
 use crate::fork::PaperCoords;
 use crate::method::{Method, Sample, Stop};
 use crate::scenario::Scenario;
@@ -74,5 +75,9 @@ impl Method for Adaptive {
             Motion::Free(t) => t.steps(),
             Motion::Walls(b) => b.steps(),
         }
+    }
+
+    fn impacts(&self) -> Vec<ImpactEvent> {
+        Adaptive::impacts(self).to_vec()
     }
 }

@@ -8,8 +8,8 @@ use super::dop853::Dop853;
 use super::equations::Chaplygin;
 use super::track::integrator_stop;
 use crate::fork::{
-    ForkState, MEETING_FRACTION, NoImpact, PaperCoords, Touching, Walls, e_phi, e_r, impact,
-    kinetic_energy,
+    ForkState, ImpactEvent, MEETING_FRACTION, NoImpact, PaperCoords, Touching, Walls, e_phi, e_r,
+    impact, kinetic_energy,
 };
 use crate::method::{Stop, StopReason};
 
@@ -28,21 +28,6 @@ const RESTING_SPEED: f64 = 1e-9;
 /// 1e-12 per step, accumulated): with a force pressing the disk on the wall, the bounces that
 /// follow accumulate at t + τ/(1 − e), τ the flight time of this one.
 const RESTING_HEIGHT: f64 = 1e-9;
-
-/// One impact of the reference.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ImpactEvent {
-    /// When.
-    pub t: f64,
-    /// Which mass.
-    pub touching: Touching,
-    /// Which wall (its index in the scene's list).
-    pub wall: usize,
-    /// Kinetic energy just before and just after.
-    pub energy_before: f64,
-    /// See `energy_before`.
-    pub energy_after: f64,
-}
 
 /// The fork's motion between walls.
 pub struct Bouncing {
@@ -225,10 +210,12 @@ impl Bouncing {
                 p.1
             )));
         }
+        let centre = bodies(&s)[p.0].0;
         self.impacts.push(ImpactEvent {
             t,
             touching,
             wall: p.1,
+            point: centre - wall.normal * self.walls.radii[p.0],
             energy_before: kinetic_energy(&self.eq.masses, &s),
             energy_after: kinetic_energy(&self.eq.masses, &s_after),
         });

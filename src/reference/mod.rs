@@ -24,7 +24,7 @@ pub mod track;
 pub mod vakonomic;
 
 pub use adaptive::{Adaptive, REFERENCE_TOLERANCE};
-pub use bounce::{Bouncing, ImpactEvent};
+pub use bounce::Bouncing;
 pub use cartesian_fork::CartesianFork;
 pub use closed_form::ClosedForm;
 pub use constrained::ConstrainedSystem;

@@ -4,6 +4,7 @@
 mod measure;
 mod metrics;
 
+use crate::fork::ImpactEvent;
 use std::time::{Duration, Instant};
 
 pub use metrics::{ConstraintResiduals, Drifts, Metrics, SampleMetrics, Verdict};
@@ -24,6 +25,8 @@ pub struct MethodRun {
     pub steps: u64,
     /// Wall time spent inside the method.
     pub wall: Duration,
+    /// The impacts on walls the method located (the reference's; none without walls).
+    pub impacts: Vec<ImpactEvent>,
 }
 
 /// Every method's samples over one scenario, with the reference's.
@@ -83,6 +86,7 @@ pub fn run_method(scenario: &Scenario, method: &'static MethodInfo) -> MethodRun
         stop,
         steps: solver.steps(),
         wall,
+        impacts: solver.impacts(),
     }
 }
 

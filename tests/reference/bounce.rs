@@ -141,3 +141,23 @@ fn two_walls_touched_at_once_are_reported_not_guessed() {
     assert!((stop.t - t1).abs() < 1e-10, "{stop:?}");
     assert!(reference.impacts().is_empty());
 }
+
+#[test]
+fn a_run_carries_the_references_impacts_for_the_table_and_the_recording() {
+    // wall.toml: M1's disk on the floor, then M2's (as `nhfork run` lists them).
+    let s = crate::common::comparison("wall.toml");
+    let run = nhfork::run::run_method(&s, s.reference);
+    let seen: Vec<_> = run.impacts.iter().map(|i| (i.touching, i.wall)).collect();
+    assert_eq!(seen, [(Touching::M1, 0), (Touching::M2, 0)]);
+    for i in &run.impacts {
+        // The mark is where the disk meets the floor, y = −1.2.
+        assert!((i.point.y + 1.2).abs() < 1e-9, "{i:?}");
+    }
+    // A run without walls has none.
+    let paper = crate::common::comparison("paper.toml");
+    assert!(
+        nhfork::run::run_method(&paper, paper.reference)
+            .impacts
+            .is_empty()
+    );
+}

@@ -19,6 +19,7 @@ fn made(method: &'static MethodInfo, samples: Vec<Sample>) -> MethodRun {
         stop: None,
         steps: 0,
         wall: Duration::ZERO,
+        impacts: Vec::new(),
     }
 }
 

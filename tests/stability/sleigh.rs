@@ -32,6 +32,7 @@ fn a_sleighs_extent_and_speed_are_of_its_centre_and_blade_point() {
         stop: None,
         steps: 0,
         wall: Duration::ZERO,
+        impacts: Vec::new(),
     };
     let scale = SceneScale::of(&s, &reference);
     assert!((scale.extent - 1.0).abs() < 1e-15, "{scale:?}");
