@@ -76,6 +76,13 @@ pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
             m.max_reaction_orthogonality.map_or("-".into(), sci),
             verdict,
         ]);
+        if let Some(depth) = m.max_penetration.filter(|d| *d > 0.0) {
+            notes.push(format!(
+                "  {}: a disk went {} m into a wall (deepest over the samples)",
+                r.method.name,
+                sci(depth)
+            ));
+        }
         if !r.impacts.is_empty() {
             let list: Vec<String> = r
                 .impacts

@@ -102,6 +102,7 @@ impl<'a> Measure<'a> {
             reactions: s.reactions,
             reaction_error,
             reaction_orthogonality: compared.map(|(r1, r2)| orthogonality(r1, r2)),
+            penetration: scene.walls.as_ref().map(|w| penetration(w, st)),
         }
     }
 
@@ -137,6 +138,16 @@ impl<'a> Measure<'a> {
             reactions: s.reactions,
             reaction_error,
             reaction_orthogonality: None,
+            penetration: None,
         }
     }
+}
+
+/// How deep the deepest disk is inside a wall (0 when every disk is clear of every wall).
+fn penetration(walls: &crate::fork::Walls, s: &crate::fork::ForkState) -> f64 {
+    [s.r1, s.r2]
+        .iter()
+        .enumerate()
+        .filter_map(|(k, r)| walls.nearest(k, *r))
+        .fold(0.0, |deepest, (_, gap)| deepest.max(-gap))
 }

@@ -74,6 +74,8 @@ pub struct SampleMetrics {
     /// where one reaction passes through zero (the cosine is not); 0 when both are zero; None
     /// where the method reports no reactions, and for the sleigh.
     pub reaction_orthogonality: Option<f64>,
+    /// With walls: how deep the deepest disk is inside a wall (0 when all are clear).
+    pub penetration: Option<f64>,
 }
 
 impl SampleMetrics {
@@ -123,6 +125,8 @@ pub struct Metrics {
     pub max_energy_drift: f64,
     /// Drift of the fork's first integrals; None for the sleigh.
     pub drifts: Option<Drifts>,
+    /// With walls: the deepest penetration of a disk into a wall over the samples.
+    pub max_penetration: Option<f64>,
     /// Max reaction error against the formula over the samples that have one (None if none).
     pub max_reaction_error: Option<f64>,
     /// Max of the fork's |R1·R2| / max(|R1|, |R2|)² over the samples with reactions (None if
@@ -179,6 +183,7 @@ impl Metrics {
         let max_constraint_violation = max_of(series.iter().map(|m| m.constraint_violation()));
         let max_energy_drift = max_of(series.iter().map(|m| m.energy_drift));
         let drifts = drifts(&series, i0);
+        let max_penetration = max_present(series.iter().map(|m| m.penetration));
         let max_reaction_error = max_present(series.iter().map(|m| m.reaction_error));
         let max_reaction_orthogonality =
             max_present(series.iter().map(|m| m.reaction_orthogonality));
@@ -188,6 +193,7 @@ impl Metrics {
             max_constraint_violation,
             max_energy_drift,
             drifts,
+            max_penetration,
             max_reaction_error,
             max_reaction_orthogonality,
             verdict: Verdict::Unchecked,
