@@ -83,7 +83,15 @@ pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
                 sci(depth)
             ));
         }
-        if !r.impacts.is_empty() {
+        if r.method.name != run.reference.method.name && !run.reference.impacts.is_empty() {
+            notes.push(format!(
+                "  {}: {} impacts (the reference has {}), worst impact-time error {}",
+                r.method.name,
+                r.impacts.len(),
+                run.reference.impacts.len(),
+                m.max_impact_time_error.map_or("-".into(), sci)
+            ));
+        } else if !r.impacts.is_empty() {
             let list: Vec<String> = r
                 .impacts
                 .iter()

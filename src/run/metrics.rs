@@ -5,6 +5,7 @@
 
 use super::MethodRun;
 use super::measure::Measure;
+use crate::fork::ImpactEvent;
 use crate::fork::{Integrals, Residuals};
 use crate::method::Reactions;
 use crate::scenario::{Scenario, Tolerances};
@@ -127,6 +128,9 @@ pub struct Metrics {
     pub drifts: Option<Drifts>,
     /// With walls: the deepest penetration of a disk into a wall over the samples.
     pub max_penetration: Option<f64>,
+    /// With walls: the worst impact-time error against the reference's impacts (see
+    /// [`impact_time_error`]).
+    pub max_impact_time_error: Option<f64>,
     /// Max reaction error against the formula over the samples that have one (None if none).
     pub max_reaction_error: Option<f64>,
     /// Max of the fork's |R1·R2| / max(|R1|, |R2|)² over the samples with reactions (None if
@@ -148,6 +152,17 @@ fn max_present(values: impl Iterator<Item = Option<f64>>) -> Option<f64> {
         Some(a) if a.is_nan() || v.is_nan() => Some(f64::NAN),
         Some(a) => Some(a.max(v)),
     })
+}
+
+/// The worst |t − t_ref| over the impacts that match the reference's one for one, in order
+/// (the same disk on the same wall), up to the first that does not; None if the first does
+/// not (or either has none).
+pub fn impact_time_error(ours: &[ImpactEvent], reference: &[ImpactEvent]) -> Option<f64> {
+    ours.iter()
+        .zip(reference)
+        .take_while(|(a, b)| (a.touching, a.wall) == (b.touching, b.wall))
+        .map(|(a, b)| (a.t - b.t).abs())
+        .reduce(f64::max)
 }
 
 /// The largest drifts of the fork's first integrals over the series, None if the series has
@@ -184,6 +199,7 @@ impl Metrics {
         let max_energy_drift = max_of(series.iter().map(|m| m.energy_drift));
         let drifts = drifts(&series, i0);
         let max_penetration = max_present(series.iter().map(|m| m.penetration));
+        let max_impact_time_error = impact_time_error(&run.impacts, &reference.impacts);
         let max_reaction_error = max_present(series.iter().map(|m| m.reaction_error));
         let max_reaction_orthogonality =
             max_present(series.iter().map(|m| m.reaction_orthogonality));
@@ -194,6 +210,7 @@ impl Metrics {
             max_energy_drift,
             drifts,
             max_penetration,
+            max_impact_time_error,
             max_reaction_error,
             max_reaction_orthogonality,
             verdict: Verdict::Unchecked,

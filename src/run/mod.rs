@@ -7,7 +7,9 @@ mod metrics;
 use crate::fork::ImpactEvent;
 use std::time::{Duration, Instant};
 
-pub use metrics::{ConstraintResiduals, Drifts, Metrics, SampleMetrics, Verdict};
+pub use metrics::{
+    ConstraintResiduals, Drifts, Metrics, SampleMetrics, Verdict, impact_time_error,
+};
 
 use crate::method::{MethodInfo, Sample, Stop};
 use crate::scenario::Scenario;

@@ -75,3 +75,43 @@ fn with_walls_the_deepest_penetration_is_measured_and_without_none() {
     let r = run_method(&paper, paper.reference);
     assert!(Metrics::of(&paper, &r, &r).max_penetration.is_none());
 }
+
+fn impact(t: f64, touching: nhfork::fork::Touching, wall: usize) -> nhfork::fork::ImpactEvent {
+    nhfork::fork::ImpactEvent {
+        t,
+        touching,
+        wall,
+        point: nalgebra::Vector2::zeros(),
+        energy_before: 1.0,
+        energy_after: 1.0,
+    }
+}
+
+#[test]
+fn the_impact_time_error_is_over_the_impacts_that_match_in_order() {
+    use nhfork::fork::Touching::{M1, M2};
+    use nhfork::run::impact_time_error;
+    let reference = [impact(1.0, M1, 0), impact(2.0, M2, 1), impact(3.0, M1, 0)];
+    // Matching two, then a different wall: the third is not compared.
+    let ours = [impact(1.25, M1, 0), impact(1.5, M2, 1), impact(9.0, M1, 2)];
+    assert_eq!(impact_time_error(&ours, &reference), Some(0.5));
+    // A first impact on another disk matches nothing.
+    assert_eq!(impact_time_error(&[impact(1.0, M2, 0)], &reference), None);
+    assert_eq!(impact_time_error(&[], &reference), None);
+}
+
+#[test]
+fn the_motor_finds_the_first_impact_within_its_step() {
+    // wall.toml at dt = 1e-3: rapier-motor's first impact (M1 on the floor), its time taken
+    // where M1 moving as at the step's start meets the floor: 2.59e-5 from the reference's
+    // (bound 3x, 8e-5). It misses the impact law, so its second impact never comes.
+    let s = crate::common::comparison("wall.toml");
+    let motor = nhfork::method::MethodName::find("rapier-motor-f64").unwrap();
+    let reference = run_method(&s, s.reference);
+    let engine = run_method(&s, motor);
+    assert_eq!(engine.impacts.len(), 1);
+    let error = Metrics::of(&s, &engine, &reference)
+        .max_impact_time_error
+        .unwrap();
+    assert!(error < 8e-5, "{error:e}");
+}

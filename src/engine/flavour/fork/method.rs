@@ -5,7 +5,10 @@ use nalgebra::Vector2;
 use super::super::joints::NonholonomicError;
 use super::RapierForks;
 use crate::engine::Scheme;
-use crate::fork::{MEETING_FRACTION, contact_ahead, meeting_or_unresolved};
+use crate::fork::{
+    ForkState, ImpactEvent, MEETING_FRACTION, Masses, Touching, Walls, contact_ahead,
+    kinetic_energy, meeting_or_unresolved,
+};
 use crate::method::{Method, Sample, Stop, StopReason};
 use crate::scenario::Scenario;
 
@@ -35,6 +38,9 @@ pub struct RapierFork {
     xi0: f64,
     xi_meet: f64,
     reactions: Option<(Vector2<f64>, Vector2<f64>)>,
+    /// The scene's walls and masses, to find the impacts in the steps' motion.
+    walls: Option<(Walls, Masses)>,
+    impacts: Vec<ImpactEvent>,
 }
 
 impl RapierFork {
@@ -51,6 +57,43 @@ impl RapierFork {
             xi0: scenario.fork().initial.xi,
             xi_meet: scenario.fork().initial.xi * MEETING_FRACTION,
             reactions: None,
+            walls: scenario
+                .fork()
+                .walls
+                .clone()
+                .map(|w| (w, scenario.fork().masses)),
+            impacts: Vec::new(),
+        }
+    }
+
+    /// The impacts of the step from `before` (at `now`) to `after`: each disk that was closing
+    /// on a wall it could reach within the step and leaves it after. Its time is where the
+    /// disk, moving as it did at the step's start, touches the wall.
+    fn find_impacts(&mut self, now: f64, before: &ForkState, after: &ForkState) {
+        let Some((walls, masses)) = &self.walls else {
+            return;
+        };
+        let dt = self.forks.dt();
+        let pairs = [
+            (Touching::M1, before.r1, before.v1, after.v1),
+            (Touching::M2, before.r2, before.v2, after.v2),
+        ];
+        for (k, (touching, r, v, v_after)) in pairs.into_iter().enumerate() {
+            for (i, wall) in walls.walls.iter().enumerate() {
+                let (gap, closing) = (wall.gap(r, walls.radii[k]), -wall.normal.dot(&v));
+                if closing <= 0.0 || wall.normal.dot(&v_after) <= 0.0 || gap > closing * dt {
+                    continue;
+                }
+                let into = (gap / closing).clamp(0.0, dt);
+                self.impacts.push(ImpactEvent {
+                    t: now + into,
+                    touching,
+                    wall: i,
+                    point: r + v * into - wall.normal * walls.radii[k],
+                    energy_before: kinetic_energy(masses, before),
+                    energy_after: kinetic_energy(masses, after),
+                });
+            }
         }
     }
 
@@ -96,6 +139,7 @@ impl Method for RapierFork {
                 });
             }
             self.reactions = self.forks.reactions_since(&before);
+            self.find_impacts(now, &before, &s);
             self.step += 1;
         }
         Ok(Sample::fork(
@@ -107,5 +151,9 @@ impl Method for RapierFork {
 
     fn steps(&self) -> u64 {
         self.step
+    }
+
+    fn impacts(&self) -> Vec<ImpactEvent> {
+        self.impacts.clone()
     }
 }
