@@ -76,9 +76,16 @@ pub struct ResultsArgs {
     /// The scene of the sweep.
     #[arg(long, default_value = "comparisons/paper.toml")]
     scene: PathBuf,
+    /// The scene of the walls' sweep (its reference over tolerances, the methods that run walls
+    /// over dt).
+    #[arg(long, default_value = "comparisons/box.toml")]
+    walls: PathBuf,
 }
 
-/// `nhfork results`: the three commands whose outputs the README shows, each run as if typed.
+/// The methods of the walls' sweep: those that run walls.
+const WALLS_SWEEP: &str = "chaplygin,rapier-motor-f64,rapier-motor-f32";
+
+/// `nhfork results`: the commands whose outputs the README shows, each run as if typed.
 fn results(args: &ResultsArgs) -> u8 {
     if let Err(e) = std::fs::create_dir_all(&args.dir) {
         eprintln!("error: {}: {e}", args.dir.display());
@@ -90,7 +97,21 @@ fn results(args: &ResultsArgs) -> u8 {
         .file_stem()
         .map_or("scene".into(), |s| s.to_string_lossy().into_owned());
     let scene = args.scene.display().to_string();
-    let commands: [Vec<String>; 3] = [
+    let walls_stem = args
+        .walls
+        .file_stem()
+        .map_or("walls".into(), |s| s.to_string_lossy().into_owned());
+    let commands: [Vec<String>; 4] = [
+        vec![
+            "sweep".into(),
+            args.walls.display().to_string(),
+            "--methods".into(),
+            WALLS_SWEEP.into(),
+            "--svg".into(),
+            at(&walls_stem),
+            "--csv".into(),
+            at(&format!("{walls_stem}-sweep.csv")),
+        ],
         vec![
             "sweep".into(),
             scene,
