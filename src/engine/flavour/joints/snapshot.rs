@@ -285,7 +285,7 @@ fn knife_geometry(
 
 impl JointSlots {
     /// True for rows that depend only on positions (knife edges), which the geometric step
-    /// can turn.
+    /// can take (its Newton solve needs their derivative with respect to the poses).
     pub fn is_geometric(&self) -> bool {
         matches!(self.kind, JointKind::KnifeEdge(_))
     }
