@@ -59,7 +59,7 @@ use super::OutputFile;
 use crate::fork::{ForkState, ImpactEvent, Walls};
 use crate::method::{Sample, Stop, method_rgb};
 use crate::run::{MethodRun, Metrics, SampleMetrics, ScenarioRun};
-use crate::scenario::{ForkScene, Scenario, SystemKind, SystemScene};
+use crate::scenario::{Scenario, SystemKind, SystemScene};
 
 /// The application id of every recording.
 const APPLICATION_ID: &str = "nhfork";
@@ -343,10 +343,7 @@ fn record_scenario(
         &TextLog::new(intro).with_level(TextLogLevel::INFO),
     )
     .map_err(rerun_error)?;
-    if let SystemScene::Fork(ForkScene {
-        walls: Some(walls), ..
-    }) = &scenario.system
-    {
+    if let Some(walls) = scenario.system.walls() {
         log_walls(rec, walls, &motion_extent(run))?;
     }
     for (method_run, method_metrics) in run.runs.iter().zip(metrics) {

@@ -27,6 +27,15 @@ enum Stage {
     Restore,
 }
 
+/// What the start's write-back needs of the step: h, rapier's substeps, and whether gravity
+/// acts (and so must be set aside).
+#[derive(Clone, Copy, Debug)]
+struct Drift {
+    h: f64,
+    substeps: usize,
+    gravity: bool,
+}
+
 impl NonholonomicJointSet {
     /// Projects the velocities onto the joints in the metric of the masses: solves
     /// J M⁻¹ Jᵀ λ = −J v per group and applies Δv = M⁻¹ Jᵀ λ, the least kinetic-energy change
@@ -36,7 +45,7 @@ impl NonholonomicJointSet {
     /// On an error no velocity is changed.
     pub fn project(&mut self, bodies: &mut RigidBodySet) -> Result<(), NonholonomicError> {
         self.solve_all(bodies, Stage::Project, 0.0, Vector2::zeros(), &())?;
-        self.write_back(bodies, Stage::Project);
+        self.write_back(bodies, Stage::Project, None);
         Ok(())
     }
 
@@ -68,23 +77,25 @@ impl NonholonomicJointSet {
                 self.kick_field(bodies, h, field)?;
                 rapier_step(bodies, gravity);
                 self.solve_all(bodies, Stage::Project, 0.0, Vector2::zeros(), &())?;
-                self.write_back(bodies, Stage::Project);
+                self.write_back(bodies, Stage::Project, None);
                 Ok(())
             }
             Integrator::Geometric => {
                 self.solve_all(bodies, Stage::Start, h, g, field)?;
-                self.drift = Some((h, params.num_solver_iterations, g != Vector2::zeros()));
-                self.write_back(bodies, Stage::Start);
+                let drift = Drift {
+                    h,
+                    substeps: params.num_solver_iterations,
+                    gravity: g != Vector2::zeros(),
+                };
+                self.write_back(bodies, Stage::Start, Some(drift));
                 rapier_step(bodies, gravity);
                 let end = self.solve_all(bodies, Stage::End, h, g, field);
-                self.write_back(
-                    bodies,
-                    if end.is_ok() {
-                        Stage::End
-                    } else {
-                        Stage::Restore
-                    },
-                );
+                let after = if end.is_ok() {
+                    Stage::End
+                } else {
+                    Stage::Restore
+                };
+                self.write_back(bodies, after, None);
                 end
             }
         }
@@ -161,7 +172,7 @@ impl NonholonomicJointSet {
         if !self.groups.valid || !self.load(bodies, gravity) {
             if stage == Stage::End {
                 // The forces go back to the bodies the start took them from.
-                self.write_back(bodies, Stage::Restore);
+                self.write_back(bodies, Stage::Restore, None);
                 let disabled = self
                     .groups
                     .bodies
@@ -219,7 +230,8 @@ impl NonholonomicJointSet {
     /// What a stage leaves in the bodies of the active groups, each body touched once: the
     /// velocities (waking a sleeping body), and around rapier's drift, the forces it must not
     /// apply (set aside at the start, restored at the end); and the impulses into the joints.
-    fn write_back(&mut self, bodies: &mut RigidBodySet, stage: Stage) {
+    /// `drift` is the start's (None at the other stages).
+    fn write_back(&mut self, bodies: &mut RigidBodySet, stage: Stage, drift: Option<Drift>) {
         for (gi, group) in self.groups.list.iter().enumerate() {
             if !self.active[gi] {
                 continue;
@@ -231,10 +243,8 @@ impl NonholonomicJointSet {
                 let Some(rb) = bodies.get_mut(self.groups.bodies[k]) else {
                     continue;
                 };
-                match (stage, self.drift) {
-                    (Stage::Start, Some((_, _, gravity))) => {
-                        self.saved[k] = Saved::set_aside(rb, gravity);
-                    }
+                match (stage, drift) {
+                    (Stage::Start, Some(d)) => self.saved[k] = Saved::set_aside(rb, d.gravity),
                     (Stage::End | Stage::Restore, _) if self.forces_aside => {
                         self.saved[k].restore(rb);
                     }
@@ -243,9 +253,9 @@ impl NonholonomicJointSet {
                 if stage != Stage::Restore {
                     let v = self.out[k];
                     let mut spin = v.ang;
-                    if let (Stage::Start, Some((h, substeps, _))) = (stage, self.drift) {
+                    if let (Stage::Start, Some(d)) = (stage, drift) {
                         let extra = rb.additional_solver_iterations();
-                        spin = rapier_spin(v.ang, h, substeps + extra);
+                        spin = rapier_spin(v.ang, d.h, d.substeps + extra);
                         self.saved[k].spin = spin - v.ang;
                     }
                     let wake = rb.is_sleeping();

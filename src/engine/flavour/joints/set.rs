@@ -139,10 +139,6 @@ pub struct NonholonomicJointSet {
     /// True between a geometric start and its end: `saved` holds forces to give back.
     #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) forces_aside: bool,
-    /// The geometric step's h, rapier's substeps and whether gravity acts, for the start's
-    /// write-back.
-    #[cfg_attr(feature = "serde", serde(skip))]
-    pub(super) drift: Option<(f64, usize, bool)>,
     /// Per grouped joint: its impulse over the step, stored once every group has succeeded.
     #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) impulses: Vec<JointImpulse>,
