@@ -96,10 +96,7 @@ impl MethodInfo {
     /// and the other references learn the walls (issue 9). [`MethodInfo::check`] refuses the
     /// others on a scene with walls, so that a walls file's default `methods` leave them out.
     pub fn handles_walls(&self) -> bool {
-        matches!(
-            self.name,
-            "chaplygin" | "rapier-motor-f64" | "rapier-motor-f32"
-        )
+        self.name == "chaplygin" || self.name.starts_with("rapier-")
     }
 
     /// The method at the scenario's initial state.

@@ -79,10 +79,14 @@ fn a_walls_file_loads_with_unit_normals_radii_and_restitution() {
     }
     // `chaplygin` is the reference; the default methods are those that handle walls.
     assert_eq!(s.reference.name, "chaplygin");
-    assert_eq!(
-        names(&s),
-        ["chaplygin", "rapier-motor-f64", "rapier-motor-f32"]
-    );
+    let defaults = names(&s);
+    assert_eq!(defaults[0], "chaplygin");
+    for m in ["rapier-motor-f64", "rapier-projection-f32", "rapier-geometric-f64"] {
+        assert!(defaults.contains(&m), "{defaults:?}");
+    }
+    for m in ["chaplygin-rk4", "mclachlan-perlmutter", "closed-form"] {
+        assert!(!defaults.contains(&m), "{defaults:?}");
+    }
 }
 
 #[test]
@@ -241,18 +245,15 @@ fn the_closed_form_is_refused_with_walls_in_methods_and_as_reference() {
 fn every_method_but_those_that_handle_walls_is_refused_with_walls() {
     let t = with(
         "name",
-        "name = \"walls\"\nmethods = [\"chaplygin\", \"rapier-geometric-f64\"]",
+        "name = \"walls\"\nmethods = [\"chaplygin\", \"mclachlan-perlmutter\"]",
     );
     let msg = refused_at(
         &t,
-        place(&t, "methods", 0, "\"rapier-geometric-f64\""),
+        place(&t, "methods", 0, "\"mclachlan-perlmutter\""),
         "methods",
     );
     assert!(
-        msg.contains(
-            "`rapier-geometric-f64` does not handle walls yet (only `chaplygin`, \
-             `rapier-motor-f64`, `rapier-motor-f32` do)"
-        ),
+        msg.contains("`mclachlan-perlmutter` does not handle walls yet (only `chaplygin`, `rapier-"),
         "{msg}"
     );
     // Each method of the registry: accepted in `methods` exactly when it handles walls, and

@@ -6,8 +6,8 @@
 use nalgebra::Vector2;
 
 use super::joints::{
-    Blade, BodyPoses, ForceField, Integrator, KnifeEdge, NonholonomicError,
-    NonholonomicJointHandle, NonholonomicJointSet, Orthogonality,
+    Blade, BodyPoses, ColliderContacts, ForceField, Impact, Integrator, KnifeEdge,
+    NonholonomicError, NonholonomicJointHandle, NonholonomicJointSet, Orthogonality,
 };
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
@@ -85,6 +85,9 @@ pub struct RapierForks {
     dt: f64,
     /// The projections' impulses on the first fork's M1 and M2 over the current step.
     step_impulse: [Vector2<f64>; 2],
+    /// The disks' contacts with the walls, when the joints solve them (every scheme but the
+    /// motor's, which leaves them to rapier).
+    contacts: Option<ColliderContacts>,
 }
 
 impl RapierForks {
@@ -168,6 +171,7 @@ impl RapierForks {
             },
             dt,
             step_impulse: [Vector2::zeros(); 2],
+            contacts: None,
         };
         forks.align_motors();
         forks
@@ -213,20 +217,30 @@ impl RapierForks {
 
     /// The same world with walls: each mass a ball collider of its disk's radius (no density:
     /// the mass stays the model's), each wall a fixed body with a half-space collider, all
-    /// frictionless with the walls' restitution. Rapier's own solve resolves the contacts,
-    /// together with its joints (the motors).
+    /// frictionless with the walls' restitution. Under the motors and in bare steps rapier's
+    /// own solve resolves the contacts (together with the motors); under the joints' schemes
+    /// rapier only finds them (the balls are in no solver group) and the joints solve them
+    /// with the knife edges, by the impact law of ideal constraints.
     #[must_use]
     pub fn with_walls(mut self, walls: &Walls) -> Self {
         let e = real(walls.restitution);
         let collider = |shape: ColliderBuilder| shape.friction(0.0).restitution(e);
+        let joints_solve = !matches!(self.scheme, None | Some(Scheme::Motor));
+        let mut balls = Vec::new();
         for f in &self.forks {
             for (body, radius) in [(f.m1, walls.radii[0]), (f.m2, walls.radii[1])] {
-                let ball = collider(ColliderBuilder::ball(real(radius))).density(0.0);
-                self.sets
-                    .colliders
-                    .insert_with_parent(ball, body, &mut self.bodies);
+                let mut ball = collider(ColliderBuilder::ball(real(radius))).density(0.0);
+                if joints_solve {
+                    ball = ball.solver_groups(InteractionGroups::none());
+                }
+                balls.push(self.sets.colliders.insert_with_parent(
+                    ball,
+                    body,
+                    &mut self.bodies,
+                ));
             }
         }
+        let mut halfspaces = Vec::new();
         for w in &walls.walls {
             let wall = self
                 .bodies
@@ -234,11 +248,39 @@ impl RapierForks {
             // The model normalised it: rapier takes it as it is.
             let normal = super::rapier::na::Unit::new_unchecked(from64(w.normal));
             let half_space = collider(ColliderBuilder::halfspace(normal));
-            self.sets
-                .colliders
-                .insert_with_parent(half_space, wall, &mut self.bodies);
+            halfspaces.push(self.sets.colliders.insert_with_parent(
+                half_space,
+                wall,
+                &mut self.bodies,
+            ));
+        }
+        if joints_solve {
+            self.contacts = Some(ColliderContacts::new(
+                &self.sets.colliders,
+                balls,
+                halfspaces,
+            ));
         }
         self
+    }
+
+    /// True when the joints solve the contacts (every scheme with walls but the motor's).
+    pub fn solves_contacts(&self) -> bool {
+        self.contacts.is_some()
+    }
+
+    /// The impacts that the joints solved in the last step, each with its time after the
+    /// step's start (none under the motors, whose contacts rapier solves). The projection
+    /// schemes meet them at the step's end, where they project.
+    pub fn impacts(&self) -> impl Iterator<Item = (f64, Impact)> + '_ {
+        let projected = matches!(self.scheme, Some(Scheme::Projection | Scheme::Chetayev));
+        let offset = if projected { self.dt } else { 0.0 };
+        self.joints.impacts().iter().map(move |i| (offset + i.time, *i))
+    }
+
+    /// Fork `k`'s two bodies (M1, M2).
+    pub fn fork_bodies(&self, k: usize) -> (RigidBodyHandle, RigidBodyHandle) {
+        (self.forks[k].m1, self.forks[k].m2)
     }
 
     /// The largest constraint residual against the constraints as the last solve saw them:
@@ -353,19 +395,30 @@ impl RapierForks {
                 self.set_spring_forces();
                 self.sets.step(&mut self.bodies, gravity);
                 self.sets.quarantined()?;
-                self.joints.project(&mut self.bodies)?;
+                match &self.contacts {
+                    Some(c) => self.joints.project_with_contacts(&mut self.bodies, c)?,
+                    None => self.joints.project(&mut self.bodies)?,
+                }
                 self.step_impulse = self.first_fork_impulse();
             }
             Some(Scheme::Geometric) => {
                 let sets = &mut self.sets;
                 let params = sets.params;
-                self.joints.step(
-                    &mut self.bodies,
-                    &params,
-                    gravity,
-                    &self.field,
-                    |bodies, g| sets.step(bodies, g),
-                )?;
+                let drift = |bodies: &mut RigidBodySet, g| sets.step(bodies, g);
+                match &self.contacts {
+                    Some(c) => self.joints.step_with_contacts(
+                        &mut self.bodies,
+                        &params,
+                        gravity,
+                        &self.field,
+                        c,
+                        drift,
+                    )?,
+                    None => {
+                        self.joints
+                            .step(&mut self.bodies, &params, gravity, &self.field, drift)?
+                    }
+                }
                 self.sets.quarantined()?;
             }
         }

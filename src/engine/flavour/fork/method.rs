@@ -97,6 +97,32 @@ impl RapierFork {
         }
     }
 
+    /// The impacts the joints solved in the step from `before` (at `now`) to `after`, as they
+    /// timed them; the first fork's only.
+    fn solved_impacts(&mut self, now: f64, before: &ForkState, after: &ForkState) {
+        let Some((walls, masses)) = &self.walls else {
+            return;
+        };
+        let (m1, m2) = self.forks.fork_bodies(0);
+        for (t, impact) in self.forks.impacts() {
+            let touching = if impact.body == m1 {
+                Touching::M1
+            } else if impact.body == m2 {
+                Touching::M2
+            } else {
+                continue;
+            };
+            self.impacts.push(ImpactEvent {
+                t: now + t,
+                touching,
+                wall: impact.pair % walls.walls.len().max(1),
+                point: impact.point,
+                energy_before: kinetic_energy(masses, before),
+                energy_after: kinetic_energy(masses, after),
+            });
+        }
+    }
+
     /// The world, for inspection.
     pub fn world(&self) -> &RapierForks {
         &self.forks
@@ -125,6 +151,9 @@ impl Method for RapierFork {
                 let detail = format!("{e} in the step after t = {now}");
                 let reason = match e {
                     NonholonomicError::LostRank { .. } => StopReason::LostRank { detail },
+                    NonholonomicError::ImpactsAccumulate { .. } => {
+                        StopReason::RestingContact { detail }
+                    }
                     _ => StopReason::Diverged { detail },
                 };
                 return Err(Stop { t: now, reason });
@@ -138,8 +167,16 @@ impl Method for RapierFork {
                     reason: StopReason::Diverged { detail },
                 });
             }
-            self.reactions = self.forks.reactions_since(&before);
-            self.find_impacts(now, &before, &s);
+            let impacts_before = self.impacts.len();
+            if self.forks.solves_contacts() {
+                self.solved_impacts(now, &before, &s);
+            } else {
+                self.find_impacts(now, &before, &s);
+            }
+            // Across an impact the reactions are impulsive: a step's mean force says nothing.
+            self.reactions = (self.impacts.len() == impacts_before)
+                .then(|| self.forks.reactions_since(&before))
+                .flatten();
             self.step += 1;
         }
         Ok(Sample::fork(

@@ -7,8 +7,10 @@ use super::super::rapier::math::Vector;
 use super::super::rapier::prelude::{IntegrationParameters, RigidBodySet};
 use super::super::{real, wide};
 use super::error::NonholonomicError;
+use super::contacts::ContactField;
 use super::forces::ForceField;
 use super::group::{GroupFailure, GroupSolver};
+use super::impact::{ContactStage, MAX_IMPACTS_PER_STEP};
 use super::groups::Groups;
 use super::joint::JointImpulse;
 use super::set::{Integrator, NonholonomicJointSet, Saved};
@@ -44,7 +46,27 @@ impl NonholonomicJointSet {
     /// drive the pipeline yourself; [`Self::step`] does both in the right order.
     /// On an error no velocity is changed.
     pub fn project(&mut self, bodies: &mut RigidBodySet) -> Result<(), NonholonomicError> {
-        self.solve_all(bodies, Stage::Project, 0.0, Vector2::zeros(), &())?;
+        self.impacts.clear();
+        self.solve_all(bodies, Stage::Project, Solve::default())?;
+        self.write_back(bodies, Stage::Project, None);
+        Ok(())
+    }
+
+    /// [`Self::project`] with contacts: where a contact of `contacts` touches (its gap at most
+    /// round-off, or negative) and closes, the joints and the contact are solved together by
+    /// the impact law of ideal constraints (see the module's guide), and the impact is kept
+    /// in [`Self::impacts`].
+    pub fn project_with_contacts(
+        &mut self,
+        bodies: &mut RigidBodySet,
+        contacts: &dyn ContactField,
+    ) -> Result<(), NonholonomicError> {
+        self.impacts.clear();
+        let solve = Solve {
+            contacts: Some(contacts),
+            ..Solve::default()
+        };
+        self.solve_all(bodies, Stage::Project, solve)?;
         self.write_back(bodies, Stage::Project, None);
         Ok(())
     }
@@ -70,18 +92,55 @@ impl NonholonomicJointSet {
         field: &dyn ForceField,
         rapier_step: impl FnOnce(&mut RigidBodySet, Vector),
     ) -> Result<(), NonholonomicError> {
+        self.step_solving(bodies, params, gravity, field, None, rapier_step)
+    }
+
+    /// [`Self::step`] with contacts, solved with the joints by the impact law of ideal
+    /// constraints (see the module's guide); the step's impacts are kept in
+    /// [`Self::impacts`]. The geometric integrator splits its step at each time of impact
+    /// (at most [`MAX_IMPACTS_PER_STEP`] of them, or the step fails with
+    /// [`NonholonomicError::ImpactsAccumulate`]); the projection integrator meets an impact
+    /// at the end of the step, where the body has penetrated.
+    pub fn step_with_contacts(
+        &mut self,
+        bodies: &mut RigidBodySet,
+        params: &IntegrationParameters,
+        gravity: Vector,
+        field: &dyn ForceField,
+        contacts: &dyn ContactField,
+        rapier_step: impl FnOnce(&mut RigidBodySet, Vector),
+    ) -> Result<(), NonholonomicError> {
+        self.step_solving(bodies, params, gravity, field, Some(contacts), rapier_step)
+    }
+
+    fn step_solving(
+        &mut self,
+        bodies: &mut RigidBodySet,
+        params: &IntegrationParameters,
+        gravity: Vector,
+        field: &dyn ForceField,
+        contacts: Option<&dyn ContactField>,
+        rapier_step: impl FnOnce(&mut RigidBodySet, Vector),
+    ) -> Result<(), NonholonomicError> {
+        self.impacts.clear();
         let h = wide(params.dt);
         let g = Vector2::new(wide(gravity.x), wide(gravity.y));
+        let solve = Solve {
+            h,
+            gravity: g,
+            field,
+            contacts,
+        };
         match self.integrator() {
             Integrator::Projection => {
                 self.kick_field(bodies, h, field)?;
                 rapier_step(bodies, gravity);
-                self.solve_all(bodies, Stage::Project, 0.0, Vector2::zeros(), &())?;
+                self.solve_all(bodies, Stage::Project, solve)?;
                 self.write_back(bodies, Stage::Project, None);
                 Ok(())
             }
             Integrator::Geometric => {
-                self.solve_all(bodies, Stage::Start, h, g, field)?;
+                self.solve_all(bodies, Stage::Start, solve)?;
                 let drift = Drift {
                     h,
                     substeps: params.num_solver_iterations,
@@ -89,7 +148,7 @@ impl NonholonomicJointSet {
                 };
                 self.write_back(bodies, Stage::Start, Some(drift));
                 rapier_step(bodies, gravity);
-                let end = self.solve_all(bodies, Stage::End, h, g, field);
+                let end = self.solve_all(bodies, Stage::End, solve);
                 let after = if end.is_ok() {
                     Stage::End
                 } else {
@@ -100,6 +159,31 @@ impl NonholonomicJointSet {
             }
         }
     }
+
+    /// The impacts of the last step or projection with contacts, in the order they were met.
+    pub fn impacts(&self) -> &[super::Impact] {
+        &self.impacts
+    }
+}
+
+/// What a stage solves with: the step, gravity, the forces and the contacts.
+#[derive(Clone, Copy)]
+struct Solve<'f> {
+    h: f64,
+    gravity: Vector2<f64>,
+    field: &'f dyn ForceField,
+    contacts: Option<&'f dyn ContactField>,
+}
+
+impl Default for Solve<'_> {
+    fn default() -> Self {
+        Self {
+            h: 0.0,
+            gravity: Vector2::zeros(),
+            field: &(),
+            contacts: None,
+        }
+    }
 }
 
 impl NonholonomicJointSet {
@@ -108,11 +192,10 @@ impl NonholonomicJointSet {
         &mut self,
         bodies: &mut RigidBodySet,
         stage: Stage,
-        h: f64,
-        gravity: Vector2<f64>,
-        field: &dyn ForceField,
+        solve: Solve,
     ) -> Result<(), NonholonomicError> {
-        let stage = self.gather(bodies, stage, gravity)?;
+        let Solve { h, field, .. } = solve;
+        let stage = self.gather(bodies, stage, solve.gravity)?;
         if stage == Stage::End {
             for (v, saved) in self.out.iter_mut().zip(&self.saved) {
                 v.ang -= saved.spin;
@@ -147,13 +230,35 @@ impl NonholonomicJointSet {
                 &mut self.kicks[flat],
                 group.diagonal,
             );
-            let result = match stage {
-                Stage::Start => solver.start(joints, h, field, &mut self.mus[group.joints.clone()]),
-                Stage::End => solver.end(joints),
-                _ => solver.project(joints),
+            let (mus, impulses) = (
+                &mut self.mus[group.joints.clone()],
+                &mut self.impulses[group.joints.clone()],
+            );
+            let impacts = &mut self.impacts;
+            let result = match (stage, solve.contacts) {
+                (Stage::Start, None) => solver.start(joints, h, field, mus),
+                (Stage::Start, Some(field_c)) => {
+                    let contacts = ContactStage {
+                        field: field_c,
+                        impacts,
+                    };
+                    solver.start_with_contacts(joints, h, field, contacts, mus, impulses)
+                }
+                (Stage::End, None) => solver.end(joints),
+                (_, None) => solver.project(joints),
+                (_, Some(field_c)) => {
+                    let contacts = ContactStage {
+                        field: field_c,
+                        impacts,
+                    };
+                    solver.project_with_contacts(joints, contacts, h, stage == Stage::End)
+                }
             };
             result.map_err(|f| failure(&self.groups, gi, f))?;
-            solver.add_impulses(&mut self.impulses[group.joints.clone()]);
+            // The start with contacts adds its pieces' impulses itself.
+            if !(stage == Stage::Start && solve.contacts.is_some()) {
+                solver.add_impulses(impulses);
+            }
         }
         Ok(())
     }
@@ -336,6 +441,10 @@ fn failure(groups: &Groups, group: usize, f: GroupFailure) -> NonholonomicError 
         GroupFailure::NonFinite { slot } => NonholonomicError::NonFinite { body: body(slot) },
         GroupFailure::Unsupported { row } => NonholonomicError::Unsupported {
             joint: handles[row],
+        },
+        GroupFailure::ImpactsAccumulate { body: hit } => NonholonomicError::ImpactsAccumulate {
+            body: hit.unwrap_or_else(|| body(0)),
+            impacts: MAX_IMPACTS_PER_STEP,
         },
     }
 }

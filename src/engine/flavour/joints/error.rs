@@ -49,6 +49,15 @@ pub enum NonholonomicError {
         /// The largest residual left, in the rows' units (m/s for a knife edge).
         residual: f64,
     },
+    /// The impacts of one step accumulate (more than
+    /// [`MAX_IMPACTS_PER_STEP`](super::MAX_IMPACTS_PER_STEP)): a body is coming to rest on an
+    /// obstacle, a lasting contact that the impact law does not describe.
+    ImpactsAccumulate {
+        /// The body of the last impact.
+        body: RigidBodyHandle,
+        /// How many impacts the step met.
+        impacts: usize,
+    },
     /// The joint has no geometric step: an [`Orthogonality`](super::Orthogonality) row depends
     /// on velocities, not on positions. Use the projection integrator for it.
     Unsupported {
@@ -93,6 +102,11 @@ impl std::fmt::Display for NonholonomicError {
                 f,
                 "the mid-step equations of joints {} did not converge (residual {residual:.2e})",
                 ids(joints)
+            ),
+            Self::ImpactsAccumulate { body, impacts } => write!(
+                f,
+                "{impacts} impacts in one step, the last of body {:?}: its impacts accumulate (it comes to rest on an obstacle)",
+                body.into_raw_parts()
             ),
             Self::Unsupported { joint } => write!(
                 f,

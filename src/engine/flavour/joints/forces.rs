@@ -36,6 +36,14 @@ impl<'a> BodyPoses<'a> {
             .map(|(s, p)| (s.handle, p.com))
     }
 
+    /// The body's frame at this stage (its origin, as rapier's translation, and its rotation
+    /// as (cos, sin)), if the body belongs to the group.
+    pub fn frame(&self, body: RigidBodyHandle) -> Option<(Vector2<f64>, f64, f64)> {
+        let i = self.states.iter().position(|s| s.handle == body)?;
+        let p = &self.poses[i];
+        Some((p.com - p.rotate(self.states[i].local_com), p.cos, p.sin))
+    }
+
     /// The body's rotation angle at this stage, if the body belongs to the group.
     pub fn angle(&self, body: RigidBodyHandle) -> Option<f64> {
         self.find(body).map(|p| p.sin.atan2(p.cos))

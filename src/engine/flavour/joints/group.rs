@@ -4,6 +4,7 @@
 use nalgebra::Vector2;
 
 use super::super::rapier::math::Vector;
+use super::super::rapier::prelude::RigidBodyHandle;
 use super::super::real;
 use super::RANK_TOLERANCE;
 use super::forces::{BodyPoses, ForceField};
@@ -30,16 +31,18 @@ pub(super) enum GroupFailure {
     NonFinite { slot: usize },
     /// A row without a geometric step (v1 · v2 = 0).
     Unsupported { row: usize },
+    /// A step met too many impacts; the last was this body's.
+    ImpactsAccumulate { body: Option<RigidBodyHandle> },
 }
 
 /// Buffers for one group's solve, reused for every group and every step.
 #[derive(Clone, Debug, Default)]
 pub(super) struct Scratch {
     /// Multipliers of the last stage, per row: the impulses along the rows.
-    impulse: Vec<f64>,
+    pub(super) impulse: Vec<f64>,
     poses: Vec<Pose>,
     u: Vec<Vel>,
-    rows: Vec<Row>,
+    pub(super) rows: Vec<Row>,
     rows0: Vec<Row>,
     grads: Vec<RowGradient>,
     g: Vec<f64>,
@@ -50,20 +53,27 @@ pub(super) struct Scratch {
     factor: dense::Factor,
     mu: Vec<f64>,
     col: Vec<f64>,
+    /// Where the current piece of the step starts (the bodies' poses and velocities unless an
+    /// impact split the step).
+    pub(super) q0: Vec<Pose>,
+    pub(super) v0: Vec<Vel>,
+    /// Poses where contacts are looked for, and the contacts found there.
+    pub(super) probe: Vec<Pose>,
+    pub(super) contacts: Vec<super::contacts::Contact>,
     /// The (bodies, rows) the buffers were last sized for.
     sized: (usize, usize),
 }
 
 /// One group's solve: the scratch buffers, and the group's bodies as the set gathered them.
 pub(super) struct GroupSolver<'a> {
-    s: &'a mut Scratch,
+    pub(super) s: &'a mut Scratch,
     /// The group's bodies as loaded.
-    states: &'a [BodyState],
+    pub(super) states: &'a [BodyState],
     /// The velocities being built (the bodies' own on entry); the result of each stage.
-    vel: &'a mut [Vel],
+    pub(super) vel: &'a mut [Vel],
     /// Half the step's kick, h/2 M⁻¹ F, with the forces at the predicted mid-step: the start
     /// computes it before the drift and the end applies it again after it.
-    kick: &'a mut [Vel],
+    pub(super) kick: &'a mut [Vel],
     /// Every row on a body of its own (see [`super::groups::Group`]).
     diagonal: bool,
 }
@@ -76,7 +86,7 @@ fn fit<T: Clone + Default>(v: &mut Vec<T>, n: usize) {
 }
 
 /// G = J M⁻¹ Kᵀ of two row lists into `g` (row-major, rows.len() × other.len()).
-fn gram(states: &[BodyState], rows: &[Row], other: &[Row], g: &mut [f64]) {
+pub(super) fn gram(states: &[BodyState], rows: &[Row], other: &[Row], g: &mut [f64]) {
     let m = other.len();
     for (i, ri) in rows.iter().enumerate() {
         for (j, rj) in other.iter().enumerate() {
@@ -96,7 +106,7 @@ fn gram(states: &[BodyState], rows: &[Row], other: &[Row], g: &mut [f64]) {
 }
 
 /// vel += M⁻¹ Jᵀ λ.
-fn respond(states: &[BodyState], rows: &[Row], lambda: &[f64], vel: &mut [Vel]) {
+pub(super) fn respond(states: &[BodyState], rows: &[Row], lambda: &[f64], vel: &mut [Vel]) {
     for (r, &l) in rows.iter().zip(lambda) {
         r.each(|e| {
             let d = states[e.slot].respond(e.lin * l, e.ang * l);
@@ -125,7 +135,7 @@ impl<'a> GroupSolver<'a> {
     }
 
     /// Sizes the buffers for `m` rows; the states must be loaded.
-    fn prepare(&mut self, m: usize) {
+    pub(super) fn prepare(&mut self, m: usize) {
         let k = self.states.len();
         self.s.poses.clear();
         self.s.poses.extend(self.states.iter().map(|s| s.pose));
@@ -136,6 +146,9 @@ impl<'a> GroupSolver<'a> {
         }
         self.s.sized = (k, m);
         fit(&mut self.s.u, k);
+        fit(&mut self.s.q0, k);
+        fit(&mut self.s.v0, k);
+        fit(&mut self.s.probe, k);
         fit(&mut self.s.rows, m);
         fit(&mut self.s.rows0, m);
         fit(&mut self.s.grads, m);
@@ -153,7 +166,7 @@ impl<'a> GroupSolver<'a> {
     }
 
     /// Rows of `joints` at `poses` and the current `vel` into `rows`; G factored into `g`.
-    fn rows_and_factor(&mut self, joints: &[JointSlots]) -> Result<(), GroupFailure> {
+    pub(super) fn rows_and_factor(&mut self, joints: &[JointSlots]) -> Result<(), GroupFailure> {
         for (r, j) in self.s.rows.iter_mut().zip(joints) {
             *r = j.row(self.states, &self.s.poses, self.vel);
         }
@@ -211,7 +224,7 @@ impl<'a> GroupSolver<'a> {
 
     /// Projects `vel` (or `kick`) M-orthogonally onto the factored rows; the multipliers are
     /// added to `impulse`.
-    fn project_onto_rows(&mut self, kick: bool) {
+    pub(super) fn project_onto_rows(&mut self, kick: bool) {
         let m = self.s.rows.len();
         let v: &mut [Vel] = if kick { self.kick } else { self.vel };
         for (i, r) in self.s.rows.iter().enumerate() {
@@ -268,8 +281,30 @@ impl<'a> GroupSolver<'a> {
             return Err(GroupFailure::Unsupported { row });
         }
         self.prepare(joints.len());
-        for (p, st) in self.s.poses.iter_mut().zip(self.states.iter()) {
-            *p = st.pose.drifted(st.vel, 0.5 * h);
+        for ((q, v), st) in self.s.q0.iter_mut().zip(&mut self.s.v0).zip(self.states) {
+            (*q, *v) = (st.pose, st.vel);
+        }
+        self.piece(joints, h, field, lambda)
+    }
+
+    /// [`Self::start`]'s step of `h` from the poses `q0` and velocities `v0` of the scratch
+    /// (the bodies' own, or where an impact left them); the buffers must be sized.
+    pub(super) fn piece(
+        &mut self,
+        joints: &[JointSlots],
+        h: f64,
+        field: &dyn ForceField,
+        lambda: &mut [f64],
+    ) -> Result<(), GroupFailure> {
+        self.s.impulse.fill(0.0);
+        for (i, p) in self.s.poses.iter_mut().enumerate() {
+            *p = self.s.q0[i].drifted(self.s.v0[i], 0.5 * h);
+            self.vel[i] = self.s.v0[i];
+        }
+        if h == 0.0 {
+            // No motion and no kick (Newton's Jacobian would vanish).
+            self.kick.fill(Vel::default());
+            return Ok(());
         }
         self.half_kick(h, field);
         // The rows at q½, where the reactions act; their factor tests their rank.
@@ -291,13 +326,9 @@ impl<'a> GroupSolver<'a> {
         let mut scale = 0.0f64;
         for iteration in 0..MAX_NEWTON {
             self.end_velocity(h);
-            for (p, (st, u)) in self
-                .s
-                .poses
-                .iter_mut()
-                .zip(self.states.iter().zip(&self.s.u))
-            {
-                *p = st.pose.drifted(st.vel.plus(*u).scaled(0.5), h);
+            for (i, p) in self.s.poses.iter_mut().enumerate() {
+                let drift = self.s.v0[i].plus(self.s.u[i]).scaled(0.5);
+                *p = self.s.q0[i].drifted(drift, h);
             }
             for (i, joint) in joints.iter().enumerate() {
                 let (row, grad) = joint
@@ -423,7 +454,7 @@ impl<'a> GroupSolver<'a> {
         }
     }
 
-    fn check_finite(&self) -> Result<(), GroupFailure> {
+    pub(super) fn check_finite(&self) -> Result<(), GroupFailure> {
         match self.vel.iter().position(|v| !v.is_finite()) {
             Some(slot) => Err(GroupFailure::NonFinite { slot }),
             None => Ok(()),

@@ -191,15 +191,19 @@
 //! ```
 
 mod apply;
+mod contacts;
 mod error;
 mod forces;
 mod group;
 mod groups;
+mod impact;
 mod joint;
 mod set;
 mod snapshot;
 
+pub use contacts::{ColliderContacts, Contact, ContactField, Impact};
 pub use error::NonholonomicError;
+pub use impact::MAX_IMPACTS_PER_STEP;
 pub use forces::{BodyPoses, ForceField};
 pub use joint::{Blade, JointImpulse, JointKind, KnifeEdge, NonholonomicJoint, Orthogonality};
 pub use set::{Integrator, NonholonomicJointHandle, NonholonomicJointSet, RANK_TOLERANCE};

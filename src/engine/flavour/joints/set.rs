@@ -145,6 +145,9 @@ pub struct NonholonomicJointSet {
     /// Per grouped joint: the geometric step's multiplier λ of the last step, where the next
     /// step's Newton iteration starts.
     pub(super) mus: Vec<f64>,
+    /// The impacts of the last step or projection with contacts.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub(super) impacts: Vec<super::Impact>,
     /// Per group: false when all its bodies sleep (it is left alone).
     #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) active: Vec<bool>,

@@ -1,0 +1,181 @@
+//! Contacts that the joints' solve takes together with the joints: unilateral rows with
+//! restitution, found where the step needs them (see [`ContactField`]).
+
+use nalgebra::Vector2;
+
+use super::super::rapier::math::{Pose, Rotation, Vector};
+use super::super::rapier::parry::query;
+use super::super::rapier::prelude::{
+    CoefficientCombineRule, ColliderHandle, ColliderSet, RigidBodyHandle, SharedShape,
+};
+use super::super::{Real, real, wide};
+use super::forces::BodyPoses;
+
+/// A contact of one of the joints' bodies with an obstacle that stays still over the step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// The body that touches.
+    pub body: RigidBodyHandle,
+    /// Where it touches (on its own surface), in world coordinates.
+    pub point: Vector2<f64>,
+    /// The unit direction in which the obstacle pushes the body.
+    pub normal: Vector2<f64>,
+    /// The signed distance to the obstacle: positive while apart, negative when penetrating.
+    pub gap: f64,
+    /// Newton's coefficient of restitution e in [0, 1]: the normal speed after an impact is
+    /// e times the speed before.
+    pub restitution: f64,
+    /// Which of the field's pairs this is: the same pair keeps the same number from call to
+    /// call.
+    pub pair: usize,
+}
+
+/// An impact that the joints' solve resolved: the impact law turned the body's velocity
+/// (and those of the bodies it shares joints with).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Impact {
+    /// The body that touched.
+    pub body: RigidBodyHandle,
+    /// When, in seconds after the start of the step (at its end, `dt`, for the projection
+    /// integrator, which finds impacts after rapier's step; 0 from
+    /// [`NonholonomicJointSet::project_with_contacts`](super::NonholonomicJointSet::project_with_contacts)).
+    pub time: f64,
+    /// Where, on the body's surface.
+    pub point: Vector2<f64>,
+    /// The direction of the obstacle's push.
+    pub normal: Vector2<f64>,
+    /// The obstacle's impulse along `normal` (≥ 0).
+    pub impulse: f64,
+    /// The speed at which the contact point closed on the obstacle just before.
+    pub closing_speed: f64,
+    /// The field's pair (see [`Contact::pair`]).
+    pub pair: usize,
+}
+
+/// The contacts of a group's bodies at the poses a step asks about (the predicted end of a
+/// step, and the points of a time-of-impact search). Like a
+/// [`ForceField`](super::ForceField), a field sees one group at a time.
+pub trait ContactField {
+    /// Appends to `out` the contacts of the bodies of `at` whose gap is below `prediction`.
+    fn contacts(&self, at: &BodyPoses, prediction: f64, out: &mut Vec<Contact>);
+}
+
+/// No contacts.
+impl ContactField for () {
+    fn contacts(&self, _: &BodyPoses, _: f64, _: &mut Vec<Contact>) {}
+}
+
+#[derive(Clone)]
+struct Mover {
+    body: RigidBodyHandle,
+    shape: SharedShape,
+    local: Pose,
+    restitution: Real,
+    rule: CoefficientCombineRule,
+}
+
+#[derive(Clone)]
+struct Obstacle {
+    shape: SharedShape,
+    position: Pose,
+    restitution: Real,
+    rule: CoefficientCombineRule,
+}
+
+/// Contacts between rapier colliders, found with parry's contact query: the colliders of the
+/// joints' bodies (the movers) against still obstacles (colliders of fixed bodies, taken
+/// where they are when the field is built). Restitution is combined as rapier combines it.
+///
+/// Give the movers' colliders `solver_groups(InteractionGroups::none())`, so that rapier
+/// finds their contacts but leaves them to the joints' solve; otherwise rapier responds too,
+/// and the joints re-project its response.
+#[derive(Clone, Default)]
+pub struct ColliderContacts {
+    /// Sorted by body, so that a group finds its bodies' colliders by binary search.
+    movers: Vec<Mover>,
+    obstacles: Vec<Obstacle>,
+}
+
+impl ColliderContacts {
+    /// The contacts between the colliders `movers` (attached to bodies; others are skipped)
+    /// and the colliders `obstacles`, as the set holds them now.
+    pub fn new(
+        colliders: &ColliderSet,
+        movers: impl IntoIterator<Item = ColliderHandle>,
+        obstacles: impl IntoIterator<Item = ColliderHandle>,
+    ) -> Self {
+        let mut movers: Vec<Mover> = movers
+            .into_iter()
+            .filter_map(|h| {
+                let c = colliders.get(h)?;
+                Some(Mover {
+                    body: c.parent()?,
+                    shape: c.shared_shape().clone(),
+                    local: c.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY),
+                    restitution: c.restitution(),
+                    rule: c.restitution_combine_rule(),
+                })
+            })
+            .collect();
+        movers.sort_by_key(|m| m.body.into_raw_parts());
+        let obstacles: Vec<Obstacle> = obstacles
+            .into_iter()
+            .filter_map(|h| colliders.get(h))
+            .map(|c| Obstacle {
+                shape: c.shared_shape().clone(),
+                position: *c.position(),
+                restitution: c.restitution(),
+                rule: c.restitution_combine_rule(),
+            })
+            .collect();
+        Self { movers, obstacles }
+    }
+}
+
+impl ContactField for ColliderContacts {
+    fn contacts(&self, at: &BodyPoses, prediction: f64, out: &mut Vec<Contact>) {
+        let n = self.obstacles.len();
+        for (body, _) in at.bodies() {
+            let Some((origin, cos, sin)) = at.frame(body) else {
+                continue;
+            };
+            let frame = Pose::from_parts(
+                Vector::new(real(origin.x), real(origin.y)),
+                Rotation::from_cos_sin_unchecked(real(cos), real(sin)),
+            );
+            let key = body.into_raw_parts();
+            let first = self.movers.partition_point(|m| m.body.into_raw_parts() < key);
+            let mine = self.movers[first..].iter().take_while(|m| m.body == body);
+            for (k, mover) in mine.enumerate() {
+                let pose = frame * mover.local;
+                for (i, obstacle) in self.obstacles.iter().enumerate() {
+                    // The obstacle first: parry 0.31 answers a half-space second with the
+                    // wrong side (a ball 0.6 clear of a floor came out 0.8 into it).
+                    let Ok(Some(c)) = query::contact(
+                        &obstacle.position,
+                        obstacle.shape.as_ref(),
+                        &pose,
+                        mover.shape.as_ref(),
+                        real(prediction),
+                    ) else {
+                        continue;
+                    };
+                    let e = CoefficientCombineRule::combine(
+                        mover.restitution,
+                        obstacle.restitution,
+                        mover.rule,
+                        obstacle.rule,
+                    );
+                    out.push(Contact {
+                        body,
+                        point: Vector2::new(wide(c.point2.x), wide(c.point2.y)),
+                        normal: Vector2::new(wide(c.normal1.x), wide(c.normal1.y)),
+                        gap: wide(c.dist),
+                        restitution: wide(e).clamp(0.0, 1.0),
+                        pair: (first + k) * n + i,
+                    });
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,366 @@
+//! Contacts in a group's solve: the impact law of ideal constraints, solved with the joints,
+//! and the geometric step split at each time of impact.
+
+use nalgebra::Vector2;
+
+use super::super::Real;
+use super::RANK_TOLERANCE;
+use super::contacts::{Contact, ContactField, Impact};
+use super::forces::{BodyPoses, ForceField};
+use super::group::{GroupFailure, GroupSolver, gram, respond};
+use super::joint::JointImpulse;
+use super::snapshot::{Entry, JointSlots, Pose, Row, Vel};
+use crate::engine::dense;
+
+/// Impacts allowed in one step of one group; more means they accumulate (a body coming to
+/// rest on an obstacle), which an impact law does not describe.
+pub const MAX_IMPACTS_PER_STEP: usize = 16;
+
+/// Iterations of the time-of-impact search (each is one step of the scheme).
+const TOI_ITERATIONS: usize = 100;
+
+/// What a contact-aware stage needs besides the joints: the contacts, the time into the step
+/// at which the stage's state is, and where the impacts go.
+pub(super) struct ContactStage<'c> {
+    pub field: &'c dyn ContactField,
+    pub impacts: &'c mut Vec<Impact>,
+}
+
+fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// The angle that turns `from` onto `to`, in (−π, π].
+fn turn(from: &Pose, to: &Pose) -> f64 {
+    let (c, s) = (
+        from.cos * to.cos + from.sin * to.sin,
+        from.cos * to.sin - from.sin * to.cos,
+    );
+    s.atan2(c)
+}
+
+impl GroupSolver<'_> {
+    /// The tolerance of gaps: a gap within it is a touch. Relative to the size of the
+    /// coordinates in the engine's precision, and to the motion over the step.
+    fn touch_tolerance(&self, h: f64) -> f64 {
+        let mut size = 1.0f64;
+        let mut speed = 0.0f64;
+        for (p, v) in self.s.q0.iter().zip(&self.s.v0) {
+            size = size.max(p.com.abs().max());
+            speed = speed.max(v.lin.norm());
+        }
+        (16.0 * Real::EPSILON as f64 * size).max(1e-10 * speed * h)
+    }
+
+    /// The field's contacts with the bodies at `probe` into the scratch's list.
+    fn contacts_at(&mut self, field: &dyn ContactField, prediction: f64) {
+        self.s.contacts.clear();
+        let at = BodyPoses::new(self.states, &self.s.probe);
+        field.contacts(&at, prediction, &mut self.s.contacts);
+    }
+
+    fn slot_of(&self, c: &Contact) -> Option<usize> {
+        self.states.iter().position(|s| s.handle == c.body)
+    }
+
+    /// A contact's row at `probe`: the normal for the body's velocity, lever × normal for its
+    /// spin.
+    fn contact_row(&self, c: &Contact) -> Option<Row> {
+        let slot = self.slot_of(c)?;
+        let lever = c.point - self.s.probe[slot].com;
+        Some(Row {
+            entries: [
+                Some(Entry {
+                    slot,
+                    lin: c.normal,
+                    ang: cross(lever, c.normal),
+                }),
+                None,
+            ],
+        })
+    }
+
+    /// The smallest gap at `probe` among the contacts not in `ignore`, shifted by the
+    /// tolerance `touch`: negative once a contact penetrates beyond it.
+    fn penetration(&mut self, field: &dyn ContactField, prediction: f64, ignore: &[usize]) -> f64 {
+        self.contacts_at(field, prediction);
+        let gaps = self.s.contacts.iter().filter(|c| !ignore.contains(&c.pair));
+        gaps.map(|c| c.gap).fold(f64::INFINITY, f64::min)
+    }
+
+    /// The impact law of ideal constraints at `probe` for the velocities `vel`: the joints'
+    /// rows as equalities and the touching contacts' rows with their restitution, solved
+    /// together, u⁺ = u⁻ + M⁻¹Jᵀλ with A u⁺ = 0 and G u⁺ = −e G u⁻ on each closing contact
+    /// (0 on a touching one the others would push in), every contact impulse ≥ 0. With one
+    /// contact this is u⁺ = u⁻ − (1 + e)(G u⁻)/(G W Gᵀ) W Gᵀ, W the inverse mass through the
+    /// joints. Returns false when no contact was closing (the velocities are left alone).
+    fn impact_law(
+        &mut self,
+        joints: &[JointSlots],
+        touch: f64,
+        time: f64,
+        impacts: &mut Vec<Impact>,
+    ) -> Result<bool, GroupFailure> {
+        let speed = self.vel.iter().fold(0.0f64, |a, v| a.max(v.lin.norm()));
+        let closing_tolerance = 1e-12 * speed.max(f64::MIN_POSITIVE);
+        let touching: Vec<(Contact, Row)> = self
+            .s
+            .contacts
+            .iter()
+            .filter(|c| c.gap <= touch)
+            .filter_map(|c| Some((*c, self.contact_row(c)?)))
+            .collect();
+        let before: Vec<f64> = touching.iter().map(|(_, r)| r.apply(self.vel)).collect();
+        let mut active: Vec<usize> = (0..touching.len())
+            .filter(|&i| before[i] < -closing_tolerance)
+            .collect();
+        if active.is_empty() {
+            return Ok(false);
+        }
+        let nj = joints.len();
+        let joint_rows: Vec<Row> = joints
+            .iter()
+            .map(|j| j.row(self.states, &self.s.probe, self.vel))
+            .collect();
+        for _ in 0..=2 * touching.len() {
+            let mut rows = joint_rows.clone();
+            rows.extend(active.iter().map(|&i| touching[i].1));
+            let m = rows.len();
+            let mut rhs: Vec<f64> = rows[..nj].iter().map(|r| -r.apply(self.vel)).collect();
+            rhs.extend(active.iter().map(|&i| {
+                let e = touching[i].0.restitution;
+                -before[i] - e * before[i].min(0.0)
+            }));
+            let (mut g, mut scales) = (vec![0.0; m * m], vec![0.0; m]);
+            gram(self.states, &rows, &rows, &mut g);
+            let factor = match dense::factor_spd(&mut g, &mut scales, m, RANK_TOLERANCE) {
+                Ok(f) => f,
+                // A contact the joints already hold (it grazes): it needs no impulse.
+                Err(dep) if dep.row >= nj => {
+                    active.remove(dep.row - nj);
+                    continue;
+                }
+                Err(dep) => {
+                    return Err(GroupFailure::Dependent {
+                        rows: vec![dep.row],
+                        pivot: dep.pivot,
+                    });
+                }
+            };
+            dense::solve_factored(&g, &scales, factor, &mut rhs, m);
+            // A contact that would pull is released, the most pulling first.
+            let pulling = (nj..m)
+                .filter(|&i| rhs[i] < 0.0)
+                .min_by(|&a, &b| rhs[a].total_cmp(&rhs[b]));
+            if let Some(i) = pulling {
+                active.remove(i - nj);
+                continue;
+            }
+            let mut after = self.vel.to_vec();
+            respond(self.states, &rows, &rhs, &mut after);
+            // A touching contact the impulses push in joins the solve (with nothing to
+            // restore: its target is rest).
+            let pushed = (0..touching.len())
+                .find(|i| !active.contains(i) && touching[*i].1.apply(&after) < -closing_tolerance);
+            if let Some(i) = pushed {
+                active.push(i);
+                continue;
+            }
+            self.vel.copy_from_slice(&after);
+            for (k, &i) in active.iter().enumerate() {
+                let c = touching[i].0;
+                impacts.push(Impact {
+                    body: c.body,
+                    time,
+                    point: c.point,
+                    normal: c.normal,
+                    impulse: rhs[nj + k],
+                    closing_speed: -before[i],
+                    pair: c.pair,
+                });
+            }
+            self.s.rows[..nj].copy_from_slice(&rows[..nj]);
+            self.s.impulse[..nj].copy_from_slice(&rhs[..nj]);
+            return Ok(true);
+        }
+        Err(GroupFailure::Dependent {
+            rows: (0..nj).collect(),
+            pivot: 0.0,
+        })
+    }
+
+    /// The projection where the bodies are, or, if a contact touches and closes, the impact
+    /// law there: the projection integrator's stage after rapier's step, and the geometric
+    /// step's end (after its `kick`). Impacts are timed `time` into the step.
+    pub fn project_with_contacts(
+        &mut self,
+        joints: &[JointSlots],
+        stage: ContactStage,
+        time: f64,
+        kick: bool,
+    ) -> Result<(), GroupFailure> {
+        self.prepare(joints.len());
+        if kick {
+            for (v, k) in self.vel.iter_mut().zip(self.kick.iter()) {
+                *v = v.plus(*k);
+            }
+        }
+        for i in 0..self.states.len() {
+            (self.s.q0[i], self.s.v0[i]) = (self.states[i].pose, self.vel[i]);
+        }
+        self.s.probe.clone_from(&self.s.q0);
+        let touch = self.touch_tolerance(0.0);
+        self.contacts_at(stage.field, touch);
+        if !self.impact_law(joints, touch, time, stage.impacts)? {
+            self.rows_and_factor(joints)?;
+            self.project_onto_rows(false);
+        }
+        self.check_finite()
+    }
+
+    /// The geometric step ([`Self::start`]) with contacts: a step whose predicted end puts a
+    /// body into an obstacle is split at the time of impact, found by a root search on the
+    /// scheme's own motion (each trial a step of the trial length); there the impact law
+    /// turns the velocities, and the step goes on from the touch. The drift velocity left in
+    /// `vel` takes each body from its start to where the pieces end, so that rapier's single
+    /// drift lands it there; `kick` then holds what turns rapier's velocity into the last
+    /// piece's end velocity. The pieces' joint impulses are added to `out`.
+    pub fn start_with_contacts(
+        &mut self,
+        joints: &[JointSlots],
+        h: f64,
+        field: &dyn ForceField,
+        stage: ContactStage,
+        lambda: &mut [f64],
+        out: &mut [JointImpulse],
+    ) -> Result<(), GroupFailure> {
+        self.start(joints, h, field, lambda)?;
+        let (mut done, mut pieces) = (0.0, 0);
+        let touch = self.touch_tolerance(h);
+        loop {
+            let rest = h - done;
+            let ignore = self.penetrating_apart(stage.field, touch);
+            for (p, (q, v)) in self.s.probe.iter_mut().zip(self.s.q0.iter().zip(&*self.vel)) {
+                *p = q.drifted(*v, rest);
+            }
+            if self.penetration(stage.field, 0.0, &ignore) >= -touch {
+                self.add_impulses(out);
+                break;
+            }
+            let tau = self.time_of_impact(joints, rest, field, stage.field, lambda, &ignore)?;
+            self.add_impulses(out);
+            for i in 0..self.states.len() {
+                self.s.probe[i] = self.s.q0[i].drifted(self.vel[i], tau);
+                self.vel[i] = self.vel[i].plus(self.kick[i]);
+            }
+            self.contacts_at(stage.field, touch);
+            if self.impact_law(joints, touch, done + tau, stage.impacts)? {
+                self.add_impulses(out);
+            }
+            pieces += 1;
+            if pieces >= MAX_IMPACTS_PER_STEP {
+                let body = stage.impacts.last().map(|i| i.body);
+                return Err(GroupFailure::ImpactsAccumulate { body });
+            }
+            done += tau;
+            self.s.q0.clone_from(&self.s.probe);
+            self.s.v0.copy_from_slice(self.vel);
+            self.piece(joints, h - done, field, lambda)?;
+        }
+        if pieces > 0 {
+            self.drift_over_pieces(h, h - done);
+        }
+        self.check_finite()
+    }
+
+    /// The contacts already penetrating beyond `touch` at the piece's start `q0` without
+    /// closing (left behind by a late step): they do not start a search.
+    fn penetrating_apart(&mut self, field: &dyn ContactField, touch: f64) -> Vec<usize> {
+        self.s.probe.clone_from(&self.s.q0);
+        self.contacts_at(field, 0.0);
+        let contacts = std::mem::take(&mut self.s.contacts);
+        let ignore = contacts
+            .iter()
+            .filter(|c| c.gap < -touch)
+            .filter(|c| self.contact_row(c).is_none_or(|r| r.apply(&self.s.v0) >= 0.0))
+            .map(|c| c.pair)
+            .collect();
+        self.s.contacts = contacts;
+        ignore
+    }
+
+    /// The time in (0, `rest`] at which the first contact touches, on the motion of the
+    /// scheme's steps from `q0`: Illinois' regula falsi on the smallest gap at the end of a
+    /// trial step, bracketed by the start (apart) and the whole piece (penetrating). Leaves
+    /// the step to the time found (apart, within the tolerance) in the buffers.
+    fn time_of_impact(
+        &mut self,
+        joints: &[JointSlots],
+        rest: f64,
+        force: &dyn ForceField,
+        field: &dyn ContactField,
+        lambda: &mut [f64],
+        ignore: &[usize],
+    ) -> Result<f64, GroupFailure> {
+        let touch = self.touch_tolerance(rest);
+        let speed = self.s.v0.iter().fold(0.0f64, |a, v| a.max(v.lin.norm()));
+        let prediction = 4.0 * speed * rest + touch;
+        let mut gap_at = |solver: &mut Self, t: f64| -> Result<f64, GroupFailure> {
+            solver.piece(joints, t, force, lambda)?;
+            for i in 0..solver.states.len() {
+                solver.s.probe[i] = solver.s.q0[i].drifted(solver.vel[i], t);
+            }
+            Ok(solver.penetration(field, prediction, ignore) + touch)
+        };
+        let (mut lo, mut hi) = (0.0, rest);
+        let (mut f_lo, mut f_hi) = (gap_at(self, lo)?, gap_at(self, hi)?);
+        let mut side = 0;
+        for _ in 0..TOI_ITERATIONS {
+            if hi - lo <= 4.0 * f64::EPSILON * rest {
+                break;
+            }
+            let secant = hi - f_hi * (hi - lo) / (f_hi - f_lo);
+            let t = if f_lo.is_finite() && secant > lo && secant < hi {
+                secant
+            } else {
+                0.5 * (lo + hi)
+            };
+            let f = gap_at(self, t)?;
+            if f < 0.0 {
+                (hi, f_hi) = (t, f);
+                if side == -1 {
+                    f_lo *= 0.5;
+                }
+                side = -1;
+            } else {
+                (lo, f_lo) = (t, f);
+                if side == 1 {
+                    f_hi *= 0.5;
+                }
+                side = 1;
+                if f <= touch {
+                    break;
+                }
+            }
+        }
+        gap_at(self, lo)?;
+        Ok(lo)
+    }
+
+    /// After split pieces: the drift velocity that takes each body from its pose at the step's
+    /// start to the end of the last piece (of length `last`) in one drift of `h`, and the kick
+    /// that turns it into the last piece's end velocity v₀ + 2K.
+    fn drift_over_pieces(&mut self, h: f64, last: f64) {
+        for i in 0..self.states.len() {
+            let end = self.s.q0[i].drifted(self.vel[i], last);
+            let start = self.states[i].pose;
+            let drift = Vel {
+                lin: (end.com - start.com) / h,
+                ang: turn(&start, &end) / h,
+            };
+            let end_velocity = self.vel[i].plus(self.kick[i]);
+            self.kick[i] = end_velocity.plus(drift.scaled(-1.0));
+            self.vel[i] = drift;
+        }
+    }
+}
