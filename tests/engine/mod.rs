@@ -6,3 +6,4 @@ mod allocations;
 mod joint_set;
 mod joints;
 mod sleigh;
+mod walls;

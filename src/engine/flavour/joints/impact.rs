@@ -180,7 +180,9 @@ impl GroupSolver<'_> {
                 });
             }
             self.s.rows[..nj].copy_from_slice(&rows[..nj]);
-            self.s.impulse[..nj].copy_from_slice(&rhs[..nj]);
+            for (imp, l) in self.s.impulse.iter_mut().zip(&rhs[..nj]) {
+                *imp += l;
+            }
             return Ok(true);
         }
         Err(GroupFailure::Dependent {
@@ -189,8 +191,8 @@ impl GroupSolver<'_> {
         })
     }
 
-    /// The projection where the bodies are, or, if a contact touches and closes, the impact
-    /// law there: the projection integrator's stage after rapier's step, and the geometric
+    /// The projection where the bodies are and, if a contact touches and closes, the impact
+    /// law there after it: the projection integrator's stage after rapier's step, and the geometric
     /// step's end (after its `kick`). Impacts are timed `time` into the step.
     pub fn project_with_contacts(
         &mut self,
@@ -209,12 +211,12 @@ impl GroupSolver<'_> {
             (self.s.q0[i], self.s.v0[i]) = (self.states[i].pose, self.vel[i]);
         }
         self.s.probe.clone_from(&self.s.q0);
+        // The velocities onto the joints first: the impact law acts on a motion they allow.
+        self.rows_and_factor(joints)?;
+        self.project_onto_rows(false);
         let touch = self.touch_tolerance(0.0);
         self.contacts_at(stage.field, touch);
-        if !self.impact_law(joints, touch, time, stage.impacts)? {
-            self.rows_and_factor(joints)?;
-            self.project_onto_rows(false);
-        }
+        self.impact_law(joints, touch, time, stage.impacts)?;
         self.check_finite()
     }
 
@@ -254,6 +256,7 @@ impl GroupSolver<'_> {
                 self.vel[i] = self.vel[i].plus(self.kick[i]);
             }
             self.contacts_at(stage.field, touch);
+            self.s.impulse.fill(0.0);
             if self.impact_law(joints, touch, done + tau, stage.impacts)? {
                 self.add_impulses(out);
             }

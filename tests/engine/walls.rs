@@ -1,0 +1,184 @@
+//! Walls in the engine, with the contacts in the joints' solve: the impact law of ideal
+//! constraints against the fork's hand-derived reversal, the order across impacts, no
+//! tunnelling at 100 m/s, and the resting-contact stop.
+
+use nalgebra::Vector2;
+use nhfork::engine::f64::fork::RapierForks;
+use nhfork::engine::{RapierSettings, Scheme};
+use nhfork::fork::{ForkState, Forces, Masses, Wall, Walls};
+use nhfork::method::{MethodName, StopReason};
+use nhfork::run::{Metrics, run_method};
+use nhfork::scenario::Scenario;
+
+use crate::common::comparison;
+
+const MASSES: Masses = Masses { m1: 1.3, m2: 0.7 };
+
+fn world(scheme: Scheme, state: &ForkState, walls: &Walls, dt: f64) -> RapierForks {
+    let free = Forces {
+        gravity: Vector2::zeros(),
+        spring: None,
+    };
+    let settings = RapierSettings::default();
+    RapierForks::from_model(MASSES, free, state, &settings, Some(scheme), dt, 1).with_walls(walls)
+}
+
+/// The rod along x, M1 moving down across it at 2 m/s, M2 along it; an oblique floor below M1.
+fn oblique(e: f64) -> (ForkState, Walls) {
+    let state = ForkState {
+        r1: Vector2::new(0.0, 0.0),
+        r2: Vector2::new(1.0, 0.0),
+        v1: Vector2::new(0.0, -2.0),
+        v2: Vector2::new(0.5, 0.0),
+    };
+    let floor = Wall::new(Vector2::new(0.0, -0.3), Vector2::new(0.3, 1.0)).unwrap();
+    let walls = Walls {
+        radii: [0.1, 0.1],
+        walls: vec![floor],
+        restitution: e,
+    };
+    (state, walls)
+}
+
+/// Steps until the joints report an impact; the states around that step, and its impacts'
+/// normals and times.
+fn impact_step(forks: &mut RapierForks) -> (ForkState, ForkState, Vec<(f64, f64)>) {
+    for _ in 0..1000 {
+        let before = forks.state(0);
+        forks.step().unwrap();
+        let impacts: Vec<(f64, f64)> = forks.impacts().map(|(t, i)| (t, i.impulse)).collect();
+        if !impacts.is_empty() {
+            return (before, forks.state(0), impacts);
+        }
+    }
+    panic!("no impact in 1000 steps");
+}
+
+#[test]
+fn the_touching_mass_reverses_along_its_blade_at_e_times_its_speed() {
+    // The law of ideal constraints for the fork (nhfork::fork::impact): v1⁺ = −e v1⁻ and v2
+    // unchanged, whatever the wall's direction. Force-free, each mass keeps its speed between
+    // impacts, so over the impact's step |v1| changes by e and |v2| not at all. A projection
+    // of rapier's own bounce would give |1 − (1 + e)(n · e_φ)²| instead: 0.25 here, 0.35 from
+    // e = 0.6, where the geometric step's ratios are off by 6e-16 and 1e-16 (bound 1e-12) and
+    // the projection's by 7.5e-5 and 1.2e-4 (bound 1e-3: its steps' turns cost speed).
+    let e = 0.6;
+    for (scheme, bound) in [(Scheme::Geometric, 1e-12), (Scheme::Projection, 1e-3)] {
+        let (state, walls) = oblique(e);
+        let dt = 1.0 / 120.0;
+        let mut forks = world(scheme, &state, &walls, dt);
+        let (before, after, impacts) = impact_step(&mut forks);
+        assert_eq!(impacts.len(), 1, "{scheme:?}: {impacts:?}");
+        let (t, impulse) = impacts[0];
+        assert!(t > 0.0 && t <= dt && impulse > 0.0, "{scheme:?}: {impacts:?}");
+        let ratio1 = after.v1.norm() / before.v1.norm();
+        let ratio2 = after.v2.norm() / before.v2.norm();
+        assert!((ratio1 - e).abs() < bound, "{scheme:?}: |v1| ratio {ratio1}");
+        assert!((ratio2 - 1.0).abs() < bound, "{scheme:?}: |v2| ratio {ratio2}");
+        let n = walls.walls[0].normal;
+        let along = n.dot(&before.v1.normalize());
+        let reprojected = (1.0 - (1.0 + e) * along * along).abs();
+        assert!((reprojected - e).abs() > 0.3, "{reprojected}");
+    }
+}
+
+/// The scene at step `dt`, sampled every 1/6 s.
+fn at_dt(file: &str, dt: f64) -> Scenario {
+    let mut s = comparison(file);
+    s.dt = dt;
+    s.sample_every = 1.0 / 6.0;
+    s
+}
+
+fn error(file: &str, method: &str, dt: f64) -> f64 {
+    let s = at_dt(file, dt);
+    let m = MethodName::find(method).unwrap();
+    let (run, reference) = (run_method(&s, m), run_method(&s, s.reference));
+    assert!(run.stop.is_none(), "{method} {file} at {dt}: {:?}", run.stop);
+    Metrics::of(&s, &run, &reference)
+        .max_position_error
+        .unwrap()
+}
+
+#[test]
+fn geometric_stays_second_order_across_impacts() {
+    // Split at each time of impact, the step keeps its order: measured 3.99–4.00 per halving
+    // from 1/60 on all four scenes. Meeting the impact at a step's end instead would make
+    // the ratio 2, and a wrong law would stall the error after the first oblique impact.
+    const DT: f64 = 1.0 / 60.0;
+    for file in ["wall.toml", "wall-m2.toml", "box.toml", "wall-restitution.toml"] {
+        let m = "rapier-geometric-f64";
+        let ratio = error(file, m, DT) / error(file, m, DT / 2.0);
+        assert!(ratio >= 3.5, "{file}: ratio {ratio}");
+    }
+}
+
+#[test]
+fn projection_converges_at_first_order_across_the_box_impacts() {
+    // Met at the end of the step where the disk has gone in, each impact is up to a step
+    // late: first order. Measured in box.toml (five impacts): 2.07 and 2.00 per halving from
+    // 1/120. (In the one-impact scenes the error depends on where in a step the impact
+    // falls, and its ratios scatter from 0.9 to 3.5.)
+    const DT: f64 = 1.0 / 120.0;
+    let m = "rapier-projection-f64";
+    let errors = [DT, DT / 2.0, DT / 4.0].map(|dt| error("box.toml", m, dt));
+    for pair in errors.windows(2) {
+        let ratio = pair[0] / pair[1];
+        assert!((1.7..=2.4).contains(&ratio), "{errors:?}");
+    }
+}
+
+#[test]
+fn a_mass_at_100_m_per_s_bounces_off_a_wall_at_dt_one_sixtieth() {
+    // The rod upright, M2 below falling along it at 100 m/s onto a floor 0.6 m below its disk:
+    // it gets there in the first step. Every scheme bounces it back at 100 m/s (measured
+    // 100.00000000000006). The geometric step meets the wall at the time of impact and never
+    // enters it (measured depth 0); the projection meets it at the step's end, inside by the
+    // rest of the step's motion, and rapier's solve (the motor) likewise: both 1.07 m, bound
+    // 100 m/s × dt = 1.67 m.
+    let state = ForkState {
+        r1: Vector2::new(0.0, 10.0),
+        r2: Vector2::new(0.0, -0.5),
+        v1: Vector2::zeros(),
+        v2: Vector2::new(0.0, -100.0),
+    };
+    let floor = Wall::new(Vector2::new(0.0, -1.2), Vector2::new(0.0, 1.0)).unwrap();
+    let walls = Walls {
+        radii: [0.1, 0.1],
+        walls: vec![floor],
+        restitution: 1.0,
+    };
+    let dt = 1.0 / 60.0;
+    for (scheme, depth) in [
+        (Scheme::Geometric, 1e-12),
+        (Scheme::Projection, 100.0 * dt),
+        (Scheme::Motor, 100.0 * dt),
+    ] {
+        let mut forks = world(scheme, &state, &walls, dt);
+        let mut deepest = 0.0f64;
+        for _ in 0..3 {
+            forks.step().unwrap();
+            let s = forks.state(0);
+            deepest = deepest.max(-walls.walls[0].gap(s.r2, 0.1));
+        }
+        let v2 = forks.state(0).v2;
+        assert!(v2.y > 99.0, "{scheme:?}: v2 {v2:?}");
+        assert!(deepest <= depth, "{scheme:?}: {deepest} m into the floor");
+    }
+}
+
+#[test]
+fn geometric_stops_at_resting_contact_when_the_reference_does() {
+    // resting.toml: gravity presses M2's disk on the floor, e = 0.5. The bounces accumulate at
+    // t∞ = 3.0 (the reference stops there with a resting-contact report); the geometric step
+    // follows them one by one until a step meets more than its limit of impacts, and stops
+    // with the same report within a step of t∞ (measured 2.999), never inside the floor.
+    let s = comparison("resting.toml");
+    let run = run_method(&s, MethodName::find("rapier-geometric-f64").unwrap());
+    let stop = run.stop.as_ref().expect("a stop");
+    assert!(
+        matches!(stop.reason, StopReason::RestingContact { .. }),
+        "{stop:?}"
+    );
+    assert!((stop.t - 3.0).abs() <= 2.0 * s.dt, "{stop:?}");
+}
