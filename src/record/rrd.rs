@@ -50,7 +50,7 @@ use rerun::log::{Chunk, ChunkBatcherConfig, LogMsg, RowId};
 use rerun::sink::{CallbackSink, LogSink};
 use rerun::{
     Arrows2D, Color, EntityPath, LineStrips2D, Points2D, RecordingStream, RecordingStreamBuilder,
-    Scalars, SeriesLines, StoreId, TextLog, TextLogLevel, TimePoint, Timeline,
+    Scalars, SeriesLines, SeriesPoints, StoreId, TextLog, TextLogLevel, TimePoint, Timeline,
 };
 
 mod sleigh;
@@ -348,6 +348,7 @@ fn record_scenario(
     }
     for (method_run, method_metrics) in run.runs.iter().zip(metrics) {
         log_method(rec, scenario, method_run, method_metrics)?;
+        log_impacts(rec, scenario, method_run, &run.reference.impacts)?;
     }
     Ok(recording.finish())
 }
@@ -434,22 +435,49 @@ fn log_method(
             )?;
         }
     }
-    for impact in &run.impacts {
-        log_impact(rec, scenario, name, color, impact)?;
-    }
     if let Some(stop) = &run.stop {
         log_stop(rec, scenario, name, stop)?;
     }
     Ok(())
 }
 
-/// An impact at its time: a mark where the disk touched, and a log entry.
+/// The entity of the impact-time errors (one series of points per method).
+const IMPACT_TIME_ERROR: &str = "metrics/impact_time_error";
+
+/// A method's impacts, each at its time: a mark where the disk touched, a log entry with the
+/// reference's matching impact, and the impact-time error against it (the impacts matched in
+/// order, as [`crate::run::impact_time_error`] matches them).
+fn log_impacts(
+    rec: &RecordingStream,
+    scenario: &Scenario,
+    run: &MethodRun,
+    reference: &[ImpactEvent],
+) -> Result<(), String> {
+    let (name, color) = (run.method.name, method_color(run.method.name));
+    if !run.impacts.is_empty() {
+        let style = SeriesPoints::new().with_names([name]).with_colors([color]);
+        rec.log_static(format!("{IMPACT_TIME_ERROR}/{name}"), &style)
+            .map_err(rerun_error)?;
+    }
+    let mut matching = true;
+    for (k, impact) in run.impacts.iter().enumerate() {
+        let twin = reference.get(k).filter(|r| {
+            matching &= (r.touching, r.wall) == (impact.touching, impact.wall);
+            matching
+        });
+        log_impact(rec, scenario, name, color, impact, twin)?;
+    }
+    Ok(())
+}
+
+/// One impact at its time; `twin` is the reference's matching one.
 fn log_impact(
     rec: &RecordingStream,
     scenario: &Scenario,
     method: &str,
     color: Color,
     impact: &ImpactEvent,
+    twin: Option<&ImpactEvent>,
 ) -> Result<(), String> {
     set_time(rec, scenario, impact.t);
     let mark = Points2D::new([point(&impact.point)])
@@ -457,10 +485,18 @@ fn log_impact(
         .with_colors([color]);
     rec.log(format!("world/{method}/impacts"), &mark)
         .map_err(rerun_error)?;
-    let text = format!(
+    let mut text = format!(
         "{method}: {:?} hits wall {} at t = {:.12}; kinetic energy {:.6} -> {:.6}",
         impact.touching, impact.wall, impact.t, impact.energy_before, impact.energy_after
     );
+    if let Some(r) = twin {
+        let error = (impact.t - r.t).abs();
+        text += &format!(
+            "; the reference's at t = {:.12} (error {error:.2e}), its energy after {:.6}",
+            r.t, r.energy_after
+        );
+        log_scalar(rec, &format!("{IMPACT_TIME_ERROR}/{method}"), Some(error))?;
+    }
     rec.log(
         LOG_ENTITY,
         &TextLog::new(text).with_level(TextLogLevel::INFO),
@@ -625,13 +661,21 @@ fn blueprint_messages(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Result<Vec<LogMsg
     let shown = METRICS
         .iter()
         .filter(|m| m.systems.iter().any(|k| systems.contains(k)));
-    let charts: Vec<ContainerLike> = shown
+    let mut charts: Vec<ContainerLike> = shown
         .map(|m| {
             TimeSeriesView::new(m.title)
                 .with_origin(format!("metrics/{}", m.key))
                 .into()
         })
         .collect();
+    if runs.iter().any(|(r, _)| r.scenario.system.walls().is_some()) {
+        let title = "impact time: |t − t_ref| (s)";
+        charts.push(
+            TimeSeriesView::new(title)
+                .with_origin(IMPACT_TIME_ERROR)
+                .into(),
+        );
+    }
     let chart_ids = charts.iter().map(view_id).collect::<Result<Vec<_>, _>>()?;
     let top = Horizontal::new([world, Grid::new(charts).with_grid_columns(2).into()])
         .with_column_shares([1.0, 1.0]);
