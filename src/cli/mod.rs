@@ -82,8 +82,10 @@ pub struct ResultsArgs {
     walls: PathBuf,
 }
 
-/// The methods of the walls' sweep: those that run walls.
-const WALLS_SWEEP: &str = "chaplygin,rapier-motor-f64,rapier-motor-f32";
+/// The methods of the walls' sweep: the reference and the rapier methods (Chetayev's is
+/// the projection's with another row).
+const WALLS_SWEEP: &str = "chaplygin,rapier-motor-f64,rapier-motor-f32,rapier-projection-f64,\
+                           rapier-projection-f32,rapier-geometric-f64,rapier-geometric-f32";
 
 /// `nhfork results`: the commands whose outputs the README shows, each run as if typed.
 fn results(args: &ResultsArgs) -> u8 {

@@ -59,6 +59,80 @@
 //! Rapier's own joints and contacts act inside its step: the geometric step carries their
 //! impulses through the end's projection, at first order.
 //!
+//! # Contacts solved with the joints
+//!
+//! A contact that rapier solves on its own is then re-projected onto the joints, which is not
+//! how a body on a knife edge bounces: for a skate hitting a wall obliquely it gives
+//! w⁺ = w⁻(1 − (1 + e)(n·t)²) along the blade t, where the blade should turn the wall's push
+//! into w⁺ = −e w⁻. [`NonholonomicJointSet::step_with_contacts`] and
+//! [`NonholonomicJointSet::project_with_contacts`] take the contacts of a [`ContactField`]
+//! (for rapier colliders, [`ColliderContacts`], with parry's contact query) into the joints'
+//! solve instead: the impact law of ideal constraints (Simbody's impulse model; Cortés, de
+//! León, Martín de Diego & Martínez 2001). With W = M⁻¹ − M⁻¹Aᵀ(A M⁻¹Aᵀ)⁻¹A M⁻¹ the inverse
+//! mass seen through the joints and G a touching, closing contact's row,
+//! u⁺ = u⁻ − (1 + e)(G u⁻)/(G W Gᵀ) W Gᵀ: the joints hold after it, and at e = 1 the kinetic
+//! energy is kept. Several contacts are solved together, each impulse ≥ 0 (a contact that
+//! would pull is released).
+//!
+//! - The geometric integrator finds the time of impact within the step, by a root search on
+//!   its own motion (each trial a step of the trial's length), and splits the step there: it
+//!   stays second order across impacts, and a body never enters an obstacle, whatever its
+//!   speed. Rapier's drift is still one step: it is given the velocity that lands each body
+//!   where the pieces end, and the end velocity is restored after it.
+//! - The projection integrator meets an impact after rapier's step, where the body has gone
+//!   into the obstacle: the projection, then the impact law there (first order).
+//! - A step that meets more than [`MAX_IMPACTS_PER_STEP`] impacts fails with
+//!   [`NonholonomicError::ImpactsAccumulate`]: a body coming to rest on an obstacle, a lasting
+//!   contact that an impact law does not describe.
+//!
+//! Give the colliders of the joints' bodies `solver_groups(InteractionGroups::none())`, so
+//! that rapier finds their contacts but leaves them to the joints.
+//!
+//! ```
+//! use nhfork::engine::f64::joints::{Blade, ColliderContacts, KnifeEdge, NonholonomicJointSet};
+//! use nhfork::engine::f64::rapier::na::Unit;
+//! use nhfork::engine::f64::rapier::prelude::*;
+//!
+//! // A skate (a disk on a blade along x) heading at 2 m/s for a wall at 45°.
+//! let (mut bodies, mut colliders) = (RigidBodySet::new(), ColliderSet::new());
+//! let skate = bodies.insert(
+//!     RigidBodyBuilder::dynamic().linvel(Vector::new(2.0, 0.0)).can_sleep(false),
+//! );
+//! let disk = ColliderBuilder::ball(0.1)
+//!     .restitution(0.5)
+//!     .solver_groups(InteractionGroups::none());
+//! let disk = colliders.insert_with_parent(disk, skate, &mut bodies);
+//! bodies[skate].recompute_mass_properties_from_colliders(&colliders);
+//! let post = bodies.insert(RigidBodyBuilder::fixed().translation(Vector::new(1.0, 0.0)));
+//! let facing = Unit::new_unchecked(Vector::new(-1.0, 1.0).normalize());
+//! let wall = ColliderBuilder::halfspace(facing).restitution(0.5);
+//! let wall = colliders.insert_with_parent(wall, post, &mut bodies);
+//!
+//! let mut joints = NonholonomicJointSet::new();
+//! joints.insert(KnifeEdge::new(skate, Blade::Fixed(Vector::X)));
+//! let contacts = ColliderContacts::new(&colliders, [disk], [wall]);
+//!
+//! let params = IntegrationParameters { dt: 1.0 / 60.0, ..Default::default() };
+//! let (mut islands, mut broad, mut narrow) = (IslandManager::new(), BroadPhaseBvh::new(), NarrowPhase::new());
+//! let (mut ij, mut mj) = (ImpulseJointSet::new(), MultibodyJointSet::new());
+//! let (mut soft, mut ccd, mut pipeline) = (SoftBodySet::new(), CCDSolver::new(), PhysicsPipeline::new());
+//! let mut impacts = Vec::new();
+//! for _ in 0..60 {
+//!     joints
+//!         .step_with_contacts(&mut bodies, &params, Vector::ZERO, &(), &contacts, |bodies, g| {
+//!             pipeline.step(g, &params, &mut islands, &mut broad, &mut narrow, bodies,
+//!                 &mut colliders, &mut ij, &mut mj, &mut soft, &mut ccd, &(), &());
+//!         })
+//!         .unwrap();
+//!     impacts.extend_from_slice(joints.impacts());
+//! }
+//! // One impact, at 0.607 m / 1.414 m/s = 0.429 s; the skate goes back along its blade at
+//! // e = 0.5 of its speed, where a bounce off the wall would have sent it along y.
+//! assert_eq!(impacts.len(), 1);
+//! let v = bodies[skate].linvel();
+//! assert!((v.x + 1.0).abs() < 1e-9 && v.y.abs() < 1e-9, "{v:?}");
+//! ```
+//!
 //! # Example: a Chaplygin sleigh
 //!
 //! A body with a knife edge 0.5 behind its centre of mass, blade along its x axis, pushed
