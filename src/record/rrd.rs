@@ -454,7 +454,13 @@ fn log_impacts(
     reference: &[ImpactEvent],
 ) -> Result<(), String> {
     let (name, color) = (run.method.name, method_color(run.method.name));
-    if !run.impacts.is_empty() {
+    // The reference against itself says nothing.
+    let reference = if name == scenario.reference.name {
+        &[]
+    } else {
+        reference
+    };
+    if !run.impacts.is_empty() && !reference.is_empty() {
         let style = SeriesPoints::new().with_names([name]).with_colors([color]);
         rec.log_static(format!("{IMPACT_TIME_ERROR}/{name}"), &style)
             .map_err(rerun_error)?;
@@ -668,7 +674,10 @@ fn blueprint_messages(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Result<Vec<LogMsg
                 .into()
         })
         .collect();
-    if runs.iter().any(|(r, _)| r.scenario.system.walls().is_some()) {
+    if runs
+        .iter()
+        .any(|(r, _)| r.scenario.system.walls().is_some())
+    {
         let title = "impact time: |t − t_ref| (s)";
         charts.push(
             TimeSeriesView::new(title)

@@ -5,7 +5,7 @@
 use nalgebra::Vector2;
 use nhfork::engine::f64::fork::RapierForks;
 use nhfork::engine::{RapierSettings, Scheme};
-use nhfork::fork::{ForkState, Forces, Masses, Wall, Walls};
+use nhfork::fork::{Forces, ForkState, Masses, Wall, Walls};
 use nhfork::method::{MethodName, StopReason};
 use nhfork::run::{Metrics, run_method};
 use nhfork::scenario::Scenario;
@@ -70,11 +70,20 @@ fn the_touching_mass_reverses_along_its_blade_at_e_times_its_speed() {
         let (before, after, impacts) = impact_step(&mut forks);
         assert_eq!(impacts.len(), 1, "{scheme:?}: {impacts:?}");
         let (t, impulse) = impacts[0];
-        assert!(t > 0.0 && t <= dt && impulse > 0.0, "{scheme:?}: {impacts:?}");
+        assert!(
+            t > 0.0 && t <= dt && impulse > 0.0,
+            "{scheme:?}: {impacts:?}"
+        );
         let ratio1 = after.v1.norm() / before.v1.norm();
         let ratio2 = after.v2.norm() / before.v2.norm();
-        assert!((ratio1 - e).abs() < bound, "{scheme:?}: |v1| ratio {ratio1}");
-        assert!((ratio2 - 1.0).abs() < bound, "{scheme:?}: |v2| ratio {ratio2}");
+        assert!(
+            (ratio1 - e).abs() < bound,
+            "{scheme:?}: |v1| ratio {ratio1}"
+        );
+        assert!(
+            (ratio2 - 1.0).abs() < bound,
+            "{scheme:?}: |v2| ratio {ratio2}"
+        );
         let n = walls.walls[0].normal;
         let along = n.dot(&before.v1.normalize());
         let reprojected = (1.0 - (1.0 + e) * along * along).abs();
@@ -90,26 +99,54 @@ fn at_dt(file: &str, dt: f64) -> Scenario {
     s
 }
 
-fn error(file: &str, method: &str, dt: f64) -> f64 {
+/// The metrics of `method` in `file` at `dt`, once its impacts are checked one for one
+/// against the reference's.
+fn measure(file: &str, method: &str, dt: f64) -> Metrics {
     let s = at_dt(file, dt);
     let m = MethodName::find(method).unwrap();
     let (run, reference) = (run_method(&s, m), run_method(&s, s.reference));
-    assert!(run.stop.is_none(), "{method} {file} at {dt}: {:?}", run.stop);
+    assert!(
+        run.stop.is_none(),
+        "{method} {file} at {dt}: {:?}",
+        run.stop
+    );
+    let pairs = run.impacts.iter().zip(&reference.impacts);
+    assert!(
+        run.impacts.len() == reference.impacts.len()
+            && pairs
+                .clone()
+                .all(|(a, b)| (a.touching, a.wall) == (b.touching, b.wall)),
+        "{method} {file} at {dt}: {:?} against {:?}",
+        run.impacts,
+        reference.impacts
+    );
     Metrics::of(&s, &run, &reference)
-        .max_position_error
-        .unwrap()
+}
+
+fn error(file: &str, method: &str, dt: f64) -> f64 {
+    measure(file, method, dt).max_position_error.unwrap()
 }
 
 #[test]
 fn geometric_stays_second_order_across_impacts() {
-    // Split at each time of impact, the step keeps its order: measured 3.99–4.00 per halving
-    // from 1/60 on all four scenes. Meeting the impact at a step's end instead would make
-    // the ratio 2, and a wrong law would stall the error after the first oblique impact.
+    // Split at each time of impact, the step keeps its order, in the positions and in the
+    // impact times: measured 3.99–4.00 per halving from 1/60 on all four scenes, for both.
+    // Meeting the impact at a step's end instead would make the ratios 2, and a wrong law
+    // would stall the error after the first oblique impact. Every impact matches the
+    // reference's (the same disk on the same wall, as many).
     const DT: f64 = 1.0 / 60.0;
-    for file in ["wall.toml", "wall-m2.toml", "box.toml", "wall-restitution.toml"] {
+    for file in [
+        "wall.toml",
+        "wall-m2.toml",
+        "box.toml",
+        "wall-restitution.toml",
+    ] {
         let m = "rapier-geometric-f64";
-        let ratio = error(file, m, DT) / error(file, m, DT / 2.0);
-        assert!(ratio >= 3.5, "{file}: ratio {ratio}");
+        let (coarse, fine) = (measure(file, m, DT), measure(file, m, DT / 2.0));
+        let ratio = coarse.max_position_error.unwrap() / fine.max_position_error.unwrap();
+        assert!(ratio >= 3.5, "{file}: position error ratio {ratio}");
+        let ratio = coarse.max_impact_time_error.unwrap() / fine.max_impact_time_error.unwrap();
+        assert!(ratio >= 3.5, "{file}: impact-time error ratio {ratio}");
     }
 }
 

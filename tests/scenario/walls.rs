@@ -81,7 +81,11 @@ fn a_walls_file_loads_with_unit_normals_radii_and_restitution() {
     assert_eq!(s.reference.name, "chaplygin");
     let defaults = names(&s);
     assert_eq!(defaults[0], "chaplygin");
-    for m in ["rapier-motor-f64", "rapier-projection-f32", "rapier-geometric-f64"] {
+    for m in [
+        "rapier-motor-f64",
+        "rapier-projection-f32",
+        "rapier-geometric-f64",
+    ] {
         assert!(defaults.contains(&m), "{defaults:?}");
     }
     for m in ["chaplygin-rk4", "mclachlan-perlmutter", "closed-form"] {
@@ -253,7 +257,9 @@ fn every_method_but_those_that_handle_walls_is_refused_with_walls() {
         "methods",
     );
     assert!(
-        msg.contains("`mclachlan-perlmutter` does not handle walls yet (only `chaplygin`, `rapier-"),
+        msg.contains(
+            "`mclachlan-perlmutter` does not handle walls yet (only `chaplygin`, `rapier-"
+        ),
         "{msg}"
     );
     // Each method of the registry: accepted in `methods` exactly when it handles walls, and

@@ -233,11 +233,11 @@ impl RapierForks {
                 if joints_solve {
                     ball = ball.solver_groups(InteractionGroups::none());
                 }
-                balls.push(self.sets.colliders.insert_with_parent(
-                    ball,
-                    body,
-                    &mut self.bodies,
-                ));
+                balls.push(
+                    self.sets
+                        .colliders
+                        .insert_with_parent(ball, body, &mut self.bodies),
+                );
             }
         }
         let mut halfspaces = Vec::new();
@@ -275,7 +275,10 @@ impl RapierForks {
     pub fn impacts(&self) -> impl Iterator<Item = (f64, Impact)> + '_ {
         let projected = matches!(self.scheme, Some(Scheme::Projection | Scheme::Chetayev));
         let offset = if projected { self.dt } else { 0.0 };
-        self.joints.impacts().iter().map(move |i| (offset + i.time, *i))
+        self.joints
+            .impacts()
+            .iter()
+            .map(move |i| (offset + i.time, *i))
     }
 
     /// Fork `k`'s two bodies (M1, M2).

@@ -144,7 +144,9 @@ impl ContactField for ColliderContacts {
                 Rotation::from_cos_sin_unchecked(real(cos), real(sin)),
             );
             let key = body.into_raw_parts();
-            let first = self.movers.partition_point(|m| m.body.into_raw_parts() < key);
+            let first = self
+                .movers
+                .partition_point(|m| m.body.into_raw_parts() < key);
             let mine = self.movers[first..].iter().take_while(|m| m.body == body);
             for (k, mover) in mine.enumerate() {
                 let pose = frame * mover.local;

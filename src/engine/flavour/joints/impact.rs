@@ -242,7 +242,12 @@ impl GroupSolver<'_> {
         loop {
             let rest = h - done;
             let ignore = self.penetrating_apart(stage.field, touch);
-            for (p, (q, v)) in self.s.probe.iter_mut().zip(self.s.q0.iter().zip(&*self.vel)) {
+            for (p, (q, v)) in self
+                .s
+                .probe
+                .iter_mut()
+                .zip(self.s.q0.iter().zip(&*self.vel))
+            {
                 *p = q.drifted(*v, rest);
             }
             if self.penetration(stage.field, 0.0, &ignore) >= -touch {
@@ -285,7 +290,10 @@ impl GroupSolver<'_> {
         let ignore = contacts
             .iter()
             .filter(|c| c.gap < -touch)
-            .filter(|c| self.contact_row(c).is_none_or(|r| r.apply(&self.s.v0) >= 0.0))
+            .filter(|c| {
+                self.contact_row(c)
+                    .is_none_or(|r| r.apply(&self.s.v0) >= 0.0)
+            })
             .map(|c| c.pair)
             .collect();
         self.s.contacts = contacts;

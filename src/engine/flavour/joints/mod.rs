@@ -277,7 +277,7 @@ mod snapshot;
 
 pub use contacts::{ColliderContacts, Contact, ContactField, Impact};
 pub use error::NonholonomicError;
-pub use impact::MAX_IMPACTS_PER_STEP;
 pub use forces::{BodyPoses, ForceField};
+pub use impact::MAX_IMPACTS_PER_STEP;
 pub use joint::{Blade, JointImpulse, JointKind, KnifeEdge, NonholonomicJoint, Orthogonality};
 pub use set::{Integrator, NonholonomicJointHandle, NonholonomicJointSet, RANK_TOLERANCE};
