@@ -26,9 +26,9 @@ fn text(s: &str) -> String {
 
 /// The whole CSV.
 ///
-/// Columns: `verdict` is `passed`, `meet`, `diverged`, `rank`, `integrator` or `exceeded`;
-/// `ok` is true for a pass and for the reference's own meeting of the masses; `t` the time the
-/// verdict refers to (empty for a pass); `error` the max position error against the reference;
+/// Columns: `verdict` is `passed`, `meet`, `rest`, `diverged`, `rank`, `integrator` or
+/// `exceeded`; `ok` is true for a pass and for the reference's own meeting of the masses or
+/// resting contact; `t` the time the verdict refers to (empty for a pass); `error` the max position error against the reference;
 /// `constraint_violation` and `energy_drift` their max over the samples; `exceeded_t` and
 /// `exceeded` the first sample at which a limit was passed and what passed it (whatever the
 /// verdict); `reached` the last sample time reached; `reason` the verdict in words.

@@ -5,11 +5,12 @@
 //!
 //! 1. the method stopped, other than at a meeting of the masses that the reference has too:
 //!    **diverged**, **lost rank**, **met early** (a meeting the reference does not have) or the
-//!    integrator's own stop. A meeting is the reference's when the reference stops at a meeting
+//!    integrator's own stop, or a resting contact the reference does not have. A meeting is the reference's when the reference stops at a meeting
 //!    at t_ref and the method stopped at t ≥ t_ref − sample_every, or its own estimate of the
 //!    meeting time lies within sample_every of t_ref;
 //! 2. a sample passed a limit: **exceeded**, at the first such sample;
-//! 3. the method stopped at the reference's meeting of the masses: **met**;
+//! 3. the method stopped at the reference's meeting of the masses: **met**; or at the
+//!    reference's resting contact (within one sampling interval): **rested**;
 //! 4. **passed**.
 //!
 //! A limit passed before a stop of class 1 is kept beside the verdict
@@ -217,6 +218,16 @@ pub enum Outcome {
         /// The stop's reason and the reference's end.
         detail: String,
     },
+    /// Stopped at a resting contact (its impacts accumulating): `expected` when the reference
+    /// comes to rest there too.
+    Rested {
+        /// Time of the last valid state.
+        t: f64,
+        /// True when the reference stops at a resting contact within one sampling interval.
+        expected: bool,
+        /// The stop's reason and the reference's end.
+        detail: String,
+    },
     /// Reported a non-finite or blown-up state.
     Diverged {
         /// Time of the last valid state.
@@ -248,6 +259,7 @@ impl Outcome {
         match self {
             Self::Passed => "passed",
             Self::Met { .. } => "meet",
+            Self::Rested { .. } => "rest",
             Self::Diverged { .. } => "diverged",
             Self::LostRank { .. } => "rank",
             Self::Integrator { .. } => "integrator",
@@ -260,6 +272,7 @@ impl Outcome {
         match self {
             Self::Passed => None,
             Self::Met { t, .. }
+            | Self::Rested { t, .. }
             | Self::Diverged { t, .. }
             | Self::LostRank { t, .. }
             | Self::Integrator { t, .. } => Some(*t),
@@ -267,9 +280,12 @@ impl Outcome {
         }
     }
 
-    /// True for a pass and for the reference's own meeting of the masses.
+    /// True for a pass and for the reference's own meeting of the masses or resting contact.
     pub fn ok(&self) -> bool {
-        matches!(self, Self::Passed | Self::Met { expected: true, .. })
+        matches!(
+            self,
+            Self::Passed | Self::Met { expected: true, .. } | Self::Rested { expected: true, .. }
+        )
     }
 }
 
@@ -340,13 +356,28 @@ pub fn classify(
                 t,
                 detail: stop.reason.to_string(),
             },
-            // No scene of the map has walls yet; a stop at a wall reads as the integrator's.
-            StopReason::Integrator { .. }
-            | StopReason::RestingContact { .. }
-            | StopReason::SimultaneousImpacts { .. } => Outcome::Integrator {
-                t,
-                detail: stop.reason.to_string(),
-            },
+            StopReason::RestingContact { .. } => {
+                let rests = reference.stop.as_ref().filter(|r| {
+                    matches!(r.reason, StopReason::RestingContact { .. })
+                        && (t - r.t).abs() <= sample_every
+                });
+                let end = match (&reference.stop, rests) {
+                    (_, Some(r)) => format!("the reference comes to rest at t = {:.6}", r.t),
+                    (Some(r), None) => format!("the reference runs on to t = {:.6}", r.t),
+                    (None, None) => "the reference runs on to the end".to_string(),
+                };
+                Outcome::Rested {
+                    t,
+                    expected: rests.is_some(),
+                    detail: format!("{}; {end}", stop.reason),
+                }
+            }
+            StopReason::Integrator { .. } | StopReason::SimultaneousImpacts { .. } => {
+                Outcome::Integrator {
+                    t,
+                    detail: stop.reason.to_string(),
+                }
+            }
         }
     });
     let outcome = match (stop_outcome, &exceeded) {

@@ -65,6 +65,12 @@ pub fn cell_text(cell: &Cell) -> String {
             ..
         } => format!("met t={} ({err})", t(at)),
         Outcome::Met { t: at, .. } => format!("met early t={}{before}", t(at)),
+        Outcome::Rested {
+            t: at,
+            expected: true,
+            ..
+        } => format!("rested t={} ({err})", t(at)),
+        Outcome::Rested { t: at, .. } => format!("rested early t={}{before}", t(at)),
         Outcome::Diverged { t: at, .. } => format!("diverged t={}{before}", t(at)),
         Outcome::LostRank { t: at, .. } => format!("rank lost t={}{before}", t(at)),
         Outcome::Integrator { t: at, .. } => format!("integrator t={}{before}", t(at)),
@@ -99,12 +105,13 @@ fn legend(report: &StabilityReport, out: &mut String) {
     let _ = writeln!(out, "Cells, the first that applies:\n");
     let _ = writeln!(
         out,
-        "1. `diverged t=…`, `rank lost t=…`, `met early t=…`, `integrator t=…`: the method \
-         stopped after its last valid state at t, for the reason it reported: a non-finite or \
-         blown-up state (|v| > 1e12), a constraint matrix that lost rank, a meeting of the \
-         masses that the reference does not have (neither the stop nor the method's own \
-         estimate of the meeting time within one sampling interval of the reference's \
-         meeting), or its integrator gave up; `(exceeded t=…)` beside it: a limit (below) \
+        "1. `diverged t=…`, `rank lost t=…`, `met early t=…`, `rested early t=…`, \
+         `integrator t=…`: the method stopped after its last valid state at t, for the reason \
+         it reported: a non-finite or blown-up state (|v| > 1e12), a constraint matrix that \
+         lost rank, a meeting of the masses that the reference does not have (neither the stop \
+         nor the method's own estimate of the meeting time within one sampling interval of the \
+         reference's meeting), impacts that accumulate (resting contact) more than one \
+         sampling interval from the reference's, or its integrator gave up; `(exceeded t=…)` beside it: a limit (below) \
          was passed first, at that sample, as a blow-up does before the method stops;"
     );
     let _ = writeln!(
@@ -114,8 +121,8 @@ fn legend(report: &StabilityReport, out: &mut String) {
     );
     let _ = writeln!(
         out,
-        "3. `met t=… (err)`: stopped at the meeting of the masses where the reference stops too, \
-         within the limits until then;"
+        "3. `met t=… (err)`, `rested t=… (err)`: stopped at the meeting of the masses, or at \
+         the resting contact, where the reference stops too, within the limits until then;"
     );
     let _ = writeln!(
         out,

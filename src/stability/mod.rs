@@ -129,6 +129,7 @@ impl Cell {
                 format!("ran to t = {} within the limits", judge::time(self.reached))
             }
             Outcome::Met { detail, .. }
+            | Outcome::Rested { detail, .. }
             | Outcome::Diverged { detail, .. }
             | Outcome::LostRank { detail, .. }
             | Outcome::Integrator { detail, .. } => format!("{detail}{exceeded}"),

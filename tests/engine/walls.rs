@@ -207,9 +207,9 @@ fn a_mass_at_100_m_per_s_bounces_off_a_wall_at_dt_one_sixtieth() {
 #[test]
 fn geometric_stops_at_resting_contact_when_the_reference_does() {
     // resting.toml: gravity presses M2's disk on the floor, e = 0.5. The bounces accumulate at
-    // t∞ = 3.0 (the reference stops there with a resting-contact report); the geometric step
-    // follows them one by one until a step meets more than its limit of impacts, and stops
-    // with the same report within a step of t∞ (measured 2.999), never inside the floor.
+    // t∞ = 3.0375 (the reference stops there with a resting-contact report); the geometric
+    // step follows them one by one until a step meets more than its limit of impacts, and
+    // stops with the same report within a step of t∞ (measured 3.037).
     let s = comparison("resting.toml");
     let run = run_method(&s, MethodName::find("rapier-geometric-f64").unwrap());
     let stop = run.stop.as_ref().expect("a stop");
@@ -217,5 +217,5 @@ fn geometric_stops_at_resting_contact_when_the_reference_does() {
         matches!(stop.reason, StopReason::RestingContact { .. }),
         "{stop:?}"
     );
-    assert!((stop.t - 3.0).abs() <= 2.0 * s.dt, "{stop:?}");
+    assert!((stop.t - 3.0375).abs() <= 2.0 * s.dt, "{stop:?}");
 }

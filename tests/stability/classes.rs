@@ -20,6 +20,33 @@ fn cell<'a>(
 }
 
 #[test]
+fn a_stop_at_the_references_resting_contact_is_rested_and_ok() {
+    // resting.toml: the reference's bounces accumulate at t = 3.0375; the geometric step stops
+    // there too, when a step meets more than its limit of impacts (at t = 3.033 at 1/30 and
+    // 3.033 at 1/60, within a sample of the reference's 3.03738). The projection runs on, the
+    // disk bouncing on the floor each step.
+    let report = map(
+        &["resting.toml"],
+        methods(&["rapier-geometric-f64", "rapier-projection-f64"]),
+        &[DT30, DT60],
+        Thresholds::default(),
+    );
+    for column in [0, 1] {
+        let c = cell(&report, "resting", "rapier-geometric-f64", column);
+        match &c.outcome {
+            Outcome::Rested { t, expected, .. } => {
+                assert!(*expected && (t - 3.0375).abs() < DT30, "{c:?}")
+            }
+            o => panic!("{o:?}"),
+        }
+        assert!(c.outcome.ok() && c.outcome.tag() == "rest", "{c:?}");
+        assert!(markdown::render(&report).contains("rested t="));
+        let c = cell(&report, "resting", "rapier-projection-f64", column);
+        assert!(!matches!(c.outcome, Outcome::Rested { .. }), "{c:?}");
+    }
+}
+
+#[test]
 fn every_class_is_detected_in_some_scene_and_no_output_holds_a_nan() {
     let report = map(
         &[
