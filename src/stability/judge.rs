@@ -18,7 +18,7 @@
 
 use std::fmt;
 
-use crate::method::StopReason;
+use crate::method::{Stop, StopReason};
 use crate::run::{MethodRun, Metrics};
 use crate::scenario::{ForkScene, Scenario, SleighScene, SystemScene};
 
@@ -317,6 +317,16 @@ pub fn first_exceedance(metrics: &Metrics, limits: &Limits) -> Option<Exceedance
     })
 }
 
+/// What the reference did, for a stop's detail: it `did` so at `matched`'s time when it
+/// stops the same way, else where it ends.
+fn reference_end(reference: &MethodRun, matched: Option<&Stop>, did: &str) -> String {
+    match (&reference.stop, matched) {
+        (_, Some(r)) => format!("the reference {did} at t = {:.6}", r.t),
+        (Some(r), None) => format!("the reference runs on to t = {:.6}", r.t),
+        (None, None) => "the reference runs on to the end".to_string(),
+    }
+}
+
 /// The verdict on `run`, measured as `metrics` against `reference`, and the first sample that
 /// passed a limit (whatever the verdict). `sample_every` is the scene's sampling interval.
 pub fn classify(
@@ -337,11 +347,7 @@ pub fn classify(
                     matches!(r.reason, StopReason::MassesMeet { .. })
                         && (t >= r.t - sample_every || (t_meet - r.t).abs() <= sample_every)
                 });
-                let end = match (&reference.stop, reference_meets) {
-                    (_, Some(r)) => format!("the reference meets at t = {:.6}", r.t),
-                    (Some(r), None) => format!("the reference runs on to t = {:.6}", r.t),
-                    (None, None) => "the reference runs on to the end".to_string(),
-                };
+                let end = reference_end(reference, reference_meets, "meets");
                 Outcome::Met {
                     t,
                     expected: reference_meets.is_some(),
@@ -361,11 +367,7 @@ pub fn classify(
                     matches!(r.reason, StopReason::RestingContact { .. })
                         && (t - r.t).abs() <= sample_every
                 });
-                let end = match (&reference.stop, rests) {
-                    (_, Some(r)) => format!("the reference comes to rest at t = {:.6}", r.t),
-                    (Some(r), None) => format!("the reference runs on to t = {:.6}", r.t),
-                    (None, None) => "the reference runs on to the end".to_string(),
-                };
+                let end = reference_end(reference, rests, "comes to rest");
                 Outcome::Rested {
                     t,
                     expected: rests.is_some(),
