@@ -3,7 +3,9 @@
 //! R1 ⊥ R2.
 //!
 //! On the paper's data (m1 = m2, no forces) R2 is R1 turned by a right angle, in every method,
-//! so R1·R2 comes out exactly 0 there; the orthogonality is also checked with unequal masses.
+//! so R1·R2 comes out exactly 0 there. The engine's reactions are measured from momentum; the
+//! schemes hold R1 ⊥ R2 by construction (their impulses lie along the blades' normals), so
+//! the orthogonality checks that measurement, with unequal masses and gravity.
 
 use nhfork::fork::reactions;
 use nhfork::method::{MethodName, all_methods};
@@ -133,20 +135,42 @@ fn the_geometric_reaction_is_the_mid_step_reaction_to_second_order() {
     assert!(coarse / fine > 3.0, "{coarse:e} / {fine:e}");
 }
 
-/// With m2 ≠ m1 the reactions are no longer a turned copy of each other, and R1 ⊥ R2 is a real
-/// check.
+/// With m2 ≠ m1 the reactions are no longer a turned copy of each other. The engine's
+/// reactions are measured from momentum (each mass's momentum change less the applied forces'
+/// impulse), not from the solvers' multipliers. R1 ⊥ R2 still holds by construction in these
+/// schemes, whose velocity changes beyond the forces lie along the blades' normals: so this
+/// checks the measurement, not the physics. Under gravity it fails if the measurement leaves
+/// the applied force in (R would gain m g) or takes it at the wrong point of the step.
 #[test]
-fn the_engine_reactions_are_perpendicular_with_unequal_masses() {
-    let s = paper_at(0.005, &ENGINE_F64, "[bodies]\nm1 = 1.0\nm2 = 3.0\n");
+fn the_engine_reactions_measured_from_momentum_are_perpendicular_under_gravity() {
+    let list = ENGINE_F64.map(|m| format!("\"{m}\"")).join(", ");
+    let s = scenario(&text(
+        PAPER,
+        &format!(
+            "duration = 2.0\ndt = 0.005\nsample_every = 0.02\nmethods = [{list}]\n\
+             reference = \"chaplygin\""
+        ),
+        "[bodies]\nm1 = 1.0\nm2 = 3.0\n[forces]\ngravity = [0.3, -1.0]\n",
+    ));
     for (name, m) in metrics_of(&s) {
         let orthogonality = m.max_reaction_orthogonality.expect("reactions");
-        println!("{name}: orthogonality {orthogonality:e} with m2 = 3 m1");
+        println!("{name}: orthogonality {orthogonality:e} with m2 = 3 m1, under gravity");
         assert!(orthogonality <= 1e-9, "{name}: {orthogonality:e}");
-        // Not trivially: both reactions are well away from zero.
-        assert!(m.series[1..].iter().all(|x| {
-            let (r1, r2) = x.reactions.and_then(|r| r.fork()).expect("reactions");
-            r1.norm() > 0.1 && r2.norm() > 0.1 && (r2.norm() - r1.norm()).abs() > 0.1
-        }));
+        // Not trivially: both reactions are well away from zero at most samples (R2 passes
+        // through 0 near t = 1.86 under this gravity; measured: both above 0.1 at 98 of the 100).
+        let samples = &m.series[1..];
+        let both = samples
+            .iter()
+            .filter(|x| {
+                let (r1, r2) = x.reactions.and_then(|r| r.fork()).expect("reactions");
+                r1.norm() > 0.1 && r2.norm() > 0.1
+            })
+            .count();
+        assert!(
+            both * 10 >= samples.len() * 9,
+            "{name}: {both} of {}",
+            samples.len()
+        );
     }
 }
 

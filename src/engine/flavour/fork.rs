@@ -7,7 +7,7 @@ use nalgebra::Vector2;
 
 use super::joints::{
     Blade, BodyPoses, ColliderContacts, ForceField, Impact, Integrator, KnifeEdge,
-    NonholonomicError, NonholonomicJointHandle, NonholonomicJointSet, Orthogonality,
+    NonholonomicError, NonholonomicJointSet, Orthogonality,
 };
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
@@ -33,12 +33,11 @@ fn from64(v: Vector2<f64>) -> Vector {
     Vector::new(real(v.x), real(v.y))
 }
 
-/// The two bodies of one fork, its joints, and its motors under [`Scheme::Motor`].
+/// The two bodies of one fork, and its motors under [`Scheme::Motor`].
 #[derive(Clone, Copy, Debug)]
 struct ForkBodies {
     m1: RigidBodyHandle,
     m2: RigidBodyHandle,
-    joints: [Option<NonholonomicJointHandle>; 2],
     motors: Option<[ImpulseJointHandle; 2]>,
 }
 
@@ -83,8 +82,6 @@ pub struct RapierForks {
     forks: Vec<ForkBodies>,
     field: SpringField,
     dt: f64,
-    /// The projections' impulses on the first fork's M1 and M2 over the current step.
-    step_impulse: [Vector2<f64>; 2],
     /// The disks' contacts with the walls, when the joints solve them (every scheme but the
     /// motor's, which leaves them to rapier).
     contacts: Option<ColliderContacts>,
@@ -131,9 +128,9 @@ impl RapierForks {
                     h
                 };
                 let (m1, m2) = (body(s.r1, s.v1, masses.m1), body(s.r2, s.v2, masses.m2));
-                let joints = scheme.map_or([None, None], |scheme| {
-                    fork_joints(&mut joints, scheme, m1, m2)
-                });
+                if let Some(scheme) = scheme {
+                    fork_joints(&mut joints, scheme, m1, m2);
+                }
                 let motors = ground.map(|g| {
                     [m1, m2].map(|m| {
                         let joint = GenericJointBuilder::new(JointAxesMask::empty())
@@ -143,12 +140,7 @@ impl RapierForks {
                         impulse_joints.insert(g, m, joint, true)
                     })
                 });
-                ForkBodies {
-                    m1,
-                    m2,
-                    joints,
-                    motors,
-                }
+                ForkBodies { m1, m2, motors }
             })
             .collect::<Vec<_>>();
         let mut is_m1 = vec![false; bodies.len() + 1];
@@ -170,7 +162,6 @@ impl RapierForks {
                 is_m1,
             },
             dt,
-            step_impulse: [Vector2::zeros(); 2],
             contacts: None,
         };
         forks.align_motors();
@@ -333,27 +324,6 @@ impl RapierForks {
         }
     }
 
-    /// The first fork's impulses of the last solve, on M1 and M2.
-    fn first_fork_impulse(&self) -> [Vector2<f64>; 2] {
-        let first = self.forks[0];
-        let mut total = [Vector2::zeros(); 2];
-        for h in first.joints.into_iter().flatten() {
-            let (Some(j), imp) = (self.joints.get(h), self.joints.get(h).map(|j| j.impulse()))
-            else {
-                continue;
-            };
-            let imp = imp.unwrap_or_default();
-            for (body, linear) in j.kind.bodies().into_iter().zip([imp.linear1, imp.linear2]) {
-                if body == Some(first.m1) {
-                    total[0] += to64(linear);
-                } else if body == Some(first.m2) {
-                    total[1] += to64(linear);
-                }
-            }
-        }
-        total
-    }
-
     /// Turns each motor's free linear axis X onto its knife edge's normal: e_r at M1, e_φ at M2.
     /// Re-aligning through `get_mut` makes rapier rebuild the joint's constraint.
     fn align_motors(&mut self) {
@@ -377,7 +347,6 @@ impl RapierForks {
 
     /// One step of every fork.
     pub fn step(&mut self) -> Result<(), NonholonomicError> {
-        self.step_impulse = [Vector2::zeros(); 2];
         let gravity = from64(self.field.forces.gravity);
         match self.scheme {
             None => {
@@ -402,7 +371,6 @@ impl RapierForks {
                     Some(c) => self.joints.project_with_contacts(&mut self.bodies, c)?,
                     None => self.joints.project(&mut self.bodies)?,
                 }
-                self.step_impulse = self.first_fork_impulse();
             }
             Some(Scheme::Geometric) => {
                 let sets = &mut self.sets;
@@ -428,11 +396,12 @@ impl RapierForks {
         Ok(())
     }
 
-    /// The first fork's reactions (R1, R2) over the last step, from its state `before` it: the
-    /// projections' impulses over dt; for the motors (whose impulses rapier keeps per substep,
-    /// the last one only) and for the geometric step (whose forces and reactions act at the
-    /// predicted mid-step q₀ + dt/2 v₀), the velocity change that the applied forces do not
-    /// explain. None for bare steps.
+    /// The first fork's reactions (R1, R2) over the last step, from its state `before` it,
+    /// measured from momentum: each mass's change of momentum over the step, less the applied
+    /// forces' impulse, over dt. Not from the solvers' own multipliers, which hold R1 ⊥ R2 by
+    /// construction. The forces are taken where each scheme applies them: at the step's start
+    /// for rapier's own force integration (the motor and the projections), at the predicted
+    /// mid-step q₀ + dt/2 v₀ for the geometric step. None for bare steps.
     pub fn reactions_since(&self, before: &ForkState) -> Option<(Vector2<f64>, Vector2<f64>)> {
         let dt = self.dt;
         let after = self.state(0);
@@ -444,12 +413,10 @@ impl RapierForks {
             )
         };
         let forces = &self.field.forces;
-        let (f1a, f2a) = forces.at(masses, before.r1, before.r2);
         match self.scheme? {
-            // Rapier holds the forces at their start-of-step values.
-            Scheme::Motor => Some(unexplained(f1a, f2a)),
-            Scheme::Projection | Scheme::Chetayev => {
-                Some((self.step_impulse[0] / dt, self.step_impulse[1] / dt))
+            Scheme::Motor | Scheme::Projection | Scheme::Chetayev => {
+                let (f1, f2) = forces.at(masses, before.r1, before.r2);
+                Some(unexplained(f1, f2))
             }
             Scheme::Geometric => {
                 let half = |r: Vector2<f64>, v: Vector2<f64>| r + 0.5 * dt * v;
@@ -472,15 +439,14 @@ fn fork_joints(
     scheme: Scheme,
     m1: RigidBodyHandle,
     m2: RigidBodyHandle,
-) -> [Option<NonholonomicJointHandle>; 2] {
+) {
     if scheme == Scheme::Motor {
-        return [None, None];
+        return;
     }
-    let first = joints.insert(KnifeEdge::new(m1, Blade::AcrossLineTo(m2)));
-    let second = if scheme == Scheme::Chetayev {
-        joints.insert(Orthogonality::new(m1, m2))
+    joints.insert(KnifeEdge::new(m1, Blade::AcrossLineTo(m2)));
+    if scheme == Scheme::Chetayev {
+        joints.insert(Orthogonality::new(m1, m2));
     } else {
-        joints.insert(KnifeEdge::new(m2, Blade::AlongLineTo(m1)))
-    };
-    [Some(first), Some(second)]
+        joints.insert(KnifeEdge::new(m2, Blade::AlongLineTo(m1)));
+    }
 }
