@@ -3,7 +3,7 @@
 
 use nalgebra::Vector2;
 
-use super::super::Real;
+use super::super::{Real, wide};
 use super::RANK_TOLERANCE;
 use super::contacts::{Contact, ContactField, Impact};
 use super::forces::{BodyPoses, ForceField};
@@ -49,7 +49,7 @@ impl GroupSolver<'_> {
             size = size.max(p.com.abs().max());
             speed = speed.max(v.lin.norm());
         }
-        (16.0 * Real::EPSILON as f64 * size).max(1e-10 * speed * h)
+        (16.0 * wide(Real::EPSILON) * size).max(1e-10 * speed * h)
     }
 
     /// The field's contacts with the bodies at `probe` into the scratch's list.
