@@ -55,3 +55,32 @@ fn the_embedded_default_is_comparisons_paper_toml() {
     assert_eq!(file, nhfork::scenario::EMBEDDED_PAPER);
     assert_eq!(Scenario::embedded_default().name, "paper");
 }
+
+#[test]
+fn every_tolerance_binds() {
+    // A tolerance at least as large as its quantity can be checks nothing: a position error
+    // beyond the scene's extent of motion, a constraint violation beyond its top speed (the
+    // scales of `nhfork stability`, from the reference's samples), an energy drift of 1 or
+    // more (all of the energy; the methods that gain energy without bound are left out of the
+    // files, each with its reason). Such a figure is replaced in the file by a reason.
+    let mut loose = Vec::new();
+    for path in files() {
+        let s = Scenario::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
+        let reference = nhfork::run::run_method(&s, s.reference);
+        let scale = nhfork::stability::SceneScale::of(&s, &reference);
+        for m in &s.methods {
+            let t = s.tolerances_for(m.name);
+            let checks = [
+                ("max_position_error", t.max_position_error, scale.extent),
+                ("max_constraint_violation", t.max_constraint_violation, scale.speed),
+                ("max_energy_drift", t.max_energy_drift, 1.0),
+            ];
+            for (key, tolerance, bound) in checks {
+                if let Some(x) = tolerance.filter(|x| *x >= bound) {
+                    loose.push(format!("{} {} {key} = {x:e} ≥ {bound:.3e}", s.name, m.name));
+                }
+            }
+        }
+    }
+    assert!(loose.is_empty(), "{}", loose.join("\n"));
+}
