@@ -101,8 +101,19 @@ fn corrected_12(phi: f64) -> SMatrix<f64, 2, 4> {
 }
 
 /// Speeds below this fraction of the data's speed scale count as zero when deciding whether an
-/// equation v·w = 0 constrains w at all.
+/// equation v·w = 0 constrains w at all: the rank tolerance of its 1 × 2 row.
 const ZERO_SPEED: f64 = 1e-12;
+
+/// The largest |w·d| over unit w with v·w = 0: the length of unit `d`'s projection onto the
+/// null space of the row v (the line v⊥, or the whole plane where v is zero at `scale`).
+fn largest_allowed(v: Vector2<f64>, d: Vector2<f64>, scale: f64) -> f64 {
+    let along = if v.norm() <= ZERO_SPEED * scale {
+        Vector2::zeros()
+    } else {
+        v * (v.dot(&d) / v.norm_squared())
+    };
+    (d - along).norm()
+}
 
 /// Given v1 as on the motion, the v2 that (1.1) allows (v1·v2 = 0) and the first of (1.2) (which
 /// v1 satisfies): the largest |v2·e_φ| / |v2| among them, i.e. how far (1.1) with the first of
@@ -110,18 +121,20 @@ const ZERO_SPEED: f64 = 1e-12;
 fn either_gives_other(s: &ForkState, scale: f64) -> f64 {
     let phi = s.phi();
     let (er, ep) = (e_r(phi), e_phi(phi));
-    // v2 ⊥ v1 leaves v2 ∥ v1⊥ if v1 ≠ 0, and any v2 if v1 = 0; v1⊥ · e_φ = v1 · e_r.
-    let given_v1 = if s.v1.norm() <= ZERO_SPEED * scale {
-        1.0
-    } else {
-        s.v1.dot(&er).abs() / s.v1.norm()
-    };
-    let given_v2 = if s.v2.norm() <= ZERO_SPEED * scale {
-        1.0
-    } else {
-        s.v2.dot(&ep).abs() / s.v2.norm()
-    };
-    given_v1.max(given_v2)
+    largest_allowed(s.v1, ep, scale).max(largest_allowed(s.v2, er, scale))
+}
+
+/// The corrected 1b applied to a family's data: (1.1) with one of (1.2) gives the other only
+/// while v1 ≠ 0 and v2 ≠ 0, so it predicts a residual where some state has a mass at rest (at
+/// the rank tolerance of [`largest_allowed`]), and none elsewhere.
+fn corrected_1b(fam: &Family, m: &Motions) -> Expect {
+    let at_rest = fam.sets.iter().any(|set| {
+        let mo = m.get(set);
+        let scale = speed_scale(mo);
+        let still = |v: Vector2<f64>| v.norm() <= ZERO_SPEED * scale;
+        mo.states.iter().any(|x| still(x.v1) || still(x.v2))
+    });
+    if at_rest { Exceeds } else { Vanishes }
 }
 
 /// |R1·R2| / max(|R1|, |R2|)², 0 when both vanish.
@@ -137,8 +150,8 @@ fn reaction_angle((r1, r2): (Vector2<f64>, Vector2<f64>)) -> f64 {
 /// The engine method whose reactions 1c measures.
 const ENGINE: &str = "rapier-projection-f64";
 
-/// The engine's reactions, [`ENGINE`] (the impulses of its velocity projection onto the knife
-/// edges, averaged over a step), at dt = 1e-3: the largest |R1·R2| / max(|R1|, |R2|)² after the first step; NaN if the
+/// The engine's reactions, [`ENGINE`] (measured from momentum: each mass's momentum change over
+/// a step less the applied forces' impulse, over the step), at dt = 1e-3: the largest |R1·R2| / max(|R1|, |R2|)² after the first step; NaN if the
 /// engine stops early.
 fn engine_reaction_angle(set: &DataSet) -> f64 {
     let s = scenario(set, &[ENGINE], 1e-3);
@@ -179,12 +192,8 @@ pub fn claim1(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
         );
     }
     let mut r = Rows { id: "1b", rows };
-    for (fam, corrected) in [
-        (&f.paper, Vanishes),
-        (&f.circle, Exceeds),
-        (&f.line, Exceeds),
-        (&f.random, Vanishes),
-    ] {
+    for fam in [&f.paper, &f.circle, &f.line, &f.random] {
+        let corrected = corrected_1b(fam, m);
         r.push(
             fam,
             "max |other knife residual|/|v| allowed by (1.1) + one of (1.2)",
