@@ -468,18 +468,25 @@ fn measure(
 }
 
 /// Per-round values of one subject with one count (`None`: not measured in that round).
-type Rounds = Vec<Option<f64>>;
+pub type Rounds = Vec<Option<f64>>;
 
 /// Per round, a / b where both were measured.
-fn ratios(a: &Rounds, b: &Rounds) -> Vec<f64> {
+pub fn ratios(a: &Rounds, b: &Rounds) -> Vec<f64> {
     a.iter()
         .zip(b)
         .filter_map(|(x, y)| Some((*x)? / (*y)?))
         .collect()
 }
 
-fn stats(values: &Rounds) -> Option<Stats> {
+/// The statistics of the rounds that were measured.
+pub fn stats(values: &Rounds) -> Option<Stats> {
     Stats::of(&values.iter().flatten().copied().collect::<Vec<_>>())
+}
+
+/// The report's ratio of a to b: the statistics of the per-round ratios (not the ratio of
+/// the medians).
+pub fn ratio_stats(a: &Rounds, b: &Rounds) -> Option<Stats> {
+    Stats::of(&ratios(a, b))
 }
 
 /// Runs the benchmark on `scenario`'s fork (its `dt` and `[rapier]` settings). `progress` is
@@ -622,7 +629,7 @@ pub fn run_bench(
             return None;
         }
         let v = &values[size];
-        Stats::of(&ratios(&v[i], &v[bare_of(subjects[i].flavour)]))
+        ratio_stats(&v[i], &v[bare_of(subjects[i].flavour)])
     };
     let rows = subjects
         .iter()
@@ -665,7 +672,7 @@ pub fn run_bench(
             };
             let (num, den) = (name(Scheme::Geometric)?, name(Scheme::Motor)?);
             let (a, b) = (find(&num)?, find(&den)?);
-            let pair = |size: usize| Stats::of(&ratios(&values[size][a], &values[size][b]));
+            let pair = |size: usize| ratio_stats(&values[size][a], &values[size][b]);
             Some(PairRatio {
                 single: pair(0),
                 scaling: config.counts.iter().map(|&n| (n, pair(at(n)))).collect(),

@@ -3,7 +3,8 @@
 use std::process::{Command, Output};
 
 use nhfork::bench::{
-    BenchConfig, BenchReport, Precision, engine_method, engine_methods, run_bench,
+    BenchConfig, BenchReport, Precision, Rounds, Stats, engine_method, engine_methods, ratio_stats,
+    ratios, run_bench, stats,
 };
 use nhfork::engine::Scheme;
 use nhfork::method::all_methods;
@@ -24,11 +25,12 @@ fn text(o: &Output) -> String {
     )
 }
 
-/// Counts 1 and 10, 3 rounds of 50 steps.
+/// Counts 1 and 10, 3 rounds of 50 steps with one fork and 2 rounds with more (different, so
+/// that a count of rounds tells which measurement a number comes from).
 fn tiny() -> BenchConfig {
     BenchConfig {
         rounds: 3,
-        scale_rounds: 3,
+        scale_rounds: 2,
         steps: 50,
         warmup: 10,
         counts: vec![1, 10],
@@ -73,20 +75,16 @@ fn the_report_has_a_sane_row_for_every_engine_method_and_both_bare_worlds() {
     for name in &expected {
         let row = r.row(name).unwrap_or_else(|| panic!("no row {name}"));
         assert!(row.failure.is_none(), "{name}: {:?}", row.failure);
+        // Rounds of the one-fork measurement, not the scaling's (3, not 2).
         let single = row.single.unwrap();
         assert_eq!(single.count, 3, "{name}");
+        // A time that rounds to 0 ns (an integer division, say) fails here.
         assert!(positive(single.median), "{name}: {single:?}");
-        assert!(
-            single.min <= single.q1 && single.q1 <= single.median,
-            "{name}"
-        );
-        assert!(
-            single.median <= single.q3 && single.q3 <= single.max,
-            "{name}"
-        );
         let divided = row.scheme.is_some() || row.floor;
         assert_eq!(row.ratio.is_some(), divided, "{name}");
         if let Some(ratio) = row.ratio {
+            // One ratio per round in which both were measured.
+            assert_eq!(ratio.count, 3, "{name}: {ratio:?}");
             assert!(positive(ratio.median), "{name}: {ratio:?}");
         }
         assert_eq!(
@@ -95,15 +93,15 @@ fn the_report_has_a_sane_row_for_every_engine_method_and_both_bare_worlds() {
             "{name}"
         );
         for s in &row.scaling {
-            assert!(positive(s.ns_per_fork_step.unwrap().median), "{name}");
+            // N = 1 has the one-fork rounds, N = 10 the scaling rounds.
+            let rounds = if s.count == 1 { 3 } else { 2 };
+            let ns = s.ns_per_fork_step.unwrap();
+            assert_eq!(ns.count, rounds, "{name}: N = {}", s.count);
+            assert!(positive(ns.median), "{name}");
             if divided {
                 assert!(positive(s.ratio.unwrap().median), "{name}");
             }
         }
-    }
-    // The one-fork numbers are the N = 1 column.
-    for row in &r.rows {
-        assert_eq!(row.scaling[0].ns_per_fork_step, row.single);
     }
     // Geometric against motor, in each precision.
     let pairs: Vec<_> = r
@@ -122,7 +120,140 @@ fn the_report_has_a_sane_row_for_every_engine_method_and_both_bare_worlds() {
         assert!(positive(p.single.unwrap().median));
         assert!(p.scaling.iter().all(|(_, s)| positive(s.unwrap().median)));
     }
-    assert!(r.machine.threads >= 1 && !r.machine.cpu.is_empty());
+    // A model name read as an empty string fails here ("unknown" if none is found).
+    assert!(!r.machine.cpu.is_empty());
+}
+
+#[test]
+fn the_scaling_columns_are_the_counts_asked_for_even_without_one_fork() {
+    // Counts [10] alone: the one-fork section is still measured (3 rounds), and the only
+    // scaling column is N = 10's (2 rounds, max(5, 50 / 10) = 5 steps). A column read from
+    // the wrong measurement (the first, N = 1) would have 3 rounds.
+    let config = BenchConfig {
+        methods: engine_methods(&["rapier-motor-f64".into()]).unwrap(),
+        counts: vec![10],
+        ..tiny()
+    };
+    let r = run_bench(&Scenario::embedded_default(), &config, &mut |_| {}).unwrap();
+    for name in ["bare-f64", "rapier-motor-f64"] {
+        let row = r.row(name).unwrap();
+        assert_eq!(row.single.unwrap().count, 3, "{name}");
+        assert_eq!(row.scaling.len(), 1, "{name}");
+        let s = &row.scaling[0];
+        assert_eq!((s.count, s.steps), (10, 5), "{name}");
+        assert_eq!(s.ns_per_fork_step.unwrap().count, 2, "{name}");
+    }
+    let motor = r.row("rapier-motor-f64").unwrap();
+    assert_eq!(motor.ratio.unwrap().count, 3);
+    assert_eq!(motor.scaling[0].ratio.unwrap().count, 2);
+}
+
+/// A Stats whose fields are given in order (median, min, max, q1, q3, count).
+fn stats_of(median: f64, min: f64, max: f64, q1: f64, q3: f64, count: usize) -> Stats {
+    Stats {
+        median,
+        min,
+        max,
+        q1,
+        q3,
+        count,
+    }
+}
+
+#[test]
+fn stats_of_an_odd_count_unsorted_is_the_middle_value_not_the_mean() {
+    // Sorted: 1 2 3 4 9. Median 3 (the mean is 3.8), quartiles at indices 1 and 3 exactly.
+    // Unsorted input read in place would give median 4 and min 9.
+    assert_eq!(
+        Stats::of(&[9.0, 1.0, 4.0, 2.0, 3.0]),
+        Some(stats_of(3.0, 1.0, 9.0, 2.0, 4.0, 5))
+    );
+}
+
+#[test]
+fn stats_of_an_even_count_interpolates_between_the_middle_values() {
+    // Sorted: 1 2 3 10. Median at index 1.5: 2.5 (the mean is 4); q1 at 0.75: 1 + 0.75·1 =
+    // 1.75; q3 at 2.25: 3 + 0.25·7 = 4.75. Taking the lower (or upper) neighbour fails.
+    let s = Stats::of(&[10.0, 1.0, 3.0, 2.0]).unwrap();
+    assert_eq!(s, stats_of(2.5, 1.0, 10.0, 1.75, 4.75, 4));
+    // The spread printed as ±: (q3 − q1) / median = 3 / 2.5. Against max − min it would be
+    // 3.6, against the mean 0.75.
+    assert_eq!(s.relative_iqr(), 1.2);
+}
+
+#[test]
+fn stats_of_one_value_is_that_value_and_of_none_or_a_non_finite_one_nothing() {
+    // One value: no neighbour to interpolate with (an index past the end panics).
+    assert_eq!(
+        Stats::of(&[7.0]),
+        Some(stats_of(7.0, 7.0, 7.0, 7.0, 7.0, 1))
+    );
+    assert_eq!(Stats::of(&[]), None);
+    // A NaN or an infinite timing would sort somewhere and give a plausible median.
+    assert_eq!(Stats::of(&[1.0, f64::NAN, 2.0]), None);
+    assert_eq!(Stats::of(&[1.0, f64::INFINITY, 2.0]), None);
+}
+
+#[test]
+fn rounds_not_measured_are_left_out_not_counted_as_zero() {
+    let rounds: Rounds = vec![Some(4.0), None, Some(1.0), Some(2.0)];
+    // Median of 1 2 4: 2. A missing round read as 0 would give 0 1 2 4: median 1.5, min 0.
+    assert_eq!(stats(&rounds), Some(stats_of(2.0, 1.0, 4.0, 1.5, 3.0, 3)));
+    assert_eq!(stats(&vec![None, None]), None);
+}
+
+#[test]
+fn ratios_are_per_round_and_skip_a_round_either_side_missed() {
+    let a: Rounds = vec![Some(2.0), None, Some(6.0), Some(1.0)];
+    let b: Rounds = vec![Some(1.0), Some(3.0), Some(2.0), None];
+    // Rounds 0 and 2 only: 2/1, 6/2. Dropping the missing rounds before pairing would pair
+    // 2/1, 6/3, 1/2.
+    assert_eq!(ratios(&a, &b), [2.0, 3.0]);
+    assert_eq!(ratios(&b, &a), [0.5, 2.0 / 6.0]);
+}
+
+#[test]
+fn the_ratio_is_the_median_of_the_per_round_ratios_not_the_ratio_of_the_medians() {
+    // Per round: 2/1, 3/3, 12/4 = 2, 1, 3: median 2. The medians of a and b are 3 and 3:
+    // their ratio is 1.
+    let a: Rounds = vec![Some(2.0), Some(3.0), Some(12.0)];
+    let b: Rounds = vec![Some(1.0), Some(3.0), Some(4.0)];
+    let r = ratio_stats(&a, &b).unwrap();
+    assert_eq!(r, stats_of(2.0, 1.0, 3.0, 1.5, 2.5, 3));
+    assert_eq!(stats(&a).unwrap().median / stats(&b).unwrap().median, 1.0);
+    // No round with both: no ratio.
+    assert_eq!(
+        ratio_stats(&vec![Some(1.0), None], &vec![None, Some(1.0)]),
+        None
+    );
+}
+
+#[test]
+fn batch_sizes_follow_the_documented_formulas() {
+    let c = BenchConfig {
+        rounds: 7,
+        scale_rounds: 4,
+        steps: 1000,
+        warmup: 30,
+        min_steps: 20,
+        ..BenchConfig::default()
+    };
+    // max(min_steps, steps / N): 1000, 100, then the floor of 20.
+    let steps: Vec<_> = [1, 10, 100, 1000].map(|n| c.steps_for(n)).into();
+    assert_eq!(steps, [1000, 100, 20, 20]);
+    // max(2, warmup / N): 30, 3, then 2; none if none is asked.
+    let warmup: Vec<_> = [1, 10, 100].map(|n| c.warmup_for(n)).into();
+    assert_eq!(warmup, [30, 3, 2]);
+    assert_eq!(
+        BenchConfig {
+            warmup: 0,
+            ..c.clone()
+        }
+        .warmup_for(10),
+        0
+    );
+    // One fork: `rounds`; more: `scale_rounds`.
+    assert_eq!((c.rounds_for(1), c.rounds_for(10)), (7, 4));
 }
 
 #[test]
