@@ -27,31 +27,58 @@ fn a_tolerance_below_the_measured_error_fails_and_above_passes() {
 }
 
 #[test]
-fn the_reference_is_run_even_when_not_listed_and_has_zero_error_against_itself() {
-    let run = run_scenario(&scenario(&text(
+fn the_reference_is_run_even_when_not_listed_and_every_method_is_measured_against_it() {
+    let s = scenario(&text(
         PAPER,
         "duration = 1.0\ndt = 0.01\nsample_every = 0.1\nmethods = [\"closed-form\", \"chaplygin-rk4\"]\nreference = \"chaplygin\"",
         "",
-    )));
+    ));
+    let run = run_scenario(&s);
     assert_eq!(run.reference.method.name, "chaplygin");
     assert_eq!(run.reference.samples.len(), 11);
-    assert!(
-        run.metrics()
-            .iter()
-            .all(|m| m.max_position_error.unwrap() < 1e-8)
-    );
-    let run = run_scenario(&scenario(&text(
+    // The table is the listed methods': the reference is not added to it.
+    let names: Vec<_> = run.runs.iter().map(|r| r.method.name).collect();
+    assert_eq!(names, ["closed-form", "chaplygin-rk4"]);
+    // Each error is against a chaplygin run: one measured against the method itself or
+    // another listed method differs.
+    let chaplygin = run_method(&s, s.reference);
+    for (r, m) in run.runs.iter().zip(run.metrics()) {
+        let error = m.max_position_error.unwrap();
+        assert_eq!(
+            Some(error),
+            Metrics::of(&s, r, &chaplygin).max_position_error,
+            "{}",
+            r.method.name
+        );
+        // Not a method against itself (0); within chaplygin's tolerance of the paper's
+        // solution, so a reference off that solution fails too.
+        assert!(error > 0.0 && error < 1e-8, "{}: {error:e}", r.method.name);
+    }
+    // Listed, the reference is measured against like any other: every method's error is the
+    // one against a closed-form run.
+    let s = scenario(&text(
         PAPER,
         "duration = 1.0\ndt = 0.01\nsample_every = 0.1",
         "",
-    )));
-    let m = run.metrics();
-    let i = run
-        .runs
-        .iter()
-        .position(|r| r.method.name == "closed-form")
-        .unwrap();
-    assert_eq!(m[i].max_position_error, Some(0.0));
+    ));
+    assert_eq!(s.reference.name, "closed-form");
+    let run = run_scenario(&s);
+    assert_eq!(run.reference.method.name, "closed-form");
+    assert_eq!(run.runs.len(), s.methods.len());
+    let closed_form = run_method(&s, s.reference);
+    for (r, m) in run.runs.iter().zip(run.metrics()) {
+        let error = m.max_position_error.unwrap();
+        assert_eq!(
+            Some(error),
+            Metrics::of(&s, r, &closed_form).max_position_error,
+            "{}",
+            r.method.name
+        );
+        // Measured against itself, a method reads 0.
+        if r.method.name != "closed-form" {
+            assert!(error > 0.0, "{}", r.method.name);
+        }
+    }
 }
 
 #[test]
@@ -67,7 +94,9 @@ fn with_walls_the_deepest_penetration_is_measured_and_without_none() {
         .max_penetration
         .unwrap();
     assert!(deepest > 0.0 && deepest < 2.2e-5, "{deepest:e}");
-    let own = Metrics::of(&s, &reference, &reference)
+    // The penetration is the run's own, whatever it is measured against: the reference's,
+    // measured against the engine's run, is 0 (an event located past the wall fails here).
+    let own = Metrics::of(&s, &reference, &engine)
         .max_penetration
         .unwrap();
     assert_eq!(own, 0.0);
