@@ -25,14 +25,63 @@ fn a_short_sweep_has_every_point_measured() {
     assert!((report.sample_every - 1.0 / 30.0).abs() < 1e-15);
     for p in &report.points {
         let m = p.measured().unwrap_or_else(|| panic!("{p:?}"));
+        // A method measured against itself reads 0.
         assert!(m.max_position_error > 0.0 && m.max_position_error.is_finite());
-        assert!(m.final_position_error <= m.max_position_error);
-        assert!(m.repeats >= 1 && m.steps_per_second > 0.0);
+        // The final error is the last sample's, not the first's (0: the runs start together).
+        assert!(m.final_position_error > 0.0, "{p:?}");
+        // min_time = 0: exactly one timed run (a loop that overruns its time counts more).
+        assert_eq!(m.repeats, 1, "{p:?}");
+        assert!(m.steps_per_second > 0.0);
         assert_eq!(p.reference, "closed-form");
     }
     // Halving dt halves the steps' spacing: 150, 300, 600 steps over 5 s.
     let steps: Vec<u64> = report.points_of("chaplygin-rk4").map(|p| p.steps).collect();
     assert_eq!(steps, [150, 300, 600]);
+}
+
+/// A point's errors are those of its own run at its dt, against the reference run at the
+/// smallest dt, and the final one is the error at the last sample: a point measured at another
+/// dt, against another reference, or whose final error is the max or the first sample's fails.
+#[test]
+fn a_points_errors_are_its_runs_against_the_reference_at_the_last_sample() {
+    use nhfork::run::{Metrics, run_method};
+    use nhfork::sweep::Precision;
+    let report = short();
+    let paper = comparisons("paper.toml");
+    let sample_every = report.sample_every;
+    let reference = run_method(
+        &paper.with_timing(DTS[2], sample_every).unwrap(),
+        paper.reference,
+    );
+    let mut final_is_not_max = false;
+    for p in &report.points {
+        // The adaptive points run at the smallest dt's sampling, by the method of their
+        // tolerance (p.method).
+        let dt = match p.precision {
+            Precision::Dt(dt) => dt,
+            Precision::Tolerance(_) => DTS[2],
+        };
+        let s = paper.with_timing(dt, sample_every).unwrap();
+        let metrics = Metrics::of(&s, &run_method(&s, p.method), &reference);
+        let last = metrics.series.iter().rev().find_map(|m| m.position_error);
+        let m = p.measured().unwrap();
+        let at = format!(
+            "{} {} {:e}",
+            p.method.name,
+            p.precision.kind(),
+            p.precision.value()
+        );
+        assert_eq!(
+            Some(m.max_position_error),
+            metrics.max_position_error,
+            "{at}"
+        );
+        assert_eq!(Some(m.final_position_error), last, "{at}");
+        final_is_not_max |= m.final_position_error < m.max_position_error;
+    }
+    // Else the check above cannot tell the final error from the max (the fixed-step errors
+    // grow to the end; the adaptive ones do not).
+    assert!(final_is_not_max);
 }
 
 /// Each chart parses as XML and holds, for each of its methods, one polyline in the method's
