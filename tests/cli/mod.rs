@@ -185,13 +185,60 @@ fn a_failed_tolerance_exits_1() {
     );
 }
 
+/// Every subcommand of src/cli/mod.rs, with words only its help has: its usage line and
+/// options of its own (or, for claims, its subject).
+const SUBCOMMANDS: [(&str, &[&str]); 7] = [
+    ("run", &["Usage: nhfork run", "<FILES>", "--csv", "--rrd"]),
+    ("bench", &["Usage: nhfork bench", "--counts", "--quick"]),
+    ("results", &["Usage: nhfork results", "--dir", "--walls"]),
+    (
+        "claims",
+        &["Usage: nhfork claims", "Measure each claim", "--md"],
+    ),
+    (
+        "stability",
+        &["Usage: nhfork stability", "--threshold", "--jobs"],
+    ),
+    ("sweep", &["Usage: nhfork sweep", "--min-time", "--svg"]),
+    // clap's own: `help <subcommand>` is that subcommand's help.
+    ("help", &["Usage: nhfork sweep", "--min-time"]),
+];
+
 #[test]
 fn every_subcommand_has_help() {
     let d = temp_dir("help");
-    for args in [vec!["--help"], vec!["run", "--help"]] {
+    let o = nhfork(&["--help"], &d);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let top = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        top.contains("Usage: nhfork [COMMAND]") && top.contains("With no command, runs"),
+        "{top}"
+    );
+    // The list `--help` prints is this test's: a subcommand added without a check here, or
+    // one missing from the help, fails.
+    let listed: Vec<&str> = top
+        .split("Commands:")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no commands in\n{top}"))
+        .lines()
+        .skip(1)
+        .take_while(|l| !l.trim().is_empty())
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    let expected: Vec<&str> = SUBCOMMANDS.iter().map(|(c, _)| *c).collect();
+    assert_eq!(listed, expected, "{top}");
+    for (command, words) in SUBCOMMANDS {
+        let args = if command == "help" {
+            vec!["help", "sweep"]
+        } else {
+            vec![command, "--help"]
+        };
         let o = nhfork(&args, &d);
-        assert_eq!(o.status.code(), Some(0));
-        assert!(String::from_utf8_lossy(&o.stdout).contains("Usage"));
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", text(&o));
+        let out = String::from_utf8_lossy(&o.stdout);
+        for word in words {
+            assert!(out.contains(word), "{args:?}: no {word:?} in\n{out}");
+        }
     }
 }
 
