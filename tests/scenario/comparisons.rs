@@ -72,7 +72,11 @@ fn every_tolerance_binds() {
             let t = s.tolerances_for(m.name);
             let checks = [
                 ("max_position_error", t.max_position_error, scale.extent),
-                ("max_constraint_violation", t.max_constraint_violation, scale.speed),
+                (
+                    "max_constraint_violation",
+                    t.max_constraint_violation,
+                    scale.speed,
+                ),
                 ("max_energy_drift", t.max_energy_drift, 1.0),
             ];
             for (key, tolerance, bound) in checks {
