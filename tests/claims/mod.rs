@@ -352,3 +352,86 @@ fn the_command_prints_the_table_and_writes_whole_files() {
     assert!(!Path::new(&d.join("no")).exists());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// The committed file `comparisons/results/<name>`.
+fn committed(name: &str) -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("comparisons/results")
+        .join(name);
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn the_committed_claims_files_are_what_the_claims_measure() {
+    // comparisons/results/claims.{md,csv} as `nhfork results` wrote them, against the report
+    // measured now: the table line by line, the CSV field by field (numbers to 1e-9 of their
+    // size, so that another machine's libm passes and a changed result does not). Fails when
+    // a change moves a value, a threshold or a verdict and the files were not remade.
+    let fresh = render::csv(report());
+    let old = committed("claims.csv");
+    assert_eq!(
+        fresh.lines().count(),
+        old.lines().count(),
+        "rows added or lost"
+    );
+    let same = |a: &str, b: &str| match (a.parse::<f64>(), b.parse::<f64>()) {
+        (Ok(x), Ok(y)) => x == y || (x - y).abs() <= 1e-9 * x.abs().max(y.abs()),
+        _ => a == b,
+    };
+    let fields = |l: &str| crate::stability::csv_fields(l);
+    for (k, (a, b)) in fresh.lines().zip(old.lines()).enumerate() {
+        let (fa, fb) = (fields(a), fields(b));
+        assert_eq!(fa.len(), fb.len(), "line {}: {a}", k + 1);
+        for (x, y) in fa.iter().zip(&fb) {
+            assert!(
+                same(x, y),
+                "claims.csv line {}: {x} now, {y} committed",
+                k + 1
+            );
+        }
+    }
+    let md = render::markdown(report());
+    let old_md = committed("claims.md");
+    for (k, (a, b)) in md.lines().zip(old_md.lines()).enumerate() {
+        assert_eq!(a, b, "claims.md line {}", k + 1);
+    }
+    assert_eq!(md.lines().count(), old_md.lines().count());
+}
+
+#[test]
+fn the_readmes_tables_are_lines_of_the_committed_results() {
+    // The README shows the claims' verdict table and two tables of the stability map as
+    // copies: every row of them must be a line of the committed file it was taken from (which
+    // the test above, and tests/stability/results.rs, hold to what the program computes).
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
+        .expect("README.md");
+    // The table rows between two markers (the header and rule lines included).
+    let rows_between = |from: &str, to: &str| -> Vec<&str> {
+        let at = readme
+            .find(from)
+            .unwrap_or_else(|| panic!("{from} in the README"));
+        let end = at
+            + readme[at..]
+                .find(to)
+                .unwrap_or_else(|| panic!("{to} after {from}"));
+        readme[at..end]
+            .lines()
+            .filter(|l| l.starts_with('|') && !l.starts_with("|---"))
+            .collect()
+    };
+    let claims = committed("claims.md");
+    let verdicts = rows_between("**The paper's claims**", "Misprints and errors found");
+    assert_eq!(verdicts.len(), STATEMENTS.len() + 1, "{verdicts:?}");
+    for row in verdicts {
+        assert!(claims.lines().any(|l| l == row), "not in claims.md: {row}");
+    }
+    let stability = committed("stability.md");
+    let map = rows_between("**Stability map**", "What the whole map shows");
+    assert!(map.len() > 20, "{map:?}");
+    for row in map {
+        assert!(
+            stability.lines().any(|l| l == row),
+            "not in stability.md: {row}"
+        );
+    }
+}

@@ -4,6 +4,7 @@
 mod classes;
 mod cli;
 mod quarantine;
+mod results;
 mod sampling;
 mod sleigh;
 mod thresholds;
