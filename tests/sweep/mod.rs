@@ -4,6 +4,7 @@ mod charts;
 mod cli;
 mod failures;
 mod orders;
+mod results;
 
 use std::path::Path;
 use std::time::Duration;
