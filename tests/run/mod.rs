@@ -1,4 +1,5 @@
 mod collapse;
 mod metrics;
+mod mutations;
 mod reactions;
 mod sleigh;

@@ -195,6 +195,12 @@ impl RapierForks {
         &self.joints
     }
 
+    /// The nonholonomic joints, to change or disable one (the groups are rebuilt at the next
+    /// step).
+    pub fn joints_mut(&mut self) -> &mut NonholonomicJointSet {
+        &mut self.joints
+    }
+
     /// The bodies.
     pub fn bodies(&self) -> &RigidBodySet {
         &self.bodies
