@@ -4,7 +4,7 @@ use nalgebra::{SMatrix, Vector2};
 
 use super::data::{DataSet, Families, Family, scenario};
 use super::motion::{Motion, Motions};
-use super::verdict::Expect;
+use super::verdict::{Expect, Source};
 use super::{Row, Value};
 use crate::fork::{ForkState, Integrals, Residuals, e_phi, e_r, kinetic_energy};
 use crate::run::run_method;
@@ -147,14 +147,15 @@ fn reaction_angle((r1, r2): (Vector2<f64>, Vector2<f64>)) -> f64 {
     }
 }
 
-/// The engine method whose reactions 1c measures.
+/// The engine method whose reactions 1c measures, and its step.
 const ENGINE: &str = "rapier-projection-f64";
+pub(super) const ENGINE_DT: f64 = 1e-3;
 
 /// The engine's reactions, [`ENGINE`] (measured from momentum: each mass's momentum change over
 /// a step less the applied forces' impulse, over the step), at dt = 1e-3: the largest |R1·R2| / max(|R1|, |R2|)² after the first step; NaN if the
 /// engine stops early.
 fn engine_reaction_angle(set: &DataSet) -> f64 {
-    let s = scenario(set, &[ENGINE], 1e-3);
+    let s = scenario(set, &[ENGINE], ENGINE_DT);
     let run = run_method(&s, s.methods[0]);
     if run.stop.is_some() {
         return f64::NAN;
@@ -178,7 +179,7 @@ pub fn claim1(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
             fam,
             "max 2|v1·v2|/|v|² allowed by (1.2) as printed",
             per_set(fam, |s| along(&m.get(s).phis, printed_12)),
-            1e-12,
+            Source::Formula.threshold(),
             Some(Vanishes),
             None,
         );
@@ -186,7 +187,7 @@ pub fn claim1(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
             fam,
             "max 2|v1·v2|/|v|² allowed by (1.2) corrected",
             per_set(fam, |s| along(&m.get(s).phis, corrected_12)),
-            1e-12,
+            Source::Formula.threshold(),
             None,
             Some(Vanishes),
         );
@@ -202,7 +203,7 @@ pub fn claim1(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
                 let scale = speed_scale(mo);
                 max_of(mo.states.iter().map(|x| either_gives_other(x, scale)))
             }),
-            1e-9,
+            Source::Motion.threshold(),
             Some(Vanishes),
             Some(corrected),
         );
@@ -215,7 +216,7 @@ pub fn claim1(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
             per_set(fam, |s| {
                 max_of(m.get(s).reactions.iter().map(|&x| reaction_angle(x)))
             }),
-            1e-12,
+            Source::Motion.threshold(),
             Some(Vanishes),
             None,
         );
@@ -225,7 +226,7 @@ pub fn claim1(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
             fam,
             "max |R1·R2|/max|R|², engine rapier-projection-f64",
             per_set(fam, engine_reaction_angle),
-            1e-9,
+            Source::Engine { dt: ENGINE_DT }.threshold(),
             Some(Vanishes),
             None,
         );
@@ -246,7 +247,7 @@ pub fn claim2(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
                 let b = drift(mo, sc, |x| Integrals::of(x).xi_phi_dot);
                 a.max(b)
             }),
-            1e-9,
+            Source::Motion.threshold(),
             Some(Vanishes),
             None,
         );
@@ -304,7 +305,7 @@ pub fn claim3(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
                         }),
                 )
             }),
-            1e-9,
+            Source::Motion.threshold(),
             Some(Vanishes),
             None,
         );
@@ -329,7 +330,7 @@ pub fn claim3(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
         &f.paper,
         "max distance of the law with e^(t+1) to the motion (m)",
         Value::of(vec![law_distance(true)]),
-        1e-9,
+        Source::Motion.threshold(),
         Some(Vanishes),
         None,
     );
@@ -337,7 +338,7 @@ pub fn claim3(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
         &f.paper,
         "max distance of the law with (t+1) to the motion (m)",
         Value::of(vec![law_distance(false)]),
-        1e-9,
+        Source::Motion.threshold(),
         None,
         Some(Vanishes),
     );
@@ -346,7 +347,7 @@ pub fn claim3(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
         &f.paper,
         "max(|v1·e_r|, |v2·e_φ|) of the law with e^(t+1) (m/s)",
         Value::of(vec![law_knives(true)]),
-        1e-9,
+        Source::Motion.threshold(),
         Some(Vanishes),
         None,
     );
@@ -354,7 +355,7 @@ pub fn claim3(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
         &f.paper,
         "max(|v1·e_r|, |v2·e_φ|) of the law with (t+1) (m/s)",
         Value::of(vec![law_knives(false)]),
-        1e-9,
+        Source::Motion.threshold(),
         None,
         Some(Vanishes),
     );
@@ -376,7 +377,7 @@ pub fn claim4(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
                     .max((x.v1.norm() - s0.v1.norm()).abs())
             }))
         }),
-        1e-9,
+        Source::Motion.threshold(),
         Some(Vanishes),
         None,
     );
@@ -395,7 +396,7 @@ pub fn claim4(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
                     .max((x.v2.norm() - s0.v2.norm()).abs())
             }))
         }),
-        1e-9,
+        Source::Motion.threshold(),
         Some(Vanishes),
         None,
     );
@@ -426,7 +427,7 @@ pub fn claim5(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
                     d.x * v.y + d.y * v.x
                 })
             }),
-            1e-9,
+            Source::Motion.threshold(),
             Some(Vanishes),
             None,
         );
@@ -441,7 +442,7 @@ pub fn claim5(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
                     (d.x * v.y - d.y * v.x) / d.norm()
                 })
             }),
-            1e-9,
+            Source::Motion.threshold(),
             None,
             Some(Vanishes),
         );
@@ -457,7 +458,7 @@ pub fn claim5(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
                     d.dot(&v) / d.norm()
                 })
             }),
-            1e-9,
+            Source::Motion.threshold(),
             Some(Vanishes),
             None,
         );
@@ -468,7 +469,7 @@ pub fn claim5(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
             fam,
             "max drift of ξ²φ̇ / ξ0(|v1|+|v2|)(0)",
             per_set(fam, |s| linear(s, true, |x| Integrals::of(x).xi2_phi_dot)),
-            1e-9,
+            Source::Motion.threshold(),
             Some(Vanishes),
             None,
         );
@@ -479,7 +480,7 @@ pub fn claim5(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
             fam,
             "max drift of Q̇3 = ξ̇ / (|v1|+|v2|)(0)",
             per_set(fam, |s| linear(s, false, |x| Integrals::of(x).xi_dot)),
-            1e-9,
+            Source::Motion.threshold(),
             Some(Vanishes),
             None,
         );
@@ -506,7 +507,7 @@ pub fn claim5(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
             fam,
             "max |L*(printed (Q̇3Q̇4)²) − T| / T(0)",
             per_set(fam, |s| lagrangian(s, true)),
-            1e-9,
+            Source::Motion.threshold(),
             Some(Vanishes),
             None,
         );
@@ -514,7 +515,7 @@ pub fn claim5(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
             fam,
             "max |L*(corrected (Q3Q̇4)²) − T| / T(0)",
             per_set(fam, |s| lagrangian(s, false)),
-            1e-9,
+            Source::Motion.threshold(),
             None,
             Some(Vanishes),
         );

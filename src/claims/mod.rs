@@ -22,7 +22,9 @@ pub mod verdict;
 
 pub use measure::paper_law;
 pub use section4::Detail;
-pub use verdict::{Expect, Form, Outcome, Verdict, outcome, row_verdict, statement_verdict};
+pub use verdict::{
+    Expect, Form, MARGIN, Outcome, Source, Verdict, outcome, row_verdict, statement_verdict,
+};
 
 /// A measured value: one number per data set of the row's family, and optionally the text to
 /// show instead of the deciding number (e.g. the distances at t = 1, 2, 5).

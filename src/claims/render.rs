@@ -4,8 +4,9 @@
 use std::fmt::Write as _;
 
 use super::data::{RANDOM_FORCED, RANDOM_GENERAL, RANDOM_SPECIAL, SEED};
+use super::measure::ENGINE_DT;
 use super::section4::{SEARCH_GRID, SEARCH_INTERVAL};
-use super::{Expect, Report, Row, Verdict, statement, summaries};
+use super::{Expect, MARGIN, Report, Row, Source, Verdict, statement, summaries};
 
 fn sci(x: f64) -> String {
     if x.is_nan() {
@@ -65,6 +66,17 @@ pub fn markdown(report: &Report) -> String {
          data sets; {RANDOM_FORCED} random data sets with gravity, a spring and m1 ≠ m2 \
          (SplitMix64 seed {SEED}). Motions over t ∈ [0, 5], sampled every 0.01: Lagrange–d'Alembert \
          in Cartesian coordinates (DOP853, 1e-12); section 4 against the closed form.\n"
+    );
+    let _ = writeln!(
+        out,
+        "Every threshold follows one rule: {MARGIN} × the measurement's own error bound, \
+         relative to the quantity's scale. That bound is f64's ε ({:.1e}) for a formula on the \
+         data themselves (1a), the integrators' tolerance ({:.0e}) for a quantity along the \
+         motions, and ε/dt ({:.1e}) along the engine's steps of dt = {ENGINE_DT} (1c's engine \
+         rows).\n",
+        Source::Formula.error_bound(),
+        Source::Motion.error_bound(),
+        Source::Engine { dt: ENGINE_DT }.error_bound(),
     );
     let _ = writeln!(
         out,

@@ -4,6 +4,7 @@ use nalgebra::Vector2;
 
 use super::data::{self, DataSet, Families, Family};
 use super::verdict::Expect;
+use super::verdict::Source;
 use super::{Row, Value};
 use crate::method::Stop;
 use crate::reference::ClosedForm;
@@ -206,7 +207,7 @@ pub fn claim6(f: &Families, rows: &mut Vec<Row>) -> Vec<Detail> {
             special: fam.special,
             quantity: "RMS residual of the vakonomic equations along the motion, best λ(0)",
             value: Value::of(fam.sets.iter().map(fit_of).collect()),
-            threshold: 1e-8,
+            threshold: Source::Motion.threshold(),
             printed: Some(printed),
             corrected: Some(corrected),
         });
@@ -219,7 +220,7 @@ pub fn claim6(f: &Families, rows: &mut Vec<Row>) -> Vec<Detail> {
             special: fam.special,
             quantity: "search residual: RMS |Δr| over t ≤ 5, best λ(0) ∈ [−3, 3]² (m)",
             value: Value::of(vec![d.search.residual]),
-            threshold: 1e-8,
+            threshold: Source::Motion.threshold(),
             printed: Some(printed),
             corrected: Some(corrected),
         });
@@ -246,7 +247,7 @@ pub fn claim6(f: &Families, rows: &mut Vec<Row>) -> Vec<Detail> {
                 special: fam.special,
                 quantity,
                 value,
-                threshold: 1e-8,
+                threshold: Source::Motion.threshold(),
                 printed: Some(printed),
                 corrected: Some(corrected),
             });

@@ -3,6 +3,43 @@
 
 use std::fmt;
 
+/// The one rule of every threshold: a measured value counts as zero when it is within
+/// `MARGIN` times the measurement's own error bound ([`Source::error_bound`]).
+pub const MARGIN: f64 = 1000.0;
+
+/// Where a measured quantity comes from, which sets its own error bound.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Source {
+    /// A formula evaluated on the data themselves: its error is round-off, f64's ε.
+    Formula,
+    /// Along reference motions integrated at rtol = atol = [`crate::claims::motion::TOLERANCE`]
+    /// (section 4's motions at [`crate::claims::section4::TOLERANCE`], the same): that
+    /// tolerance.
+    Motion,
+    /// Along the engine's steps of `dt`: the round-off of a velocity difference over a step,
+    /// ε / dt of the speeds.
+    Engine {
+        /// The step.
+        dt: f64,
+    },
+}
+
+impl Source {
+    /// The measurement's own error bound, relative to the quantity's scale.
+    pub fn error_bound(self) -> f64 {
+        match self {
+            Self::Formula => f64::EPSILON,
+            Self::Motion => super::motion::TOLERANCE.max(super::section4::TOLERANCE),
+            Self::Engine { dt } => f64::EPSILON / dt,
+        }
+    }
+
+    /// The threshold of a row measured this way: [`MARGIN`] × [`Self::error_bound`].
+    pub fn threshold(self) -> f64 {
+        MARGIN * self.error_bound()
+    }
+}
+
 /// What a claim predicts for the measured quantity.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Expect {

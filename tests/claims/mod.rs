@@ -6,8 +6,8 @@ use std::process::Command;
 use std::sync::OnceLock;
 
 use nhfork::claims::{
-    Expect, Form, Outcome, Report, Row, STATEMENTS, Value, Verdict, evaluate, outcome, paper_law,
-    record, render, row_verdict, statement_verdict, summaries,
+    Expect, Form, Outcome, Report, Row, STATEMENTS, Source, Value, Verdict, evaluate, outcome,
+    paper_law, record, render, row_verdict, statement_verdict, summaries,
 };
 use nhfork::fork::Residuals;
 
@@ -132,19 +132,73 @@ fn every_verdict_flips_with_a_threshold_on_the_other_side() {
         }
     }
     assert!(flipped >= rows.len());
-    // The rows' verdicts are the row functions of their own numbers.
+}
+
+/// A perturbed measurement on the other side of its threshold flips the row's verdict through
+/// the row's own methods: every value of the family moved across it (each data set's value
+/// scaled, so that the deciding one lands on the other side) changes `printed_verdict` and
+/// `corrected_verdict`.
+#[test]
+fn every_verdict_flips_with_its_measurement_on_the_other_side() {
+    let rows = &report().rows;
+    let mut flipped = 0;
     for r in rows {
-        if let Some(e) = r.printed {
-            assert_eq!(
-                r.printed_verdict(),
-                Some(row_verdict(
-                    r.value.deciding(e),
-                    r.threshold,
-                    e,
-                    Form::Printed
-                ))
+        let verdicts = |row: &Row| (row.printed_verdict(), row.corrected_verdict());
+        for (expect, form) in [(r.printed, Form::Printed), (r.corrected, Form::Corrected)] {
+            let Some(e) = expect else { continue };
+            let v = r.value.deciding(e);
+            // Below the threshold: every value up past it; above: every value down below it.
+            let moved: Vec<f64> = r
+                .value
+                .values
+                .iter()
+                .map(|&x| {
+                    if v <= r.threshold {
+                        x.abs() * 10.0 + 10.0 * r.threshold
+                    } else {
+                        x.min(r.threshold) * 0.1
+                    }
+                })
+                .collect();
+            let perturbed = Row {
+                value: Value::of(moved),
+                ..r.clone()
+            };
+            let pick = |(p, c): (Option<Verdict>, Option<Verdict>)| match form {
+                Form::Printed => p,
+                Form::Corrected => c,
+            };
+            assert_ne!(
+                pick(verdicts(r)),
+                pick(verdicts(&perturbed)),
+                "{} {} {form:?}: {v:e} against {:e}",
+                r.id,
+                r.data,
+                r.threshold
             );
+            flipped += 1;
         }
+    }
+    assert!(flipped >= rows.len(), "{flipped}");
+}
+
+/// No threshold is a literal of its row: each is the rule's, `MARGIN` × the error bound of
+/// the way the row was measured.
+#[test]
+fn every_threshold_is_the_rules() {
+    let rule = [
+        Source::Formula.threshold(),
+        Source::Motion.threshold(),
+        Source::Engine { dt: 1e-3 }.threshold(),
+    ];
+    for r in &report().rows {
+        assert!(
+            rule.contains(&r.threshold),
+            "{} {}: threshold {:e}",
+            r.id,
+            r.data,
+            r.threshold
+        );
     }
 }
 
