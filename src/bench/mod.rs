@@ -37,6 +37,7 @@
 //! assert!(motor.ratio.unwrap().median.is_finite());
 //! ```
 
+pub mod record;
 mod stats;
 mod world;
 

@@ -6,7 +6,9 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use super::{EXIT_INPUT, EXIT_PASS};
+use crate::bench::record::{self, Provenance};
 use crate::bench::{BenchConfig, BenchReport, Stats, engine_methods, run_bench};
+use crate::record::OutputFile;
 use crate::scenario::Scenario;
 use crate::scenario::SystemKind;
 
@@ -35,6 +37,12 @@ pub struct BenchArgs {
     /// A short run (3 rounds of 50 steps, 1 and 10 forks), for tests; other options override.
     #[arg(long)]
     quick: bool,
+    /// Write the scaling table as CSV (a row per method and N) to this file.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Write the tables as markdown, with the machine, date, commit and crate versions.
+    #[arg(long)]
+    md: Option<PathBuf>,
 }
 
 fn fail_input(message: &str) -> u8 {
@@ -42,11 +50,17 @@ fn fail_input(message: &str) -> u8 {
     EXIT_INPUT
 }
 
-/// `nhfork bench [FILE] [--methods] [--samples] [--scale-samples] [--steps] [--counts] [--quick]`.
+/// `nhfork bench [FILE] [--methods] [--samples] [--scale-samples] [--steps] [--counts] [--quick]
+/// [--csv PATH] [--md PATH]`.
 pub fn bench(args: &BenchArgs) -> u8 {
     let (scenario, config) = match plan(args) {
         Ok(p) => p,
         Err(e) => return fail_input(&e),
+    };
+    let reserve = |p: &Option<PathBuf>| p.as_deref().map(OutputFile::reserve).transpose();
+    let (csv, md) = match (reserve(&args.csv), reserve(&args.md)) {
+        (Ok(c), Ok(m)) => (c, m),
+        (Err(e), _) | (_, Err(e)) => return fail_input(&e),
     };
     let terminal = std::io::stderr().is_terminal();
     let mut progress = |what: &str| {
@@ -61,7 +75,14 @@ pub fn bench(args: &BenchArgs) -> u8 {
     match report {
         Ok(r) => {
             print!("{}", render(&r));
-            EXIT_PASS
+            let written = [
+                csv.map(|out| out.write_text(&record::csv(&r))),
+                md.map(|out| out.write_text(&record::markdown(&r, &Provenance::detect()))),
+            ];
+            match written.into_iter().flatten().find_map(Result::err) {
+                Some(e) => fail_input(&e),
+                None => EXIT_PASS,
+            }
         }
         Err(e) => fail_input(&e),
     }

@@ -22,12 +22,6 @@ pub struct ClaimsArgs {
     rrd: Option<PathBuf>,
 }
 
-fn write_text(out: OutputFile, text: &str) -> Result<(), String> {
-    std::fs::write(out.partial_path(), text)
-        .map_err(|e| format!("{}: cannot write: {e}", out.path().display()))?;
-    out.commit()
-}
-
 /// `nhfork claims [--md PATH] [--csv PATH] [--rrd PATH]`: exit status 0, or 2 when an output
 /// cannot be written. A claim that does not hold is a finding, not a failure.
 pub fn claims(args: &ClaimsArgs) -> u8 {
@@ -48,12 +42,12 @@ pub fn claims(args: &ClaimsArgs) -> u8 {
         failed = true;
     };
     if let Some(out) = md
-        && let Err(e) = write_text(out, &text)
+        && let Err(e) = out.write_text(&text)
     {
         fail(e);
     }
     if let Some(out) = csv
-        && let Err(e) = write_text(out, &render::csv(&report))
+        && let Err(e) = out.write_text(&render::csv(&report))
     {
         fail(e);
     }

@@ -37,6 +37,13 @@ impl OutputFile {
         &self.path
     }
 
+    /// Writes `text` whole and moves the file into place.
+    pub fn write_text(self, text: &str) -> Result<(), String> {
+        std::fs::write(&self.partial, text)
+            .map_err(|e| format!("{}: cannot write: {e}", self.path.display()))?;
+        self.commit()
+    }
+
     /// Moves the complete file into place.
     pub fn commit(mut self) -> Result<(), String> {
         std::fs::rename(&self.partial, &self.path)

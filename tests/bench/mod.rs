@@ -412,3 +412,90 @@ fn a_sleigh_scenario_is_timed_with_the_sleighs_rapier_methods() {
     let err = run_bench(&s, &all, &mut |_| {}).unwrap_err();
     assert!(err.contains("does not run the sleigh"), "{err}");
 }
+
+#[test]
+fn the_record_csv_has_a_row_per_method_and_count_with_the_reports_own_numbers() {
+    // Fails if a column is taken from the wrong statistic (a mean, the one-fork measurement,
+    // another count) or a bare row's ratio is not exactly 1.
+    use nhfork::bench::record::{CSV_HEADER, csv};
+    let report = tiny_report(&Scenario::embedded_default());
+    let text = csv(&report);
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some(CSV_HEADER));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), report.rows.len() * 2);
+    for (fields, (row, s)) in rows.iter().zip(
+        report
+            .rows
+            .iter()
+            .flat_map(|r| r.scaling.iter().map(move |s| (r, s))),
+    ) {
+        assert_eq!(fields.len(), 7, "{fields:?}");
+        assert_eq!(
+            (fields[0], fields[1]),
+            (row.name.as_str(), &*s.count.to_string())
+        );
+        let number = |k: usize| fields[k].parse::<f64>().unwrap();
+        assert_eq!(number(2), s.ns_per_fork_step.unwrap().median, "{fields:?}");
+        if row.scheme.is_none() && !row.floor {
+            assert_eq!([number(3), number(4), number(5)], [1.0; 3], "{fields:?}");
+        } else {
+            let r = s.ratio.unwrap();
+            assert_eq!([number(3), number(4), number(5)], [r.median, r.q1, r.q3]);
+        }
+        assert_eq!(fields[6], "", "memory is not measured yet");
+    }
+}
+
+#[test]
+fn the_records_date_is_the_civil_date_of_its_day() {
+    // Fails on an off-by-one in the day count or a wrong leap-year rule.
+    use nhfork::bench::record::civil_date;
+    assert_eq!(civil_date(0), "1970-01-01");
+    assert_eq!(civil_date(11_016), "2000-02-29");
+    assert_eq!(civil_date(20_804), "2026-12-17");
+    assert_eq!(civil_date(20_803 - 365), "2025-12-16");
+}
+
+#[test]
+fn bench_writes_its_record_whole() {
+    let dir = std::env::temp_dir().join(format!("nhfork-bench-record-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (csv, md) = (dir.join("bench.csv"), dir.join("bench.md"));
+    let o = nhfork(&[
+        "bench",
+        "--quick",
+        "--methods",
+        "rapier-geometric-f64",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--md",
+        md.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let csv_text = std::fs::read_to_string(&csv).unwrap();
+    let md_text = std::fs::read_to_string(&md).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    // The header, then each subject (the bare world, the floor, the method) at N = 1 and 10.
+    // Fails if a file is left partial or a row is missing.
+    let names: Vec<&str> = csv_text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert!(
+        names.contains(&"bare-f64") && names.contains(&"rapier-geometric-f64"),
+        "{names:?}"
+    );
+    assert_eq!(
+        names
+            .iter()
+            .filter(|n| **n == "rapier-geometric-f64")
+            .count(),
+        2
+    );
+    assert!(md_text.starts_with("# nhfork bench, "), "{md_text}");
+    assert!(
+        md_text.contains("rapier2d-f64 0.36.1") && md_text.contains("| rapier-geometric-f64 |")
+    );
+}
