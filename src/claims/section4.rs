@@ -156,13 +156,16 @@ pub fn detail(set: &DataSet, special: bool) -> Detail {
 /// What claim 6 predicts for a data set: as printed, the motions coincide when φ = const
 /// (φ̇0 = 0) or ξ̇ = 0 and part otherwise; as corrected, they coincide only when φ = const.
 pub fn predicted(set: &DataSet, corrected: bool) -> Expect {
-    let line = set.initial.u == 0.0;
-    let circle = set.initial.xi_dot == 0.0;
-    if line || (circle && !corrected) {
-        Vanishes
+    // Each statement applied to the data: φ stays constant exactly when φ̇0 = 0 (u = ξφ̇ is a
+    // first integral), and ξ̇ = 0 throughout exactly when ξ̇0 = 0 (ξ̇ is one too).
+    let phi_constant = set.initial.u == 0.0;
+    let xi_still = set.initial.xi_dot == 0.0;
+    let coincide = if corrected {
+        phi_constant
     } else {
-        Exceeds
-    }
+        phi_constant || xi_still
+    };
+    if coincide { Vanishes } else { Exceeds }
 }
 
 /// (printed, corrected) predictions for a family, whose data sets all share them.
