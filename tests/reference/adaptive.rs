@@ -1,4 +1,4 @@
-use nhfork::fork::{Integrals, Residuals};
+use nhfork::fork::Integrals;
 use nhfork::method::Method;
 use nhfork::reference::{Adaptive, REFERENCE_TOLERANCE};
 
@@ -21,6 +21,8 @@ fn run(forces: &str) -> (nhfork::scenario::Scenario, Vec<nhfork::method::Sample>
 fn chaplygin_holds_the_first_integrals_without_forces() {
     let (s, samples) = run("");
     let i0 = Integrals::of(&s.fork().initial_state());
+    // Fails if the right-hand side lets ξ̇ or ξφ̇ change without forces. Measured 2.2e-16 for
+    // both; bound 1e-10. (The knife edges are not checked: the sample is built on them.)
     for smp in &samples {
         let i = Integrals::of(smp.fork_state().unwrap());
         assert!((i.xi_dot - i0.xi_dot).abs() < 1e-10, "t = {}", smp.t);
@@ -29,7 +31,6 @@ fn chaplygin_holds_the_first_integrals_without_forces() {
             "t = {}",
             smp.t
         );
-        assert!(Residuals::of(smp.fork_state().unwrap()).max_knife() < 1e-12);
     }
 }
 
@@ -49,8 +50,10 @@ fn chaplygin_conserves_energy_with_gravity_and_with_the_spring() {
                 .fork()
                 .forces
                 .energy(&s.fork().masses, smp.fork_state().unwrap());
+            // Fails if the equations' forces are not the energy's. Measured 2.2e-11 (gravity),
+            // 1.5e-11 (spring); bound 7e-11.
             assert!(
-                ((e - e0) / e0).abs() < 1e-9,
+                ((e - e0) / e0).abs() < 7e-11,
                 "{forces}: t = {}: {e} vs {e0}",
                 smp.t
             );
@@ -68,11 +71,13 @@ fn spring_keeps_xi_phi_dot_and_makes_xi_harmonic() {
     let (s, samples) = run("[forces]\nspring = { stiffness = 4.0, rest_length = 1.0 }");
     for smp in &samples {
         let i = Integrals::of(smp.fork_state().unwrap());
+        // Fails if the spring acts across the rod (on u) or with the wrong stiffness (on ξ).
+        // Measured 6.7e-16 and 7.4e-12; bounds 1e-10 and 3e-11.
         assert!((i.xi_phi_dot - s.fork().initial.u).abs() < 1e-10);
         // ξ = L + (ξ̇0 / ω) sin ωt with ω = 2.
         let xi = 1.0 + 0.5 * (2.0 * smp.t).sin();
         assert!(
-            (smp.fork_state().unwrap().xi() - xi).abs() < 1e-10,
+            (smp.fork_state().unwrap().xi() - xi).abs() < 3e-11,
             "t = {}",
             smp.t
         );
@@ -92,5 +97,6 @@ fn gravity_with_the_paper_data_makes_the_masses_meet_near_0_90() {
         matches!(stop.reason, nhfork::method::StopReason::MassesMeet { .. }),
         "{stop}"
     );
+    // The paper's 0.90, to its two decimals; measured 0.90166.
     assert!((stop.t - 0.90).abs() < 0.01, "{stop}");
 }

@@ -150,8 +150,9 @@ fn a_run_carries_the_references_impacts_for_the_table_and_the_recording() {
     let seen: Vec<_> = run.impacts.iter().map(|i| (i.touching, i.wall)).collect();
     assert_eq!(seen, [(Touching::M1, 0), (Touching::M2, 0)]);
     for i in &run.impacts {
-        // The mark is where the disk meets the floor, y = −1.2.
-        assert!((i.point.y + 1.2).abs() < 1e-9, "{i:?}");
+        // The mark is where the disk meets the floor, y = −1.2, not the mass's centre.
+        // Measured 5.6e-14; bound 2e-13.
+        assert!((i.point.y + 1.2).abs() < 2e-13, "{i:?}");
     }
     // A run without walls has none.
     let paper = crate::common::comparison("paper.toml");

@@ -37,7 +37,8 @@ fn closed_form_matches_chaplygin_on_seeded_random_data() {
             rng.range(-1.0, 1.0),
         ];
         let err = max_difference(initial);
-        assert!(err <= 1e-9, "case {case} {initial:?}: {err:e}");
+        // Measured at most 4.8e-11 here and in the special cases below; bound 1.5e-10.
+        assert!(err <= 1.5e-10, "case {case} {initial:?}: {err:e}");
     }
 }
 
@@ -52,7 +53,7 @@ fn closed_form_handles_the_special_cases_without_dividing_by_zero() {
         [1.0, -1e-12, 0.3, -1.0, 0.1, 0.2],
     ] {
         let err = max_difference(initial);
-        assert!(err <= 1e-9, "{initial:?}: {err:e}");
+        assert!(err <= 1.5e-10, "{initial:?}: {err:e}");
     }
 }
 
@@ -67,6 +68,8 @@ fn circle_keeps_m2_at_rest_and_m1_on_its_circle() {
     let r2 = cf.state_at(0.0).r2;
     for t in [0.5, 1.0, 3.3, 5.0] {
         let st = cf.state_at(t);
+        // Fails if the C1 = 0 branch moves M2, changes ξ or M1's speed. Measured 2.8e-16,
+        // 2.2e-16, 4.4e-16; bound 1e-14.
         assert!((st.r2 - r2).norm() < 1e-14);
         assert!(((st.r1 - r2).norm() - 1.5).abs() < 1e-14);
         assert!((st.v1.norm() - 1.2).abs() < 1e-14);
@@ -83,6 +86,8 @@ fn line_keeps_m1_at_rest_and_m2_on_the_rod_line() {
     let cf = ClosedForm::new(&s);
     for t in [0.5, 2.0, 5.0] {
         let st = cf.state_at(t);
+        // Fails if the C2 = 0 branch moves M1, turns the rod or mis-grows ξ. Measured 0, 0,
+        // 2.2e-16; bounds 1e-15, 1e-14, 1e-14.
         assert!((st.r1 - cf.state_at(0.0).r1).norm() < 1e-15);
         assert!((st.phi() - 0.4).abs() < 1e-14);
         assert!((st.xi() - (1.0 + 0.5 * t)).abs() < 1e-14);

@@ -46,15 +46,17 @@ fn printed_law_with_t_plus_1_matches_the_closed_form() {
         let t = s.sample_time(k);
         let st = cf.advance_to(t).unwrap().fork_state().copied().unwrap();
         let (r1, r2) = corrected(t);
+        // Measured 1.8e-15; bound 6e-15.
         assert!(
-            (st.r1 - r1).norm() < 1e-10 && (st.r2 - r2).norm() < 1e-10,
+            (st.r1 - r1).norm() < 6e-15 && (st.r2 - r2).norm() < 6e-15,
             "t = {t}"
         );
     }
     for t in [0.5, 2.0, 4.5] {
         let (k1, k2) = knife_residuals(corrected, t);
+        // The differences' round-off, ε / h: measured 9.3e-11; bound 3e-10.
         assert!(
-            k1.abs() < 1e-6 && k2.abs() < 1e-6,
+            k1.abs() < 3e-10 && k2.abs() < 3e-10,
             "corrected law at t = {t}: {k1:e}, {k2:e}"
         );
     }
@@ -64,11 +66,20 @@ fn printed_law_with_t_plus_1_matches_the_closed_form() {
 fn printed_law_with_e_to_the_t_plus_1_violates_the_constraints() {
     for t in [0.5, 2.0, 4.5] {
         let (k1, k2) = knife_residuals(printed, t);
+        // Measured at least 2.7 (t = 0.5); threshold 0.1.
         assert!(
             k1.abs().max(k2.abs()) > 0.1,
             "printed law at t = {t}: {k1:e}, {k2:e}"
         );
     }
-    // And it starts at the wrong place: r1(0) = (e/2)(−1, −1), not (−1/2, −1/2).
-    assert!((printed(0.0).0 - Vector2::new(-0.5, -0.5)).norm() > 0.8);
+    // And it starts at the wrong place: r1(0) = (e/2)(−1, −1), not the data's r1(0), which the
+    // corrected law and the closed form start from (measured 1.2 apart).
+    let s = scenario(&text(
+        PAPER,
+        "duration = 5.0\ndt = 0.01\nsample_every = 0.01",
+        "",
+    ));
+    let start = ClosedForm::new(&s).state_at(0.0).r1;
+    assert!((corrected(0.0).0 - start).norm() < 1e-15);
+    assert!((printed(0.0).0 - start).norm() > 0.8);
 }

@@ -27,6 +27,7 @@ fn error(dt: f64) -> f64 {
 fn chaplygin_rk4_converges_at_order_4() {
     for dt in [0.1, 0.05, 0.025] {
         let ratio = error(dt) / error(dt / 2.0);
+        // Measured 16.02–16.04; the band excludes order 3 (8) and order 5 (32).
         assert!((12.0..=20.0).contains(&ratio), "dt = {dt}: ratio {ratio}");
     }
 }

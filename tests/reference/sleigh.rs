@@ -22,8 +22,9 @@ fn mclachlan_metrics(s: &Scenario) -> Metrics {
     Metrics::of(s, &run, &run_method(s, s.reference))
 }
 
-/// A(q) v as a function of q at fixed v, differentiated by central differences (step 1e-6,
-/// error O(1e-12)): the analytic ∂(A v)/∂q must match it to 1e-8 on seeded sleighs.
+/// A(q) v as a function of q at fixed v, differentiated by central differences (step 1e-6):
+/// the analytic ∂(A v)/∂q must match it on seeded sleighs (measured 3.7e-10, the differences'
+/// round-off; bound 1.2e-9).
 #[test]
 fn the_rows_derivative_matches_finite_differences() {
     let mut rng = Rng(11);
@@ -53,7 +54,7 @@ fn the_rows_derivative_matches_finite_differences() {
                 - (sys.constraint_rows(&(q - dq)) * v)[0])
                 / (2.0 * h);
             assert!(
-                (analytic[i] - numeric).abs() < 1e-8,
+                (analytic[i] - numeric).abs() < 1.2e-9,
                 "{i}: {} vs {numeric}",
                 analytic[i]
             );
@@ -174,7 +175,11 @@ fn the_reference_and_the_closed_form_agree_through_the_method_interface() {
         let (sa, sb) = (a.sleigh_state().unwrap(), b.sleigh_state().unwrap());
         assert!((sa.position() - sb.position()).norm() < 2e-11, "t = {t}");
         let ra = a.sleigh_reaction().unwrap();
+        // Fails if the sample's reaction is not the formula's at its own state (a stale one).
         assert_eq!(ra, reaction(&scene.params, &scene.forces, sa));
+        // And it is the closed form's: measured 1.7e-12, bound 5e-12.
+        let rb = b.sleigh_reaction().unwrap();
+        assert!((ra - rb).norm() < 5e-12, "t = {t}: {ra} vs {rb}");
         assert!(a.fork_state().is_none() && a.fork_reactions().is_none());
     }
     assert!(reference.steps() > 0);
