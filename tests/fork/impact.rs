@@ -145,9 +145,11 @@ fn the_law_is_not_a_projection_of_the_free_bounce_except_head_on() {
     assert!((s.v1 - ep).norm() < 1e-15);
     let oblique = -(0.5 * ep + 0.75f64.sqrt() * er);
     let after = impact(&masses, &s, Touching::M1, oblique, 1.0).unwrap();
+    // Measured 5.0e-16; bound 1e-15.
     assert!((after.v1 + ep).norm() < 1e-15, "{:?}", after.v1);
+    // The projection's 0.5 is this test's arithmetic, not checked; the law is 1.5 from it.
     let projected = 1.0 - 2.0 * oblique.dot(&ep).powi(2);
-    assert!((projected - 0.5).abs() < 1e-15 && (after.v1.dot(&ep) - projected).abs() > 1.0);
+    assert!((after.v1.dot(&ep) - projected).abs() > 1.0);
     let head_on = impact(&masses, &s, Touching::M1, -ep, 1.0).unwrap();
     assert!((head_on.v1.dot(&ep) - (1.0 - 2.0)).abs() < 1e-15);
 }
@@ -204,7 +206,7 @@ fn w_is_the_issues_formula_computed_without_its_subtraction() {
         let issue = m_inv - m_inv * a.transpose() * g * a * m_inv;
         let ours = constrained_inverse_mass(&masses, &s);
         worst = worst.max((issue - ours).abs().max());
-        // And W keeps to the knife edges: A W = 0.
+        // And W keeps to the knife edges: A W = 0 (measured 2.2e-16; bound 1e-15).
         assert!((a * ours).abs().max() < 1e-15);
     }
     assert!(worst < 3e-15, "{worst:e}");

@@ -16,6 +16,7 @@ fn state() -> PaperCoords {
 #[test]
 fn states_built_on_the_constraints_satisfy_them_and_the_paper_orthogonality() {
     let r = Residuals::of(&state().to_state());
+    // Fails if to_state and Residuals disagree on e_r, e_φ. Measured 5.6e-17; bound 1e-15.
     assert!(
         r.knife1.abs() < 1e-15 && r.knife2.abs() < 1e-15 && r.orthogonality.abs() < 1e-15,
         "{r:?}"
@@ -29,6 +30,7 @@ fn states_built_on_the_constraints_satisfy_them_and_the_paper_orthogonality() {
 fn first_integrals_read_back_the_paper_velocities() {
     let p = state();
     let i = Integrals::of(&p.to_state());
+    // Measured 0; bound 1e-15.
     assert!((i.xi_dot - p.xi_dot).abs() < 1e-15);
     assert!((i.xi_phi_dot - p.u).abs() < 1e-15);
     assert!((i.xi2_phi_dot - p.xi * p.u).abs() < 1e-15);
@@ -69,17 +71,22 @@ fn reactions_close_newtons_law_along_the_chaplygin_motion() {
     let s = p.to_state();
     let (f1, f2) = forces.at(&masses, s.r1, s.r2);
     let (r1, r2) = reactions(&masses, &forces, &s);
+    // The differences' error, h² and ε / h: measured 2.7e-10 (M1) and 2.2e-10 (M2); bound 9e-10.
     assert!(
-        (masses.m1 * a1 - f1 - r1).norm() < 1e-7,
+        (masses.m1 * a1 - f1 - r1).norm() < 9e-10,
         "M1: {:?}",
         masses.m1 * a1 - f1 - r1
     );
     assert!(
-        (masses.m2 * a2 - f2 - r2).norm() < 1e-7,
+        (masses.m2 * a2 - f2 - r2).norm() < 9e-10,
         "M2: {:?}",
         masses.m2 * a2 - f2 - r2
     );
-    assert!(r1.dot(&r2).abs() < 1e-12);
+    // reactions() builds R1 along e_r and R2 along e_φ, so R1 · R2 = 0 by construction; the
+    // forces the motion needs, m a − F from the differences, must be perpendicular.
+    let (n1, n2) = (masses.m1 * a1 - f1, masses.m2 * a2 - f2);
+    // Measured 3.5e-10 (|m a − F| ≈ 1); bound 1.1e-9.
+    assert!(n1.dot(&n2).abs() < 1.1e-9, "{:e}", n1.dot(&n2));
     assert!(
         r1.norm() > 0.1 && r2.norm() > 0.1,
         "the test needs non-trivial reactions"

@@ -11,6 +11,7 @@ fn paper_coordinates_round_trip_through_the_cartesian_state() {
         u: 0.9,
     };
     let q = p.to_state().to_paper();
+    // Measured 1.1e-16; bound 1e-14.
     for (a, b) in p.to_array().iter().zip(q.to_array()) {
         assert!((a - b).abs() < 1e-14, "{p:?} -> {q:?}");
     }
@@ -30,5 +31,7 @@ fn phi_is_unwrapped_next_to_the_previous_angle() {
     let s = p.to_state();
     assert!((s.to_paper().phi - (7.0 - std::f64::consts::TAU)).abs() < 1e-12);
     assert!((s.to_paper_near(6.9).phi - 7.0).abs() < 1e-12);
-    assert!((unwrap_angle(0.1, 100.0) - 100.0).abs() <= std::f64::consts::PI);
+    // 100 / 2π = 15.9: the turn of 0.1 nearest 100 is 0.1 + 16 · 2π = 100.63.
+    let nearest = 0.1 + 16.0 * std::f64::consts::TAU;
+    assert!((unwrap_angle(0.1, 100.0) - nearest).abs() < 1e-12);
 }
