@@ -63,12 +63,17 @@ fn a_joint_set_read_back_from_json_solves_as_the_original() {
         body.set_angvel(body.angvel() - 0.1, true);
     }
     let mut copy = bodies.clone();
+    // The kick must break the joints, or the residual after the solve shows nothing (measured
+    // 0.35).
+    let kicked = set.max_residual(&bodies);
+    assert!(kicked > 0.1, "{kicked:e}");
     set.project(&mut bodies).unwrap();
     back.project(&mut copy).unwrap();
     for h in [a, b, c] {
         assert_eq!(bodies[h].linvel(), copy[h].linvel());
         assert_eq!(bodies[h].angvel(), copy[h].angvel());
     }
+    // Measured 8.3e-17; bound 1e-12.
     assert!(set.max_residual(&bodies) < 1e-12, "the solve acted");
     assert!(set.impulses().eq(back.impulses()));
 }

@@ -394,7 +394,6 @@ fn one_recording_per_scenario_with_entities_rows_and_values() {
                     [s.r2.x as f32, s.r2.y as f32]
                 ]
             );
-            assert!((f64::from(positions[0][0]) - s.r1.x).abs() <= 1e-6 * s.r1.x.abs().max(1.0));
 
             // Reactions: one pair of arrows per sample that has them, from the masses, scaled.
             let with_reactions: Vec<_> = samples
@@ -525,7 +524,8 @@ fn one_recording_per_scenario_with_entities_rows_and_values() {
                 "every method stops where the masses meet"
             );
             assert!(
-                stops.iter().all(|(_, s)| (s.t - 1.0).abs() < 0.05),
+                // Measured 0.999–0.999999 (one dt = 0.001 before t = 1); bound 3e-3.
+                stops.iter().all(|(_, s)| (s.t - 1.0).abs() < 3e-3),
                 "{stops:?}"
             );
         } else {
@@ -534,7 +534,6 @@ fn one_recording_per_scenario_with_entities_rows_and_values() {
     }
 
     // No partial file is left, and the footer lists every store with data.
-    assert!(path.exists());
     assert!(!dir.join("runs.rrd.partial").exists());
     assert_eq!(
         file.bytes_read, file.file_len,
@@ -749,5 +748,6 @@ fn the_paper_scenario_fits_in_a_small_file() {
         Scalars::descriptor_scalars().component,
     );
     assert_eq!(rows.len(), 501);
+    // Measured 3.9 MB; bound 10 MB.
     assert!(size < 10_000_000, "{size} bytes");
 }

@@ -104,6 +104,7 @@ fn a_sleigh_recording_draws_the_body_blade_and_paths_with_its_metrics() {
             f64::from(a.x() + b.x()) / 2.0,
             f64::from(a.y() + b.y()) / 2.0,
         );
+        // f32 rounding: measured 1.1e-8 (mid) and 3.0e-8 (along); bounds 1e-6 and 1e-5.
         assert!((mid - st.blade_point(&params)).norm() < 1e-6, "{name}");
         let along = Vector2::new(f64::from(b.x() - a.x()), f64::from(b.y() - a.y())).normalize();
         assert!((along - st.blade(&params)).norm() < 1e-5, "{name}");
@@ -115,6 +116,7 @@ fn a_sleigh_recording_draws_the_body_blade_and_paths_with_its_metrics() {
         );
         let outline = &body.last().unwrap().2[0].0;
         assert_eq!(outline.first(), outline.last(), "{name}: closed");
+        // Measured 2.3e-8 (f32 rounding); bound 1e-5.
         let nose = outline[2];
         let nose_dir =
             (Vector2::new(f64::from(nose.x()), f64::from(nose.y())) - st.position()).normalize();
