@@ -454,9 +454,10 @@ fn the_committed_claims_files_are_what_the_claims_measure() {
 
 #[test]
 fn the_readmes_tables_are_lines_of_the_committed_results() {
-    // The README shows the claims' verdict table and two tables of the stability map as
-    // copies: every row of them must be a line of the committed file it was taken from (which
-    // the test above, and tests/stability/results.rs, hold to what the program computes).
+    // The README shows the claims' verdict table, the bench's ratio table and two tables of
+    // the stability map as copies: every row of them must be a line of the committed file it
+    // was taken from (which the test above and tests/stability/results.rs hold to what the
+    // program computes; the bench's timings are the machine's, and no test remakes them).
     let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
         .expect("README.md");
     // The table rows between two markers (the header and rule lines included).
@@ -478,6 +479,12 @@ fn the_readmes_tables_are_lines_of_the_committed_results() {
     assert_eq!(verdicts.len(), STATEMENTS.len() + 1, "{verdicts:?}");
     for row in verdicts {
         assert!(claims.lines().any(|l| l == row), "not in claims.md: {row}");
+    }
+    let bench = committed("bench.md");
+    let cost = rows_between("### Cost per step", "- **The floor");
+    assert!(cost.len() > 10, "{cost:?}");
+    for row in cost {
+        assert!(bench.lines().any(|l| l == row), "not in bench.md: {row}");
     }
     let stability = committed("stability.md");
     let map = rows_between("**Stability map**", "What the whole map shows");
