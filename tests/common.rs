@@ -109,3 +109,12 @@ normal = [-3.0, 4.0]
 [contacts]
 restitution = 0.5
 "#;
+
+/// True when two fields of a results file say the same: equal text, or numbers within 1e-9 of
+/// their size (so that a libm of another machine passes and a changed result does not).
+pub fn same_field(a: &str, b: &str) -> bool {
+    match (a.parse::<f64>(), b.parse::<f64>()) {
+        (Ok(x), Ok(y)) => x == y || (x - y).abs() <= 1e-9 * x.abs().max(y.abs()),
+        _ => a == b,
+    }
+}

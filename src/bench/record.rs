@@ -119,32 +119,33 @@ pub fn markdown(report: &BenchReport, provenance: &Provenance) -> String {
         .first()
         .map(|r| r.scaling.iter().map(|s| s.count).collect())
         .unwrap_or_default();
-    let head: Vec<String> = counts.iter().map(|n| format!("N = {n}")).collect();
-    let _ = writeln!(out, "| × bare | {} |", head.join(" | "));
-    let _ = writeln!(out, "|---|{}", "---|".repeat(counts.len()));
-    for row in &report.rows {
-        let cells: Vec<String> = row
-            .scaling
-            .iter()
-            .map(|s| match ratio_of(row, s.ratio) {
-                Some((m, q1, q3)) => format!("{m:.2} [{q1:.2}, {q3:.2}]"),
-                None => "-".to_string(),
-            })
-            .collect();
-        let _ = writeln!(out, "| {} | {} |", row.name, cells.join(" | "));
-    }
-    let _ = writeln!(out, "\n| ns per fork-step | {} |", head.join(" | "));
-    let _ = writeln!(out, "|---|{}", "---|".repeat(counts.len()));
-    for row in &report.rows {
-        let cells: Vec<String> = row
-            .scaling
-            .iter()
-            .map(|s| {
-                s.ns_per_fork_step
-                    .map_or("-".to_string(), |x| format!("{:.0}", x.median))
-            })
-            .collect();
-        let _ = writeln!(out, "| {} | {} |", row.name, cells.join(" | "));
-    }
+    let ratio = |row: &Row, s: &super::Scaling| match ratio_of(row, s.ratio) {
+        Some((m, q1, q3)) => format!("{m:.2} [{q1:.2}, {q3:.2}]"),
+        None => "-".to_string(),
+    };
+    let ns = |_: &Row, s: &super::Scaling| {
+        s.ns_per_fork_step
+            .map_or("-".to_string(), |x| format!("{:.0}", x.median))
+    };
+    table(&mut out, "× bare", &counts, report, ratio);
+    out.push('\n');
+    table(&mut out, "ns per fork-step", &counts, report, ns);
     out
+}
+
+/// One markdown table: a row per method, a column per world size, cells by `cell`.
+fn table(
+    out: &mut String,
+    title: &str,
+    counts: &[usize],
+    report: &BenchReport,
+    cell: impl Fn(&Row, &super::Scaling) -> String,
+) {
+    let head: Vec<String> = counts.iter().map(|n| format!("N = {n}")).collect();
+    let _ = writeln!(out, "| {title} | {} |", head.join(" | "));
+    let _ = writeln!(out, "|---|{}", "---|".repeat(counts.len()));
+    for row in &report.rows {
+        let cells: Vec<String> = row.scaling.iter().map(|s| cell(row, s)).collect();
+        let _ = writeln!(out, "| {} | {} |", row.name, cells.join(" | "));
+    }
 }

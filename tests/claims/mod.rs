@@ -428,10 +428,7 @@ fn the_committed_claims_files_are_what_the_claims_measure() {
         old.lines().count(),
         "rows added or lost"
     );
-    let same = |a: &str, b: &str| match (a.parse::<f64>(), b.parse::<f64>()) {
-        (Ok(x), Ok(y)) => x == y || (x - y).abs() <= 1e-9 * x.abs().max(y.abs()),
-        _ => a == b,
-    };
+    let same = crate::common::same_field;
     let fields = |l: &str| crate::stability::csv_fields(l);
     for (k, (a, b)) in fresh.lines().zip(old.lines()).enumerate() {
         let (fa, fb) = (fields(a), fields(b));

@@ -7,19 +7,12 @@
 use nhfork::stability::{StabilityConfig, csv, run_stability};
 
 use super::csv_fields;
+use crate::common::same_field as same;
 
 fn committed() -> String {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("comparisons/results/stability.csv");
     std::fs::read_to_string(path).expect("comparisons/results/stability.csv")
-}
-
-/// True when two fields say the same: equal text, or numbers within 1e-9 of their size.
-fn same(a: &str, b: &str) -> bool {
-    match (a.parse::<f64>(), b.parse::<f64>()) {
-        (Ok(x), Ok(y)) => x == y || (x - y).abs() <= 1e-9 * x.abs().max(y.abs()),
-        _ => a == b,
-    }
 }
 
 #[test]

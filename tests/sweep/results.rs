@@ -9,17 +9,11 @@ use nhfork::method::MethodName;
 use nhfork::sweep::{SweepConfig, SweepPlan, run_sweep};
 
 use super::{comparisons, csv_text};
+use crate::common::same_field as same;
 use crate::stability::csv_fields;
 
 /// Columns that time a point, which no rerun repeats.
 const TIMINGS: [&str; 3] = ["wall_min_s", "repeats", "steps_per_s"];
-
-fn same(a: &str, b: &str) -> bool {
-    match (a.parse::<f64>(), b.parse::<f64>()) {
-        (Ok(x), Ok(y)) => x == y || (x - y).abs() <= 1e-9 * x.abs().max(y.abs()),
-        _ => a == b,
-    }
-}
 
 /// The differences between the sweep of `file` (with `methods`, None for the file's own) and
 /// the committed `committed`.
