@@ -37,6 +37,7 @@
 //! assert!(motor.ratio.unwrap().median.is_finite());
 //! ```
 
+pub mod memory;
 pub mod record;
 mod stats;
 mod world;
@@ -204,6 +205,9 @@ pub struct Scaling {
     pub ns_per_fork_step: Option<Stats>,
     /// Per-round ratio to the bare world of the same precision (`None` for a bare row).
     pub ratio: Option<Stats>,
+    /// The world's live heap bytes per fork after its warm-up, over the rounds (`None` when
+    /// the program's allocator is not [`memory::CountingAllocator`]).
+    pub bytes_per_fork: Option<Stats>,
 }
 
 /// One row of the report: a rapier method, or a bare world.
@@ -304,6 +308,8 @@ impl Subject {
 /// One timed batch.
 struct Batch {
     ns_per_fork_step: f64,
+    /// The world's live heap bytes per fork after its warm-up, if the heap is counted.
+    bytes_per_fork: Option<f64>,
     rebuilds: usize,
     first_error: Option<String>,
 }
@@ -409,8 +415,12 @@ fn time_batch<W: BenchWorld>(
 ) -> Result<Batch, String> {
     let life = life(scenario);
     let warmup = warmup.min(life / 2);
+    let before = memory::live_bytes();
     let mut t = Timed::<W>::new(scenario, scheme, floor, count);
     t.warm_up(warmup)?;
+    let bytes_per_fork = before
+        .zip(memory::live_bytes())
+        .map(|(a, b)| b.saturating_sub(a) as f64 / count as f64);
     let mut elapsed = Duration::ZERO;
     let mut done = 0;
     while done < steps {
@@ -438,6 +448,7 @@ fn time_batch<W: BenchWorld>(
     } = t;
     Ok(Batch {
         ns_per_fork_step: elapsed.as_nanos() as f64 / (steps * count) as f64,
+        bytes_per_fork,
         rebuilds,
         first_error,
     })
@@ -570,6 +581,7 @@ pub fn run_bench(
         }
     }
     let mut values: Vec<Vec<Rounds>> = Vec::new(); // [size][subject][round]
+    let mut bytes: Vec<Vec<Rounds>> = Vec::new(); // likewise
     let mut rebuilds = vec![0; subjects.len()];
     let mut first_error: Vec<Option<String>> = vec![None; subjects.len()];
     let mut failure: Vec<Option<String>> = vec![None; subjects.len()];
@@ -581,12 +593,14 @@ pub fn run_bench(
         );
         // Each subject gets one entry per round (None if it could not be measured).
         let mut by_subject: Vec<Rounds> = vec![Vec::with_capacity(rounds); subjects.len()];
+        let mut bytes_of: Vec<Rounds> = vec![Vec::with_capacity(rounds); subjects.len()];
         for round in 0..rounds {
             for k in 0..subjects.len() {
                 let i = (k + round) % subjects.len();
                 let s = &subjects[i];
                 if failure[i].is_some() {
                     by_subject[i].push(None);
+                    bytes_of[i].push(None);
                     continue;
                 }
                 progress(&format!(
@@ -594,23 +608,25 @@ pub fn run_bench(
                     round + 1,
                     s.name()
                 ));
-                let value = match measure(scenario, s, n, warmup, steps) {
+                let (value, held) = match measure(scenario, s, n, warmup, steps) {
                     Ok(b) => {
                         rebuilds[i] += b.rebuilds;
                         if first_error[i].is_none() {
                             first_error[i] = b.first_error.map(|e| format!("{e} (N = {n})"));
                         }
-                        Some(b.ns_per_fork_step)
+                        (Some(b.ns_per_fork_step), b.bytes_per_fork)
                     }
                     Err(e) => {
                         failure[i] = Some(format!("{e} (N = {n})"));
-                        None
+                        (None, None)
                     }
                 };
                 by_subject[i].push(value);
+                bytes_of[i].push(held);
             }
         }
         values.push(by_subject);
+        bytes.push(bytes_of);
     }
 
     let at = |n: usize| {
@@ -650,6 +666,7 @@ pub fn run_bench(
                     steps: config.steps_for(n),
                     ns_per_fork_step: stats(&values[at(n)][i]),
                     ratio: ratio_to_bare(at(n), i),
+                    bytes_per_fork: stats(&bytes[at(n)][i]),
                 })
                 .collect(),
             rebuilds: rebuilds[i],

@@ -6,7 +6,8 @@ use std::fmt::Write as _;
 use super::{BenchReport, Row, Stats};
 
 /// The CSV's columns. Bare rows are `bare-f64` and `bare-f32`, their ratios 1.
-/// `bytes_per_fork` is left empty: the bench does not measure memory yet.
+/// `bytes_per_fork` is the world's live heap per fork after its warm-up (the median over
+/// rounds), empty where the heap is not counted ([`super::memory`]).
 pub const CSV_HEADER: &str =
     "method,n_forks,ns_per_fork_step,ratio_to_bare,ratio_q1,ratio_q3,bytes_per_fork";
 
@@ -79,21 +80,22 @@ pub fn csv(report: &BenchReport) -> String {
             let field = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
             let _ = writeln!(
                 out,
-                "{},{},{},{},{},{},",
+                "{},{},{},{},{},{},{}",
                 row.name,
                 s.count,
                 field(ns),
                 field(ratio.map(|r| r.0)),
                 field(ratio.map(|r| r.1)),
                 field(ratio.map(|r| r.2)),
+                field(s.bytes_per_fork.map(|b| b.median)),
             );
         }
     }
     out
 }
 
-/// The markdown: where and when, then the ratio table (median, with the quartiles under
-/// it) and the nanoseconds per fork-step, one column per world size.
+/// The markdown: where and when, then the ratio table (median, with the quartiles beside it),
+/// the nanoseconds per fork-step and the heap bytes per fork, one column per world size.
 pub fn markdown(report: &BenchReport, provenance: &Provenance) -> String {
     let mut out = String::new();
     let versions: Vec<String> = provenance
@@ -130,6 +132,12 @@ pub fn markdown(report: &BenchReport, provenance: &Provenance) -> String {
     table(&mut out, "× bare", &counts, report, ratio);
     out.push('\n');
     table(&mut out, "ns per fork-step", &counts, report, ns);
+    let heap = |_: &Row, s: &super::Scaling| {
+        s.bytes_per_fork
+            .map_or("-".to_string(), |b| format!("{:.0}", b.median))
+    };
+    out.push('\n');
+    table(&mut out, "heap bytes per fork", &counts, report, heap);
     out
 }
 

@@ -443,7 +443,8 @@ fn the_record_csv_has_a_row_per_method_and_count_with_the_reports_own_numbers() 
             let r = s.ratio.unwrap();
             assert_eq!([number(3), number(4), number(5)], [r.median, r.q1, r.q3]);
         }
-        assert_eq!(fields[6], "", "memory is not measured yet");
+        // This test binary has its own allocator, so the heap is not counted here.
+        assert_eq!(fields[6], "", "{fields:?}");
     }
 }
 
@@ -495,6 +496,16 @@ fn bench_writes_its_record_whole() {
         2
     );
     assert!(md_text.starts_with("# nhfork bench, "), "{md_text}");
+    // The binary counts its heap: every row holds bytes, and a world with joints holds more
+    // per fork than the bare one (fails if the count is taken before the world is built).
+    let bytes = |name: &str| -> f64 {
+        let line = csv_text
+            .lines()
+            .find(|l| l.starts_with(&format!("{name},1,")))
+            .unwrap();
+        line.rsplit(',').next().unwrap().parse().unwrap()
+    };
+    assert!(bytes("bare-f64") > 0.0 && bytes("rapier-geometric-f64") > bytes("bare-f64"));
     assert!(
         md_text.contains("rapier2d-f64 0.36.1") && md_text.contains("| rapier-geometric-f64 |")
     );
