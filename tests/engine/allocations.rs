@@ -104,8 +104,9 @@ fn steady_state_allocations(integrator: Integrator, n: usize, steps: usize) -> u
 fn the_counter_counts() {
     let before = allocations();
     let v: Vec<u64> = std::hint::black_box(vec![1, 2, 3]);
-    assert_eq!(v.len(), 3);
+    // A counter that missed allocations would make the zero below vacuous.
     assert!(allocations() > before);
+    drop(v);
 }
 
 #[test]

@@ -98,7 +98,11 @@ fn handles_are_generational_and_the_set_is_complete() {
     assert_eq!(k.blade, Blade::Fixed(Vector::X));
     assert_eq!(joints.iter().count(), 2);
     let removed = joints.remove(first).expect("it was there");
-    assert!(matches!(removed.kind, JointKind::KnifeEdge(_)));
+    // The joint under `first`, not `second` (blade ŷ): fails if remove took the wrong slot.
+    let JointKind::KnifeEdge(k) = removed.kind else {
+        panic!("a knife edge")
+    };
+    assert_eq!(k.blade, Blade::Fixed(Vector::X));
     assert!(
         !joints.contains(first) && joints.get(first).is_none() && joints.remove(first).is_none()
     );
@@ -202,7 +206,7 @@ fn dependent_rows_are_named() {
     let a = point_mass(&mut bodies, Vector::ZERO, Vector::new(1.0, 0.0));
     let b = point_mass(&mut bodies, Vector::new(3.0, 0.0), Vector::new(0.0, 1.0));
     let mut joints = NonholonomicJointSet::with_integrator(Integrator::Projection);
-    let independent = joints.insert(KnifeEdge::new(b, Blade::Fixed(Vector::Y)));
+    let _independent = joints.insert(KnifeEdge::new(b, Blade::Fixed(Vector::Y)));
     let one = joints.insert(KnifeEdge::new(a, Blade::Fixed(Vector::X)));
     let twin = joints.insert(KnifeEdge::new(a, Blade::Fixed(Vector::new(-3.0, 0.0))));
     let err = joints.project(&mut bodies).unwrap_err();
@@ -215,8 +219,8 @@ fn dependent_rows_are_named() {
     };
     let mut named = named.clone();
     named.sort();
+    // Fails if the independent row on b is blamed too, or one of a's twins is left out.
     assert_eq!(named, vec![one, twin], "{err}");
-    assert!(!named.contains(&independent));
     assert!(*pivot <= 1e-9);
     assert!(err.to_string().contains("are dependent"), "{err}");
     // Nothing moved.

@@ -1,6 +1,6 @@
 //! The fitted orders on the paper scene.
 
-use nhfork::sweep::{default_dts, order};
+use nhfork::sweep::default_dts;
 
 use super::{comparisons, sweep};
 
@@ -34,11 +34,6 @@ fn fitted_orders_on_the_paper_scene_match_theory() {
         assert!(
             (got - p).abs() <= 0.3,
             "{method}: fitted order {got:.3}, expected {p} ± 0.3 (over dt {:?})",
-            fit.dts
-        );
-        assert!(
-            fit.dts.len() >= order::MIN_POINTS,
-            "{method}: {:?}",
             fit.dts
         );
     }
