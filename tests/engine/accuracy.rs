@@ -48,6 +48,7 @@ const SCENES: [&str; 7] = [
 
 #[test]
 fn motor_and_projection_are_first_order() {
+    // Measured ratios per halving from dt = 1/120: 1.94 (projection, spring) to 1.99.
     for method in ["rapier-motor-f64", "rapier-projection-f64"] {
         for file in ["paper.toml", "gravity.toml", "spring.toml"] {
             let ratio = error(file, method, DT / 2.0) / error(file, method, DT / 4.0);
@@ -92,6 +93,7 @@ fn geometric_is_mclachlan_perlmutter_to_round_off() {
 fn geometric_meets_its_goal_on_the_paper_scene_at_dt_1_60() {
     let geometric = error("paper.toml", "rapier-geometric-f64", DT);
     let motor = error("paper.toml", "rapier-motor-f64", DT);
+    // The goal itself, not a tolerance: measured 9.55e-5. Motor / geometric measured 699.
     assert!(geometric <= 1e-4, "{geometric:e}");
     assert!(
         motor / geometric >= 100.0,
@@ -109,9 +111,10 @@ fn geometric_keeps_the_forks_energy_without_forces_though_it_imposes_nothing() {
         let drift = measure(file, "rapier-geometric-f64", DT).max_energy_drift;
         assert!(drift <= 6e-13, "{file}: {drift:e}");
     }
-    // Projection loses speed by the cosine of each step's turn: far from round-off.
+    // Projection loses speed by the cosine of each step's turn: far from round-off, so a drift
+    // measure blind to it fails. Measured 1.35e-2; bound a third of it, 4e-3.
     let lost = measure("paper.toml", "rapier-projection-f64", DT).max_energy_drift;
-    assert!(lost > 1e-3, "{lost:e}");
+    assert!(lost > 4e-3, "{lost:e}");
 }
 
 #[test]
@@ -160,25 +163,27 @@ fn f32_agrees_with_f64_where_dt_dominates_the_error() {
             (e32 - e64).abs() <= bound * e64,
             "{scheme}: f32 {e32:e} against f64 {e64:e}"
         );
+        // The f32 projection and geometric steps end on the constraint (measured 3.8e-8 and
+        // 2.0e-8; bound 1.2e-7); the motor leaves |v| Δφ off it (measured 1.42e-2; bound 5e-2).
         let c32 =
             measure("paper.toml", &format!("rapier-{scheme}-f32"), DT).max_constraint_violation;
-        assert!(
-            c32 <= 1e-6 || scheme == "motor",
-            "{scheme}: f32 constraint violation {c32:e}"
-        );
+        let c_bound = if scheme == "motor" { 5e-2 } else { 1.2e-7 };
+        assert!(c32 <= c_bound, "{scheme}: f32 constraint violation {c32:e}");
     }
 }
 
 #[test]
 fn f32_error_floors_at_single_precision_where_dt_does_not_dominate() {
     // On the line the motion is exact for every step, so what is left is the precision.
+    // Measured: f64 8.4e-14 (bound 3e-13), f32 2.33e-5 (bounds a third and 3x of it, rounded
+    // outward): an f32 world that ran in f64, or a step error on the line, fails.
     let (e64, e32) = (
         error("line.toml", "rapier-projection-f64", DT),
         error("line.toml", "rapier-projection-f32", DT),
     );
-    assert!(e64 < 1e-10, "{e64:e}");
+    assert!(e64 < 3e-13, "{e64:e}");
     assert!(
-        e32 > 1e-6 && e32 < 1e-2,
+        e32 > 7e-6 && e32 < 8e-5,
         "{e32:e}: the error of f32 over a few thousand steps"
     );
 }
