@@ -173,7 +173,8 @@ fn a_fixed_body_is_an_infinite_mass() {
     let mut rest = Rest::new(1.0 / 120.0);
     for _ in 0..240 {
         rest.step(&mut joints, &mut bodies, Vector::ZERO).unwrap();
-        assert!(joints.residual(&bodies, edge).unwrap().abs() < 1e-12);
+        // Measured at most 1.1e-16 (round-off); bound 4e-16.
+        assert!(joints.residual(&bodies, edge).unwrap().abs() < 4e-16);
     }
     let radius = (bodies[mass].translation() - bodies[pivot].translation()).length();
     // Two seconds at speed 1 on a circle of radius 1. The step imposes neither the radius
@@ -197,6 +198,7 @@ fn a_disabled_joint_does_not_act() {
     assert_eq!(bodies[a].linvel(), Vector::new(1.0, 1.0));
     joints.get_mut(h).unwrap().enabled = true;
     rest.step(&mut joints, &mut bodies, Vector::ZERO).unwrap();
+    // Fails if enabling the joint is not seen by the next step. Measured 0.
     assert!(bodies[a].linvel().y.abs() < 1e-15);
 }
 
@@ -221,6 +223,8 @@ fn dependent_rows_are_named() {
     named.sort();
     // Fails if the independent row on b is blamed too, or one of a's twins is left out.
     assert_eq!(named, vec![one, twin], "{err}");
+    // The rows are exactly parallel: measured pivot 0; a larger one means the rank test fired
+    // on something else.
     assert!(*pivot <= 1e-9);
     assert!(err.to_string().contains("are dependent"), "{err}");
     // Nothing moved.
@@ -259,10 +263,13 @@ fn a_kinematic_body_moves_as_told_and_the_mass_follows_its_blade() {
     let mut rest = Rest::new(1.0 / 120.0);
     for _ in 0..120 {
         rest.step(&mut joints, &mut bodies, Vector::ZERO).unwrap();
-        assert!(joints.residual(&bodies, edge).unwrap().abs() < 1e-12);
+        // Measured at most 1.1e-16 (round-off); bound 4e-16.
+        assert!(joints.residual(&bodies, edge).unwrap().abs() < 4e-16);
     }
+    // Fails if the joint's impulse reaches the kinematic body. Measured: velocity 0, position
+    // 1.4e-15 off (bound 5e-15).
     assert!((bodies[carrier].linvel() - Vector::new(0.5, 0.0)).length() < 1e-15);
-    assert!((bodies[carrier].translation().x - 0.5).abs() < 1e-12);
+    assert!((bodies[carrier].translation().x - 0.5).abs() < 5e-15);
 }
 
 #[test]
@@ -282,8 +289,9 @@ fn gravity_and_user_forces_are_the_steps_own_and_come_back_after_it() {
     // uniform acceleration from v₀ · b = 1/√2, so after 1 s the speed along it is exact.
     let b = Vector::new(1.0, 1.0).normalize();
     let expected = 1.0 / 2f64.sqrt() - 1.75 / 2f64.sqrt();
+    // A lost or doubled force (gravity scale, user force) fails. Measured 2.2e-16; bound 7e-16.
     assert!(
-        (bodies[a].linvel().dot(b) - expected).abs() < 1e-12,
+        (bodies[a].linvel().dot(b) - expected).abs() < 7e-16,
         "{:?}",
         bodies[a].linvel()
     );
@@ -328,7 +336,8 @@ fn a_force_field_acts_under_both_integrators() {
                 .unwrap();
         }
         let v = bodies[a].linvel();
-        assert!((v.x - 1.5).abs() < 1e-12, "{integrator:?}: {v:?}");
+        // Measured 1.8e-15 off 1.5 (bound 6e-15) and 0 across.
+        assert!((v.x - 1.5).abs() < 6e-15, "{integrator:?}: {v:?}");
         assert!(v.y.abs() < 1e-15, "{integrator:?}: {v:?}");
     }
 }

@@ -18,13 +18,15 @@ fn projection_and_motor_residuals_vanish_right_after_the_solve() {
                 world.step().unwrap();
                 worst = worst.max(world.solve_residual());
             }
-            assert!(worst <= 1e-12, "{file} {scheme:?}: {worst:e}");
+            // Measured at most 2.2e-16; bound 7e-16.
+            assert!(worst <= 7e-16, "{file} {scheme:?}: {worst:e}");
             // The motor's velocities sit on the axes it solved for, which the step then turned:
             // the residual at the new configuration is of order |v| Δφ, not round-off.
             if scheme == Scheme::Motor {
                 let off = nhfork::fork::Residuals::of(&world.state(0)).max_knife();
+                // Measured 3.8e-3 (paper) to 1.29e-2; bound a third of the least, 1e-3.
                 assert!(
-                    off > 1e-4,
+                    off > 1e-3,
                     "{file}: the motor's end-of-step residual {off:e}"
                 );
             }
@@ -40,7 +42,8 @@ fn the_f32_flavour_solves_to_single_precision() {
         world.step().unwrap();
     }
     let r = world.solve_residual();
-    assert!(r <= 1e-6, "{r:e}");
+    // Measured 3.0e-9; bound 1e-8.
+    assert!(r <= 1e-8, "{r:e}");
 }
 
 #[test]
@@ -97,11 +100,17 @@ fn forks_in_one_world_move_independently_and_alike() {
         for k in 1..world.count() {
             let other = world.state(k);
             let shift = other.r1 - first.r1;
+            // Forks that share rows or impulses part by far more than the round-off of their
+            // different positions: measured 1.12e-13 (position), 3.3e-14 (velocity); bounds 4e-13
+            // and 1.2e-13.
             assert!(
-                (other.r2 - first.r2 - shift).norm() < 1e-9,
+                (other.r2 - first.r2 - shift).norm() < 4e-13,
                 "{scheme:?} fork {k}"
             );
-            assert!((other.v1 - first.v1).norm() < 1e-9 && (other.v2 - first.v2).norm() < 1e-9);
+            assert!(
+                (other.v1 - first.v1).norm() < 1.2e-13 && (other.v2 - first.v2).norm() < 1.2e-13,
+                "{scheme:?} fork {k}"
+            );
         }
     }
 }
@@ -116,7 +125,8 @@ fn a_bare_world_ignores_the_knife_edges() {
     let st = world.state(0);
     // Free particles: straight lines at the initial velocities.
     let s0 = s.fork().initial_state();
-    assert!((st.r1 - (s0.r1 + s0.v1 * 1.0)).norm() < 1e-12);
+    // Measured 3.6e-15; bound 1.1e-14.
+    assert!((st.r1 - (s0.r1 + s0.v1 * 1.0)).norm() < 1.1e-14);
     assert_eq!(world.joints().iter().count(), 0);
 }
 

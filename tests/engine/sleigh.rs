@@ -167,7 +167,8 @@ fn the_blade_point_does_not_slip_right_after_each_solve() {
     for (name, sc) in scenes() {
         for scheme in [Scheme::Projection, Scheme::Geometric] {
             let worst = worst_solve_residual(&sc, scheme);
-            assert!(worst <= 1e-12, "{name} {scheme:?}: {worst:e}");
+            // Measured at most 2.8e-16 (incline, geometric); bound 9e-16.
+            assert!(worst <= 9e-16, "{name} {scheme:?}: {worst:e}");
         }
     }
 }
@@ -186,7 +187,8 @@ fn the_sleighs_body_has_its_mass_and_inertia_and_no_collider() {
     assert_eq!(w.colliders().len(), 0);
     let (_, body) = w.bodies().iter().next().unwrap();
     assert!((body.mass() - 1.0).abs() < 1e-15);
-    assert!((body.mass_properties().effective_world_inv_inertia - 1.0 / 0.2).abs() < 1e-12);
+    // Fails if the body's mass or inertia is taken from a collider or the default. Measured 0.
+    assert!((body.mass_properties().effective_world_inv_inertia - 1.0 / 0.2).abs() < 1e-15);
 }
 
 #[test]
