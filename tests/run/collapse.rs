@@ -36,7 +36,9 @@ fn every_reference_method_stops_within_one_step_of_the_meeting() {
             "{}: predicted {t_meet} for t* = {t_star}",
             m.name
         );
-        assert!(xi > 0.0 && xi < 1e-2, "{}: ξ = {xi}", m.name);
+        // Stopped near the meeting, not early: measured ξ 1e-6 (chaplygin, closed form) and 5e-4
+        // (rk4, mclachlan-perlmutter); bound 2e-3.
+        assert!(xi > 0.0 && xi < 2e-3, "{}: ξ = {xi}", m.name);
         assert!(
             run.samples
                 .iter()
@@ -75,7 +77,8 @@ fn every_engine_method_stops_with_a_report_before_the_masses_meet() {
             }
             _ => panic!("{}: {stop}", m.name),
         }
-        assert!(stop.t > 1.9 && stop.t < s.duration, "{}: {stop}", m.name);
+        // Fails on a spurious early stop or one long after t* = 2: measured 1.998 to 2.085.
+        assert!(stop.t > 1.9 && stop.t < 2.3, "{}: {stop}", m.name);
         assert!(run.samples.iter().all(|smp| smp.state.is_finite()
             && smp.fork_state().unwrap().xi() > 0.0
             && smp.t <= stop.t));

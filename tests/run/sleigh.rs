@@ -140,6 +140,7 @@ fn a_sleigh_run_passes_its_tolerances_and_a_tight_one_fails() {
     let measured = run_scenario(&scenario(&base)).metrics()[0]
         .max_position_error
         .unwrap();
+    // With a zero error both tolerances pass and the flip below shows nothing.
     assert!(measured > 0.0);
     for (factor, pass) in [(0.5, false), (2.0, true)] {
         let t = format!(

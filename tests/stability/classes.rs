@@ -130,6 +130,7 @@ fn every_class_is_detected_in_some_scene_and_no_output_holds_a_nan() {
     // Passed, with its error.
     let c = cell(&report, "paper", "rapier-geometric-f64", 0);
     assert_eq!(c.outcome, Outcome::Passed);
+    // Measured 3.8e-4 (a margin of 2.6, left as it was).
     assert!(c.max_position_error.unwrap() > 0.0 && c.max_position_error.unwrap() < 1e-3);
 
     let tags: std::collections::BTreeSet<&str> =

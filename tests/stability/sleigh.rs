@@ -42,5 +42,6 @@ fn a_sleighs_extent_and_speed_are_of_its_centre_and_blade_point() {
         .norm()
         .max(start.blade_point_velocity(&scene.params).norm());
     assert_eq!(scale.speed, expected);
+    // C is the faster here, so a scale of the blade point alone fails.
     assert!(expected > 1.0);
 }

@@ -82,7 +82,7 @@ fn the_position_verdict_flips_at_the_measured_error() {
     };
     assert_eq!(e.crossed[0].0, Quantity::PositionError);
     // Where the geometric scheme's error grows steadily, it first passes 99 % of its max late
-    // in the run, not at the start.
+    // in the run, not at the start (measured t = 4.97 of 5).
     assert!(e.t > 2.5, "{e:?}");
 }
 

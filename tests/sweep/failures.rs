@@ -98,7 +98,9 @@ fn a_stop_the_reference_shares_is_not_a_failure() {
     );
     for p in &report.points {
         let m = p.measured().unwrap_or_else(|| panic!("{p:?}"));
-        assert!(m.max_position_error < 1e-3, "{p:?}");
+        // Fails if a point's error is more than the step's own over the samples both have:
+        // measured at most 1.68e-4 (rk4 at 1/30); bound 6e-4.
+        assert!(m.max_position_error < 6e-4, "{p:?}");
     }
     // RK4 stopped near t = 2 of 3 s: fewer steps than the whole duration takes.
     for (p, dt) in report.points_of("chaplygin-rk4").zip(DTS) {

@@ -74,6 +74,7 @@ fn the_fit_leaves_out_points_at_the_accuracy_of_an_adaptive_reference() {
     assert!((p - 4.0).abs() <= 0.3, "fitted {p} over {:?}", fit.dts);
     // The smallest step's error is at the reference's accuracy, not RK4's.
     let last = report.points.last().unwrap().measured().unwrap();
-    assert!(last.max_position_error > 1e-13, "{last:?}");
+    // Measured 7.3e-12; bound a third of it, 2e-12.
+    assert!(last.max_position_error > 2e-12, "{last:?}");
     assert!(!fit.dts.contains(&default_dts()[7]), "{:?}", fit.dts);
 }
