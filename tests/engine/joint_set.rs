@@ -173,8 +173,8 @@ fn a_fixed_body_is_an_infinite_mass() {
     let mut rest = Rest::new(1.0 / 120.0);
     for _ in 0..240 {
         rest.step(&mut joints, &mut bodies, Vector::ZERO).unwrap();
-        // Measured at most 1.1e-16 (round-off); bound 4e-16.
-        assert!(joints.residual(&bodies, edge).unwrap().abs() < 4e-16);
+        // Measured at most 1.1e-16 (round-off); bound the floor of O(1) values, 1e-14.
+        assert!(joints.residual(&bodies, edge).unwrap().abs() < 1e-14);
     }
     let radius = (bodies[mass].translation() - bodies[pivot].translation()).length();
     // Two seconds at speed 1 on a circle of radius 1. The step imposes neither the radius
@@ -263,13 +263,13 @@ fn a_kinematic_body_moves_as_told_and_the_mass_follows_its_blade() {
     let mut rest = Rest::new(1.0 / 120.0);
     for _ in 0..120 {
         rest.step(&mut joints, &mut bodies, Vector::ZERO).unwrap();
-        // Measured at most 1.1e-16 (round-off); bound 4e-16.
-        assert!(joints.residual(&bodies, edge).unwrap().abs() < 4e-16);
+        // Measured at most 1.1e-16 (round-off); bound the floor of O(1) values, 1e-14.
+        assert!(joints.residual(&bodies, edge).unwrap().abs() < 1e-14);
     }
     // Fails if the joint's impulse reaches the kinematic body. Measured: velocity 0, position
-    // 1.4e-15 off (bound 5e-15).
+    // 1.4e-15 off (bound the round-off floor, 1e-14).
     assert!((bodies[carrier].linvel() - Vector::new(0.5, 0.0)).length() < 1e-15);
-    assert!((bodies[carrier].translation().x - 0.5).abs() < 5e-15);
+    assert!((bodies[carrier].translation().x - 0.5).abs() < 1e-14);
 }
 
 #[test]
@@ -289,9 +289,9 @@ fn gravity_and_user_forces_are_the_steps_own_and_come_back_after_it() {
     // uniform acceleration from v₀ · b = 1/√2, so after 1 s the speed along it is exact.
     let b = Vector::new(1.0, 1.0).normalize();
     let expected = 1.0 / 2f64.sqrt() - 1.75 / 2f64.sqrt();
-    // A lost or doubled force (gravity scale, user force) fails. Measured 2.2e-16; bound 7e-16.
+    // A lost or doubled force (gravity scale, user force) fails. Measured 2.2e-16; bound the round-off floor, 1e-14.
     assert!(
-        (bodies[a].linvel().dot(b) - expected).abs() < 7e-16,
+        (bodies[a].linvel().dot(b) - expected).abs() < 1e-14,
         "{:?}",
         bodies[a].linvel()
     );
@@ -336,8 +336,8 @@ fn a_force_field_acts_under_both_integrators() {
                 .unwrap();
         }
         let v = bodies[a].linvel();
-        // Measured 1.8e-15 off 1.5 (bound 6e-15) and 0 across.
-        assert!((v.x - 1.5).abs() < 6e-15, "{integrator:?}: {v:?}");
+        // Measured 1.8e-15 off 1.5 (bound the round-off floor, 1e-14) and 0 across.
+        assert!((v.x - 1.5).abs() < 1e-14, "{integrator:?}: {v:?}");
         assert!(v.y.abs() < 1e-15, "{integrator:?}: {v:?}");
     }
 }

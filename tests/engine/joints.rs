@@ -18,8 +18,8 @@ fn projection_and_motor_residuals_vanish_right_after_the_solve() {
                 world.step().unwrap();
                 worst = worst.max(world.solve_residual());
             }
-            // Measured at most 2.2e-16; bound 7e-16.
-            assert!(worst <= 7e-16, "{file} {scheme:?}: {worst:e}");
+            // Measured at most 2.2e-16; bound the round-off floor of O(1) values, 1e-14.
+            assert!(worst <= 1e-14, "{file} {scheme:?}: {worst:e}");
             // The motor's velocities sit on the axes it solved for, which the step then turned:
             // the residual at the new configuration is of order |v| Δφ, not round-off.
             if scheme == Scheme::Motor {

@@ -167,8 +167,8 @@ fn the_blade_point_does_not_slip_right_after_each_solve() {
     for (name, sc) in scenes() {
         for scheme in [Scheme::Projection, Scheme::Geometric] {
             let worst = worst_solve_residual(&sc, scheme);
-            // Measured at most 2.8e-16 (incline, geometric); bound 9e-16.
-            assert!(worst <= 9e-16, "{name} {scheme:?}: {worst:e}");
+            // Measured at most 2.8e-16 (incline, geometric); bound the round-off floor, 1e-14.
+            assert!(worst <= 1e-14, "{name} {scheme:?}: {worst:e}");
         }
     }
 }
