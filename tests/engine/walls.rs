@@ -153,9 +153,9 @@ fn geometric_stays_second_order_across_impacts() {
 #[test]
 fn projection_converges_at_first_order_across_the_box_impacts() {
     // Met at the end of the step where the disk has gone in, each impact is up to a step
-    // late: first order. Measured in box.toml (five impacts): 2.07 and 2.00 per halving from
+    // late: first order. Measured in box.toml (five impacts): 1.91 and 1.91 per halving from
     // 1/120. (In the one-impact scenes the error depends on where in a step the impact
-    // falls, and its ratios scatter from 0.9 to 3.5.)
+    // falls, and its ratios scatter from 1.1 to 3.1.)
     const DT: f64 = 1.0 / 120.0;
     let m = "rapier-projection-f64";
     let errors = [DT, DT / 2.0, DT / 4.0].map(|dt| error("box.toml", m, dt));
