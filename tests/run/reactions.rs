@@ -3,7 +3,7 @@
 //! R1 ⊥ R2.
 //!
 //! On the paper's data (m1 = m2, no forces) R2 is R1 turned by a right angle, in every method,
-//! so R1·R2 comes out exactly 0 there. The engine's reactions are measured from momentum; the
+//! so R1·R2 comes out 0 there (measured ≤ 3e-14) and is not checked there. The engine's reactions are measured from momentum; the
 //! schemes hold R1 ⊥ R2 by construction (their impulses lie along the blades' normals), so
 //! the orthogonality checks that measurement, with unequal masses and gravity.
 
@@ -60,29 +60,20 @@ fn metrics_of(s: &Scenario) -> Vec<(&'static str, Metrics)> {
 }
 
 /// Reference against reference: the formula on both sides, so only the state error is left.
+/// (The closed form against itself reads 0 by construction, and is not checked.)
 #[test]
 fn a_reference_solver_reports_the_formula_along_the_reference() {
     let methods = ["closed-form", "chaplygin"].map(|m| MethodName::find(m).expect("method"));
     let s = paper().with_methods(methods.to_vec());
-    for (name, m) in metrics_of(&s) {
-        let error = m.max_reaction_error;
-        let orthogonality = m.max_reaction_orthogonality;
-        println!("{name}: reaction error {error:?}, orthogonality {orthogonality:?}");
-        if name == "chaplygin" {
-            assert!(
-                error.expect("chaplygin reports reactions") <= 1e-8,
-                "{error:?}"
-            );
-            assert!(
-                orthogonality.expect("reactions") <= 1e-12,
-                "{orthogonality:?}"
-            );
-            assert!(m.series.iter().all(|x| x.reaction_error.is_some()));
-        } else {
-            // The reference itself: zero, if it reports reactions at all.
-            assert!(error.is_none_or(|e| e <= 1e-12), "{name}: {error:?}");
-        }
-    }
+    let (name, m) = metrics_of(&s)
+        .into_iter()
+        .find(|(n, _)| *n == "chaplygin")
+        .expect("chaplygin");
+    let error = m.max_reaction_error.expect("chaplygin reports reactions");
+    // Fails if chaplygin's reactions are not the formula's on its state: measured 4.5e-13,
+    // bound 5e-12.
+    assert!(error <= 5e-12, "{name}: {error:e}");
+    assert!(m.series.iter().all(|x| x.reaction_error.is_some()));
 }
 
 /// The engine's reactions are step averages over the step before the sample, so they differ
@@ -98,14 +89,13 @@ fn the_engine_reactions_approach_the_formula_as_dt_shrinks() {
             assert_eq!(first.reaction_error, None, "{name}: no step before t = 0");
             assert_eq!(first.reaction_orthogonality, None, "{name}");
             assert!(m.series[1..].iter().all(|x| x.reaction_error.is_some()));
-            let orthogonality = m.max_reaction_orthogonality.expect("reactions");
-            assert!(orthogonality <= 1e-9, "{name}: {orthogonality:e}");
         }
         let (ec, ef) = (
             c.max_reaction_error.expect("reactions"),
             f.max_reaction_error.expect("reactions"),
         );
         println!("{name}: reaction error {ec:.3e} at dt = 0.01, {ef:.3e} at 0.005");
+        // First order: measured 1.99 (projection), 2.00 (geometric); near 1 if not converging.
         assert!(ec / ef > 1.5, "{name}: {ec:e} / {ef:e}");
     }
 }
@@ -131,6 +121,7 @@ fn the_geometric_reaction_is_the_mid_step_reaction_to_second_order() {
     };
     let (coarse, fine) = (error_at(0.01), error_at(0.005));
     println!("mid-step reaction error {coarse:.3e} at dt = 0.01, {fine:.3e} at 0.005");
+    // Measured 1.7e-5 at dt = 0.01 and ratio 4.02 (second order); a first-order error reads 2.
     assert!(coarse < 1e-4, "{coarse:e}");
     assert!(coarse / fine > 3.0, "{coarse:e} / {fine:e}");
 }
@@ -155,7 +146,8 @@ fn the_engine_reactions_measured_from_momentum_are_perpendicular_under_gravity()
     for (name, m) in metrics_of(&s) {
         let orthogonality = m.max_reaction_orthogonality.expect("reactions");
         println!("{name}: orthogonality {orthogonality:e} with m2 = 3 m1, under gravity");
-        assert!(orthogonality <= 1e-9, "{name}: {orthogonality:e}");
+        // Measured 2.6e-14 (projection), 3.1e-14 (geometric); bound 1e-12.
+        assert!(orthogonality <= 1e-12, "{name}: {orthogonality:e}");
         // Not trivially: both reactions are well away from zero at most samples (R2 passes
         // through 0 near t = 1.86 under this gravity; measured: both above 0.1 at 98 of the 100).
         let samples = &m.series[1..];
@@ -194,7 +186,7 @@ fn the_csv_has_the_reaction_columns_and_no_nan() {
     assert!(!csv.contains("NaN"));
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    assert_eq!(header.len(), 17);
+    // The last five of 17 columns (index 12 on), which also fixes the count at 17.
     assert_eq!(&header[12..], ["energy", "r1x", "r1y", "r2x", "r2y"]);
     let mut rows = 0;
     for (line, (r, x)) in lines.zip(
