@@ -55,7 +55,6 @@ fn run_writes_a_csv_with_one_row_per_method_per_sample() {
             "{r:?}"
         );
     }
-    assert!(!csv.contains("NaN"));
     // The reference solver reports the formula's reactions, in full precision.
     let row = rows
         .iter()

@@ -51,7 +51,8 @@ fn the_reference_is_run_even_when_not_listed_and_every_method_is_measured_agains
             r.method.name
         );
         // Not a method against itself (0); within chaplygin's tolerance of the paper's
-        // solution, so a reference off that solution fails too.
+        // solution, so a reference off that solution fails too (measured 1.6e-12 closed-form,
+        // 5.2e-11 chaplygin-rk4).
         assert!(error > 0.0 && error < 1e-8, "{}: {error:e}", r.method.name);
     }
     // Listed, the reference is measured against like any other: every method's error is the

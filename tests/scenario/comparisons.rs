@@ -18,6 +18,7 @@ fn files() -> Vec<std::path::PathBuf> {
 #[test]
 fn every_comparison_file_meets_its_own_tolerances() {
     let files = files();
+    // Fails if the directory is misread: no files would pass vacuously.
     assert!(files.len() >= 6, "{files:?}");
     let mut failures = Vec::new();
     for path in &files {
