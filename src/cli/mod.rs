@@ -84,7 +84,7 @@ pub struct ResultsArgs {
 
 /// The methods of the walls' sweep: the reference and the rapier methods (Chetayev's is
 /// the projection's with another row).
-const WALLS_SWEEP: &str = "chaplygin,rapier-motor-f64,rapier-motor-f32,rapier-projection-f64,\
+pub const WALLS_SWEEP: &str = "chaplygin,rapier-motor-f64,rapier-motor-f32,rapier-projection-f64,\
                            rapier-projection-f32,rapier-geometric-f64,rapier-geometric-f32";
 
 /// `nhfork results`: the commands whose outputs the README shows, each run as if typed.

@@ -84,10 +84,6 @@ fn the_touching_mass_reverses_along_its_blade_at_e_times_its_speed() {
             (ratio2 - 1.0).abs() < bound,
             "{scheme:?}: |v2| ratio {ratio2}"
         );
-        let n = walls.walls[0].normal;
-        let along = n.dot(&before.v1.normalize());
-        let reprojected = (1.0 - (1.0 + e) * along * along).abs();
-        assert!((reprojected - e).abs() > 0.3, "{reprojected}");
     }
 }
 

@@ -73,9 +73,7 @@ fn the_committed_paper_sweep_is_what_the_sweep_computes() {
 #[test]
 fn the_committed_walls_sweep_is_what_the_sweep_computes() {
     // The methods `nhfork results` gives the walls' sweep.
-    let methods = "chaplygin,rapier-motor-f64,rapier-motor-f32,rapier-projection-f64,\
-                   rapier-projection-f32,rapier-geometric-f64,rapier-geometric-f32";
-    let d = differences("box.toml", Some(methods), "box-sweep.csv");
+    let d = differences("box.toml", Some(nhfork::cli::WALLS_SWEEP), "box-sweep.csv");
     assert!(
         d.is_empty(),
         "run `nhfork results` and commit:\n{}",

@@ -278,6 +278,11 @@ impl RapierForks {
             .map(move |i| (offset + i.time, *i))
     }
 
+    /// The wall (its index in the scene's list) that an impact of [`Self::impacts`] was on.
+    pub fn wall_of(&self, impact: &Impact) -> Option<usize> {
+        self.contacts.as_ref()?.obstacle_of(impact.pair)
+    }
+
     /// Fork `k`'s two bodies (M1, M2).
     pub fn fork_bodies(&self, k: usize) -> (RigidBodyHandle, RigidBodyHandle) {
         (self.forks[k].m1, self.forks[k].m2)

@@ -100,11 +100,14 @@ impl RapierFork {
     /// The impacts the joints solved in the step from `before` (at `now`) to `after`, as they
     /// timed them; the first fork's only.
     fn solved_impacts(&mut self, now: f64, before: &ForkState, after: &ForkState) {
-        let Some((walls, masses)) = &self.walls else {
+        let Some((_, masses)) = &self.walls else {
             return;
         };
         let (m1, m2) = self.forks.fork_bodies(0);
         for (t, impact) in self.forks.impacts() {
+            let Some(wall) = self.forks.wall_of(&impact) else {
+                continue;
+            };
             let touching = if impact.body == m1 {
                 Touching::M1
             } else if impact.body == m2 {
@@ -115,7 +118,7 @@ impl RapierFork {
             self.impacts.push(ImpactEvent {
                 t: now + t,
                 touching,
-                wall: impact.pair % walls.walls.len().max(1),
+                wall,
                 point: impact.point,
                 energy_before: kinetic_energy(masses, before),
                 energy_after: kinetic_energy(masses, after),

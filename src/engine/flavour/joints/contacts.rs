@@ -130,6 +130,13 @@ impl ColliderContacts {
             .collect();
         Self { movers, obstacles }
     }
+
+    /// Which of the obstacles given to [`Self::new`] (its index in that list) a contact's or an
+    /// impact's `pair` names.
+    pub fn obstacle_of(&self, pair: usize) -> Option<usize> {
+        let n = self.obstacles.len();
+        (n > 0 && pair < n * self.movers.len()).then(|| pair % n)
+    }
 }
 
 impl ContactField for ColliderContacts {

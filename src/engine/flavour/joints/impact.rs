@@ -19,11 +19,20 @@ pub const MAX_IMPACTS_PER_STEP: usize = 16;
 /// Iterations of the time-of-impact search (each is one step of the scheme).
 const TOI_ITERATIONS: usize = 100;
 
-/// What a contact-aware stage needs besides the joints: the contacts, the time into the step
-/// at which the stage's state is, and where the impacts go.
+/// What a contact-aware stage needs besides the joints: the contacts, and where the impacts
+/// go.
 pub(super) struct ContactStage<'c> {
     pub field: &'c dyn ContactField,
     pub impacts: &'c mut Vec<Impact>,
+}
+
+/// A time-of-impact search over the rest of a step: its length, the gap tolerance, the
+/// smallest gap at the whole piece's end (below −touch), and the contacts left out.
+struct Search<'a> {
+    rest: f64,
+    touch: f64,
+    end_gap: f64,
+    ignore: &'a [usize],
 }
 
 fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
@@ -80,8 +89,8 @@ impl GroupSolver<'_> {
         })
     }
 
-    /// The smallest gap at `probe` among the contacts not in `ignore`, shifted by the
-    /// tolerance `touch`: negative once a contact penetrates beyond it.
+    /// The smallest gap at `probe` among the contacts not in `ignore` (infinite if none is
+    /// within `prediction`).
     fn penetration(&mut self, field: &dyn ContactField, prediction: f64, ignore: &[usize]) -> f64 {
         self.contacts_at(field, prediction);
         let gaps = self.s.contacts.iter().filter(|c| !ignore.contains(&c.pair));
@@ -201,19 +210,16 @@ impl GroupSolver<'_> {
         time: f64,
         kick: bool,
     ) -> Result<(), GroupFailure> {
-        self.prepare(joints.len());
+        // The velocities onto the joints first: the impact law acts on a motion they allow.
         if kick {
-            for (v, k) in self.vel.iter_mut().zip(self.kick.iter()) {
-                *v = v.plus(*k);
-            }
+            self.end(joints)?;
+        } else {
+            self.project(joints)?;
         }
         for i in 0..self.states.len() {
             (self.s.q0[i], self.s.v0[i]) = (self.states[i].pose, self.vel[i]);
         }
         self.s.probe.clone_from(&self.s.q0);
-        // The velocities onto the joints first: the impact law acts on a motion they allow.
-        self.rows_and_factor(joints)?;
-        self.project_onto_rows(false);
         let touch = self.touch_tolerance(0.0);
         self.contacts_at(stage.field, touch);
         self.impact_law(joints, touch, time, stage.impacts)?;
@@ -250,11 +256,18 @@ impl GroupSolver<'_> {
             {
                 *p = q.drifted(*v, rest);
             }
-            if self.penetration(stage.field, 0.0, &ignore) >= -touch {
+            let end_gap = self.penetration(stage.field, 0.0, &ignore);
+            if end_gap >= -touch {
                 self.add_impulses(out);
                 break;
             }
-            let tau = self.time_of_impact(joints, rest, field, stage.field, lambda, &ignore)?;
+            let search = Search {
+                rest,
+                touch,
+                end_gap,
+                ignore: &ignore,
+            };
+            let tau = self.time_of_impact(joints, search, field, stage.field, lambda)?;
             self.add_impulses(out);
             for i in 0..self.states.len() {
                 self.s.probe[i] = self.s.q0[i].drifted(self.vel[i], tau);
@@ -302,18 +315,23 @@ impl GroupSolver<'_> {
 
     /// The time in (0, `rest`] at which the first contact touches, on the motion of the
     /// scheme's steps from `q0`: Illinois' regula falsi on the smallest gap at the end of a
-    /// trial step, bracketed by the start (apart) and the whole piece (penetrating). Leaves
-    /// the step to the time found (apart, within the tolerance) in the buffers.
+    /// trial step, bracketed by the start (apart) and the whole piece (penetrating, at the
+    /// search's `end_gap`). Leaves the step to the time found (apart, within the tolerance) in
+    /// the buffers.
     fn time_of_impact(
         &mut self,
         joints: &[JointSlots],
-        rest: f64,
+        search: Search,
         force: &dyn ForceField,
         field: &dyn ContactField,
         lambda: &mut [f64],
-        ignore: &[usize],
     ) -> Result<f64, GroupFailure> {
-        let touch = self.touch_tolerance(rest);
+        let Search {
+            rest,
+            touch,
+            end_gap,
+            ignore,
+        } = search;
         let speed = self.s.v0.iter().fold(0.0f64, |a, v| a.max(v.lin.norm()));
         let prediction = 4.0 * speed * rest + touch;
         let mut gap_at = |solver: &mut Self, t: f64| -> Result<f64, GroupFailure> {
@@ -324,7 +342,7 @@ impl GroupSolver<'_> {
             Ok(solver.penetration(field, prediction, ignore) + touch)
         };
         let (mut lo, mut hi) = (0.0, rest);
-        let (mut f_lo, mut f_hi) = (gap_at(self, lo)?, gap_at(self, hi)?);
+        let (mut f_lo, mut f_hi) = (gap_at(self, lo)?, end_gap + touch);
         let mut side = 0;
         for _ in 0..TOI_ITERATIONS {
             if hi - lo <= 4.0 * f64::EPSILON * rest {
