@@ -39,6 +39,7 @@
 
 pub mod memory;
 pub mod record;
+pub mod resident;
 mod stats;
 mod world;
 
@@ -70,11 +71,13 @@ pub struct BenchConfig {
     pub scale_rounds: usize,
     /// The fewest timed steps in a batch, however many forks.
     pub min_steps: usize,
+    /// How to measure each world's peak resident set in a child process; None measures none.
+    pub resident: Option<resident::ResidentProbe>,
 }
 
 impl Default for BenchConfig {
     /// Every rapier method; 15 rounds of 20000 steps with one fork, 15 rounds for each N of
-    /// 10, 100, 1000 and 10000 forks (max(20, 20000 / N) steps).
+    /// 10, 100, 1000, 10000 and 100000 forks (max(20, 20000 / N) steps); no resident set.
     fn default() -> Self {
         Self {
             methods: all_methods()
@@ -84,9 +87,10 @@ impl Default for BenchConfig {
             rounds: 15,
             steps: 20000,
             warmup: 300,
-            counts: vec![1, 10, 100, 1000, 10000],
+            counts: vec![1, 10, 100, 1000, 10000, 100_000],
             scale_rounds: 15,
             min_steps: 20,
+            resident: None,
         }
     }
 }
@@ -208,6 +212,9 @@ pub struct Scaling {
     /// The world's live heap bytes per fork after its warm-up, over the rounds (`None` when
     /// the program's allocator is not [`memory::CountingAllocator`]).
     pub bytes_per_fork: Option<Stats>,
+    /// The world's peak resident set per fork over its base's ([`resident::per_fork`]),
+    /// measured once in a child process; None without [`BenchConfig::resident`].
+    pub resident_per_fork: Option<f64>,
 }
 
 /// One row of the report: a rapier method, or a bare world.
@@ -278,6 +285,60 @@ impl BenchReport {
     /// The row of that name.
     pub fn row(&self, name: &str) -> Option<&Row> {
         self.rows.iter().find(|r| r.name == name)
+    }
+}
+
+/// The smallest world from which per-fork cost is held to be flat.
+pub const FLAT_FROM: usize = 100;
+
+/// How far per-fork cost may spread over world sizes and still be flat: the largest over the
+/// smallest median.
+pub const FLAT_WITHIN: f64 = 1.5;
+
+/// A row's spread over world sizes: its largest and smallest median, each with its N.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spread {
+    /// (N, median) where the median is smallest.
+    pub low: (usize, f64),
+    /// (N, median) where it is largest.
+    pub high: (usize, f64),
+}
+
+impl Spread {
+    /// Largest over smallest.
+    pub fn factor(&self) -> f64 {
+        self.high.1 / self.low.1
+    }
+
+    /// Within [`FLAT_WITHIN`].
+    pub fn is_flat(&self) -> bool {
+        self.factor() <= FLAT_WITHIN
+    }
+}
+
+impl Row {
+    /// The spread of the row's cost over the world sizes of at least `from` forks: of its ratio
+    /// to the bare world, or for a bare row of its ns per fork-step (rapier's own). None with
+    /// fewer than two sizes measured.
+    pub fn spread_from(&self, from: usize) -> Option<Spread> {
+        let bare = self.scheme.is_none() && !self.floor;
+        let points: Vec<(usize, f64)> = self
+            .scaling
+            .iter()
+            .filter(|s| s.count >= from)
+            .filter_map(|s| {
+                let value = if bare { s.ns_per_fork_step } else { s.ratio };
+                Some((s.count, value?.median))
+            })
+            .collect();
+        if points.len() < 2 {
+            return None;
+        }
+        let by = |a: &&(usize, f64), b: &&(usize, f64)| a.1.total_cmp(&b.1);
+        Some(Spread {
+            low: *points.iter().min_by(by)?,
+            high: *points.iter().max_by(by)?,
+        })
     }
 }
 
@@ -479,6 +540,86 @@ fn measure(
     }
 }
 
+/// Each subject's peak resident set per fork with `count` forks, over its base's (see
+/// [`resident::per_fork`]), a child process per world.
+fn resident_of(
+    probe: &resident::ResidentProbe,
+    subjects: &[Subject],
+    config: &BenchConfig,
+    count: usize,
+    progress: &mut dyn FnMut(&str),
+) -> Vec<Option<f64>> {
+    let peak = |subject: Option<&str>| {
+        probe.peak(resident::ProbeSpec {
+            subject,
+            count,
+            warmup: config.warmup_for(count),
+            steps: config.steps_for(count),
+        })
+    };
+    progress(&format!("N = {count}: peak resident set"));
+    let alone = peak(None);
+    let peaks: Vec<Option<u64>> = subjects.iter().map(|s| peak(Some(&s.name()))).collect();
+    subjects
+        .iter()
+        .zip(&peaks)
+        .map(|(s, peak)| {
+            let base = if s.is_bare() {
+                alone
+            } else {
+                let bare = subjects
+                    .iter()
+                    .position(|b| b.flavour == s.flavour && b.is_bare());
+                bare.and_then(|b| peaks[b])
+            };
+            Some(resident::per_fork((*peak)?, base?, count))
+        })
+        .collect()
+}
+
+/// The subject a row name names: a bare or floor world, or a rapier method.
+fn subject_named(name: &str) -> Option<Subject> {
+    for flavour in [Precision::F64, Precision::F32] {
+        for floor in [false, true] {
+            let named = if floor {
+                floor_name(flavour)
+            } else {
+                bare_name(flavour)
+            };
+            if name == named {
+                return Some(Subject {
+                    flavour,
+                    scheme: None,
+                    method: None,
+                    floor,
+                });
+            }
+        }
+    }
+    let m = MethodName::find(name)?;
+    let (flavour, scheme) = engine_info(m)?;
+    Some(Subject {
+        flavour,
+        scheme: Some(scheme),
+        method: Some(m),
+        floor: false,
+    })
+}
+
+/// The child's side of [`resident::ResidentProbe`]: builds `spec`'s world on `scenario`,
+/// warms it up and steps it as a timed batch, then returns this process's peak resident
+/// bytes.
+pub fn probe_world(scenario: &Scenario, spec: resident::ProbeSpec) -> Result<u64, String> {
+    if let Some(name) = spec.subject {
+        let s = subject_named(name).ok_or_else(|| format!("--probe-memory: no row `{name}`"))?;
+        if spec.count == 0 {
+            return Err("--probe-memory: a world holds at least 1 fork".to_string());
+        }
+        measure(scenario, &s, spec.count, spec.warmup, spec.steps)?;
+    }
+    resident::peak_resident_bytes().ok_or_else(|| "no /proc/self/status here".to_string())
+}
+
 /// Per-round values of one subject with one count (`None`: not measured in that round).
 pub type Rounds = Vec<Option<f64>>;
 
@@ -629,6 +770,13 @@ pub fn run_bench(
         bytes.push(bytes_of);
     }
 
+    let resident: Vec<Vec<Option<f64>>> = sizes
+        .iter()
+        .map(|&n| match &config.resident {
+            Some(probe) => resident_of(probe, &subjects, config, n, progress),
+            None => vec![None; subjects.len()],
+        })
+        .collect();
     let at = |n: usize| {
         sizes
             .iter()
@@ -667,6 +815,7 @@ pub fn run_bench(
                     ns_per_fork_step: stats(&values[at(n)][i]),
                     ratio: ratio_to_bare(at(n), i),
                     bytes_per_fork: stats(&bytes[at(n)][i]),
+                    resident_per_fork: resident[at(n)][i],
                 })
                 .collect(),
             rebuilds: rebuilds[i],

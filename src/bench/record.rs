@@ -6,8 +6,9 @@ use std::fmt::Write as _;
 use super::{BenchReport, Row, Stats};
 
 /// The CSV's columns. Bare rows are `bare-f64` and `bare-f32`, their ratios 1.
-/// `bytes_per_fork` is the world's live heap per fork after its warm-up (the median over
-/// rounds), empty where the heap is not counted ([`super::memory`]).
+/// `bytes_per_fork` is the world's peak resident set per fork over the bare world's of the
+/// same size (a bare row's: over the process without a world), measured in a child process
+/// ([`super::resident`]); empty where it was not measured.
 pub const CSV_HEADER: &str =
     "method,n_forks,ns_per_fork_step,ratio_to_bare,ratio_q1,ratio_q3,bytes_per_fork";
 
@@ -87,7 +88,7 @@ pub fn csv(report: &BenchReport) -> String {
                 field(ratio.map(|r| r.0)),
                 field(ratio.map(|r| r.1)),
                 field(ratio.map(|r| r.2)),
-                field(s.bytes_per_fork.map(|b| b.median)),
+                field(s.resident_per_fork),
             );
         }
     }
@@ -138,7 +139,52 @@ pub fn markdown(report: &BenchReport, provenance: &Provenance) -> String {
     };
     out.push('\n');
     table(&mut out, "heap bytes per fork", &counts, report, heap);
+    let resident = |_: &Row, s: &super::Scaling| {
+        s.resident_per_fork
+            .map_or("-".to_string(), |b| format!("{b:.0}"))
+    };
+    out.push('\n');
+    table(
+        &mut out,
+        "peak resident bytes per fork, over bare",
+        &counts,
+        report,
+        resident,
+    );
+    out.push('\n');
+    flatness(&mut out, report);
     out
+}
+
+/// Each row's spread of per-fork cost from [`super::FLAT_FROM`] forks up, with its verdict.
+fn flatness(out: &mut String, report: &BenchReport) {
+    let _ = writeln!(
+        out,
+        "| flat from N = {} (largest / smallest median; bare rows: ns per fork-step) | spread | \
+         smallest | largest | verdict |",
+        super::FLAT_FROM
+    );
+    let _ = writeln!(out, "|---|---|---|---|---|");
+    for row in &report.rows {
+        let Some(s) = row.spread_from(super::FLAT_FROM) else {
+            continue;
+        };
+        let verdict = if s.is_flat() {
+            format!("flat (≤ {})", super::FLAT_WITHIN)
+        } else {
+            format!("not flat (> {})", super::FLAT_WITHIN)
+        };
+        let _ = writeln!(
+            out,
+            "| {} | {:.2} | {:.2} at N = {} | {:.2} at N = {} | {verdict} |",
+            row.name,
+            s.factor(),
+            s.low.1,
+            s.low.0,
+            s.high.1,
+            s.high.0
+        );
+    }
 }
 
 /// One markdown table: a row per method, a column per world size, cells by `cell`.
@@ -156,4 +202,46 @@ fn table(
         let cells: Vec<String> = row.scaling.iter().map(|s| cell(row, s)).collect();
         let _ = writeln!(out, "| {} | {} |", row.name, cells.join(" | "));
     }
+}
+
+/// The ratio table of a CSV that [`csv`] wrote, as [`markdown`] renders it (median, quartiles
+/// in brackets; a row per method in the file's order, a column per world size): the README's
+/// table, made from the committed file. An error names the line that does not parse.
+pub fn ratio_table_from_csv(text: &str) -> Result<String, String> {
+    let mut lines = text.lines();
+    if lines.next() != Some(CSV_HEADER) {
+        return Err(format!("line 1: not the header `{CSV_HEADER}`"));
+    }
+    let mut counts: Vec<String> = Vec::new();
+    let mut rows: Vec<(String, Vec<String>)> = Vec::new();
+    for (k, line) in lines.enumerate() {
+        let fields: Vec<&str> = line.split(',').collect();
+        let [method, n, _, median, q1, q3, _] = fields[..] else {
+            return Err(format!("line {}: not 7 fields: {line}", k + 2));
+        };
+        let number = |s: &str| {
+            s.parse::<f64>()
+                .map_err(|e| format!("line {}: `{s}`: {e}", k + 2))
+        };
+        let cell = if median.is_empty() {
+            "-".to_string()
+        } else {
+            let (m, a, b) = (number(median)?, number(q1)?, number(q3)?);
+            format!("{m:.2} [{a:.2}, {b:.2}]")
+        };
+        if !counts.iter().any(|c| c == n) {
+            counts.push(n.to_string());
+        }
+        match rows.iter_mut().find(|(name, _)| name == method) {
+            Some((_, cells)) => cells.push(cell),
+            None => rows.push((method.to_string(), vec![cell])),
+        }
+    }
+    let head: Vec<String> = counts.iter().map(|n| format!("N = {n}")).collect();
+    let mut out = format!("| × bare | {} |\n", head.join(" | "));
+    let _ = writeln!(out, "|---|{}", "---|".repeat(counts.len()));
+    for (name, cells) in rows {
+        let _ = writeln!(out, "| {name} | {} |", cells.join(" | "));
+    }
+    Ok(out)
 }

@@ -7,7 +7,10 @@ use std::path::PathBuf;
 
 use super::{EXIT_INPUT, EXIT_PASS};
 use crate::bench::record::{self, Provenance};
-use crate::bench::{BenchConfig, BenchReport, Stats, engine_methods, run_bench};
+use crate::bench::resident::{ResidentProbe, parse_probe};
+use crate::bench::{
+    BenchConfig, BenchReport, FLAT_FROM, FLAT_WITHIN, Stats, engine_methods, probe_world, run_bench,
+};
 use crate::record::OutputFile;
 use crate::scenario::Scenario;
 use crate::scenario::SystemKind;
@@ -43,6 +46,10 @@ pub struct BenchArgs {
     /// Write the tables as markdown, with the machine, date, commit and crate versions.
     #[arg(long)]
     md: Option<PathBuf>,
+    /// The child's side of the resident-set measurement: build one world
+    /// (SUBJECT:COUNT:WARMUP:STEPS), step it, print the peak resident bytes.
+    #[arg(long, hide = true, value_name = "SPEC")]
+    probe_memory: Option<String>,
 }
 
 fn fail_input(message: &str) -> u8 {
@@ -53,6 +60,9 @@ fn fail_input(message: &str) -> u8 {
 /// `nhfork bench [FILE] [--methods] [--samples] [--scale-samples] [--steps] [--counts] [--quick]
 /// [--csv PATH] [--md PATH]`.
 pub fn bench(args: &BenchArgs) -> u8 {
+    if let Some(spec) = &args.probe_memory {
+        return probe(args, spec);
+    }
     let (scenario, config) = match plan(args) {
         Ok(p) => p,
         Err(e) => return fail_input(&e),
@@ -83,6 +93,22 @@ pub fn bench(args: &BenchArgs) -> u8 {
                 Some(e) => fail_input(&e),
                 None => EXIT_PASS,
             }
+        }
+        Err(e) => fail_input(&e),
+    }
+}
+
+/// `nhfork bench [FILE] --probe-memory SPEC`: one world's peak resident bytes on stdout.
+fn probe(args: &BenchArgs, spec: &str) -> u8 {
+    let scenario = match &args.file {
+        Some(path) => Scenario::from_file(path).map_err(|e| e.to_string()),
+        None => Ok(Scenario::embedded_default()),
+    };
+    let peak = scenario.and_then(|s| probe_world(&s, parse_probe(spec)?));
+    match peak {
+        Ok(bytes) => {
+            println!("{bytes}");
+            EXIT_PASS
         }
         Err(e) => fail_input(&e),
     }
@@ -134,6 +160,11 @@ fn plan(args: &BenchArgs) -> Result<(Scenario, BenchConfig), String> {
         }
         config.counts = counts.clone();
     }
+    // The resident set is measured in children of this same binary.
+    config.resident = std::env::current_exe().ok().map(|exe| ResidentProbe {
+        exe,
+        scenario: args.file.clone(),
+    });
     Ok((scenario, config))
 }
 
@@ -152,6 +183,59 @@ fn ratio(x: f64) -> String {
 
 fn or_dash(s: Option<Stats>, f: impl Fn(&Stats) -> String) -> String {
     s.as_ref().map_or_else(|| "-".to_string(), f)
+}
+
+/// Section 4: each row's spread from [`FLAT_FROM`] forks up, and its verdict.
+fn flatness(r: &BenchReport, w: usize) -> String {
+    let mut out = format!(
+        "4. Flat per-fork cost from N = {FLAT_FROM}: largest / smallest median over the sizes \
+         (of the ratio to bare; of ns per step for a bare row, rapier's own), flat if at most \
+         {FLAT_WITHIN}\n"
+    );
+    for row in &r.rows {
+        let line = match row.spread_from(FLAT_FROM) {
+            Some(s) => format!(
+                "{:.2} ({:.2} at N = {}, {:.2} at N = {}): {}",
+                s.factor(),
+                s.low.1,
+                s.low.0,
+                s.high.1,
+                s.high.0,
+                if s.is_flat() { "flat" } else { "not flat" }
+            ),
+            None => "- (fewer than two sizes measured)".to_string(),
+        };
+        let _ = writeln!(out, "{:<w$}  {line}", row.name);
+    }
+    out.push('\n');
+    out
+}
+
+/// Section 5: peak resident bytes per fork, if measured.
+fn resident(r: &BenchReport, w: usize, units: &str) -> String {
+    let measured = r
+        .rows
+        .iter()
+        .any(|row| row.scaling.iter().any(|s| s.resident_per_fork.is_some()));
+    if !measured {
+        return String::new();
+    }
+    let mut out = format!(
+        "5. N {units} per world: peak resident bytes per fork over the bare world's (a bare \
+         row: over the process without a world), a child process per world\n"
+    );
+    for row in &r.rows {
+        let _ = write!(out, "{:<w$}", row.name);
+        for s in &row.scaling {
+            let cell = s
+                .resident_per_fork
+                .map_or("-".to_string(), |b| format!("{b:.0}"));
+            let _ = write!(out, "  {cell:>8}");
+        }
+        let _ = writeln!(out);
+    }
+    out.push('\n');
+    out
 }
 
 /// The report as plain text tables.
@@ -256,7 +340,7 @@ pub fn render(r: &BenchReport) -> String {
     for p in &r.geometric_vs_motor {
         let _ = writeln!(
             out,
-            "{} / {} = {} per step (q1-q3 {}; the issue's goal: at most 1.3)",
+            "{} / {} = {} per step (q1-q3 {})",
             p.numerator,
             p.denominator,
             or_dash(p.single, |s| ratio(s.median)),
@@ -326,6 +410,10 @@ pub fn render(r: &BenchReport) -> String {
         }
         let _ = writeln!(out);
     }
+
+    let _ = writeln!(out);
+    out.push_str(&flatness(r, w));
+    out.push_str(&resident(r, w, units));
 
     let notes: Vec<String> = r
         .rows

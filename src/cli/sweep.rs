@@ -63,9 +63,9 @@ pub fn sweep(args: &SweepArgs) -> u8 {
         Ok(p) => p,
         Err(e) => return fail_input(&e),
     };
-    let bar = progress_bar(plan.sweep.points.len());
-    let report = run_sweep(&plan.sweep, &mut |k, label| {
-        bar.set_position(k as u64);
+    let bar = progress_bar(2 * plan.sweep.points.len());
+    let report = run_sweep(&plan.sweep, &|done, _, label| {
+        bar.set_position(done as u64);
         bar.set_message(label.to_string());
     });
     bar.finish_and_clear();

@@ -1,4 +1,5 @@
-//! One point of a sweep: a method run once to warm up and to be measured, then timed.
+//! One point of a sweep: a method run once to warm up and to be measured (these runs share
+//! the machine), then timed (alone).
 
 use std::time::Duration;
 
@@ -69,20 +70,44 @@ fn measured(metrics: &Metrics, steps: u64, wall: Duration, repeats: usize) -> Ou
     })
 }
 
+/// What the untimed run of a point found: its steps, and its metrics against the reference
+/// or why it failed. Untimed, so these runs may share the machine.
+pub(super) struct Accuracy {
+    steps: u64,
+    metrics: Result<Metrics, Failure>,
+}
+
 /// Runs `method` on `scenario` once untimed (the warm-up, whose samples are measured against
-/// `reference`), then, unless it failed, again and again until the timed runs add up to
-/// `min_time` (at least once). Returns the steps and the outcome, with the minimum wall time.
-pub(super) fn measure(
+/// `reference`).
+pub(super) fn accuracy(
     scenario: &Scenario,
     method: &'static MethodInfo,
     reference: &MethodRun,
+) -> Accuracy {
+    let warm = run_method(scenario, method);
+    let metrics = match early_stop(&warm, reference, scenario.sample_every) {
+        Some(failure) => Err(failure),
+        None => Ok(Metrics::of(scenario, &warm, reference)),
+    };
+    Accuracy {
+        steps: warm.steps,
+        metrics,
+    }
+}
+
+/// Unless the untimed run failed, runs `method` again and again until the timed runs add up
+/// to `min_time` (at least once); to be called with nothing else running. Returns the steps
+/// and the outcome, with the minimum wall time.
+pub(super) fn time(
+    scenario: &Scenario,
+    method: &'static MethodInfo,
+    accuracy: Accuracy,
     min_time: Duration,
 ) -> (u64, Outcome) {
-    let warm = run_method(scenario, method);
-    if let Some(failure) = early_stop(&warm, reference, scenario.sample_every) {
-        return (warm.steps, Outcome::Failed(failure));
-    }
-    let metrics = Metrics::of(scenario, &warm, reference);
+    let metrics = match accuracy.metrics {
+        Ok(m) => m,
+        Err(failure) => return (accuracy.steps, Outcome::Failed(failure)),
+    };
     let mut fastest = Duration::MAX;
     let mut total = Duration::ZERO;
     let mut repeats = 0;
@@ -92,5 +117,6 @@ pub(super) fn measure(
         total += timed.wall;
         repeats += 1;
     }
-    (warm.steps, measured(&metrics, warm.steps, fastest, repeats))
+    let steps = accuracy.steps;
+    (steps, measured(&metrics, steps, fastest, repeats))
 }

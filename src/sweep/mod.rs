@@ -38,7 +38,7 @@
 //!     min_time: Duration::ZERO,
 //! };
 //! let plan = SweepPlan::new(&Scenario::embedded_default(), &config).unwrap();
-//! let report = run_sweep(&plan, &mut |_, _| {});
+//! let report = run_sweep(&plan, &|_, _, _| {});
 //! assert_eq!(report.points.len(), 3);
 //! let p = report.orders[0].order.unwrap();
 //! assert!((p - 4.0).abs() < 0.5, "{p}");
@@ -51,7 +51,10 @@ mod plan;
 pub mod rrd;
 pub mod table;
 
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
+
+use rayon::prelude::*;
 
 pub use order::OrderFit;
 pub use plan::{
@@ -229,24 +232,74 @@ fn references(plan: &SweepPlan, smallest_dt: f64) -> (Reference, Option<Referenc
         .unwrap_or_else(|_| s.clone());
     let adaptive_reference = s.reference.name == ADAPTIVE;
     let tolerance = adaptive_reference.then_some(REFERENCE_TOLERANCE);
-    let scene = Reference {
-        run: run_method(&timed, s.reference),
-        label: reference_label(s.reference, tolerance),
-        tolerance,
-    };
     let sweeps_adaptive = plan
         .points
         .iter()
         .any(|(_, p)| matches!(p, Precision::Tolerance(_)));
-    let tight = (adaptive_reference && sweeps_adaptive).then(|| {
-        let m = adaptive_at(TIGHT_REFERENCE_TOLERANCE).expect("the tight tolerance is known");
-        Reference {
-            run: run_method(&timed, m),
-            label: reference_label(m, Some(TIGHT_REFERENCE_TOLERANCE)),
-            tolerance: Some(TIGHT_REFERENCE_TOLERANCE),
+    rayon::join(
+        || Reference {
+            run: run_method(&timed, s.reference),
+            label: reference_label(s.reference, tolerance),
+            tolerance,
+        },
+        || {
+            (adaptive_reference && sweeps_adaptive).then(|| {
+                let m =
+                    adaptive_at(TIGHT_REFERENCE_TOLERANCE).expect("the tight tolerance is known");
+                Reference {
+                    run: run_method(&timed, m),
+                    label: reference_label(m, Some(TIGHT_REFERENCE_TOLERANCE)),
+                    tolerance: Some(TIGHT_REFERENCE_TOLERANCE),
+                }
+            })
+        },
+    )
+}
+
+/// One point to run: the method as run, at its timing, and what it is measured against.
+struct Job<'a> {
+    info: &'static MethodInfo,
+    precision: Precision,
+    scenario: Scenario,
+    reference: &'a Reference,
+    label: String,
+}
+
+impl<'a> Job<'a> {
+    fn new(
+        plan: &SweepPlan,
+        method: &'static MethodInfo,
+        precision: Precision,
+        smallest: f64,
+        scene: &'a Reference,
+        tight: &'a Option<Reference>,
+    ) -> Self {
+        let (info, dt, reference) = match precision {
+            Precision::Dt(dt) => (method, dt, scene),
+            Precision::Tolerance(t) => (
+                adaptive_at(t).expect("the plan checked the tolerance"),
+                smallest,
+                tight.as_ref().unwrap_or(scene),
+            ),
+        };
+        let scenario = plan
+            .scenario
+            .with_timing(dt, plan.sample_every)
+            .expect("the plan checked the timing");
+        let label = format!(
+            "{} {} = {:e}",
+            method.name,
+            precision.kind(),
+            precision.value()
+        );
+        Job {
+            info,
+            precision,
+            scenario,
+            reference,
+            label,
         }
-    });
-    (scene, tight)
+    }
 }
 
 /// The largest distance from the origin of the points whose error is measured (the fork's
@@ -265,8 +318,10 @@ fn length_scale(scenario: &Scenario, run: &MethodRun) -> f64 {
         .fold(1.0, f64::max)
 }
 
-/// Runs every point of `plan`. `progress(k, label)` is called before point k starts.
-pub fn run_sweep(plan: &SweepPlan, progress: &mut dyn FnMut(usize, &str)) -> SweepReport {
+/// Runs every point of `plan`: first every point's untimed, measured run, on all cores (rayon's
+/// pool); then, one at a time with nothing else running, the timed runs. `progress(done,
+/// total, label)` is called as runs end (total counts both passes).
+pub fn run_sweep(plan: &SweepPlan, progress: &(dyn Fn(usize, usize, &str) + Sync)) -> SweepReport {
     let dts: Vec<f64> = plan
         .points
         .iter()
@@ -277,35 +332,34 @@ pub fn run_sweep(plan: &SweepPlan, progress: &mut dyn FnMut(usize, &str)) -> Swe
         .collect();
     let smallest = dts.iter().copied().fold(plan.sample_every, f64::min);
     let (scene, tight) = references(plan, smallest);
-    let mut points = Vec::with_capacity(plan.points.len());
-    for (k, (method, precision)) in plan.points.iter().enumerate() {
-        let (info, dt, reference) = match precision {
-            Precision::Dt(dt) => (*method, *dt, &scene),
-            Precision::Tolerance(t) => (
-                adaptive_at(*t).expect("the plan checked the tolerance"),
-                smallest,
-                tight.as_ref().unwrap_or(&scene),
-            ),
-        };
-        progress(
-            k,
-            &format!(
-                "{} {} = {:e}",
-                method.name,
-                precision.kind(),
-                precision.value()
-            ),
-        );
-        let scenario: Scenario = plan
-            .scenario
-            .with_timing(dt, plan.sample_every)
-            .expect("the plan checked the timing");
-        let (steps, outcome) = measure::measure(&scenario, info, &reference.run, plan.min_time);
+    let jobs: Vec<Job> = plan
+        .points
+        .iter()
+        .map(|&(method, precision)| Job::new(plan, method, precision, smallest, &scene, &tight))
+        .collect();
+    let total = 2 * jobs.len();
+    let done = AtomicUsize::new(0);
+    let tick = |job: &Job, pass: &str| {
+        let k = done.fetch_add(1, Ordering::Relaxed) + 1;
+        progress(k, total, &format!("{} ({pass})", job.label));
+    };
+    let found: Vec<measure::Accuracy> = jobs
+        .par_iter()
+        .map(|job| {
+            let a = measure::accuracy(&job.scenario, job.info, &job.reference.run);
+            tick(job, "measured");
+            a
+        })
+        .collect();
+    let mut points = Vec::with_capacity(jobs.len());
+    for (job, accuracy) in jobs.iter().zip(found) {
+        let (steps, outcome) = measure::time(&job.scenario, job.info, accuracy, plan.min_time);
+        tick(job, "timed");
         points.push(SweepPoint {
-            method: info,
-            precision: *precision,
-            reference: reference.label.clone(),
-            reference_tolerance: reference.tolerance,
+            method: job.info,
+            precision: job.precision,
+            reference: job.reference.label.clone(),
+            reference_tolerance: job.reference.tolerance,
             steps,
             outcome,
         });

@@ -496,17 +496,127 @@ fn bench_writes_its_record_whole() {
         2
     );
     assert!(md_text.starts_with("# nhfork bench, "), "{md_text}");
-    // The binary counts its heap: every row holds bytes, and a world with joints holds more
-    // per fork than the bare one (fails if the count is taken before the world is built).
+    // The binary measures each world's peak resident set in a child: the bare world holds
+    // pages over the process alone, and the joints hold pages over the bare world (at N = 10
+    // measured 1.3e5 and 1.8e4 bytes per fork). Fails if the probe gives no number or
+    // measures the wrong world.
     let bytes = |name: &str| -> f64 {
         let line = csv_text
             .lines()
-            .find(|l| l.starts_with(&format!("{name},1,")))
+            .find(|l| l.starts_with(&format!("{name},10,")))
             .unwrap();
         line.rsplit(',').next().unwrap().parse().unwrap()
     };
-    assert!(bytes("bare-f64") > 0.0 && bytes("rapier-geometric-f64") > bytes("bare-f64"));
+    assert!(bytes("bare-f64") > 0.0 && bytes("rapier-geometric-f64") > 0.0);
+    assert!(md_text.contains("| peak resident bytes per fork, over bare |"));
     assert!(
         md_text.contains("rapier2d-f64 0.36.1") && md_text.contains("| rapier-geometric-f64 |")
     );
+}
+
+/// A synthetic row: a method (or with `bare`, a bare world) whose median at each N is `values`
+/// (its ratio; a bare row's ns per fork-step).
+fn synthetic_row(bare: bool, values: &[(usize, f64)]) -> nhfork::bench::Row {
+    let one = |v: f64| Stats::of(&[v, v, v]);
+    nhfork::bench::Row {
+        name: if bare {
+            "bare-f64"
+        } else {
+            "rapier-geometric-f64"
+        }
+        .to_string(),
+        flavour: Precision::F64,
+        scheme: (!bare).then_some(Scheme::Geometric),
+        floor: false,
+        single: one(1.0),
+        ratio: None,
+        scaling: values
+            .iter()
+            .map(|&(count, v)| nhfork::bench::Scaling {
+                count,
+                steps: 20,
+                ns_per_fork_step: one(if bare { v } else { 100.0 }),
+                ratio: if bare { None } else { one(v) },
+                bytes_per_fork: None,
+                resident_per_fork: None,
+            })
+            .collect(),
+        rebuilds: 0,
+        first_error: None,
+        failure: None,
+    }
+}
+
+#[test]
+fn the_flatness_spread_is_largest_over_smallest_from_n_100_up() {
+    // Fails if sizes below 100 count, if a method's spread is taken from its ns instead of its
+    // ratio (or a bare row's from a ratio), or if the 1.5 limit is inclusive the wrong way.
+    use nhfork::bench::FLAT_FROM;
+    let method = synthetic_row(false, &[(10, 9.0), (100, 2.0), (1000, 2.5), (100_000, 3.0)]);
+    let s = method.spread_from(FLAT_FROM).unwrap();
+    assert_eq!((s.low, s.high), ((100, 2.0), (100_000, 3.0)));
+    assert_eq!(s.factor(), 1.5);
+    assert!(s.is_flat());
+    let bare = synthetic_row(true, &[(100, 200.0), (10_000, 400.0), (100_000, 310.0)]);
+    let b = bare.spread_from(FLAT_FROM).unwrap();
+    assert_eq!((b.factor(), b.is_flat()), (2.0, false));
+    assert!(
+        synthetic_row(false, &[(10, 1.0), (100, 1.0)])
+            .spread_from(FLAT_FROM)
+            .is_none()
+    );
+}
+
+#[test]
+fn the_resident_figures_parse_and_subtract() {
+    // Fails on kB taken as bytes, a lost sign, or a probe argument that does not round-trip.
+    use nhfork::bench::resident::{ProbeSpec, parse_probe, peak_of_status, per_fork};
+    let status = "Name:\tnhfork\nVmPeak:\t  99999 kB\nVmHWM:\t   5708 kB\nVmRSS:\t 5000 kB\n";
+    assert_eq!(peak_of_status(status), Some(5708 * 1024));
+    assert_eq!(peak_of_status("VmRSS: 1 kB"), None);
+    assert_eq!(per_fork(1_000_000, 600_000, 100), 4000.0);
+    assert_eq!(per_fork(600_000, 1_000_000, 100), -4000.0);
+    let spec = ProbeSpec {
+        subject: Some("floor-f32"),
+        count: 1000,
+        warmup: 2,
+        steps: 20,
+    };
+    assert_eq!(parse_probe(&spec.argument()), Ok(spec));
+    let alone = parse_probe("none:5:0:1").unwrap();
+    assert_eq!(alone.subject, None);
+    assert!(
+        parse_probe("bare-f64:10:2")
+            .unwrap_err()
+            .contains("SUBJECT:COUNT")
+    );
+    assert!(
+        parse_probe("bare-f64:x:2:3")
+            .unwrap_err()
+            .contains("count `x`")
+    );
+}
+
+#[test]
+fn the_readme_table_is_made_from_the_csv_rows() {
+    // Fails if a row or a column is dropped or reordered, a quartile is swapped, or a bad
+    // line passes.
+    use nhfork::bench::record::{CSV_HEADER, ratio_table_from_csv};
+    let text = format!(
+        "{CSV_HEADER}\nbare-f64,1,100,1,1,1,\nbare-f64,10,50,1,1,1,5\n\
+         rapier-motor-f64,1,200,2.004,1.5,2.5,7\nrapier-motor-f64,10,400,8,7.25,9.375,\n"
+    );
+    assert_eq!(
+        ratio_table_from_csv(&text).unwrap(),
+        "| × bare | N = 1 | N = 10 |\n|---|---|---|\n\
+         | bare-f64 | 1.00 [1.00, 1.00] | 1.00 [1.00, 1.00] |\n\
+         | rapier-motor-f64 | 2.00 [1.50, 2.50] | 8.00 [7.25, 9.38] |\n"
+    );
+    let bad = format!("{CSV_HEADER}\nbare-f64,1,100,one,1,1,\n");
+    assert!(
+        ratio_table_from_csv(&bad)
+            .unwrap_err()
+            .starts_with("line 2")
+    );
+    assert!(ratio_table_from_csv("method,n\n").is_err());
 }

@@ -478,9 +478,17 @@ fn the_readmes_tables_are_lines_of_the_committed_results() {
     for row in verdicts {
         assert!(claims.lines().any(|l| l == row), "not in claims.md: {row}");
     }
-    let bench = committed("bench.md");
+    // The cost table is made from bench.csv, whole: fails if a row, a size or a figure of
+    // the README differs from the committed file's.
+    let from_csv = nhfork::bench::record::ratio_table_from_csv(&committed("bench.csv")).unwrap();
     let cost = rows_between("### Cost per step", "- **The floor");
     assert!(cost.len() > 10, "{cost:?}");
+    let made: Vec<&str> = from_csv
+        .lines()
+        .filter(|l| !l.starts_with("|---"))
+        .collect();
+    assert_eq!(cost, made);
+    let bench = committed("bench.md");
     for row in cost {
         assert!(bench.lines().any(|l| l == row), "not in bench.md: {row}");
     }

@@ -41,7 +41,7 @@ pub fn sweep(
         min_time: Duration::ZERO,
     };
     let plan = SweepPlan::new(scenario, &config).unwrap_or_else(|e| panic!("{e}"));
-    run_sweep(&plan, &mut |_, _| {})
+    run_sweep(&plan, &|_, _, _| {})
 }
 
 /// The CSV of a report, as text.

@@ -24,7 +24,7 @@ fn differences(file: &str, methods: Option<&str>, committed: &str) -> Vec<String
         ..SweepConfig::default()
     };
     let plan = SweepPlan::new(&comparisons(file), &config).unwrap_or_else(|e| panic!("{e}"));
-    let fresh = csv_text(&run_sweep(&plan, &mut |_, _| {}));
+    let fresh = csv_text(&run_sweep(&plan, &|_, _, _| {}));
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("comparisons/results")
         .join(committed);
