@@ -468,6 +468,8 @@ fn bench_writes_its_record_whole() {
         "--quick",
         "--methods",
         "rapier-geometric-f64",
+        "--counts",
+        "1,1000",
         "--csv",
         csv.to_str().unwrap(),
         "--md",
@@ -477,7 +479,7 @@ fn bench_writes_its_record_whole() {
     let csv_text = std::fs::read_to_string(&csv).unwrap();
     let md_text = std::fs::read_to_string(&md).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
-    // The header, then each subject (the bare world, the floor, the method) at N = 1 and 10.
+    // The header, then each subject (the bare world, the floor, the method) at N = 1 and 1000.
     // Fails if a file is left partial or a row is missing.
     let names: Vec<&str> = csv_text
         .lines()
@@ -497,13 +499,14 @@ fn bench_writes_its_record_whole() {
     );
     assert!(md_text.starts_with("# nhfork bench, "), "{md_text}");
     // The binary measures each world's peak resident set in a child: the bare world holds
-    // pages over the process alone, and the joints hold pages over the bare world (at N = 10
-    // measured 1.3e5 and 1.8e4 bytes per fork). Fails if the probe gives no number or
-    // measures the wrong world.
+    // pages over the process alone, and the joints hold pages over the bare world (at
+    // N = 1000 measured 3.4e3 and 1.3e3 bytes per fork, 3.4 MB and 1.3 MB in all, far above
+    // a page; at N = 10 a page is more than the joints, and the sign is noise). Fails if the
+    // probe gives no number or measures the wrong world.
     let bytes = |name: &str| -> f64 {
         let line = csv_text
             .lines()
-            .find(|l| l.starts_with(&format!("{name},10,")))
+            .find(|l| l.starts_with(&format!("{name},1000,")))
             .unwrap();
         line.rsplit(',').next().unwrap().parse().unwrap()
     };
