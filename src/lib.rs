@@ -12,9 +12,10 @@
 //! | (none) | the joints plugin [`engine::f64::joints`] and [`engine::f32::joints`], the fork in rapier ([`engine::f64::fork::RapierForks`], built from the model's types), the sleigh in rapier ([`engine::f64::sleigh::RapierSleigh`]), the fork's model [`fork`] and the sleigh's model [`sleigh`] (parameters, state, constraint, energy, reaction) | `rapier2d`, `rapier2d-f64`, `nalgebra` |
 //! | `serde` | `Serialize`/`Deserialize` on the plugin's joints, handles, impulses, kinds and integrator, on the joint set (without its caches, rebuilt at the next solve) and on [`engine::RapierSettings`] | `serde`, rapier's `serde-serialize` |
 //! | `reference` | the science the engine is checked against, with no output: TOML scenarios, the method interface, the reference solvers, the run loop and metrics, the fork in rapier as a method, the sleigh's equations, reference and closed form | `serde`, `toml`, `differential-equations`, `gauss-quad` |
-//! | `cli` (implies `reference`) | the `nhfork` binary and all it writes: the table, CSV and Rerun recordings, the charts, sweeps, stability maps, the paper's claims and the benchmarks | `rerun`, `plotters`, `clap`, `indicatif`, `ryu` |
+//! | `cli` (implies `reference`) | the `nhfork` binary and all it writes: the table, CSV and Rerun recordings, the charts, sweeps, stability maps, the paper's claims and the benchmarks | `rerun`, `plotters`, `clap`, `indicatif`, `ryu`, `rayon` |
+//! | `parallel` | the joints' groups solved on rayon's current pool (from 256 groups; the same results bit for bit), rapier's own `parallel`, and the bench's speedup table | `rayon`, rapier's `parallel` |
 //!
-//! The default is `cli` and `serde`: everything. A rapier project that wants the joints alone
+//! The default is `cli` and `serde`: everything but `parallel`. A rapier project that wants the joints alone
 //! depends on nhfork with `default-features = false`.
 //!
 //! ## The joints alone

@@ -38,6 +38,8 @@
 //! ```
 
 pub mod memory;
+#[cfg(feature = "parallel")]
+pub mod parallel;
 pub mod record;
 pub mod resident;
 mod stats;
@@ -239,6 +241,9 @@ pub struct Row {
     pub rebuilds: usize,
     /// The first step error that caused a rebuild.
     pub first_error: Option<String>,
+    /// With the `parallel` feature, per world size of at least 10000: the one-thread time over
+    /// the all-threads time, over rounds (empty without the feature).
+    pub speedup: Vec<(usize, Option<Stats>)>,
     /// Why the row has no numbers (for some N or all), if it has not.
     pub failure: Option<String>,
 }
@@ -796,6 +801,10 @@ pub fn run_bench(
         let v = &values[size];
         ratio_stats(&v[i], &v[bare_of(subjects[i].flavour)])
     };
+    #[cfg(feature = "parallel")]
+    let mut speedups = parallel::speedups(scenario, &subjects, config, progress);
+    #[cfg(not(feature = "parallel"))]
+    let mut speedups: Vec<Vec<(usize, Option<Stats>)>> = vec![Vec::new(); subjects.len()];
     let rows = subjects
         .iter()
         .enumerate()
@@ -820,6 +829,7 @@ pub fn run_bench(
                 .collect(),
             rebuilds: rebuilds[i],
             first_error: first_error[i].clone(),
+            speedup: std::mem::take(&mut speedups[i]),
             failure: failure[i].clone(),
         })
         .collect();

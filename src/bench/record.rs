@@ -153,7 +153,39 @@ pub fn markdown(report: &BenchReport, provenance: &Provenance) -> String {
     );
     out.push('\n');
     flatness(&mut out, report);
+    speedup(&mut out, report);
     out
+}
+
+/// With the `parallel` feature: each row's one-thread time over its all-threads time.
+fn speedup(out: &mut String, report: &BenchReport) {
+    let Some(first) = report.rows.iter().find(|r| !r.speedup.is_empty()) else {
+        return;
+    };
+    let head: Vec<String> = first
+        .speedup
+        .iter()
+        .map(|(n, _)| format!("N = {n}"))
+        .collect();
+    let _ = writeln!(
+        out,
+        "\n| speedup on {} threads (one thread's time / all threads') | {} |",
+        report.machine.threads,
+        head.join(" | ")
+    );
+    let _ = writeln!(out, "|---|{}", "---|".repeat(head.len()));
+    for row in &report.rows {
+        let cells: Vec<String> = row
+            .speedup
+            .iter()
+            .map(|(_, s)| {
+                s.map_or("-".to_string(), |s| {
+                    format!("{:.2} [{:.2}, {:.2}]", s.median, s.q1, s.q3)
+                })
+            })
+            .collect();
+        let _ = writeln!(out, "| {} | {} |", row.name, cells.join(" | "));
+    }
 }
 
 /// Each row's spread of per-fork cost from [`super::FLAT_FROM`] forks up, with its verdict.

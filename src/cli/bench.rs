@@ -238,6 +238,27 @@ fn resident(r: &BenchReport, w: usize, units: &str) -> String {
     out
 }
 
+/// Section 6, with the `parallel` feature: one thread's time over all threads'.
+fn speedup(r: &BenchReport, w: usize) -> String {
+    if r.rows.iter().all(|row| row.speedup.is_empty()) {
+        return String::new();
+    }
+    let mut out = format!(
+        "6. Speedup on {} threads (feature `parallel`): one thread's time over all threads', \
+         median of per-round ratios\n",
+        r.machine.threads
+    );
+    for row in &r.rows {
+        let _ = write!(out, "{:<w$}", row.name);
+        for (n, s) in &row.speedup {
+            let _ = write!(out, "  N = {n}: {:>5}", or_dash(*s, |s| ratio(s.median)));
+        }
+        let _ = writeln!(out);
+    }
+    out.push('\n');
+    out
+}
+
 /// The report as plain text tables.
 pub fn render(r: &BenchReport) -> String {
     let c = &r.config;
@@ -414,6 +435,7 @@ pub fn render(r: &BenchReport) -> String {
     let _ = writeln!(out);
     out.push_str(&flatness(r, w));
     out.push_str(&resident(r, w, units));
+    out.push_str(&speedup(r, w));
 
     let notes: Vec<String> = r
         .rows

@@ -546,6 +546,7 @@ fn synthetic_row(bare: bool, values: &[(usize, f64)]) -> nhfork::bench::Row {
             .collect(),
         rebuilds: 0,
         first_error: None,
+        speedup: Vec::new(),
         failure: None,
     }
 }

@@ -2,5 +2,7 @@
 //! tests that compare with the reference solvers, or serialize, need those features.
 
 mod fork;
+#[cfg(feature = "parallel")]
+mod parallel;
 mod serde;
 mod sleigh;

@@ -9,12 +9,12 @@ use super::super::{real, wide};
 use super::contacts::ContactField;
 use super::error::NonholonomicError;
 use super::forces::ForceField;
-use super::group::{GroupFailure, GroupSolver};
+use super::group::{GroupFailure, GroupSolver, Scratch};
 use super::groups::Groups;
 use super::impact::{ContactStage, MAX_IMPACTS_PER_STEP};
 use super::joint::JointImpulse;
 use super::set::{Integrator, NonholonomicJointSet, Saved};
-use super::snapshot::{BodyState, Vel};
+use super::snapshot::{BodyState, JointSlots, Vel};
 
 /// Which stage of a step a group solve makes, and what is written back after it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -213,54 +213,93 @@ impl NonholonomicJointSet {
             self.impulses
                 .resize(self.groups.joints.len(), JointImpulse::default());
         }
-        for (gi, group) in self.groups.list.iter().enumerate() {
-            let flat = group.bodies.clone();
-            if stage != Stage::End {
+        if stage != Stage::End {
+            for (gi, group) in self.groups.list.iter().enumerate() {
                 let sleeping = |k: usize| !self.groups.dynamic[k] || self.sleeping[k];
-                self.active[gi] = !flat.clone().all(sleeping);
+                self.active[gi] = !group.bodies.clone().all(sleeping);
             }
+        }
+        #[cfg(feature = "parallel")]
+        {
+            let parallel_from = self
+                .parallel_from
+                .unwrap_or(NonholonomicJointSet::DEFAULT_PARALLEL_FROM);
+            if solve.contacts.is_none() && self.groups.list.len() >= parallel_from {
+                return self.solve_groups_in_parallel(stage, h, field);
+            }
+        }
+        for (gi, group) in self.groups.list.iter().enumerate() {
             if !self.active[gi] {
                 continue;
             }
-            let joints = &self.groups.joints[group.joints.clone()];
-            let mut solver = GroupSolver::new(
-                &mut self.solver,
-                &self.states[flat.clone()],
-                &mut self.out[flat.clone()],
-                &mut self.kicks[flat],
-                group.diagonal,
-            );
-            let (mus, impulses) = (
-                &mut self.mus[group.joints.clone()],
-                &mut self.impulses[group.joints.clone()],
-            );
-            let impacts = &mut self.impacts;
-            let result = match (stage, solve.contacts) {
-                (Stage::Start, None) => solver.start(joints, h, field, mus),
-                (Stage::Start, Some(field_c)) => {
-                    let contacts = ContactStage {
-                        field: field_c,
-                        impacts,
-                    };
-                    solver.start_with_contacts(joints, h, field, contacts, mus, impulses)
-                }
-                (Stage::End, None) => solver.end(joints),
-                (_, None) => solver.project(joints),
-                (_, Some(field_c)) => {
-                    let contacts = ContactStage {
-                        field: field_c,
-                        impacts,
-                    };
-                    solver.project_with_contacts(joints, contacts, h, stage == Stage::End)
-                }
+            let mut part = GroupPart {
+                joints: &self.groups.joints[group.joints.clone()],
+                states: &self.states[group.bodies.clone()],
+                out: &mut self.out[group.bodies.clone()],
+                kicks: &mut self.kicks[group.bodies.clone()],
+                mus: &mut self.mus[group.joints.clone()],
+                impulses: &mut self.impulses[group.joints.clone()],
+                diagonal: group.diagonal,
             };
-            result.map_err(|f| failure(&self.groups, gi, f))?;
-            // The start with contacts adds its pieces' impulses itself.
-            if !(stage == Stage::Start && solve.contacts.is_some()) {
-                solver.add_impulses(impulses);
-            }
+            let contacts = solve.contacts.map(|field_c| ContactStage {
+                field: field_c,
+                impacts: &mut self.impacts,
+            });
+            part.solve(&mut self.solver, stage, h, field, contacts)
+                .map_err(|f| failure(&self.groups, gi, f))?;
         }
         Ok(())
+    }
+
+    /// [`Self::solve_all`]'s groups on rayon's pool, each worker with scratch buffers of its
+    /// own; the same arithmetic group by group, so the same result bit for bit. The first
+    /// failure in the groups' order is the one reported.
+    #[cfg(feature = "parallel")]
+    fn solve_groups_in_parallel(
+        &mut self,
+        stage: Stage,
+        h: f64,
+        field: &dyn ForceField,
+    ) -> Result<(), NonholonomicError> {
+        use rayon::prelude::*;
+        let groups = &self.groups;
+        let bodies = || groups.list.iter().map(|g| g.bodies.clone());
+        let joints = || groups.list.iter().map(|g| g.joints.clone());
+        let mut parts: Vec<(usize, GroupPart)> = split_by(&mut self.out, bodies())
+            .into_iter()
+            .zip(split_by(&mut self.kicks, bodies()))
+            .zip(split_by(&mut self.mus, joints()))
+            .zip(split_by(&mut self.impulses, joints()))
+            .enumerate()
+            .filter(|(gi, _)| self.active[*gi])
+            .map(|(gi, (((out, kicks), mus), impulses))| {
+                let g = &groups.list[gi];
+                let part = GroupPart {
+                    joints: &groups.joints[g.joints.clone()],
+                    states: &self.states[g.bodies.clone()],
+                    out,
+                    kicks,
+                    mus,
+                    impulses,
+                    diagonal: g.diagonal,
+                };
+                (gi, part)
+            })
+            .collect();
+        let failures: Vec<(usize, GroupFailure)> = parts
+            .par_iter_mut()
+            .with_min_len(NonholonomicJointSet::DEFAULT_PARALLEL_FROM / 4)
+            .map_init(Scratch::default, |scratch, (gi, part)| {
+                part.solve(scratch, stage, h, field, None)
+                    .err()
+                    .map(|f| (*gi, f))
+            })
+            .flatten()
+            .collect();
+        match failures.into_iter().min_by_key(|(gi, _)| *gi) {
+            Some((gi, f)) => Err(failure(groups, gi, f)),
+            None => Ok(()),
+        }
     }
 
     /// Loads every grouped body into `states` and `out` (its velocity), regrouping first if a
@@ -447,4 +486,63 @@ fn failure(groups: &Groups, group: usize, f: GroupFailure) -> NonholonomicError 
             impacts: MAX_IMPACTS_PER_STEP,
         },
     }
+}
+
+/// One group's joints and bodies, and its parts of the set's buffers.
+struct GroupPart<'a> {
+    joints: &'a [JointSlots],
+    states: &'a [BodyState],
+    out: &'a mut [Vel],
+    kicks: &'a mut [Vel],
+    mus: &'a mut [f64],
+    impulses: &'a mut [JointImpulse],
+    diagonal: bool,
+}
+
+impl GroupPart<'_> {
+    /// The group's solve of `stage`, into its parts of the buffers.
+    fn solve(
+        &mut self,
+        scratch: &mut Scratch,
+        stage: Stage,
+        h: f64,
+        field: &dyn ForceField,
+        contacts: Option<ContactStage>,
+    ) -> Result<(), GroupFailure> {
+        let mut solver =
+            GroupSolver::new(scratch, self.states, self.out, self.kicks, self.diagonal);
+        let (joints, mus) = (self.joints, &mut *self.mus);
+        let with_contacts = contacts.is_some();
+        match (stage, contacts) {
+            (Stage::Start, None) => solver.start(joints, h, field, mus),
+            (Stage::Start, Some(c)) => {
+                solver.start_with_contacts(joints, h, field, c, mus, self.impulses)
+            }
+            (Stage::End, None) => solver.end(joints),
+            (_, None) => solver.project(joints),
+            (_, Some(c)) => solver.project_with_contacts(joints, c, h, stage == Stage::End),
+        }?;
+        // The start with contacts adds its pieces' impulses itself.
+        if !(stage == Stage::Start && with_contacts) {
+            solver.add_impulses(self.impulses);
+        }
+        Ok(())
+    }
+}
+
+/// `items` cut into the consecutive, ascending `ranges` (what lies between them is left out).
+#[cfg(feature = "parallel")]
+fn split_by<T>(
+    items: &mut [T],
+    ranges: impl Iterator<Item = std::ops::Range<usize>>,
+) -> Vec<&mut [T]> {
+    let mut parts = Vec::new();
+    let (mut rest, mut at) = (items, 0);
+    for r in ranges {
+        let (_, tail) = std::mem::take(&mut rest).split_at_mut(r.start - at);
+        let (part, tail) = tail.split_at_mut(r.len());
+        parts.push(part);
+        (rest, at) = (tail, r.end);
+    }
+    parts
 }

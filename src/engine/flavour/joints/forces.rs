@@ -57,7 +57,9 @@ impl<'a> BodyPoses<'a> {
 /// A field sees the bodies of one group at a time (the bodies that share joints), so a force
 /// between two bodies belongs here only if they share a group; otherwise apply it through
 /// rapier as usual.
-pub trait ForceField {
+///
+/// A field is `Sync`: with the `parallel` feature the groups are solved on several threads.
+pub trait ForceField: Sync {
     /// The force on `body`'s centre of mass and the torque on it, with the group's bodies at
     /// `at`.
     fn force(&self, body: RigidBodyHandle, at: &BodyPoses) -> (Vector2<f64>, f64);
@@ -73,7 +75,7 @@ impl ForceField for () {
 /// Any function of the body and the poses.
 impl<F> ForceField for F
 where
-    F: Fn(RigidBodyHandle, &BodyPoses) -> (Vector2<f64>, f64),
+    F: Fn(RigidBodyHandle, &BodyPoses) -> (Vector2<f64>, f64) + Sync,
 {
     fn force(&self, body: RigidBodyHandle, at: &BodyPoses) -> (Vector2<f64>, f64) {
         self(body, at)

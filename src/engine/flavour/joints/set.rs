@@ -151,6 +151,11 @@ pub struct NonholonomicJointSet {
     /// Per group: false when all its bodies sleep (it is left alone).
     #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) active: Vec<bool>,
+    /// With the `parallel` feature: the fewest groups solved on rayon's pool (None: the
+    /// default, [`Self::DEFAULT_PARALLEL_FROM`]).
+    #[cfg(feature = "parallel")]
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub(super) parallel_from: Option<usize>,
 }
 
 impl NonholonomicJointSet {
@@ -175,6 +180,21 @@ impl NonholonomicJointSet {
     /// Sets how [`Self::step`] advances the bodies.
     pub fn set_integrator(&mut self, integrator: Integrator) {
         self.integrator = integrator;
+    }
+
+    /// With the `parallel` feature, the fewest groups that a stage solves on rayon's pool
+    /// (the current one: see `rayon::ThreadPool::install`); fewer stay on the caller's thread,
+    /// where spreading them would cost more than it saves.
+    #[cfg(feature = "parallel")]
+    pub const DEFAULT_PARALLEL_FROM: usize = 256;
+
+    /// With the `parallel` feature, sets the fewest groups solved on rayon's pool
+    /// ([`Self::DEFAULT_PARALLEL_FROM`] unless set; `usize::MAX` keeps every solve on the
+    /// caller's thread). Contacts are always solved on the caller's thread. The results are
+    /// the same bit for bit either way.
+    #[cfg(feature = "parallel")]
+    pub fn set_parallel_from(&mut self, groups: usize) {
+        self.parallel_from = Some(groups);
     }
 
     /// Adds a joint and returns its handle.
