@@ -49,7 +49,7 @@ use std::time::{Duration, Instant};
 
 pub use crate::engine::Precision;
 pub use stats::Stats;
-pub use world::{bare_name, engine_info, engine_method, floor_name};
+pub use world::{bare_name, engine_info, engine_method, floor_name, motor_floor_name};
 
 use crate::engine::{self, Scheme};
 use crate::method::{MethodInfo, MethodName, all_methods};
@@ -226,9 +226,10 @@ pub struct Row {
     pub name: String,
     /// The world's precision.
     pub flavour: Precision,
-    /// The method's scheme; `None` for a bare or a floor world.
+    /// The method's scheme; `None` for a bare or a floor world, `Motor` for the motor floor.
     pub scheme: Option<Scheme>,
-    /// The floor world: bare bodies whose velocities are written back once per step.
+    /// A floor: bare bodies whose velocities are written back once per step (`floor-*`), or
+    /// with `Motor`, the motors with their frames never re-aligned (`motor-floor-*`).
     pub floor: bool,
     /// Nanoseconds per step with one fork over [`BenchConfig::rounds`] rounds.
     pub single: Option<Stats>,
@@ -360,6 +361,7 @@ impl Subject {
     fn name(&self) -> String {
         match (self.method, self.floor) {
             (Some(m), _) => m.name.to_string(),
+            (None, true) if self.scheme == Some(Scheme::Motor) => motor_floor_name(self.flavour),
             (None, true) => floor_name(self.flavour),
             (None, false) => bare_name(self.flavour),
         }
@@ -400,16 +402,25 @@ impl<'a, W: BenchWorld> Timed<'a, W> {
             scheme,
             floor,
             count,
-            world: W::build(scenario, scheme, scenario.dt, count),
+            world: Self::world(scenario, scheme, floor, count),
             age: 0,
             rebuilds: 0,
             first_error: None,
         }
     }
 
+    /// A world at the scenario's initial state; a floor with a scheme holds its motors.
+    fn world(scenario: &Scenario, scheme: Option<Scheme>, floor: bool, count: usize) -> W {
+        let mut world = W::build(scenario, scheme, scenario.dt, count);
+        if floor && scheme.is_some() {
+            world.hold_motor_frames();
+        }
+        world
+    }
+
     /// A new world at the scenario's initial state.
     fn renew(&mut self) {
-        self.world = W::build(self.scenario, self.scheme, self.scenario.dt, self.count);
+        self.world = Self::world(self.scenario, self.scheme, self.floor, self.count);
         self.age = 0;
     }
 
@@ -439,7 +450,7 @@ impl<'a, W: BenchWorld> Timed<'a, W> {
     /// One step of the world (the floor's with its velocities written back first).
     #[inline]
     fn step(&mut self) -> Result<(), String> {
-        if self.floor {
+        if self.floor && self.scheme.is_none() {
             self.world.rewrite_velocities();
         }
         self.world.step()
@@ -585,6 +596,14 @@ fn resident_of(
 /// The subject a row name names: a bare or floor world, or a rapier method.
 fn subject_named(name: &str) -> Option<Subject> {
     for flavour in [Precision::F64, Precision::F32] {
+        if name == motor_floor_name(flavour) {
+            return Some(Subject {
+                flavour,
+                scheme: Some(Scheme::Motor),
+                method: None,
+                floor: true,
+            });
+        }
         for floor in [false, true] {
             let named = if floor {
                 floor_name(flavour)
@@ -707,6 +726,14 @@ pub fn run_bench(
                 scheme: None,
                 method: None,
                 floor,
+            });
+        }
+        if methods.iter().any(|(_, scheme)| *scheme == Scheme::Motor) {
+            subjects.push(Subject {
+                flavour,
+                scheme: Some(Scheme::Motor),
+                method: None,
+                floor: true,
             });
         }
         for (m, scheme) in methods {

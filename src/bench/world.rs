@@ -30,6 +30,14 @@ pub(crate) trait BenchWorld: Sized {
     fn step(&mut self) -> Result<(), String>;
     /// Every body's velocity written back unchanged, as a plugin would write it.
     fn rewrite_velocities(&mut self);
+    /// The motors' frames held where they are from now on (the motor floor).
+    fn hold_motor_frames(&mut self);
+}
+
+/// The name of a precision's motor floor: the motor world with its frames never re-aligned
+/// (`motor-floor-f64`), what rapier's own solve of the motors costs without a rebuild.
+pub fn motor_floor_name(precision: Precision) -> String {
+    format!("motor-floor-{}", precision.suffix())
 }
 
 /// The name of a precision's floor world: the bare world with every body's velocity written
@@ -52,6 +60,10 @@ macro_rules! bench_world {
 
             fn rewrite_velocities(&mut self) {
                 engine::$flavour::fork::RapierForks::rewrite_velocities(self);
+            }
+
+            fn hold_motor_frames(&mut self) {
+                engine::$flavour::fork::RapierForks::hold_motor_frames(self);
             }
         }
     };
@@ -84,6 +96,10 @@ macro_rules! bench_sleigh {
 
             fn rewrite_velocities(&mut self) {
                 engine::$flavour::sleigh::RapierSleigh::rewrite_velocities(self);
+            }
+
+            fn hold_motor_frames(&mut self) {
+                engine::$flavour::sleigh::RapierSleigh::hold_motor_frames(self);
             }
         }
     };

@@ -318,6 +318,12 @@ pub fn render(r: &BenchReport) -> String {
          RigidBodySet::get_mut before every step: what rapier charges any plugin that sets \
          velocities (it handles each such body as a user change)."
     );
+    let _ = writeln!(
+        out,
+        "motor-floor-*: the motor world with its frames never re-aligned, so rapier never \
+         rebuilds its joints: what rapier's own solve of the motors costs (not a valid scheme: \
+         the knife edges keep their first directions)."
+    );
     let _ = writeln!(out);
 
     let _ = writeln!(

@@ -70,7 +70,17 @@ fn the_report_has_a_sane_row_for_every_engine_method_and_both_bare_worlds() {
         .filter(|m| m.engine.is_some())
         .map(|m| m.name.to_string())
         .collect();
-    expected.extend(["bare-f64", "bare-f32", "floor-f64", "floor-f32"].map(String::from));
+    expected.extend(
+        [
+            "bare-f64",
+            "bare-f32",
+            "floor-f64",
+            "floor-f32",
+            "motor-floor-f64",
+            "motor-floor-f32",
+        ]
+        .map(String::from),
+    );
     assert_eq!(r.rows.len(), expected.len());
     for name in &expected {
         let row = r.row(name).unwrap_or_else(|| panic!("no row {name}"));
@@ -623,4 +633,27 @@ fn the_readme_table_is_made_from_the_csv_rows() {
             .starts_with("line 2")
     );
     assert!(ratio_table_from_csv("method,n\n").is_err());
+}
+
+#[test]
+fn the_motor_floor_holds_the_motors_frames_and_so_loses_the_knife_edges() {
+    // The motor floor is the motor world without its re-alignment. Fails if holding the
+    // frames does nothing (the floor would then be the motor itself): after 1 s of paper.toml
+    // the motor's knife-edge residual is 5.0e-4 (its lag of a step) and the held frames'
+    // 0.447 (measured); the bounds are 3× and a third of those.
+    use nhfork::engine::f64::fork::RapierForks;
+    use nhfork::fork::Residuals;
+    let s = Scenario::embedded_default();
+    let knife_after_1s = |hold: bool| {
+        let mut w = RapierForks::new(&s, Some(Scheme::Motor), s.dt, 1);
+        if hold {
+            w.hold_motor_frames();
+        }
+        for _ in 0..1000 {
+            w.step().unwrap();
+        }
+        Residuals::of(&w.state(0)).max_knife()
+    };
+    let (motor, held) = (knife_after_1s(false), knife_after_1s(true));
+    assert!(motor < 1.5e-3 && held > 0.15, "motor {motor}, held {held}");
 }

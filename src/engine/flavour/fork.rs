@@ -85,6 +85,8 @@ pub struct RapierForks {
     /// The disks' contacts with the walls, when the joints solve them (every scheme but the
     /// motor's, which leaves them to rapier).
     contacts: Option<ColliderContacts>,
+    /// The bench's motor floor: the motors' frames are never re-aligned.
+    motor_frames_held: bool,
 }
 
 impl RapierForks {
@@ -163,9 +165,17 @@ impl RapierForks {
             },
             dt,
             contacts: None,
+            motor_frames_held: false,
         };
         forks.align_motors();
         forks
+    }
+
+    /// From now on the motors' frames stay where they are: what rapier's own solve of the
+    /// motors costs without the rebuild that re-aligning them makes (the bench's motor floor).
+    /// The knife edges then stay at their first directions, so it is not the motor scheme.
+    pub fn hold_motor_frames(&mut self) {
+        self.motor_frames_held = true;
     }
 
     /// The step.
@@ -338,6 +348,9 @@ impl RapierForks {
     /// Turns each motor's free linear axis X onto its knife edge's normal: e_r at M1, e_φ at M2.
     /// Re-aligning through `get_mut` makes rapier rebuild the joint's constraint.
     fn align_motors(&mut self) {
+        if self.motor_frames_held {
+            return;
+        }
         for f in &self.forks {
             let Some(handles) = f.motors else { continue };
             let (p1, p2) = (

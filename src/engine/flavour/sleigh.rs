@@ -39,6 +39,8 @@ pub struct RapierSleigh {
     dt: f64,
     /// The blade's reaction over the last step, from the body's change of momentum.
     reaction: Option<Vector2<f64>>,
+    /// The bench's motor floor: the motors' frames are never re-aligned.
+    motor_frames_held: bool,
 }
 
 impl RapierSleigh {
@@ -120,6 +122,7 @@ impl RapierSleigh {
             sleighs,
             dt,
             reaction: None,
+            motor_frames_held: false,
         };
         sleigh.align_motors();
         sleigh
@@ -184,8 +187,17 @@ impl RapierSleigh {
         }
     }
 
+    /// From now on the motors' frames stay where they are (the bench's motor floor; see
+    /// the fork's).
+    pub fn hold_motor_frames(&mut self) {
+        self.motor_frames_held = true;
+    }
+
     /// Turns each motor's free axis X onto its blade's normal at its blade point.
     fn align_motors(&mut self) {
+        if self.motor_frames_held {
+            return;
+        }
         for &(body, motor) in &self.sleighs {
             let Some(m) = motor else { continue };
             let b = &self.bodies[body];
