@@ -19,6 +19,16 @@
 //!   lasts about as long whatever N, and the cost is reported per fork-step
 //!   (batch time / (steps · N)).
 //!
+//! Beside the time:
+//!
+//! - two floors: `floor-*`, the bare world with every velocity written back unchanged (what
+//!   rapier charges any plugin that sets velocities), and `motor-floor-*`, the motor world
+//!   with its frames never re-aligned (what rapier's own solve of the motors costs);
+//! - the spread of each row's cost from [`FLAT_FROM`] forks up, flat within [`FLAT_WITHIN`];
+//! - each world's peak resident set per fork, in a child process ([`resident`]), when the
+//!   configuration says how to start one;
+//! - with the `parallel` feature, each row's one-thread time over its all-threads time.
+//!
 //! A world can stop being valid during a long batch (the Chetayev scheme loses rank as
 //! v1 → 0; masses that meet make the blades undefined). When a step fails, the clock stops,
 //! the world is rebuilt from the scenario, and timing goes on; the report counts the rebuilds.
@@ -556,43 +566,6 @@ fn measure(
     }
 }
 
-/// Each subject's peak resident set per fork with `count` forks, over its base's (see
-/// [`resident::per_fork`]), a child process per world.
-fn resident_of(
-    probe: &resident::ResidentProbe,
-    subjects: &[Subject],
-    config: &BenchConfig,
-    count: usize,
-    progress: &mut dyn FnMut(&str),
-) -> Vec<Option<f64>> {
-    let peak = |subject: Option<&str>| {
-        probe.peak(resident::ProbeSpec {
-            subject,
-            count,
-            warmup: config.warmup_for(count),
-            steps: config.steps_for(count),
-        })
-    };
-    progress(&format!("N = {count}: peak resident set"));
-    let alone = peak(None);
-    let peaks: Vec<Option<u64>> = subjects.iter().map(|s| peak(Some(&s.name()))).collect();
-    subjects
-        .iter()
-        .zip(&peaks)
-        .map(|(s, peak)| {
-            let base = if s.is_bare() {
-                alone
-            } else {
-                let bare = subjects
-                    .iter()
-                    .position(|b| b.flavour == s.flavour && b.is_bare());
-                bare.and_then(|b| peaks[b])
-            };
-            Some(resident::per_fork((*peak)?, base?, count))
-        })
-        .collect()
-}
-
 /// The subject a row name names: a bare or floor world, or a rapier method.
 fn subject_named(name: &str) -> Option<Subject> {
     for flavour in [Precision::F64, Precision::F32] {
@@ -805,7 +778,7 @@ pub fn run_bench(
     let resident: Vec<Vec<Option<f64>>> = sizes
         .iter()
         .map(|&n| match &config.resident {
-            Some(probe) => resident_of(probe, &subjects, config, n, progress),
+            Some(probe) => resident::per_subject(probe, &subjects, config, n, progress),
             None => vec![None; subjects.len()],
         })
         .collect();

@@ -6,6 +6,8 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+use super::{BenchConfig, Subject};
+
 /// How to start the child that probes one world: the `nhfork` binary and the scenario file
 /// the bench measures (None: the embedded one).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -104,4 +106,41 @@ pub fn peak_of_status(status: &str) -> Option<u64> {
 /// world for a bare row. Page-sized noise is in it (4 kB over `count` forks).
 pub fn per_fork(world: u64, base: u64, count: usize) -> f64 {
     (world as f64 - base as f64) / count.max(1) as f64
+}
+
+/// Each subject's peak resident set per fork with `count` forks, over its base's (see
+/// [`per_fork`]), a child process per world.
+pub(super) fn per_subject(
+    probe: &ResidentProbe,
+    subjects: &[Subject],
+    config: &BenchConfig,
+    count: usize,
+    progress: &mut dyn FnMut(&str),
+) -> Vec<Option<f64>> {
+    let peak = |subject: Option<&str>| {
+        probe.peak(ProbeSpec {
+            subject,
+            count,
+            warmup: config.warmup_for(count),
+            steps: config.steps_for(count),
+        })
+    };
+    progress(&format!("N = {count}: peak resident set"));
+    let alone = peak(None);
+    let peaks: Vec<Option<u64>> = subjects.iter().map(|s| peak(Some(&s.name()))).collect();
+    subjects
+        .iter()
+        .zip(&peaks)
+        .map(|(s, peak)| {
+            let base = if s.is_bare() {
+                alone
+            } else {
+                let bare = subjects
+                    .iter()
+                    .position(|b| b.flavour == s.flavour && b.is_bare());
+                bare.and_then(|b| peaks[b])
+            };
+            Some(per_fork((*peak)?, base?, count))
+        })
+        .collect()
 }
