@@ -304,6 +304,16 @@ impl BenchReport {
     }
 }
 
+/// How the timed worlds use the machine's threads: one, unless the `parallel` feature spreads
+/// rapier's islands and the joints' groups over rayon's pool.
+pub fn threading() -> &'static str {
+    if cfg!(feature = "parallel") {
+        "rapier and the joints on all of them (feature `parallel`)"
+    } else {
+        "rapier runs single-threaded"
+    }
+}
+
 /// The smallest world from which per-fork cost is held to be flat.
 pub const FLAT_FROM: usize = 100;
 

@@ -107,11 +107,12 @@ pub fn markdown(report: &BenchReport, provenance: &Provenance) -> String {
     let _ = writeln!(out, "# nhfork bench, {}\n", provenance.date);
     let _ = writeln!(
         out,
-        "Machine: {} ({} threads; rapier runs single-threaded). Commit {}; {}. Scenario {}, \
+        "Machine: {} ({} threads; {}). Commit {}; {}. Scenario {}, \
          dt = {}. Ratios are medians over rounds of each round's ratio to the bare world of the \
          same precision, with the quartiles in brackets.\n",
         report.machine.cpu,
         report.machine.threads,
+        super::threading(),
         provenance.commit,
         versions.join(", "),
         report.scenario,

@@ -285,8 +285,10 @@ pub fn render(r: &BenchReport) -> String {
     );
     let _ = writeln!(
         out,
-        "machine:  {} ({} threads available; rapier runs single-threaded)",
-        r.machine.cpu, r.machine.threads
+        "machine:  {} ({} threads available; {})",
+        r.machine.cpu,
+        r.machine.threads,
+        crate::bench::threading()
     );
     let _ = writeln!(out, "scenario: {}, dt = {}", r.scenario, r.dt);
     let _ = writeln!(
