@@ -657,3 +657,23 @@ fn the_motor_floor_holds_the_motors_frames_and_so_loses_the_knife_edges() {
     let (motor, held) = (knife_after_1s(false), knife_after_1s(true));
     assert!(motor < 1.5e-3 && held > 0.15, "motor {motor}, held {held}");
 }
+
+#[test]
+fn a_bad_memory_probe_is_refused_with_its_reason() {
+    // The child's side of the resident-set measurement: a row that does not exist, a world of
+    // no forks and a malformed spec each exit 2 with a message naming it; a good one prints a
+    // whole number of bytes.
+    for (spec, why) in [
+        ("nope:10:0:1", "no row `nope`"),
+        ("bare-f64:0:0:1", "at least 1 fork"),
+        ("bare-f64:10", "SUBJECT:COUNT:WARMUP:STEPS"),
+    ] {
+        let o = nhfork(&["bench", "--probe-memory", spec]);
+        assert_eq!(o.status.code(), Some(2), "{spec}: {}", text(&o));
+        assert!(text(&o).contains(why), "{spec}: {}", text(&o));
+    }
+    let o = nhfork(&["bench", "--probe-memory", "rapier-geometric-f64:10:2:5"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let bytes: u64 = String::from_utf8_lossy(&o.stdout).trim().parse().unwrap();
+    assert!(bytes > 0);
+}
