@@ -95,8 +95,9 @@ pub fn csv(report: &BenchReport) -> String {
     out
 }
 
-/// The markdown: where and when, then the ratio table (median, with the quartiles beside it),
-/// the nanoseconds per fork-step and the heap bytes per fork, one column per world size.
+/// The markdown: where and when, then one column per world size of the ratio table (median,
+/// with the quartiles beside it), the nanoseconds per fork-step, the heap and the peak
+/// resident bytes per fork; then the flatness verdicts and, with `parallel`, the speedups.
 pub fn markdown(report: &BenchReport, provenance: &Provenance) -> String {
     let mut out = String::new();
     let versions: Vec<String> = provenance
@@ -123,10 +124,7 @@ pub fn markdown(report: &BenchReport, provenance: &Provenance) -> String {
         .first()
         .map(|r| r.scaling.iter().map(|s| s.count).collect())
         .unwrap_or_default();
-    let ratio = |row: &Row, s: &super::Scaling| match ratio_of(row, s.ratio) {
-        Some((m, q1, q3)) => format!("{m:.2} [{q1:.2}, {q3:.2}]"),
-        None => "-".to_string(),
-    };
+    let ratio = |row: &Row, s: &super::Scaling| ratio_cell(ratio_of(row, s.ratio));
     let ns = |_: &Row, s: &super::Scaling| {
         s.ns_per_fork_step
             .map_or("-".to_string(), |x| format!("{:.0}", x.median))
@@ -163,30 +161,22 @@ fn speedup(out: &mut String, report: &BenchReport) {
     let Some(first) = report.rows.iter().find(|r| !r.speedup.is_empty()) else {
         return;
     };
-    let head: Vec<String> = first
+    let heads: Vec<String> = first
         .speedup
         .iter()
         .map(|(n, _)| format!("N = {n}"))
         .collect();
-    let _ = writeln!(
-        out,
-        "\n| speedup on {} threads (one thread's time / all threads') | {} |",
-        report.machine.threads,
-        head.join(" | ")
+    let title = format!(
+        "speedup on {} threads (one thread's time / all threads')",
+        report.machine.threads
     );
-    let _ = writeln!(out, "|---|{}", "---|".repeat(head.len()));
-    for row in &report.rows {
-        let cells: Vec<String> = row
-            .speedup
-            .iter()
-            .map(|(_, s)| {
-                s.map_or("-".to_string(), |s| {
-                    format!("{:.2} [{:.2}, {:.2}]", s.median, s.q1, s.q3)
-                })
-            })
-            .collect();
-        let _ = writeln!(out, "| {} | {} |", row.name, cells.join(" | "));
-    }
+    out.push('\n');
+    let rows = report.rows.iter().map(|row| {
+        let cells = row.speedup.iter();
+        let cells = cells.map(|(_, s)| ratio_cell(s.map(|s| (s.median, s.q1, s.q3))));
+        (row.name.clone(), cells.collect())
+    });
+    write_table(out, &title, &heads, rows);
 }
 
 /// Each row's spread of per-fork cost from [`super::FLAT_FROM`] forks up, with its verdict.
@@ -228,13 +218,33 @@ fn table(
     report: &BenchReport,
     cell: impl Fn(&Row, &super::Scaling) -> String,
 ) {
-    let head: Vec<String> = counts.iter().map(|n| format!("N = {n}")).collect();
-    let _ = writeln!(out, "| {title} | {} |", head.join(" | "));
-    let _ = writeln!(out, "|---|{}", "---|".repeat(counts.len()));
-    for row in &report.rows {
-        let cells: Vec<String> = row.scaling.iter().map(|s| cell(row, s)).collect();
-        let _ = writeln!(out, "| {} | {} |", row.name, cells.join(" | "));
+    let heads: Vec<String> = counts.iter().map(|n| format!("N = {n}")).collect();
+    let rows = report.rows.iter().map(|row| {
+        let cells = row.scaling.iter().map(|s| cell(row, s)).collect();
+        (row.name.clone(), cells)
+    });
+    write_table(out, title, &heads, rows);
+}
+
+/// A markdown table of `title` and the column `heads`, a line per (name, cells).
+fn write_table(
+    out: &mut String,
+    title: &str,
+    heads: &[String],
+    rows: impl Iterator<Item = (String, Vec<String>)>,
+) {
+    let _ = writeln!(out, "| {title} | {} |", heads.join(" | "));
+    let _ = writeln!(out, "|---|{}", "---|".repeat(heads.len()));
+    for (name, cells) in rows {
+        let _ = writeln!(out, "| {name} | {} |", cells.join(" | "));
     }
+}
+
+/// A ratio's cell: the median with the quartiles in brackets, or "-".
+fn ratio_cell(ratio: Option<(f64, f64, f64)>) -> String {
+    ratio.map_or("-".to_string(), |(m, q1, q3)| {
+        format!("{m:.2} [{q1:.2}, {q3:.2}]")
+    })
 }
 
 /// The ratio table of a CSV that [`csv`] wrote, as [`markdown`] renders it (median, quartiles
@@ -257,10 +267,9 @@ pub fn ratio_table_from_csv(text: &str) -> Result<String, String> {
                 .map_err(|e| format!("line {}: `{s}`: {e}", k + 2))
         };
         let cell = if median.is_empty() {
-            "-".to_string()
+            ratio_cell(None)
         } else {
-            let (m, a, b) = (number(median)?, number(q1)?, number(q3)?);
-            format!("{m:.2} [{a:.2}, {b:.2}]")
+            ratio_cell(Some((number(median)?, number(q1)?, number(q3)?)))
         };
         if !counts.iter().any(|c| c == n) {
             counts.push(n.to_string());
@@ -270,11 +279,8 @@ pub fn ratio_table_from_csv(text: &str) -> Result<String, String> {
             None => rows.push((method.to_string(), vec![cell])),
         }
     }
-    let head: Vec<String> = counts.iter().map(|n| format!("N = {n}")).collect();
-    let mut out = format!("| × bare | {} |\n", head.join(" | "));
-    let _ = writeln!(out, "|---|{}", "---|".repeat(counts.len()));
-    for (name, cells) in rows {
-        let _ = writeln!(out, "| {name} | {} |", cells.join(" | "));
-    }
+    let heads: Vec<String> = counts.iter().map(|n| format!("N = {n}")).collect();
+    let mut out = String::new();
+    write_table(&mut out, "× bare", &heads, rows.into_iter());
     Ok(out)
 }

@@ -100,11 +100,7 @@ pub fn bench(args: &BenchArgs) -> u8 {
 
 /// `nhfork bench [FILE] --probe-memory SPEC`: one world's peak resident bytes on stdout.
 fn probe(args: &BenchArgs, spec: &str) -> u8 {
-    let scenario = match &args.file {
-        Some(path) => Scenario::from_file(path).map_err(|e| e.to_string()),
-        None => Ok(Scenario::embedded_default()),
-    };
-    let peak = scenario.and_then(|s| probe_world(&s, parse_probe(spec)?));
+    let peak = scenario_of(args).and_then(|s| probe_world(&s, parse_probe(spec)?));
     match peak {
         Ok(bytes) => {
             println!("{bytes}");
@@ -114,11 +110,16 @@ fn probe(args: &BenchArgs, spec: &str) -> u8 {
     }
 }
 
+/// The scenario file given, or the embedded one.
+fn scenario_of(args: &BenchArgs) -> Result<Scenario, String> {
+    match &args.file {
+        Some(path) => Scenario::from_file(path).map_err(|e| e.to_string()),
+        None => Ok(Scenario::embedded_default()),
+    }
+}
+
 fn plan(args: &BenchArgs) -> Result<(Scenario, BenchConfig), String> {
-    let scenario = match &args.file {
-        Some(path) => Scenario::from_file(path).map_err(|e| e.to_string())?,
-        None => Scenario::embedded_default(),
-    };
+    let scenario = scenario_of(args)?;
     let mut config = if args.quick {
         BenchConfig::quick()
     } else {
