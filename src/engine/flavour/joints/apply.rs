@@ -251,9 +251,10 @@ impl NonholonomicJointSet {
         Ok(())
     }
 
-    /// [`Self::solve_all`]'s groups on rayon's pool, each worker with scratch buffers of its
-    /// own; the same arithmetic group by group, so the same result bit for bit. The first
-    /// failure in the groups' order is the one reported.
+    /// [`Self::solve_all`]'s groups on rayon's pool, in chunks of [`PARALLEL_CHUNK`], each
+    /// with scratch buffers of its own that the set keeps; the same arithmetic group by group,
+    /// so the same result bit for bit. The first failure in the groups' order is the one
+    /// reported.
     #[cfg(feature = "parallel")]
     fn solve_groups_in_parallel(
         &mut self,
@@ -286,15 +287,20 @@ impl NonholonomicJointSet {
                 (gi, part)
             })
             .collect();
+        // A scratch per chunk of groups, kept between stages: a stage allocates no scratch.
+        let chunks = parts.len().div_ceil(PARALLEL_CHUNK);
+        if self.scratches.len() < chunks {
+            self.scratches.resize_with(chunks, Scratch::default);
+        }
         let failures: Vec<(usize, GroupFailure)> = parts
-            .par_iter_mut()
-            .with_min_len(NonholonomicJointSet::DEFAULT_PARALLEL_FROM / 4)
-            .map_init(Scratch::default, |scratch, (gi, part)| {
-                part.solve(scratch, stage, h, field, None)
-                    .err()
-                    .map(|f| (*gi, f))
+            .par_chunks_mut(PARALLEL_CHUNK)
+            .zip(self.scratches.par_iter_mut())
+            .filter_map(|(chunk, scratch)| {
+                chunk.iter_mut().find_map(|(gi, part)| {
+                    let solved = part.solve(scratch, stage, h, field, None);
+                    solved.err().map(|f| (*gi, f))
+                })
             })
-            .flatten()
             .collect();
         match failures.into_iter().min_by_key(|(gi, _)| *gi) {
             Some((gi, f)) => Err(failure(groups, gi, f)),
@@ -487,6 +493,10 @@ fn failure(groups: &Groups, group: usize, f: GroupFailure) -> NonholonomicError 
         },
     }
 }
+
+/// Groups per rayon task with the `parallel` feature, each task with its own scratch.
+#[cfg(feature = "parallel")]
+const PARALLEL_CHUNK: usize = 64;
 
 /// One group's joints and bodies, and its parts of the set's buffers.
 struct GroupPart<'a> {

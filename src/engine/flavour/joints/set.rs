@@ -156,6 +156,10 @@ pub struct NonholonomicJointSet {
     #[cfg(feature = "parallel")]
     #[cfg_attr(feature = "serde", serde(skip))]
     pub(super) parallel_from: Option<usize>,
+    /// With the `parallel` feature: a scratch per chunk of groups solved on the pool.
+    #[cfg(feature = "parallel")]
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub(super) scratches: Vec<Scratch>,
 }
 
 impl NonholonomicJointSet {
