@@ -9,7 +9,7 @@
 //!
 //! | feature | what it adds | dependencies it brings |
 //! |---|---|---|
-//! | (none) | the joints plugin [`engine::f64::joints`] and [`engine::f32::joints`], the fork in rapier ([`engine::f64::fork::RapierForks`], built from the model's types), the sleigh in rapier ([`engine::f64::sleigh::RapierSleigh`]), the fork's model [`fork`] and the sleigh's model [`sleigh`] (parameters, state, constraint, energy, reaction) | `rapier2d`, `rapier2d-f64`, `nalgebra` |
+//! | (none) | the joints plugin [`joints::f64`] and [`joints::f32`], the fork in rapier ([`engine::f64::fork::RapierForks`], built from the model's types), the sleigh in rapier ([`engine::f64::sleigh::RapierSleigh`]), the fork's model [`fork`] and the sleigh's model [`sleigh`] (parameters, state, constraint, energy, reaction) | `rapier2d`, `rapier2d-f64`, `nalgebra` |
 //! | `serde` | `Serialize`/`Deserialize` on the plugin's joints, handles, impulses, kinds and integrator, on the joint set (without its caches, rebuilt at the next solve) and on [`engine::RapierSettings`] | `serde`, rapier's `serde-serialize` |
 //! | `reference` | the science the engine is checked against, with no output: TOML scenarios, the method interface, the reference solvers, the run loop and metrics, the fork in rapier as a method, the sleigh's equations, reference and closed form | `serde`, `toml`, `differential-equations`, `gauss-quad` |
 //! | `cli` (implies `reference`) | the `nhfork` binary and all it writes: the table, CSV and Rerun recordings, the charts, sweeps, stability maps, the paper's claims and the benchmarks | `rerun`, `plotters`, `clap`, `indicatif`, `ryu`, `rayon` |
@@ -21,11 +21,11 @@
 //! ## The joints alone
 //!
 //! A Chaplygin sleigh: one rapier body with a knife edge behind its centre of mass, stepped by
-//! [`NonholonomicJointSet::step`](engine::f64::joints::NonholonomicJointSet::step) together
+//! [`NonholonomicJointSet::step`](joints::f64::NonholonomicJointSet::step) together
 //! with rapier's pipeline. This needs no feature.
 //!
 //! ```
-//! use nhfork::engine::f64::joints::{Blade, KnifeEdge, NonholonomicJointSet};
+//! use nhfork::joints::f64::{Blade, KnifeEdge, NonholonomicJointSet};
 //! use rapier2d_f64::prelude::*;
 //!
 //! // Mass 1, inertia 0.2 about the centre of mass, the blade 0.5 behind it along the body's
@@ -70,7 +70,7 @@
 //! // Measured: residual 1.2e-16; energy drift 4.0e-6 of E0 = 0.556 (the step imposes none).
 //! assert!(joints.residual(&bodies, knife).unwrap().abs() < 6e-16);
 //! assert!((energy(&bodies[sleigh]) - e0).abs() < 1.2e-5);
-//! # Ok::<(), nhfork::engine::f64::joints::NonholonomicError>(())
+//! # Ok::<(), nhfork::joints::f64::NonholonomicError>(())
 //! ```
 //!
 //! ## How the crate is laid out
@@ -139,8 +139,11 @@ pub mod chart;
 pub mod claims;
 #[cfg(feature = "cli")]
 pub mod cli;
+#[cfg(feature = "f64")]
 pub mod engine;
+#[cfg(feature = "f64")]
 pub mod fork;
+pub mod joints;
 #[cfg(feature = "reference")]
 pub mod method;
 #[cfg(feature = "cli")]
@@ -151,6 +154,7 @@ pub mod reference;
 pub mod run;
 #[cfg(feature = "reference")]
 pub mod scenario;
+#[cfg(feature = "f64")]
 pub mod sleigh;
 #[cfg(feature = "cli")]
 pub mod stability;

@@ -6,6 +6,7 @@ mod cli;
 mod common;
 mod engine;
 mod fork;
+mod house;
 mod method;
 mod record;
 mod reference;

@@ -1,16 +1,17 @@
-//! The engine side: nonholonomic velocity joints for rapier2d, the fork built from two
-//! rapier bodies and the sleigh built from one.
+//! The engine side: the fork built from two rapier bodies and the sleigh built from one, on the
+//! joints plugin ([`crate::joints`]).
 //!
 //! One source serves both precisions, the way rapier builds its own flavours: the files in
-//! `flavour/` are compiled once against `rapier2d` (module [`f32`](mod@f32)) and once against
-//! `rapier2d-f64` (module [`f64`](mod@f64)). Clippy's `duplicate_mod` is allowed for exactly that.
+//! `flavour/` are compiled once against `rapier2d` (module `f32`, feature `f32`) and once
+//! against `rapier2d-f64` (module [`f64`](mod@f64)). Clippy's `duplicate_mod` is allowed for
+//! exactly that.
 
-pub mod dense;
 mod settings;
 
 pub use settings::RapierSettings;
 
-/// The plugin and the fork against `rapier2d` (single precision).
+/// The fork and the sleigh on `rapier2d` (single precision).
+#[cfg(feature = "f32")]
 #[allow(clippy::duplicate_mod)]
 #[path = "flavour"]
 pub mod f32 {
@@ -25,15 +26,13 @@ pub mod f32 {
     pub fn wide(x: Real) -> f64 {
         f64::from(x)
     }
-    /// The flavour's name suffix in method names.
-    pub const SUFFIX: &str = "f32";
+    use crate::joints::f32 as joints;
     pub mod fork;
-    pub mod joints;
     pub mod sleigh;
     pub mod world;
 }
 
-/// The plugin and the fork against `rapier2d-f64` (double precision).
+/// The fork and the sleigh on `rapier2d-f64` (double precision).
 #[allow(clippy::duplicate_mod)]
 #[path = "flavour"]
 pub mod f64 {
@@ -48,10 +47,8 @@ pub mod f64 {
     pub fn wide(x: Real) -> f64 {
         x
     }
-    /// The flavour's name suffix in method names.
-    pub const SUFFIX: &str = "f64";
+    use crate::joints::f64 as joints;
     pub mod fork;
-    pub mod joints;
     pub mod sleigh;
     pub mod world;
 }
@@ -88,8 +85,8 @@ impl Precision {
     /// The suffix of the precision's method names: `f64` or `f32`.
     pub fn suffix(self) -> &'static str {
         match self {
-            Self::F64 => f64::SUFFIX,
-            Self::F32 => f32::SUFFIX,
+            Self::F64 => "f64",
+            Self::F32 => "f32",
         }
     }
 }

@@ -4,8 +4,8 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use nhfork::engine::f64::joints::{Blade, Integrator, KnifeEdge, NonholonomicJointSet};
 use nhfork::engine::f64::rapier::prelude::*;
+use nhfork::joints::f64::{Blade, Integrator, KnifeEdge, NonholonomicJointSet};
 
 struct Counting;
 

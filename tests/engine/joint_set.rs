@@ -1,11 +1,11 @@
 //! The joint set as a rapier user meets it: handles, the set's operations, joint properties,
 //! infinite masses, removed bodies, dependent rows and the errors' messages.
 
-use nhfork::engine::f64::joints::{
+use nhfork::engine::f64::rapier::prelude::*;
+use nhfork::joints::f64::{
     Blade, Integrator, JointKind, KnifeEdge, NonholonomicError, NonholonomicJoint,
     NonholonomicJointHandle, NonholonomicJointSet, Orthogonality,
 };
-use nhfork::engine::f64::rapier::prelude::*;
 
 /// Everything rapier needs besides the bodies.
 struct Rest {
@@ -304,7 +304,7 @@ fn a_force_field_acts_under_both_integrators() {
     // A constant field force (0.5, 0.5) on a mass whose blade lies along x: only its x part
     // acts, so after 1 s the speed along x is 1 + 0.5 under either integrator (a constant
     // force is integrated exactly by both), and nothing moves across the blade.
-    let field = |_: RigidBodyHandle, _: &nhfork::engine::f64::joints::BodyPoses| {
+    let field = |_: RigidBodyHandle, _: &nhfork::joints::f64::BodyPoses| {
         (nalgebra::Vector2::new(0.5, 0.5), 0.0)
     };
     for integrator in [Integrator::Geometric, Integrator::Projection] {

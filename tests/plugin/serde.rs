@@ -2,7 +2,7 @@
 #![cfg(feature = "serde")]
 
 use nhfork::engine::RapierSettings;
-use nhfork::engine::f64::joints::{
+use nhfork::joints::f64::{
     Blade, Integrator, KnifeEdge, NonholonomicJoint, NonholonomicJointSet, Orthogonality,
 };
 use rapier2d_f64::prelude::*;

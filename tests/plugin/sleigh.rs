@@ -1,7 +1,7 @@
 //! The Chaplygin sleigh as one rapier body with a knife edge, stepped by the plugin.
 
 use nalgebra::Vector2;
-use nhfork::engine::f64::joints::{
+use nhfork::joints::f64::{
     Blade, KnifeEdge, NonholonomicError, NonholonomicJointHandle, NonholonomicJointSet,
 };
 use nhfork::sleigh::{

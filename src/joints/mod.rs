@@ -1,5 +1,5 @@
 //! Nonholonomic velocity joints for rapier: a [`NonholonomicJointSet`] that a user keeps
-//! beside rapier's own sets, as [`ImpulseJointSet`](super::rapier::prelude::ImpulseJointSet)
+//! beside rapier's own sets, as `ImpulseJointSet`
 //! is kept.
 //!
 //! # The joints
@@ -89,9 +89,9 @@
 //! that rapier finds their contacts but leaves them to the joints.
 //!
 //! ```
-//! use nhfork::engine::f64::joints::{Blade, ColliderContacts, KnifeEdge, NonholonomicJointSet};
-//! use nhfork::engine::f64::rapier::na::Unit;
-//! use nhfork::engine::f64::rapier::prelude::*;
+//! use nhfork::joints::f64::{Blade, ColliderContacts, KnifeEdge, NonholonomicJointSet};
+//! use nhfork::joints::f64::rapier::na::Unit;
+//! use nhfork::joints::f64::rapier::prelude::*;
 //!
 //! // A skate (a disk on a blade along x) heading at 2 m/s for a wall at 45°.
 //! let (mut bodies, mut colliders) = (RigidBodySet::new(), ColliderSet::new());
@@ -139,8 +139,8 @@
 //! forward and spun; gravity tilts the plane.
 //!
 //! ```
-//! use nhfork::engine::f64::joints::{Blade, KnifeEdge, NonholonomicJointSet};
-//! use nhfork::engine::f64::rapier::prelude::*;
+//! use nhfork::joints::f64::{Blade, KnifeEdge, NonholonomicJointSet};
+//! use nhfork::joints::f64::rapier::prelude::*;
 //!
 //! let mut bodies = RigidBodySet::new();
 //! let sleigh = bodies.insert(
@@ -183,8 +183,8 @@
 //! at constant speed and pulls the sleigh's front through the joint.
 //!
 //! ```
-//! use nhfork::engine::f64::joints::{Blade, KnifeEdge, NonholonomicJointSet};
-//! use nhfork::engine::f64::rapier::prelude::*;
+//! use nhfork::joints::f64::{Blade, KnifeEdge, NonholonomicJointSet};
+//! use nhfork::joints::f64::rapier::prelude::*;
 //!
 //! let mut bodies = RigidBodySet::new();
 //! let colliders = ColliderSet::new();
@@ -233,8 +233,8 @@
 //! pivot. The pivot is a fixed body, so it is an infinite mass and takes no impulse.
 //!
 //! ```
-//! use nhfork::engine::f64::joints::{Blade, KnifeEdge, NonholonomicJointSet};
-//! use nhfork::engine::f64::rapier::prelude::*;
+//! use nhfork::joints::f64::{Blade, KnifeEdge, NonholonomicJointSet};
+//! use nhfork::joints::f64::rapier::prelude::*;
 //!
 //! let mut bodies = RigidBodySet::new();
 //! let colliders = ColliderSet::new();
@@ -264,20 +264,68 @@
 //! assert!(bodies[mass].linvel().length() < 1.0);
 //! ```
 
-mod apply;
-mod contacts;
-mod error;
-mod forces;
-mod group;
-mod groups;
-mod impact;
-mod joint;
-mod set;
-mod snapshot;
+mod dense;
 
-pub use contacts::{ColliderContacts, Contact, ContactField, Impact};
-pub use error::NonholonomicError;
-pub use forces::{BodyPoses, ForceField};
-pub use impact::MAX_IMPACTS_PER_STEP;
-pub use joint::{Blade, JointImpulse, JointKind, KnifeEdge, NonholonomicJoint, Orthogonality};
-pub use set::{Integrator, NonholonomicJointHandle, NonholonomicJointSet, RANK_TOLERANCE};
+/// One flavour of the plugin: the sources in `flavour/` compiled against one rapier crate, the
+/// way rapier builds its own flavours from one source.
+macro_rules! flavour {
+    ($(#[$attr:meta])* $name:ident, $rapier:ident, $real:ident) => {
+        $(#[$attr])*
+        #[allow(clippy::duplicate_mod)]
+        #[path = "flavour"]
+        pub mod $name {
+            pub use $rapier as rapier;
+
+            /// The flavour's scalar, rapier's `Real`.
+            pub type Real = $real;
+
+            /// From the solver's f64 to the flavour's scalar.
+            #[allow(clippy::unnecessary_cast)]
+            fn real(x: f64) -> Real {
+                x as Real
+            }
+
+            /// From the flavour's scalar to the solver's f64.
+            #[allow(clippy::useless_conversion)]
+            fn wide(x: Real) -> f64 {
+                f64::from(x)
+            }
+
+            mod apply;
+            mod contacts;
+            mod error;
+            mod forces;
+            mod group;
+            mod groups;
+            mod impact;
+            mod joint;
+            mod set;
+            mod snapshot;
+
+            pub use contacts::{ColliderContacts, Contact, ContactField, Impact};
+            pub use error::NonholonomicError;
+            pub use forces::{BodyPoses, ForceField};
+            pub use impact::MAX_IMPACTS_PER_STEP;
+            pub use joint::{
+                Blade, JointImpulse, JointKind, KnifeEdge, NonholonomicJoint, Orthogonality,
+            };
+            pub use set::{Integrator, NonholonomicJointHandle, NonholonomicJointSet, RANK_TOLERANCE};
+        }
+    };
+}
+
+flavour!(
+    /// The plugin on `rapier2d-f64` (feature `f64`).
+    #[cfg(feature = "f64")]
+    f64,
+    rapier2d_f64,
+    f64
+);
+
+flavour!(
+    /// The plugin on `rapier2d`, single precision (feature `f32`).
+    #[cfg(feature = "f32")]
+    f32,
+    rapier2d,
+    f32
+);

@@ -3,8 +3,8 @@
 
 use nalgebra::Vector2;
 
-use super::super::rapier::prelude::{RigidBody, RigidBodyHandle};
-use super::super::wide;
+use super::rapier::prelude::{RigidBody, RigidBodyHandle};
+use super::wide;
 use super::joint::{Blade, JointKind};
 
 /// A velocity of one body: linear (of the centre of mass) and angular.
@@ -97,7 +97,7 @@ pub(super) struct BodyState {
     pub torque: f64,
 }
 
-fn v64(v: super::super::rapier::math::Vector) -> Vector2<f64> {
+fn v64(v: super::rapier::math::Vector) -> Vector2<f64> {
     Vector2::new(wide(v.x), wide(v.y))
 }
 

@@ -3,10 +3,10 @@
 
 use nalgebra::Vector2;
 
-use super::super::Real;
-use super::super::rapier::data::{Arena, Index};
-use super::super::rapier::math::Vector;
-use super::super::rapier::prelude::{RigidBody, RigidBodyHandle, RigidBodySet};
+use super::Real;
+use super::rapier::data::{Arena, Index};
+use super::rapier::math::Vector;
+use super::rapier::prelude::{RigidBody, RigidBodyHandle, RigidBodySet};
 use super::group::Scratch;
 use super::groups::Groups;
 use super::joint::{JointImpulse, JointKind, NonholonomicJoint};

@@ -3,9 +3,9 @@
 
 use nalgebra::Vector2;
 
-use super::super::rapier::math::Vector;
-use super::super::rapier::prelude::{IntegrationParameters, RigidBodySet};
-use super::super::{real, wide};
+use super::rapier::math::Vector;
+use super::rapier::prelude::{IntegrationParameters, RigidBodySet};
+use super::{real, wide};
 use super::contacts::ContactField;
 use super::error::NonholonomicError;
 use super::forces::ForceField;
@@ -42,7 +42,7 @@ impl NonholonomicJointSet {
     /// Projects the velocities onto the joints in the metric of the masses: solves
     /// J M⁻¹ Jᵀ λ = −J v per group and applies Δv = M⁻¹ Jᵀ λ, the least kinetic-energy change
     /// that satisfies every joint (Gauss's principle). Call it after each
-    /// [`PhysicsPipeline::step`](super::super::rapier::prelude::PhysicsPipeline::step) if you
+    /// [`PhysicsPipeline::step`](super::rapier::prelude::PhysicsPipeline::step) if you
     /// drive the pipeline yourself; [`Self::step`] does both in the right order.
     /// On an error no velocity is changed.
     pub fn project(&mut self, bodies: &mut RigidBodySet) -> Result<(), NonholonomicError> {

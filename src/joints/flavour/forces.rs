@@ -3,7 +3,7 @@
 
 use nalgebra::Vector2;
 
-use super::super::rapier::prelude::RigidBodyHandle;
+use super::rapier::prelude::RigidBodyHandle;
 use super::snapshot::{BodyState, Pose};
 
 /// Where the bodies of a group are at one stage of a step.

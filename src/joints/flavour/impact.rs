@@ -3,14 +3,14 @@
 
 use nalgebra::Vector2;
 
-use super::super::{Real, wide};
+use super::{Real, wide};
 use super::RANK_TOLERANCE;
 use super::contacts::{Contact, ContactField, Impact};
 use super::forces::{BodyPoses, ForceField};
 use super::group::{GroupFailure, GroupSolver, gram, respond};
 use super::joint::JointImpulse;
 use super::snapshot::{Entry, JointSlots, Pose, Row, Vel};
-use crate::engine::dense;
+use crate::joints::dense;
 
 /// Impacts allowed in one step of one group; more means they accumulate (a body coming to
 /// rest on an obstacle), which an impact law does not describe.

@@ -1,8 +1,8 @@
 //! The joints themselves: what each constrains, built the way rapier builds its joints.
 
-use super::super::Real;
-use super::super::rapier::math::Vector;
-use super::super::rapier::prelude::RigidBodyHandle;
+use super::Real;
+use super::rapier::math::Vector;
+use super::rapier::prelude::RigidBodyHandle;
 
 /// The direction of a knife edge's blade.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -3,8 +3,8 @@
 
 use std::ops::Range;
 
-use super::super::rapier::data::{Arena, Index};
-use super::super::rapier::prelude::{RigidBodyHandle, RigidBodySet};
+use super::rapier::data::{Arena, Index};
+use super::rapier::prelude::{RigidBodyHandle, RigidBodySet};
 use super::NonholonomicJointHandle;
 use super::error::NonholonomicError;
 use super::joint::NonholonomicJoint;

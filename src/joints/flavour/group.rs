@@ -3,14 +3,14 @@
 
 use nalgebra::Vector2;
 
-use super::super::rapier::math::Vector;
-use super::super::rapier::prelude::RigidBodyHandle;
-use super::super::real;
+use super::rapier::math::Vector;
+use super::rapier::prelude::RigidBodyHandle;
+use super::real;
 use super::RANK_TOLERANCE;
 use super::forces::{BodyPoses, ForceField};
 use super::joint::JointImpulse;
 use super::snapshot::{BodyState, JointSlots, Pose, Row, RowGradient, Vel};
-use crate::engine::dense;
+use crate::joints::dense;
 
 /// Newton iterations allowed for the step's equations (1–2 are used).
 const MAX_NEWTON: usize = 12;

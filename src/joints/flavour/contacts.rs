@@ -3,12 +3,12 @@
 
 use nalgebra::Vector2;
 
-use super::super::rapier::math::{Pose, Rotation, Vector};
-use super::super::rapier::parry::query;
-use super::super::rapier::prelude::{
+use super::rapier::math::{Pose, Rotation, Vector};
+use super::rapier::parry::query;
+use super::rapier::prelude::{
     CoefficientCombineRule, ColliderHandle, ColliderSet, RigidBodyHandle, SharedShape,
 };
-use super::super::{Real, real, wide};
+use super::{Real, real, wide};
 use super::forces::BodyPoses;
 
 /// A contact of one of the joints' bodies with an obstacle that stays still over the step.

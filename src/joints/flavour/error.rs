@@ -1,6 +1,6 @@
 //! Why a solve could not be made.
 
-use super::super::rapier::prelude::RigidBodyHandle;
+use super::rapier::prelude::RigidBodyHandle;
 use super::NonholonomicJointHandle;
 
 /// Why [`NonholonomicJointSet::project`](super::NonholonomicJointSet::project) or
