@@ -47,12 +47,15 @@
 //! assert!(motor.ratio.unwrap().median.is_finite());
 //! ```
 
+pub mod csv;
+pub mod markdown;
 pub mod memory;
 #[cfg(feature = "parallel")]
 pub mod parallel;
 pub mod record;
 pub mod resident;
 mod stats;
+pub mod text;
 mod world;
 
 use std::time::{Duration, Instant};

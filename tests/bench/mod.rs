@@ -427,7 +427,7 @@ fn a_sleigh_scenario_is_timed_with_the_sleighs_rapier_methods() {
 fn the_record_csv_has_a_row_per_method_and_count_with_the_reports_own_numbers() {
     // Fails if a column is taken from the wrong statistic (a mean, the one-fork measurement,
     // another count) or a bare row's ratio is not exactly 1.
-    use nhfork::bench::record::{CSV_HEADER, csv};
+    use nhfork::bench::csv::{CSV_HEADER, render as csv};
     let report = tiny_report(&Scenario::embedded_default());
     let text = csv(&report);
     let mut lines = text.lines();
@@ -615,7 +615,8 @@ fn the_resident_figures_parse_and_subtract() {
 fn the_readme_table_is_made_from_the_csv_rows() {
     // Fails if a row or a column is dropped or reordered, a quartile is swapped, or a bad
     // line passes.
-    use nhfork::bench::record::{CSV_HEADER, ratio_table_from_csv};
+    use nhfork::bench::csv::CSV_HEADER;
+    use nhfork::bench::markdown::ratio_table_from_csv;
     let text = format!(
         "{CSV_HEADER}\nbare-f64,1,100,1,1,1,\nbare-f64,10,50,1,1,1,5\n\
          rapier-motor-f64,1,200,2.004,1.5,2.5,7\nrapier-motor-f64,10,400,8,7.25,9.375,\n"

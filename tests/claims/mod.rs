@@ -480,7 +480,7 @@ fn the_readmes_tables_are_lines_of_the_committed_results() {
     }
     // The cost table is made from bench.csv, whole: fails if a row, a size or a figure of
     // the README differs from the committed file's.
-    let from_csv = nhfork::bench::record::ratio_table_from_csv(&committed("bench.csv")).unwrap();
+    let from_csv = nhfork::bench::markdown::ratio_table_from_csv(&committed("bench.csv")).unwrap();
     let cost = rows_between("### Cost per step", "- **The floor");
     assert!(cost.len() > 10, "{cost:?}");
     let made: Vec<&str> = from_csv
