@@ -121,45 +121,14 @@ fn spec(kind: ChartKind, report: &SweepReport) -> Spec {
         .methods
         .iter()
         .filter(|m| !by_dt || m.fixed_step)
-        .map(|m| {
-            let points: Vec<Option<Dot>> = report
+        .map(|m| Curve {
+            method: m.name.to_string(),
+            legend: legend(kind, report, m),
+            points: report
                 .points_of(m.name)
-                .map(|p| {
-                    let measured = match &p.outcome {
-                        Outcome::Measured(v) => v,
-                        Outcome::Failed(_) => return None,
-                    };
-                    let (x, y) = match kind {
-                        ChartKind::WorkPrecision => {
-                            (measured.max_position_error, measured.wall.as_secs_f64())
-                        }
-                        ChartKind::Convergence => {
-                            (p.precision.value(), measured.max_position_error)
-                        }
-                        ChartKind::Energy => (p.precision.value(), measured.max_energy_drift),
-                    };
-                    // On the convergence chart, the points left out of the order fit are open.
-                    let hollow = kind == ChartKind::Convergence
-                        && !crate::sweep::order::in_range(p, report.length_scale);
-                    Some(Dot { x, y, hollow })
-                })
-                .collect();
-            let legend = match kind {
-                ChartKind::Convergence => match report.order_of(m.name) {
-                    Some(p) => format!("{}   p = {p:.2}", m.name),
-                    None => format!("{}   p: n/a", m.name),
-                },
-                _ if !m.fixed_step => {
-                    format!("{} (over rtol = atol)", m.name)
-                }
-                _ => m.name.to_string(),
-            };
-            Curve {
-                method: m.name.to_string(),
-                legend,
-                points,
-                failures: marks(report.points_of(m.name), by_dt),
-            }
+                .map(|p| dot(kind, report, p))
+                .collect(),
+            failures: marks(report.points_of(m.name), by_dt),
         })
         .collect();
     let mut notes = reference_notes(report, kind);
@@ -170,16 +139,7 @@ fn spec(kind: ChartKind, report: &SweepReport) -> Spec {
             "wall time of a run (s), min over repeats after a warm-up".to_string(),
         ),
         ChartKind::Convergence => {
-            notes.push(format!(
-                "p: least-squares slope of log error vs log dt over the points with \
-                 {:.0} max(ε √N, τ) L < error < {} L (ε: the method's float, N: steps, τ: the \
-                 reference's tolerance, L = {:.3} m); \
-                 n/a: fewer than {} such points; open markers: points left out",
-                crate::sweep::order::ROUND_OFF_FACTOR,
-                crate::sweep::order::LARGE_ERROR,
-                report.length_scale,
-                crate::sweep::order::MIN_POINTS
-            ));
+            notes.push(order_note(report));
             (
                 format!("{}: convergence in dt", report.scenario),
                 "dt (s)".to_string(),
@@ -199,4 +159,49 @@ fn spec(kind: ChartKind, report: &SweepReport) -> Spec {
         curves,
         notes,
     }
+}
+
+/// A measured point's dot on the chart of `kind`; None for a failed point (a mark instead).
+fn dot(kind: ChartKind, report: &SweepReport, p: &SweepPoint) -> Option<Dot> {
+    let measured = match &p.outcome {
+        Outcome::Measured(v) => v,
+        Outcome::Failed(_) => return None,
+    };
+    let (x, y) = match kind {
+        ChartKind::WorkPrecision => (measured.max_position_error, measured.wall.as_secs_f64()),
+        ChartKind::Convergence => (p.precision.value(), measured.max_position_error),
+        ChartKind::Energy => (p.precision.value(), measured.max_energy_drift),
+    };
+    // On the convergence chart, the points left out of the order fit are open.
+    let hollow =
+        kind == ChartKind::Convergence && !crate::sweep::order::in_range(p, report.length_scale);
+    Some(Dot { x, y, hollow })
+}
+
+/// A method's legend: with its fitted order on the convergence chart.
+fn legend(kind: ChartKind, report: &SweepReport, m: &crate::method::MethodInfo) -> String {
+    match kind {
+        ChartKind::Convergence => match report.order_of(m.name) {
+            Some(p) => format!("{}   p = {p:.2}", m.name),
+            None => format!("{}   p: n/a", m.name),
+        },
+        _ if !m.fixed_step => {
+            format!("{} (over rtol = atol)", m.name)
+        }
+        _ => m.name.to_string(),
+    }
+}
+
+/// How the convergence chart's orders are fitted.
+fn order_note(report: &SweepReport) -> String {
+    format!(
+        "p: least-squares slope of log error vs log dt over the points with \
+         {:.0} max(ε √N, τ) L < error < {} L (ε: the method's float, N: steps, τ: the \
+         reference's tolerance, L = {:.3} m); \
+         n/a: fewer than {} such points; open markers: points left out",
+        crate::sweep::order::ROUND_OFF_FACTOR,
+        crate::sweep::order::LARGE_ERROR,
+        report.length_scale,
+        crate::sweep::order::MIN_POINTS
+    )
 }

@@ -409,13 +409,23 @@ fn rel(s: &ForkState) -> (Vector2<f64>, Vector2<f64>) {
 
 /// Claim 5: section 3.
 pub fn claim5(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
+    claim5_relative(f, m, rows);
+    claim5_integrals(f, m, rows);
+    claim5_lagrangian(f, m, rows);
+}
+
+/// The drift along `s`'s motion of an integral linear in the velocities, scaled by
+/// ξ0 (|v1|+|v2|)(0) (`with_length`) or (|v1|+|v2|)(0).
+fn linear_drift(m: &Motions, s: &DataSet, with_length: bool, g: fn(&ForkState) -> f64) -> f64 {
+    let mo = m.get(s);
+    let sc = speed_scale(mo) * if with_length { s.initial.xi } else { 1.0 };
+    drift(mo, sc, g)
+}
+
+/// 5a and 5b: the integrals in the relative coordinates Δr, Δv.
+fn claim5_relative(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
     let all = [&f.paper, &f.circle, &f.line, &f.random];
-    // Integrals linear in the velocities, scaled by ξ0 (|v1|+|v2|)(0) or (|v1|+|v2|)(0).
-    let linear = |s: &DataSet, with_length: bool, g: fn(&ForkState) -> f64| {
-        let mo = m.get(s);
-        let sc = speed_scale(mo) * if with_length { s.initial.xi } else { 1.0 };
-        drift(mo, sc, g)
-    };
+    let linear = |s: &DataSet, with_length, g| linear_drift(m, s, with_length, g);
     let mut r = Rows { id: "5a", rows };
     for fam in all {
         r.push(
@@ -463,6 +473,12 @@ pub fn claim5(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
             None,
         );
     }
+}
+
+/// 5c and 5d: ξ²φ̇ and ξ̇ along the motions.
+fn claim5_integrals(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
+    let all = [&f.paper, &f.circle, &f.line, &f.random];
+    let linear = |s: &DataSet, with_length, g| linear_drift(m, s, with_length, g);
     let mut r = Rows { id: "5c", rows };
     for fam in all {
         r.push(
@@ -485,6 +501,10 @@ pub fn claim5(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
             None,
         );
     }
+}
+
+/// 5e: the Lagrangian L*, as printed and corrected, against T along the motion.
+fn claim5_lagrangian(f: &Families, m: &Motions, rows: &mut Vec<Row>) {
     // L* against T along the motion, relative to T(0).
     let lagrangian = |s: &DataSet, printed: bool| {
         let mo = m.get(s);

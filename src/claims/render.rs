@@ -56,6 +56,18 @@ fn escape(s: &str) -> String {
 /// The Markdown report.
 pub fn markdown(report: &Report) -> String {
     let mut out = String::new();
+    preamble(&mut out);
+    claims_table(&mut out, report);
+    verdicts_table(&mut out, report);
+    section4_distances(&mut out, report);
+    section4_search(&mut out, report);
+    out.push_str(NOTES);
+    early_stops(&mut out, report);
+    out
+}
+
+/// The title, what the rows measure on which data, and the rule every threshold follows.
+fn preamble(out: &mut String) {
     let _ = writeln!(out, "# The claims of Zeković (2008), measured\n");
     let _ = writeln!(
         out,
@@ -78,6 +90,10 @@ pub fn markdown(report: &Report) -> String {
         Source::Motion.error_bound(),
         Source::Engine { dt: ENGINE_DT }.error_bound(),
     );
+}
+
+/// A row per claim, quantity and family of data: value, threshold, verdicts.
+fn claims_table(out: &mut String, report: &Report) {
     let _ = writeln!(
         out,
         "| claim | in a few words | where | data | quantity | value | threshold | as printed | corrected |"
@@ -99,6 +115,10 @@ pub fn markdown(report: &Report) -> String {
             cell(r.corrected, r.corrected_verdict()),
         );
     }
+}
+
+/// A row per claim: its verdict over every family, and the correction it needed.
+fn verdicts_table(out: &mut String, report: &Report) {
     let _ = writeln!(out, "\n## Verdicts\n");
     let _ = writeln!(
         out,
@@ -121,6 +141,10 @@ pub fn markdown(report: &Report) -> String {
             escape(correction)
         );
     }
+}
+
+/// Section 4: the vakonomic motion's distance from the actual one, per choice of λ(0).
+fn section4_distances(out: &mut String, report: &Report) {
     let _ = writeln!(out, "\n## Section 4: the vakonomic and the actual motion\n");
     let _ = writeln!(
         out,
@@ -142,6 +166,10 @@ pub fn markdown(report: &Report) -> String {
             );
         }
     }
+}
+
+/// Section 4: the best λ(0) a search finds, and the fit along the actual motion.
+fn section4_search(out: &mut String, report: &Report) {
     let _ = writeln!(
         out,
         "\n| data | search: best λ(0) in [{}, {}]² | residual (RMS over t = 0.1…5) | max distance | integrations | fit along the actual motion: λ(0) | RMS residual | max |",
@@ -176,7 +204,10 @@ pub fn markdown(report: &Report) -> String {
          vakonomic equations λ̇ can satisfy; the rest (kinetic norm) is affine in λ(0), fitted by \
          linear least squares over t = 0, 0.05, …, 5."
     );
-    out.push_str(NOTES);
+}
+
+/// The runs that stopped early, if any.
+fn early_stops(out: &mut String, report: &Report) {
     if !report.stops.is_empty() {
         let _ = writeln!(
             out,
@@ -186,7 +217,6 @@ pub fn markdown(report: &Report) -> String {
             let _ = writeln!(out, "- {s}");
         }
     }
-    out
 }
 
 /// What each form of a statement is, and the misprints found.

@@ -19,6 +19,37 @@ const COLUMNS: usize = 11;
 /// `R1·R2` the fork's largest |R1·R2| / max(|R1|, |R2|)² (0 when perpendicular); "-" for a
 /// method that reports no reactions. The sleigh has no ξ̇, ξφ̇ or R1·R2: "-" there.
 pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
+    let mut out = heading(run);
+    let mut rows: Vec<[String; COLUMNS]> = vec![HEADER.map(String::from)];
+    let mut notes = Vec::new();
+    for (r, m) in run.runs.iter().zip(metrics) {
+        rows.push(row(r, m));
+        notes.extend(notes_of(run, r, m));
+    }
+    out.push_str(&aligned(&rows));
+    for n in notes {
+        let _ = writeln!(out, "{n}");
+    }
+    out
+}
+
+/// The table's column heads.
+const HEADER: [&str; COLUMNS] = [
+    "method",
+    "steps",
+    "wall ms",
+    "pos err",
+    "constraint",
+    "energy",
+    "ξ̇ drift",
+    "ξφ̇ drift",
+    "reaction err",
+    "R1·R2",
+    "verdict",
+];
+
+/// The scenario's name, timing and reference, and a sleigh's parameters.
+fn heading(run: &ScenarioRun) -> String {
     let s = &run.scenario;
     let mut out = String::new();
     let _ = writeln!(out, "scenario {} ({}): {}", s.name, s.origin, s.description);
@@ -42,75 +73,75 @@ pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
             sleigh.forces.gravity.y
         );
     }
-    let header = [
-        "method",
-        "steps",
-        "wall ms",
-        "pos err",
-        "constraint",
-        "energy",
-        "ξ̇ drift",
-        "ξφ̇ drift",
-        "reaction err",
-        "R1·R2",
-        "verdict",
-    ];
-    let mut rows: Vec<[String; COLUMNS]> = vec![header.map(String::from)];
+    out
+}
+
+/// One method's cells.
+fn row(r: &crate::run::MethodRun, m: &Metrics) -> [String; COLUMNS] {
+    let verdict = match &m.verdict {
+        Verdict::Pass => "pass".to_string(),
+        Verdict::Unchecked => "-".to_string(),
+        Verdict::Fail(_) => "FAIL".to_string(),
+    };
+    [
+        r.method.name.to_string(),
+        r.steps.to_string(),
+        format!("{:.3}", r.wall.as_secs_f64() * 1e3),
+        m.max_position_error.map_or("-".into(), sci),
+        sci(m.max_constraint_violation),
+        sci(m.max_energy_drift),
+        m.drifts.map_or("-".into(), |d| sci(d.xi_dot)),
+        m.drifts.map_or("-".into(), |d| sci(d.xi_phi_dot)),
+        m.max_reaction_error.map_or("-".into(), sci),
+        m.max_reaction_orthogonality.map_or("-".into(), sci),
+        verdict,
+    ]
+}
+
+/// The notes under the table for one method: penetration, impacts, an early stop, a failure.
+fn notes_of(run: &ScenarioRun, r: &crate::run::MethodRun, m: &Metrics) -> Vec<String> {
     let mut notes = Vec::new();
-    for (r, m) in run.runs.iter().zip(metrics) {
-        let verdict = match &m.verdict {
-            Verdict::Pass => "pass".to_string(),
-            Verdict::Unchecked => "-".to_string(),
-            Verdict::Fail(_) => "FAIL".to_string(),
-        };
-        rows.push([
-            r.method.name.to_string(),
-            r.steps.to_string(),
-            format!("{:.3}", r.wall.as_secs_f64() * 1e3),
-            m.max_position_error.map_or("-".into(), sci),
-            sci(m.max_constraint_violation),
-            sci(m.max_energy_drift),
-            m.drifts.map_or("-".into(), |d| sci(d.xi_dot)),
-            m.drifts.map_or("-".into(), |d| sci(d.xi_phi_dot)),
-            m.max_reaction_error.map_or("-".into(), sci),
-            m.max_reaction_orthogonality.map_or("-".into(), sci),
-            verdict,
-        ]);
-        if let Some(depth) = m.max_penetration.filter(|d| *d > 0.0) {
-            notes.push(format!(
-                "  {}: a disk went {} m into a wall (deepest over the samples)",
-                r.method.name,
-                sci(depth)
-            ));
-        }
-        if r.method.name != run.reference.method.name && !run.reference.impacts.is_empty() {
-            notes.push(format!(
-                "  {}: {} impacts (the reference has {}), worst impact-time error {}",
-                r.method.name,
-                r.impacts.len(),
-                run.reference.impacts.len(),
-                m.max_impact_time_error.map_or("-".into(), sci)
-            ));
-        } else if !r.impacts.is_empty() {
-            let list: Vec<String> = r
-                .impacts
-                .iter()
-                .map(|i| format!("{:?} on wall {} at t = {:.6}", i.touching, i.wall, i.t))
-                .collect();
-            notes.push(format!(
-                "  {}: {} impacts: {}",
-                r.method.name,
-                r.impacts.len(),
-                list.join(", ")
-            ));
-        }
-        if let Some(stop) = &r.stop {
-            notes.push(format!("  {}: {}", r.method.name, stop));
-        }
-        if let Verdict::Fail(why) = &m.verdict {
-            notes.push(format!("  {} fails: {}", r.method.name, why.join("; ")));
-        }
+    if let Some(depth) = m.max_penetration.filter(|d| *d > 0.0) {
+        notes.push(format!(
+            "  {}: a disk went {} m into a wall (deepest over the samples)",
+            r.method.name,
+            sci(depth)
+        ));
     }
+    if r.method.name != run.reference.method.name && !run.reference.impacts.is_empty() {
+        notes.push(format!(
+            "  {}: {} impacts (the reference has {}), worst impact-time error {}",
+            r.method.name,
+            r.impacts.len(),
+            run.reference.impacts.len(),
+            m.max_impact_time_error.map_or("-".into(), sci)
+        ));
+    } else if !r.impacts.is_empty() {
+        let list: Vec<String> = r
+            .impacts
+            .iter()
+            .map(|i| format!("{:?} on wall {} at t = {:.6}", i.touching, i.wall, i.t))
+            .collect();
+        notes.push(format!(
+            "  {}: {} impacts: {}",
+            r.method.name,
+            r.impacts.len(),
+            list.join(", ")
+        ));
+    }
+    if let Some(stop) = &r.stop {
+        notes.push(format!("  {}: {}", r.method.name, stop));
+    }
+    if let Verdict::Fail(why) = &m.verdict {
+        notes.push(format!("  {} fails: {}", r.method.name, why.join("; ")));
+    }
+    notes
+}
+
+/// The rows in columns: the method left-aligned, the figures right-aligned, a rule under the
+/// head.
+fn aligned(rows: &[[String; COLUMNS]]) -> String {
+    let mut out = String::new();
     let widths: Vec<usize> = (0..COLUMNS)
         .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
         .collect();
@@ -129,9 +160,6 @@ pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
             let total: usize = widths.iter().sum::<usize>() + 2 * widths.len();
             let _ = writeln!(out, "  {}", "-".repeat(total));
         }
-    }
-    for n in notes {
-        let _ = writeln!(out, "{n}");
     }
     out
 }

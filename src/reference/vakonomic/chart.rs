@@ -43,87 +43,10 @@ fn rows44(r: [[f64; 4]; 4]) -> M4 {
 
 impl Chart {
     pub(super) fn geometry(self, q: &V4) -> Geometry {
-        let z = [0.0; 4];
         match self {
-            Self::XiPhiR2 => {
-                let (xi, (s, c)) = (q[0], q[1].sin_cos());
-                let r2 = Vector2::new(q[2], q[3]);
-                Geometry {
-                    r1: r2 - xi * e_r(q[1]),
-                    r2,
-                    j: rows44([
-                        [-c, xi * s, 1.0, 0.0],
-                        [-s, -xi * c, 0.0, 1.0],
-                        [0.0, 0.0, 1.0, 0.0],
-                        [0.0, 0.0, 0.0, 1.0],
-                    ]),
-                    h: [
-                        rows44([[0.0, s, 0.0, 0.0], [0.0, -c, 0.0, 0.0], z, z]),
-                        rows44([[s, xi * c, 0.0, 0.0], [-c, xi * s, 0.0, 0.0], z, z]),
-                        M4::zeros(),
-                        M4::zeros(),
-                    ],
-                    a: rows24([-c, 0.0, 1.0, 0.0], [-s, 0.0, 0.0, 1.0]),
-                    da: [
-                        M24::zeros(),
-                        rows24([s, 0.0, 0.0, 0.0], [-c, 0.0, 0.0, 0.0]),
-                        M24::zeros(),
-                        M24::zeros(),
-                    ],
-                }
-            }
-            Self::XiPhiR1 => {
-                let (xi, (s, c)) = (q[0], q[1].sin_cos());
-                let r1 = Vector2::new(q[2], q[3]);
-                Geometry {
-                    r1,
-                    r2: r1 + xi * e_r(q[1]),
-                    j: rows44([
-                        [0.0, 0.0, 1.0, 0.0],
-                        [0.0, 0.0, 0.0, 1.0],
-                        [c, -xi * s, 1.0, 0.0],
-                        [s, xi * c, 0.0, 1.0],
-                    ]),
-                    h: [
-                        rows44([z, z, [0.0, -s, 0.0, 0.0], [0.0, c, 0.0, 0.0]]),
-                        rows44([z, z, [-s, -xi * c, 0.0, 0.0], [c, -xi * s, 0.0, 0.0]]),
-                        M4::zeros(),
-                        M4::zeros(),
-                    ],
-                    a: rows24([0.0, -xi * s, 1.0, 0.0], [0.0, xi * c, 0.0, 1.0]),
-                    da: [
-                        rows24([0.0, -s, 0.0, 0.0], [0.0, c, 0.0, 0.0]),
-                        rows24([0.0, -xi * c, 0.0, 0.0], [0.0, -xi * s, 0.0, 0.0]),
-                        M24::zeros(),
-                        M24::zeros(),
-                    ],
-                }
-            }
-            Self::Cartesian => {
-                let (r1, r2) = (Vector2::new(q[0], q[1]), Vector2::new(q[2], q[3]));
-                let d = r2 - r1;
-                let xi = d.norm();
-                let (er, ep) = (d / xi, Vector2::new(-d.y, d.x) / xi);
-                // ∂e_r/∂r2 = e_φ e_φᵀ/ξ = −∂e_r/∂r1; ∂e_φ/∂r2 = −e_r e_φᵀ/ξ = −∂e_φ/∂r1.
-                let p = ep * ep.transpose() / xi;
-                let m = er * ep.transpose() / xi;
-                let da = std::array::from_fn(|k| {
-                    let (der, dep): (Vector2<f64>, Vector2<f64>) = if k < 2 {
-                        (-p.column(k), m.column(k).into_owned())
-                    } else {
-                        (p.column(k - 2).into_owned(), -m.column(k - 2))
-                    };
-                    rows24([der[0], der[1], 0.0, 0.0], [0.0, 0.0, dep[0], dep[1]])
-                });
-                Geometry {
-                    r1,
-                    r2,
-                    j: M4::identity(),
-                    h: [M4::zeros(); 4],
-                    a: rows24([er.x, er.y, 0.0, 0.0], [0.0, 0.0, ep.x, ep.y]),
-                    da,
-                }
-            }
+            Self::XiPhiR2 => xi_phi_r2(q),
+            Self::XiPhiR1 => xi_phi_r1(q),
+            Self::Cartesian => cartesian(q),
         }
     }
 
@@ -164,5 +87,92 @@ impl Chart {
             Self::XiPhiR2 | Self::XiPhiR1 => lambda,
             Self::Cartesian => lambda.x * e_r(phi) + lambda.y * e_phi(phi),
         }
+    }
+}
+
+/// The geometry of q = (ξ, φ, x2, y2).
+fn xi_phi_r2(q: &V4) -> Geometry {
+    let z = [0.0; 4];
+    let (xi, (s, c)) = (q[0], q[1].sin_cos());
+    let r2 = Vector2::new(q[2], q[3]);
+    Geometry {
+        r1: r2 - xi * e_r(q[1]),
+        r2,
+        j: rows44([
+            [-c, xi * s, 1.0, 0.0],
+            [-s, -xi * c, 0.0, 1.0],
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ]),
+        h: [
+            rows44([[0.0, s, 0.0, 0.0], [0.0, -c, 0.0, 0.0], z, z]),
+            rows44([[s, xi * c, 0.0, 0.0], [-c, xi * s, 0.0, 0.0], z, z]),
+            M4::zeros(),
+            M4::zeros(),
+        ],
+        a: rows24([-c, 0.0, 1.0, 0.0], [-s, 0.0, 0.0, 1.0]),
+        da: [
+            M24::zeros(),
+            rows24([s, 0.0, 0.0, 0.0], [-c, 0.0, 0.0, 0.0]),
+            M24::zeros(),
+            M24::zeros(),
+        ],
+    }
+}
+
+/// The geometry of q = (ξ, φ, x1, y1).
+fn xi_phi_r1(q: &V4) -> Geometry {
+    let z = [0.0; 4];
+    let (xi, (s, c)) = (q[0], q[1].sin_cos());
+    let r1 = Vector2::new(q[2], q[3]);
+    Geometry {
+        r1,
+        r2: r1 + xi * e_r(q[1]),
+        j: rows44([
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+            [c, -xi * s, 1.0, 0.0],
+            [s, xi * c, 0.0, 1.0],
+        ]),
+        h: [
+            rows44([z, z, [0.0, -s, 0.0, 0.0], [0.0, c, 0.0, 0.0]]),
+            rows44([z, z, [-s, -xi * c, 0.0, 0.0], [c, -xi * s, 0.0, 0.0]]),
+            M4::zeros(),
+            M4::zeros(),
+        ],
+        a: rows24([0.0, -xi * s, 1.0, 0.0], [0.0, xi * c, 0.0, 1.0]),
+        da: [
+            rows24([0.0, -s, 0.0, 0.0], [0.0, c, 0.0, 0.0]),
+            rows24([0.0, -xi * c, 0.0, 0.0], [0.0, -xi * s, 0.0, 0.0]),
+            M24::zeros(),
+            M24::zeros(),
+        ],
+    }
+}
+
+/// The geometry of q = (x1, y1, x2, y2).
+fn cartesian(q: &V4) -> Geometry {
+    let (r1, r2) = (Vector2::new(q[0], q[1]), Vector2::new(q[2], q[3]));
+    let d = r2 - r1;
+    let xi = d.norm();
+    let (er, ep) = (d / xi, Vector2::new(-d.y, d.x) / xi);
+    // ∂e_r/∂r2 = e_φ e_φᵀ/ξ = −∂e_r/∂r1; ∂e_φ/∂r2 = −e_r e_φᵀ/ξ = −∂e_φ/∂r1.
+    let p = ep * ep.transpose() / xi;
+    let m = er * ep.transpose() / xi;
+    let da = std::array::from_fn(|k| {
+        let (der, dep): (Vector2<f64>, Vector2<f64>) = if k < 2 {
+            (-p.column(k), m.column(k).into_owned())
+        } else {
+            (p.column(k - 2).into_owned(), -m.column(k - 2))
+        };
+        rows24([der[0], der[1], 0.0, 0.0], [0.0, 0.0, dep[0], dep[1]])
+    });
+    Geometry {
+        r1,
+        r2,
+        j: M4::identity(),
+        h: [M4::zeros(); 4],
+        a: rows24([er.x, er.y, 0.0, 0.0], [0.0, 0.0, ep.x, ep.y]),
+        da,
     }
 }
