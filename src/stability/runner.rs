@@ -1,10 +1,11 @@
 //! The runs of the map: every scene is checked before anything runs, its reference is run once
-//! at the scene's common sampling interval, then every (method, dt) cell is run and judged,
-//! spread over worker threads (the longest runs first).
+//! at the scene's common sampling interval, then every (method, dt) cell is run and judged
+//! on rayon's threads (the longest runs started first).
 
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::mpsc;
 use std::time::Instant;
+
+use rayon::prelude::*;
 
 use super::judge::{Limits, SceneScale, classify};
 use super::sampling::common_sample_every;
@@ -74,139 +75,156 @@ fn reference_run(p: &Planned, dts: &[f64]) -> Result<MethodRun, String> {
     Ok(run_method(&at, s.reference))
 }
 
-/// Runs the map of every scenario under `config`. `progress` is called after each cell with
-/// (cells done, cells in all, what was done). Refused before anything runs if a scene has no
-/// common sampling interval or a method takes no dt.
+/// A planned scene with its reference run and the limits its cells are judged by.
+struct Judged {
+    planned: Planned,
+    reference: MethodRun,
+    scale: SceneScale,
+    limits: Limits,
+}
+
+/// Runs the map of every scenario under `config`. `progress` is called after each cell, from
+/// the thread that ran it, with (cells done, cells in all, what was done). Refused before
+/// anything runs if a scene has no common sampling interval or a method takes no dt.
 pub fn run_stability(
     scenarios: &[Scenario],
     config: &StabilityConfig,
-    progress: &mut dyn FnMut(usize, usize, &str),
+    progress: &(dyn Fn(usize, usize, &str) + Sync),
 ) -> Result<StabilityReport, String> {
     let start = Instant::now();
-    let planned = plan(scenarios, config)?;
-    let references: Vec<MethodRun> = planned
-        .iter()
-        .map(|p| reference_run(p, &config.dts))
-        .collect::<Result<_, _>>()?;
-    let scales: Vec<SceneScale> = planned
-        .iter()
-        .zip(&references)
-        .map(|(p, r)| SceneScale::of(&p.scenario, r))
-        .collect();
-    let limits: Vec<Limits> = scales
-        .iter()
-        .map(|s| Limits::of(&config.thresholds, s))
-        .collect();
-
-    let mut jobs: Vec<Job> = Vec::new();
-    for (scene, p) in planned.iter().enumerate() {
-        for row in 0..p.methods.len() {
-            for (column, dt) in config.dts.iter().enumerate() {
-                jobs.push(Job {
-                    scene,
-                    row,
-                    column,
-                    cost: p.scenario.duration / dt,
-                });
-            }
-        }
-    }
-    // Longest first, so that no long run starts last on an otherwise idle machine.
-    jobs.sort_by(|a, b| b.cost.total_cmp(&a.cost));
-
-    let total = jobs.len();
-    let next = AtomicUsize::new(0);
-    let mut results: Vec<Option<Cell>> = vec![None; total];
-    let workers = config.jobs.clamp(1, total.max(1));
-    let (send, receive) = mpsc::channel::<(usize, Cell)>();
-    std::thread::scope(|scope| {
-        for _ in 0..workers {
-            let send = send.clone();
-            let (jobs, planned, references, limits, next) =
-                (&jobs, &planned, &references, &limits, &next);
-            let dts = &config.dts;
-            scope.spawn(move || {
-                loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(job) = jobs.get(i) else { break };
-                    let p = &planned[job.scene];
-                    let cell = run_cell(
-                        p,
-                        p.methods[job.row],
-                        dts[job.column],
-                        &references[job.scene],
-                        &limits[job.scene],
-                    );
-                    if send.send((i, cell)).is_err() {
-                        break;
-                    }
-                }
-            });
-        }
-        drop(send);
-        for (done, (i, cell)) in receive.iter().enumerate() {
-            let job = &jobs[i];
-            let p = &planned[job.scene];
-            let what = format!(
-                "{} {} dt = {}",
-                p.scenario.name, p.methods[job.row].name, config.dts[job.column]
-            );
-            results[i] = Some(cell);
-            progress(done + 1, total, &what);
-        }
-    });
-
-    // Per scene, per row, per dt.
-    let mut grid: Vec<Vec<Vec<Option<Cell>>>> = planned
-        .iter()
-        .map(|p| vec![vec![None; config.dts.len()]; p.methods.len()])
-        .collect();
-    for (job, cell) in jobs.iter().zip(results) {
-        grid[job.scene][job.row][job.column] = cell;
-    }
-    let scenes = planned
-        .iter()
-        .zip(references)
-        .zip(scales.into_iter().zip(limits))
-        .zip(grid)
-        .map(|(((p, reference), (scale, limits)), rows)| {
-            let s = &p.scenario;
-            SceneMap {
-                name: s.name.clone(),
-                origin: s.origin.clone(),
-                description: s.description.clone(),
-                duration: s.duration,
-                sample_every: p.sample_every,
-                reference: s.reference,
-                reference_stop: reference.stop.clone(),
+    let scenes: Vec<Judged> = plan(scenarios, config)?
+        .into_iter()
+        .map(|planned| {
+            let reference = reference_run(&planned, &config.dts)?;
+            let scale = SceneScale::of(&planned.scenario, &reference);
+            let limits = Limits::of(&config.thresholds, &scale);
+            Ok(Judged {
+                planned,
+                reference,
                 scale,
                 limits,
-                rows: p
-                    .methods
-                    .iter()
-                    .zip(rows)
-                    .map(|(&method, cells)| {
-                        let (family, precision) = family_and_precision(method);
-                        Row {
-                            method,
-                            family,
-                            precision,
-                            cells: cells
-                                .into_iter()
-                                .map(|c| c.expect("every cell was run"))
-                                .collect(),
-                        }
-                    })
-                    .collect(),
-            }
+            })
         })
+        .collect::<Result<_, String>>()?;
+    let jobs = jobs(&scenes, &config.dts);
+    let cells = run_cells(&scenes, &jobs, config, progress)?;
+    let grid = grid(&scenes, &jobs, cells, config.dts.len());
+    let maps = scenes
+        .into_iter()
+        .zip(grid)
+        .map(|(scene, rows)| scene_map(scene, rows))
         .collect();
     Ok(StabilityReport {
         dts: config.dts.clone(),
         thresholds: config.thresholds,
-        scenes,
+        scenes: maps,
         wall: start.elapsed(),
     })
+}
+
+/// Every cell of every scene, the longest runs first, so that no long run starts last on an
+/// otherwise idle machine.
+fn jobs(scenes: &[Judged], dts: &[f64]) -> Vec<Job> {
+    let mut jobs: Vec<Job> = Vec::new();
+    for (scene, s) in scenes.iter().enumerate() {
+        for row in 0..s.planned.methods.len() {
+            for (column, dt) in dts.iter().enumerate() {
+                let cost = s.planned.scenario.duration / dt;
+                jobs.push(Job {
+                    scene,
+                    row,
+                    column,
+                    cost,
+                });
+            }
+        }
+    }
+    jobs.sort_by(|a, b| b.cost.total_cmp(&a.cost));
+    jobs
+}
+
+/// Runs every job on a pool of `config.jobs` threads; the cells in the jobs' order. The jobs
+/// are handed out in their order (`par_bridge` takes them one at a time as threads free up).
+fn run_cells(
+    scenes: &[Judged],
+    jobs: &[Job],
+    config: &StabilityConfig,
+    progress: &(dyn Fn(usize, usize, &str) + Sync),
+) -> Result<Vec<Cell>, String> {
+    let threads = config.jobs.clamp(1, jobs.len().max(1));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| format!("cannot start {threads} worker threads: {e}"))?;
+    let done = AtomicUsize::new(0);
+    let run = |(i, job): (usize, &Job)| {
+        let s = &scenes[job.scene];
+        let (method, dt) = (s.planned.methods[job.row], config.dts[job.column]);
+        let cell = run_cell(&s.planned, method, dt, &s.reference, &s.limits);
+        let what = format!("{} {} dt = {dt}", s.planned.scenario.name, method.name);
+        progress(done.fetch_add(1, Ordering::Relaxed) + 1, jobs.len(), &what);
+        (i, cell)
+    };
+    let mut ran: Vec<(usize, Cell)> =
+        pool.install(|| jobs.iter().enumerate().par_bridge().map(run).collect());
+    ran.sort_by_key(|(i, _)| *i);
+    Ok(ran.into_iter().map(|(_, cell)| cell).collect())
+}
+
+/// The cells per scene, per row, per dt.
+fn grid(scenes: &[Judged], jobs: &[Job], cells: Vec<Cell>, dts: usize) -> Vec<Vec<Vec<Cell>>> {
+    let mut grid: Vec<Vec<Vec<Option<Cell>>>> = scenes
+        .iter()
+        .map(|s| vec![vec![None; dts]; s.planned.methods.len()])
+        .collect();
+    for (job, cell) in jobs.iter().zip(cells) {
+        grid[job.scene][job.row][job.column] = Some(cell);
+    }
+    let whole = |row: Vec<Option<Cell>>| -> Vec<Cell> {
+        row.into_iter()
+            .map(|c| c.expect("every cell was run"))
+            .collect()
+    };
+    grid.into_iter()
+        .map(|rows| rows.into_iter().map(whole).collect())
+        .collect()
+}
+
+/// One scene's map: its reference, scale and limits, and a row per method.
+fn scene_map(scene: Judged, rows: Vec<Vec<Cell>>) -> SceneMap {
+    let Judged {
+        planned: p,
+        reference,
+        scale,
+        limits,
+    } = scene;
+    let s = &p.scenario;
+    let rows = p
+        .methods
+        .iter()
+        .zip(rows)
+        .map(|(&method, cells)| {
+            let (family, precision) = family_and_precision(method);
+            Row {
+                method,
+                family,
+                precision,
+                cells,
+            }
+        })
+        .collect();
+    SceneMap {
+        name: s.name.clone(),
+        origin: s.origin.clone(),
+        description: s.description.clone(),
+        duration: s.duration,
+        sample_every: p.sample_every,
+        reference: s.reference,
+        reference_stop: reference.stop.clone(),
+        scale,
+        limits,
+        rows,
+    }
 }
 
 /// Runs and judges one method at one dt.

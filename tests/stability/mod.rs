@@ -36,7 +36,7 @@ pub fn map(
         thresholds,
         jobs: 2,
     };
-    run_stability(&scenarios, &config, &mut |_, _, _| {}).unwrap_or_else(|e| panic!("{e}"))
+    run_stability(&scenarios, &config, &|_, _, _| {}).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// No token of `text` is a NaN or an infinity, however spelled.

@@ -29,7 +29,7 @@ fn the_committed_stability_map_is_what_the_map_computes() {
         .iter()
         .map(|p| nhfork::scenario::Scenario::from_file(p).unwrap_or_else(|e| panic!("{e}")))
         .collect();
-    let report = run_stability(&scenarios, &StabilityConfig::default(), &mut |_, _, _| {})
+    let report = run_stability(&scenarios, &StabilityConfig::default(), &|_, _, _| {})
         .unwrap_or_else(|e| panic!("{e}"));
     let fresh = csv::render(&report);
     let old = committed();
