@@ -90,21 +90,33 @@ pub struct BenchConfig {
     pub resident: Option<resident::ResidentProbe>,
 }
 
+/// The default rounds of the one-fork measurement.
+pub const DEFAULT_ROUNDS: usize = 15;
+/// The default rounds of each measurement with more than one fork.
+pub const DEFAULT_SCALE_ROUNDS: usize = 15;
+/// The default timed steps per batch with one fork.
+pub const DEFAULT_STEPS: usize = 20000;
+/// The default fewest timed steps in a batch, however many forks.
+pub const DEFAULT_MIN_STEPS: usize = 20;
+/// The default numbers of forks per world for the scaling table.
+pub const DEFAULT_COUNTS: &[usize] = &[1, 10, 100, 1000, 10000, 100_000];
+
 impl Default for BenchConfig {
-    /// Every rapier method; 15 rounds of 20000 steps with one fork, 15 rounds for each N of
-    /// 10, 100, 1000, 10000 and 100000 forks (max(20, 20000 / N) steps); no resident set.
+    /// Every rapier method; [`DEFAULT_ROUNDS`] rounds of [`DEFAULT_STEPS`] steps with one fork,
+    /// [`DEFAULT_SCALE_ROUNDS`] rounds for each N of [`DEFAULT_COUNTS`] (max([`DEFAULT_MIN_STEPS`],
+    /// steps / N) steps); no resident set.
     fn default() -> Self {
         Self {
             methods: all_methods()
                 .iter()
                 .filter(|m| m.engine.is_some())
                 .collect(),
-            rounds: 15,
-            steps: 20000,
+            rounds: DEFAULT_ROUNDS,
+            steps: DEFAULT_STEPS,
             warmup: 300,
-            counts: vec![1, 10, 100, 1000, 10000, 100_000],
-            scale_rounds: 15,
-            min_steps: 20,
+            counts: DEFAULT_COUNTS.to_vec(),
+            scale_rounds: DEFAULT_SCALE_ROUNDS,
+            min_steps: DEFAULT_MIN_STEPS,
             resident: None,
         }
     }
@@ -661,6 +673,36 @@ pub fn run_bench(
     progress: &mut dyn FnMut(&str),
 ) -> Result<BenchReport, String> {
     let started = Instant::now();
+    check_config(scenario, config)?;
+    let subjects = subjects(config);
+    let m = measure_all(scenario, config, subjects, progress);
+    let resident: Vec<Vec<Option<f64>>> = m
+        .sizes
+        .iter()
+        .map(|&n| match &config.resident {
+            Some(probe) => resident::per_subject(probe, &m.subjects, config, n, progress),
+            None => vec![None; m.subjects.len()],
+        })
+        .collect();
+    #[cfg(feature = "parallel")]
+    let speedups = parallel::speedups(scenario, &m.subjects, config, progress);
+    #[cfg(not(feature = "parallel"))]
+    let speedups: Vec<Vec<(usize, Option<Stats>)>> = vec![Vec::new(); m.subjects.len()];
+    Ok(BenchReport {
+        machine: Machine::detect(),
+        scenario: format!("{} ({})", scenario.name, scenario.origin),
+        system: scenario.kind(),
+        dt: scenario.dt,
+        config: config.clone(),
+        rows: m.rows(config, &resident, speedups),
+        geometric_vs_motor: m.geometric_vs_motor(config),
+        world_life: life(scenario),
+        wall: started.elapsed(),
+    })
+}
+
+/// Refuses a configuration the bench cannot measure on `scenario`.
+fn check_config(scenario: &Scenario, config: &BenchConfig) -> Result<(), String> {
     if config.methods.is_empty() {
         return Err("no method to measure".to_string());
     }
@@ -693,6 +735,12 @@ pub fn run_bench(
     if config.counts.contains(&0) {
         return Err("--counts: a world holds at least 1 fork".to_string());
     }
+    Ok(())
+}
+
+/// The rows to measure: per precision with a method, its bare world and floor, the motor
+/// floor if a motor method is measured, then the methods.
+fn subjects(config: &BenchConfig) -> Vec<Subject> {
     let mut subjects = Vec::new();
     for flavour in [Precision::F64, Precision::F32] {
         let methods: Vec<_> = config
@@ -706,153 +754,201 @@ pub fn run_bench(
         if methods.is_empty() {
             continue;
         }
-        for floor in [false, true] {
-            subjects.push(Subject {
-                flavour,
-                scheme: None,
-                method: None,
-                floor,
-            });
-        }
+        let world = |scheme, method, floor| Subject {
+            flavour,
+            scheme,
+            method,
+            floor,
+        };
+        subjects.push(world(None, None, false));
+        subjects.push(world(None, None, true));
         if methods.iter().any(|(_, scheme)| *scheme == Scheme::Motor) {
-            subjects.push(Subject {
-                flavour,
-                scheme: Some(Scheme::Motor),
-                method: None,
-                floor: true,
-            });
+            subjects.push(world(Some(Scheme::Motor), None, true));
         }
         for (m, scheme) in methods {
-            subjects.push(Subject {
-                flavour,
-                scheme: Some(scheme),
-                method: Some(m),
-                floor: false,
-            });
+            subjects.push(world(Some(scheme), Some(m), false));
         }
     }
+    subjects
+}
 
-    // Sizes: one fork first (the first section), then the counts asked for.
+/// The world sizes: one fork first (the first section), then the counts asked for.
+fn sizes(config: &BenchConfig) -> Vec<usize> {
     let mut sizes = vec![1];
     for &n in &config.counts {
         if !sizes.contains(&n) {
             sizes.push(n);
         }
     }
-    let mut values: Vec<Vec<Rounds>> = Vec::new(); // [size][subject][round]
-    let mut bytes: Vec<Vec<Rounds>> = Vec::new(); // likewise
-    let mut rebuilds = vec![0; subjects.len()];
-    let mut first_error: Vec<Option<String>> = vec![None; subjects.len()];
-    let mut failure: Vec<Option<String>> = vec![None; subjects.len()];
-    for &n in &sizes {
-        let (rounds, steps, warmup) = (
-            config.rounds_for(n),
-            config.steps_for(n),
-            config.warmup_for(n),
-        );
-        // Each subject gets one entry per round (None if it could not be measured).
-        let mut by_subject: Vec<Rounds> = vec![Vec::with_capacity(rounds); subjects.len()];
-        let mut bytes_of: Vec<Rounds> = vec![Vec::with_capacity(rounds); subjects.len()];
+    sizes
+}
+
+/// Every subject measured at every size, round by round.
+struct Measured {
+    subjects: Vec<Subject>,
+    sizes: Vec<usize>,
+    /// ns per fork-step, [size][subject][round].
+    values: Vec<Vec<Rounds>>,
+    /// Heap bytes per fork, likewise.
+    bytes: Vec<Vec<Rounds>>,
+    rebuilds: Vec<usize>,
+    first_error: Vec<Option<String>>,
+    failure: Vec<Option<String>>,
+}
+
+/// Measures every subject at every size; a subject whose fresh world fails is not measured
+/// again.
+fn measure_all(
+    scenario: &Scenario,
+    config: &BenchConfig,
+    subjects: Vec<Subject>,
+    progress: &mut dyn FnMut(&str),
+) -> Measured {
+    let n = subjects.len();
+    let mut m = Measured {
+        sizes: sizes(config),
+        values: Vec::new(),
+        bytes: Vec::new(),
+        rebuilds: vec![0; n],
+        first_error: vec![None; n],
+        failure: vec![None; n],
+        subjects,
+    };
+    for size in m.sizes.clone() {
+        let (values, bytes) = m.rounds_at(scenario, config, size, progress);
+        m.values.push(values);
+        m.bytes.push(bytes);
+    }
+    m
+}
+
+impl Measured {
+    /// Every round at `n` forks: each subject once per round, in an order rotating from round
+    /// to round. Per subject, one entry per round (None if it could not be measured).
+    fn rounds_at(
+        &mut self,
+        scenario: &Scenario,
+        config: &BenchConfig,
+        n: usize,
+        progress: &mut dyn FnMut(&str),
+    ) -> (Vec<Rounds>, Vec<Rounds>) {
+        let rounds = config.rounds_for(n);
+        let (steps, warmup) = (config.steps_for(n), config.warmup_for(n));
+        let count = self.subjects.len();
+        let mut values: Vec<Rounds> = vec![Vec::with_capacity(rounds); count];
+        let mut bytes: Vec<Rounds> = vec![Vec::with_capacity(rounds); count];
         for round in 0..rounds {
-            for k in 0..subjects.len() {
-                let i = (k + round) % subjects.len();
-                let s = &subjects[i];
-                if failure[i].is_some() {
-                    by_subject[i].push(None);
-                    bytes_of[i].push(None);
+            for k in 0..count {
+                let i = (k + round) % count;
+                if self.failure[i].is_some() {
+                    values[i].push(None);
+                    bytes[i].push(None);
                     continue;
                 }
+                let s = &self.subjects[i];
                 progress(&format!(
                     "N = {n}, round {}/{rounds}: {}",
                     round + 1,
                     s.name()
                 ));
-                let (value, held) = match measure(scenario, s, n, warmup, steps) {
-                    Ok(b) => {
-                        rebuilds[i] += b.rebuilds;
-                        if first_error[i].is_none() {
-                            first_error[i] = b.first_error.map(|e| format!("{e} (N = {n})"));
-                        }
-                        (Some(b.ns_per_fork_step), b.bytes_per_fork)
-                    }
-                    Err(e) => {
-                        failure[i] = Some(format!("{e} (N = {n})"));
-                        (None, None)
-                    }
-                };
-                by_subject[i].push(value);
-                bytes_of[i].push(held);
+                let (value, held) = self.record(i, n, measure(scenario, s, n, warmup, steps));
+                values[i].push(value);
+                bytes[i].push(held);
             }
         }
-        values.push(by_subject);
-        bytes.push(bytes_of);
+        (values, bytes)
     }
 
-    let resident: Vec<Vec<Option<f64>>> = sizes
-        .iter()
-        .map(|&n| match &config.resident {
-            Some(probe) => resident::per_subject(probe, &subjects, config, n, progress),
-            None => vec![None; subjects.len()],
-        })
-        .collect();
-    let at = |n: usize| {
-        sizes
+    /// Keeps subject `i`'s rebuilds and first error, or its failure; its ns per fork-step
+    /// and heap bytes per fork.
+    fn record(
+        &mut self,
+        i: usize,
+        n: usize,
+        batch: Result<Batch, String>,
+    ) -> (Option<f64>, Option<f64>) {
+        match batch {
+            Ok(b) => {
+                self.rebuilds[i] += b.rebuilds;
+                if self.first_error[i].is_none() {
+                    self.first_error[i] = b.first_error.map(|e| format!("{e} (N = {n})"));
+                }
+                (Some(b.ns_per_fork_step), b.bytes_per_fork)
+            }
+            Err(e) => {
+                self.failure[i] = Some(format!("{e} (N = {n})"));
+                (None, None)
+            }
+        }
+    }
+
+    /// The index of world size `n`.
+    fn at(&self, n: usize) -> usize {
+        self.sizes
             .iter()
             .position(|&m| m == n)
             .expect("every size is measured")
-    };
-    let bare_of = |f: Precision| {
-        subjects
-            .iter()
-            .position(|s| s.flavour == f && s.is_bare())
-            .expect("each flavour has its bare world")
-    };
-    let ratio_to_bare = |size: usize, i: usize| {
-        if subjects[i].is_bare() {
+    }
+
+    /// Subject `i`'s ratio to the bare world of its precision at size index `size`.
+    fn ratio_to_bare(&self, size: usize, i: usize) -> Option<Stats> {
+        let s = &self.subjects[i];
+        if s.is_bare() {
             return None;
         }
-        let v = &values[size];
-        ratio_stats(&v[i], &v[bare_of(subjects[i].flavour)])
-    };
-    #[cfg(feature = "parallel")]
-    let mut speedups = parallel::speedups(scenario, &subjects, config, progress);
-    #[cfg(not(feature = "parallel"))]
-    let mut speedups: Vec<Vec<(usize, Option<Stats>)>> = vec![Vec::new(); subjects.len()];
-    let rows = subjects
-        .iter()
-        .enumerate()
-        .map(|(i, s)| Row {
-            name: s.name(),
-            flavour: s.flavour,
-            scheme: s.scheme,
-            floor: s.floor,
-            single: stats(&values[0][i]),
-            ratio: ratio_to_bare(0, i),
-            scaling: config
+        let bare = self
+            .subjects
+            .iter()
+            .position(|b| b.flavour == s.flavour && b.is_bare())
+            .expect("each flavour has its bare world");
+        let v = &self.values[size];
+        ratio_stats(&v[i], &v[bare])
+    }
+
+    /// The report's rows, one per subject.
+    fn rows(
+        &self,
+        config: &BenchConfig,
+        resident: &[Vec<Option<f64>>],
+        mut speedups: Vec<Vec<(usize, Option<Stats>)>>,
+    ) -> Vec<Row> {
+        let scaling = |i: usize| {
+            let at = |n: usize| self.at(n);
+            config
                 .counts
                 .iter()
                 .map(|&n| Scaling {
                     count: n,
                     steps: config.steps_for(n),
-                    ns_per_fork_step: stats(&values[at(n)][i]),
-                    ratio: ratio_to_bare(at(n), i),
-                    bytes_per_fork: stats(&bytes[at(n)][i]),
+                    ns_per_fork_step: stats(&self.values[at(n)][i]),
+                    ratio: self.ratio_to_bare(at(n), i),
+                    bytes_per_fork: stats(&self.bytes[at(n)][i]),
                     resident_per_fork: resident[at(n)][i],
                 })
-                .collect(),
-            rebuilds: rebuilds[i],
-            first_error: first_error[i].clone(),
+                .collect()
+        };
+        let row = |(i, s): (usize, &Subject)| Row {
+            name: s.name(),
+            flavour: s.flavour,
+            scheme: s.scheme,
+            floor: s.floor,
+            single: stats(&self.values[0][i]),
+            ratio: self.ratio_to_bare(0, i),
+            scaling: scaling(i),
+            rebuilds: self.rebuilds[i],
+            first_error: self.first_error[i].clone(),
             speedup: std::mem::take(&mut speedups[i]),
-            failure: failure[i].clone(),
-        })
-        .collect();
+            failure: self.failure[i].clone(),
+        };
+        self.subjects.iter().enumerate().map(row).collect()
+    }
 
-    let find = |name: &str| subjects.iter().position(|s| s.name() == name);
-    let geometric_vs_motor = [Precision::F64, Precision::F32]
-        .into_iter()
-        .filter_map(|f| {
+    /// `rapier-geometric-<f> / rapier-motor-<f>` for each precision with both measured.
+    fn geometric_vs_motor(&self, config: &BenchConfig) -> Vec<PairRatio> {
+        let find = |name: &str| self.subjects.iter().position(|s| s.name() == name);
+        let pair_of = |f: Precision| {
             let name = |scheme| {
-                crate::method::all_methods()
+                all_methods()
                     .iter()
                     .find(|m| {
                         m.engine
@@ -862,25 +958,21 @@ pub fn run_bench(
             };
             let (num, den) = (name(Scheme::Geometric)?, name(Scheme::Motor)?);
             let (a, b) = (find(&num)?, find(&den)?);
-            let pair = |size: usize| ratio_stats(&values[size][a], &values[size][b]);
+            let pair = |size: usize| ratio_stats(&self.values[size][a], &self.values[size][b]);
             Some(PairRatio {
                 single: pair(0),
-                scaling: config.counts.iter().map(|&n| (n, pair(at(n)))).collect(),
+                scaling: config
+                    .counts
+                    .iter()
+                    .map(|&n| (n, pair(self.at(n))))
+                    .collect(),
                 numerator: num,
                 denominator: den,
             })
-        })
-        .collect();
-
-    Ok(BenchReport {
-        machine: Machine::detect(),
-        scenario: format!("{} ({})", scenario.name, scenario.origin),
-        system: scenario.kind(),
-        dt: scenario.dt,
-        config: config.clone(),
-        rows,
-        geometric_vs_motor,
-        world_life: life(scenario),
-        wall: started.elapsed(),
-    })
+        };
+        [Precision::F64, Precision::F32]
+            .into_iter()
+            .filter_map(pair_of)
+            .collect()
+    }
 }

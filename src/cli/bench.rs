@@ -20,21 +20,16 @@ pub struct BenchArgs {
     /// Measure only these rapier methods (comma-separated); default: every rapier method.
     #[arg(long, value_delimiter = ',')]
     methods: Option<Vec<String>>,
-    /// Rounds of the one-fork measurement [default: 15].
-    #[arg(long, value_name = "K")]
+    // The help of these five formats in the defaults the code uses (see `help_text`).
+    #[arg(long, value_name = "K", help = help_text::samples())]
     samples: Option<usize>,
-    /// Rounds of each measurement with more than one fork [default: 15].
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", help = help_text::scale_samples())]
     scale_samples: Option<usize>,
-    /// Timed steps per batch with one fork; with N forks, max(20, S / N) [default: 20000].
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", help = help_text::steps())]
     steps: Option<usize>,
-    /// Numbers of forks per world for the scaling table (comma-separated)
-    /// [default: 1,10,100,1000,10000].
-    #[arg(long, value_delimiter = ',', value_name = "N")]
+    #[arg(long, value_delimiter = ',', value_name = "N", help = help_text::counts())]
     counts: Option<Vec<usize>>,
-    /// A short run (3 rounds of 50 steps, 1 and 10 forks), for tests; other options override.
-    #[arg(long)]
+    #[arg(long, help = help_text::quick())]
     quick: bool,
     /// Write the scaling table as CSV (a row per method and N) to this file.
     #[arg(long)]
@@ -47,6 +42,68 @@ pub struct BenchArgs {
     #[arg(long, hide = true, value_name = "SPEC")]
     probe_memory: Option<String>,
 }
+
+/// The help of the options whose defaults are the code's: each default formatted in from the
+/// value [`BenchConfig`] uses.
+mod help_text {
+    use crate::bench::{
+        BenchConfig, DEFAULT_COUNTS, DEFAULT_MIN_STEPS, DEFAULT_ROUNDS, DEFAULT_SCALE_ROUNDS,
+        DEFAULT_STEPS,
+    };
+
+    pub fn samples() -> String {
+        format!("Rounds of the one-fork measurement [default: {DEFAULT_ROUNDS}]")
+    }
+
+    pub fn scale_samples() -> String {
+        format!(
+            "Rounds of each measurement with more than one fork [default: {DEFAULT_SCALE_ROUNDS}]"
+        )
+    }
+
+    /// A list of counts as `--counts` takes it: comma-separated.
+    pub fn list(counts: &[usize]) -> String {
+        let counts: Vec<String> = counts.iter().map(usize::to_string).collect();
+        counts.join(",")
+    }
+
+    pub fn steps() -> String {
+        format!(
+            "Timed steps per batch with one fork; with N forks, max({DEFAULT_MIN_STEPS}, S / N) \
+             [default: {DEFAULT_STEPS}]"
+        )
+    }
+
+    pub fn counts() -> String {
+        format!(
+            "Numbers of forks per world for the scaling table (comma-separated) [default: {}]",
+            list(DEFAULT_COUNTS)
+        )
+    }
+
+    pub fn quick() -> String {
+        let q = BenchConfig::quick();
+        let forks: Vec<String> = q.counts.iter().map(usize::to_string).collect();
+        format!(
+            "A short run ({} rounds of {} steps, {} forks), for tests; other options override",
+            q.rounds,
+            q.steps,
+            forks.join(" and ")
+        )
+    }
+
+    /// The subcommand's one line: the range of world sizes it measures by default.
+    pub fn about() -> String {
+        let smallest = DEFAULT_COUNTS.iter().min().unwrap_or(&1);
+        let largest = DEFAULT_COUNTS.iter().max().unwrap_or(&1);
+        format!(
+            "Time each rapier method's step against a bare rapier step, with {smallest} to \
+             {largest} forks"
+        )
+    }
+}
+
+pub use help_text::about;
 
 fn fail_input(message: &str) -> u8 {
     eprintln!("error: {message}");

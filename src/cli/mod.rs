@@ -1,10 +1,10 @@
 //! The command line: `nhfork` with no arguments runs the embedded paper scenario; the
 //! subcommands are listed by `nhfork --help`.
 
-mod bench;
+pub mod bench;
 mod claims;
 mod run;
-mod stability;
+pub mod stability;
 pub mod sweep;
 
 use std::path::PathBuf;
@@ -21,10 +21,10 @@ pub const EXIT_INPUT: u8 = 2;
 
 /// Nonholonomic velocity joints for rapier2d, checked against the Chaplygin equations.
 ///
-/// With no command, runs the embedded paper scenario as
-/// `nhfork run comparisons/paper.toml --rrd nhfork-paper.rrd` would.
+/// With no command, runs the embedded paper scenario as `nhfork run` would with the paper's
+/// file and the default recording.
 #[derive(Parser, Debug)]
-#[command(name = "nhfork", version, about, long_about)]
+#[command(name = "nhfork", version, about, long_about = long_about())]
 pub struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -34,10 +34,11 @@ pub struct Cli {
 enum Command {
     /// Run every method of each scenario and print a table of errors against the reference.
     Run(RunArgs),
-    /// Time each rapier method's step against a bare rapier step, with 1 to 10000 forks.
+    // Time each rapier method's step against a bare rapier step (its sizes from the code's).
+    #[command(about = bench::about())]
     Bench(bench::BenchArgs),
-    /// Regenerate the results under a folder (default comparisons/results): the paper scene's
-    /// sweep (charts and CSV), the stability map (markdown and CSV) and the claims table.
+    // Regenerate the results under a folder (its default from `RESULTS_DIR`).
+    #[command(about = results_about())]
     Results(ResultsArgs),
     /// Measure each claim of the paper (listed in the docs of nhfork::fork) on the paper's,
     /// special and random data, and print a table of values, thresholds and verdicts.
@@ -71,15 +72,58 @@ pub struct RunArgs {
 #[derive(clap::Args, Debug)]
 pub struct ResultsArgs {
     /// The folder to write into.
-    #[arg(long, default_value = "comparisons/results")]
+    #[arg(long, default_value = RESULTS_DIR)]
     dir: PathBuf,
     /// The scene of the sweep.
-    #[arg(long, default_value = "comparisons/paper.toml")]
+    #[arg(long, default_value = RESULTS_SCENE)]
     scene: PathBuf,
     /// The scene of the walls' sweep (its reference over tolerances, the methods that run walls
     /// over dt).
-    #[arg(long, default_value = "comparisons/box.toml")]
+    #[arg(long, default_value = RESULTS_WALLS)]
     walls: PathBuf,
+}
+
+/// Where `nhfork results` writes by default.
+pub const RESULTS_DIR: &str = "comparisons/results";
+/// The paper scene's file, which the binary embeds.
+pub const PAPER_FILE: &str = "comparisons/paper.toml";
+/// The scene of the results' sweep by default.
+pub const RESULTS_SCENE: &str = PAPER_FILE;
+/// The scene of the results' walls sweep by default.
+pub const RESULTS_WALLS: &str = "comparisons/box.toml";
+
+/// The long help of `nhfork`: what it runs with no command.
+fn long_about() -> String {
+    format!(
+        "Nonholonomic velocity joints for rapier2d, checked against the Chaplygin equations.\n\n\
+         With no command, runs the embedded paper scenario as \
+         `nhfork run {PAPER_FILE} --rrd {}` would.",
+        run::DEFAULT_RRD
+    )
+}
+
+/// Steps as `--dts` takes them, comma-separated: each as 1/N where it is exactly that.
+pub fn dts_text(dts: &[f64]) -> String {
+    let shown: Vec<String> = dts
+        .iter()
+        .map(|&dt| {
+            let n = (1.0 / dt).round();
+            if 1.0 / n == dt {
+                format!("1/{n}")
+            } else {
+                format!("{dt}")
+            }
+        })
+        .collect();
+    shown.join(",")
+}
+
+/// The one line of `nhfork results`, with its default folder.
+fn results_about() -> String {
+    format!(
+        "Regenerate the results under a folder (default {RESULTS_DIR}): the paper scene's sweep \
+         (charts and CSV), the stability map (markdown and CSV) and the claims table"
+    )
 }
 
 /// The methods of the walls' sweep: the reference and the rapier methods (Chetayev's is

@@ -13,6 +13,9 @@ use crate::stability::{StabilityConfig, Thresholds, csv, markdown, run_stability
 /// Where the scenario files are looked for when none are given.
 pub const DEFAULT_DIR: &str = "comparisons";
 
+/// The stability limit when `--threshold` is not given.
+const DEFAULT_THRESHOLD: f64 = crate::stability::judge::DEFAULT_THRESHOLD;
+
 /// Arguments of `nhfork stability`.
 ///
 /// Runs every scenario × fixed-step method × dt, in f32 and f64, and prints one markdown table
@@ -22,18 +25,18 @@ pub const DEFAULT_DIR: &str = "comparisons";
 /// unusable input or an output that cannot be written.
 #[derive(clap::Args, Debug)]
 pub struct StabilityArgs {
-    /// Scenario files (TOML) [default: every comparisons/*.toml].
+    // Scenario files (TOML), by default every `DEFAULT_DIR/*.toml`.
+    #[arg(help = format!("Scenario files (TOML) [default: every {DEFAULT_DIR}/*.toml]"))]
     files: Vec<PathBuf>,
-    /// Step sizes, comma-separated; each a number or a fraction such as 1/240
-    /// [default: 1/30 · 2^-k for k = 0..7].
-    #[arg(long, value_delimiter = ',', value_parser = parse_dt)]
+    // Step sizes, by default `stability::default_dts()`.
+    #[arg(long, value_delimiter = ',', value_parser = parse_dt, help = dts_help())]
     dts: Option<Vec<f64>>,
     /// Only these fixed-step methods (comma-separated) [default: every fixed-step method].
     #[arg(long, value_delimiter = ',')]
     methods: Option<Vec<String>>,
     /// The stability limits as one fraction: position error > F × the scene's extent,
     /// constraint violation > F × its top speed, energy drift > F.
-    #[arg(long, value_name = "F", default_value_t = 0.1)]
+    #[arg(long, value_name = "F", default_value_t = DEFAULT_THRESHOLD)]
     threshold: f64,
     /// Write the tables as markdown to this file.
     #[arg(long)]
@@ -44,6 +47,14 @@ pub struct StabilityArgs {
     /// Worker threads [default: the number of CPUs].
     #[arg(long, value_name = "N")]
     jobs: Option<usize>,
+}
+
+/// The help of `--dts`, with the steps the map uses by default.
+fn dts_help() -> String {
+    format!(
+        "Step sizes, comma-separated; each a number or a fraction such as 1/240 [default: {}]",
+        super::dts_text(&crate::stability::default_dts())
+    )
 }
 
 /// A step: a positive finite number, or a fraction a/b of two.
@@ -177,12 +188,12 @@ pub fn stability(args: &StabilityArgs) -> u8 {
         Err(e) => return fail_input(&e),
     };
     let terminal = std::io::stderr().is_terminal();
-    let mut progress = |done: usize, total: usize, what: &str| {
+    let progress = |done: usize, total: usize, what: &str| {
         if terminal {
             eprint!("\r\x1b[2Kstability: {done}/{total} {what}");
         }
     };
-    let report = run_stability(&plan.scenarios, &plan.config, &mut progress);
+    let report = run_stability(&plan.scenarios, &plan.config, &progress);
     if terminal {
         eprint!("\r\x1b[2K");
     }

@@ -18,15 +18,11 @@ use crate::sweep::{self, SweepConfig, SweepPlan, SweepReport, run_sweep};
 pub struct SweepArgs {
     /// Scenario file (TOML).
     file: PathBuf,
-    /// Steps of the fixed-step methods (comma-separated; numbers or fractions such as 1/240).
-    /// Every step must divide the largest, which is the sampling interval of every run
-    /// [default: 1/30 · 2^-k for k = 0..7].
-    #[arg(long, value_delimiter = ',', value_name = "DT")]
+    // Steps of the fixed-step methods, by default `sweep::default_dts()`.
+    #[arg(long, value_delimiter = ',', value_name = "DT", help = dts_help())]
     dts: Option<Vec<String>>,
-    /// Sweep only these methods (comma-separated): fixed-step methods over the dts,
-    /// `chaplygin` over rtol = atol = 1e-4 … 1e-12 [default: the scenario's fixed-step methods
-    /// and chaplygin].
-    #[arg(long, value_delimiter = ',')]
+    // Only these methods; chaplygin over `sweep::default_tolerances()`.
+    #[arg(long, value_delimiter = ',', help = methods_help())]
     methods: Option<Vec<String>>,
     /// Write three SVG charts: PATH is a prefix (`--svg out/paper` writes
     /// out/paper-work-precision.svg, out/paper-convergence.svg, out/paper-energy.svg) or an
@@ -40,8 +36,37 @@ pub struct SweepArgs {
     #[arg(long, value_name = "PATH")]
     rrd: Option<PathBuf>,
     /// Time each point until its timed runs add up to at least this many seconds.
-    #[arg(long, value_name = "SECONDS", default_value_t = 0.2)]
+    #[arg(long, value_name = "SECONDS", default_value_t = default_min_time())]
     min_time: f64,
+}
+
+/// The help of `--dts`, with the steps the sweep uses by default.
+fn dts_help() -> String {
+    format!(
+        "Steps of the fixed-step methods (comma-separated; numbers or fractions such as 1/240). \
+         Every step must divide the largest, which is the sampling interval of every run \
+         [default: {}]",
+        super::dts_text(&sweep::default_dts())
+    )
+}
+
+/// The help of `--methods`, with the tolerances the adaptive method is swept over.
+fn methods_help() -> String {
+    let tolerances = sweep::default_tolerances();
+    let (first, last) = (tolerances.first(), tolerances.last());
+    let show = |t: Option<&f64>| t.map_or("-".to_string(), |t| format!("{t:e}"));
+    format!(
+        "Sweep only these methods (comma-separated): fixed-step methods over the dts, \
+         `chaplygin` over rtol = atol = {} … {} [default: the scenario's fixed-step methods and \
+         chaplygin]",
+        show(first),
+        show(last)
+    )
+}
+
+/// The seconds each point is timed for by default: [`SweepConfig`]'s.
+fn default_min_time() -> f64 {
+    SweepConfig::default().min_time.as_secs_f64()
 }
 
 /// Everything a sweep needs, checked before anything runs.

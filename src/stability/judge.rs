@@ -44,10 +44,13 @@ impl Thresholds {
     }
 }
 
+/// The default stability limit: 10 % of each scale, and 10 % energy drift.
+pub const DEFAULT_THRESHOLD: f64 = 0.1;
+
 impl Default for Thresholds {
-    /// 10 % of each scale, and 10 % energy drift.
+    /// [`DEFAULT_THRESHOLD`] of each scale, and as much energy drift.
     fn default() -> Self {
-        Self::uniform(0.1)
+        Self::uniform(DEFAULT_THRESHOLD)
     }
 }
 

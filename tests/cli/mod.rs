@@ -1,5 +1,6 @@
 //! The binary as a user runs it: exit statuses, outputs, refusals.
 
+mod help;
 mod sleigh;
 mod walls;
 
