@@ -75,40 +75,46 @@
 //!
 //! ## How the crate is laid out
 //!
-//! Data flows one way (feature `reference`; the last step needs `cli`):
+//! The modules in layers, lowest first. A module imports from its own tree and from the
+//! modules of lower layers only: never from a higher layer, nor from another module of its
+//! own layer, and no files import each other round a circle. The binary (`src/main.rs`) sits
+//! above them all. `tests/house/layers.rs` reads this table and checks every path of `src/`
+//! against it.
 //!
-//! 1. [`scenario`]: a TOML file is loaded and validated into a [`scenario::Scenario`];
-//! 2. [`method`]: every solver implements one [`method::Method`] interface;
-//!    - [`reference`](mod@reference): the closed form, adaptive DOP853 and RK4 on the Chaplygin equations, and
-//!      McLachlan & Perlmutter's discrete Lagrange–d'Alembert step on the Cartesian fork;
-//!    - [`engine`]: the joints plugin (one second-order geometric step for any set of knife
-//!      edges, or a projection), the fork as two rapier bodies and the sleigh as one, in f32
-//!      and f64;
-//! 3. [`run`]: the run loop advances each method through the sample times and collects
-//!    [`method::Sample`]s, from which [`run::Metrics`] are measured;
-//! 4. [`record`]: the table, the CSV and the Rerun recording are made from those samples.
+//! | layer | module | what it holds | may import |
+//! |---|---|---|---|
+//! | 1 | [`joints`] | the plugin: knife edges and the geometric step on rapier bodies, in f64 and f32 | nothing of the crate |
+//! | 2 | [`fork`] | the fork's model: state, constraints, forces, energy, first integrals, reactions, walls; its docs derive the physics | layer 1 |
+//! | 2 | [`sleigh`] | the sleigh's model, its equations and closed form, with its physics in the docs | layer 1 |
+//! | 3 | [`scenario`] | a TOML file loaded and validated into a [`scenario::Scenario`] | layers 1–2 |
+//! | 4 | [`method`] | the one interface of every solver: [`method::Method`], its [`method::Sample`]s and [`method::Stop`]s | layers 1–3 |
+//! | 5 | [`reference`](mod@reference) | the reference side: closed forms, DOP853, RK4, McLachlan & Perlmutter, the vakonomic motion | layers 1–4 |
+//! | 5 | [`engine`] | the engine side: the fork and the sleigh in rapier on the plugin, with their settings | layers 1–4 |
+//! | 6 | [`methods`] | the registry: every method by name, with the builders that make it from a scenario | layers 1–5 |
+//! | 7 | [`run`] | the run loop through the sample times, and the [`run::Metrics`] of each run | layers 1–6 |
+//! | 8 | [`record`] | the table, the CSV and the Rerun recording of a run, and the output files the studies write through | layers 1–7 |
+//! | 9 | [`sweep`] | work against precision, with fitted orders (`nhfork sweep`) | layers 1–8 |
+//! | 9 | [`stability`] | every fixed-step method at every dt, each run classified (`nhfork stability`) | layers 1–8 |
+//! | 9 | [`claims`] | each claim of the paper measured, with its verdict (`nhfork claims`) | layers 1–8 |
+//! | 9 | [`bench`](mod@bench) | the cost per step of each rapier method against a bare rapier step (`nhfork bench`) | layers 1–8 |
+//! | 10 | [`chart`] | the sweep's charts as SVG | layers 1–9 |
+//! | 11 | [`cli`] | the command line | layers 1–10 |
 //!
-//! The modules beside that flow need `cli`, but for the sleigh:
+//! The record sits under the studies, not above them: it reads no study, and the sweep and
+//! the stability map write their files through it. The chart draws a sweep, so it sits above.
 //!
-//! - [`bench`](mod@bench), beside that flow: the cost per step of each rapier method against a bare
-//!   rapier step, with 1 to 10000 forks per world (`nhfork bench`).
-//! - [`claims`], beside that flow: each claim of the paper measured on its data, the special
-//!   cases and random data, with verdicts computed from values against thresholds; section 4's
-//!   vakonomic motion is [`reference::vakonomic`] (`nhfork claims`).
-//! - [`stability`], beside that flow: every fixed-step method at every dt of a list, in f32
-//!   and f64, each run classified from its numbers as passed, diverged, lost rank, met the
-//!   masses or exceeded the scene's stability limits (`nhfork stability`).
-//! - [`sleigh`], the second system: the Chaplygin sleigh's model (with no feature), its
-//!   equations, its DOP853 reference and its closed form (`reference`), with the physics in the
-//!   module docs. A scenario with `system = "sleigh"` runs it through the same flow
-//!   ([`scenario::SystemScene`], [`method::SystemState`]; its methods in [`reference::sleigh`]).
-//! - [`sweep`], beside that flow: work against precision, every fixed-step method at every dt
-//!   and `chaplygin` at every tolerance, with fitted orders (`nhfork sweep`);
-//!   - [`chart`]: its work-precision, dt-convergence and energy-drift charts, as SVG.
+//! Arrows still against the order, each to be removed (the test fails on any other, and on
+//! one of these once it is gone):
 //!
-//! The reference side and the engine side share only the method interface and the systems'
-//! models: [`fork`] (state, constraints, forces, energy, first integrals and reactions; its
-//! docs derive the physics and list the paper's claims and misprints) and [`sleigh`].
+//! - `scenario` → `methods`: a [`scenario::Scenario`] holds its methods as the registry's
+//!   entries ([`methods::MethodInfo`]), which the loader looks the file's names up in, and
+//!   whose builders take a scenario: a circle that only a scenario holding method names
+//!   instead, and every call site that reads its methods, can break.
+//!
+//! Features: [`joints`], [`fork`], [`sleigh`]'s model and [`engine`] need `f64` alone (the
+//! rest of the sleigh and the engine's methods need `reference`); `reference` adds
+//! [`scenario`], [`method`], [`reference`](mod@reference), [`methods`] and [`run`]; `cli`
+//! the rest.
 //!
 //! ## Example
 //!
@@ -146,6 +152,8 @@ pub mod fork;
 pub mod joints;
 #[cfg(feature = "reference")]
 pub mod method;
+#[cfg(feature = "reference")]
+pub mod methods;
 #[cfg(feature = "cli")]
 pub mod record;
 #[cfg(feature = "reference")]

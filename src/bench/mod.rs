@@ -62,7 +62,7 @@ pub use stats::Stats;
 pub use world::{bare_name, engine_info, engine_method, floor_name, motor_floor_name};
 
 use crate::engine::{self, Scheme};
-use crate::method::{MethodInfo, MethodName, all_methods};
+use crate::methods::{MethodInfo, MethodName, all_methods};
 use crate::scenario::{Scenario, SystemKind};
 use world::BenchWorld;
 
@@ -849,7 +849,7 @@ pub fn run_bench(
         .into_iter()
         .filter_map(|f| {
             let name = |scheme| {
-                crate::method::all_methods()
+                crate::methods::all_methods()
                     .iter()
                     .find(|m| {
                         m.engine

@@ -1,7 +1,7 @@
 //! What the benchmark steps: a world of forks in either precision.
 
 use crate::engine::{self, Precision, Scheme};
-use crate::method::{MethodInfo, MethodName};
+use crate::methods::{MethodInfo, MethodName};
 use crate::scenario::Scenario;
 
 /// The name of a precision's bare world (two bodies per fork, no joints): `bare-f64`.
@@ -84,7 +84,7 @@ macro_rules! bench_sleigh {
                     &scene.forces,
                     scheme,
                     dt,
-                    &scenario.rapier,
+                    &scenario.rapier.into(),
                     count,
                 )
             }

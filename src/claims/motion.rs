@@ -13,8 +13,8 @@ use crate::fork::{ForkState, unwrap_angle};
 use crate::method::Stop;
 use crate::reference::vakonomic::{Chart, Equations, track};
 
-/// The integrator tolerance of the motions.
-pub const TOLERANCE: f64 = 1e-12;
+/// The integrator tolerance of the motions: the claims' one, which the verdicts' error bound is.
+pub const TOLERANCE: f64 = super::verdict::MOTION_TOLERANCE;
 
 /// A motion sampled every [`SAMPLE_EVERY`] over [0, [`DURATION`]].
 #[derive(Clone, Debug)]

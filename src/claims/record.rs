@@ -3,7 +3,7 @@
 //! λ(0) = −m2 v2(0), through the same run loop and recording as `nhfork run`.
 
 use super::data::{self, DataSet};
-use crate::method::{MethodInfo, MethodName};
+use crate::methods::{MethodInfo, MethodName};
 use crate::reference::vakonomic::{Chart, Multipliers};
 use crate::reference::{VAKONOMIC_TOLERANCE, Vakonomic};
 use crate::run::{Metrics, ScenarioRun, run_scenario};

@@ -4,7 +4,7 @@ use nalgebra::Vector2;
 
 use super::data::{self, DataSet, Families, Family};
 use super::verdict::Expect;
-use super::verdict::Source;
+use super::verdict::{MOTION_TOLERANCE, Source};
 use super::{Row, Value};
 use crate::method::Stop;
 use crate::reference::ClosedForm;
@@ -34,8 +34,8 @@ pub fn fit_times() -> Vec<f64> {
     (0..=100).map(|k| k as f64 * 0.05).collect()
 }
 
-/// Integrator tolerance of everything here.
-pub const TOLERANCE: f64 = 1e-12;
+/// Integrator tolerance of everything here: the claims' one, which the verdicts' error bound is.
+pub const TOLERANCE: f64 = MOTION_TOLERANCE;
 
 /// One choice of λ(0) and the distances it gives.
 #[derive(Clone, Debug)]

@@ -7,14 +7,17 @@ use std::fmt;
 /// `MARGIN` times the measurement's own error bound ([`Source::error_bound`]).
 pub const MARGIN: f64 = 1000.0;
 
+/// The integrator tolerance (rtol = atol) of every motion the claims integrate: the motions'
+/// (`motion::TOLERANCE`) and section 4's (`section4::TOLERANCE`) are this one.
+pub const MOTION_TOLERANCE: f64 = 1e-12;
+
 /// Where a measured quantity comes from, which sets its own error bound.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Source {
     /// A formula evaluated on the data themselves: its error is round-off, f64's ε.
     Formula,
-    /// Along reference motions integrated at rtol = atol = [`crate::claims::motion::TOLERANCE`]
-    /// (section 4's motions at [`crate::claims::section4::TOLERANCE`], the same): that
-    /// tolerance.
+    /// Along reference motions integrated at rtol = atol = [`MOTION_TOLERANCE`] (the claims'
+    /// motions and section 4's): that tolerance.
     Motion,
     /// Along the engine's steps of `dt`: the round-off of a velocity difference over a step,
     /// ε / dt of the speeds.
@@ -29,7 +32,7 @@ impl Source {
     pub fn error_bound(self) -> f64 {
         match self {
             Self::Formula => f64::EPSILON,
-            Self::Motion => super::motion::TOLERANCE.max(super::section4::TOLERANCE),
+            Self::Motion => MOTION_TOLERANCE,
             Self::Engine { dt } => f64::EPSILON / dt,
         }
     }

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use super::{EXIT_FAIL, EXIT_INPUT, EXIT_PASS, RunArgs};
-use crate::method::MethodName;
+use crate::methods::MethodName;
 use crate::record::{OutputFile, csv, rrd, table};
 use crate::run::{Metrics, ScenarioRun, run_scenario};
 use crate::scenario::{EMBEDDED_ORIGIN, EMBEDDED_PAPER, Scenario};
@@ -91,7 +91,7 @@ fn with_methods(s: Scenario, names: &[String]) -> Result<Scenario, String> {
         }
         if !methods
             .iter()
-            .any(|k: &&crate::method::MethodInfo| k.name == m.name)
+            .any(|k: &&crate::methods::MethodInfo| k.name == m.name)
         {
             methods.push(m);
         }

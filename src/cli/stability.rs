@@ -5,7 +5,7 @@ use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
 use super::{EXIT_INPUT, EXIT_PASS};
-use crate::method::{MethodInfo, MethodName};
+use crate::methods::{MethodInfo, MethodName};
 use crate::record::OutputFile;
 use crate::scenario::Scenario;
 use crate::stability::{StabilityConfig, Thresholds, csv, markdown, run_stability};

@@ -119,7 +119,7 @@ pub fn build_sleigh(
                     &scene.forces,
                     e.scheme,
                     dt,
-                    &scenario.rapier,
+                    &scenario.rapier.into(),
                 ),
                 dt,
             ))

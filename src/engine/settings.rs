@@ -1,7 +1,7 @@
-//! The settings of the rapier worlds the engine builds.
+//! The settings of the rapier worlds the engine builds, and from a scenario's `[rapier]`.
 
-/// Engine settings from a scenario's `[rapier]`, with rapier's defaults; the speed cap is off
-/// unless set.
+/// The engine's settings of a rapier world, with rapier's defaults; the speed cap is off unless
+/// set. A scenario's `[rapier]` gives them (`From<scenario::RapierSettings>`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RapierSettings {
@@ -25,6 +25,20 @@ impl Default for RapierSettings {
             warmstart: 1.0,
             max_linear_velocity: None,
             length_unit: 1.0,
+        }
+    }
+}
+
+/// A scenario's `[rapier]`, field by field.
+#[cfg(feature = "reference")]
+impl From<crate::scenario::RapierSettings> for RapierSettings {
+    fn from(file: crate::scenario::RapierSettings) -> Self {
+        Self {
+            substeps: file.substeps,
+            pgs_iterations: file.pgs_iterations,
+            warmstart: file.warmstart,
+            max_linear_velocity: file.max_linear_velocity,
+            length_unit: file.length_unit,
         }
     }
 }

@@ -37,23 +37,34 @@ pub fn contact_ahead(xi: f64, xi_dot: f64, v_rel: f64, xi_meet: f64, dt: f64) ->
 /// motion (a blow-up, or a step far too long for the speeds), and it is reported as diverged.
 pub const UNRESOLVED_FRACTION: f64 = 0.1;
 
+/// What a lookahead that fires means: the masses meet, or a step carries them across a good
+/// part of the fork. The method interface turns it into its stop reason.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MeetingAhead {
+    /// The masses meet.
+    Meet {
+        /// ξ when the method stopped.
+        xi: f64,
+        /// Estimated time at which ξ reaches the meeting distance.
+        t_meet: f64,
+    },
+    /// The step no longer resolves the motion.
+    Unresolved {
+        /// What was found.
+        detail: String,
+    },
+}
+
 /// Why a method must stop when a lookahead says the masses could meet within the next step:
 /// the meeting itself, or, where ξ is still large, a motion the step no longer resolves.
-#[cfg(feature = "reference")]
-pub fn meeting_or_unresolved(
-    xi: f64,
-    xi0: f64,
-    t_meet: f64,
-    speed_times_dt: f64,
-) -> crate::method::StopReason {
-    use crate::method::StopReason;
+pub fn meeting_or_unresolved(xi: f64, xi0: f64, t_meet: f64, speed_times_dt: f64) -> MeetingAhead {
     if xi > UNRESOLVED_FRACTION * xi0 {
-        StopReason::Diverged {
+        MeetingAhead::Unresolved {
             detail: format!(
                 "the step no longer resolves the motion: one step moves the masses {speed_times_dt:.3e} against ξ = {xi:.3e} (ξ0 = {xi0})"
             ),
         }
     } else {
-        StopReason::MassesMeet { xi, t_meet }
+        MeetingAhead::Meet { xi, t_meet }
     }
 }

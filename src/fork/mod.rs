@@ -248,8 +248,7 @@ pub use impact::{
     Impact, ImpactEvent, NoImpact, Touching, constrained_inverse_mass, impact, knife_rows,
 };
 pub use invariants::{Integrals, Residuals, reactions};
-#[cfg(feature = "reference")]
-pub use meeting::meeting_or_unresolved;
 pub use meeting::{MEETING_FRACTION, UNRESOLVED_FRACTION, contact_ahead, meeting_ahead};
+pub use meeting::{MeetingAhead, meeting_or_unresolved};
 pub use state::{ForkState, Masses, PaperCoords, e_phi, e_r, unwrap_angle};
 pub use walls::{Wall, Walls};

@@ -4,17 +4,15 @@
 //! each sample time in turn. It answers with a [`Sample`] or, once, with a [`Stop`].
 //!
 //! One interface serves both systems: a [`Sample`] holds a [`SystemState`] (the fork's or the
-//! sleigh's) and the matching [`Reactions`], and each [`MethodInfo`] of the registry has a
-//! builder for each system it applies to ([`MethodInfo::systems`]).
+//! sleigh's) and the matching [`Reactions`]. The registry of the methods that implement it, with
+//! a builder for each system a method applies to, is [`crate::methods`], above them.
 
 mod colour;
-mod name;
 mod sample;
 mod stepped;
 mod stop;
 
 pub use colour::method_rgb;
-pub use name::{Build, MethodInfo, MethodName, all_methods};
 pub use sample::{Reactions, Sample, SystemState};
 pub use stepped::{Stepped, Stepper};
 pub use stop::{Stop, StopReason};

@@ -1,5 +1,7 @@
 use std::fmt;
 
+use crate::fork::MeetingAhead;
+
 /// Why a method stopped before the end of the run.
 #[derive(Clone, Debug, PartialEq)]
 pub enum StopReason {
@@ -58,6 +60,16 @@ impl StopReason {
             Self::Integrator { .. } => "integrator",
             Self::RestingContact { .. } => "resting",
             Self::SimultaneousImpacts { .. } => "simultaneous",
+        }
+    }
+}
+
+/// The meeting, or the diverged motion, that a lookahead of the fork's model found.
+impl From<MeetingAhead> for StopReason {
+    fn from(ahead: MeetingAhead) -> Self {
+        match ahead {
+            MeetingAhead::Meet { xi, t_meet } => Self::MassesMeet { xi, t_meet },
+            MeetingAhead::Unresolved { detail } => Self::Diverged { detail },
         }
     }
 }

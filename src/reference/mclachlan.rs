@@ -83,7 +83,10 @@ impl McLachlan {
         let xi0 = self.xi_meet / MEETING_FRACTION;
         let swept = (state.v2 - state.v1).norm() * self.dt;
         let reason = meeting_or_unresolved(xi, xi0, t_meet, swept);
-        Stop { t: now, reason }
+        Stop {
+            t: now,
+            reason: reason.into(),
+        }
     }
 
     /// True when the next step could reach the meeting distance, or could carry the masses

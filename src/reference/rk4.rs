@@ -84,7 +84,10 @@ impl Method for Rk4 {
                     };
                     let xi0 = self.xi_meet / MEETING_FRACTION;
                     let reason = meeting_or_unresolved(xi, xi0, t_meet, xi_dot.abs() * self.dt);
-                    return Err(Stop { t: now, reason });
+                    return Err(Stop {
+                        t: now,
+                        reason: reason.into(),
+                    });
                 }
                 Some(next) if next.iter().all(|v| v.is_finite()) => {
                     self.y = next;

@@ -3,10 +3,85 @@
 
 use nalgebra::Vector2;
 
-use super::metrics::{ConstraintResiduals, SampleMetrics};
 use crate::fork::{Integrals, Residuals};
 use crate::method::{Reactions, Sample, SystemState};
 use crate::scenario::{ForkScene, SleighScene, SystemScene};
+
+/// The constraint residuals of a sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ConstraintResiduals {
+    /// The fork's knife edges v1·e_r and v2·e_φ (and the paper's v1·v2).
+    Fork(Residuals),
+    /// The sleigh's knife edge: the blade point's velocity across the blade, n · v_P.
+    Sleigh(f64),
+}
+
+impl ConstraintResiduals {
+    /// The constraint violation: max(|v1·e_r|, |v2·e_φ|) for the fork, |n · v_P| for the
+    /// sleigh.
+    pub fn violation(&self) -> f64 {
+        match self {
+            Self::Fork(r) => r.max_knife(),
+            Self::Sleigh(r) => r.abs(),
+        }
+    }
+
+    /// The fork's residuals, if these are the fork's.
+    pub fn fork(&self) -> Option<&Residuals> {
+        match self {
+            Self::Fork(r) => Some(r),
+            Self::Sleigh(_) => None,
+        }
+    }
+
+    /// The sleigh's residual n · v_P, if this is the sleigh's.
+    pub fn sleigh(&self) -> Option<f64> {
+        match self {
+            Self::Sleigh(r) => Some(*r),
+            Self::Fork(_) => None,
+        }
+    }
+}
+
+/// The metrics at one sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SampleMetrics {
+    /// Simulated time.
+    pub t: f64,
+    /// The distance from the reference, where the reference has this sample: for the fork
+    /// max(|r1 − r1_ref|, |r2 − r2_ref|) over the two masses, for the sleigh
+    /// max(|r_C − r_C,ref|, |r_P − r_P,ref|) over the centre of mass C and the blade point P.
+    pub position_error: Option<f64>,
+    /// The constraint residuals.
+    pub residuals: ConstraintResiduals,
+    /// Total energy.
+    pub energy: f64,
+    /// |E − E0| / |E0| (absolute where E0 = 0).
+    pub energy_drift: f64,
+    /// The fork's ξ̇, ξφ̇ and ξ²φ̇; None for the sleigh, which has no such integrals.
+    pub integrals: Option<Integrals>,
+    /// The reactions the method reports at this sample, if any (as reported; the two
+    /// reaction metrics leave out an engine method's sample at t = 0, before any step).
+    pub reactions: Option<Reactions>,
+    /// The largest distance of a reported reaction from the formula's at the reference's state
+    /// of this sample: max(|R1 − R1f|, |R2 − R2f|) for the fork ([`crate::fork::reactions`]),
+    /// |R − Rf| for the sleigh ([`crate::sleigh::reaction`]); None where the method reports
+    /// no reactions or the reference has no such sample.
+    pub reaction_error: Option<f64>,
+    /// The fork's |R1·R2| / max(|R1|, |R2|)²: R1·R2 relative to the larger reaction, steady
+    /// where one reaction passes through zero (the cosine is not); 0 when both are zero; None
+    /// where the method reports no reactions, and for the sleigh.
+    pub reaction_orthogonality: Option<f64>,
+    /// With walls: how deep the deepest disk is inside a wall (0 when all are clear).
+    pub penetration: Option<f64>,
+}
+
+impl SampleMetrics {
+    /// The constraint violation ([`ConstraintResiduals::violation`]).
+    pub fn constraint_violation(&self) -> f64 {
+        self.residuals.violation()
+    }
+}
 
 /// |R1·R2| / max(|R1|, |R2|)², or 0 when both reactions are zero.
 fn orthogonality(r1: Vector2<f64>, r2: Vector2<f64>) -> f64 {

@@ -7,11 +7,12 @@ mod metrics;
 use crate::fork::ImpactEvent;
 use std::time::{Duration, Instant};
 
-pub use metrics::{
-    ConstraintResiduals, Drifts, Metrics, SampleMetrics, Verdict, impact_time_error,
-};
+pub use measure::{ConstraintResiduals, SampleMetrics};
+pub use metrics::{Drifts, Metrics, Verdict, impact_time_error};
 
-use crate::method::{MethodInfo, Sample, Stop};
+use crate::method::{Sample, Stop};
+
+use crate::methods::MethodInfo;
 use crate::scenario::Scenario;
 
 /// The samples of one method over one scenario.

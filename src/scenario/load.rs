@@ -15,7 +15,7 @@ use super::schema::{
     RawSystem, SLEIGH_KEYS,
 };
 use super::{RapierSettings, Scenario, ScenarioError, SystemKind, SystemScene, Tolerances};
-use crate::method::{MethodInfo, MethodName};
+use crate::methods::{MethodInfo, MethodName};
 
 /// Reads and validates a scenario file.
 pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
@@ -299,7 +299,7 @@ impl Checker<'_> {
         system: &SystemScene,
     ) -> Result<Vec<&'static MethodInfo>, ScenarioError> {
         let Some(list) = list else {
-            return Ok(crate::method::all_methods()
+            return Ok(crate::methods::all_methods()
                 .iter()
                 .filter(|m| m.check(system).is_ok())
                 .collect());

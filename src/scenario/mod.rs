@@ -3,17 +3,17 @@
 
 mod error;
 mod load;
+mod rapier;
 mod schema;
 mod system;
 
 use std::collections::BTreeMap;
 
 pub use error::ScenarioError;
+pub use rapier::RapierSettings;
 pub use system::{ForkScene, SleighScene, SystemKind, SystemScene};
-// Defined in the engine, which needs it without scenarios; re-exported under its old path.
-pub use crate::engine::RapierSettings;
 
-use crate::method::MethodInfo;
+use crate::methods::MethodInfo;
 
 /// The default scenario, compiled into the binary.
 pub const EMBEDDED_PAPER: &str = include_str!("../../comparisons/paper.toml");

@@ -3,7 +3,6 @@
 use super::constraint::multiplier;
 use super::params::{SleighForces, SleighParams};
 use super::state::SleighState;
-use crate::reference::dop853::System;
 
 /// Right-hand side for the state `[x, y, θ, v_x, v_y, ω]` of the centre of mass:
 ///
@@ -27,11 +26,5 @@ impl SleighEquations {
         let a = self.forces.gravity + lambda / self.params.mass * s.normal(&self.params);
         let alpha = self.params.along() * lambda / self.params.inertia;
         [s.vx, s.vy, s.omega, a.x, a.y, alpha]
-    }
-}
-
-impl System<6> for SleighEquations {
-    fn rhs(&self, y: &[f64; 6]) -> [f64; 6] {
-        SleighEquations::rhs(self, y)
     }
 }

@@ -33,10 +33,11 @@
 //! m v̇_C = m g + λ n,     I ω̇ = s λ                                                ([`SleighEquations`]).
 //! ```
 //!
-//! [`SleighReference`] integrates these six first-order equations for
-//! (x, y, θ, v_x, v_y, ω) by DOP853. The multiplier makes d(A q̇)/dt = 0 everywhere, so the
-//! equations impose the constraint's rate, not the constraint: A q̇ stays at its initial value
-//! (zero) only up to the integrator's error, and so does the energy. The six are kept rather
+//! [`SleighReference`](crate::reference::sleigh::SleighReference) integrates these six
+//! first-order equations for (x, y, θ, v_x, v_y, ω) by DOP853. The multiplier makes
+//! d(A q̇)/dt = 0 everywhere, so the equations impose the constraint's rate, not the
+//! constraint: A q̇ stays at its initial value (zero) only up to the integrator's error, and so
+//! does the energy. The six are kept rather
 //! than the reduced five (x, y, θ, u, ω), which would hold the constraint by construction,
 //! because they are the equations of a free body with a constraint force, the form the engine
 //! side solves, and their residual is then a check of the integration rather than a given.
@@ -95,9 +96,8 @@
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! use nalgebra::Vector2;
 //! use nhfork::reference::REFERENCE_TOLERANCE;
-//! use nhfork::sleigh::{
-//!     SleighClosedForm, SleighForces, SleighInitial, SleighParams, SleighReference, residual,
-//! };
+//! use nhfork::reference::sleigh::SleighReference;
+//! use nhfork::sleigh::{SleighClosedForm, SleighForces, SleighInitial, SleighParams, residual};
 //!
 //! let params = SleighParams::new(1.0, 0.2, Vector2::new(-0.5, 0.0), Vector2::new(1.0, 0.0))?;
 //! let initial = SleighInitial { x: 0.0, y: 0.0, theta: 0.0, speed: 1.0, omega: 0.5 };
@@ -124,19 +124,15 @@ pub use energy::{kinetic_energy, potential_energy, total_energy};
 pub use params::{SleighError, SleighForces, SleighParams, perp, rotate};
 pub use state::{SleighInitial, SleighState};
 
-// The equations, the reference and the closed form need the reference solvers and gauss-quad.
+// The equations and the closed form need gauss-quad.
 #[cfg(feature = "reference")]
 mod closed_form;
 #[cfg(feature = "reference")]
 mod equations;
 #[cfg(feature = "reference")]
 mod quadrature;
-#[cfg(feature = "reference")]
-mod reference;
 
 #[cfg(feature = "reference")]
 pub use closed_form::{ClosedFormRefusal, SleighClosedForm, Spin};
 #[cfg(feature = "reference")]
 pub use equations::SleighEquations;
-#[cfg(feature = "reference")]
-pub use reference::SleighReference;

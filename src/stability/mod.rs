@@ -24,7 +24,9 @@ pub use judge::{Exceedance, Limits, Outcome, Quantity, SceneScale, Thresholds, c
 pub use runner::run_stability;
 pub use sampling::common_sample_every;
 
-use crate::method::{MethodInfo, Stop, all_methods};
+use crate::method::Stop;
+
+use crate::methods::{MethodInfo, all_methods};
 
 /// The default step sizes: 1/30 · 2^-k for k = 0..7 (1/30 down to 1/3840).
 pub fn default_dts() -> Vec<f64> {

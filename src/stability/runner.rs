@@ -9,7 +9,7 @@ use std::time::Instant;
 use super::judge::{Limits, SceneScale, classify};
 use super::sampling::common_sample_every;
 use super::{Cell, Row, SceneMap, StabilityConfig, StabilityReport, family_and_precision};
-use crate::method::MethodInfo;
+use crate::methods::MethodInfo;
 use crate::run::{MethodRun, Metrics, run_method};
 use crate::scenario::Scenario;
 

@@ -4,7 +4,7 @@
 use std::time::Duration;
 
 use super::{Failure, Measured, Outcome};
-use crate::method::MethodInfo;
+use crate::methods::MethodInfo;
 use crate::run::{MethodRun, Metrics, run_method};
 use crate::scenario::Scenario;
 

@@ -27,7 +27,7 @@
 //!
 //! ```
 //! use std::time::Duration;
-//! use nhfork::method::MethodName;
+//! use nhfork::methods::MethodName;
 //! use nhfork::scenario::Scenario;
 //! use nhfork::sweep::{SweepConfig, SweepPlan, run_sweep};
 //!
@@ -62,7 +62,9 @@ pub use plan::{
     default_dts, default_tolerances, methods_by_name, sample_interval,
 };
 
-use crate::method::{MethodInfo, SystemState};
+use crate::method::SystemState;
+
+use crate::methods::MethodInfo;
 use crate::reference::REFERENCE_TOLERANCE;
 use crate::run::{MethodRun, run_method};
 use crate::scenario::{Scenario, SystemScene};

@@ -3,7 +3,7 @@
 
 use std::time::Duration;
 
-use crate::method::{MethodInfo, MethodName};
+use crate::methods::{MethodInfo, MethodName};
 use crate::reference::Adaptive;
 use crate::reference::sleigh::SleighChaplygin;
 use crate::scenario::Scenario;

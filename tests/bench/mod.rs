@@ -7,7 +7,7 @@ use nhfork::bench::{
     ratios, run_bench, stats,
 };
 use nhfork::engine::Scheme;
-use nhfork::method::all_methods;
+use nhfork::methods::all_methods;
 use nhfork::scenario::Scenario;
 
 fn nhfork(args: &[&str]) -> Output {

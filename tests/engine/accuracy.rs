@@ -1,7 +1,7 @@
 //! Accuracy of the rapier methods against the reference: orders, the geometric goal, energy,
 //! f32 against f64.
 
-use nhfork::method::MethodName;
+use nhfork::methods::MethodName;
 use nhfork::run::{Metrics, run_method};
 use nhfork::scenario::Scenario;
 

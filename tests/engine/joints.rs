@@ -51,7 +51,7 @@ fn chetayev_loses_rank_where_v1_vanishes_and_says_so() {
     let s = comparison("line.toml");
     assert_eq!(s.fork().initial.u, 0.0, "line.toml starts with v1 = 0");
     for name in ["rapier-chetayev-f64", "rapier-chetayev-f32"] {
-        let m = nhfork::method::MethodName::find(name).unwrap();
+        let m = nhfork::methods::MethodName::find(name).unwrap();
         let run = run_method(&s, m);
         let stop = run.stop.expect("Chetayev's rows are dependent at v1 = 0");
         assert!(
@@ -63,7 +63,7 @@ fn chetayev_loses_rank_where_v1_vanishes_and_says_so() {
         assert!(run.samples.iter().all(|smp| smp.state.is_finite()));
     }
     // The knife-edge formulation has no such trouble on the same scene.
-    let m = nhfork::method::MethodName::find("rapier-projection-f64").unwrap();
+    let m = nhfork::methods::MethodName::find("rapier-projection-f64").unwrap();
     assert!(run_method(&s, m).stop.is_none());
 }
 
@@ -136,7 +136,7 @@ fn chetayev_rank_test_does_not_depend_on_the_speed_scale() {
     // is then 1e-8 long beside the knife edge's unit row; the rows are still independent.
     let s = comparison("near-rest.toml");
     assert!(s.fork().initial.xi_dot.abs() < 1e-6);
-    let m = nhfork::method::MethodName::find("rapier-chetayev-f64").unwrap();
+    let m = nhfork::methods::MethodName::find("rapier-chetayev-f64").unwrap();
     let run = run_method(&s, m);
     assert!(run.stop.is_none(), "{:?}", run.stop);
 }
@@ -152,7 +152,7 @@ fn a_body_rapier_quarantines_is_reported_as_diverged() {
         "[forces]\nspring = { stiffness = 1e308, rest_length = 0.0 }",
     ));
     for name in ["rapier-projection-f64", "rapier-motor-f64"] {
-        let run = run_method(&s, nhfork::method::MethodName::find(name).unwrap());
+        let run = run_method(&s, nhfork::methods::MethodName::find(name).unwrap());
         let stop = run.stop.expect("the overflow stops the method");
         assert!(
             matches!(stop.reason, StopReason::Diverged { .. }),

@@ -2,11 +2,11 @@
 //! its rotation and inertia, against the sleigh's DOP853 reference.
 
 use nalgebra::Vector2;
-use nhfork::engine::Scheme;
+use nhfork::engine::{RapierSettings, Scheme};
 use nhfork::engine::{f32, f64};
 use nhfork::reference::REFERENCE_TOLERANCE;
-use nhfork::scenario::RapierSettings;
-use nhfork::sleigh::{SleighForces, SleighInitial, SleighParams, SleighReference, SleighState};
+use nhfork::reference::sleigh::SleighReference;
+use nhfork::sleigh::{SleighForces, SleighInitial, SleighParams, SleighState};
 
 /// A sleigh scene: the schema's data, with gravity and the blade point as given.
 pub struct Scene {

@@ -3,7 +3,8 @@
 mod stepped;
 
 use nhfork::engine::Scheme;
-use nhfork::method::{all_methods, method_rgb};
+use nhfork::method::method_rgb;
+use nhfork::methods::all_methods;
 
 #[test]
 fn every_method_has_a_colour_of_its_own() {
@@ -37,7 +38,7 @@ fn an_engine_methods_name_says_its_scheme_and_precision() {
 
 #[test]
 fn every_method_runs_some_system_and_the_sleighs_are_named() {
-    use nhfork::method::MethodName;
+    use nhfork::methods::MethodName;
     use nhfork::scenario::SystemKind;
     for m in all_methods() {
         assert!(!m.systems().is_empty(), "{} runs nothing", m.name);
@@ -69,7 +70,7 @@ fn every_method_runs_some_system_and_the_sleighs_are_named() {
 
 #[test]
 fn check_says_why_a_method_cannot_run_a_scene() {
-    use nhfork::method::MethodName;
+    use nhfork::methods::MethodName;
     let sleigh = crate::common::scenario(&crate::common::sleigh_text("", ""));
     let incline = crate::common::scenario(&crate::common::sleigh_text(
         "methods = [\"chaplygin\"]",

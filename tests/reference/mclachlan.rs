@@ -2,7 +2,8 @@
 
 use nalgebra::Vector4;
 use nhfork::fork::{Forces, Masses, Residuals, Spring};
-use nhfork::method::{Method, MethodName, StopReason};
+use nhfork::method::{Method, StopReason};
+use nhfork::methods::MethodName;
 use nhfork::reference::{CartesianFork, ConstrainedSystem, McLachlan};
 use nhfork::run::{Metrics, run_method};
 use nhfork::scenario::Scenario;

@@ -2,7 +2,8 @@
 //! reference and closed form through the method interface.
 
 use nalgebra::{Vector2, Vector3};
-use nhfork::method::{Method, MethodName};
+use nhfork::method::Method;
+use nhfork::methods::MethodName;
 use nhfork::reference::sleigh::{ConstrainedSleigh, SleighChaplygin, SleighExact, SleighMcLachlan};
 use nhfork::reference::{ConstrainedSystem, REFERENCE_TOLERANCE};
 use nhfork::run::{Metrics, run_method};

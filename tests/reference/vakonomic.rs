@@ -4,7 +4,8 @@
 
 use nalgebra::Vector2;
 use nhfork::fork::{Forces, Masses, PaperCoords, Residuals, Spring, e_phi, e_r};
-use nhfork::method::{Method, MethodName, StopReason};
+use nhfork::method::{Method, StopReason};
+use nhfork::methods::MethodName;
 use nhfork::reference::dop853::System;
 use nhfork::reference::vakonomic::{
     Chart, Equations, Multipliers, fit_along_nonholonomic, search_lambda0, track,

@@ -1,7 +1,8 @@
 //! Where the masses meet, every method stops within one step of the predicted time and says so.
 
 use nhfork::fork::MEETING_FRACTION;
-use nhfork::method::{StopReason, all_methods};
+use nhfork::method::StopReason;
+use nhfork::methods::all_methods;
 use nhfork::run::run_method;
 
 #[test]

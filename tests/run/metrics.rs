@@ -88,7 +88,7 @@ fn with_walls_the_deepest_penetration_is_measured_and_without_none() {
     // presses it there. Measured at the file's dt: 7.04e-6 m (bound 3x, 2.2e-5). The
     // reference restarts each bounce on the clear side of the wall: 0.
     let s = crate::common::comparison("resting.toml");
-    let motor = nhfork::method::MethodName::find("rapier-motor-f64").unwrap();
+    let motor = nhfork::methods::MethodName::find("rapier-motor-f64").unwrap();
     let reference = run_method(&s, s.reference);
     let engine = run_method(&s, motor);
     let deepest = Metrics::of(&s, &engine, &reference)
@@ -136,7 +136,7 @@ fn the_motor_finds_the_first_impact_within_its_step() {
     // where M1 moving as at the step's start meets the floor: 2.59e-5 from the reference's
     // (bound 3x, 8e-5). It misses the impact law, so its second impact never comes.
     let s = crate::common::comparison("wall.toml");
-    let motor = nhfork::method::MethodName::find("rapier-motor-f64").unwrap();
+    let motor = nhfork::methods::MethodName::find("rapier-motor-f64").unwrap();
     let reference = run_method(&s, s.reference);
     let engine = run_method(&s, motor);
     assert_eq!(engine.impacts.len(), 1);

@@ -7,7 +7,8 @@ use std::time::Duration;
 use nhfork::claims::paper_law;
 use nhfork::engine::Scheme;
 use nhfork::engine::f64::fork::RapierForks;
-use nhfork::method::{MethodName, Sample};
+use nhfork::method::Sample;
+use nhfork::methods::MethodName;
 use nhfork::run::{MethodRun, Metrics, Verdict, run_method};
 use nhfork::scenario::Scenario;
 

@@ -8,7 +8,7 @@
 //! the orthogonality checks that measurement, with unequal masses and gravity.
 
 use nhfork::fork::reactions;
-use nhfork::method::{MethodName, all_methods};
+use nhfork::methods::{MethodName, all_methods};
 use nhfork::record::OutputFile;
 use nhfork::record::csv::write_csv;
 use nhfork::reference::ClosedForm;

@@ -5,7 +5,8 @@
 use std::time::Duration;
 
 use nalgebra::Vector2;
-use nhfork::method::{Method, MethodInfo, MethodName, Sample, Stop};
+use nhfork::method::{Method, Sample, Stop};
+use nhfork::methods::{MethodInfo, MethodName};
 use nhfork::run::{MethodRun, Metrics, run_method, run_scenario};
 use nhfork::sleigh::{SleighState, perp, reaction, residual, rotate};
 

@@ -2,7 +2,7 @@
 //! read with their defaults, and every refusal with its file, line, column and field.
 
 use nalgebra::Vector2;
-use nhfork::method::{MethodName, all_methods};
+use nhfork::methods::{MethodName, all_methods};
 use nhfork::scenario::{Scenario, ScenarioError, SystemKind};
 
 use crate::common::{WALLS as GOOD, sleigh_text};

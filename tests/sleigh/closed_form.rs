@@ -2,9 +2,10 @@
 //! refusal.
 
 use nalgebra::Vector2;
+use nhfork::reference::sleigh::SleighReference;
 use nhfork::sleigh::{
-    ClosedFormRefusal, SleighClosedForm, SleighForces, SleighInitial, SleighParams,
-    SleighReference, kinetic_energy, perp, rotate,
+    ClosedFormRefusal, SleighClosedForm, SleighForces, SleighInitial, SleighParams, kinetic_energy,
+    perp, rotate,
 };
 
 use super::{SCHEMA_INITIAL, differences, random_sleigh, reference_run, schema_params, times};

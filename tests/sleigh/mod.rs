@@ -6,7 +6,8 @@ mod reference;
 
 use nalgebra::Vector2;
 use nhfork::reference::REFERENCE_TOLERANCE;
-use nhfork::sleigh::{SleighForces, SleighInitial, SleighParams, SleighReference, SleighState};
+use nhfork::reference::sleigh::SleighReference;
+use nhfork::sleigh::{SleighForces, SleighInitial, SleighParams, SleighState};
 
 use crate::common::Rng;
 

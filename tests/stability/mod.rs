@@ -9,7 +9,7 @@ mod sampling;
 mod sleigh;
 mod thresholds;
 
-use nhfork::method::{MethodInfo, MethodName};
+use nhfork::methods::{MethodInfo, MethodName};
 use nhfork::stability::{StabilityConfig, StabilityReport, Thresholds, run_stability};
 
 use crate::common::comparison;

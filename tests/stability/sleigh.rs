@@ -3,7 +3,9 @@
 
 use std::time::Duration;
 
-use nhfork::method::{MethodName, Sample};
+use nhfork::method::Sample;
+
+use nhfork::methods::MethodName;
 use nhfork::run::MethodRun;
 use nhfork::sleigh::SleighState;
 use nhfork::stability::SceneScale;

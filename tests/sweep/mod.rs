@@ -9,7 +9,7 @@ mod results;
 use std::path::Path;
 use std::time::Duration;
 
-use nhfork::method::MethodName;
+use nhfork::methods::MethodName;
 use nhfork::scenario::Scenario;
 use nhfork::sweep::{SweepConfig, SweepPlan, SweepReport, run_sweep};
 

@@ -5,7 +5,7 @@
 
 use std::time::Duration;
 
-use nhfork::method::MethodName;
+use nhfork::methods::MethodName;
 use nhfork::sweep::{SweepConfig, SweepPlan, run_sweep};
 
 use super::{comparisons, csv_text};

@@ -1,16 +1,18 @@
-//! The sleigh's methods for the run loop: its DOP853 reference and its closed form
-//! ([`crate::sleigh`]) as [`Method`]s, and McLachlan & Perlmutter's (4.18) on the sleigh in
+//! The sleigh's methods for the run loop: its DOP853 reference ([`SleighReference`]) and its
+//! closed form ([`crate::sleigh`]) as [`Method`]s, and McLachlan & Perlmutter's (4.18) on the sleigh in
 //! q = (x, y, θ) ([`ConstrainedSleigh`], [`SleighMcLachlan`]).
 
+mod adaptive;
 mod constrained;
 mod mclachlan;
 
+pub use adaptive::SleighReference;
 pub use constrained::ConstrainedSleigh;
 pub use mclachlan::SleighMcLachlan;
 
 use crate::method::{Method, Sample, Stop};
 use crate::scenario::{Scenario, SleighScene};
-use crate::sleigh::{SleighClosedForm, SleighForces, SleighReference, SleighState, reaction};
+use crate::sleigh::{SleighClosedForm, SleighForces, SleighState, reaction};
 
 /// A sample of `scene`'s sleigh at `state`, with the reaction of the formula
 /// ([`crate::sleigh::reaction`]) under `forces`.

@@ -19,7 +19,7 @@ impl RapierForks {
             scenario.fork().masses,
             scenario.fork().forces,
             &scenario.fork().initial_state(),
-            &scenario.rapier,
+            &scenario.rapier.into(),
             scheme,
             dt,
             count,
@@ -148,7 +148,10 @@ impl Method for RapierFork {
                 contact_ahead(before.xi(), before.xi_dot(), closing, self.xi_meet, dt)
             {
                 let reason = meeting_or_unresolved(before.xi(), self.xi0, now + left, closing * dt);
-                return Err(Stop { t: now, reason });
+                return Err(Stop {
+                    t: now,
+                    reason: reason.into(),
+                });
             }
             if let Err(e) = self.forks.step() {
                 let detail = format!("{e} in the step after t = {now}");

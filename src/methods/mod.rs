@@ -1,5 +1,10 @@
-use super::Method;
+//! The registry: every method by name, with the builders that make it from a scenario.
+//!
+//! It sits above what it registers, the reference side ([`crate::reference`]) and the engine
+//! side ([`crate::engine`]), which implement the interface of [`crate::method`].
+
 use crate::engine::{self, EngineMethod, Precision, Scheme};
+use crate::method::Method;
 use crate::reference;
 use crate::scenario::{Scenario, SystemKind, SystemScene};
 

@@ -1,10 +1,16 @@
 //! The sleigh's reference motion: its equations by adaptive DOP853, sampled by dense output.
 
-use super::equations::SleighEquations;
-use super::params::{SleighForces, SleighParams};
-use super::state::SleighState;
 use crate::method::Stop;
+use crate::reference::dop853::System;
 use crate::reference::track::Track;
+use crate::sleigh::{SleighEquations, SleighForces, SleighParams, SleighState};
+
+/// The model's equations as the integrator's system.
+impl System<6> for SleighEquations {
+    fn rhs(&self, y: &[f64; 6]) -> [f64; 6] {
+        SleighEquations::rhs(self, y)
+    }
+}
 
 /// The six Lagrange–d'Alembert equations ([`SleighEquations`]) by DOP853 at
 /// rtol = atol = `tolerance`, sampled by its 7th-order dense output, as the fork's
