@@ -65,7 +65,7 @@ pub use stats::Stats;
 pub use world::{bare_name, engine_info, engine_method, floor_name, motor_floor_name};
 
 use crate::engine::{self, Scheme};
-use crate::method::{MethodInfo, MethodName, all_methods};
+use crate::methods::{MethodInfo, MethodName, all_methods};
 use crate::scenario::{Scenario, SystemKind};
 use world::BenchWorld;
 

@@ -179,7 +179,7 @@ fn dot(kind: ChartKind, report: &SweepReport, p: &SweepPoint) -> Option<Dot> {
 }
 
 /// A method's legend: with its fitted order on the convergence chart.
-fn legend(kind: ChartKind, report: &SweepReport, m: &crate::method::MethodInfo) -> String {
+fn legend(kind: ChartKind, report: &SweepReport, m: &crate::methods::MethodInfo) -> String {
     match kind {
         ChartKind::Convergence => match report.order_of(m.name) {
             Some(p) => format!("{}   p = {p:.2}", m.name),
