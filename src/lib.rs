@@ -131,6 +131,11 @@
 // links have no target.
 #![cfg_attr(not(feature = "cli"), allow(rustdoc::broken_intra_doc_links))]
 
+// The README's Rust blocks, compiled and run as doc tests (they need the f64 plugin).
+#[cfg(all(doctest, feature = "f64"))]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
+
 #[cfg(feature = "cli")]
 pub mod bench;
 #[cfg(feature = "cli")]

@@ -450,55 +450,78 @@ fn the_committed_claims_files_are_what_the_claims_measure() {
     assert_eq!(md.lines().count(), old_md.lines().count());
 }
 
-#[test]
-fn the_readmes_tables_are_lines_of_the_committed_results() {
-    // The README shows the claims' verdict table, the bench's ratio table and two tables of
-    // the stability map as copies: every row of them must be a line of the committed file it
-    // was taken from (which the test above and tests/stability/results.rs hold to what the
-    // program computes; the bench's timings are the machine's, and no test remakes them).
-    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
-        .expect("README.md");
-    // The table rows between two markers (the header and rule lines included).
-    let rows_between = |from: &str, to: &str| -> Vec<&str> {
-        let at = readme
-            .find(from)
-            .unwrap_or_else(|| panic!("{from} in the README"));
-        let end = at
-            + readme[at..]
-                .find(to)
-                .unwrap_or_else(|| panic!("{to} after {from}"));
-        readme[at..end]
+/// The README's tables, each with the name of the committed file it was taken from: the rows
+/// (header included, rule lines left out) between `<!-- table: NAME -->` and `<!-- end table -->`.
+fn readme_tables(readme: &str) -> Vec<(&str, Vec<&str>)> {
+    const OPEN: &str = "<!-- table: ";
+    const END: &str = "<!-- end table -->";
+    let mut tables = Vec::new();
+    let mut rest = readme;
+    while let Some(at) = rest.find(OPEN) {
+        let after = &rest[at + OPEN.len()..];
+        let close = after.find(" -->").expect("a table marker ends with -->");
+        let body = &after[close..];
+        let end = body
+            .find(END)
+            .unwrap_or_else(|| panic!("{END} after {OPEN}{}", &after[..close]));
+        let rows = body[..end]
             .lines()
             .filter(|l| l.starts_with('|') && !l.starts_with("|---"))
-            .collect()
-    };
-    let claims = committed("claims.md");
-    let verdicts = rows_between("**The paper's claims**", "Misprints and errors found");
-    assert_eq!(verdicts.len(), STATEMENTS.len() + 1, "{verdicts:?}");
-    for row in verdicts {
-        assert!(claims.lines().any(|l| l == row), "not in claims.md: {row}");
+            .collect();
+        tables.push((&after[..close], rows));
+        rest = &body[end..];
     }
-    // The cost table is made from bench.csv, whole: fails if a row, a size or a figure of
-    // the README differs from the committed file's.
-    let from_csv = nhfork::bench::record::ratio_table_from_csv(&committed("bench.csv")).unwrap();
-    let cost = rows_between("### Cost per step", "- **The floor");
-    assert!(cost.len() > 10, "{cost:?}");
-    let made: Vec<&str> = from_csv
-        .lines()
-        .filter(|l| !l.starts_with("|---"))
-        .collect();
-    assert_eq!(cost, made);
-    let bench = committed("bench.md");
-    for row in cost {
-        assert!(bench.lines().any(|l| l == row), "not in bench.md: {row}");
+    tables
+}
+
+#[test]
+fn the_readmes_tables_are_lines_of_the_committed_results() {
+    // Each README table behind a `<!-- table: NAME -->` marker is a copy of the committed
+    // comparisons/results/NAME: every row a line of it (the test above and
+    // tests/stability/results.rs hold those files to what the program computes), and the
+    // cost table, NAME = bench.csv, the CSV rendered whole (the bench's timings are the
+    // machine's; no test remakes them). Prose around the tables may change freely.
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
+        .expect("README.md");
+    let tables = readme_tables(&readme);
+    let names: Vec<&str> = tables.iter().map(|(name, _)| *name).collect();
+    assert_eq!(names, ["bench.csv", "claims.md"], "the README's tables");
+    for (name, rows) in tables {
+        assert!(!rows.is_empty(), "the README's table of {name} is empty");
+        if name == "bench.csv" {
+            // Fails if a row, a size or a figure differs from the committed CSV's.
+            let from_csv = nhfork::bench::record::ratio_table_from_csv(&committed(name)).unwrap();
+            let made: Vec<&str> = from_csv
+                .lines()
+                .filter(|l| !l.starts_with("|---"))
+                .collect();
+            assert_eq!(rows, made, "the README's cost table against bench.csv");
+            let bench = committed("bench.md");
+            for row in &rows {
+                assert!(bench.lines().any(|l| l == *row), "not in bench.md: {row}");
+            }
+        } else {
+            if name == "claims.md" {
+                // The verdicts: a header and one row per claim.
+                assert_eq!(rows.len(), STATEMENTS.len() + 1, "{rows:?}");
+            }
+            let file = committed(name);
+            for row in &rows {
+                assert!(file.lines().any(|l| l == *row), "not in {name}: {row}");
+            }
+        }
     }
-    let stability = committed("stability.md");
-    let map = rows_between("**Stability map**", "What the whole map shows");
-    assert!(map.len() > 20, "{map:?}");
-    for row in map {
-        assert!(
-            stability.lines().any(|l| l == row),
-            "not in stability.md: {row}"
-        );
-    }
+}
+
+#[test]
+fn the_readmes_table_markers_are_read_by_name_not_by_prose() {
+    // Fails if the marker reader misses a table, drops its header, keeps a rule line or a
+    // line of prose, or runs past `<!-- end table -->`.
+    let text = "intro\n<!-- table: a.md -->\n| h |\n|---|\n| 1 |\nprose\n<!-- end table -->\n\
+                | outside |\n<!-- table: b.csv -->\n| x |\n<!-- end table -->\n";
+    assert_eq!(
+        readme_tables(text),
+        [("a.md", vec!["| h |", "| 1 |"]), ("b.csv", vec!["| x |"])]
+    );
+    assert!(readme_tables("no tables here").is_empty());
 }
