@@ -1,5 +1,138 @@
 //! Scenario files: loaded, validated, and turned into the one [`Scenario`] every method starts
 //! from. Nothing runs until a file has passed every check here.
+//!
+//! # The schema
+//!
+//! The files are TOML (`comparisons/*.toml`, one scene each). Unknown keys, wrong types and
+//! impossible values are refused with the file, line, column and field, and so are the keys of
+//! the other system. Each example below is a complete file, loaded by [`Scenario::parse`] as a
+//! doc test, so it cannot go stale.
+//!
+//! ## A fork
+//!
+//! Every key a fork file may have; `system`, `name`, `description`, `methods`, `reference`,
+//! `[bodies]`, `[forces]`, `[[walls]]`, `[contacts]`, `[tolerances]` and `[rapier]` are optional.
+//!
+//! ```
+//! # let text = r##"
+//! system = "fork"            # the default
+//! name = "paper-walled"      # defaults to the file's stem
+//! description = "the paper's data over a floor, in gravity, with a spring"
+//! duration = 5.0             # simulated seconds, a whole multiple of sample_every
+//! dt = 0.001                 # step of the fixed-step methods
+//! sample_every = 0.01        # sampling of output and metrics, a whole multiple of dt
+//! methods = ["chaplygin", "rapier-geometric-f64"]  # default: every method that runs the file
+//! reference = "chaplygin"    # default: closed-form without forces or walls, else chaplygin
+//!
+//! [bodies]                   # each mass defaults to 1.0
+//! m1 = 1.0
+//! m2 = 1.0
+//! r1 = 0.1                   # radius of M1's disk: required (> 0) with [[walls]], unused without
+//! r2 = 0.1                   # radius of M2's disk
+//!
+//! [initial]                  # all required
+//! xi = 1.0
+//! xi_dot = 1.0
+//! phi = 0.0
+//! phi_dot = 1.0
+//! x1 = -0.5
+//! y1 = -0.5
+//!
+//! [forces]
+//! gravity = [0.0, -1.0]
+//! spring = { stiffness = 4.0, rest_length = 1.0 }
+//!
+//! [[walls]]                  # any number: a half-plane through point
+//! point = [0.0, -1.2]
+//! normal = [0.0, 1.0]        # into the free side; normalised on load; no disk may start inside
+//!
+//! [contacts]                 # the walls are frictionless
+//! restitution = 1.0          # Newton's coefficient e in [0, 1]; default 1.0
+//!
+//! [tolerances.rapier-geometric-f64]  # one table per method; each key optional
+//! max_position_error = 1e-3
+//! max_constraint_violation = 1e-12
+//! max_energy_drift = 1e-3
+//!
+//! [rapier]                   # rapier's IntegrationParameters, with rapier's defaults
+//! substeps = 4               # num_solver_iterations (solver substeps per step)
+//! pgs_iterations = 1         # num_internal_pgs_iterations
+//! warmstart = 1.0            # warmstart_coefficient, in [0, 1]
+//! max_linear_velocity = 400.0  # normalized_max_linear_velocity; no speed cap unless set
+//! length_unit = 1.0
+//! # "##;
+//! # use nhfork::scenario::{Scenario, SystemKind};
+//! # let scenario = Scenario::parse(text, "paper-walled.toml").unwrap();
+//! # assert_eq!(scenario.kind(), SystemKind::Fork);
+//! # let walls = scenario.fork().walls.as_ref().unwrap();
+//! # assert_eq!((walls.walls.len(), walls.radii, walls.restitution), (1, [0.1, 0.1], 1.0));
+//! # assert_eq!(scenario.reference.name, "chaplygin");
+//! ```
+//!
+//! With `[[walls]]`, `chaplygin` is exact: DOP853 from impact to impact, each impact located
+//! to 1e-13 s and resolved by the impact law of ideal constraints ([`crate::fork::impact`]);
+//! simultaneous impacts and resting contact stop with a report. Each mass gets a ball collider
+//! and each wall a fixed body with a half-space collider. `rapier-motor-*` leave the contacts
+//! to rapier's own solve beside the motors; the other rapier methods solve them with the knife
+//! edges (the plugin's `step_with_contacts` and `project_with_contacts`). A walls file's
+//! default `methods` are `chaplygin` and the rapier methods: `chaplygin-rk4`,
+//! `mclachlan-perlmutter` and `vakonomic` are refused there, and `closed-form` is the
+//! wall-free motion. Without `[[walls]]` the radii and `[contacts]` are checked and have no
+//! effect, and no body has a collider.
+//!
+//! ## A sleigh
+//!
+//! `system = "sleigh"`, with the same timing, `methods`, `reference`, `[tolerances]` and
+//! `[rapier]` as a fork file and its own `[sleigh]`, `[initial]` and `[forces]`; the fork's
+//! `[bodies]`, `xi`, …, `spring`, `[[walls]]` and `[contacts]` are refused in it.
+//!
+//! ```
+//! # let text = r##"
+//! system = "sleigh"
+//! description = "a sleigh on an inclined plane"
+//! duration = 8.0
+//! dt = 0.001
+//! sample_every = 0.01
+//! methods = ["chaplygin", "mclachlan-perlmutter", "rapier-geometric-f64"]
+//!
+//! [sleigh]                   # all required
+//! mass = 1.0
+//! inertia = 0.2              # about the centre of mass
+//! blade_point = [-0.5, 0.0]  # where the blade touches, body frame, from the centre of mass
+//! blade = [1.0, 0.0]         # the blade's direction, body frame (normalised on load)
+//!
+//! [initial]                  # all required
+//! x = 0.0                    # the centre of mass
+//! y = 0.0
+//! theta = 0.0
+//! speed = 1.0                # of the blade point, along the blade
+//! omega = 0.5
+//!
+//! [forces]
+//! gravity = [0.0, -1.0]      # the sleigh on an inclined plane
+//!
+//! [tolerances.mclachlan-perlmutter]
+//! max_position_error = 3e-6
+//! # "##;
+//! # use nhfork::scenario::{Scenario, SystemKind};
+//! # let scenario = Scenario::parse(text, "incline.toml").unwrap();
+//! # assert_eq!(scenario.kind(), SystemKind::Sleigh);
+//! # assert_eq!((scenario.name.as_str(), scenario.methods.len()), ("incline", 3));
+//! # assert_eq!(scenario.sleigh().params.inertia, 0.2);
+//! ```
+//!
+//! # Tolerances
+//!
+//! Every tolerance in `comparisons/` is a measured figure times 3, rounded up, and never below
+//! the round-off of the quantity's own scale: 1e-14 for O(1) values, 1e-22 for the constraint
+//! violations of `near-rest.toml`, whose speeds are 1e-8. Each file keeps the measured value in
+//! a comment. A tolerance must also bind: below the scene's extent of motion for a position
+//! error, below its top speed for a constraint violation, below 1 for an energy drift
+//! (`tests/scenario/comparisons.rs` checks every file). Where 3 × the measured figure would not
+//! bind, the file checks nothing there and says why.
+//!
+//! The masses are taken to meet when ξ ≤ 1e-6 ξ0. The energy drift is relative to |E0|,
+//! absolute where E0 = 0.
 
 mod error;
 mod load;
