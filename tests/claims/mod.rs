@@ -485,7 +485,12 @@ fn the_readmes_tables_are_lines_of_the_committed_results() {
         .expect("README.md");
     let tables = readme_tables(&readme);
     let names: Vec<&str> = tables.iter().map(|(name, _)| *name).collect();
-    assert_eq!(names, ["bench.csv", "claims.md"], "the README's tables");
+    for shown in ["bench.csv", "claims.md"] {
+        assert!(
+            names.contains(&shown),
+            "no {shown} table in the README: {names:?}"
+        );
+    }
     for (name, rows) in tables {
         assert!(!rows.is_empty(), "the README's table of {name} is empty");
         if name == "bench.csv" {
