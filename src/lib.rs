@@ -20,13 +20,13 @@
 //!
 //! ## The joints alone
 //!
-//! A Chaplygin sleigh: one rapier body with a knife edge behind its centre of mass, stepped by
-//! [`NonholonomicJointSet::step`](joints::f64::NonholonomicJointSet::step) together
-//! with rapier's pipeline. This needs no feature.
+//! A Chaplygin sleigh: one rapier body with a knife edge behind its centre of mass, its joint
+//! in a [`NonholonomicJointSet`](joints::f64::NonholonomicJointSet) and stepped by
+//! [`NonholonomicSolver::step`](joints::f64::NonholonomicSolver::step) together
+//! with rapier's pipeline. This needs no feature beyond `f64`.
 //!
 //! ```
-//! use nhfork::joints::f64::{Blade, KnifeEdge, NonholonomicJointSet};
-//! use rapier2d_f64::prelude::*;
+//! use nhfork::joints::f64::prelude::*;
 //!
 //! // Mass 1, inertia 0.2 about the centre of mass, the blade 0.5 behind it along the body's
 //! // x axis; C moves at (1, 0.25) and turns at 0.5, so the blade point moves along x only.
@@ -45,6 +45,7 @@
 //! let knife = joints.insert(
 //!     KnifeEdge::new(sleigh, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.5, 0.0)),
 //! );
+//! let mut solver = NonholonomicSolver::new();
 //!
 //! let params = IntegrationParameters { dt: 1.0 / 60.0, ..Default::default() };
 //! let mut pipeline = PhysicsPipeline::new();
@@ -59,7 +60,7 @@
 //! let e0 = energy(&bodies[sleigh]);
 //! for _ in 0..600 {
 //!     // Rapier's step inside the joints' step: McLachlan & Perlmutter's (4.18), second order.
-//!     joints.step(&mut bodies, &params, Vector::ZERO, &(), |bodies, gravity| {
+//!     solver.step(&mut joints, &mut bodies, &params, Vector::ZERO, &(), |bodies, gravity| {
 //!         pipeline.step(
 //!             gravity, &params, &mut islands, &mut broad_phase, &mut narrow_phase, bodies,
 //!             &mut colliders, &mut impulse_joints, &mut multibody_joints, &mut soft_bodies,

@@ -1,6 +1,9 @@
 //! Nonholonomic velocity joints for rapier: a [`NonholonomicJointSet`] that a user keeps
-//! beside rapier's own sets, as `ImpulseJointSet`
-//! is kept.
+//! beside rapier's own sets, as `ImpulseJointSet` is kept, and a [`NonholonomicSolver`] that
+//! applies it, as rapier's solver applies its joints. One line brings rapier and the joints:
+//! `use nhfork::joints::f64::prelude::*;` for rapier2d-f64 (feature `f64`), or
+//! `use nhfork::joints::f32::prelude::*;` for rapier2d (feature `f32`). Each flavour speaks
+//! its rapier's math types (`Vector`, `Real`, `Pose`); the solve itself runs in f64.
 //!
 //! # The joints
 //!
@@ -18,10 +21,17 @@
 //!
 //! # Two ways to apply them
 //!
-//! - [`NonholonomicJointSet::step`] advances rapier's world and the joints in the order the
-//!   set's [`Integrator`] needs: give it a closure that makes one `PhysicsPipeline::step`.
-//! - [`NonholonomicJointSet::project`] projects the velocities onto the joints, for users who
+//! - [`NonholonomicSolver::step`] advances rapier's world and the joints in the order the
+//!   solver's [`Integrator`] needs: give it a closure that makes one `PhysicsPipeline::step`.
+//! - [`NonholonomicSolver::project`] projects the velocities onto the joints, for users who
 //!   call `PhysicsPipeline::step` themselves: call it after each step.
+//!
+//! The set holds the joints, their handles, and what belongs to each joint between steps: its
+//! impulse and the geometric step's multiplier (its warm start, kept in the joint as rapier
+//! keeps its joints' warm-start impulses, so that a set saved with `serde` and read back
+//! steps as the original). The solver holds the rest: the integrator, the joints' groups
+//! (rebuilt when the set changes), the scratch buffers, the forces it sets aside during
+//! rapier's drift, and the impacts of its last step.
 //!
 //! # The integrators
 //!
@@ -64,8 +74,8 @@
 //! A contact that rapier solves on its own is then re-projected onto the joints, which is not
 //! how a body on a knife edge bounces: for a skate hitting a wall obliquely it gives
 //! w⁺ = w⁻(1 − (1 + e)(n·t)²) along the blade t, where the blade should turn the wall's push
-//! into w⁺ = −e w⁻. [`NonholonomicJointSet::step_with_contacts`] and
-//! [`NonholonomicJointSet::project_with_contacts`] take the contacts of a [`ContactField`]
+//! into w⁺ = −e w⁻. [`NonholonomicSolver::step_with_contacts`] and
+//! [`NonholonomicSolver::project_with_contacts`] take the contacts of a [`ContactField`]
 //! (for rapier colliders, [`ColliderContacts`], with parry's contact query) into the joints'
 //! solve instead: the impact law of ideal constraints (Simbody's impulse model; Cortés, de
 //! León, Martín de Diego & Martínez 2001). With W = M⁻¹ − M⁻¹Aᵀ(A M⁻¹Aᵀ)⁻¹A M⁻¹ the inverse
@@ -89,9 +99,8 @@
 //! that rapier finds their contacts but leaves them to the joints.
 //!
 //! ```
-//! use nhfork::joints::f64::{Blade, ColliderContacts, KnifeEdge, NonholonomicJointSet};
+//! use nhfork::joints::f64::prelude::*;
 //! use nhfork::joints::f64::rapier::na::Unit;
-//! use nhfork::joints::f64::rapier::prelude::*;
 //!
 //! // A skate (a disk on a blade along x) heading at 2 m/s for a wall at 45°.
 //! let (mut bodies, mut colliders) = (RigidBodySet::new(), ColliderSet::new());
@@ -111,6 +120,7 @@
 //! let mut joints = NonholonomicJointSet::new();
 //! joints.insert(KnifeEdge::new(skate, Blade::Fixed(Vector::X)));
 //! let contacts = ColliderContacts::new(&colliders, [disk], [wall]);
+//! let mut solver = NonholonomicSolver::new();
 //!
 //! let params = IntegrationParameters { dt: 1.0 / 60.0, ..Default::default() };
 //! let (mut islands, mut broad, mut narrow) = (IslandManager::new(), BroadPhaseBvh::new(), NarrowPhase::new());
@@ -118,13 +128,14 @@
 //! let (mut soft, mut ccd, mut pipeline) = (SoftBodySet::new(), CCDSolver::new(), PhysicsPipeline::new());
 //! let mut impacts = Vec::new();
 //! for _ in 0..60 {
-//!     joints
-//!         .step_with_contacts(&mut bodies, &params, Vector::ZERO, &(), &contacts, |bodies, g| {
-//!             pipeline.step(g, &params, &mut islands, &mut broad, &mut narrow, bodies,
-//!                 &mut colliders, &mut ij, &mut mj, &mut soft, &mut ccd, &(), &());
-//!         })
+//!     let rapier_step = |bodies: &mut RigidBodySet, g| {
+//!         pipeline.step(g, &params, &mut islands, &mut broad, &mut narrow, bodies,
+//!             &mut colliders, &mut ij, &mut mj, &mut soft, &mut ccd, &(), &());
+//!     };
+//!     solver
+//!         .step_with_contacts(&mut joints, &mut bodies, &params, Vector::ZERO, &(), &contacts, rapier_step)
 //!         .unwrap();
-//!     impacts.extend_from_slice(joints.impacts());
+//!     impacts.extend(solver.impacts());
 //! }
 //! // One impact, at 0.607 m / 1.414 m/s = 0.429 s; the skate goes back along its blade at
 //! // e = 0.5 of its speed, where a bounce off the wall would have sent it along y.
@@ -139,8 +150,7 @@
 //! forward and spun; gravity tilts the plane.
 //!
 //! ```
-//! use nhfork::joints::f64::{Blade, KnifeEdge, NonholonomicJointSet};
-//! use nhfork::joints::f64::rapier::prelude::*;
+//! use nhfork::joints::f64::prelude::*;
 //!
 //! let mut bodies = RigidBodySet::new();
 //! let sleigh = bodies.insert(
@@ -158,6 +168,7 @@
 //! let blade = joints.insert(
 //!     KnifeEdge::new(sleigh, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.5, 0.0)),
 //! );
+//! let mut solver = NonholonomicSolver::new();
 //!
 //! let params = IntegrationParameters { dt: 1.0 / 60.0, ..Default::default() };
 //! let gravity = Vector::new(0.0, -1.0);
@@ -165,8 +176,8 @@
 //! let (mut colliders, mut ij, mut mj) = (colliders, ImpulseJointSet::new(), MultibodyJointSet::new());
 //! let (mut soft, mut ccd, mut pipeline) = (SoftBodySet::new(), CCDSolver::new(), PhysicsPipeline::new());
 //! for _ in 0..120 {
-//!     joints
-//!         .step(&mut bodies, &params, gravity, &(), |bodies, gravity| {
+//!     solver
+//!         .step(&mut joints, &mut bodies, &params, gravity, &(), |bodies, gravity| {
 //!             pipeline.step(gravity, &params, &mut islands, &mut broad, &mut narrow, bodies,
 //!                 &mut colliders, &mut ij, &mut mj, &mut soft, &mut ccd, &(), &());
 //!         })
@@ -183,8 +194,7 @@
 //! at constant speed and pulls the sleigh's front through the joint.
 //!
 //! ```
-//! use nhfork::joints::f64::{Blade, KnifeEdge, NonholonomicJointSet};
-//! use nhfork::joints::f64::rapier::prelude::*;
+//! use nhfork::joints::f64::prelude::*;
 //!
 //! let mut bodies = RigidBodySet::new();
 //! let colliders = ColliderSet::new();
@@ -209,13 +219,14 @@
 //! let blade = joints.insert(
 //!     KnifeEdge::new(sleigh, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.5, 0.0)),
 //! );
+//! let mut solver = NonholonomicSolver::new();
 //! let params = IntegrationParameters { dt: 1.0 / 60.0, ..Default::default() };
 //! let (mut islands, mut broad, mut narrow) = (IslandManager::new(), BroadPhaseBvh::new(), NarrowPhase::new());
 //! let (mut colliders, mut mj) = (colliders, MultibodyJointSet::new());
 //! let (mut soft, mut ccd, mut pipeline) = (SoftBodySet::new(), CCDSolver::new(), PhysicsPipeline::new());
 //! for _ in 0..300 {
-//!     joints
-//!         .step(&mut bodies, &params, Vector::ZERO, &(), |bodies, gravity| {
+//!     solver
+//!         .step(&mut joints, &mut bodies, &params, Vector::ZERO, &(), |bodies, gravity| {
 //!             pipeline.step(gravity, &params, &mut islands, &mut broad, &mut narrow, bodies,
 //!                 &mut colliders, &mut ij, &mut mj, &mut soft, &mut ccd, &(), &());
 //!         })
@@ -233,8 +244,7 @@
 //! pivot. The pivot is a fixed body, so it is an infinite mass and takes no impulse.
 //!
 //! ```
-//! use nhfork::joints::f64::{Blade, KnifeEdge, NonholonomicJointSet};
-//! use nhfork::joints::f64::rapier::prelude::*;
+//! use nhfork::joints::f64::prelude::*;
 //!
 //! let mut bodies = RigidBodySet::new();
 //! let colliders = ColliderSet::new();
@@ -249,6 +259,7 @@
 //! bodies[mass].recompute_mass_properties_from_colliders(&colliders);
 //! let mut joints = NonholonomicJointSet::new();
 //! joints.insert(KnifeEdge::new(mass, Blade::AcrossLineTo(pivot)));
+//! let mut solver = NonholonomicSolver::new();
 //!
 //! let params = IntegrationParameters { dt: 1.0 / 240.0, ..Default::default() };
 //! let (mut islands, mut broad, mut narrow) = (IslandManager::new(), BroadPhaseBvh::new(), NarrowPhase::new());
@@ -257,7 +268,7 @@
 //! for _ in 0..240 {
 //!     pipeline.step(Vector::ZERO, &params, &mut islands, &mut broad, &mut narrow, &mut bodies,
 //!         &mut colliders, &mut ij, &mut mj, &mut soft, &mut ccd, &(), &());
-//!     joints.project(&mut bodies).unwrap();
+//!     solver.project(&mut joints, &mut bodies).unwrap();
 //! }
 //! // The projection keeps the mass on the joint but bleeds its speed a little each step.
 //! assert!(joints.max_residual(&bodies) < 1e-12);
@@ -269,15 +280,15 @@ mod dense;
 /// One flavour of the plugin: the sources in `flavour/` compiled against one rapier crate, the
 /// way rapier builds its own flavours from one source.
 macro_rules! flavour {
-    ($(#[$attr:meta])* $name:ident, $rapier:ident, $real:ident) => {
+    ($(#[$attr:meta])* $name:ident, $rapier:ident) => {
         $(#[$attr])*
         #[allow(clippy::duplicate_mod)]
         #[path = "flavour"]
         pub mod $name {
             pub use $rapier as rapier;
 
-            /// The flavour's scalar, rapier's `Real`.
-            pub type Real = $real;
+            /// The flavour's scalar: rapier's own `Real`.
+            pub use $rapier::math::Real;
 
             /// From the solver's f64 to the flavour's scalar.
             #[allow(clippy::unnecessary_cast)]
@@ -299,17 +310,37 @@ macro_rules! flavour {
             mod groups;
             mod impact;
             mod joint;
+            #[cfg(feature = "parallel")]
+            mod parallel;
             mod set;
             mod snapshot;
+            mod solver;
 
-            pub use contacts::{ColliderContacts, Contact, ContactField, Impact};
+            pub use contacts::{ColliderContacts, ContactField, Impact, ObstacleContact};
+            pub(crate) use apply::StepInputs;
+            pub(crate) use contacts::ImpactInF64;
             pub use error::NonholonomicError;
             pub use forces::{BodyPoses, ForceField};
+            pub(crate) use forces::ForceFieldInF64;
             pub use impact::MAX_IMPACTS_PER_STEP;
             pub use joint::{
                 Blade, JointImpulse, JointKind, KnifeEdge, NonholonomicJoint, Orthogonality,
             };
-            pub use set::{Integrator, NonholonomicJointHandle, NonholonomicJointSet, RANK_TOLERANCE};
+            pub use set::{NonholonomicJointHandle, NonholonomicJointSet};
+            pub use solver::{Integrator, NonholonomicSolver, RANK_TOLERANCE};
+
+            /// Everything a user of this flavour names, with rapier's own prelude: one
+            /// `use nhfork::joints::f64::prelude::*;` (or `f32`) brings rapier and the joints.
+            pub mod prelude {
+                pub use $rapier::prelude::*;
+                pub use super::{
+                    BodyPoses, Blade, ColliderContacts, ContactField, ForceField, Impact,
+                    Integrator, JointImpulse, JointKind, KnifeEdge, MAX_IMPACTS_PER_STEP,
+                    NonholonomicError, NonholonomicJoint, NonholonomicJointHandle,
+                    NonholonomicJointSet, NonholonomicSolver, ObstacleContact, Orthogonality,
+                    RANK_TOLERANCE, Real,
+                };
+            }
         }
     };
 }
@@ -318,14 +349,12 @@ flavour!(
     /// The plugin on `rapier2d-f64` (feature `f64`).
     #[cfg(feature = "f64")]
     f64,
-    rapier2d_f64,
-    f64
+    rapier2d_f64
 );
 
 flavour!(
     /// The plugin on `rapier2d`, single precision (feature `f32`).
     #[cfg(feature = "f32")]
     f32,
-    rapier2d,
-    f32
+    rapier2d
 );

@@ -4,8 +4,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use nhfork::engine::f64::rapier::prelude::*;
-use nhfork::joints::f64::{Blade, Integrator, KnifeEdge, NonholonomicJointSet};
+use nhfork::joints::f64::prelude::*;
 
 struct Counting;
 
@@ -72,7 +71,7 @@ fn chain(n: usize) -> (RigidBodySet, NonholonomicJointSet) {
 /// rapier-step closure (here a bare drift, so there are none to subtract anyway).
 fn steady_state_allocations(integrator: Integrator, n: usize, steps: usize) -> u64 {
     let (mut bodies, mut joints) = chain(n);
-    joints.set_integrator(integrator);
+    let mut solver = NonholonomicSolver::with_integrator(integrator);
     let params = IntegrationParameters {
         dt: 1.0 / 240.0,
         ..Default::default()
@@ -87,14 +86,14 @@ fn steady_state_allocations(integrator: Integrator, n: usize, steps: usize) -> u
     };
     // The first steps size the scratch buffers and build the groups.
     for _ in 0..3 {
-        joints
-            .step(&mut bodies, &params, Vector::ZERO, &(), drift)
+        solver
+            .step(&mut joints, &mut bodies, &params, Vector::ZERO, &(), drift)
             .unwrap();
     }
     let before = allocations();
     for _ in 0..steps {
-        joints
-            .step(&mut bodies, &params, Vector::ZERO, &(), drift)
+        solver
+            .step(&mut joints, &mut bodies, &params, Vector::ZERO, &(), drift)
             .unwrap();
     }
     allocations() - before

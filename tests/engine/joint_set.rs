@@ -1,14 +1,11 @@
 //! The joint set as a rapier user meets it: handles, the set's operations, joint properties,
 //! infinite masses, removed bodies, dependent rows and the errors' messages.
 
-use nhfork::engine::f64::rapier::prelude::*;
-use nhfork::joints::f64::{
-    Blade, Integrator, JointKind, KnifeEdge, NonholonomicError, NonholonomicJoint,
-    NonholonomicJointHandle, NonholonomicJointSet, Orthogonality,
-};
+use nhfork::joints::f64::prelude::*;
 
-/// Everything rapier needs besides the bodies.
+/// Everything rapier needs besides the bodies, and the joints' solver.
 struct Rest {
+    solver: NonholonomicSolver,
     islands: IslandManager,
     broad: BroadPhaseBvh,
     narrow: NarrowPhase,
@@ -24,6 +21,7 @@ struct Rest {
 impl Rest {
     fn new(dt: f64) -> Self {
         Self {
+            solver: NonholonomicSolver::new(),
             islands: IslandManager::new(),
             broad: BroadPhaseBvh::new(),
             narrow: NarrowPhase::new(),
@@ -47,7 +45,8 @@ impl Rest {
         gravity: Vector,
     ) -> Result<(), NonholonomicError> {
         let params = self.params;
-        joints.step(bodies, &params, gravity, &(), |bodies, g| {
+        let solver = &mut self.solver;
+        solver.step(joints, bodies, &params, gravity, &(), |bodies, g| {
             self.pipeline.step(
                 g,
                 &params,
@@ -140,7 +139,7 @@ fn a_removed_body_is_an_error_not_a_panic_and_its_joints_can_be_removed() {
         true,
     );
     for integrator in [Integrator::Geometric, Integrator::Projection] {
-        joints.set_integrator(integrator);
+        rest.solver.set_integrator(integrator);
         let err = rest
             .step(&mut joints, &mut bodies, Vector::ZERO)
             .unwrap_err();
@@ -152,7 +151,7 @@ fn a_removed_body_is_an_error_not_a_panic_and_its_joints_can_be_removed() {
             err.to_string().contains("not in the rigid-body set"),
             "{err}"
         );
-        assert!(joints.project(&mut bodies).is_err());
+        assert!(rest.solver.project(&mut joints, &mut bodies).is_err());
     }
     let mut gone = joints.remove_joints_attached_to_rigid_body(b);
     gone.sort();
@@ -207,11 +206,12 @@ fn dependent_rows_are_named() {
     let mut bodies = RigidBodySet::new();
     let a = point_mass(&mut bodies, Vector::ZERO, Vector::new(1.0, 0.0));
     let b = point_mass(&mut bodies, Vector::new(3.0, 0.0), Vector::new(0.0, 1.0));
-    let mut joints = NonholonomicJointSet::with_integrator(Integrator::Projection);
+    let mut joints = NonholonomicJointSet::new();
     let _independent = joints.insert(KnifeEdge::new(b, Blade::Fixed(Vector::Y)));
     let one = joints.insert(KnifeEdge::new(a, Blade::Fixed(Vector::X)));
     let twin = joints.insert(KnifeEdge::new(a, Blade::Fixed(Vector::new(-3.0, 0.0))));
-    let err = joints.project(&mut bodies).unwrap_err();
+    let mut solver = NonholonomicSolver::with_integrator(Integrator::Projection);
+    let err = solver.project(&mut joints, &mut bodies).unwrap_err();
     let NonholonomicError::LostRank {
         joints: named,
         pivot,
@@ -238,16 +238,15 @@ fn the_orthogonality_row_has_no_geometric_step_and_says_so() {
     let b = point_mass(&mut bodies, Vector::X, Vector::new(0.1, 1.0));
     let mut joints = NonholonomicJointSet::new();
     let o = joints.insert(Orthogonality::new(a, b));
-    let err = Rest::new(1.0 / 60.0)
+    let mut rest = Rest::new(1.0 / 60.0);
+    let err = rest
         .step(&mut joints, &mut bodies, Vector::ZERO)
         .unwrap_err();
     assert_eq!(err, NonholonomicError::Unsupported { joint: o });
     assert!(err.to_string().contains("projection"), "{err}");
     // The projection takes it: v1 · v2 as Chetayev's rule linearises it.
-    joints.set_integrator(Integrator::Projection);
-    Rest::new(1.0 / 60.0)
-        .step(&mut joints, &mut bodies, Vector::ZERO)
-        .unwrap();
+    rest.solver.set_integrator(Integrator::Projection);
+    rest.step(&mut joints, &mut bodies, Vector::ZERO).unwrap();
 }
 
 #[test]
@@ -304,35 +303,41 @@ fn a_force_field_acts_under_both_integrators() {
     // A constant field force (0.5, 0.5) on a mass whose blade lies along x: only its x part
     // acts, so after 1 s the speed along x is 1 + 0.5 under either integrator (a constant
     // force is integrated exactly by both), and nothing moves across the blade.
-    let field = |_: RigidBodyHandle, _: &nhfork::joints::f64::BodyPoses| {
-        (nalgebra::Vector2::new(0.5, 0.5), 0.0)
-    };
+    let field = |_: RigidBodyHandle, _: &BodyPoses| (Vector::new(0.5, 0.5), 0.0);
     for integrator in [Integrator::Geometric, Integrator::Projection] {
         let mut bodies = RigidBodySet::new();
         let a = point_mass(&mut bodies, Vector::ZERO, Vector::X);
-        let mut joints = NonholonomicJointSet::with_integrator(integrator);
+        let mut joints = NonholonomicJointSet::new();
         joints.insert(KnifeEdge::new(a, Blade::Fixed(Vector::X)));
         let mut rest = Rest::new(1.0 / 60.0);
+        rest.solver.set_integrator(integrator);
         let params = rest.params;
         for _ in 0..60 {
-            joints
-                .step(&mut bodies, &params, Vector::ZERO, &field, |bodies, g| {
-                    rest.pipeline.step(
-                        g,
-                        &params,
-                        &mut rest.islands,
-                        &mut rest.broad,
-                        &mut rest.narrow,
-                        bodies,
-                        &mut rest.colliders,
-                        &mut rest.ij,
-                        &mut rest.mj,
-                        &mut rest.soft,
-                        &mut rest.ccd,
-                        &(),
-                        &(),
-                    )
-                })
+            rest.solver
+                .step(
+                    &mut joints,
+                    &mut bodies,
+                    &params,
+                    Vector::ZERO,
+                    &field,
+                    |bodies, g| {
+                        rest.pipeline.step(
+                            g,
+                            &params,
+                            &mut rest.islands,
+                            &mut rest.broad,
+                            &mut rest.narrow,
+                            bodies,
+                            &mut rest.colliders,
+                            &mut rest.ij,
+                            &mut rest.mj,
+                            &mut rest.soft,
+                            &mut rest.ccd,
+                            &(),
+                            &(),
+                        )
+                    },
+                )
                 .unwrap();
         }
         let v = bodies[a].linvel();

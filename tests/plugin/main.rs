@@ -1,8 +1,14 @@
 //! The joints plugin and the models as a user with `default-features = false` has them; the
-//! tests that compare with the reference solvers, or serialize, need those features.
+//! tests that compare with the reference solvers, or serialize, need those features. Each
+//! precision's build (`--features f64` or `--features f32` alone) tests its own flavour.
 
+mod flavours;
+#[cfg(feature = "f64")]
 mod fork;
-#[cfg(feature = "parallel")]
+#[cfg(all(feature = "f64", feature = "parallel"))]
 mod parallel;
+mod prelude;
+#[cfg(feature = "f64")]
 mod serde;
+#[cfg(feature = "f64")]
 mod sleigh;

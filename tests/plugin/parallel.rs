@@ -36,7 +36,7 @@ fn world(scheme: Scheme, parallel_from: usize) -> RapierForks {
         0.001,
         300,
     );
-    w.joints_mut().set_parallel_from(parallel_from);
+    w.solver_mut().set_parallel_from(parallel_from);
     w
 }
 

@@ -2,10 +2,7 @@
 #![cfg(feature = "serde")]
 
 use nhfork::engine::RapierSettings;
-use nhfork::joints::f64::{
-    Blade, Integrator, KnifeEdge, NonholonomicJoint, NonholonomicJointSet, Orthogonality,
-};
-use rapier2d_f64::prelude::*;
+use nhfork::joints::f64::prelude::*;
 
 /// Three free bodies with arbitrary velocities, none on the joints.
 fn bodies() -> (RigidBodySet, [RigidBodyHandle; 3]) {
@@ -33,7 +30,8 @@ fn bodies() -> (RigidBodySet, [RigidBodyHandle; 3]) {
 #[test]
 fn a_joint_set_read_back_from_json_solves_as_the_original() {
     let (mut bodies, [a, b, c]) = bodies();
-    let mut set = NonholonomicJointSet::with_integrator(Integrator::Projection);
+    let mut set = NonholonomicJointSet::new();
+    let mut solver = NonholonomicSolver::with_integrator(Integrator::Projection);
     let fixed =
         KnifeEdge::new(a, Blade::Fixed(Vector::new(3.0, 4.0))).local_point(Vector::new(-0.5, 0.2));
     set.insert(NonholonomicJoint::new(fixed).user_data(u128::MAX));
@@ -42,11 +40,10 @@ fn a_joint_set_read_back_from_json_solves_as_the_original() {
     let removed = set.insert(KnifeEdge::new(c, Blade::AcrossLineTo(a)));
     set.remove(removed);
     // A first solve, so that the set holds impulses and built caches when it is saved.
-    set.project(&mut bodies).unwrap();
+    solver.project(&mut set, &mut bodies).unwrap();
 
     let json = serde_json::to_string(&set).unwrap();
     let mut back: NonholonomicJointSet = serde_json::from_str(&json).unwrap();
-    assert_eq!(back.integrator(), Integrator::Projection);
     assert_eq!(back.len(), 3);
     for ((h, j), (hb, jb)) in set.iter().zip(back.iter()) {
         assert_eq!((h, j), (hb, jb));
@@ -67,8 +64,10 @@ fn a_joint_set_read_back_from_json_solves_as_the_original() {
     // 0.35).
     let kicked = set.max_residual(&bodies);
     assert!(kicked > 0.1, "{kicked:e}");
-    set.project(&mut bodies).unwrap();
-    back.project(&mut copy).unwrap();
+    solver.project(&mut set, &mut bodies).unwrap();
+    NonholonomicSolver::new()
+        .project(&mut back, &mut copy)
+        .unwrap();
     for h in [a, b, c] {
         assert_eq!(bodies[h].linvel(), copy[h].linvel());
         assert_eq!(bodies[h].angvel(), copy[h].angvel());
@@ -76,6 +75,77 @@ fn a_joint_set_read_back_from_json_solves_as_the_original() {
     // Measured 8.3e-17; bound 1e-12.
     assert!(set.max_residual(&bodies) < 1e-12, "the solve acted");
     assert!(set.impulses().eq(back.impulses()));
+}
+
+/// A sleigh-like body on a knife edge 0.5 behind its centre, turning: the geometric step's
+/// Newton iteration needs its warm start here.
+fn turning_skate() -> (RigidBodySet, RigidBodyHandle, NonholonomicJointSet) {
+    let mut bodies = RigidBodySet::new();
+    let body = bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .additional_mass_properties(MassProperties::new(Vector::ZERO, 1.0, 0.2))
+            .linvel(Vector::new(1.0, 0.0))
+            .angvel(0.8)
+            .can_sleep(false),
+    );
+    bodies[body].recompute_mass_properties_from_colliders(&ColliderSet::new());
+    let mut joints = NonholonomicJointSet::new();
+    let blade = KnifeEdge::new(body, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.5, 0.0));
+    joints.insert(blade);
+    (bodies, body, joints)
+}
+
+/// One geometric step of `dt` with a bare drift for rapier's step.
+fn geometric_step(
+    solver: &mut NonholonomicSolver,
+    joints: &mut NonholonomicJointSet,
+    bodies: &mut RigidBodySet,
+) {
+    let params = IntegrationParameters {
+        dt: 1.0 / 60.0,
+        ..Default::default()
+    };
+    let drift = |bodies: &mut RigidBodySet, _: Vector| {
+        for (_, b) in bodies.iter_mut() {
+            let p = b.translation() + b.linvel() * params.dt;
+            let turned = Rotation::new(b.rotation().angle() + b.angvel() * params.dt);
+            b.set_position(Pose::from_parts(p, turned), false);
+        }
+    };
+    solver
+        .step(joints, bodies, &params, Vector::ZERO, &(), drift)
+        .unwrap();
+}
+
+#[test]
+fn a_joint_set_read_back_keeps_its_warm_start_and_steps_as_the_original_bit_for_bit() {
+    let (mut bodies, body, mut set) = turning_skate();
+    let mut solver = NonholonomicSolver::new();
+    for _ in 0..10 {
+        geometric_step(&mut solver, &mut set, &mut bodies);
+    }
+    let mut back: NonholonomicJointSet =
+        serde_json::from_str(&serde_json::to_string(&set).unwrap()).unwrap();
+    let mut copy = bodies.clone();
+    // The original steps on with its solver; the one read back with a fresh solver, from the
+    // multipliers it was saved with.
+    geometric_step(&mut solver, &mut set, &mut bodies);
+    geometric_step(&mut NonholonomicSolver::new(), &mut back, &mut copy);
+    assert_eq!(bodies[body].linvel(), copy[body].linvel());
+    assert_eq!(bodies[body].angvel(), copy[body].angvel());
+    // Without the warm start the same step differs (the premise of the test): a set whose
+    // multipliers were cleared ends elsewhere.
+    let (mut cold_bodies, _, mut cold) = turning_skate();
+    let mut cold_solver = NonholonomicSolver::new();
+    for _ in 0..10 {
+        geometric_step(&mut cold_solver, &mut cold, &mut cold_bodies);
+    }
+    let handle = cold.iter().next().unwrap().0;
+    let joint = *cold.get(handle).unwrap();
+    cold.remove(handle);
+    cold.insert(NonholonomicJoint::new(joint.kind));
+    geometric_step(&mut cold_solver, &mut cold, &mut cold_bodies);
+    assert_ne!(bodies[body].angvel(), cold_bodies[body].angvel());
 }
 
 #[test]

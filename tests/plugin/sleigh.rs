@@ -1,13 +1,10 @@
 //! The Chaplygin sleigh as one rapier body with a knife edge, stepped by the plugin.
 
 use nalgebra::Vector2;
-use nhfork::joints::f64::{
-    Blade, KnifeEdge, NonholonomicError, NonholonomicJointHandle, NonholonomicJointSet,
-};
+use nhfork::joints::f64::prelude::*;
 use nhfork::sleigh::{
     SleighForces, SleighInitial, SleighParams, SleighState, residual, total_energy,
 };
-use rapier2d_f64::prelude::*;
 
 /// The sleigh of the scenario schema: m = 1, I = 0.2, blade point p = (−0.5, 0), blade along x.
 fn params() -> SleighParams {
@@ -28,6 +25,7 @@ struct World {
     bodies: RigidBodySet,
     colliders: ColliderSet,
     joints: NonholonomicJointSet,
+    solver: NonholonomicSolver,
     sleigh: RigidBodyHandle,
     knife: NonholonomicJointHandle,
     params: IntegrationParameters,
@@ -63,6 +61,7 @@ impl World {
             bodies,
             colliders,
             joints,
+            solver: NonholonomicSolver::new(),
             sleigh,
             knife,
             params: IntegrationParameters {
@@ -83,7 +82,8 @@ impl World {
     /// One step of rapier and the joints together.
     fn step(&mut self) -> Result<(), NonholonomicError> {
         let params = self.params;
-        self.joints.step(
+        self.solver.step(
+            &mut self.joints,
             &mut self.bodies,
             &params,
             Vector::ZERO,

@@ -6,8 +6,9 @@
 use nalgebra::Vector2;
 
 use super::joints::{
-    Blade, BodyPoses, ColliderContacts, ForceField, Impact, Integrator, KnifeEdge,
-    NonholonomicError, NonholonomicJointSet, Orthogonality,
+    Blade, BodyPoses, ColliderContacts, ForceFieldInF64, Impact, ImpactInF64, Integrator,
+    KnifeEdge, NonholonomicError, NonholonomicJointSet, NonholonomicSolver, Orthogonality,
+    StepInputs,
 };
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
@@ -41,8 +42,9 @@ struct ForkBodies {
     motors: Option<[ImpulseJointHandle; 2]>,
 }
 
-/// The spring between the masses of each fork, as the joints' step evaluates it: each body's
-/// partner is the other body of its group.
+/// The spring between the masses of each fork, as the joints' step evaluates it (in f64, as
+/// the model computes it, in either flavour): each body's partner is the other body of its
+/// group.
 struct SpringField {
     forces: Forces,
     masses: Masses,
@@ -50,8 +52,8 @@ struct SpringField {
     is_m1: Vec<bool>,
 }
 
-impl ForceField for SpringField {
-    fn force(&self, body: RigidBodyHandle, at: &BodyPoses) -> (Vector2<f64>, f64) {
+impl ForceFieldInF64 for SpringField {
+    fn force_in_f64(&self, body: RigidBodyHandle, at: &BodyPoses) -> (Vector2<f64>, f64) {
         let Some(spring) = self.forces.spring else {
             return (Vector2::zeros(), 0.0);
         };
@@ -59,8 +61,11 @@ impl ForceField for SpringField {
             gravity: Vector2::zeros(),
             spring: Some(spring),
         };
-        let me = at.center_of_mass(body);
-        let other = at.bodies().find(|(h, _)| *h != body).map(|(_, com)| com);
+        let me = at.center_of_mass_in_f64(body);
+        let other = at
+            .bodies_in_f64()
+            .find(|(h, _)| *h != body)
+            .map(|(_, com)| com);
         let (Some(me), Some(other)) = (me, other) else {
             // A fork's group holds both of its masses; nothing else is in this world.
             return (Vector2::zeros(), 0.0);
@@ -79,6 +84,7 @@ pub struct RapierForks {
     sets: Sets,
     bodies: RigidBodySet,
     joints: NonholonomicJointSet,
+    solver: NonholonomicSolver,
     forks: Vec<ForkBodies>,
     field: SpringField,
     dt: f64,
@@ -108,7 +114,7 @@ impl RapierForks {
             Some(Scheme::Geometric) => Integrator::Geometric,
             _ => Integrator::Projection,
         };
-        let mut joints = NonholonomicJointSet::with_integrator(integrator);
+        let mut joints = NonholonomicJointSet::new();
         let s = initial;
         let spacing = 4.0 * (s.xi() + 1.0);
         let ground =
@@ -157,6 +163,7 @@ impl RapierForks {
             },
             bodies,
             joints,
+            solver: NonholonomicSolver::with_integrator(integrator),
             forks,
             field: SpringField {
                 forces,
@@ -209,6 +216,11 @@ impl RapierForks {
     /// step).
     pub fn joints_mut(&mut self) -> &mut NonholonomicJointSet {
         &mut self.joints
+    }
+
+    /// The solver of the joints, to set how it runs (with `parallel`, where the pool starts).
+    pub fn solver_mut(&mut self) -> &mut NonholonomicSolver {
+        &mut self.solver
     }
 
     /// The bodies.
@@ -280,17 +292,23 @@ impl RapierForks {
     /// step's start (none under the motors, whose contacts rapier solves). The projection
     /// schemes meet them at the step's end, where they project.
     pub fn impacts(&self) -> impl Iterator<Item = (f64, Impact)> + '_ {
+        self.impacts_in_f64().map(|(t, i)| (t, i.narrowed()))
+    }
+
+    /// [`Self::impacts`] as the solver found them, in f64 whatever the flavour.
+    fn impacts_in_f64(&self) -> impl Iterator<Item = (f64, ImpactInF64)> + '_ {
         let projected = matches!(self.scheme, Some(Scheme::Projection | Scheme::Chetayev));
         let offset = if projected { self.dt } else { 0.0 };
-        self.joints
-            .impacts()
+        self.solver
+            .impacts_in_f64()
             .iter()
             .map(move |i| (offset + i.time, *i))
     }
 
-    /// The wall (its index in the scene's list) that an impact of [`Self::impacts`] was on.
-    pub fn wall_of(&self, impact: &Impact) -> Option<usize> {
-        self.contacts.as_ref()?.obstacle_of(impact.pair)
+    /// The wall (its index in the scene's list) that an impact's `pair` of
+    /// [`Self::impacts`] names.
+    pub fn wall_of(&self, pair: usize) -> Option<usize> {
+        self.contacts.as_ref()?.obstacle_of(pair)
     }
 
     /// Fork `k`'s two bodies (M1, M2).
@@ -313,7 +331,7 @@ impl RapierForks {
                     Some(axis.dot(&to64(self.bodies[m].linvel())).abs())
                 })
                 .fold(0.0, f64::max),
-            _ => self.joints.max_residual(&self.bodies),
+            _ => super::wide(self.joints.max_residual(&self.bodies)),
         }
     }
 
@@ -391,29 +409,20 @@ impl RapierForks {
                 self.set_spring_forces();
                 self.sets.step(&mut self.bodies, gravity);
                 self.sets.quarantined()?;
+                let (joints, bodies) = (&mut self.joints, &mut self.bodies);
                 match &self.contacts {
-                    Some(c) => self.joints.project_with_contacts(&mut self.bodies, c)?,
-                    None => self.joints.project(&mut self.bodies)?,
+                    Some(c) => self.solver.project_with_contacts(joints, bodies, c)?,
+                    None => self.solver.project(joints, bodies)?,
                 }
             }
             Some(Scheme::Geometric) => {
                 let sets = &mut self.sets;
                 let params = sets.params;
                 let drift = |bodies: &mut RigidBodySet, g| sets.step(bodies, g);
-                match &self.contacts {
-                    Some(c) => self.joints.step_with_contacts(
-                        &mut self.bodies,
-                        &params,
-                        gravity,
-                        &self.field,
-                        c,
-                        drift,
-                    )?,
-                    None => {
-                        self.joints
-                            .step(&mut self.bodies, &params, gravity, &self.field, drift)?
-                    }
-                }
+                let contacts = self.contacts.as_ref().map(|c| c as _);
+                let step = StepInputs::new(&params, gravity, &self.field, contacts);
+                self.solver
+                    .step_in_f64(&mut self.joints, &mut self.bodies, step, drift)?;
                 self.sets.quarantined()?;
             }
         }

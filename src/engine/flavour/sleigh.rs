@@ -3,7 +3,9 @@
 
 use nalgebra::Vector2;
 
-use super::joints::{Blade, Integrator, KnifeEdge, NonholonomicError, NonholonomicJointSet};
+use super::joints::{
+    Blade, Integrator, KnifeEdge, NonholonomicError, NonholonomicJointSet, NonholonomicSolver,
+};
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
 use super::world::Sets;
@@ -33,6 +35,7 @@ pub struct RapierSleigh {
     sets: Sets,
     bodies: RigidBodySet,
     joints: NonholonomicJointSet,
+    solver: NonholonomicSolver,
     /// Every sleigh's body and, under [`Scheme::Motor`], its motor from the ground to its
     /// blade point.
     sleighs: Vec<(RigidBodyHandle, Option<ImpulseJointHandle>)>,
@@ -74,7 +77,7 @@ impl RapierSleigh {
             Some(Scheme::Geometric) => Integrator::Geometric,
             _ => Integrator::Projection,
         };
-        let mut joints = NonholonomicJointSet::with_integrator(integrator);
+        let mut joints = NonholonomicJointSet::new();
         let ground =
             (scheme == Some(Scheme::Motor)).then(|| bodies.insert(RigidBodyBuilder::fixed()));
         let spacing = 4.0 * (params.blade_point.norm() + 1.0);
@@ -119,6 +122,7 @@ impl RapierSleigh {
             sets,
             bodies,
             joints,
+            solver: NonholonomicSolver::with_integrator(integrator),
             sleighs,
             dt,
             reaction: None,
@@ -183,7 +187,7 @@ impl RapierSleigh {
                 let v = to64(b.velocity_at_point(point));
                 axis.dot(&v).abs()
             }
-            None => self.joints.max_residual(&self.bodies),
+            None => wide(self.joints.max_residual(&self.bodies)),
         }
     }
 
@@ -226,15 +230,15 @@ impl RapierSleigh {
             }
             Some(Scheme::Projection | Scheme::Chetayev) => {
                 self.sets.step(&mut self.bodies, gravity);
-                self.joints.project(&mut self.bodies)?;
+                self.solver.project(&mut self.joints, &mut self.bodies)?;
             }
             Some(Scheme::Geometric) => {
                 let params = self.sets.params;
                 let sets = &mut self.sets;
-                self.joints
-                    .step(&mut self.bodies, &params, gravity, &(), |bodies, g| {
-                        sets.step(bodies, g)
-                    })?;
+                let drift = |bodies: &mut RigidBodySet, g| sets.step(bodies, g);
+                let (joints, bodies) = (&mut self.joints, &mut self.bodies);
+                self.solver
+                    .step(joints, bodies, &params, gravity, &(), drift)?;
             }
         }
         self.sets.quarantined()?;

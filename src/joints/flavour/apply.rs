@@ -4,60 +4,92 @@
 use nalgebra::Vector2;
 
 use super::rapier::math::Vector;
-use super::rapier::prelude::{IntegrationParameters, RigidBodySet};
-use super::{real, wide};
+use super::rapier::prelude::{IntegrationParameters, RigidBody, RigidBodyHandle, RigidBodySet};
 use super::contacts::ContactField;
 use super::error::NonholonomicError;
-use super::forces::ForceField;
+use super::forces::{ForceField, ForceFieldInF64, Widened};
 use super::group::{GroupFailure, GroupSolver, Scratch};
 use super::groups::Groups;
 use super::impact::{ContactStage, MAX_IMPACTS_PER_STEP};
 use super::joint::JointImpulse;
-use super::set::{Integrator, NonholonomicJointSet, Saved};
-use super::snapshot::{BodyState, JointSlots, Vel};
+use super::set::NonholonomicJointSet;
+use super::snapshot::{BodyState, JointSlots, Vel, v64};
+use super::solver::{Integrator, NonholonomicSolver, Saved, StepStage};
+use super::{real, wide};
 
-/// Which stage of a step a group solve makes, and what is written back after it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Stage {
+/// Which stage of a step a group solve makes, with what its write-back needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Stage {
     /// The projection: velocities and impulses.
     Project,
     /// The geometric step's start: the drift velocities, with the forces set aside.
-    Start,
-    /// The geometric step's end: the forces restored, the velocities and impulses.
+    Start(Drift),
+    /// The geometric step's end: the velocities and impulses.
     End,
-    /// After a failed end: the forces restored, nothing else.
-    Restore,
 }
 
 /// What the start's write-back needs of the step: h, rapier's substeps, and whether gravity
 /// acts (and so must be set aside).
-#[derive(Clone, Copy, Debug)]
-struct Drift {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Drift {
     h: f64,
     substeps: usize,
     gravity: bool,
 }
 
-impl NonholonomicJointSet {
+/// How the bodies were loaded for a stage.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Loaded {
+    /// Into the groups the solver had.
+    AsGrouped,
+    /// Into new groups: the set changed (or is another), or a body changed type or was
+    /// disabled.
+    Regrouped,
+}
+
+/// What a stage solves with: the step, gravity, the forces and the contacts.
+#[derive(Clone, Copy)]
+pub(super) struct Solve<'f> {
+    h: f64,
+    gravity: Vector2<f64>,
+    pub field: &'f dyn ForceFieldInF64,
+    pub contacts: Option<&'f dyn ContactField>,
+}
+
+impl Default for Solve<'_> {
+    fn default() -> Self {
+        Self {
+            h: 0.0,
+            gravity: Vector2::zeros(),
+            field: &(),
+            contacts: None,
+        }
+    }
+}
+
+impl NonholonomicSolver {
     /// Projects the velocities onto the joints in the metric of the masses: solves
     /// J M⁻¹ Jᵀ λ = −J v per group and applies Δv = M⁻¹ Jᵀ λ, the least kinetic-energy change
     /// that satisfies every joint (Gauss's principle). Call it after each
     /// [`PhysicsPipeline::step`](super::rapier::prelude::PhysicsPipeline::step) if you
     /// drive the pipeline yourself; [`Self::step`] does both in the right order.
     /// On an error no velocity is changed.
-    pub fn project(&mut self, bodies: &mut RigidBodySet) -> Result<(), NonholonomicError> {
+    pub fn project(
+        &mut self,
+        joints: &mut NonholonomicJointSet,
+        bodies: &mut RigidBodySet,
+    ) -> Result<(), NonholonomicError> {
         self.impacts.clear();
-        self.solve_all(bodies, Stage::Project, Solve::default())?;
-        self.write_back(bodies, Stage::Project, None);
-        Ok(())
+        self.projection(joints, bodies, Solve::default())
     }
 
-    /// [`Self::project`] with contacts: where a contact of `contacts` touches (its gap at most
-    /// round-off, or negative) and closes, the joints and the contact are solved together by
-    /// the impact law of ideal constraints (see the module's guide), and the impact is kept
+    /// [`Self::project`] with contacts: where a contact of `contacts` touches (its distance at
+    /// most round-off, or negative) and closes, the joints and the contact are solved together
+    /// by the impact law of ideal constraints (see the module's guide), and the impact is kept
     /// in [`Self::impacts`].
     pub fn project_with_contacts(
         &mut self,
+        joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
         contacts: &dyn ContactField,
     ) -> Result<(), NonholonomicError> {
@@ -66,9 +98,7 @@ impl NonholonomicJointSet {
             contacts: Some(contacts),
             ..Solve::default()
         };
-        self.solve_all(bodies, Stage::Project, solve)?;
-        self.write_back(bodies, Stage::Project, None);
-        Ok(())
+        self.projection(joints, bodies, solve)
     }
 
     /// Advances the bodies by one step of `params.dt`, the joints and rapier together:
@@ -86,13 +116,16 @@ impl NonholonomicJointSet {
     /// and keep rapier's velocities.
     pub fn step(
         &mut self,
+        joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
         params: &IntegrationParameters,
         gravity: Vector,
         field: &dyn ForceField,
         rapier_step: impl FnOnce(&mut RigidBodySet, Vector),
     ) -> Result<(), NonholonomicError> {
-        self.step_solving(bodies, params, gravity, field, None, rapier_step)
+        let field = Widened(field);
+        let step = StepInputs::new(params, gravity, &field, None);
+        self.step_in_f64(joints, bodies, step, rapier_step)
     }
 
     /// [`Self::step`] with contacts, solved with the joints by the impact law of ideal
@@ -101,8 +134,11 @@ impl NonholonomicJointSet {
     /// (at most [`MAX_IMPACTS_PER_STEP`] of them, or the step fails with
     /// [`NonholonomicError::ImpactsAccumulate`]); the projection integrator meets an impact
     /// at the end of the step, where the body has penetrated.
+    // Rapier's own `PhysicsPipeline::step` takes its sets one by one too.
+    #[allow(clippy::too_many_arguments)]
     pub fn step_with_contacts(
         &mut self,
+        joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
         params: &IntegrationParameters,
         gravity: Vector,
@@ -110,110 +146,133 @@ impl NonholonomicJointSet {
         contacts: &dyn ContactField,
         rapier_step: impl FnOnce(&mut RigidBodySet, Vector),
     ) -> Result<(), NonholonomicError> {
-        self.step_solving(bodies, params, gravity, field, Some(contacts), rapier_step)
+        let field = Widened(field);
+        let step = StepInputs::new(params, gravity, &field, Some(contacts));
+        self.step_in_f64(joints, bodies, step, rapier_step)
     }
 
-    fn step_solving(
+    /// [`Self::step`] or [`Self::step_with_contacts`] with a field in f64 (the crate's own
+    /// models, whose forces the science computes in f64 whatever the flavour).
+    pub(crate) fn step_in_f64(
         &mut self,
+        joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
-        params: &IntegrationParameters,
-        gravity: Vector,
-        field: &dyn ForceField,
-        contacts: Option<&dyn ContactField>,
+        step: StepInputs,
         rapier_step: impl FnOnce(&mut RigidBodySet, Vector),
     ) -> Result<(), NonholonomicError> {
         self.impacts.clear();
-        let h = wide(params.dt);
-        let g = Vector2::new(wide(gravity.x), wide(gravity.y));
+        let StepInputs {
+            solve,
+            drift,
+            gravity,
+        } = step;
+        match self.integrator() {
+            Integrator::Projection => {
+                self.kick_field(joints, bodies, solve.h, solve.field)?;
+                rapier_step(bodies, gravity);
+                self.projection(joints, bodies, solve)
+            }
+            Integrator::Geometric => {
+                self.gather(joints, bodies, solve.gravity)?;
+                self.load_multipliers(joints);
+                self.solve_all(Stage::Start(drift), solve)?;
+                self.write_back(joints, bodies, Stage::Start(drift));
+                rapier_step(bodies, gravity);
+                let end = self.end_step(joints, bodies, solve);
+                // Whatever the end met, the forces go back to the bodies they were taken from.
+                self.give_back_forces(bodies);
+                end
+            }
+        }
+    }
+
+    /// The projection of the bodies as they are: a stage of its own.
+    fn projection(
+        &mut self,
+        joints: &mut NonholonomicJointSet,
+        bodies: &mut RigidBodySet,
+        solve: Solve,
+    ) -> Result<(), NonholonomicError> {
+        self.gather(joints, bodies, solve.gravity)?;
+        self.solve_all(Stage::Project, solve)?;
+        self.write_back(joints, bodies, Stage::Project);
+        Ok(())
+    }
+
+    /// The geometric step's end, where rapier's drift left the bodies. If the groups changed
+    /// during rapier's step (a body changed type or was disabled, not by rapier's quarantine),
+    /// the start's kicks belong to the old groups: the step then ends with the projection onto
+    /// the new ones, a stage of its own ([`Loaded::Regrouped`]).
+    fn end_step(
+        &mut self,
+        joints: &mut NonholonomicJointSet,
+        bodies: &mut RigidBodySet,
+        solve: Solve,
+    ) -> Result<(), NonholonomicError> {
+        let stage = match self.gather(joints, bodies, solve.gravity)? {
+            Loaded::AsGrouped => Stage::End,
+            Loaded::Regrouped => Stage::Project,
+        };
+        self.solve_all(stage, solve)?;
+        self.write_back(joints, bodies, stage);
+        Ok(())
+    }
+}
+
+/// What a step is given besides the sets and rapier's step: the stages' inputs, and what the
+/// start's write-back needs.
+#[derive(Clone, Copy)]
+pub(crate) struct StepInputs<'f> {
+    solve: Solve<'f>,
+    drift: Drift,
+    gravity: Vector,
+}
+
+impl<'f> StepInputs<'f> {
+    /// A step of `params.dt` under `gravity`, with `field`'s forces and `contacts`.
+    pub fn new(
+        params: &IntegrationParameters,
+        gravity: Vector,
+        field: &'f dyn ForceFieldInF64,
+        contacts: Option<&'f dyn ContactField>,
+    ) -> Self {
+        let (h, g) = (wide(params.dt), v64(gravity));
+        let drift = Drift {
+            h,
+            substeps: params.num_solver_iterations,
+            gravity: g != Vector2::zeros(),
+        };
         let solve = Solve {
             h,
             gravity: g,
             field,
             contacts,
         };
-        match self.integrator() {
-            Integrator::Projection => {
-                self.kick_field(bodies, h, field)?;
-                rapier_step(bodies, gravity);
-                self.solve_all(bodies, Stage::Project, solve)?;
-                self.write_back(bodies, Stage::Project, None);
-                Ok(())
-            }
-            Integrator::Geometric => {
-                self.solve_all(bodies, Stage::Start, solve)?;
-                let drift = Drift {
-                    h,
-                    substeps: params.num_solver_iterations,
-                    gravity: g != Vector2::zeros(),
-                };
-                self.write_back(bodies, Stage::Start, Some(drift));
-                rapier_step(bodies, gravity);
-                let end = self.solve_all(bodies, Stage::End, solve);
-                let after = if end.is_ok() {
-                    Stage::End
-                } else {
-                    Stage::Restore
-                };
-                self.write_back(bodies, after, None);
-                end
-            }
-        }
-    }
-
-    /// The impacts of the last step or projection with contacts, in the order they were met.
-    pub fn impacts(&self) -> &[super::Impact] {
-        &self.impacts
-    }
-}
-
-/// What a stage solves with: the step, gravity, the forces and the contacts.
-#[derive(Clone, Copy)]
-struct Solve<'f> {
-    h: f64,
-    gravity: Vector2<f64>,
-    field: &'f dyn ForceField,
-    contacts: Option<&'f dyn ContactField>,
-}
-
-impl Default for Solve<'_> {
-    fn default() -> Self {
         Self {
-            h: 0.0,
-            gravity: Vector2::zeros(),
-            field: &(),
-            contacts: None,
+            solve,
+            drift,
+            gravity,
         }
     }
 }
 
-impl NonholonomicJointSet {
-    /// One stage for every group, into the set's buffers; nothing is written to the bodies.
-    fn solve_all(
-        &mut self,
-        bodies: &mut RigidBodySet,
-        stage: Stage,
-        solve: Solve,
-    ) -> Result<(), NonholonomicError> {
-        let Solve { h, field, .. } = solve;
-        let stage = self.gather(bodies, stage, solve.gravity)?;
+impl NonholonomicSolver {
+    /// One stage for every group, into the solver's buffers; nothing is written to the
+    /// bodies. The bodies must be gathered.
+    fn solve_all(&mut self, stage: Stage, solve: Solve) -> Result<(), NonholonomicError> {
         if stage == Stage::End {
-            for (v, saved) in self.out.iter_mut().zip(&self.saved) {
-                v.ang -= saved.spin;
+            if let StepStage::Drifting(saved) = &self.stage {
+                for (v, saved) in self.out.iter_mut().zip(saved) {
+                    v.ang -= saved.spin;
+                }
             }
-        }
-        let nb = self.groups.bodies.len();
-        if stage == Stage::Start {
-            self.saved.clear();
-            self.saved.resize(nb, Saved::default());
-        }
-        if stage != Stage::End {
+        } else {
+            let nb = self.groups.bodies.len();
             self.kicks.clear();
             self.kicks.resize(nb, Vel::default());
             self.impulses.clear();
             self.impulses
                 .resize(self.groups.joints.len(), JointImpulse::default());
-        }
-        if stage != Stage::End {
             for (gi, group) in self.groups.list.iter().enumerate() {
                 let sleeping = |k: usize| !self.groups.dynamic[k] || self.sleeping[k];
                 self.active[gi] = !group.bodies.clone().all(sleeping);
@@ -223,9 +282,9 @@ impl NonholonomicJointSet {
         {
             let parallel_from = self
                 .parallel_from
-                .unwrap_or(NonholonomicJointSet::DEFAULT_PARALLEL_FROM);
+                .unwrap_or(NonholonomicSolver::DEFAULT_PARALLEL_FROM);
             if solve.contacts.is_none() && self.groups.list.len() >= parallel_from {
-                return self.solve_groups_in_parallel(stage, h, field);
+                return self.solve_groups_in_parallel(stage, solve.h, solve.field);
             }
         }
         for (gi, group) in self.groups.list.iter().enumerate() {
@@ -241,88 +300,31 @@ impl NonholonomicJointSet {
                 impulses: &mut self.impulses[group.joints.clone()],
                 diagonal: group.diagonal,
             };
-            let contacts = solve.contacts.map(|field_c| ContactStage {
-                field: field_c,
+            let contacts = solve.contacts.map(|field| ContactStage {
+                field,
                 impacts: &mut self.impacts,
             });
-            part.solve(&mut self.solver, stage, h, field, contacts)
+            part.solve(&mut self.scratch, stage, solve.h, solve.field, contacts)
                 .map_err(|f| failure(&self.groups, gi, f))?;
         }
         Ok(())
     }
 
-    /// [`Self::solve_all`]'s groups on rayon's pool, in chunks of [`PARALLEL_CHUNK`], each
-    /// with scratch buffers of its own that the set keeps; the same arithmetic group by group,
-    /// so the same result bit for bit. The first failure in the groups' order is the one
-    /// reported.
-    #[cfg(feature = "parallel")]
-    fn solve_groups_in_parallel(
-        &mut self,
-        stage: Stage,
-        h: f64,
-        field: &dyn ForceField,
-    ) -> Result<(), NonholonomicError> {
-        use rayon::prelude::*;
-        let groups = &self.groups;
-        let bodies = || groups.list.iter().map(|g| g.bodies.clone());
-        let joints = || groups.list.iter().map(|g| g.joints.clone());
-        let mut parts: Vec<(usize, GroupPart)> = split_by(&mut self.out, bodies())
-            .into_iter()
-            .zip(split_by(&mut self.kicks, bodies()))
-            .zip(split_by(&mut self.mus, joints()))
-            .zip(split_by(&mut self.impulses, joints()))
-            .enumerate()
-            .filter(|(gi, _)| self.active[*gi])
-            .map(|(gi, (((out, kicks), mus), impulses))| {
-                let g = &groups.list[gi];
-                let part = GroupPart {
-                    joints: &groups.joints[g.joints.clone()],
-                    states: &self.states[g.bodies.clone()],
-                    out,
-                    kicks,
-                    mus,
-                    impulses,
-                    diagonal: g.diagonal,
-                };
-                (gi, part)
-            })
-            .collect();
-        // A scratch per chunk of groups, kept between stages: a stage allocates no scratch.
-        let chunks = parts.len().div_ceil(PARALLEL_CHUNK);
-        if self.scratches.len() < chunks {
-            self.scratches.resize_with(chunks, Scratch::default);
-        }
-        let failures: Vec<(usize, GroupFailure)> = parts
-            .par_chunks_mut(PARALLEL_CHUNK)
-            .zip(self.scratches.par_iter_mut())
-            .filter_map(|(chunk, scratch)| {
-                chunk.iter_mut().find_map(|(gi, part)| {
-                    let solved = part.solve(scratch, stage, h, field, None);
-                    solved.err().map(|f| (*gi, f))
-                })
-            })
-            .collect();
-        match failures.into_iter().min_by_key(|(gi, _)| *gi) {
-            Some((gi, f)) => Err(failure(groups, gi, f)),
-            None => Ok(()),
-        }
-    }
-
-    /// Loads every grouped body into `states` and `out` (its velocity), regrouping first if a
-    /// joint changed or a body changed type or was disabled; the stage to solve. A body that
-    /// rapier's step disabled is a quarantine; a change during rapier's step ends the step with
-    /// a projection (the start's kicks belong to the old groups).
+    /// Loads every grouped body into `states` and `out` (its velocity), regrouping first if
+    /// the set changed or is another, or a body changed type or was disabled. Before a
+    /// regroup, the forces a geometric start set aside go back to its groups' bodies; a body
+    /// that rapier's step disabled then is a quarantine.
     fn gather(
         &mut self,
+        joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
-        stage: Stage,
         gravity: Vector2<f64>,
-    ) -> Result<Stage, NonholonomicError> {
-        let mut stage = stage;
-        if !self.groups.valid || !self.load(bodies, gravity) {
-            if stage == Stage::End {
-                // The forces go back to the bodies the start took them from.
-                self.write_back(bodies, Stage::Restore, None);
+    ) -> Result<Loaded, NonholonomicError> {
+        let current = self.groups.built_for == Some(joints.revision());
+        let loaded = if current && self.load(bodies, gravity) {
+            Loaded::AsGrouped
+        } else {
+            if self.give_back_forces(bodies) {
                 let disabled = self
                     .groups
                     .bodies
@@ -331,17 +333,17 @@ impl NonholonomicJointSet {
                 if let Some(&body) = disabled {
                     return Err(NonholonomicError::Quarantined { body });
                 }
-                stage = Stage::Project;
             }
-            self.regroup(bodies)?;
+            self.regroup(joints, bodies)?;
             self.load(bodies, gravity);
-        }
+            Loaded::Regrouped
+        };
         if let Some(k) = self.states.iter().position(BodyState::massless) {
             return Err(NonholonomicError::NoMass {
                 body: self.groups.bodies[k],
             });
         }
-        Ok(stage)
+        Ok(loaded)
     }
 
     /// Loads the grouped bodies; false if one is missing, changed type or is disabled.
@@ -363,79 +365,124 @@ impl NonholonomicJointSet {
         true
     }
 
-    /// Rebuilds the groups; the joints' impulses and the step's multipliers start again from
-    /// zero.
-    fn regroup(&mut self, bodies: &RigidBodySet) -> Result<(), NonholonomicError> {
-        self.groups.rebuild(&self.joints, bodies)?;
-        for (_, j) in self.joints.iter_mut() {
-            j.impulse = JointImpulse::default();
+    /// Rebuilds the groups. When a set this solver has grouped changed, its joints' impulses
+    /// and multipliers start again from zero; a set it meets first keeps its own (a set read
+    /// back steps as the one saved).
+    fn regroup(
+        &mut self,
+        joints: &mut NonholonomicJointSet,
+        bodies: &RigidBodySet,
+    ) -> Result<(), NonholonomicError> {
+        let revision = joints.revision();
+        let changed = self.groups.set == Some(revision.0);
+        self.groups.set = Some(revision.0);
+        self.groups.built_for = None;
+        self.groups.rebuild(&joints.joints, bodies)?;
+        self.groups.built_for = Some(revision);
+        if changed {
+            for (_, j) in joints.joints.iter_mut() {
+                j.impulse = JointImpulse::default();
+                j.multiplier = 0.0;
+            }
         }
-        self.mus.clear();
-        self.mus.resize(self.groups.joints.len(), 0.0);
         self.active.clear();
         self.active.resize(self.groups.list.len(), false);
         Ok(())
     }
 
+    /// The joints' multipliers λ of their last geometric step, where the start's Newton
+    /// iterations begin.
+    fn load_multipliers(&mut self, joints: &NonholonomicJointSet) {
+        self.mus.clear();
+        let of = |h: &super::NonholonomicJointHandle| joints.joints.get(h.0).map(|j| j.multiplier);
+        self.mus
+            .extend(self.groups.handles.iter().map(|h| of(h).unwrap_or(0.0)));
+    }
+
+    /// The dynamic bodies of the active groups: their index among the grouped bodies, and
+    /// their handle.
+    fn active_dynamic_bodies(&self) -> impl Iterator<Item = (usize, RigidBodyHandle)> + '_ {
+        let groups = &self.groups;
+        groups
+            .list
+            .iter()
+            .zip(&self.active)
+            .filter(|(_, active)| **active)
+            .flat_map(|(g, _)| g.bodies.clone())
+            .filter(|&k| groups.dynamic[k])
+            .map(|k| (k, groups.bodies[k]))
+    }
+
     /// What a stage leaves in the bodies of the active groups, each body touched once: the
-    /// velocities (waking a sleeping body), and around rapier's drift, the forces it must not
-    /// apply (set aside at the start, restored at the end); and the impulses into the joints.
-    /// `drift` is the start's (None at the other stages).
-    fn write_back(&mut self, bodies: &mut RigidBodySet, stage: Stage, drift: Option<Drift>) {
-        for (gi, group) in self.groups.list.iter().enumerate() {
-            if !self.active[gi] {
-                continue;
-            }
-            for k in group.bodies.clone() {
-                if !self.groups.dynamic[k] {
-                    continue;
-                }
-                let Some(rb) = bodies.get_mut(self.groups.bodies[k]) else {
+    /// velocities (waking a sleeping body), and at the geometric start the forces rapier's
+    /// drift must not apply (set aside; [`Self::give_back_forces`] restores them); and into
+    /// the joints, their impulses (after a projection or an end) or their multipliers (after
+    /// a start).
+    fn write_back(&mut self, joints: &mut NonholonomicJointSet, bodies: &mut RigidBodySet, stage: Stage) {
+        if let Stage::Start(drift) = stage {
+            let (StepStage::Idle(mut saved) | StepStage::Drifting(mut saved)) =
+                std::mem::take(&mut self.stage);
+            saved.clear();
+            saved.resize(self.groups.bodies.len(), Saved::default());
+            for (k, h) in self.active_dynamic_bodies() {
+                let Some(rb) = bodies.get_mut(h) else {
                     continue;
                 };
-                match (stage, drift) {
-                    (Stage::Start, Some(d)) => self.saved[k] = Saved::set_aside(rb, d.gravity),
-                    (Stage::End | Stage::Restore, _) if self.forces_aside => {
-                        self.saved[k].restore(rb);
-                    }
-                    _ => {}
-                }
-                if stage != Stage::Restore {
-                    let v = self.out[k];
-                    let mut spin = v.ang;
-                    if let (Stage::Start, Some(d)) = (stage, drift) {
-                        let extra = rb.additional_solver_iterations();
-                        spin = rapier_spin(v.ang, d.h, d.substeps + extra);
-                        self.saved[k].spin = spin - v.ang;
-                    }
-                    let wake = rb.is_sleeping();
-                    rb.set_linvel(Vector::new(real(v.lin.x), real(v.lin.y)), wake);
-                    rb.set_angvel(real(spin), wake);
+                saved[k] = Saved::set_aside(rb, drift.gravity);
+                let (v, extra) = (self.out[k], rb.additional_solver_iterations());
+                let spin = rapier_spin(v.ang, drift.h, drift.substeps + extra);
+                saved[k].spin = spin - v.ang;
+                set_velocity(rb, v, spin);
+            }
+            self.stage = StepStage::Drifting(saved);
+            for (h, &mu) in self.groups.handles.iter().zip(&self.mus) {
+                if let Some(j) = joints.joints.get_mut(h.0) {
+                    j.multiplier = mu;
                 }
             }
+            return;
         }
-        self.forces_aside = stage == Stage::Start;
-        if matches!(stage, Stage::Project | Stage::End) {
-            for (h, imp) in self.groups.handles.iter().zip(&self.impulses) {
-                if let Some(j) = self.joints.get_mut(h.0) {
-                    j.impulse = *imp;
-                }
+        for (k, h) in self.active_dynamic_bodies() {
+            if let Some(rb) = bodies.get_mut(h) {
+                set_velocity(rb, self.out[k], self.out[k].ang);
             }
         }
+        for (h, imp) in self.groups.handles.iter().zip(&self.impulses) {
+            if let Some(j) = joints.joints.get_mut(h.0) {
+                j.impulse = *imp;
+            }
+        }
+    }
+
+    /// Gives the forces that a geometric start set aside back to its groups' bodies; true if
+    /// there were any (the solver was inside a step's drift).
+    fn give_back_forces(&mut self, bodies: &mut RigidBodySet) -> bool {
+        let StepStage::Drifting(mut saved) = std::mem::take(&mut self.stage) else {
+            return false;
+        };
+        for (k, h) in self.active_dynamic_bodies() {
+            if let Some(rb) = bodies.get_mut(h) {
+                saved[k].restore(rb);
+            }
+        }
+        saved.clear();
+        self.stage = StepStage::Idle(saved);
+        true
     }
 
     /// The projection integrator's kick of `field` forces before rapier's step.
     fn kick_field(
         &mut self,
+        joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
         h: f64,
-        field: &dyn ForceField,
+        field: &dyn ForceFieldInF64,
     ) -> Result<(), NonholonomicError> {
-        self.gather(bodies, Stage::Project, Vector2::zeros())?;
+        self.gather(joints, bodies, Vector2::zeros())?;
         for group in &self.groups.list {
             let flat = group.bodies.clone();
             GroupSolver::new(
-                &mut self.solver,
+                &mut self.scratch,
                 &self.states[flat.clone()],
                 &mut self.out[flat.clone()],
                 &mut [],
@@ -454,6 +501,13 @@ impl NonholonomicJointSet {
     }
 }
 
+/// Sets a body's velocity to `v` with the angular velocity `spin`, waking it if it sleeps.
+fn set_velocity(rb: &mut RigidBody, v: Vel, spin: f64) {
+    let wake = rb.is_sleeping();
+    rb.set_linvel(Vector::new(real(v.lin.x), real(v.lin.y)), wake);
+    rb.set_angvel(real(spin), wake);
+}
+
 /// The angular velocity that makes rapier's drift turn a body by exactly `omega · h`.
 /// Rapier 0.36 turns a body by atan(ω h/k) in each of its k substeps (a linearised rotation,
 /// normalised), which falls short of ω h by (ω h)³/(3k²): enough to make the sleigh's step
@@ -470,7 +524,7 @@ fn rapier_spin(omega: f64, h: f64, substeps: usize) -> f64 {
 }
 
 /// A group's failure as the set reports it, with the joints' and bodies' handles.
-fn failure(groups: &Groups, group: usize, f: GroupFailure) -> NonholonomicError {
+pub(super) fn failure(groups: &Groups, group: usize, f: GroupFailure) -> NonholonomicError {
     let g = &groups.list[group];
     let handles = &groups.handles[g.joints.clone()];
     let body = |slot: usize| groups.bodies[g.bodies.start + slot];
@@ -494,29 +548,25 @@ fn failure(groups: &Groups, group: usize, f: GroupFailure) -> NonholonomicError 
     }
 }
 
-/// Groups per rayon task with the `parallel` feature, each task with its own scratch.
-#[cfg(feature = "parallel")]
-const PARALLEL_CHUNK: usize = 64;
-
 /// One group's joints and bodies, and its parts of the set's buffers.
-struct GroupPart<'a> {
-    joints: &'a [JointSlots],
-    states: &'a [BodyState],
-    out: &'a mut [Vel],
-    kicks: &'a mut [Vel],
-    mus: &'a mut [f64],
-    impulses: &'a mut [JointImpulse],
-    diagonal: bool,
+pub(super) struct GroupPart<'a> {
+    pub joints: &'a [JointSlots],
+    pub states: &'a [BodyState],
+    pub out: &'a mut [Vel],
+    pub kicks: &'a mut [Vel],
+    pub mus: &'a mut [f64],
+    pub impulses: &'a mut [JointImpulse],
+    pub diagonal: bool,
 }
 
 impl GroupPart<'_> {
     /// The group's solve of `stage`, into its parts of the buffers.
-    fn solve(
+    pub fn solve(
         &mut self,
         scratch: &mut Scratch,
         stage: Stage,
         h: f64,
-        field: &dyn ForceField,
+        field: &dyn ForceFieldInF64,
         contacts: Option<ContactStage>,
     ) -> Result<(), GroupFailure> {
         let mut solver =
@@ -524,35 +574,18 @@ impl GroupPart<'_> {
         let (joints, mus) = (self.joints, &mut *self.mus);
         let with_contacts = contacts.is_some();
         match (stage, contacts) {
-            (Stage::Start, None) => solver.start(joints, h, field, mus),
-            (Stage::Start, Some(c)) => {
+            (Stage::Start(_), None) => solver.start(joints, h, field, mus),
+            (Stage::Start(_), Some(c)) => {
                 solver.start_with_contacts(joints, h, field, c, mus, self.impulses)
             }
             (Stage::End, None) => solver.end(joints),
-            (_, None) => solver.project(joints),
+            (Stage::Project, None) => solver.project(joints),
             (_, Some(c)) => solver.project_with_contacts(joints, c, h, stage == Stage::End),
         }?;
         // The start with contacts adds its pieces' impulses itself.
-        if !(stage == Stage::Start && with_contacts) {
+        if !(matches!(stage, Stage::Start(_)) && with_contacts) {
             solver.add_impulses(self.impulses);
         }
         Ok(())
     }
-}
-
-/// `items` cut into the consecutive, ascending `ranges` (what lies between them is left out).
-#[cfg(feature = "parallel")]
-fn split_by<T>(
-    items: &mut [T],
-    ranges: impl Iterator<Item = std::ops::Range<usize>>,
-) -> Vec<&mut [T]> {
-    let mut parts = Vec::new();
-    let (mut rest, mut at) = (items, 0);
-    for r in ranges {
-        let (_, tail) = std::mem::take(&mut rest).split_at_mut(r.start - at);
-        let (part, tail) = tail.split_at_mut(r.len());
-        parts.push(part);
-        (rest, at) = (tail, r.end);
-    }
-    parts
 }

@@ -3,7 +3,7 @@
 
 use nalgebra::Vector2;
 
-use super::rapier::math::{Pose, Rotation, Vector};
+use super::rapier::math::{Pose, Vector};
 use super::rapier::parry::query;
 use super::rapier::prelude::{
     CoefficientCombineRule, ColliderHandle, ColliderSet, RigidBodyHandle, SharedShape,
@@ -13,21 +13,35 @@ use super::forces::BodyPoses;
 
 /// A contact of one of the joints' bodies with an obstacle that stays still over the step.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Contact {
+pub struct ObstacleContact {
     /// The body that touches.
     pub body: RigidBodyHandle,
     /// Where it touches (on its own surface), in world coordinates.
-    pub point: Vector2<f64>,
+    pub point: Vector,
     /// The unit direction in which the obstacle pushes the body.
-    pub normal: Vector2<f64>,
-    /// The signed distance to the obstacle: positive while apart, negative when penetrating.
-    pub gap: f64,
+    pub normal: Vector,
+    /// The signed distance to the obstacle: positive while apart, negative when penetrating
+    /// (rapier's and parry's `dist`).
+    pub dist: Real,
     /// Newton's coefficient of restitution e in [0, 1]: the normal speed after an impact is
     /// e times the speed before.
-    pub restitution: f64,
+    pub restitution: Real,
     /// Which of the field's pairs this is: the same pair keeps the same number from call to
     /// call.
     pub pair: usize,
+}
+
+impl ObstacleContact {
+    /// The point, normal, distance and restitution as the solver takes them, in f64.
+    pub(super) fn in_f64(&self) -> (Vector2<f64>, Vector2<f64>, f64, f64) {
+        let (p, n) = (self.point, self.normal);
+        (
+            Vector2::new(wide(p.x), wide(p.y)),
+            Vector2::new(wide(n.x), wide(n.y)),
+            wide(self.dist),
+            wide(self.restitution),
+        )
+    }
 }
 
 /// An impact that the joints' solve resolved: the impact law turned the body's velocity
@@ -38,31 +52,61 @@ pub struct Impact {
     pub body: RigidBodyHandle,
     /// When, in seconds after the start of the step (at its end, `dt`, for the projection
     /// integrator, which finds impacts after rapier's step; 0 from
-    /// [`NonholonomicJointSet::project_with_contacts`](super::NonholonomicJointSet::project_with_contacts)).
-    pub time: f64,
+    /// [`NonholonomicSolver::project_with_contacts`](super::NonholonomicSolver::project_with_contacts)).
+    pub time: Real,
     /// Where, on the body's surface.
-    pub point: Vector2<f64>,
+    pub point: Vector,
     /// The direction of the obstacle's push.
-    pub normal: Vector2<f64>,
+    pub normal: Vector,
     /// The obstacle's impulse along `normal` (≥ 0).
-    pub impulse: f64,
+    pub impulse: Real,
     /// The speed at which the contact point closed on the obstacle just before.
-    pub closing_speed: f64,
-    /// The field's pair (see [`Contact::pair`]).
+    pub closing_speed: Real,
+    /// The field's pair (see [`ObstacleContact::pair`]).
     pub pair: usize,
+}
+
+/// An [`Impact`] as the solver found it, in f64 whatever the flavour (for the crate's own
+/// comparisons with the science's solvers).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct ImpactInF64 {
+    pub body: RigidBodyHandle,
+    pub time: f64,
+    pub point: Vector2<f64>,
+    pub normal: Vector2<f64>,
+    pub impulse: f64,
+    pub closing_speed: f64,
+    pub pair: usize,
+}
+
+impl ImpactInF64 {
+    /// In the flavour's scalar.
+    pub fn narrowed(&self) -> Impact {
+        let vector = |v: Vector2<f64>| Vector::new(real(v.x), real(v.y));
+        Impact {
+            body: self.body,
+            time: real(self.time),
+            point: vector(self.point),
+            normal: vector(self.normal),
+            impulse: real(self.impulse),
+            closing_speed: real(self.closing_speed),
+            pair: self.pair,
+        }
+    }
 }
 
 /// The contacts of a group's bodies at the poses a step asks about (the predicted end of a
 /// step, and the points of a time-of-impact search). Like a
 /// [`ForceField`](super::ForceField), a field sees one group at a time.
 pub trait ContactField {
-    /// Appends to `out` the contacts of the bodies of `at` whose gap is below `prediction`.
-    fn contacts(&self, at: &BodyPoses, prediction: f64, out: &mut Vec<Contact>);
+    /// Appends to `out` the contacts of the bodies of `at` whose distance is below
+    /// `prediction`.
+    fn contacts(&self, at: &BodyPoses, prediction: Real, out: &mut Vec<ObstacleContact>);
 }
 
 /// No contacts.
 impl ContactField for () {
-    fn contacts(&self, _: &BodyPoses, _: f64, _: &mut Vec<Contact>) {}
+    fn contacts(&self, _: &BodyPoses, _: Real, _: &mut Vec<ObstacleContact>) {}
 }
 
 #[derive(Clone)]
@@ -140,16 +184,12 @@ impl ColliderContacts {
 }
 
 impl ContactField for ColliderContacts {
-    fn contacts(&self, at: &BodyPoses, prediction: f64, out: &mut Vec<Contact>) {
+    fn contacts(&self, at: &BodyPoses, prediction: Real, out: &mut Vec<ObstacleContact>) {
         let n = self.obstacles.len();
-        for (body, _) in at.bodies() {
-            let Some((origin, cos, sin)) = at.frame(body) else {
+        for (body, _) in at.bodies_in_f64() {
+            let Some(frame) = at.frame(body) else {
                 continue;
             };
-            let frame = Pose::from_parts(
-                Vector::new(real(origin.x), real(origin.y)),
-                Rotation::from_cos_sin_unchecked(real(cos), real(sin)),
-            );
             let key = body.into_raw_parts();
             let first = self
                 .movers
@@ -165,7 +205,7 @@ impl ContactField for ColliderContacts {
                         obstacle.shape.as_ref(),
                         &pose,
                         mover.shape.as_ref(),
-                        real(prediction),
+                        prediction,
                     ) else {
                         continue;
                     };
@@ -175,12 +215,12 @@ impl ContactField for ColliderContacts {
                         mover.rule,
                         obstacle.rule,
                     );
-                    out.push(Contact {
+                    out.push(ObstacleContact {
                         body,
-                        point: Vector2::new(wide(c.point2.x), wide(c.point2.y)),
-                        normal: Vector2::new(wide(c.normal1.x), wide(c.normal1.y)),
-                        gap: wide(c.dist),
-                        restitution: wide(e).clamp(0.0, 1.0),
+                        point: c.point2,
+                        normal: c.normal1,
+                        dist: c.dist,
+                        restitution: e.clamp(0.0, 1.0),
                         pair: (first + k) * n + i,
                     });
                 }

@@ -3,8 +3,8 @@
 use super::rapier::prelude::RigidBodyHandle;
 use super::NonholonomicJointHandle;
 
-/// Why [`NonholonomicJointSet::project`](super::NonholonomicJointSet::project) or
-/// [`NonholonomicJointSet::step`](super::NonholonomicJointSet::step) failed. The bodies keep
+/// Why [`NonholonomicSolver::project`](super::NonholonomicSolver::project) or
+/// [`NonholonomicSolver::step`](super::NonholonomicSolver::step) failed. The bodies keep
 /// the velocities they had before the failing group's solve.
 #[derive(Clone, Debug, PartialEq)]
 pub enum NonholonomicError {

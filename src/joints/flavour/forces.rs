@@ -3,50 +3,67 @@
 
 use nalgebra::Vector2;
 
+use super::rapier::math::{Pose, Rotation, Vector};
 use super::rapier::prelude::RigidBodyHandle;
-use super::snapshot::{BodyState, Pose};
+use super::snapshot::{self, BodyState, v64};
+use super::{Real, real, wide};
+
+fn vector(v: Vector2<f64>) -> Vector {
+    Vector::new(real(v.x), real(v.y))
+}
 
 /// Where the bodies of a group are at one stage of a step.
 #[derive(Clone, Copy, Debug)]
 pub struct BodyPoses<'a> {
     states: &'a [BodyState],
-    poses: &'a [Pose],
+    poses: &'a [snapshot::Pose],
 }
 
 impl<'a> BodyPoses<'a> {
-    pub(super) fn new(states: &'a [BodyState], poses: &'a [Pose]) -> Self {
+    pub(super) fn new(states: &'a [BodyState], poses: &'a [snapshot::Pose]) -> Self {
         Self { states, poses }
     }
 
-    fn find(&self, body: RigidBodyHandle) -> Option<&Pose> {
+    fn find(&self, body: RigidBodyHandle) -> Option<(&BodyState, &snapshot::Pose)> {
         let i = self.states.iter().position(|s| s.handle == body)?;
-        Some(&self.poses[i])
+        Some((&self.states[i], &self.poses[i]))
     }
 
     /// The body's centre of mass at this stage, if the body belongs to the group.
-    pub fn center_of_mass(&self, body: RigidBodyHandle) -> Option<Vector2<f64>> {
-        self.find(body).map(|p| p.com)
+    pub fn center_of_mass(&self, body: RigidBodyHandle) -> Option<Vector> {
+        self.center_of_mass_in_f64(body).map(vector)
+    }
+
+    /// [`Self::center_of_mass`] as the solver holds it, in f64 whatever the flavour.
+    pub(crate) fn center_of_mass_in_f64(&self, body: RigidBodyHandle) -> Option<Vector2<f64>> {
+        self.find(body).map(|(_, p)| p.com)
     }
 
     /// Every body of the group with its centre of mass at this stage.
-    pub fn bodies(&self) -> impl Iterator<Item = (RigidBodyHandle, Vector2<f64>)> + '_ {
+    pub fn bodies(&self) -> impl Iterator<Item = (RigidBodyHandle, Vector)> + '_ {
+        self.bodies_in_f64().map(|(h, com)| (h, vector(com)))
+    }
+
+    /// [`Self::bodies`] as the solver holds them, in f64 whatever the flavour.
+    pub(crate) fn bodies_in_f64(&self) -> impl Iterator<Item = (RigidBodyHandle, Vector2<f64>)> + '_ {
         self.states
             .iter()
             .zip(self.poses)
             .map(|(s, p)| (s.handle, p.com))
     }
 
-    /// The body's frame at this stage (its origin, as rapier's translation, and its rotation
-    /// as (cos, sin)), if the body belongs to the group.
-    pub fn frame(&self, body: RigidBodyHandle) -> Option<(Vector2<f64>, f64, f64)> {
-        let i = self.states.iter().position(|s| s.handle == body)?;
-        let p = &self.poses[i];
-        Some((p.com - p.rotate(self.states[i].local_com), p.cos, p.sin))
+    /// The body's frame at this stage (its origin, as rapier's translation, and its
+    /// rotation), if the body belongs to the group.
+    pub fn frame(&self, body: RigidBodyHandle) -> Option<Pose> {
+        let (state, p) = self.find(body)?;
+        let origin = p.com - p.rotate(state.local_com);
+        let rotation = Rotation::from_cos_sin_unchecked(real(p.cos), real(p.sin));
+        Some(Pose::from_parts(vector(origin), rotation))
     }
 
     /// The body's rotation angle at this stage, if the body belongs to the group.
-    pub fn angle(&self, body: RigidBodyHandle) -> Option<f64> {
-        self.find(body).map(|p| p.sin.atan2(p.cos))
+    pub fn angle(&self, body: RigidBodyHandle) -> Option<Real> {
+        self.find(body).map(|(_, p)| real(p.sin.atan2(p.cos)))
     }
 }
 
@@ -62,22 +79,47 @@ impl<'a> BodyPoses<'a> {
 pub trait ForceField: Sync {
     /// The force on `body`'s centre of mass and the torque on it, with the group's bodies at
     /// `at`.
-    fn force(&self, body: RigidBodyHandle, at: &BodyPoses) -> (Vector2<f64>, f64);
+    fn force(&self, body: RigidBodyHandle, at: &BodyPoses) -> (Vector, Real);
 }
 
 /// No forces beyond rapier's gravity and the bodies' user forces.
 impl ForceField for () {
-    fn force(&self, _: RigidBodyHandle, _: &BodyPoses) -> (Vector2<f64>, f64) {
-        (Vector2::zeros(), 0.0)
+    fn force(&self, _: RigidBodyHandle, _: &BodyPoses) -> (Vector, Real) {
+        (Vector::ZERO, 0.0)
     }
 }
 
 /// Any function of the body and the poses.
 impl<F> ForceField for F
 where
-    F: Fn(RigidBodyHandle, &BodyPoses) -> (Vector2<f64>, f64) + Sync,
+    F: Fn(RigidBodyHandle, &BodyPoses) -> (Vector, Real) + Sync,
 {
-    fn force(&self, body: RigidBodyHandle, at: &BodyPoses) -> (Vector2<f64>, f64) {
+    fn force(&self, body: RigidBodyHandle, at: &BodyPoses) -> (Vector, Real) {
         self(body, at)
+    }
+}
+
+/// A field as the solver evaluates it, in f64 whatever the flavour: the crate's own models
+/// (the fork's spring) give their forces so, from the poses in f64, as the science computes
+/// them; a user's [`ForceField`] is widened from the flavour's scalar ([`Widened`]).
+pub(crate) trait ForceFieldInF64: Sync {
+    /// As [`ForceField::force`], in f64.
+    fn force_in_f64(&self, body: RigidBodyHandle, at: &BodyPoses) -> (Vector2<f64>, f64);
+}
+
+/// No forces.
+impl ForceFieldInF64 for () {
+    fn force_in_f64(&self, _: RigidBodyHandle, _: &BodyPoses) -> (Vector2<f64>, f64) {
+        (Vector2::zeros(), 0.0)
+    }
+}
+
+/// A user's [`ForceField`] as the solver evaluates it.
+pub(super) struct Widened<'f>(pub &'f dyn ForceField);
+
+impl ForceFieldInF64 for Widened<'_> {
+    fn force_in_f64(&self, body: RigidBodyHandle, at: &BodyPoses) -> (Vector2<f64>, f64) {
+        let (force, torque) = self.0.force(body, at);
+        (v64(force), wide(torque))
     }
 }

@@ -7,7 +7,7 @@ use super::rapier::math::Vector;
 use super::rapier::prelude::RigidBodyHandle;
 use super::real;
 use super::RANK_TOLERANCE;
-use super::forces::{BodyPoses, ForceField};
+use super::forces::{BodyPoses, ForceFieldInF64};
 use super::joint::JointImpulse;
 use super::snapshot::{BodyState, JointSlots, Pose, Row, RowGradient, Vel};
 use crate::joints::dense;
@@ -59,7 +59,7 @@ pub(super) struct Scratch {
     pub(super) v0: Vec<Vel>,
     /// Poses where contacts are looked for, and the contacts found there.
     pub(super) probe: Vec<Pose>,
-    pub(super) contacts: Vec<super::contacts::Contact>,
+    pub(super) contacts: Vec<super::contacts::ObstacleContact>,
     /// The (bodies, rows) the buffers were last sized for.
     sized: (usize, usize),
 }
@@ -247,20 +247,20 @@ impl<'a> GroupSolver<'a> {
 
     /// The velocities kicked by `h` times the field's forces where the bodies are (the
     /// projection integrator's kick; rapier applies gravity and user forces itself).
-    pub fn field_kick(&mut self, h: f64, field: &dyn ForceField) {
+    pub fn field_kick(&mut self, h: f64, field: &dyn ForceFieldInF64) {
         self.prepare(0);
         let at = BodyPoses::new(self.states, &self.s.poses);
         for (slot, st) in self.states.iter().enumerate() {
-            let (f, t) = field.force(st.handle, &at);
+            let (f, t) = field.force_in_f64(st.handle, &at);
             self.vel[slot] = self.vel[slot].plus(st.respond(f, t).scaled(h));
         }
     }
 
     /// `kick` = h/2 M⁻¹ F with the forces at the current `poses`.
-    fn half_kick(&mut self, h: f64, field: &dyn ForceField) {
+    fn half_kick(&mut self, h: f64, field: &dyn ForceFieldInF64) {
         let at = BodyPoses::new(self.states, &self.s.poses);
         for (slot, st) in self.states.iter().enumerate() {
-            let (f, t) = field.force(st.handle, &at);
+            let (f, t) = field.force_in_f64(st.handle, &at);
             self.kick[slot] = st.respond(st.force + f, st.torque + t).scaled(0.5 * h);
         }
     }
@@ -274,7 +274,7 @@ impl<'a> GroupSolver<'a> {
         &mut self,
         joints: &[JointSlots],
         h: f64,
-        field: &dyn ForceField,
+        field: &dyn ForceFieldInF64,
         lambda: &mut [f64],
     ) -> Result<(), GroupFailure> {
         if let Some(row) = joints.iter().position(|j| !j.is_geometric()) {
@@ -293,7 +293,7 @@ impl<'a> GroupSolver<'a> {
         &mut self,
         joints: &[JointSlots],
         h: f64,
-        field: &dyn ForceField,
+        field: &dyn ForceFieldInF64,
         lambda: &mut [f64],
     ) -> Result<(), GroupFailure> {
         self.s.impulse.fill(0.0);

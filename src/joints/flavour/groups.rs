@@ -1,5 +1,6 @@
 //! Joints grouped by the dynamic bodies they share: each group is solved on its own. Kept
-//! until a joint is added, removed or changed, or a body changes type.
+//! until the set changes (a joint added, removed or changed, or another set), or a body
+//! changes type.
 
 use std::ops::Range;
 
@@ -23,7 +24,11 @@ pub(super) struct Group {
 /// The groups of a joint set.
 #[derive(Clone, Debug, Default)]
 pub(super) struct Groups {
-    pub valid: bool,
+    /// The set's revision (its id and version) they were built for; None before the first.
+    pub built_for: Option<(u64, u64)>,
+    /// The set they were last built for (or tried to be): a change of it resets its joints'
+    /// warm starts, another set keeps its own.
+    pub set: Option<u64>,
     pub list: Vec<Group>,
     /// Each grouped joint's handle, and its slots, group by group.
     pub handles: Vec<NonholonomicJointHandle>,
@@ -115,7 +120,6 @@ impl Groups {
                 diagonal,
             });
         }
-        self.valid = true;
         Ok(())
     }
 

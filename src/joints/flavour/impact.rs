@@ -3,10 +3,10 @@
 
 use nalgebra::Vector2;
 
-use super::{Real, wide};
+use super::{Real, real, wide};
 use super::RANK_TOLERANCE;
-use super::contacts::{Contact, ContactField, Impact};
-use super::forces::{BodyPoses, ForceField};
+use super::contacts::{ContactField, ImpactInF64, ObstacleContact};
+use super::forces::{BodyPoses, ForceFieldInF64};
 use super::group::{GroupFailure, GroupSolver, gram, respond};
 use super::joint::JointImpulse;
 use super::snapshot::{Entry, JointSlots, Pose, Row, Vel};
@@ -23,7 +23,24 @@ const TOI_ITERATIONS: usize = 100;
 /// go.
 pub(super) struct ContactStage<'c> {
     pub field: &'c dyn ContactField,
-    pub impacts: &'c mut Vec<Impact>,
+    pub impacts: &'c mut Vec<ImpactInF64>,
+}
+
+/// What the impact law's trials share: the joints' rows, the touching contacts with their
+/// rows, their normal speeds before, and the speed below which a contact counts as closing.
+struct ImpactLaw<'a> {
+    joint_rows: &'a [Row],
+    touching: &'a [(ObstacleContact, Row)],
+    before: &'a [f64],
+    closing: f64,
+}
+
+/// The impact law solved for one active set: the rows, their impulses, and the velocities
+/// after them.
+struct ImpactSolution {
+    rows: Vec<Row>,
+    lambda: Vec<f64>,
+    after: Vec<Vel>,
 }
 
 /// A time-of-impact search over the rest of a step: its length, the gap tolerance, the
@@ -65,24 +82,25 @@ impl GroupSolver<'_> {
     fn contacts_at(&mut self, field: &dyn ContactField, prediction: f64) {
         self.s.contacts.clear();
         let at = BodyPoses::new(self.states, &self.s.probe);
-        field.contacts(&at, prediction, &mut self.s.contacts);
+        field.contacts(&at, real(prediction), &mut self.s.contacts);
     }
 
-    fn slot_of(&self, c: &Contact) -> Option<usize> {
+    fn slot_of(&self, c: &ObstacleContact) -> Option<usize> {
         self.states.iter().position(|s| s.handle == c.body)
     }
 
     /// A contact's row at `probe`: the normal for the body's velocity, lever × normal for its
     /// spin.
-    fn contact_row(&self, c: &Contact) -> Option<Row> {
+    fn contact_row(&self, c: &ObstacleContact) -> Option<Row> {
         let slot = self.slot_of(c)?;
-        let lever = c.point - self.s.probe[slot].com;
+        let (point, normal, _, _) = c.in_f64();
+        let lever = point - self.s.probe[slot].com;
         Some(Row {
             entries: [
                 Some(Entry {
                     slot,
-                    lin: c.normal,
-                    ang: cross(lever, c.normal),
+                    lin: normal,
+                    ang: cross(lever, normal),
                 }),
                 None,
             ],
@@ -94,7 +112,7 @@ impl GroupSolver<'_> {
     fn penetration(&mut self, field: &dyn ContactField, prediction: f64, ignore: &[usize]) -> f64 {
         self.contacts_at(field, prediction);
         let gaps = self.s.contacts.iter().filter(|c| !ignore.contains(&c.pair));
-        gaps.map(|c| c.gap).fold(f64::INFINITY, f64::min)
+        gaps.map(|c| wide(c.dist)).fold(f64::INFINITY, f64::min)
     }
 
     /// The impact law of ideal constraints at `probe` for the velocities `vel`: the joints'
@@ -108,96 +126,137 @@ impl GroupSolver<'_> {
         joints: &[JointSlots],
         touch: f64,
         time: f64,
-        impacts: &mut Vec<Impact>,
+        impacts: &mut Vec<ImpactInF64>,
     ) -> Result<bool, GroupFailure> {
         let speed = self.vel.iter().fold(0.0f64, |a, v| a.max(v.lin.norm()));
-        let closing_tolerance = 1e-12 * speed.max(f64::MIN_POSITIVE);
-        let touching: Vec<(Contact, Row)> = self
+        let closing = 1e-12 * speed.max(f64::MIN_POSITIVE);
+        let touching: Vec<(ObstacleContact, Row)> = self
             .s
             .contacts
             .iter()
-            .filter(|c| c.gap <= touch)
+            .filter(|c| wide(c.dist) <= touch)
             .filter_map(|c| Some((*c, self.contact_row(c)?)))
             .collect();
         let before: Vec<f64> = touching.iter().map(|(_, r)| r.apply(self.vel)).collect();
         let mut active: Vec<usize> = (0..touching.len())
-            .filter(|&i| before[i] < -closing_tolerance)
+            .filter(|&i| before[i] < -closing)
             .collect();
         if active.is_empty() {
             return Ok(false);
         }
-        let nj = joints.len();
         let joint_rows: Vec<Row> = joints
             .iter()
             .map(|j| j.row(self.states, &self.s.probe, self.vel))
             .collect();
+        let law = ImpactLaw {
+            joint_rows: &joint_rows,
+            touching: &touching,
+            before: &before,
+            closing,
+        };
         for _ in 0..=2 * touching.len() {
-            let mut rows = joint_rows.clone();
-            rows.extend(active.iter().map(|&i| touching[i].1));
-            let m = rows.len();
-            let mut rhs: Vec<f64> = rows[..nj].iter().map(|r| -r.apply(self.vel)).collect();
-            rhs.extend(active.iter().map(|&i| {
-                let e = touching[i].0.restitution;
-                -before[i] - e * before[i].min(0.0)
-            }));
-            let (mut g, mut scales) = (vec![0.0; m * m], vec![0.0; m]);
-            gram(self.states, &rows, &rows, &mut g);
-            let factor = match dense::factor_spd(&mut g, &mut scales, m, RANK_TOLERANCE) {
-                Ok(f) => f,
-                // A contact the joints already hold (it grazes): it needs no impulse.
-                Err(dep) if dep.row >= nj => {
-                    active.remove(dep.row - nj);
-                    continue;
-                }
-                Err(dep) => {
-                    return Err(GroupFailure::Dependent {
-                        rows: vec![dep.row],
-                        pivot: dep.pivot,
-                    });
-                }
+            let Some(solved) = self.try_active_set(&law, &mut active)? else {
+                continue;
             };
-            dense::solve_factored(&g, &scales, factor, &mut rhs, m);
-            // A contact that would pull is released, the most pulling first.
-            let pulling = (nj..m)
-                .filter(|&i| rhs[i] < 0.0)
-                .min_by(|&a, &b| rhs[a].total_cmp(&rhs[b]));
-            if let Some(i) = pulling {
-                active.remove(i - nj);
-                continue;
-            }
-            let mut after = self.vel.to_vec();
-            respond(self.states, &rows, &rhs, &mut after);
-            // A touching contact the impulses push in joins the solve (with nothing to
-            // restore: its target is rest).
-            let pushed = (0..touching.len())
-                .find(|i| !active.contains(i) && touching[*i].1.apply(&after) < -closing_tolerance);
-            if let Some(i) = pushed {
-                active.push(i);
-                continue;
-            }
-            self.vel.copy_from_slice(&after);
-            for (k, &i) in active.iter().enumerate() {
-                let c = touching[i].0;
-                impacts.push(Impact {
-                    body: c.body,
-                    time,
-                    point: c.point,
-                    normal: c.normal,
-                    impulse: rhs[nj + k],
-                    closing_speed: -before[i],
-                    pair: c.pair,
-                });
-            }
-            self.s.rows[..nj].copy_from_slice(&rows[..nj]);
-            for (imp, l) in self.s.impulse.iter_mut().zip(&rhs[..nj]) {
-                *imp += l;
-            }
+            self.accept_impact(&law, &active, &solved, time, impacts);
             return Ok(true);
         }
         Err(GroupFailure::Dependent {
-            rows: (0..nj).collect(),
+            rows: (0..joint_rows.len()).collect(),
             pivot: 0.0,
         })
+    }
+
+    /// One trial of the impact law's active set: the rows (the joints', then the active
+    /// contacts') and their impulses if every contact pushes and none is pushed in; None after
+    /// changing the set (a grazing or pulling contact out, a pushed-in one in).
+    fn try_active_set(
+        &self,
+        law: &ImpactLaw,
+        active: &mut Vec<usize>,
+    ) -> Result<Option<ImpactSolution>, GroupFailure> {
+        let nj = law.joint_rows.len();
+        let mut rows = law.joint_rows.to_vec();
+        rows.extend(active.iter().map(|&i| law.touching[i].1));
+        let m = rows.len();
+        let mut rhs: Vec<f64> = rows[..nj].iter().map(|r| -r.apply(self.vel)).collect();
+        rhs.extend(active.iter().map(|&i| {
+            let (_, _, _, e) = law.touching[i].0.in_f64();
+            -law.before[i] - e * law.before[i].min(0.0)
+        }));
+        let (mut g, mut scales) = (vec![0.0; m * m], vec![0.0; m]);
+        gram(self.states, &rows, &rows, &mut g);
+        let factor = match dense::factor_spd(&mut g, &mut scales, m, RANK_TOLERANCE) {
+            Ok(f) => f,
+            // A contact the joints already hold (it grazes): it needs no impulse.
+            Err(dep) if dep.row >= nj => {
+                active.remove(dep.row - nj);
+                return Ok(None);
+            }
+            Err(dep) => {
+                return Err(GroupFailure::Dependent {
+                    rows: vec![dep.row],
+                    pivot: dep.pivot,
+                });
+            }
+        };
+        dense::solve_factored(&g, &scales, factor, &mut rhs, m);
+        // A contact that would pull is released, the most pulling first.
+        let pulling = (nj..m)
+            .filter(|&i| rhs[i] < 0.0)
+            .min_by(|&a, &b| rhs[a].total_cmp(&rhs[b]));
+        if let Some(i) = pulling {
+            active.remove(i - nj);
+            return Ok(None);
+        }
+        let mut after = self.vel.to_vec();
+        respond(self.states, &rows, &rhs, &mut after);
+        // A touching contact the impulses push in joins the solve (with nothing to restore:
+        // its target is rest).
+        let pushed = (0..law.touching.len()).find(|i| {
+            !active.contains(i) && law.touching[*i].1.apply(&after) < -law.closing
+        });
+        if let Some(i) = pushed {
+            active.push(i);
+            return Ok(None);
+        }
+        Ok(Some(ImpactSolution {
+            rows,
+            lambda: rhs,
+            after,
+        }))
+    }
+
+    /// The impact law's solution taken: the velocities after it, the impacts, the joints' rows
+    /// and impulses.
+    fn accept_impact(
+        &mut self,
+        law: &ImpactLaw,
+        active: &[usize],
+        solved: &ImpactSolution,
+        time: f64,
+        impacts: &mut Vec<ImpactInF64>,
+    ) {
+        let nj = law.joint_rows.len();
+        let (rows, lambda) = (&solved.rows, &solved.lambda);
+        self.vel.copy_from_slice(&solved.after);
+        for (k, &i) in active.iter().enumerate() {
+            let c = law.touching[i].0;
+            let (point, normal, _, _) = c.in_f64();
+            impacts.push(ImpactInF64 {
+                body: c.body,
+                time,
+                point,
+                normal,
+                impulse: lambda[nj + k],
+                closing_speed: -law.before[i],
+                pair: c.pair,
+            });
+        }
+        self.s.rows[..nj].copy_from_slice(&rows[..nj]);
+        for (imp, l) in self.s.impulse.iter_mut().zip(&lambda[..nj]) {
+            *imp += l;
+        }
     }
 
     /// The projection where the bodies are and, if a contact touches and closes, the impact
@@ -237,7 +296,7 @@ impl GroupSolver<'_> {
         &mut self,
         joints: &[JointSlots],
         h: f64,
-        field: &dyn ForceField,
+        field: &dyn ForceFieldInF64,
         stage: ContactStage,
         lambda: &mut [f64],
         out: &mut [JointImpulse],
@@ -302,7 +361,7 @@ impl GroupSolver<'_> {
         let contacts = std::mem::take(&mut self.s.contacts);
         let ignore = contacts
             .iter()
-            .filter(|c| c.gap < -touch)
+            .filter(|c| wide(c.dist) < -touch)
             .filter(|c| {
                 self.contact_row(c)
                     .is_none_or(|r| r.apply(&self.s.v0) >= 0.0)
@@ -322,7 +381,7 @@ impl GroupSolver<'_> {
         &mut self,
         joints: &[JointSlots],
         search: Search,
-        force: &dyn ForceField,
+        force: &dyn ForceFieldInF64,
         field: &dyn ContactField,
         lambda: &mut [f64],
     ) -> Result<f64, GroupFailure> {

@@ -116,8 +116,8 @@ pub struct JointImpulse {
     pub linear2: Vector,
 }
 
-/// A nonholonomic joint as the set keeps it: its kind, whether it acts, the user's data, and
-/// the impulse of the last solve.
+/// A nonholonomic joint as the set keeps it: its kind, whether it acts, the user's data, the
+/// impulse of the last solve, and the geometric step's warm start.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct NonholonomicJoint {
@@ -128,6 +128,10 @@ pub struct NonholonomicJoint {
     /// Free for the user, as rapier's `user_data`.
     pub user_data: u128,
     pub(super) impulse: JointImpulse,
+    /// The geometric step's multiplier λ of the last step, where the next step's Newton
+    /// iteration starts: kept in the joint, as rapier keeps its joints' warm-start impulses,
+    /// so that it is saved with the set and follows the joint whatever its group.
+    pub(super) multiplier: f64,
 }
 
 impl NonholonomicJoint {
@@ -139,6 +143,7 @@ impl NonholonomicJoint {
             enabled: true,
             user_data: 0,
             impulse: JointImpulse::default(),
+            multiplier: 0.0,
         }
     }
 

@@ -97,7 +97,7 @@ pub(super) struct BodyState {
     pub torque: f64,
 }
 
-fn v64(v: super::rapier::math::Vector) -> Vector2<f64> {
+pub(super) fn v64(v: super::rapier::math::Vector) -> Vector2<f64> {
     Vector2::new(wide(v.x), wide(v.y))
 }
 

@@ -104,8 +104,8 @@ impl RapierFork {
             return;
         };
         let (m1, m2) = self.forks.fork_bodies(0);
-        for (t, impact) in self.forks.impacts() {
-            let Some(wall) = self.forks.wall_of(&impact) else {
+        for (t, impact) in self.forks.impacts_in_f64() {
+            let Some(wall) = self.forks.wall_of(impact.pair) else {
                 continue;
             };
             let touching = if impact.body == m1 {
