@@ -385,6 +385,7 @@ impl NonholonomicSolver {
                 j.multiplier = 0.0;
             }
         }
+        self.load_multipliers(joints);
         self.active.clear();
         self.active.resize(self.groups.list.len(), false);
         Ok(())
