@@ -404,7 +404,8 @@ fn item_name(item: &syn::Item) -> Option<String> {
     Some(ident.to_string())
 }
 
-/// Paths in items and bodies, and `a::b` chains in macros' tokens.
+/// Paths in items and bodies, and `a::b` chains in macros' tokens (a lone identifier in a
+/// macro is left out: most are locals, and the `use` that brings a name in is checked).
 #[derive(Default)]
 struct PathCollector {
     found: Vec<(usize, Vec<String>)>,
