@@ -275,6 +275,7 @@
 //! assert!(bodies[mass].linvel().length() < 1.0);
 //! ```
 
+#[cfg(any(feature = "f64", feature = "f32"))]
 mod dense;
 
 /// One flavour of the plugin: the sources in `flavour/` compiled against one rapier crate, the

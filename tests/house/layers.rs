@@ -416,6 +416,10 @@ struct PathCollector {
 impl<'ast> Visit<'ast> for PathCollector {
     fn visit_path(&mut self, path: &'ast syn::Path) {
         let segments: Vec<String> = path.segments.iter().map(|s| s.ident.to_string()).collect();
+        // A lone `crate` is a visibility (`pub(crate)`), not a reference to the crate's root.
+        if segments == ["crate"] {
+            return;
+        }
         if let Some(first) = path.segments.first() {
             self.found.push((first.ident.span().start().line, segments));
         }
@@ -459,7 +463,8 @@ impl PathCollector {
                 chain.push(id.to_string());
                 next += 3;
             }
-            if chain.len() > 1 || ["crate", "super", "self"].contains(&chain[0].as_str()) {
+            // A lone `crate` in a macro is a visibility (`pub(crate)`), as in `visit_path`.
+            if chain.len() > 1 || ["super", "self"].contains(&chain[0].as_str()) {
                 self.found.push((first.span().start().line, chain));
             }
             i = next;
