@@ -9,6 +9,8 @@
 //! - `world/<m>/reaction`: the reactions R1 from M1 and R2 from M2 at each sample where the
 //!   method reports them, drawn at `REACTION_SCALE` (0.2 m per N), thicker and darker than
 //!   the velocities;
+//! - the point labels (M1, M2, R1, R2; the sleigh's C, P, R) on the first method only: the
+//!   methods' bodies mostly coincide, and a dozen copies of a label pile up into a smudge;
 //! - `world/<m>/trajectory/m1`, `.../m2`: one segment per sample, from the previous position.
 //!   The blueprint shows these two entities over the time range from the beginning to the time
 //!   cursor (a per-entity visible time range), so the segments add up to the path so far;
@@ -20,8 +22,15 @@
 //! knife edge's residual, energy drift, reaction error); and `log`: the scenario at t = 0 and
 //! every early stop. The blueprint has a chart for each metric of the systems in the file.
 //!
-//! The timelines are `sim_time` (seconds) and `step` (the fixed-step index, t / dt rounded). The
-//! wall-clock `log_time` timeline is off and chunks are cut by size, not by time, so two writes
+//! Beside the methods, `world` holds a static transform that turns y over (scale (1, −1)), and
+//! the 2D view looks at `world` from the root through it: Rerun's 2D views put y down, physics
+//! puts it up, and so a floor whose normal is +y is drawn below the fork. Labels are drawn
+//! upright in screen space, so the turn mirrors no text. `world/legend` names each method once,
+//! in its colour, in a static column right of the motion, one row per method; `world/bounds`,
+//! two points that draw nothing, holds the motion's region in the view's first fit.
+//!
+//! The timelines are `time` (seconds, the time panel's default in the blueprint) and `step` (the
+//! fixed-step index, t / dt rounded). The wall-clock `log_time` timeline is off and chunks are cut by size, not by time, so two writes
 //! of the same run hold the same chunks, rows and values. The files still differ in bytes: Rerun
 //! gives every row and chunk a time-based id, the blueprint's views random ids, and the footer
 //! lists its recordings in hash-map order.
@@ -36,7 +45,7 @@ use std::time::Duration;
 use nalgebra::Vector2;
 use rerun::blueprint::{
     Blueprint, BlueprintActivation, ContainerLike, Grid, Horizontal, Spatial2DView, TextLogView,
-    TimeSeriesView, Vertical,
+    TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::components::Radius;
 use rerun::datatypes::{TimeRange, TimeRangeBoundary, VisibleTimeRange};
@@ -51,6 +60,7 @@ use rerun::sink::{CallbackSink, LogSink};
 use rerun::{
     Arrows2D, Color, EntityPath, LineStrips2D, Points2D, RecordingStream, RecordingStreamBuilder,
     Scalars, SeriesLines, SeriesPoints, StoreId, TextLog, TextLogLevel, TimePoint, Timeline,
+    Transform3D,
 };
 
 mod sleigh;
@@ -64,14 +74,26 @@ use crate::scenario::{Scenario, SystemKind, SystemScene};
 /// The application id of every recording.
 const APPLICATION_ID: &str = "nhfork";
 
-/// The simulated-time timeline, in seconds.
-const SIM_TIME: &str = "sim_time";
+/// The simulated-time timeline, in seconds: the one the viewer opens on.
+const TIME: &str = "time";
 
 /// The fixed-step index timeline.
 const STEP: &str = "step";
 
 /// The entity of the text log.
 const LOG_ENTITY: &str = "log";
+
+/// The entity every drawing is under; its transform turns physics' y up on the view's y down.
+const WORLD: &str = "world";
+
+/// The scale of [`WORLD`]'s transform: y turned over, x and z kept.
+const Y_UP: [f32; 3] = [1.0, -1.0, 1.0];
+
+/// The entity of the methods' names in the world view.
+const LEGEND: &str = "world/legend";
+
+/// The entity of the invisible corners that make the view hold the whole motion.
+const BOUNDS: &str = "world/bounds";
 
 /// A time series of the recording: its key in `metrics/<key>/<method>`, a title, its value at
 /// a sample (None where there is none), and the systems that have it.
@@ -343,14 +365,64 @@ fn record_scenario(
         &TextLog::new(intro).with_level(TextLogLevel::INFO),
     )
     .map_err(rerun_error)?;
+    rec.log_static(WORLD, &Transform3D::from_scale(Y_UP))
+        .map_err(rerun_error)?;
+    let extent = motion_extent(run);
     if let Some(walls) = scenario.system.walls() {
-        log_walls(rec, walls, &motion_extent(run))?;
+        log_walls(rec, walls, &extent)?;
     }
-    for (method_run, method_metrics) in run.runs.iter().zip(metrics) {
-        log_method(rec, scenario, method_run, method_metrics)?;
-        log_impacts(rec, scenario, method_run, &run.reference.impacts)?;
+    let names: Vec<&str> = run.runs.iter().map(|r| r.method.name).collect();
+    log_legend(rec, &names, &extent)?;
+    log_bounds(rec, &extent)?;
+    // The static drawings into the file first: the viewer fits the 2D view to what it has when it
+    // first draws it, and a large file is still loading then (seen in a screenshot of box.toml).
+    rec.flush_blocking().map_err(rerun_error)?;
+    for (k, (method_run, method_metrics)) in run.runs.iter().zip(metrics).enumerate() {
+        let pen = Pen::of(method_run.method.name, k == 0);
+        log_method(rec, scenario, pen, method_run, method_metrics)?;
+        log_impacts(rec, scenario, pen, method_run, &run.reference.impacts)?;
     }
     Ok(recording.finish())
+}
+
+/// How a method is drawn: its name, its colour, and whether it carries the point labels (only
+/// the first method does, so that they do not pile up where the methods' bodies coincide).
+#[derive(Clone, Copy)]
+struct Pen<'a> {
+    name: &'a str,
+    color: Color,
+    labelled: bool,
+}
+
+impl<'a> Pen<'a> {
+    fn of(name: &'a str, labelled: bool) -> Self {
+        let color = method_color(name);
+        Self {
+            name,
+            color,
+            labelled,
+        }
+    }
+
+    /// The point labels `texts` if this method carries them, else none.
+    fn labels<const N: usize>(&self, texts: [&'static str; N]) -> Vec<&'static str> {
+        if self.labelled {
+            texts.to_vec()
+        } else {
+            Vec::new()
+        }
+    }
+}
+
+/// The points a sample draws that the view must hold: the fork's masses, the sleigh's centre.
+fn drawn_points(sample: &Sample) -> Vec<Vector2<f64>> {
+    if let Some(s) = sample.fork_state() {
+        vec![s.r1, s.r2]
+    } else if let Some(s) = sample.sleigh_state() {
+        vec![s.position()]
+    } else {
+        Vec::new()
+    }
 }
 
 /// The centre and radius of a circle round every position the methods' samples reach.
@@ -358,8 +430,7 @@ fn motion_extent(run: &ScenarioRun) -> (Vector2<f64>, f64) {
     let points: Vec<Vector2<f64>> = run
         .runs
         .iter()
-        .flat_map(|m| m.samples.iter().filter_map(Sample::fork_state))
-        .flat_map(|s| [s.r1, s.r2])
+        .flat_map(|m| m.samples.iter().flat_map(drawn_points))
         .filter(|p| p.x.is_finite() && p.y.is_finite())
         .collect();
     let n = points.len().max(1) as f64;
@@ -391,9 +462,57 @@ fn log_walls(
     rec.log_static("world/walls", &strips).map_err(rerun_error)
 }
 
+/// How far the bodies reach beyond the points [`motion_extent`] holds: the sleigh's outline.
+const BODY_MARGIN: f64 = 0.5;
+
+/// The corners of the region the motion covers, as points that draw nothing (no radius, no
+/// opacity): the viewer fits the 2D view to what it holds when it first draws it, which else
+/// would be the bodies at t = 0 and the static drawings, and not the motion to come.
+fn log_bounds(rec: &RecordingStream, extent: &(Vector2<f64>, f64)) -> Result<(), String> {
+    let (centre, reach) = (extent.0, Vector2::repeat(extent.1 + BODY_MARGIN));
+    let corners = Points2D::new([point(&(centre - reach)), point(&(centre + reach))])
+        .with_radii([Radius::new_ui_points(0.0)])
+        .with_colors([Color::from_unmultiplied_rgba(0, 0, 0, 0)]);
+    rec.log_static(BOUNDS, &corners).map_err(rerun_error)
+}
+
+/// The legend's rows are this far apart, in radii of the motion's extent; the view fits the
+/// scene, so this keeps them apart at any scene's size.
+const LEGEND_SPACING: f64 = 0.25;
+
+/// The length of a legend row's bar, in radii of the motion's extent: the viewer centres a name
+/// below its bar, so the bar keeps a long name (`rapier-projection-f64`) inside the view.
+const LEGEND_BAR: f64 = 1.2;
+
+/// The extent's radius below which the legend is laid out as for this one (a scene at rest).
+const LEGEND_MIN_RADIUS: f64 = 0.25;
+
+/// Each method's name once, in its colour: a column of bars right of the region the motion and
+/// the walls cover (`extent`: a centre and a radius), each named below, the first at the top.
+fn log_legend(
+    rec: &RecordingStream,
+    names: &[&str],
+    extent: &(Vector2<f64>, f64),
+) -> Result<(), String> {
+    let (centre, radius) = (extent.0, extent.1.max(LEGEND_MIN_RADIUS));
+    // Beyond the walls' ends (1.2 radii + 0.5 from the centre, as `log_walls` draws them).
+    let x = centre.x + 1.3 * radius + 0.6;
+    let bars = (0..names.len()).map(|k| {
+        let y = centre.y + radius - LEGEND_SPACING * radius * k as f64;
+        let end = x + LEGEND_BAR * radius;
+        [point(&Vector2::new(x, y)), point(&Vector2::new(end, y))]
+    });
+    let legend = LineStrips2D::new(bars)
+        .with_radii([Radius::new_ui_points(2.0 * ROD_RADIUS)])
+        .with_colors(names.iter().map(|n| method_color(n)))
+        .with_labels(names.iter().copied())
+        .with_show_labels(true);
+    rec.log_static(LEGEND, &legend).map_err(rerun_error)
+}
+
 /// Sets both timelines to simulated time `t`.
 fn set_time(rec: &RecordingStream, scenario: &Scenario, t: f64) {
-    rec.set_duration_secs(SIM_TIME, t);
+    rec.set_duration_secs(TIME, t);
     rec.set_time_sequence(STEP, (t / scenario.dt).round() as i64);
 }
 
@@ -401,11 +520,11 @@ fn set_time(rec: &RecordingStream, scenario: &Scenario, t: f64) {
 fn log_method(
     rec: &RecordingStream,
     scenario: &Scenario,
+    pen: Pen,
     run: &MethodRun,
     metrics: &Metrics,
 ) -> Result<(), String> {
-    let name = run.method.name;
-    let color = method_color(name);
+    let (name, color) = (pen.name, pen.color);
     let kind = scenario.kind();
     for metric in metrics_of(kind) {
         let style = SeriesLines::new().with_names([name]).with_colors([color]);
@@ -419,10 +538,10 @@ fn log_method(
             match &scenario.system {
                 SystemScene::Fork(f) => {
                     let radii = f.walls.as_ref().map(|w| w.radii);
-                    log_fork_sample(rec, name, color, radii, previous, sample)?;
+                    log_fork_sample(rec, pen, radii, previous, sample)?;
                 }
                 SystemScene::Sleigh(s) => {
-                    sleigh::log_sample(rec, name, color, &s.params, previous, sample)?
+                    sleigh::log_sample(rec, pen, &s.params, previous, sample)?
                 }
             }
             previous = Some(sample);
@@ -450,10 +569,11 @@ const IMPACT_TIME_ERROR: &str = "metrics/impact_time_error";
 fn log_impacts(
     rec: &RecordingStream,
     scenario: &Scenario,
+    pen: Pen,
     run: &MethodRun,
     reference: &[ImpactEvent],
 ) -> Result<(), String> {
-    let (name, color) = (run.method.name, method_color(run.method.name));
+    let (name, color) = (pen.name, pen.color);
     // The reference against itself says nothing.
     let reference = if name == scenario.reference.name {
         &[]
@@ -514,8 +634,7 @@ fn log_impact(
 /// trajectories from the `previous` sample, and the reactions.
 fn log_fork_sample(
     rec: &RecordingStream,
-    method: &str,
-    color: Color,
+    pen: Pen,
     radii: Option<[f64; 2]>,
     previous: Option<&Sample>,
     sample: &Sample,
@@ -523,12 +642,12 @@ fn log_fork_sample(
     let Some(state) = sample.fork_state() else {
         return Ok(());
     };
-    log_fork(rec, method, color, radii, state)?;
+    log_fork(rec, pen, radii, state)?;
     if let Some(from) = previous.and_then(Sample::fork_state) {
-        log_trajectory_segments(rec, method, color, from, state)?;
+        log_trajectory_segments(rec, pen, from, state)?;
     }
     if let Some(reactions) = sample.fork_reactions() {
-        log_reactions(rec, method, state, reactions)?;
+        log_reactions(rec, pen, state, reactions)?;
     }
     Ok(())
 }
@@ -542,11 +661,11 @@ fn point(v: &Vector2<f64>) -> [f32; 2] {
 /// `radii` in a scene with walls, else as dots.
 fn log_fork(
     rec: &RecordingStream,
-    method: &str,
-    color: Color,
+    pen: Pen,
     radii: Option<[f64; 2]>,
     s: &ForkState,
 ) -> Result<(), String> {
+    let (method, color) = (pen.name, pen.color);
     let (r1, r2) = (point(&s.r1), point(&s.r2));
     let sizes = radii.map_or(vec![Radius::new_ui_points(MASS_RADIUS)], |[a, b]| {
         vec![
@@ -557,11 +676,10 @@ fn log_fork(
     let masses = Points2D::new([r1, r2])
         .with_radii(sizes)
         .with_colors([color])
-        .with_labels(["M1", "M2"]);
+        .with_labels(pen.labels(["M1", "M2"]));
     let rod = LineStrips2D::new([[r1, r2]])
         .with_radii([Radius::new_ui_points(ROD_RADIUS)])
-        .with_colors([color])
-        .with_labels([method]);
+        .with_colors([color]);
     // Each velocity drawn as the displacement it makes in one second.
     let velocity = Arrows2D::from_vectors([point(&s.v1), point(&s.v2)])
         .with_origins([r1, r2])
@@ -579,7 +697,7 @@ fn log_fork(
 /// out if not finite.
 fn log_reactions(
     rec: &RecordingStream,
-    method: &str,
+    pen: Pen,
     s: &ForkState,
     (r1, r2): (Vector2<f64>, Vector2<f64>),
 ) -> Result<(), String> {
@@ -590,20 +708,20 @@ fn log_reactions(
         Arrows2D::from_vectors([point(&(r1 * REACTION_SCALE)), point(&(r2 * REACTION_SCALE))])
             .with_origins([point(&s.r1), point(&s.r2)])
             .with_radii([Radius::new_ui_points(REACTION_RADIUS)])
-            .with_colors([reaction_color(method)])
-            .with_labels(["R1", "R2"]);
-    rec.log(format!("world/{method}/reaction"), &arrows)
+            .with_colors([reaction_color(pen.name)])
+            .with_labels(pen.labels(["R1", "R2"]));
+    rec.log(format!("world/{}/reaction", pen.name), &arrows)
         .map_err(rerun_error)
 }
 
 /// The new piece of each trajectory: from the previous sample's position to the current one.
 fn log_trajectory_segments(
     rec: &RecordingStream,
-    method: &str,
-    color: Color,
+    pen: Pen,
     from: &ForkState,
     to: &ForkState,
 ) -> Result<(), String> {
+    let (method, color) = (pen.name, pen.color);
     for (mass, (a, b)) in MASSES.iter().zip([(&from.r1, &to.r1), (&from.r2, &to.r2)]) {
         let segment = LineStrips2D::new([[point(a), point(b)]])
             .with_radii([Radius::new_ui_points(TRAJECTORY_RADIUS)])
@@ -658,11 +776,15 @@ fn method_names(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Vec<(&'static str, Syst
 
 /// The default blueprint of application `nhfork`, as the messages of its own blueprint store:
 /// the 2D world view left of a grid of time series (one per metric of the systems in `runs`),
-/// the text log below.
+/// the text log below, and the time panel on `time`.
 fn blueprint_messages(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Result<Vec<LogMsg>, String> {
     let methods = method_names(runs);
     let systems: Vec<SystemKind> = runs.iter().map(|(r, _)| r.scenario.kind()).collect();
-    let world: ContainerLike = Spatial2DView::new("world").with_origin("world").into();
+    // From the root, so that `world`'s own transform (y up) is applied.
+    let world: ContainerLike = Spatial2DView::new(WORLD)
+        .with_origin("/")
+        .with_contents([format!("+ /{WORLD}/**")])
+        .into();
     let world_id = view_id(&world)?;
     let shown = METRICS
         .iter()
@@ -686,13 +808,15 @@ fn blueprint_messages(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Result<Vec<LogMsg
         );
     }
     let chart_ids = charts.iter().map(view_id).collect::<Result<Vec<_>, _>>()?;
+    // The world view wider than the charts: it holds the scene and the legend beside it.
     let top = Horizontal::new([world, Grid::new(charts).with_grid_columns(2).into()])
-        .with_column_shares([1.0, 1.0]);
+        .with_column_shares([3.0, 2.0]);
     let log = TextLogView::new("log").with_origin(LOG_ENTITY);
     let root = Vertical::new([top.into(), log.into()]).with_row_shares([4.0, 1.0]);
     let blueprint = Blueprint::new(root)
         .with_auto_views(false)
-        .with_auto_layout(false);
+        .with_auto_layout(false)
+        .with_time_panel(TimePanel::new().with_timeline(TIME));
 
     let messages = blueprint_store(blueprint, APPLICATION_ID)?;
     let mut messages = messages;
@@ -754,7 +878,7 @@ fn view_id(view: &ContainerLike) -> Result<Uuid, String> {
 }
 
 /// The time series' legends turned off: in the grid's small charts a legend of a dozen methods
-/// covers the curves. The world view names each method at its rod, in its colour, and the
+/// covers the curves. The world view's legend names each method in its colour, and the
 /// viewer names a curve under the pointer.
 fn hidden_legends(store: &StoreId, views: &[Uuid]) -> Result<Vec<LogMsg>, String> {
     let at = TimePoint::default().with(Timeline::new_sequence("blueprint"), 0);
@@ -789,7 +913,7 @@ fn trajectory_time_ranges(
         start: TimeRangeBoundary::Infinite,
         end: TimeRangeBoundary::AT_CURSOR,
     };
-    let ranges = VisibleTimeRanges::new([SIM_TIME, STEP].map(|timeline| VisibleTimeRange {
+    let ranges = VisibleTimeRanges::new([TIME, STEP].map(|timeline| VisibleTimeRange {
         timeline: timeline.into(),
         range: up_to_cursor,
     }));

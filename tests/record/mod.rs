@@ -1,3 +1,4 @@
 mod rrd;
 mod rrd_sleigh;
+mod rrd_view;
 mod sleigh;

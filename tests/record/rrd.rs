@@ -185,7 +185,7 @@ impl Decoded {
             .collect()
     }
 
-    /// The temporal rows of one component of an entity, as (step, sim_time in ns, values), by step.
+    /// The temporal rows of one component of an entity, as (step, time in ns, values), by step.
     pub(super) fn rows<C: Component>(
         &self,
         store: &StoreId,
@@ -201,7 +201,7 @@ impl Decoded {
             let steps =
                 chunk.iter_component_indices(TimelineName::from_static_str("step"), component);
             let times =
-                chunk.iter_component_indices(TimelineName::from_static_str("sim_time"), component);
+                chunk.iter_component_indices(TimelineName::from_static_str("time"), component);
             let values = chunk.iter_component::<C>(component);
             for (((step, _), (time, _)), v) in steps.zip(times).zip(values) {
                 rows.push((step.as_i64(), time.as_i64(), v.to_vec()));
@@ -240,7 +240,8 @@ impl Decoded {
 /// The entities of a run: those of every method, and `world/<m>/reaction` for the methods that
 /// report reactions somewhere.
 fn expected_entities(run: &ScenarioRun) -> BTreeSet<String> {
-    let mut paths = BTreeSet::from(["log".to_owned()]);
+    let mut paths =
+        BTreeSet::from(["log", "world", "world/legend", "world/bounds"].map(str::to_owned));
     for r in &run.runs {
         let m = r.method.name;
         if r.samples.iter().any(|s| s.reactions.is_some()) {
@@ -317,7 +318,7 @@ fn one_recording_per_scenario_with_entities_rows_and_values() {
             let names: BTreeSet<&str> = chunk.timelines().keys().map(|n| n.as_str()).collect();
             assert_eq!(
                 names,
-                BTreeSet::from(["sim_time", "step"]),
+                BTreeSet::from(["step", "time"]),
                 "{}",
                 chunk.entity_path()
             );
@@ -620,7 +621,8 @@ fn the_blueprint_lays_out_the_views_and_accumulates_trajectories() {
                 .collect::<Vec<_>>()
         })
         .collect();
-    let mut expected = BTreeSet::from(["world".to_owned(), "log".to_owned()]);
+    // The 2D view's origin is the root ("/", trimmed to ""), so that `world`'s transform applies.
+    let mut expected = BTreeSet::from(["".to_owned(), "log".to_owned()]);
     expected.extend(METRICS.map(|m| format!("metrics/{m}")));
     assert_eq!(origins, expected);
 
@@ -638,7 +640,7 @@ fn the_blueprint_lays_out_the_views_and_accumulates_trajectories() {
                 .flat_map(|v| v.to_vec())
                 .collect();
             let timelines: Vec<&str> = values.iter().map(|v| v.timeline.as_str()).collect();
-            assert_eq!(timelines, ["sim_time", "step"]);
+            assert_eq!(timelines, ["time", "step"]);
             for v in &values {
                 assert_eq!(v.range.start, rerun::datatypes::TimeRangeBoundary::Infinite);
                 assert_eq!(v.range.end, rerun::datatypes::TimeRangeBoundary::AT_CURSOR);

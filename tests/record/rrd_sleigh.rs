@@ -33,7 +33,8 @@ fn offset_sleigh() -> Scenario {
 }
 
 fn expected_entities(run: &ScenarioRun) -> BTreeSet<String> {
-    let mut paths = BTreeSet::from(["log".to_owned()]);
+    let mut paths =
+        BTreeSet::from(["log", "world", "world/legend", "world/bounds"].map(str::to_owned));
     for r in &run.runs {
         let m = r.method.name;
         for leaf in [

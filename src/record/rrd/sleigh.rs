@@ -3,7 +3,8 @@
 //! - `body`: the body's outline, a pentagon about the centre of mass pointing along the body's
 //!   x axis, sized to hold the blade point ([`Outline`]);
 //! - `blade`: the knife edge, a short thick segment through the blade point along the blade;
-//! - `centre`: the centre of mass C and the blade point P, as labelled points;
+//! - `centre`: the centre of mass C and the blade point P, as points (labelled on the first
+//!   method only);
 //! - `velocity`: v_C at C, drawn as the displacement it makes in one second;
 //! - `reaction`: the blade's force R at P, at the fork's scale (0.2 m per N), where reported;
 //! - `trajectory/centre`, `trajectory/blade_point`: one segment per sample, from the previous
@@ -11,10 +12,10 @@
 
 use nalgebra::Vector2;
 use rerun::components::Radius;
-use rerun::{Arrows2D, Color, LineStrips2D, Points2D, RecordingStream};
+use rerun::{Arrows2D, LineStrips2D, Points2D, RecordingStream};
 
 use super::{
-    ARROW_RADIUS, MASS_RADIUS, REACTION_RADIUS, REACTION_SCALE, ROD_RADIUS, TRAJECTORY_RADIUS,
+    ARROW_RADIUS, MASS_RADIUS, Pen, REACTION_RADIUS, REACTION_SCALE, ROD_RADIUS, TRAJECTORY_RADIUS,
     point, reaction_color, rerun_error, trajectory_path,
 };
 use crate::method::Sample;
@@ -65,8 +66,7 @@ impl Outline {
 /// The sleigh at one sample, its new trajectory pieces from `previous`, and its reaction.
 pub(super) fn log_sample(
     rec: &RecordingStream,
-    method: &str,
-    color: Color,
+    pen: Pen,
     params: &SleighParams,
     previous: Option<&Sample>,
     sample: &Sample,
@@ -74,12 +74,12 @@ pub(super) fn log_sample(
     let Some(state) = sample.sleigh_state() else {
         return Ok(());
     };
-    log_body(rec, method, color, params, state)?;
+    log_body(rec, pen, params, state)?;
     if let Some(from) = previous.and_then(Sample::sleigh_state) {
-        log_trajectory_segments(rec, method, color, params, from, state)?;
+        log_trajectory_segments(rec, pen, params, from, state)?;
     }
     if let Some(r) = sample.sleigh_reaction() {
-        log_reaction(rec, method, params, state, r)?;
+        log_reaction(rec, pen, params, state, r)?;
     }
     Ok(())
 }
@@ -87,11 +87,11 @@ pub(super) fn log_sample(
 /// The outline, the blade, C and P, and v_C.
 fn log_body(
     rec: &RecordingStream,
-    method: &str,
-    color: Color,
+    pen: Pen,
     params: &SleighParams,
     s: &SleighState,
 ) -> Result<(), String> {
+    let (method, color) = (pen.name, pen.color);
     let outline = Outline::of(params);
     let world = |v: Vector2<f64>| point(&(s.position() + rotate(s.theta, v)));
     let body = LineStrips2D::new([outline.corners().map(world)])
@@ -108,7 +108,7 @@ fn log_body(
             Radius::new_ui_points(0.6 * MASS_RADIUS),
         ])
         .with_colors([color])
-        .with_labels(["C", "P"]);
+        .with_labels(pen.labels(["C", "P"]));
     let velocity = Arrows2D::from_vectors([point(&s.velocity())])
         .with_origins([point(&s.position())])
         .with_radii([Radius::new_ui_points(ARROW_RADIUS)])
@@ -128,7 +128,7 @@ fn log_body(
 /// The blade's force R at the blade point, at [`REACTION_SCALE`]; left out if not finite.
 fn log_reaction(
     rec: &RecordingStream,
-    method: &str,
+    pen: Pen,
     params: &SleighParams,
     s: &SleighState,
     r: Vector2<f64>,
@@ -139,21 +139,21 @@ fn log_reaction(
     let arrow = Arrows2D::from_vectors([point(&(r * REACTION_SCALE))])
         .with_origins([point(&s.blade_point(params))])
         .with_radii([Radius::new_ui_points(REACTION_RADIUS)])
-        .with_colors([reaction_color(method)])
-        .with_labels(["R"]);
-    rec.log(format!("world/{method}/reaction"), &arrow)
+        .with_colors([reaction_color(pen.name)])
+        .with_labels(pen.labels(["R"]));
+    rec.log(format!("world/{}/reaction", pen.name), &arrow)
         .map_err(rerun_error)
 }
 
 /// The new piece of the paths of C and P: from the previous sample's position to this one's.
 fn log_trajectory_segments(
     rec: &RecordingStream,
-    method: &str,
-    color: Color,
+    pen: Pen,
     params: &SleighParams,
     from: &SleighState,
     to: &SleighState,
 ) -> Result<(), String> {
+    let (method, color) = (pen.name, pen.color);
     let pieces = [
         (from.position(), to.position()),
         (from.blade_point(params), to.blade_point(params)),
