@@ -237,77 +237,69 @@ fn each_method_is_named_once_beside_the_motion() {
         assert!(reactions.chunks(2).all(|p| p == ["R1", "R2"]), "{name}");
     }
 
-    // One bar per method, level, equally spaced from the top down, right of everything the
-    // motion and the floor draw: no name covers a body, a path or another name.
+    assert_legend_clear(&file, &store, &legend, names.len());
+}
+
+/// Every point and line vertex drawn under `world/`, but the legend's and the bounds' (which
+/// draw nothing).
+fn drawn_points(file: &Decoded, store: &StoreId) -> Vec<[f32; 2]> {
+    let left_out = ["/world/legend", "/world/bounds"];
+    let entities = file.entity_paths(store).into_iter();
+    let drawn = entities.filter(|p| p.starts_with("/world/") && !left_out.contains(&p.as_str()));
+    let mut points = Vec::new();
+    for entity in drawn {
+        let entity = EntityPath::from(entity.as_str());
+        let strips = LineStrips2D::descriptor_strips().component;
+        for strip in values::<LineStrip2D>(file, store, &entity, strips) {
+            points.extend(strip.0.iter().map(|v| v.0));
+        }
+        let positions = Points2D::descriptor_positions().component;
+        let at = values::<Position2D>(file, store, &entity, positions);
+        points.extend(at.iter().map(|p| p.0.0));
+    }
+    points
+}
+
+/// One bar per method, level, equally spaced from the top down, right of everything the motion
+/// and the walls draw: no name covers a body, a path or another name.
+fn assert_legend_clear(file: &Decoded, store: &StoreId, legend: &EntityPath, methods: usize) {
     let bars = values::<LineStrip2D>(
-        &file,
-        &store,
-        &legend,
+        file,
+        store,
+        legend,
         LineStrips2D::descriptor_strips().component,
     );
-    assert_eq!(bars.len(), names.len());
+    assert_eq!(bars.len(), methods);
+    let level = |b: &LineStrip2D| b.0.iter().all(|p| p.y() == b.0[0].y());
+    assert!(bars.iter().all(level), "level");
+    let ys: Vec<f32> = bars.iter().map(|b| b.0[0].y()).collect();
+    let gaps: Vec<f32> = ys.windows(2).map(|w| w[0] - w[1]).collect();
+    let even = |g: &f32| (g - gaps[0]).abs() < 1e-5 && *g > 0.0;
+    assert!(gaps.iter().all(even), "{gaps:?}");
+
+    let drawn = drawn_points(file, store);
     let left = bars
         .iter()
         .flat_map(|b| b.0.iter().map(|p| p.x()))
         .fold(f32::INFINITY, f32::min);
-    let ys: Vec<f32> = bars.iter().map(|b| b.0[0].y()).collect();
-    assert!(
-        bars.iter().all(|b| b.0.iter().all(|p| p.y() == b.0[0].y())),
-        "level"
-    );
-    let gaps: Vec<f32> = ys.windows(2).map(|w| w[0] - w[1]).collect();
-    assert!(
-        gaps.iter().all(|g| (g - gaps[0]).abs() < 1e-5 && *g > 0.0),
-        "{gaps:?}"
-    );
-    let drawn = file
-        .entity_paths(&store)
-        .into_iter()
-        // The legend, and the bounds that draw nothing, left out.
-        .filter(|p| {
-            p.starts_with("/world/") && !["/world/legend", "/world/bounds"].contains(&p.as_str())
-        })
-        .flat_map(|p| {
-            let p = EntityPath::from(p.as_str());
-            let strips = values::<LineStrip2D>(
-                &file,
-                &store,
-                &p,
-                LineStrips2D::descriptor_strips().component,
-            );
-            let points = values::<Position2D>(
-                &file,
-                &store,
-                &p,
-                Points2D::descriptor_positions().component,
-            );
-            strips
-                .into_iter()
-                .flat_map(|s| s.0.into_iter().map(|v| v.0).collect::<Vec<_>>())
-                .chain(points.into_iter().map(|v| v.0.0))
-                .collect::<Vec<_>>()
-        })
-        .collect::<Vec<[f32; 2]>>();
     let right = drawn.iter().map(|p| p[0]).fold(f32::NEG_INFINITY, f32::max);
     // The disks' radius (0.1) beyond the rightmost centre or line end.
     assert!(
         left > right + 0.1,
         "legend at {left}, the scene up to {right}"
     );
-    // A name is about 18 points tall and the view gives the scene's height some 500 points
-    // (seen in the screenshots): rows a twentieth of that height apart clear a name.
+    // In the headless screenshots (1600 x 1000) the rows of wall.toml came out 30 points apart
+    // for names 20 points tall. Here the gap is 0.31 of the drawn height (measured); a twentieth
+    // is the least that keeps the names apart in a view of that size.
     let (low, high) = drawn
         .iter()
         .map(|p| p[1])
         .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), y| {
             (a.min(y), b.max(y))
         });
-    assert!(
-        gaps[0] > (high - low) / 20.0,
-        "{} of {}",
-        gaps[0],
-        high - low
-    );
+    let gap = gaps.first().copied().unwrap_or(f32::INFINITY);
+    println!("legend: row gap / drawn height {:.3}", gap / (high - low));
+    assert!(gap > (high - low) / 20.0, "{gap} of {}", high - low);
 }
 
 #[test]
