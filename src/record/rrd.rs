@@ -478,7 +478,7 @@ fn log_bounds(rec: &RecordingStream, extent: &(Vector2<f64>, f64)) -> Result<(),
 
 /// The legend's rows are this far apart, in radii of the motion's extent; the view fits the
 /// scene, so this keeps them apart at any scene's size.
-const LEGEND_SPACING: f64 = 0.25;
+const LEGEND_SPACING: f64 = 0.35;
 
 /// The length of a legend row's bar, in radii of the motion's extent: the viewer centres a name
 /// below its bar, so the bar keeps a long name (`rapier-projection-f64`) inside the view.

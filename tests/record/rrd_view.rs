@@ -288,8 +288,8 @@ fn assert_legend_clear(file: &Decoded, store: &StoreId, legend: &EntityPath, met
         left > right + 0.1,
         "legend at {left}, the scene up to {right}"
     );
-    // In the headless screenshots (1600 x 1000) the rows of wall.toml came out 30 points apart
-    // for names 20 points tall. Here the gap is 0.31 of the drawn height (measured); a twentieth
+    // In the headless screenshots (1600 x 1000) the rows of box.toml came out 40 points apart
+    // for names 20 points tall. Here the gap is 0.44 of the drawn height (measured); a twentieth
     // is the least that keeps the names apart in a view of that size.
     let (low, high) = drawn
         .iter()
