@@ -318,10 +318,14 @@ macro_rules! flavour {
             mod solver;
 
             pub use contacts::{ColliderContacts, ContactField, Impact, ObstacleContact};
+            // The engine's fork and sleigh (feature `f64`) step in the science's f64.
+            #[cfg(feature = "f64")]
             pub(crate) use apply::StepInputs;
+            #[cfg(feature = "f64")]
             pub(crate) use contacts::ImpactInF64;
             pub use error::NonholonomicError;
             pub use forces::{BodyPoses, ForceField};
+            #[cfg(feature = "f64")]
             pub(crate) use forces::ForceFieldInF64;
             pub use impact::MAX_IMPACTS_PER_STEP;
             pub use joint::{

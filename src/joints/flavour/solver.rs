@@ -174,7 +174,8 @@ impl NonholonomicSolver {
         self.impacts.iter().map(ImpactInF64::narrowed)
     }
 
-    /// [`Self::impacts`] as the solver found them, in f64 whatever the flavour.
+    /// [`Self::impacts`] as the solver found them, in f64 whatever the flavour (for the engine).
+    #[cfg(feature = "f64")]
     pub(crate) fn impacts_in_f64(&self) -> &[ImpactInF64] {
         &self.impacts
     }
