@@ -437,7 +437,7 @@ impl<'ast> Visit<'ast> for PathCollector {
 }
 
 impl PathCollector {
-    /// `a::b…` chains of identifiers (at least two, or one starting at `crate`/`super`/`self`).
+    /// `a::b…` chains of identifiers (at least two).
     fn chains(&mut self, tokens: TokenStream) {
         let tokens: Vec<TokenTree> = tokens.into_iter().collect();
         let mut i = 0;
@@ -463,8 +463,10 @@ impl PathCollector {
                 chain.push(id.to_string());
                 next += 3;
             }
-            // A lone `crate` in a macro is a visibility (`pub(crate)`), as in `visit_path`.
-            if chain.len() > 1 || ["super", "self"].contains(&chain[0].as_str()) {
+            // A lone `crate`, `super` or `self` in a macro is a visibility (`pub(crate)`) or
+            // the head of a use group (`super::{…}`) that may expand inside a module the macro
+            // makes, where it means another module: only chains of two or more are resolved.
+            if chain.len() > 1 {
                 self.found.push((first.span().start().line, chain));
             }
             i = next;
