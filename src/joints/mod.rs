@@ -274,6 +274,27 @@
 //! assert!(joints.max_residual(&bodies) < 1e-12);
 //! assert!(bodies[mass].linvel().length() < 1.0);
 //! ```
+//!
+//! <!-- The guide names the f64 flavour's items; the f32 flavour has the same. -->
+//! [`NonholonomicJointSet`]: f64::NonholonomicJointSet
+//! [`NonholonomicSolver`]: f64::NonholonomicSolver
+//! [`KnifeEdge`]: f64::KnifeEdge
+//! [`Blade::Fixed`]: f64::Blade::Fixed
+//! [`Blade::AlongLineTo`]: f64::Blade::AlongLineTo
+//! [`Blade::AcrossLineTo`]: f64::Blade::AcrossLineTo
+//! [`Orthogonality`]: f64::Orthogonality
+//! [`NonholonomicSolver::step`]: f64::NonholonomicSolver::step
+//! [`Integrator`]: f64::Integrator
+//! [`NonholonomicSolver::project`]: f64::NonholonomicSolver::project
+//! [`Integrator::Projection`]: f64::Integrator::Projection
+//! [`Integrator::Geometric`]: f64::Integrator::Geometric
+//! [`ForceField`]: f64::ForceField
+//! [`NonholonomicSolver::step_with_contacts`]: f64::NonholonomicSolver::step_with_contacts
+//! [`NonholonomicSolver::project_with_contacts`]: f64::NonholonomicSolver::project_with_contacts
+//! [`ContactField`]: f64::ContactField
+//! [`ColliderContacts`]: f64::ColliderContacts
+//! [`MAX_IMPACTS_PER_STEP`]: f64::MAX_IMPACTS_PER_STEP
+//! [`NonholonomicError::ImpactsAccumulate`]: f64::NonholonomicError::ImpactsAccumulate
 
 #[cfg(any(feature = "f64", feature = "f32"))]
 mod dense;
