@@ -1,6 +1,6 @@
 //! A DOP853 integration advanced to requested sample times by its dense output, stopping where
 //! the masses meet: what [`super::Adaptive`], the vakonomic motions and the sleigh's reference
-//! ([`crate::sleigh::SleighReference`], which never meets anything) share.
+//! ([`crate::reference::sleigh::SleighReference`], which never meets anything) share.
 
 use super::dop853::{Dop853, StepError, System};
 use crate::fork::MEETING_FRACTION;
