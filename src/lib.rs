@@ -60,10 +60,11 @@
 //! let e0 = energy(&bodies[sleigh]);
 //! for _ in 0..600 {
 //!     // Rapier's step inside the joints' step: McLachlan & Perlmutter's (4.18), second order.
-//!     solver.step(&mut joints, &mut bodies, &params, Vector::ZERO, &(), |bodies, gravity| {
+//!     let ij = &mut impulse_joints;
+//!     solver.step(&mut joints, &mut bodies, ij, &params, Vector::ZERO, &(), |bodies, ij, g| {
 //!         pipeline.step(
-//!             gravity, &params, &mut islands, &mut broad_phase, &mut narrow_phase, bodies,
-//!             &mut colliders, &mut impulse_joints, &mut multibody_joints, &mut soft_bodies,
+//!             g, &params, &mut islands, &mut broad_phase, &mut narrow_phase, bodies,
+//!             &mut colliders, ij, &mut multibody_joints, &mut soft_bodies,
 //!             &mut ccd, &(), &(),
 //!         );
 //!     })?;

@@ -66,8 +66,35 @@
 //!   (ω h)³/(3k²); the step gives rapier the angular velocity that turns the body by exactly
 //!   ω h, and takes the difference off again after the drift.
 //!
-//! Rapier's own joints and contacts act inside its step: the geometric step carries their
-//! impulses through the end's projection, at first order.
+//! # Rapier's joints, solved with the knife edges
+//!
+//! A trailer hitched with rapier's `RevoluteJointBuilder`, a slider with its
+//! `PrismaticJointBuilder`, a part welded with its `FixedJointBuilder`: the solver takes such a
+//! joint of rapier's `ImpulseJointSet` into its own solve ([`RapierJoints`]: by default the
+//! joints that link a knife edge's body to another body, directly or through other joints).
+//! Each locked axis of the joint's frames is a holonomic row Φ(q) = 0: the second frame's
+//! origin along the first frame's x or y axis, or the frames' relative angle.
+//!
+//! - The geometric step imposes Φ(q₁) = 0 at the step's end in its Newton solve (the
+//!   reactions along the rows at q½, as the knife edges'), then the end projects the
+//!   velocities onto the knife edges and Φ's rows at q₁ together, as nonholonomic RATTLE
+//!   does (Ferraro, Iglesias & Martín de Diego 2009). It stays second order, and the anchors
+//!   meet to Newton's tolerance after every step: on a tractor towing a trailer up an
+//!   incline, errors fall 4.01, 4.05, 4.20× per halving of dt from 1/60, with the anchors
+//!   at most 1e-14 m apart (`tests/plugin/hitch.rs`).
+//! - The projection integrator, and [`NonholonomicSolver::project`], move the poses onto
+//!   Φ = 0 (Newton's method in the kinetic metric, to [`POSITION_TOLERANCE`]) and then the
+//!   velocities onto all the rows: first order.
+//! - While [`NonholonomicSolver::step`] solves a joint it keeps it disabled in the
+//!   `ImpulseJointSet`, so that rapier does not solve it too; remove the joint from the set to
+//!   let it go, or give them all back with [`RapierJoints::None`]. Its `contacts_enabled`
+//!   flag keeps working (rapier reads it from disabled joints too). [`NonholonomicSolver::project`]
+//!   leaves rapier solving its joints and projects onto them after rapier's step.
+//! - The solve is exact: the joint's softness is not used. A joint whose anchors start apart
+//!   is closed in the first step.
+//! - A joint with a motor, a limit or coupled axes stays rapier's, and works as in plain
+//!   rapier: inside rapier's step, its impulses carried through the end's projection, at
+//!   first order. So do rapier's contacts (see below) and its multibody joints.
 //!
 //! # Contacts solved with the joints
 //!
@@ -128,12 +155,12 @@
 //! let (mut soft, mut ccd, mut pipeline) = (SoftBodySet::new(), CCDSolver::new(), PhysicsPipeline::new());
 //! let mut impacts = Vec::new();
 //! for _ in 0..60 {
-//!     let rapier_step = |bodies: &mut RigidBodySet, g| {
+//!     let rapier_step = |bodies: &mut RigidBodySet, ij: &mut ImpulseJointSet, g| {
 //!         pipeline.step(g, &params, &mut islands, &mut broad, &mut narrow, bodies,
-//!             &mut colliders, &mut ij, &mut mj, &mut soft, &mut ccd, &(), &());
+//!             &mut colliders, ij, &mut mj, &mut soft, &mut ccd, &(), &());
 //!     };
 //!     solver
-//!         .step_with_contacts(&mut joints, &mut bodies, &params, Vector::ZERO, &(), &contacts, rapier_step)
+//!         .step_with_contacts(&mut joints, &mut bodies, &mut ij, &params, Vector::ZERO, &(), &contacts, rapier_step)
 //!         .unwrap();
 //!     impacts.extend(solver.impacts());
 //! }
@@ -177,9 +204,9 @@
 //! let (mut soft, mut ccd, mut pipeline) = (SoftBodySet::new(), CCDSolver::new(), PhysicsPipeline::new());
 //! for _ in 0..120 {
 //!     solver
-//!         .step(&mut joints, &mut bodies, &params, gravity, &(), |bodies, gravity| {
+//!         .step(&mut joints, &mut bodies, &mut ij, &params, gravity, &(), |bodies, ij, gravity| {
 //!             pipeline.step(gravity, &params, &mut islands, &mut broad, &mut narrow, bodies,
-//!                 &mut colliders, &mut ij, &mut mj, &mut soft, &mut ccd, &(), &());
+//!                 &mut colliders, ij, &mut mj, &mut soft, &mut ccd, &(), &());
 //!         })
 //!         .unwrap();
 //! }
@@ -191,7 +218,8 @@
 //! # Example: rapier's joints and ours in one world
 //!
 //! The same sleigh towed by a revolute joint from rapier's own set: a kinematic tractor moves
-//! at constant speed and pulls the sleigh's front through the joint.
+//! at constant speed and pulls the sleigh's front through the joint, which the solver takes
+//! into its solve.
 //!
 //! ```
 //! use nhfork::joints::f64::prelude::*;
@@ -226,9 +254,9 @@
 //! let (mut soft, mut ccd, mut pipeline) = (SoftBodySet::new(), CCDSolver::new(), PhysicsPipeline::new());
 //! for _ in 0..300 {
 //!     solver
-//!         .step(&mut joints, &mut bodies, &params, Vector::ZERO, &(), |bodies, gravity| {
+//!         .step(&mut joints, &mut bodies, &mut ij, &params, Vector::ZERO, &(), |bodies, ij, gravity| {
 //!             pipeline.step(gravity, &params, &mut islands, &mut broad, &mut narrow, bodies,
-//!                 &mut colliders, &mut ij, &mut mj, &mut soft, &mut ccd, &(), &());
+//!                 &mut colliders, ij, &mut mj, &mut soft, &mut ccd, &(), &());
 //!         })
 //!         .unwrap();
 //! }
@@ -268,7 +296,7 @@
 //! for _ in 0..240 {
 //!     pipeline.step(Vector::ZERO, &params, &mut islands, &mut broad, &mut narrow, &mut bodies,
 //!         &mut colliders, &mut ij, &mut mj, &mut soft, &mut ccd, &(), &());
-//!     solver.project(&mut joints, &mut bodies).unwrap();
+//!     solver.project(&mut joints, &mut bodies, &mut ij).unwrap();
 //! }
 //! // The projection keeps the mass on the joint but bleeds its speed a little each step.
 //! assert!(joints.max_residual(&bodies) < 1e-12);
@@ -294,6 +322,9 @@
 //! [`ContactField`]: f64::ContactField
 //! [`ColliderContacts`]: f64::ColliderContacts
 //! [`MAX_IMPACTS_PER_STEP`]: f64::MAX_IMPACTS_PER_STEP
+//! [`RapierJoints`]: f64::RapierJoints
+//! [`RapierJoints::None`]: f64::RapierJoints::None
+//! [`POSITION_TOLERANCE`]: f64::POSITION_TOLERANCE
 //! [`NonholonomicError::ImpactsAccumulate`]: f64::NonholonomicError::ImpactsAccumulate
 
 #[cfg(any(feature = "f64", feature = "f32"))]
@@ -330,11 +361,14 @@ macro_rules! flavour {
             mod forces;
             mod group;
             mod groups;
+            mod holonomic;
             mod impact;
             mod joint;
             #[cfg(feature = "parallel")]
             mod parallel;
+            mod rapier_joints;
             mod set;
+            mod settle;
             mod snapshot;
             mod solver;
 
@@ -352,7 +386,9 @@ macro_rules! flavour {
             pub use joint::{
                 Blade, JointImpulse, JointKind, KnifeEdge, NonholonomicJoint, Orthogonality,
             };
+            pub use rapier_joints::RapierJoints;
             pub use set::{NonholonomicJointHandle, NonholonomicJointSet};
+            pub use settle::POSITION_TOLERANCE;
             pub use solver::{Integrator, NonholonomicSolver, RANK_TOLERANCE};
 
             /// Everything a user of this flavour names, with rapier's own prelude: one
@@ -364,7 +400,7 @@ macro_rules! flavour {
                     Integrator, JointImpulse, JointKind, KnifeEdge, MAX_IMPACTS_PER_STEP,
                     NonholonomicError, NonholonomicJoint, NonholonomicJointHandle,
                     NonholonomicJointSet, NonholonomicSolver, ObstacleContact, Orthogonality,
-                    RANK_TOLERANCE, Real,
+                    POSITION_TOLERANCE, RANK_TOLERANCE, RapierJoints, Real,
                 };
             }
         }

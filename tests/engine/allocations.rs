@@ -76,7 +76,8 @@ fn steady_state_allocations(integrator: Integrator, n: usize, steps: usize) -> u
         dt: 1.0 / 240.0,
         ..Default::default()
     };
-    let drift = |bodies: &mut RigidBodySet, _: Vector| {
+    let mut ij = ImpulseJointSet::new();
+    let drift = |bodies: &mut RigidBodySet, _: &mut ImpulseJointSet, _: Vector| {
         for (_, b) in bodies.iter_mut() {
             if b.is_dynamic() {
                 let p = b.translation() + b.linvel() * params.dt;
@@ -87,13 +88,29 @@ fn steady_state_allocations(integrator: Integrator, n: usize, steps: usize) -> u
     // The first steps size the scratch buffers and build the groups.
     for _ in 0..3 {
         solver
-            .step(&mut joints, &mut bodies, &params, Vector::ZERO, &(), drift)
+            .step(
+                &mut joints,
+                &mut bodies,
+                &mut ij,
+                &params,
+                Vector::ZERO,
+                &(),
+                drift,
+            )
             .unwrap();
     }
     let before = allocations();
     for _ in 0..steps {
         solver
-            .step(&mut joints, &mut bodies, &params, Vector::ZERO, &(), drift)
+            .step(
+                &mut joints,
+                &mut bodies,
+                &mut ij,
+                &params,
+                Vector::ZERO,
+                &(),
+                drift,
+            )
             .unwrap();
     }
     allocations() - before

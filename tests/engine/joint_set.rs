@@ -46,23 +46,31 @@ impl Rest {
     ) -> Result<(), NonholonomicError> {
         let params = self.params;
         let solver = &mut self.solver;
-        solver.step(joints, bodies, &params, gravity, &(), |bodies, g| {
-            self.pipeline.step(
-                g,
-                &params,
-                &mut self.islands,
-                &mut self.broad,
-                &mut self.narrow,
-                bodies,
-                &mut self.colliders,
-                &mut self.ij,
-                &mut self.mj,
-                &mut self.soft,
-                &mut self.ccd,
-                &(),
-                &(),
-            )
-        })
+        solver.step(
+            joints,
+            bodies,
+            &mut self.ij,
+            &params,
+            gravity,
+            &(),
+            |bodies, ij, g| {
+                self.pipeline.step(
+                    g,
+                    &params,
+                    &mut self.islands,
+                    &mut self.broad,
+                    &mut self.narrow,
+                    bodies,
+                    &mut self.colliders,
+                    ij,
+                    &mut self.mj,
+                    &mut self.soft,
+                    &mut self.ccd,
+                    &(),
+                    &(),
+                )
+            },
+        )
     }
 }
 
@@ -151,7 +159,11 @@ fn a_removed_body_is_an_error_not_a_panic_and_its_joints_can_be_removed() {
             err.to_string().contains("not in the rigid-body set"),
             "{err}"
         );
-        assert!(rest.solver.project(&mut joints, &mut bodies).is_err());
+        assert!(
+            rest.solver
+                .project(&mut joints, &mut bodies, &mut rest.ij)
+                .is_err()
+        );
     }
     let mut gone = joints.remove_joints_attached_to_rigid_body(b);
     gone.sort();
@@ -211,10 +223,13 @@ fn dependent_rows_are_named() {
     let one = joints.insert(KnifeEdge::new(a, Blade::Fixed(Vector::X)));
     let twin = joints.insert(KnifeEdge::new(a, Blade::Fixed(Vector::new(-3.0, 0.0))));
     let mut solver = NonholonomicSolver::with_integrator(Integrator::Projection);
-    let err = solver.project(&mut joints, &mut bodies).unwrap_err();
+    let err = solver
+        .project(&mut joints, &mut bodies, &mut ImpulseJointSet::new())
+        .unwrap_err();
     let NonholonomicError::LostRank {
         joints: named,
         pivot,
+        ..
     } = &err
     else {
         panic!("{err:?}")
@@ -317,10 +332,11 @@ fn a_force_field_acts_under_both_integrators() {
                 .step(
                     &mut joints,
                     &mut bodies,
+                    &mut rest.ij,
                     &params,
                     Vector::ZERO,
                     &field,
-                    |bodies, g| {
+                    |bodies, ij, g| {
                         rest.pipeline.step(
                             g,
                             &params,
@@ -329,7 +345,7 @@ fn a_force_field_acts_under_both_integrators() {
                             &mut rest.narrow,
                             bodies,
                             &mut rest.colliders,
-                            &mut rest.ij,
+                            ij,
                             &mut rest.mj,
                             &mut rest.soft,
                             &mut rest.ccd,

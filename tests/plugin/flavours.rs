@@ -15,7 +15,6 @@ macro_rules! flavour_tests {
                 islands: IslandManager,
                 broad: BroadPhaseBvh,
                 narrow: NarrowPhase,
-                impulse_joints: ImpulseJointSet,
                 multibody_joints: MultibodyJointSet,
                 soft: SoftBodySet,
                 ccd: CCDSolver,
@@ -32,7 +31,6 @@ macro_rules! flavour_tests {
                         islands: IslandManager::new(),
                         broad: BroadPhaseBvh::new(),
                         narrow: NarrowPhase::new(),
-                        impulse_joints: ImpulseJointSet::new(),
                         multibody_joints: MultibodyJointSet::new(),
                         soft: SoftBodySet::new(),
                         ccd: CCDSolver::new(),
@@ -43,6 +41,7 @@ macro_rules! flavour_tests {
                 fn step(
                     &mut self,
                     bodies: &mut RigidBodySet,
+                    impulse_joints: &mut ImpulseJointSet,
                     colliders: &mut ColliderSet,
                     g: Vector,
                 ) {
@@ -54,7 +53,7 @@ macro_rules! flavour_tests {
                         &mut self.narrow,
                         bodies,
                         colliders,
-                        &mut self.impulse_joints,
+                        impulse_joints,
                         &mut self.multibody_joints,
                         &mut self.soft,
                         &mut self.ccd,
@@ -89,10 +88,11 @@ macro_rules! flavour_tests {
                         .step(
                             &mut joints,
                             &mut bodies,
+                            &mut ImpulseJointSet::new(),
                             &params,
                             gravity,
                             &(),
-                            |bodies, g| rapier.step(bodies, &mut colliders, g),
+                            |bodies, ij, g| rapier.step(bodies, ij, &mut colliders, g),
                         )
                         .unwrap();
                     worst = worst.max(joints.residual(&bodies, knife).unwrap().abs());
@@ -133,11 +133,12 @@ macro_rules! flavour_tests {
                         .step_with_contacts(
                             &mut joints,
                             &mut bodies,
+                            &mut ImpulseJointSet::new(),
                             &params,
                             Vector::ZERO,
                             &(),
                             &contacts,
-                            |bodies, g| rapier.step(bodies, &mut colliders, g),
+                            |bodies, ij, g| rapier.step(bodies, ij, &mut colliders, g),
                         )
                         .unwrap();
                     let start = step as Real * params.dt;

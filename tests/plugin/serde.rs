@@ -40,7 +40,9 @@ fn a_joint_set_read_back_from_json_solves_as_the_original() {
     let removed = set.insert(KnifeEdge::new(c, Blade::AcrossLineTo(a)));
     set.remove(removed);
     // A first solve, so that the set holds impulses and built caches when it is saved.
-    solver.project(&mut set, &mut bodies).unwrap();
+    solver
+        .project(&mut set, &mut bodies, &mut ImpulseJointSet::new())
+        .unwrap();
 
     let json = serde_json::to_string(&set).unwrap();
     let mut back: NonholonomicJointSet = serde_json::from_str(&json).unwrap();
@@ -64,9 +66,11 @@ fn a_joint_set_read_back_from_json_solves_as_the_original() {
     // 0.35).
     let kicked = set.max_residual(&bodies);
     assert!(kicked > 0.1, "{kicked:e}");
-    solver.project(&mut set, &mut bodies).unwrap();
+    solver
+        .project(&mut set, &mut bodies, &mut ImpulseJointSet::new())
+        .unwrap();
     NonholonomicSolver::new()
-        .project(&mut back, &mut copy)
+        .project(&mut back, &mut copy, &mut ImpulseJointSet::new())
         .unwrap();
     for h in [a, b, c] {
         assert_eq!(bodies[h].linvel(), copy[h].linvel());
@@ -105,7 +109,7 @@ fn geometric_step(
         dt: 1.0 / 60.0,
         ..Default::default()
     };
-    let drift = |bodies: &mut RigidBodySet, _: Vector| {
+    let drift = |bodies: &mut RigidBodySet, _: &mut ImpulseJointSet, _: Vector| {
         for (_, b) in bodies.iter_mut() {
             let p = b.translation() + b.linvel() * params.dt;
             let turned = Rotation::new(b.rotation().angle() + b.angvel() * params.dt);
@@ -113,7 +117,15 @@ fn geometric_step(
         }
     };
     solver
-        .step(joints, bodies, &params, Vector::ZERO, &(), drift)
+        .step(
+            joints,
+            bodies,
+            &mut ImpulseJointSet::new(),
+            &params,
+            Vector::ZERO,
+            &(),
+            drift,
+        )
         .unwrap();
 }
 

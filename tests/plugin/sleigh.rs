@@ -85,10 +85,11 @@ impl World {
         self.solver.step(
             &mut self.joints,
             &mut self.bodies,
+            &mut self.impulse_joints,
             &params,
             Vector::ZERO,
             &(),
-            |bodies, gravity| {
+            |bodies, impulse_joints, gravity| {
                 self.pipeline.step(
                     gravity,
                     &params,
@@ -97,7 +98,7 @@ impl World {
                     &mut self.narrow_phase,
                     bodies,
                     &mut self.colliders,
-                    &mut self.impulse_joints,
+                    impulse_joints,
                     &mut self.multibody_joints,
                     &mut self.soft_bodies,
                     &mut self.ccd,

@@ -410,19 +410,23 @@ impl RapierForks {
                 self.sets.step(&mut self.bodies, gravity);
                 self.sets.quarantined()?;
                 let (joints, bodies) = (&mut self.joints, &mut self.bodies);
-                match &self.contacts {
-                    Some(c) => self.solver.project_with_contacts(joints, bodies, c)?,
-                    None => self.solver.project(joints, bodies)?,
-                }
+                let (solver, contacts) = (&mut self.solver, &self.contacts);
+                self.sets.with_impulse_joints(|_, ij| match contacts {
+                    Some(c) => solver.project_with_contacts(joints, bodies, ij, c),
+                    None => solver.project(joints, bodies, ij),
+                })?;
             }
             Some(Scheme::Geometric) => {
-                let sets = &mut self.sets;
-                let params = sets.params;
-                let drift = |bodies: &mut RigidBodySet, g| sets.step(bodies, g);
+                let params = self.sets.params;
                 let contacts = self.contacts.as_ref().map(|c| c as _);
                 let step = StepInputs::new(&params, gravity, &self.field, contacts);
-                self.solver
-                    .step_in_f64(&mut self.joints, &mut self.bodies, step, drift)?;
+                let (joints, bodies, solver) =
+                    (&mut self.joints, &mut self.bodies, &mut self.solver);
+                self.sets.with_impulse_joints(|sets, ij| {
+                    let drift =
+                        |bodies: &mut RigidBodySet, ij: &mut _, g| sets.step_with(bodies, ij, g);
+                    solver.step_in_f64(joints, bodies, ij, step, drift)
+                })?;
                 self.sets.quarantined()?;
             }
         }

@@ -230,15 +230,20 @@ impl RapierSleigh {
             }
             Some(Scheme::Projection | Scheme::Chetayev) => {
                 self.sets.step(&mut self.bodies, gravity);
-                self.solver.project(&mut self.joints, &mut self.bodies)?;
+                let (joints, bodies, solver) =
+                    (&mut self.joints, &mut self.bodies, &mut self.solver);
+                self.sets
+                    .with_impulse_joints(|_, ij| solver.project(joints, bodies, ij))?;
             }
             Some(Scheme::Geometric) => {
                 let params = self.sets.params;
-                let sets = &mut self.sets;
-                let drift = |bodies: &mut RigidBodySet, g| sets.step(bodies, g);
-                let (joints, bodies) = (&mut self.joints, &mut self.bodies);
-                self.solver
-                    .step(joints, bodies, &params, gravity, &(), drift)?;
+                let (joints, bodies, solver) =
+                    (&mut self.joints, &mut self.bodies, &mut self.solver);
+                self.sets.with_impulse_joints(|sets, ij| {
+                    let drift =
+                        |bodies: &mut RigidBodySet, ij: &mut _, g| sets.step_with(bodies, ij, g);
+                    solver.step(joints, bodies, ij, &params, gravity, &(), drift)
+                })?;
             }
         }
         self.sets.quarantined()?;

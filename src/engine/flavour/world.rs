@@ -78,6 +78,30 @@ impl Sets {
 
     /// One pipeline step of `bodies`.
     pub fn step(&mut self, bodies: &mut RigidBodySet, gravity: Vector) {
+        let mut impulse_joints = std::mem::take(&mut self.impulse_joints);
+        self.step_with(bodies, &mut impulse_joints, gravity);
+        self.impulse_joints = impulse_joints;
+    }
+
+    /// `f` with the world and its impulse joints apart, as the plugin's step takes them
+    /// (its closure steps the world with the joints it is handed back).
+    pub fn with_impulse_joints<T>(
+        &mut self,
+        f: impl FnOnce(&mut Self, &mut ImpulseJointSet) -> T,
+    ) -> T {
+        let mut impulse_joints = std::mem::take(&mut self.impulse_joints);
+        let out = f(self, &mut impulse_joints);
+        self.impulse_joints = impulse_joints;
+        out
+    }
+
+    /// One pipeline step of `bodies` with `impulse_joints` in place of the world's own.
+    pub fn step_with(
+        &mut self,
+        bodies: &mut RigidBodySet,
+        impulse_joints: &mut ImpulseJointSet,
+        gravity: Vector,
+    ) {
         self.pipeline.step(
             gravity,
             &self.params,
@@ -86,7 +110,7 @@ impl Sets {
             &mut self.narrow_phase,
             bodies,
             &mut self.colliders,
-            &mut self.impulse_joints,
+            impulse_joints,
             &mut self.multibody_joints,
             &mut self.soft_bodies,
             &mut self.ccd,

@@ -4,16 +4,19 @@
 use nalgebra::Vector2;
 
 use super::rapier::math::Vector;
-use super::rapier::prelude::{IntegrationParameters, RigidBody, RigidBodyHandle, RigidBodySet};
+use super::rapier::prelude::{
+    ImpulseJointSet, IntegrationParameters, RigidBody, RigidBodyHandle, RigidBodySet,
+};
 use super::contacts::ContactField;
 use super::error::NonholonomicError;
 use super::forces::{ForceField, ForceFieldInF64, Widened};
 use super::group::{GroupFailure, GroupSolver, Scratch};
-use super::groups::Groups;
+use super::groups::{Groups, Member, RowOwner};
+use super::holonomic::locked_axes;
 use super::impact::{ContactStage, MAX_IMPACTS_PER_STEP};
 use super::joint::JointImpulse;
 use super::set::NonholonomicJointSet;
-use super::snapshot::{BodyState, JointSlots, Vel, v64};
+use super::snapshot::{BodyState, JointSlots, Pose, RowKind, Vel, v64};
 use super::solver::{Integrator, NonholonomicSolver, Saved, StepStage};
 use super::{real, wide};
 
@@ -35,6 +38,27 @@ pub(super) struct Drift {
     h: f64,
     substeps: usize,
     gravity: bool,
+}
+
+/// Rapier's impulse joints as a stage is given them.
+pub(super) enum Rapier<'a> {
+    /// The solver steps them: those it solves it takes out of rapier's solve.
+    Owned(&'a mut ImpulseJointSet),
+    /// The user's pipeline steps them: their rows join the projection, and rapier keeps
+    /// solving them.
+    Shared(&'a mut ImpulseJointSet),
+}
+
+impl Rapier<'_> {
+    fn set(&mut self) -> &mut ImpulseJointSet {
+        match self {
+            Rapier::Owned(s) | Rapier::Shared(s) => s,
+        }
+    }
+
+    fn owns(&self) -> bool {
+        matches!(self, Rapier::Owned(_))
+    }
 }
 
 /// How the bodies were loaded for a stage.
@@ -73,14 +97,21 @@ impl NonholonomicSolver {
     /// that satisfies every joint (Gauss's principle). Call it after each
     /// [`PhysicsPipeline::step`](super::rapier::prelude::PhysicsPipeline::step) if you
     /// drive the pipeline yourself; [`Self::step`] does both in the right order.
+    ///
+    /// Rapier's joints that the solver takes (see [`RapierJoints`](super::RapierJoints)) are solved with the
+    /// knife edges: the bodies' poses are first projected onto them (rapier's own solve of
+    /// them is soft), then the velocities onto all the rows. Rapier keeps solving them in its
+    /// step: `project` gives back any that [`Self::step`] took.
     /// On an error no velocity is changed.
     pub fn project(
         &mut self,
         joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
+        impulse_joints: &mut ImpulseJointSet,
     ) -> Result<(), NonholonomicError> {
         self.impacts.clear();
-        self.projection(joints, bodies, Solve::default())
+        let rapier = Rapier::Shared(impulse_joints);
+        self.projection(joints, bodies, rapier, Solve::default())
     }
 
     /// [`Self::project`] with contacts: where a contact of `contacts` touches (its distance at
@@ -91,6 +122,7 @@ impl NonholonomicSolver {
         &mut self,
         joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
+        impulse_joints: &mut ImpulseJointSet,
         contacts: &dyn ContactField,
     ) -> Result<(), NonholonomicError> {
         self.impacts.clear();
@@ -98,13 +130,18 @@ impl NonholonomicSolver {
             contacts: Some(contacts),
             ..Solve::default()
         };
-        self.projection(joints, bodies, solve)
+        self.projection(joints, bodies, Rapier::Shared(impulse_joints), solve)
     }
 
     /// Advances the bodies by one step of `params.dt`, the joints and rapier together:
-    /// `rapier_step` must make one `PhysicsPipeline::step` with the gravity it is given (the
-    /// `gravity` passed here) and the rigid-body set it is given. `field` adds forces that
-    /// depend on the bodies' positions (`&()` for none).
+    /// `rapier_step` must make one `PhysicsPipeline::step` with the rigid-body set, the
+    /// impulse-joint set and the gravity it is given (the `gravity` passed here). `field` adds
+    /// forces that depend on the bodies' positions (`&()` for none).
+    ///
+    /// Rapier's joints that the solver takes (see [`RapierJoints`](super::RapierJoints)) are solved with the
+    /// knife edges, at the integrator's order, and disabled in `impulse_joints` while the
+    /// solver holds them (rapier must not solve them too); remove one from the set to let it
+    /// go.
     ///
     /// With [`Integrator::Geometric`], the bodies of the joints are drifted by rapier with
     /// their gravity scale and user forces set aside for the step (and restored after it):
@@ -118,14 +155,15 @@ impl NonholonomicSolver {
         &mut self,
         joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
+        impulse_joints: &mut ImpulseJointSet,
         params: &IntegrationParameters,
         gravity: Vector,
         field: &dyn ForceField,
-        rapier_step: impl FnOnce(&mut RigidBodySet, Vector),
+        rapier_step: impl FnOnce(&mut RigidBodySet, &mut ImpulseJointSet, Vector),
     ) -> Result<(), NonholonomicError> {
         let field = Widened(field);
         let step = StepInputs::new(params, gravity, &field, None);
-        self.step_in_f64(joints, bodies, step, rapier_step)
+        self.step_in_f64(joints, bodies, impulse_joints, step, rapier_step)
     }
 
     /// [`Self::step`] with contacts, solved with the joints by the impact law of ideal
@@ -140,15 +178,16 @@ impl NonholonomicSolver {
         &mut self,
         joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
+        impulse_joints: &mut ImpulseJointSet,
         params: &IntegrationParameters,
         gravity: Vector,
         field: &dyn ForceField,
         contacts: &dyn ContactField,
-        rapier_step: impl FnOnce(&mut RigidBodySet, Vector),
+        rapier_step: impl FnOnce(&mut RigidBodySet, &mut ImpulseJointSet, Vector),
     ) -> Result<(), NonholonomicError> {
         let field = Widened(field);
         let step = StepInputs::new(params, gravity, &field, Some(contacts));
-        self.step_in_f64(joints, bodies, step, rapier_step)
+        self.step_in_f64(joints, bodies, impulse_joints, step, rapier_step)
     }
 
     /// [`Self::step`] or [`Self::step_with_contacts`] with a field in f64 (the crate's own
@@ -157,8 +196,9 @@ impl NonholonomicSolver {
         &mut self,
         joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
+        impulse_joints: &mut ImpulseJointSet,
         step: StepInputs,
-        rapier_step: impl FnOnce(&mut RigidBodySet, Vector),
+        rapier_step: impl FnOnce(&mut RigidBodySet, &mut ImpulseJointSet, Vector),
     ) -> Result<(), NonholonomicError> {
         self.impacts.clear();
         let StepInputs {
@@ -168,17 +208,19 @@ impl NonholonomicSolver {
         } = step;
         match self.integrator() {
             Integrator::Projection => {
-                self.kick_field(joints, bodies, solve.h, solve.field)?;
-                rapier_step(bodies, gravity);
-                self.projection(joints, bodies, solve)
+                let owned = Rapier::Owned(&mut *impulse_joints);
+                self.kick_field(joints, bodies, owned, solve.h, solve.field)?;
+                rapier_step(bodies, impulse_joints, gravity);
+                self.projection(joints, bodies, Rapier::Owned(impulse_joints), solve)
             }
             Integrator::Geometric => {
-                self.gather(joints, bodies, solve.gravity)?;
+                let owned = Rapier::Owned(&mut *impulse_joints);
+                self.gather(joints, bodies, owned, solve.gravity)?;
                 self.load_multipliers(joints);
                 self.solve_all(Stage::Start(drift), solve)?;
                 self.write_back(joints, bodies, Stage::Start(drift));
-                rapier_step(bodies, gravity);
-                let end = self.end_step(joints, bodies, solve);
+                rapier_step(bodies, impulse_joints, gravity);
+                let end = self.end_step(joints, bodies, Rapier::Owned(impulse_joints), solve);
                 // Whatever the end met, the forces go back to the bodies they were taken from.
                 self.give_back_forces(bodies);
                 end
@@ -191,9 +233,10 @@ impl NonholonomicSolver {
         &mut self,
         joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
+        rapier: Rapier,
         solve: Solve,
     ) -> Result<(), NonholonomicError> {
-        self.gather(joints, bodies, solve.gravity)?;
+        self.gather(joints, bodies, rapier, solve.gravity)?;
         self.solve_all(Stage::Project, solve)?;
         self.write_back(joints, bodies, Stage::Project);
         Ok(())
@@ -207,9 +250,10 @@ impl NonholonomicSolver {
         &mut self,
         joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
+        rapier: Rapier,
         solve: Solve,
     ) -> Result<(), NonholonomicError> {
-        let stage = match self.gather(joints, bodies, solve.gravity)? {
+        let stage = match self.gather(joints, bodies, rapier, solve.gravity)? {
             Loaded::AsGrouped => Stage::End,
             Loaded::Regrouped => Stage::Project,
         };
@@ -298,6 +342,7 @@ impl NonholonomicSolver {
                 kicks: &mut self.kicks[group.bodies.clone()],
                 mus: &mut self.mus[group.joints.clone()],
                 impulses: &mut self.impulses[group.joints.clone()],
+                poses: &mut self.poses[group.bodies.clone()],
                 diagonal: group.diagonal,
             };
             let contacts = solve.contacts.map(|field| ContactStage {
@@ -311,16 +356,20 @@ impl NonholonomicSolver {
     }
 
     /// Loads every grouped body into `states` and `out` (its velocity), regrouping first if
-    /// the set changed or is another, or a body changed type or was disabled. Before a
-    /// regroup, the forces a geometric start set aside go back to its groups' bodies; a body
-    /// that rapier's step disabled then is a quarantine.
+    /// the set changed or is another, rapier's joints came or went or changed, or a body
+    /// changed type or was disabled. Before a regroup, the forces a geometric start set aside
+    /// go back to its groups' bodies; a body that rapier's step disabled then is a quarantine.
     fn gather(
         &mut self,
         joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
+        mut rapier: Rapier,
         gravity: Vector2<f64>,
     ) -> Result<Loaded, NonholonomicError> {
-        let current = self.groups.built_for == Some(joints.revision());
+        let current = self.groups.built_for == Some(joints.revision())
+            && self.taken.owning() == rapier.owns()
+            && self.taken.unchanged(rapier.set(), bodies)
+            && self.refresh_rapier_rows(rapier.set());
         let loaded = if current && self.load(bodies, gravity) {
             Loaded::AsGrouped
         } else {
@@ -334,7 +383,7 @@ impl NonholonomicSolver {
                     return Err(NonholonomicError::Quarantined { body });
                 }
             }
-            self.regroup(joints, bodies)?;
+            self.regroup(joints, bodies, rapier)?;
             self.load(bodies, gravity);
             Loaded::Regrouped
         };
@@ -344,6 +393,37 @@ impl NonholonomicSolver {
             });
         }
         Ok(loaded)
+    }
+
+    /// Reads the frames of the rapier joints in the groups again (a user may move a joint's
+    /// anchors between steps); false if one no longer locks the same axes.
+    fn refresh_rapier_rows(&mut self, impulse_joints: &ImpulseJointSet) -> bool {
+        let mut i = 0;
+        while i < self.groups.joints.len() {
+            let RowOwner::Rapier(h) = self.groups.handles[i] else {
+                i += 1;
+                continue;
+            };
+            let Some(axes) = impulse_joints
+                .get(h)
+                .and_then(|j| locked_axes(&j.data).ok())
+            else {
+                return false;
+            };
+            for axis in axes {
+                match self.groups.joints.get_mut(i) {
+                    Some(JointSlots {
+                        kind: RowKind::Locked(old),
+                        ..
+                    }) if old.axis == axis.axis && self.groups.handles[i] == RowOwner::Rapier(h) => {
+                        *old = axis;
+                    }
+                    _ => return false,
+                }
+                i += 1;
+            }
+        }
+        true
     }
 
     /// Loads the grouped bodies; false if one is missing, changed type or is disabled.
@@ -362,22 +442,42 @@ impl NonholonomicSolver {
             self.sleeping.push(rb.is_sleeping());
         }
         self.out.extend(self.states.iter().map(|s| s.vel));
+        self.poses.clear();
+        self.poses.extend(self.states.iter().map(|s| s.pose));
         true
     }
 
-    /// Rebuilds the groups. When a set this solver has grouped changed, its joints' impulses
-    /// and multipliers start again from zero; a set it meets first keeps its own (a set read
-    /// back steps as the one saved).
+    /// Rebuilds the groups, with the rapier joints the solver takes. When a set this solver
+    /// has grouped changed, its joints' impulses and multipliers start again from zero; a
+    /// set it meets first keeps its own (a set read back steps as the one saved).
     fn regroup(
         &mut self,
         joints: &mut NonholonomicJointSet,
         bodies: &RigidBodySet,
+        mut rapier: Rapier,
     ) -> Result<(), NonholonomicError> {
         let revision = joints.revision();
         let changed = self.groups.set == Some(revision.0);
         self.groups.set = Some(revision.0);
         self.groups.built_for = None;
-        self.groups.rebuild(&joints.joints, bodies)?;
+        let owning = rapier.owns();
+        if !owning {
+            self.taken.release(rapier.set());
+        }
+        let mut members = Groups::members(&joints.joints, bodies)?;
+        let seeds: Vec<RigidBodyHandle> = members
+            .iter()
+            .flat_map(|m| m.bodies().into_iter().flatten())
+            .filter(|b| bodies[*b].is_dynamic())
+            .collect();
+        let policy = self.rapier_joints();
+        let taken = self
+            .taken
+            .members(policy, rapier.set(), bodies, seeds.into_iter());
+        let held = taken.iter().filter_map(Member::rapier_handle).collect();
+        members.extend(taken);
+        self.groups.rebuild(&members, bodies);
+        self.taken.hold(held, owning, rapier.set());
         self.groups.built_for = Some(revision);
         if changed {
             for (_, j) in joints.joints.iter_mut() {
@@ -385,6 +485,8 @@ impl NonholonomicSolver {
                 j.multiplier = 0.0;
             }
         }
+        self.mus.clear();
+        self.mus.resize(self.groups.joints.len(), 0.0);
         self.load_multipliers(joints);
         self.active.clear();
         self.active.resize(self.groups.list.len(), false);
@@ -392,12 +494,14 @@ impl NonholonomicSolver {
     }
 
     /// The joints' multipliers λ of their last geometric step, where the start's Newton
-    /// iterations begin.
+    /// iterations begin. Rapier's joints keep theirs in the solver, from step to step.
     fn load_multipliers(&mut self, joints: &NonholonomicJointSet) {
-        self.mus.clear();
-        let of = |h: &super::NonholonomicJointHandle| joints.joints.get(h.0).map(|j| j.multiplier);
-        self.mus
-            .extend(self.groups.handles.iter().map(|h| of(h).unwrap_or(0.0)));
+        self.mus.resize(self.groups.joints.len(), 0.0);
+        for (mu, owner) in self.mus.iter_mut().zip(&self.groups.handles) {
+            if let RowOwner::Joint(h) = owner {
+                *mu = joints.joints.get(h.0).map_or(0.0, |j| j.multiplier);
+            }
+        }
     }
 
     /// The dynamic bodies of the active groups: their index among the grouped bodies, and
@@ -436,8 +540,10 @@ impl NonholonomicSolver {
                 set_velocity(rb, v, spin);
             }
             self.stage = StepStage::Drifting(saved);
-            for (h, &mu) in self.groups.handles.iter().zip(&self.mus) {
-                if let Some(j) = joints.joints.get_mut(h.0) {
+            for (owner, &mu) in self.groups.handles.iter().zip(&self.mus) {
+                if let RowOwner::Joint(h) = owner
+                    && let Some(j) = joints.joints.get_mut(h.0)
+                {
                     j.multiplier = mu;
                 }
             }
@@ -445,11 +551,16 @@ impl NonholonomicSolver {
         }
         for (k, h) in self.active_dynamic_bodies() {
             if let Some(rb) = bodies.get_mut(h) {
+                if self.poses[k] != self.states[k].pose {
+                    set_pose(rb, &self.poses[k], &self.states[k]);
+                }
                 set_velocity(rb, self.out[k], self.out[k].ang);
             }
         }
-        for (h, imp) in self.groups.handles.iter().zip(&self.impulses) {
-            if let Some(j) = joints.joints.get_mut(h.0) {
+        for (owner, imp) in self.groups.handles.iter().zip(&self.impulses) {
+            if let RowOwner::Joint(h) = owner
+                && let Some(j) = joints.joints.get_mut(h.0)
+            {
                 j.impulse = *imp;
             }
         }
@@ -476,10 +587,11 @@ impl NonholonomicSolver {
         &mut self,
         joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
+        rapier: Rapier,
         h: f64,
         field: &dyn ForceFieldInF64,
     ) -> Result<(), NonholonomicError> {
-        self.gather(joints, bodies, Vector2::zeros())?;
+        self.gather(joints, bodies, rapier, Vector2::zeros())?;
         for group in &self.groups.list {
             let flat = group.bodies.clone();
             GroupSolver::new(
@@ -500,6 +612,17 @@ impl NonholonomicSolver {
         }
         Ok(())
     }
+}
+
+/// Moves a body's centre of mass and rotation to `pose` (its origin follows).
+fn set_pose(rb: &mut RigidBody, pose: &Pose, state: &BodyState) {
+    let origin = pose.com - pose.rotate(state.local_com);
+    let rotation = super::rapier::math::Rotation::from_cos_sin_unchecked(real(pose.cos), real(pose.sin));
+    let position = super::rapier::math::Pose::from_parts(
+        Vector::new(real(origin.x), real(origin.y)),
+        rotation,
+    );
+    rb.set_position(position, rb.is_sleeping());
 }
 
 /// Sets a body's velocity to `v` with the angular velocity `spin`, waking it if it sleeps.
@@ -527,20 +650,40 @@ fn rapier_spin(omega: f64, h: f64, substeps: usize) -> f64 {
 /// A group's failure as the set reports it, with the joints' and bodies' handles.
 pub(super) fn failure(groups: &Groups, group: usize, f: GroupFailure) -> NonholonomicError {
     let g = &groups.list[group];
-    let handles = &groups.handles[g.joints.clone()];
+    let owners = &groups.handles[g.joints.clone()];
     let body = |slot: usize| groups.bodies[g.bodies.start + slot];
+    let split = |rows: &mut dyn Iterator<Item = usize>| {
+        let (mut ours, mut rapier) = (Vec::new(), Vec::new());
+        for r in rows {
+            match owners[r] {
+                RowOwner::Joint(h) if !ours.contains(&h) => ours.push(h),
+                RowOwner::Rapier(h) if !rapier.contains(&h) => rapier.push(h),
+                _ => {}
+            }
+        }
+        (ours, rapier)
+    };
     match f {
-        GroupFailure::Dependent { rows, pivot } => NonholonomicError::LostRank {
-            joints: rows.into_iter().map(|r| handles[r]).collect(),
-            pivot,
-        },
-        GroupFailure::NotConverged { residual } => NonholonomicError::NotConverged {
-            joints: handles.to_vec(),
-            residual,
-        },
+        GroupFailure::Dependent { rows, pivot } => {
+            let (joints, rapier_joints) = split(&mut rows.into_iter());
+            NonholonomicError::LostRank {
+                joints,
+                rapier_joints,
+                pivot,
+            }
+        }
+        GroupFailure::NotConverged { residual } => {
+            let (joints, rapier_joints) = split(&mut (0..owners.len()));
+            NonholonomicError::NotConverged {
+                joints,
+                rapier_joints,
+                residual,
+            }
+        }
         GroupFailure::NonFinite { slot } => NonholonomicError::NonFinite { body: body(slot) },
-        GroupFailure::Unsupported { row } => NonholonomicError::Unsupported {
-            joint: handles[row],
+        GroupFailure::Unsupported { row } => match owners[row] {
+            RowOwner::Joint(joint) => NonholonomicError::Unsupported { joint },
+            RowOwner::Rapier(_) => unreachable!("a rapier joint's rows are all geometric"),
         },
         GroupFailure::ImpactsAccumulate { body: hit } => NonholonomicError::ImpactsAccumulate {
             body: hit.unwrap_or_else(|| body(0)),
@@ -557,6 +700,8 @@ pub(super) struct GroupPart<'a> {
     pub kicks: &'a mut [Vel],
     pub mus: &'a mut [f64],
     pub impulses: &'a mut [JointImpulse],
+    /// The poses after the stage (moved onto rapier's joints by a projection).
+    pub poses: &'a mut [Pose],
     pub diagonal: bool,
 }
 
@@ -570,6 +715,7 @@ impl GroupPart<'_> {
         field: &dyn ForceFieldInF64,
         contacts: Option<ContactStage>,
     ) -> Result<(), GroupFailure> {
+        scratch.settled = false;
         let mut solver =
             GroupSolver::new(scratch, self.states, self.out, self.kicks, self.diagonal);
         let (joints, mus) = (self.joints, &mut *self.mus);
@@ -586,6 +732,9 @@ impl GroupPart<'_> {
         // The start with contacts adds its pieces' impulses itself.
         if !(matches!(stage, Stage::Start(_)) && with_contacts) {
             solver.add_impulses(self.impulses);
+        }
+        if scratch.settled {
+            self.poses.copy_from_slice(&scratch.poses[..self.poses.len()]);
         }
         Ok(())
     }

@@ -1,6 +1,6 @@
 //! Why a solve could not be made.
 
-use super::rapier::prelude::RigidBodyHandle;
+use super::rapier::prelude::{ImpulseJointHandle, RigidBodyHandle};
 use super::NonholonomicJointHandle;
 
 /// Why [`NonholonomicSolver::project`](super::NonholonomicSolver::project) or
@@ -13,6 +13,8 @@ pub enum NonholonomicError {
         /// The joints whose rows are dependent: the one found dependent and those it is a
         /// combination of.
         joints: Vec<NonholonomicJointHandle>,
+        /// The rapier joints among them (a row per locked axis).
+        rapier_joints: Vec<ImpulseJointHandle>,
         /// The dependent row's pivot in the unit-diagonal J M⁻¹ Jᵀ: the squared sine of its
         /// angle to the span of the others (at most [`RANK_TOLERANCE`](super::RANK_TOLERANCE)).
         pivot: f64,
@@ -46,6 +48,8 @@ pub enum NonholonomicError {
     NotConverged {
         /// The joints of the group.
         joints: Vec<NonholonomicJointHandle>,
+        /// The rapier joints of the group.
+        rapier_joints: Vec<ImpulseJointHandle>,
         /// The largest residual left, in the rows' units (m/s for a knife edge).
         residual: f64,
     },
@@ -68,17 +72,22 @@ pub enum NonholonomicError {
 
 impl std::fmt::Display for NonholonomicError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let ids = |js: &[NonholonomicJointHandle]| {
+        let ids = |js: &[NonholonomicJointHandle], rapier: &[ImpulseJointHandle]| {
             js.iter()
                 .map(|j| j.to_string())
+                .chain(rapier.iter().map(|j| format!("rapier {:?}", j.into_raw_parts())))
                 .collect::<Vec<_>>()
                 .join(", ")
         };
         match self {
-            Self::LostRank { joints, pivot } => write!(
+            Self::LostRank {
+                joints,
+                rapier_joints,
+                pivot,
+            } => write!(
                 f,
                 "the rows of joints {} are dependent (pivot {pivot:.2e} in the unit-diagonal J M⁻¹ Jᵀ)",
-                ids(joints)
+                ids(joints, rapier_joints)
             ),
             Self::MissingBody { joint, body } => write!(
                 f,
@@ -98,10 +107,14 @@ impl std::fmt::Display for NonholonomicError {
                 "rapier quarantined body {:?} (its state went non-finite in the step)",
                 body.into_raw_parts()
             ),
-            Self::NotConverged { joints, residual } => write!(
+            Self::NotConverged {
+                joints,
+                rapier_joints,
+                residual,
+            } => write!(
                 f,
                 "the mid-step equations of joints {} did not converge (residual {residual:.2e})",
-                ids(joints)
+                ids(joints, rapier_joints)
             ),
             Self::ImpactsAccumulate { body, impacts } => write!(
                 f,

@@ -40,7 +40,10 @@ pub(super) enum GroupFailure {
 pub(super) struct Scratch {
     /// Multipliers of the last stage, per row: the impulses along the rows.
     pub(super) impulse: Vec<f64>,
-    poses: Vec<Pose>,
+    /// The poses the rows are taken at (the bodies', or where a stage predicts them).
+    pub(super) poses: Vec<Pose>,
+    /// Whether the last projection moved the poses onto rapier's joints.
+    pub(super) settled: bool,
     u: Vec<Vel>,
     pub(super) rows: Vec<Row>,
     rows0: Vec<Row>,
@@ -237,9 +240,11 @@ impl<'a> GroupSolver<'a> {
         }
     }
 
-    /// The projection: the velocities onto the rows where the bodies are.
+    /// The projection: the poses onto rapier's joints, if the group has any, and the
+    /// velocities onto the rows there.
     pub fn project(&mut self, joints: &[JointSlots]) -> Result<(), GroupFailure> {
         self.prepare(joints.len());
+        self.settle_positions(joints)?;
         self.rows_and_factor(joints)?;
         self.project_onto_rows(false);
         self.check_finite()
@@ -331,12 +336,10 @@ impl<'a> GroupSolver<'a> {
                 *p = self.s.q0[i].drifted(drift, h);
             }
             for (i, joint) in joints.iter().enumerate() {
-                let (row, grad) = joint
-                    .knife_row_and_gradient(self.states, &self.s.poses, &self.s.u)
-                    .ok_or(GroupFailure::Unsupported { row: i })?;
+                let (row, grad, value) = self.step_row(joint, h).ok_or(GroupFailure::Unsupported { row: i })?;
                 self.s.rows[i] = row;
                 self.s.grads[i] = grad;
-                self.s.rhs[i] = -row.apply(&self.s.u);
+                self.s.rhs[i] = -value;
                 if iteration == 0 {
                     scale = scale.max(row.magnitude(&self.s.u));
                 }
@@ -368,6 +371,20 @@ impl<'a> GroupSolver<'a> {
             }
         }
         Err(GroupFailure::NotConverged { residual })
+    }
+
+    /// A row of the step's equations at the predicted end q₁ (the scratch poses) with the
+    /// end velocity u: the row, its value's gradient in the poses, and the value. A knife
+    /// edge's value is A(q₁) u; a locked axis' is 2Φ(q₁)/h, whose derivative in λ is then
+    /// h G(q₁) M⁻¹ A½ᵀ like a knife edge's (q₁ moves by h²/2 M⁻¹ A½ᵀ per unit of λ), with no
+    /// turn of the row to add.
+    fn step_row(&self, joint: &JointSlots, h: f64) -> Option<(Row, RowGradient, f64)> {
+        if let Some(phi) = joint.position_error(self.states, &self.s.poses) {
+            let row = joint.row(self.states, &self.s.poses, &self.s.u);
+            return Some((row, RowGradient::default(), 2.0 * phi / h));
+        }
+        let (row, grad) = joint.knife_row_and_gradient(self.states, &self.s.poses, &self.s.u)?;
+        Some((row, grad, row.apply(&self.s.u)))
     }
 
     /// u = v₀ + 2K(λ) = v₀ + h M⁻¹ (F(q½) + A(q½)ᵀ λ) into `u` (`kick` holds h/2 M⁻¹ F(q½)).

@@ -4,12 +4,13 @@
 
 use std::ops::Range;
 
-use super::rapier::data::{Arena, Index};
-use super::rapier::prelude::{RigidBodyHandle, RigidBodySet};
+use super::rapier::data::Arena;
+use super::rapier::prelude::{ImpulseJointHandle, RigidBodyHandle, RigidBodySet};
 use super::NonholonomicJointHandle;
 use super::error::NonholonomicError;
+use super::holonomic::LockedAxis;
 use super::joint::NonholonomicJoint;
-use super::snapshot::JointSlots;
+use super::snapshot::{JointSlots, RowKind};
 
 /// One group: its joints and its bodies, as ranges into [`Groups`]' lists.
 #[derive(Clone, Debug)]
@@ -30,12 +31,60 @@ pub(super) struct Groups {
     /// warm starts, another set keeps its own.
     pub set: Option<u64>,
     pub list: Vec<Group>,
-    /// Each grouped joint's handle, and its slots, group by group.
-    pub handles: Vec<NonholonomicJointHandle>,
+    /// Each row's joint (one of the set's, or a rapier joint with a row per locked axis),
+    /// and its slots, group by group.
+    pub handles: Vec<RowOwner>,
     pub joints: Vec<JointSlots>,
     /// Each group's bodies (its slots), group by group, and whether each was dynamic.
     pub bodies: Vec<RigidBodyHandle>,
     pub dynamic: Vec<bool>,
+}
+
+/// Whose row it is: a joint of the set, or a rapier joint (one row per locked axis).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum RowOwner {
+    Joint(NonholonomicJointHandle),
+    Rapier(ImpulseJointHandle),
+}
+
+/// Something that adds rows to a group: one of the set's joints, or one of rapier's joints
+/// with its locked axes.
+#[derive(Clone, Debug)]
+pub(super) enum Member<'a> {
+    Joint(NonholonomicJointHandle, &'a NonholonomicJoint),
+    Rapier {
+        handle: ImpulseJointHandle,
+        bodies: [RigidBodyHandle; 2],
+        axes: Vec<LockedAxis>,
+    },
+}
+
+impl Member<'_> {
+    pub fn bodies(&self) -> [Option<RigidBodyHandle>; 2] {
+        match self {
+            Member::Joint(_, j) => j.kind.bodies(),
+            Member::Rapier { bodies, .. } => bodies.map(Some),
+        }
+    }
+
+    /// The rapier joint's handle, if it is one.
+    pub fn rapier_handle(&self) -> Option<ImpulseJointHandle> {
+        match self {
+            Member::Rapier { handle, .. } => Some(*handle),
+            Member::Joint(..) => None,
+        }
+    }
+
+    /// Its rows, as (owner, kind).
+    fn rows(&self) -> Vec<(RowOwner, RowKind)> {
+        match self {
+            Member::Joint(h, j) => vec![(RowOwner::Joint(*h), RowKind::Joint(j.kind))],
+            Member::Rapier { handle, axes, .. } => axes
+                .iter()
+                .map(|a| (RowOwner::Rapier(*handle), RowKind::Locked(*a)))
+                .collect(),
+        }
+    }
 }
 
 fn root(parent: &mut [usize], mut i: usize) -> usize {
@@ -47,13 +96,13 @@ fn root(parent: &mut [usize], mut i: usize) -> usize {
 }
 
 impl Groups {
-    /// Groups the enabled joints whose bodies are all enabled; a missing body is an error.
-    pub fn rebuild(
-        &mut self,
-        joints: &Arena<NonholonomicJoint>,
+    /// The enabled joints of the set whose bodies are all enabled; a missing body is an
+    /// error.
+    pub fn members<'a>(
+        joints: &'a Arena<NonholonomicJoint>,
         bodies: &RigidBodySet,
-    ) -> Result<(), NonholonomicError> {
-        let mut active: Vec<(Index, &NonholonomicJoint)> = Vec::new();
+    ) -> Result<Vec<Member<'a>>, NonholonomicError> {
+        let mut active = Vec::new();
         for (i, j) in joints.iter().filter(|(_, j)| j.enabled) {
             let mut enabled = true;
             for body in j.kind.bodies().into_iter().flatten() {
@@ -66,14 +115,18 @@ impl Groups {
                 enabled &= b.is_enabled();
             }
             if enabled {
-                active.push((i, j));
+                active.push(Member::Joint(NonholonomicJointHandle(i), j));
             }
         }
-        // Union–find over the joints, through the dynamic bodies they share.
-        let mut parent: Vec<usize> = (0..active.len()).collect();
+        Ok(active)
+    }
+
+    /// Groups `members` by the dynamic bodies they share (union–find).
+    pub fn rebuild(&mut self, members: &[Member], bodies: &RigidBodySet) {
+        let mut parent: Vec<usize> = (0..members.len()).collect();
         let mut owner = std::collections::HashMap::new();
-        for (k, (_, j)) in active.iter().enumerate() {
-            for body in j.kind.bodies().into_iter().flatten() {
+        for (k, m) in members.iter().enumerate() {
+            for body in m.bodies().into_iter().flatten() {
                 if !bodies[body].is_dynamic() {
                     continue;
                 }
@@ -86,7 +139,7 @@ impl Groups {
             }
         }
         let mut by_root: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
-        for k in 0..active.len() {
+        for k in 0..members.len() {
             by_root.entry(root(&mut parent, k)).or_default().push(k);
         }
         self.list.clear();
@@ -94,33 +147,40 @@ impl Groups {
         self.handles.clear();
         self.bodies.clear();
         self.dynamic.clear();
-        for members in by_root.into_values() {
-            let (j0, b0) = (self.joints.len(), self.bodies.len());
-            for k in members {
-                let (i, j) = active[k];
-                let mut slots = [None, None];
-                for (slot, body) in slots.iter_mut().zip(j.kind.bodies()) {
-                    *slot = body.map(|h| self.slot_of(h, b0, bodies));
-                }
-                self.handles.push(NonholonomicJointHandle(i));
-                self.joints.push(JointSlots {
-                    kind: j.kind,
-                    slots,
-                });
-            }
-            let rows = &self.joints[j0..];
-            let diagonal = rows.iter().enumerate().all(|(i, j)| {
-                j.is_geometric()
-                    && j.slots[0].is_some()
-                    && rows[..i].iter().all(|k| k.slots[0] != j.slots[0])
-            });
-            self.list.push(Group {
-                joints: j0..self.joints.len(),
-                bodies: b0..self.bodies.len(),
-                diagonal,
-            });
+        for group in by_root.into_values() {
+            self.push_group(group.into_iter().map(|k| &members[k]), bodies);
         }
-        Ok(())
+    }
+
+    /// Adds one group of members, its bodies in the order its rows name them.
+    fn push_group<'m, 'a: 'm>(
+        &mut self,
+        members: impl Iterator<Item = &'m Member<'a>>,
+        bodies: &RigidBodySet,
+    ) {
+        let (j0, b0) = (self.joints.len(), self.bodies.len());
+        for m in members {
+            let mut slots = [None, None];
+            for (slot, body) in slots.iter_mut().zip(m.bodies()) {
+                *slot = body.map(|h| self.slot_of(h, b0, bodies));
+            }
+            for (owner, kind) in m.rows() {
+                self.handles.push(owner);
+                self.joints.push(JointSlots { kind, slots });
+            }
+        }
+        let rows = &self.joints[j0..];
+        let diagonal = rows.iter().enumerate().all(|(i, j)| {
+            matches!(j.kind, RowKind::Joint(_))
+                && j.is_geometric()
+                && j.slots[0].is_some()
+                && rows[..i].iter().all(|k| k.slots[0] != j.slots[0])
+        });
+        self.list.push(Group {
+            joints: j0..self.joints.len(),
+            bodies: b0..self.bodies.len(),
+            diagonal,
+        });
     }
 
     /// The slot of `body` in the group whose bodies start at `first`, adding it if new.

@@ -30,9 +30,10 @@ impl NonholonomicSolver {
             .zip(split_by(&mut self.kicks, bodies()))
             .zip(split_by(&mut self.mus, joints()))
             .zip(split_by(&mut self.impulses, joints()))
+            .zip(split_by(&mut self.poses, bodies()))
             .enumerate()
             .filter(|(gi, _)| self.active[*gi])
-            .map(|(gi, (((out, kicks), mus), impulses))| {
+            .map(|(gi, ((((out, kicks), mus), impulses), poses))| {
                 let g = &groups.list[gi];
                 let part = GroupPart {
                     joints: &groups.joints[g.joints.clone()],
@@ -41,6 +42,7 @@ impl NonholonomicSolver {
                     kicks,
                     mus,
                     impulses,
+                    poses,
                     diagonal: g.diagonal,
                 };
                 (gi, part)

@@ -6,7 +6,7 @@ use nalgebra::Vector2;
 use super::rapier::data::{Arena, Index};
 use super::rapier::prelude::{RigidBodyHandle, RigidBodySet};
 use super::joint::{JointImpulse, JointKind, NonholonomicJoint};
-use super::snapshot::{BodyState, JointSlots, Pose, Vel};
+use super::snapshot::{BodyState, JointSlots, Pose, RowKind, Vel};
 use super::{Real, real};
 
 /// Handle of a joint in a [`NonholonomicJointSet`]: an index with a generation, so that the
@@ -175,7 +175,7 @@ impl NonholonomicJointSet {
             return Some(vel[0].lin.dot(&vel[1].lin));
         }
         let slots = JointSlots {
-            kind: joint.kind,
+            kind: RowKind::Joint(joint.kind),
             slots: [Some(0), (states.len() > 1).then_some(1)],
         };
         Some(slots.row(&states, &poses, &vel).apply(&vel))

@@ -5,6 +5,7 @@ use nalgebra::Vector2;
 
 use super::rapier::prelude::{RigidBody, RigidBodyHandle};
 use super::wide;
+use super::holonomic::LockedAxis;
 use super::joint::{Blade, JointKind};
 
 /// A velocity of one body: linear (of the centre of mass) and angular.
@@ -241,10 +242,17 @@ fn knife_row(slot: usize, n: Vector2<f64>, lever: Vector2<f64>) -> Row {
     }
 }
 
-/// Which slots a joint's bodies take in its group.
+/// What a row constrains: one of the set's joints, or one locked axis of a rapier joint.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum RowKind {
+    Joint(JointKind),
+    Locked(LockedAxis),
+}
+
+/// One row of a group, and which slots its bodies take in the group.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct JointSlots {
-    pub kind: JointKind,
+    pub kind: RowKind,
     pub slots: [Option<usize>; 2],
 }
 
@@ -287,18 +295,38 @@ impl JointSlots {
     /// True for rows that depend only on positions (knife edges), which the geometric step
     /// can take (its Newton solve needs their derivative with respect to the poses).
     pub fn is_geometric(&self) -> bool {
-        matches!(self.kind, JointKind::KnifeEdge(_))
+        matches!(
+            self.kind,
+            RowKind::Joint(JointKind::KnifeEdge(_)) | RowKind::Locked(_)
+        )
+    }
+
+    /// A locked axis of a rapier joint, with its two slots.
+    pub fn locked(&self) -> Option<(&LockedAxis, [usize; 2])> {
+        match (&self.kind, self.slots) {
+            (RowKind::Locked(axis), [Some(a), Some(b)]) => Some((axis, [a, b])),
+            _ => None,
+        }
+    }
+
+    /// A locked axis' Φ at `poses`; None for any other row.
+    pub fn position_error(&self, states: &[BodyState], poses: &[Pose]) -> Option<f64> {
+        let (axis, [a, b]) = self.locked()?;
+        Some(axis.position_error([&states[a], &states[b]], [&poses[a], &poses[b]]))
     }
 
     /// The row at the poses `poses` (indexed by slot), for velocities `vel` where the row
     /// depends on them (the orthogonality row). A joint without its slots (which the groups
     /// never build) gets an empty row, which the solve reports as dependent.
     pub fn row(&self, states: &[BodyState], poses: &[Pose], vel: &[Vel]) -> Row {
+        if let Some((axis, [a, b])) = self.locked() {
+            return axis.row([&states[a], &states[b]], [&poses[a], &poses[b]], [a, b]);
+        }
         match (&self.kind, self.slots) {
-            (JointKind::KnifeEdge(_), _) => self
+            (RowKind::Joint(JointKind::KnifeEdge(_)), _) => self
                 .knife(states, poses)
                 .map_or_else(Row::default, |(b, (n, lever, _))| knife_row(b, n, lever)),
-            (JointKind::Orthogonality(_), [Some(a), Some(b)]) => Row {
+            (RowKind::Joint(JointKind::Orthogonality(_)), [Some(a), Some(b)]) => Row {
                 entries: [
                     Some(Entry {
                         slot: a,
@@ -319,7 +347,7 @@ impl JointSlots {
     /// A knife edge's body slot, normal, lever arm and line (see [`knife_geometry`]).
     #[inline]
     fn knife(&self, states: &[BodyState], poses: &[Pose]) -> Option<(usize, KnifeGeometry)> {
-        let JointKind::KnifeEdge(k) = &self.kind else {
+        let RowKind::Joint(JointKind::KnifeEdge(k)) = &self.kind else {
             return None;
         };
         let b = self.slots[0]?;
@@ -339,7 +367,7 @@ impl JointSlots {
         vel: &[Vel],
     ) -> Option<(Row, RowGradient)> {
         let (b, (n, lever, line)) = self.knife(states, poses)?;
-        let JointKind::KnifeEdge(k) = &self.kind else {
+        let RowKind::Joint(JointKind::KnifeEdge(k)) = &self.kind else {
             return None;
         };
         let row = knife_row(b, n, lever);

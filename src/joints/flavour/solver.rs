@@ -9,7 +9,8 @@ use super::groups::Groups;
 use super::joint::JointImpulse;
 use super::rapier::math::Vector;
 use super::rapier::prelude::RigidBody;
-use super::snapshot::{BodyState, Vel};
+use super::rapier_joints::{RapierJoints, Taken};
+use super::snapshot::{BodyState, Pose, Vel};
 
 /// How [`NonholonomicSolver::step`] advances the bodies.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -100,6 +101,9 @@ impl Default for StepStage {
 #[derive(Clone, Debug, Default)]
 pub struct NonholonomicSolver {
     integrator: Integrator,
+    rapier_joints: RapierJoints,
+    /// The rapier joints in the groups, and whether the solver holds them out of rapier's.
+    pub(super) taken: Taken,
     /// The joints grouped by the dynamic bodies they share, and the set they were built for.
     pub(super) groups: Groups,
     pub(super) scratch: Scratch,
@@ -109,6 +113,9 @@ pub struct NonholonomicSolver {
     pub(super) sleeping: Vec<bool>,
     /// Per grouped body: the new velocity, written once every group has succeeded.
     pub(super) out: Vec<Vel>,
+    /// Per grouped body: its pose after the stage (a projection moves it onto rapier's
+    /// joints).
+    pub(super) poses: Vec<Pose>,
     /// Per grouped body: the geometric step's half kick, from its start to its end.
     pub(super) kicks: Vec<Vel>,
     /// Per grouped joint: its impulse over the step, stored once every group has succeeded.
@@ -152,6 +159,20 @@ impl NonholonomicSolver {
     /// Sets how [`Self::step`] advances the bodies.
     pub fn set_integrator(&mut self, integrator: Integrator) {
         self.integrator = integrator;
+    }
+
+    /// Which of rapier's impulse joints the solver solves with the knife edges.
+    pub fn rapier_joints(&self) -> RapierJoints {
+        self.rapier_joints
+    }
+
+    /// Sets which of rapier's impulse joints the solver solves with the knife edges (from
+    /// the next step on).
+    pub fn set_rapier_joints(&mut self, which: RapierJoints) {
+        if which != self.rapier_joints {
+            self.rapier_joints = which;
+            self.groups.built_for = None;
+        }
     }
 
     /// With the `parallel` feature, the fewest groups that a stage solves on rayon's pool

@@ -1,0 +1,65 @@
+//! The poses projected onto rapier's joints, Φ(q) = 0, in the metric of the masses: the
+//! projection integrator's stage for the joints it takes from rapier (the geometric step holds
+//! Φ(q₁) = 0 in its own equations).
+
+use super::RANK_TOLERANCE;
+use super::group::{GroupFailure, GroupSolver, gram, respond};
+use super::snapshot::{JointSlots, Row, Vel};
+use crate::joints::dense;
+
+/// The largest |Φ| (m for a linear axis, rad for an angle) the projection leaves.
+pub const POSITION_TOLERANCE: f64 = 1e-12;
+
+/// Newton iterations allowed for the projection (1–3 are used).
+const MAX_ITERATIONS: usize = 12;
+
+impl GroupSolver<'_> {
+    /// Moves the scratch poses onto Φ = 0 by Newton's method on Δq = M⁻¹Gᵀν,
+    /// G M⁻¹ Gᵀ ν = −Φ (the least move in the kinetic metric, to first order); records in
+    /// the scratch whether anything moved. The poses must be prepared.
+    pub(super) fn settle_positions(&mut self, joints: &[JointSlots]) -> Result<(), GroupFailure> {
+        self.s.settled = false;
+        let locked: Vec<usize> = (0..joints.len())
+            .filter(|&i| joints[i].locked().is_some())
+            .collect();
+        if locked.is_empty() {
+            return Ok(());
+        }
+        let m = locked.len();
+        let (mut rows, mut g, mut scales) = (vec![Row::default(); m], vec![0.0; m * m], vec![0.0; m]);
+        let mut phi = vec![0.0; m];
+        let mut largest = f64::INFINITY;
+        for _ in 0..MAX_ITERATIONS {
+            for (k, &i) in locked.iter().enumerate() {
+                phi[k] = -joints[i]
+                    .position_error(self.states, &self.s.poses)
+                    .unwrap_or(0.0);
+            }
+            largest = phi.iter().fold(0.0f64, |a, p| a.max(p.abs()));
+            if !largest.is_finite() {
+                return Err(GroupFailure::NonFinite { slot: 0 });
+            }
+            if largest <= POSITION_TOLERANCE {
+                return Ok(());
+            }
+            for (k, &i) in locked.iter().enumerate() {
+                rows[k] = joints[i].row(self.states, &self.s.poses, self.vel);
+            }
+            gram(self.states, &rows, &rows, &mut g);
+            let factor = dense::factor_spd(&mut g, &mut scales, m, RANK_TOLERANCE).map_err(|d| {
+                GroupFailure::Dependent {
+                    rows: vec![locked[d.row]],
+                    pivot: d.pivot,
+                }
+            })?;
+            dense::solve_factored(&g, &scales, factor, &mut phi, m);
+            let mut moves = vec![Vel::default(); self.states.len()];
+            respond(self.states, &rows, &phi, &mut moves);
+            for (p, d) in self.s.poses.iter_mut().zip(&moves) {
+                *p = p.drifted(*d, 1.0);
+            }
+            self.s.settled = true;
+        }
+        Err(GroupFailure::NotConverged { residual: largest })
+    }
+}
