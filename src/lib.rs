@@ -104,14 +104,6 @@
 //! The record sits under the studies, not above them: it reads no study, and the sweep and
 //! the stability map write their files through it. The chart draws a sweep, so it sits above.
 //!
-//! Arrows still against the order, each to be removed (the test fails on any other, and on
-//! one of these once it is gone):
-//!
-//! - `scenario` → `methods`: a [`scenario::Scenario`] holds its methods as the registry's
-//!   entries ([`methods::MethodInfo`]), which the loader looks the file's names up in, and
-//!   whose builders take a scenario: a circle that only a scenario holding method names
-//!   instead, and every call site that reads its methods, can break.
-//!
 //! Features: [`joints`], [`fork`], [`sleigh`]'s model and [`engine`] need `f64` alone (the
 //! rest of the sleigh and the engine's methods need `reference`); `reference` adds
 //! [`scenario`], [`method`], [`reference`](mod@reference), [`methods`] and [`run`]; `cli`

@@ -230,7 +230,7 @@ fn forced_sets(rng: &mut Rng) -> Vec<DataSet> {
             forces,
         };
         let s = scenario(&set, &["chaplygin"], 0.001);
-        let run = run_method(&s, s.methods[0]);
+        let run = run_method(&s, crate::methods::registered(s.methods[0]));
         if run.stop.is_none() {
             sets.push(set);
         }

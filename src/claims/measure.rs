@@ -156,7 +156,7 @@ pub(super) const ENGINE_DT: f64 = 1e-3;
 /// engine stops early.
 fn engine_reaction_angle(set: &DataSet) -> f64 {
     let s = scenario(set, &[ENGINE], ENGINE_DT);
-    let run = run_method(&s, s.methods[0]);
+    let run = run_method(&s, crate::methods::registered(s.methods[0]));
     if run.stop.is_some() {
         return f64::NAN;
     }

@@ -89,11 +89,8 @@ fn with_methods(s: Scenario, names: &[String]) -> Result<Scenario, String> {
                 s.kind()
             ));
         }
-        if !methods
-            .iter()
-            .any(|k: &&crate::methods::MethodInfo| k.name == m.name)
-        {
-            methods.push(m);
+        if !methods.contains(&m.name) {
+            methods.push(m.name);
         }
     }
     Ok(s.with_methods(methods))

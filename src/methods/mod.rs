@@ -6,17 +6,18 @@
 use crate::engine::{self, EngineMethod, Precision, Scheme};
 use crate::method::Method;
 use crate::reference;
-use crate::scenario::{Scenario, SystemKind, SystemScene};
+use crate::scenario::{KnownMethod, Scenario, SystemKind, SystemScene};
 
 /// Builds a method at a scenario's initial state.
 pub type Build = fn(&Scenario) -> Box<dyn Method>;
 
 /// A method that scenarios and the CLI can name.
 ///
-/// It declares the systems it applies to by its builders: [`MethodInfo::fork`] builds it on a
+/// Its builders build it on the systems its [`KnownMethod`] runs: [`MethodInfo::fork`] on a
 /// fork scenario and [`MethodInfo::sleigh`] on a sleigh scenario, each `None` where the method
 /// does not run that system. An engine method for the sleigh is one more builder in
-/// `engine_method!`: `sleigh: Some(|s| engine::build_sleigh(e, s))`.
+/// `engine_method!`: `sleigh: Some(|s| engine::build_sleigh(e, s))`, and the sleigh among its
+/// systems in [`crate::scenario::KNOWN_METHODS`].
 #[derive(Debug)]
 pub struct MethodInfo {
     /// The name used in scenario files and on the command line.
@@ -25,8 +26,6 @@ pub struct MethodInfo {
     pub summary: &'static str,
     /// True for methods that step at the scenario's `dt`.
     pub fixed_step: bool,
-    /// True for methods that only apply without forces.
-    pub inertial_only: bool,
     /// The scheme and precision of an engine (rapier) method; None for the reference solvers.
     pub engine: Option<EngineMethod>,
     /// Builds the method on a fork scenario; None where it does not run the fork.
@@ -57,51 +56,26 @@ impl MethodInfo {
             .collect()
     }
 
-    /// Whether the method can run a scene of this system with these forces, or why not.
-    pub fn check(&self, system: &SystemScene) -> Result<(), String> {
-        let kind = system.kind();
-        if !self.applies_to(kind) {
-            let runs: Vec<&str> = self.systems().iter().map(|k| k.name()).collect();
-            return Err(format!(
-                "`{}` does not apply to the {kind} (it runs the {}); the {kind}'s methods are: {}",
-                self.name,
-                runs.join(" and the "),
-                MethodName::list_for(kind)
-            ));
-        }
-        if self.inertial_only && !system.is_inertial() {
-            return Err(format!(
-                "`{}` is the inertial closed form and cannot run a scene with forces; use \
-                 `chaplygin`",
-                self.name
-            ));
-        }
-        if system.walls().is_some() {
-            if self.inertial_only {
-                return Err(format!(
-                    "`{}` is the force-free, wall-free motion and cannot run a scene with walls; \
-                     use `chaplygin`",
-                    self.name
-                ));
-            }
-            if !self.handles_walls() {
-                let handle = METHODS.iter().filter(|m| m.handles_walls()).count();
-                return Err(format!(
-                    "`{}` does not handle walls yet (only {} {})",
-                    self.name,
-                    MethodName::list_walls(),
-                    if handle == 1 { "does" } else { "do" }
-                ));
-            }
-        }
-        Ok(())
+    /// The scenario layer's facts of the method: its systems, whether it needs a force-free
+    /// scene, whether it handles walls; None for a method outside the registry.
+    pub fn known(&self) -> Option<&'static KnownMethod> {
+        KnownMethod::find(self.name)
     }
 
-    /// True for the methods that run a fork with walls: the one list to extend as the engine
-    /// and the other references learn the walls (issue 9). [`MethodInfo::check`] refuses the
-    /// others on a scene with walls, so that a walls file's default `methods` leave them out.
+    /// True for methods that only apply without forces.
+    pub fn inertial_only(&self) -> bool {
+        self.known().is_some_and(|k| k.inertial_only)
+    }
+
+    /// Whether the method can run a scene of this system with these forces, or why not, as the
+    /// loader decides it ([`KnownMethod::check`]).
+    pub fn check(&self, system: &SystemScene) -> Result<(), String> {
+        KnownMethod::lookup(self.name)?.check(system)
+    }
+
+    /// True for the methods that run a fork with walls ([`KnownMethod::handles_walls`]).
     pub fn handles_walls(&self) -> bool {
-        self.name == "chaplygin" || self.name.starts_with("rapier-")
+        self.known().is_some_and(KnownMethod::handles_walls)
     }
 
     /// The method at the scenario's initial state.
@@ -144,7 +118,6 @@ macro_rules! engine_method {
             name: $name,
             summary: $summary,
             fixed_step: true,
-            inertial_only: false,
             engine: Some(EngineMethod {
                 scheme: Scheme::$scheme,
                 precision: Precision::$precision,
@@ -168,7 +141,6 @@ static METHODS: &[MethodInfo] = &[
         name: "closed-form",
         summary: "exact inertial solution (no forces); the sleigh's speeds and heading exact, its path by Gauss-Legendre quadrature",
         fixed_step: false,
-        inertial_only: true,
         engine: None,
         fork: Some(|s| Box::new(reference::ClosedForm::new(s))),
         sleigh: Some(|s| Box::new(reference::sleigh::SleighExact::new(s))),
@@ -177,7 +149,6 @@ static METHODS: &[MethodInfo] = &[
         name: "chaplygin",
         summary: "Chaplygin equations (the fork's six reduced, the sleigh's six with λ), adaptive DOP853 at rtol = atol = 1e-12",
         fixed_step: false,
-        inertial_only: false,
         engine: None,
         fork: Some(|s| Box::new(reference::Adaptive::new(s, reference::REFERENCE_TOLERANCE))),
         sleigh: Some(|s| {
@@ -191,7 +162,6 @@ static METHODS: &[MethodInfo] = &[
         name: "chaplygin-rk4",
         summary: "reduced Chaplygin equations, classical RK4 at the scenario's dt",
         fixed_step: true,
-        inertial_only: false,
         engine: None,
         fork: Some(|s| Box::new(reference::Rk4::new(s))),
         sleigh: None,
@@ -200,7 +170,6 @@ static METHODS: &[MethodInfo] = &[
         name: "mclachlan-perlmutter",
         summary: "Cartesian fork or sleigh (x, y, θ), McLachlan & Perlmutter's (4.18) at the scenario's dt, λ by Newton",
         fixed_step: true,
-        inertial_only: false,
         engine: None,
         fork: Some(|s| Box::new(reference::McLachlan::new(s))),
         sleigh: Some(|s| Box::new(reference::sleigh::SleighMcLachlan::method(s))),
@@ -209,7 +178,6 @@ static METHODS: &[MethodInfo] = &[
         name: "vakonomic",
         summary: "vakonomic motion (Euler-Lagrange of L + λ·f, section 4), λ(0) = 0, DOP853 at 1e-12",
         fixed_step: false,
-        inertial_only: false,
         engine: None,
         fork: Some(|s| Box::new(reference::Vakonomic::new(s))),
         sleigh: None,
@@ -275,6 +243,26 @@ pub fn all_methods() -> &'static [MethodInfo] {
     METHODS
 }
 
+/// The registry's entry of a method a scenario names.
+///
+/// # Panics
+///
+/// If the registry has no such method: a scenario holds only [`KnownMethod`]s' names, and the
+/// registry has an entry for each (`tests/method` checks it).
+pub fn registered(name: &str) -> &'static MethodInfo {
+    MethodName::find(name).unwrap_or_else(|| panic!("`{name}` is not in the registry"))
+}
+
+/// The registry's entries of a scenario's methods, in its order.
+pub fn of(scenario: &Scenario) -> Vec<&'static MethodInfo> {
+    scenario.methods.iter().map(|m| registered(m)).collect()
+}
+
+/// The registry's entry of a scenario's reference.
+pub fn reference_of(scenario: &Scenario) -> &'static MethodInfo {
+    registered(scenario.reference)
+}
+
 /// A short alias so callers can write `MethodName::find("chaplygin")`.
 pub struct MethodName;
 
@@ -286,42 +274,23 @@ impl MethodName {
 
     /// The method of that name, or the message that names the unknown one and lists the rest.
     pub fn lookup(name: &str) -> Result<&'static MethodInfo, String> {
-        Self::find(name.trim()).ok_or_else(|| {
-            format!(
-                "unknown method `{}`; known methods: {}",
-                name.trim(),
-                Self::list()
-            )
-        })
+        let known = KnownMethod::lookup(name)?;
+        Ok(registered(known.name))
     }
 
     /// All names, comma-separated, for error messages.
     pub fn list() -> String {
-        METHODS
-            .iter()
-            .map(|m| m.name)
-            .collect::<Vec<_>>()
-            .join(", ")
+        KnownMethod::list()
     }
 
     /// The names of the methods that run a fork with walls, each in backquotes,
     /// comma-separated, for error messages.
     pub fn list_walls() -> String {
-        METHODS
-            .iter()
-            .filter(|m| m.handles_walls())
-            .map(|m| format!("`{}`", m.name))
-            .collect::<Vec<_>>()
-            .join(", ")
+        KnownMethod::list_walls()
     }
 
     /// The names of the methods that run a system, comma-separated, for error messages.
     pub fn list_for(kind: SystemKind) -> String {
-        METHODS
-            .iter()
-            .filter(|m| m.applies_to(kind))
-            .map(|m| m.name)
-            .collect::<Vec<_>>()
-            .join(", ")
+        KnownMethod::list_for(kind)
     }
 }

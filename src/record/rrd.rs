@@ -575,7 +575,7 @@ fn log_impacts(
 ) -> Result<(), String> {
     let (name, color) = (pen.name, pen.color);
     // The reference against itself says nothing.
-    let reference = if name == scenario.reference.name {
+    let reference = if name == scenario.reference {
         &[]
     } else {
         reference

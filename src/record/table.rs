@@ -56,7 +56,7 @@ fn heading(run: &ScenarioRun) -> String {
     let _ = writeln!(
         out,
         "  duration {} s, dt {}, sample every {}, reference {}",
-        s.duration, s.dt, s.sample_every, s.reference.name
+        s.duration, s.dt, s.sample_every, s.reference
     );
     if let crate::scenario::SystemScene::Sleigh(sleigh) = &s.system {
         let p = &sleigh.params;

@@ -12,7 +12,7 @@ pub use metrics::{Drifts, Metrics, Verdict, impact_time_error};
 
 use crate::method::{Sample, Stop};
 
-use crate::methods::MethodInfo;
+use crate::methods::{self, MethodInfo};
 use crate::scenario::Scenario;
 
 /// The samples of one method over one scenario.
@@ -95,17 +95,13 @@ pub fn run_method(scenario: &Scenario, method: &'static MethodInfo) -> MethodRun
 
 /// Runs the scenario's methods and its reference.
 pub fn run_scenario(scenario: &Scenario) -> ScenarioRun {
-    let runs: Vec<MethodRun> = scenario
-        .methods
-        .iter()
+    let runs: Vec<MethodRun> = methods::of(scenario)
+        .into_iter()
         .map(|m| run_method(scenario, m))
         .collect();
-    let reference = match runs
-        .iter()
-        .find(|r| r.method.name == scenario.reference.name)
-    {
+    let reference = match runs.iter().find(|r| r.method.name == scenario.reference) {
         Some(r) => r.clone(),
-        None => run_method(scenario, scenario.reference),
+        None => run_method(scenario, methods::reference_of(scenario)),
     };
     ScenarioRun {
         scenario: scenario.clone(),

@@ -14,8 +14,10 @@ use super::schema::{
     At, FORK_KEYS, RawForces, RawInitial, RawScenario, RawSleighForces, RawSleighInitial,
     RawSystem, SLEIGH_KEYS,
 };
-use super::{RapierSettings, Scenario, ScenarioError, SystemKind, SystemScene, Tolerances};
-use crate::methods::{MethodInfo, MethodName};
+use super::{
+    KNOWN_METHODS, KnownMethod, RapierSettings, Scenario, ScenarioError, SystemKind, SystemScene,
+    Tolerances,
+};
 
 /// Reads and validates a scenario file.
 pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
@@ -145,8 +147,12 @@ impl Checker<'_> {
         }
     }
 
-    fn method(&self, name: &At<String>, field: &str) -> Result<&'static MethodInfo, ScenarioError> {
-        MethodName::lookup(name.get_ref()).map_err(|e| self.error(name.span(), field, e))
+    fn method(
+        &self,
+        name: &At<String>,
+        field: &str,
+    ) -> Result<&'static KnownMethod, ScenarioError> {
+        KnownMethod::lookup(name.get_ref()).map_err(|e| self.error(name.span(), field, e))
     }
 
     /// `text` as `T`, with toml's errors placed and named; `kind` adds, to an unknown key that
@@ -223,7 +229,7 @@ impl Checker<'_> {
         let system = scene(self, &raw)?;
         let methods = self.methods(raw.methods.as_ref(), &system)?;
         let reference = match &raw.reference {
-            Some(name) => self.applicable(name, "reference", &system)?,
+            Some(name) => self.applicable(name, "reference", &system)?.name,
             None => default_reference(&system),
         };
         let tolerances = self.tolerances(&raw, &methods, reference)?;
@@ -285,7 +291,7 @@ impl Checker<'_> {
         name: &At<String>,
         field: &str,
         system: &SystemScene,
-    ) -> Result<&'static MethodInfo, ScenarioError> {
+    ) -> Result<&'static KnownMethod, ScenarioError> {
         let m = self.method(name, field)?;
         m.check(system)
             .map_err(|e| self.error(name.span(), field, e))?;
@@ -297,27 +303,28 @@ impl Checker<'_> {
         &self,
         list: Option<&At<Vec<At<String>>>>,
         system: &SystemScene,
-    ) -> Result<Vec<&'static MethodInfo>, ScenarioError> {
+    ) -> Result<Vec<&'static str>, ScenarioError> {
         let Some(list) = list else {
-            return Ok(crate::methods::all_methods()
+            return Ok(KNOWN_METHODS
                 .iter()
                 .filter(|m| m.check(system).is_ok())
+                .map(|m| m.name)
                 .collect());
         };
         if list.get_ref().is_empty() {
             return Err(self.error(list.span(), "methods", "must name at least one method"));
         }
-        let mut methods: Vec<&'static MethodInfo> = Vec::new();
+        let mut methods: Vec<&'static str> = Vec::new();
         for name in list.get_ref() {
             let m = self.applicable(name, "methods", system)?;
-            if methods.iter().any(|k| k.name == m.name) {
+            if methods.contains(&m.name) {
                 return Err(self.error(
                     name.span(),
                     "methods",
                     format!("`{}` is listed twice", m.name),
                 ));
             }
-            methods.push(m);
+            methods.push(m.name);
         }
         Ok(methods)
     }
@@ -326,14 +333,14 @@ impl Checker<'_> {
     fn tolerances<I, F>(
         &self,
         raw: &RawScenario<I, F>,
-        methods: &[&'static MethodInfo],
-        reference: &'static MethodInfo,
+        methods: &[&'static str],
+        reference: &'static str,
     ) -> Result<BTreeMap<String, Tolerances>, ScenarioError> {
         let mut tolerances = BTreeMap::new();
         for (name, t) in raw.tolerances.iter().flatten() {
             let field = format!("tolerances.{}", name.get_ref());
             let m = self.method(name, &field)?;
-            if !methods.iter().any(|k| k.name == m.name) && reference.name != m.name {
+            if !methods.contains(&m.name) && reference != m.name {
                 return Err(self.error(
                     name.span(),
                     &field,
@@ -408,12 +415,13 @@ impl Checker<'_> {
 
 /// The reference when the file names none: the closed form where it applies (no forces, no
 /// walls), else `chaplygin`.
-fn default_reference(system: &SystemScene) -> &'static MethodInfo {
+fn default_reference(system: &SystemScene) -> &'static str {
     ["closed-form", "chaplygin"]
         .into_iter()
-        .filter_map(MethodName::find)
+        .filter_map(KnownMethod::find)
         .find(|m| m.check(system).is_ok())
         .expect("chaplygin runs every scene")
+        .name
 }
 
 /// The system other than `kind` that has the key `field` (a dotted path such as `initial.xi`),

@@ -66,7 +66,7 @@
 //! # assert_eq!(scenario.kind(), SystemKind::Fork);
 //! # let walls = scenario.fork().walls.as_ref().unwrap();
 //! # assert_eq!((walls.walls.len(), walls.radii, walls.restitution), (1, [0.1, 0.1], 1.0));
-//! # assert_eq!(scenario.reference.name, "chaplygin");
+//! # assert_eq!(scenario.reference, "chaplygin");
 //! ```
 //!
 //! With `[[walls]]`, `chaplygin` is exact: DOP853 from impact to impact, each impact located
@@ -135,6 +135,7 @@
 //! absolute where E0 = 0.
 
 mod error;
+mod known;
 mod load;
 mod rapier;
 mod schema;
@@ -143,10 +144,9 @@ mod system;
 use std::collections::BTreeMap;
 
 pub use error::ScenarioError;
+pub use known::{KNOWN_METHODS, KnownMethod};
 pub use rapier::RapierSettings;
 pub use system::{ForkScene, SleighScene, SystemKind, SystemScene};
-
-use crate::methods::MethodInfo;
 
 /// The default scenario, compiled into the binary.
 pub const EMBEDDED_PAPER: &str = include_str!("../../comparisons/paper.toml");
@@ -181,10 +181,11 @@ pub struct Scenario {
     pub dt: f64,
     /// Sampling interval, a whole multiple of `dt`.
     pub sample_every: f64,
-    /// The methods to run, in the file's order.
-    pub methods: Vec<&'static MethodInfo>,
-    /// The method every other is compared with.
-    pub reference: &'static MethodInfo,
+    /// The names of the methods to run, in the file's order, each a [`KnownMethod`] that runs
+    /// the system (the registry, `crate::methods`, builds them).
+    pub methods: Vec<&'static str>,
+    /// The name of the method every other is compared with.
+    pub reference: &'static str,
     /// The system (`system = "fork"` or `"sleigh"`) with its bodies, initial data and forces.
     pub system: SystemScene,
     /// Tolerances by method name.
@@ -271,8 +272,8 @@ impl Scenario {
         }
     }
 
-    /// The same scenario running other methods.
-    pub fn with_methods(&self, methods: Vec<&'static MethodInfo>) -> Self {
+    /// The same scenario running other methods, by name.
+    pub fn with_methods(&self, methods: Vec<&'static str>) -> Self {
         Self {
             methods,
             ..self.clone()

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use super::judge::{Limits, SceneScale, classify};
 use super::sampling::common_sample_every;
 use super::{Cell, Row, SceneMap, StabilityConfig, StabilityReport, family_and_precision};
-use crate::methods::MethodInfo;
+use crate::methods::{self, MethodInfo};
 use crate::run::{MethodRun, Metrics, run_method};
 use crate::scenario::Scenario;
 
@@ -72,7 +72,7 @@ fn reference_run(p: &Planned, dts: &[f64]) -> Result<MethodRun, String> {
             s.with_timing(finest, p.sample_every)
         })
         .map_err(|e| format!("{} ({}): reference: {e}", s.name, s.origin))?;
-    Ok(run_method(&at, s.reference))
+    Ok(run_method(&at, methods::reference_of(s)))
 }
 
 /// A planned scene with its reference run and the limits its cells are judged by.
@@ -219,7 +219,7 @@ fn scene_map(scene: Judged, rows: Vec<Vec<Cell>>) -> SceneMap {
         description: s.description.clone(),
         duration: s.duration,
         sample_every: p.sample_every,
-        reference: s.reference,
+        reference: methods::reference_of(s),
         reference_stop: reference.stop.clone(),
         scale,
         limits,

@@ -64,7 +64,7 @@ pub use plan::{
 
 use crate::method::SystemState;
 
-use crate::methods::MethodInfo;
+use crate::methods::{self, MethodInfo};
 use crate::reference::REFERENCE_TOLERANCE;
 use crate::run::{MethodRun, run_method};
 use crate::scenario::{Scenario, SystemScene};
@@ -232,7 +232,8 @@ fn references(plan: &SweepPlan, smallest_dt: f64) -> (Reference, Option<Referenc
     let timed = s
         .with_timing(smallest_dt, plan.sample_every)
         .unwrap_or_else(|_| s.clone());
-    let adaptive_reference = s.reference.name == ADAPTIVE;
+    let reference = methods::reference_of(s);
+    let adaptive_reference = reference.name == ADAPTIVE;
     let tolerance = adaptive_reference.then_some(REFERENCE_TOLERANCE);
     let sweeps_adaptive = plan
         .points
@@ -240,8 +241,8 @@ fn references(plan: &SweepPlan, smallest_dt: f64) -> (Reference, Option<Referenc
         .any(|(_, p)| matches!(p, Precision::Tolerance(_)));
     rayon::join(
         || Reference {
-            run: run_method(&timed, s.reference),
-            label: reference_label(s.reference, tolerance),
+            run: run_method(&timed, reference),
+            label: reference_label(reference, tolerance),
             tolerance,
         },
         || {

@@ -3,7 +3,7 @@
 
 use std::time::Duration;
 
-use crate::methods::{MethodInfo, MethodName};
+use crate::methods::{self, MethodInfo, MethodName};
 use crate::reference::Adaptive;
 use crate::reference::sleigh::SleighChaplygin;
 use crate::scenario::Scenario;
@@ -29,7 +29,6 @@ macro_rules! adaptive_table {
                 name: ADAPTIVE,
                 summary: concat!("Chaplygin equations, adaptive DOP853 at rtol = atol = ", stringify!($tol)),
                 fixed_step: false,
-                inertial_only: false,
                 engine: None,
                 fork: Some(|s| Box::new(Adaptive::new(s, $tol))),
                 sleigh: Some(|s| Box::new(SleighChaplygin::new(s, $tol))),
@@ -195,10 +194,8 @@ impl SweepPlan {
         }
         let methods = match &config.methods {
             Some(m) => m.clone(),
-            None => scenario
-                .methods
-                .iter()
-                .copied()
+            None => methods::of(scenario)
+                .into_iter()
                 .filter(|m| m.fixed_step || m.name == ADAPTIVE)
                 .collect(),
         };

@@ -83,7 +83,7 @@ fn run_writes_a_csv_with_one_row_per_method_per_sample() {
     assert!(!d.join("out.csv.partial").exists());
     let table = String::from_utf8_lossy(&o.stdout);
     for m in &s.methods {
-        assert!(table.contains(m.name), "{table}");
+        assert!(table.contains(m), "{table}");
     }
 }
 

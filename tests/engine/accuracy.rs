@@ -19,7 +19,10 @@ fn at_dt(s: &Scenario, dt: f64) -> Scenario {
 /// Metrics of `method` in scene `file` at step `dt`.
 fn measure(file: &str, method: &str, dt: f64) -> Metrics {
     let s = at_dt(&comparison(file), dt);
-    let (m, r) = (MethodName::find(method).unwrap(), s.reference);
+    let (m, r) = (
+        MethodName::find(method).unwrap(),
+        nhfork::methods::reference_of(&s),
+    );
     let (run, reference) = (run_method(&s, m), run_method(&s, r));
     assert!(
         run.stop.is_none(),

@@ -101,7 +101,10 @@ fn at_dt(file: &str, dt: f64) -> Scenario {
 fn measure(file: &str, method: &str, dt: f64) -> Metrics {
     let s = at_dt(file, dt);
     let m = MethodName::find(method).unwrap();
-    let (run, reference) = (run_method(&s, m), run_method(&s, s.reference));
+    let (run, reference) = (
+        run_method(&s, m),
+        run_method(&s, nhfork::methods::reference_of(&s)),
+    );
     assert!(
         run.stop.is_none(),
         "{method} {file} at {dt}: {:?}",

@@ -42,10 +42,9 @@ struct Tree {
     references: Vec<Reference>,
 }
 
-/// The layer table and the arrows it still allows against it.
+/// The layer table: each top-level module's layer.
 struct Order {
     layers: BTreeMap<String, usize>,
-    exceptions: BTreeSet<(String, String)>,
 }
 
 fn read_sources() -> Sources {
@@ -66,8 +65,7 @@ fn read_sources() -> Sources {
     sources
 }
 
-/// The rows `| layer | [`module`] | … | may import |` under "## How the crate is laid out",
-/// and the lines `` - `from` → `to`: … `` under it that name arrows still against the order.
+/// The rows `| layer | [`module`] | … | may import |` under "## How the crate is laid out".
 fn order_of(lib_rs: &str) -> Result<Order, String> {
     let section: Vec<&str> = lib_rs
         .lines()
@@ -78,7 +76,6 @@ fn order_of(lib_rs: &str) -> Result<Order, String> {
         .collect();
     let mut order = Order {
         layers: BTreeMap::new(),
-        exceptions: BTreeSet::new(),
     };
     for line in &section {
         if let Some(row) = line.strip_prefix('|') {
@@ -89,12 +86,6 @@ fn order_of(lib_rs: &str) -> Result<Order, String> {
             let module = between_backquotes(cells[1]).ok_or(format!("no module in: {line}"))?;
             check_may_import(layer, cells[cells.len() - 2], line)?;
             order.layers.insert(module.to_string(), layer);
-        } else if let Some(arrow) = line.strip_prefix("- `") {
-            let (from, rest) = arrow
-                .split_once("` → `")
-                .ok_or(format!("no arrow: {line}"))?;
-            let to = rest.split('`').next().unwrap_or_default();
-            order.exceptions.insert((from.to_string(), to.to_string()));
         }
     }
     if order.layers.is_empty() {
@@ -537,7 +528,6 @@ impl Tree {
 /// The arrows against the order: the top-level module a file is in, against the one it reads.
 fn layer_problems(tree: &Tree, order: &Order) -> Vec<String> {
     let mut problems = Vec::new();
-    let mut used_exceptions = BTreeSet::new();
     for r in &tree.references {
         let m = &tree.modules[r.module];
         let (Some(from), Some(to)) = (m.path.first(), r.absolute.first()) else {
@@ -557,10 +547,6 @@ fn layer_problems(tree: &Tree, order: &Order) -> Vec<String> {
         if a > b {
             continue;
         }
-        if order.exceptions.contains(&(from.clone(), to.clone())) {
-            used_exceptions.insert((from.clone(), to.clone()));
-            continue;
-        }
         let how = if a == b {
             "its own layer"
         } else {
@@ -571,11 +557,6 @@ fn layer_problems(tree: &Tree, order: &Order) -> Vec<String> {
             m.file,
             r.line,
             r.absolute.join("::")
-        ));
-    }
-    for (from, to) in order.exceptions.difference(&used_exceptions) {
-        problems.push(format!(
-            "`{from}` → `{to}` no longer occurs: remove it from lib.rs's docs"
         ));
     }
     problems
@@ -600,7 +581,7 @@ fn table_problems(tree: &Tree, order: &Order) -> Vec<String> {
 /// File → (file it depends on → first line that does). A file's reads of the modules it sits
 /// in (`super::…`) are left out: a child is a part of its parent's module, which declares it
 /// and what it shares.
-fn file_graph(tree: &Tree, order: &Order) -> BTreeMap<String, BTreeMap<String, usize>> {
+fn file_graph(tree: &Tree) -> BTreeMap<String, BTreeMap<String, usize>> {
     let mut graph: BTreeMap<String, BTreeMap<String, usize>> = BTreeMap::new();
     for r in tree.references.iter().filter(|r| !r.reexport) {
         let Some((target, whole_module)) = tree.defining(&r.absolute, 0) else {
@@ -609,11 +590,8 @@ fn file_graph(tree: &Tree, order: &Order) -> BTreeMap<String, BTreeMap<String, u
         let (from, to) = (&tree.modules[r.module].file, &tree.modules[target].file);
         let (a, b) = (&tree.modules[r.module].path, &tree.modules[target].path);
         let inside = a.starts_with(b);
-        // An arrow the docs list against the order is reported there, not again as a circle.
-        let listed = (a.first().cloned().zip(b.first().cloned()))
-            .is_some_and(|arrow| order.exceptions.contains(&arrow));
         // `use a::b;` of a module: the paths through `b` in the file say what it reads.
-        if from == to || inside || listed || (r.by_use && whole_module) {
+        if from == to || inside || (r.by_use && whole_module) {
             continue;
         }
         let line = graph.entry(from.clone()).or_default().entry(to.clone());
@@ -624,8 +602,8 @@ fn file_graph(tree: &Tree, order: &Order) -> BTreeMap<String, BTreeMap<String, u
 }
 
 /// The circles of the file graph: each strongly connected set of files, with its arrows.
-fn circle_problems(tree: &Tree, order: &Order) -> Vec<String> {
-    let graph = file_graph(tree, order);
+fn circle_problems(tree: &Tree) -> Vec<String> {
+    let graph = file_graph(tree);
     let reach = |start: &String| {
         let mut seen = BTreeSet::new();
         let mut stack = vec![start.clone()];
@@ -676,7 +654,7 @@ fn problems(sources: &Sources) -> Vec<String> {
     let unread = sources.keys().filter(|f| !loaded.contains(f));
     problems.extend(unread.map(|f| format!("{f} is in no module of the crate")));
     problems.extend(layer_problems(&tree, &order));
-    problems.extend(circle_problems(&tree, &order));
+    problems.extend(circle_problems(&tree));
     problems
 }
 

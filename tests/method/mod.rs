@@ -32,7 +32,7 @@ fn an_engine_methods_name_says_its_scheme_and_precision() {
             Scheme::Geometric => "geometric",
         };
         assert_eq!(m.name, format!("rapier-{word}-{}", e.precision.suffix()));
-        assert!(m.fixed_step && !m.inertial_only, "{}", m.name);
+        assert!(m.fixed_step && !m.inertial_only(), "{}", m.name);
     }
 }
 
@@ -65,6 +65,20 @@ fn every_method_runs_some_system_and_the_sleighs_are_named() {
             "{name}"
         );
         assert!(!sleigh.contains(name), "{sleigh}");
+    }
+}
+
+/// The loader checks a file's names against the scenario layer's list; the registry builds
+/// them. Each name of the list has one entry, in the same order, building it on its systems.
+#[test]
+fn the_registry_builds_every_name_a_scenario_may_hold_and_no_other() {
+    use nhfork::scenario::KNOWN_METHODS;
+    let registered: Vec<&str> = all_methods().iter().map(|m| m.name).collect();
+    let known: Vec<&str> = KNOWN_METHODS.iter().map(|k| k.name).collect();
+    assert_eq!(registered, known);
+    for (m, k) in all_methods().iter().zip(KNOWN_METHODS) {
+        assert_eq!(m.systems(), k.systems, "{}", m.name);
+        assert_eq!(m.known(), Some(k), "{}", m.name);
     }
 }
 

@@ -91,7 +91,7 @@ fn gravity_with_the_paper_data_makes_the_masses_meet_near_0_90() {
         "duration = 2.0\ndt = 0.001\nsample_every = 0.001",
         "[forces]\ngravity = [0.0, -9.81]",
     ));
-    let run = nhfork::run::run_method(&s, s.reference);
+    let run = nhfork::run::run_method(&s, nhfork::methods::reference_of(&s));
     let stop = run.stop.expect("the masses meet");
     assert!(
         matches!(stop.reason, nhfork::method::StopReason::MassesMeet { .. }),

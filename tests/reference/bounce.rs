@@ -146,7 +146,7 @@ fn two_walls_touched_at_once_are_reported_not_guessed() {
 fn a_run_carries_the_references_impacts_for_the_table_and_the_recording() {
     // wall.toml: M1's disk on the floor, then M2's (as `nhfork run` lists them).
     let s = crate::common::comparison("wall.toml");
-    let run = nhfork::run::run_method(&s, s.reference);
+    let run = nhfork::run::run_method(&s, nhfork::methods::reference_of(&s));
     let seen: Vec<_> = run.impacts.iter().map(|i| (i.touching, i.wall)).collect();
     assert_eq!(seen, [(Touching::M1, 0), (Touching::M2, 0)]);
     for i in &run.impacts {
@@ -157,7 +157,7 @@ fn a_run_carries_the_references_impacts_for_the_table_and_the_recording() {
     // A run without walls has none.
     let paper = crate::common::comparison("paper.toml");
     assert!(
-        nhfork::run::run_method(&paper, paper.reference)
+        nhfork::run::run_method(&paper, nhfork::methods::reference_of(&paper))
             .impacts
             .is_empty()
     );

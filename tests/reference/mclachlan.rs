@@ -21,7 +21,7 @@ fn metrics(s: &Scenario) -> Metrics {
     let method = MethodName::find("mclachlan-perlmutter").unwrap();
     let run = run_method(s, method);
     assert!(run.stop.is_none(), "{}: {:?}", s.name, run.stop);
-    Metrics::of(s, &run, &run_method(s, s.reference))
+    Metrics::of(s, &run, &run_method(s, nhfork::methods::reference_of(s)))
 }
 
 fn max_error(s: &Scenario) -> f64 {

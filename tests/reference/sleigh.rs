@@ -20,7 +20,7 @@ fn at(file: &str, dt: f64) -> Scenario {
 fn mclachlan_metrics(s: &Scenario) -> Metrics {
     let run = run_method(s, MethodName::find("mclachlan-perlmutter").unwrap());
     assert!(run.stop.is_none(), "{}: {:?}", s.name, run.stop);
-    Metrics::of(s, &run, &run_method(s, s.reference))
+    Metrics::of(s, &run, &run_method(s, nhfork::methods::reference_of(s)))
 }
 
 /// A(q) v as a function of q at fixed v, differentiated by central differences (step 1e-6):

@@ -41,7 +41,7 @@ fn the_reference_is_run_even_when_not_listed_and_every_method_is_measured_agains
     assert_eq!(names, ["closed-form", "chaplygin-rk4"]);
     // Each error is against a chaplygin run: one measured against the method itself or
     // another listed method differs.
-    let chaplygin = run_method(&s, s.reference);
+    let chaplygin = run_method(&s, nhfork::methods::reference_of(&s));
     for (r, m) in run.runs.iter().zip(run.metrics()) {
         let error = m.max_position_error.unwrap();
         assert_eq!(
@@ -62,11 +62,11 @@ fn the_reference_is_run_even_when_not_listed_and_every_method_is_measured_agains
         "duration = 1.0\ndt = 0.01\nsample_every = 0.1",
         "",
     ));
-    assert_eq!(s.reference.name, "closed-form");
+    assert_eq!(s.reference, "closed-form");
     let run = run_scenario(&s);
     assert_eq!(run.reference.method.name, "closed-form");
     assert_eq!(run.runs.len(), s.methods.len());
-    let closed_form = run_method(&s, s.reference);
+    let closed_form = run_method(&s, nhfork::methods::reference_of(&s));
     for (r, m) in run.runs.iter().zip(run.metrics()) {
         let error = m.max_position_error.unwrap();
         assert_eq!(
@@ -89,7 +89,7 @@ fn with_walls_the_deepest_penetration_is_measured_and_without_none() {
     // reference restarts each bounce on the clear side of the wall: 0.
     let s = crate::common::comparison("resting.toml");
     let motor = nhfork::methods::MethodName::find("rapier-motor-f64").unwrap();
-    let reference = run_method(&s, s.reference);
+    let reference = run_method(&s, nhfork::methods::reference_of(&s));
     let engine = run_method(&s, motor);
     let deepest = Metrics::of(&s, &engine, &reference)
         .max_penetration
@@ -102,7 +102,7 @@ fn with_walls_the_deepest_penetration_is_measured_and_without_none() {
         .unwrap();
     assert_eq!(own, 0.0);
     let paper = crate::common::comparison("paper.toml");
-    let r = run_method(&paper, paper.reference);
+    let r = run_method(&paper, nhfork::methods::reference_of(&paper));
     assert!(Metrics::of(&paper, &r, &r).max_penetration.is_none());
 }
 
@@ -137,7 +137,7 @@ fn the_motor_finds_the_first_impact_within_its_step() {
     // (bound 3x, 8e-5). It misses the impact law, so its second impact never comes.
     let s = crate::common::comparison("wall.toml");
     let motor = nhfork::methods::MethodName::find("rapier-motor-f64").unwrap();
-    let reference = run_method(&s, s.reference);
+    let reference = run_method(&s, nhfork::methods::reference_of(&s));
     let engine = run_method(&s, motor);
     assert_eq!(engine.impacts.len(), 1);
     let error = Metrics::of(&s, &engine, &reference)

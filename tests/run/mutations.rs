@@ -24,7 +24,7 @@ fn judged(s: &Scenario, method: &str, samples: Vec<Sample>) -> Verdict {
         wall: Duration::ZERO,
         impacts: Vec::new(),
     };
-    Metrics::of(s, &run, &run_method(s, s.reference)).verdict
+    Metrics::of(s, &run, &run_method(s, nhfork::methods::reference_of(s))).verdict
 }
 
 /// The fork in rapier under `scheme`, with `broken` done to its joints, sampled as the run

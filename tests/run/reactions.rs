@@ -64,7 +64,7 @@ fn metrics_of(s: &Scenario) -> Vec<(&'static str, Metrics)> {
 #[test]
 fn a_reference_solver_reports_the_formula_along_the_reference() {
     let methods = ["closed-form", "chaplygin"].map(|m| MethodName::find(m).expect("method"));
-    let s = paper().with_methods(methods.to_vec());
+    let s = paper().with_methods(methods.map(|m| m.name).to_vec());
     let (name, m) = metrics_of(&s)
         .into_iter()
         .find(|(n, _)| *n == "chaplygin")
@@ -170,7 +170,7 @@ fn the_engine_reactions_measured_from_momentum_are_perpendicular_under_gravity()
 /// empty only where a method reports none (an engine method at t = 0).
 #[test]
 fn the_csv_has_the_reaction_columns_and_no_nan() {
-    let s = paper().with_methods(all_methods().iter().collect());
+    let s = paper().with_methods(all_methods().iter().map(|m| m.name).collect());
     let run = run_scenario(&s);
     let metrics = run.metrics();
     let dir = std::env::temp_dir().join(format!("nhfork-reactions-{}", std::process::id()));

@@ -172,7 +172,6 @@ static CONFUSED: MethodInfo = MethodInfo {
     name: "confused",
     summary: "reports the fork in a sleigh scenario",
     fixed_step: true,
-    inertial_only: false,
     engine: None,
     fork: None,
     sleigh: Some(|_| Box::new(Confused)),

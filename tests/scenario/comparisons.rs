@@ -34,7 +34,7 @@ fn every_comparison_file_meets_its_own_tolerances() {
                 failures.push(format!("{} {}: {}", s.name, r.method.name, why.join("; ")));
             }
             let t = s.tolerances_for(r.method.name);
-            if r.method.name != s.reference.name {
+            if r.method.name != s.reference {
                 assert!(
                     t.max_position_error.is_some(),
                     "{} {}: no position tolerance",
@@ -67,10 +67,10 @@ fn every_tolerance_binds() {
     let mut loose = Vec::new();
     for path in files() {
         let s = Scenario::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
-        let reference = nhfork::run::run_method(&s, s.reference);
+        let reference = nhfork::run::run_method(&s, nhfork::methods::reference_of(&s));
         let scale = nhfork::stability::SceneScale::of(&s, &reference);
         for m in &s.methods {
-            let t = s.tolerances_for(m.name);
+            let t = s.tolerances_for(m);
             let checks = [
                 ("max_position_error", t.max_position_error, scale.extent),
                 (
@@ -82,7 +82,7 @@ fn every_tolerance_binds() {
             ];
             for (key, tolerance, bound) in checks {
                 if let Some(x) = tolerance.filter(|x| *x >= bound) {
-                    loose.push(format!("{} {} {key} = {x:e} ≥ {bound:.3e}", s.name, m.name));
+                    loose.push(format!("{} {} {key} = {x:e} ≥ {bound:.3e}", s.name, m));
                 }
             }
         }

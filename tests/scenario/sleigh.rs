@@ -53,14 +53,18 @@ fn the_schemas_sleigh_is_read_with_its_defaults() {
     assert_eq!(sleigh.initial.omega, 0.5);
     assert!(sleigh.forces.is_inertial());
     // Without forces the closed form is the reference, and every method for the sleigh runs.
-    assert_eq!(s.reference.name, "closed-form");
-    let names: Vec<&str> = s.methods.iter().map(|m| m.name).collect();
+    assert_eq!(s.reference, "closed-form");
+    let names: Vec<&str> = s.methods.clone();
     assert!(
         names.contains(&"closed-form") && names.contains(&"chaplygin"),
         "{names:?}"
     );
     assert!(names.contains(&"mclachlan-perlmutter"), "{names:?}");
-    assert!(s.methods.iter().all(|m| m.applies_to(SystemKind::Sleigh)));
+    assert!(
+        nhfork::methods::of(&s)
+            .iter()
+            .all(|m| m.applies_to(SystemKind::Sleigh))
+    );
     assert!(!names.contains(&"vakonomic") && !names.contains(&"chaplygin-rk4"));
 }
 
@@ -72,8 +76,8 @@ fn the_blade_is_normalised_and_gravity_makes_chaplygin_the_reference() {
     let sleigh = s.sleigh();
     assert_eq!(sleigh.params.blade, Vector2::new(0.0, 1.0));
     assert_eq!(sleigh.forces.gravity, Vector2::new(0.0, -1.0));
-    assert_eq!(s.reference.name, "chaplygin");
-    assert!(s.methods.iter().all(|m| m.name != "closed-form"));
+    assert_eq!(s.reference, "chaplygin");
+    assert!(s.methods.iter().all(|m| *m != "closed-form"));
 }
 
 #[test]

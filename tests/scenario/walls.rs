@@ -58,7 +58,7 @@ fn refused_at(text: &str, at: (usize, usize), field: &str) -> String {
 }
 
 fn names(s: &Scenario) -> Vec<&'static str> {
-    s.methods.iter().map(|m| m.name).collect()
+    s.methods.clone()
 }
 
 #[test]
@@ -78,7 +78,7 @@ fn a_walls_file_loads_with_unit_normals_radii_and_restitution() {
         );
     }
     // `chaplygin` is the reference; the default methods are those that handle walls.
-    assert_eq!(s.reference.name, "chaplygin");
+    assert_eq!(s.reference, "chaplygin");
     let defaults = names(&s);
     assert_eq!(defaults[0], "chaplygin");
     for m in [
@@ -128,7 +128,7 @@ fn files_without_walls_have_none_even_with_radii_or_contacts() {
         let s = Scenario::parse(&text, "bare.toml").unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(s.fork().walls, None, "{text}");
         // Without walls the closed form is the reference again, and every fork method runs.
-        assert_eq!(s.reference.name, "closed-form", "{text}");
+        assert_eq!(s.reference, "closed-form", "{text}");
         assert!(names(&s).contains(&"rapier-geometric-f64"), "{text}");
     }
     // The radii and the restitution are checked all the same.
@@ -281,11 +281,7 @@ fn every_method_but_those_that_handle_walls_is_refused_with_walls() {
             &format!("name = \"walls\"\nreference = \"{}\"", m.name),
         );
         match Scenario::parse(&t, "w.toml") {
-            Ok(s) => assert!(
-                m.handles_walls() && s.reference.name == m.name,
-                "{}",
-                m.name
-            ),
+            Ok(s) => assert!(m.handles_walls() && s.reference == m.name, "{}", m.name),
             Err(e) => {
                 assert!(!m.handles_walls(), "{}: {e}", m.name);
                 assert_eq!(e.field.as_deref(), Some("reference"), "{e}");

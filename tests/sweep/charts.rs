@@ -51,7 +51,7 @@ fn a_points_errors_are_its_runs_against_the_reference_at_the_last_sample() {
     let sample_every = report.sample_every;
     let reference = run_method(
         &paper.with_timing(DTS[2], sample_every).unwrap(),
-        paper.reference,
+        nhfork::methods::reference_of(&paper),
     );
     let mut final_is_not_max = false;
     for p in &report.points {

@@ -1,0 +1,150 @@
+//! The method names a scenario file may give, with what decides which scenes each runs: plain
+//! data, so that the loader refuses a bad name before anything runs. The registry
+//! (`crate::methods`, above this layer) has one entry, with its builders, for each of them.
+
+use super::{SystemKind, SystemScene};
+
+/// A method as scenario files name it.
+#[derive(Debug, PartialEq, Eq)]
+pub struct KnownMethod {
+    /// The name used in scenario files and on the command line.
+    pub name: &'static str,
+    /// The systems it runs.
+    pub systems: &'static [SystemKind],
+    /// True for methods that only apply without forces.
+    pub inertial_only: bool,
+}
+
+const BOTH: &[SystemKind] = &SystemKind::ALL;
+const FORK: &[SystemKind] = &[SystemKind::Fork];
+
+const fn known(name: &'static str, systems: &'static [SystemKind]) -> KnownMethod {
+    KnownMethod {
+        name,
+        systems,
+        inertial_only: false,
+    }
+}
+
+/// Every method a scenario may name, in the order tables list them (the registry's order).
+pub static KNOWN_METHODS: &[KnownMethod] = &[
+    KnownMethod {
+        inertial_only: true,
+        ..known("closed-form", BOTH)
+    },
+    known("chaplygin", BOTH),
+    known("chaplygin-rk4", FORK),
+    known("mclachlan-perlmutter", BOTH),
+    known("vakonomic", FORK),
+    known("rapier-motor-f64", BOTH),
+    known("rapier-motor-f32", BOTH),
+    known("rapier-chetayev-f64", FORK),
+    known("rapier-chetayev-f32", FORK),
+    known("rapier-projection-f64", BOTH),
+    known("rapier-projection-f32", BOTH),
+    known("rapier-geometric-f64", BOTH),
+    known("rapier-geometric-f32", BOTH),
+];
+
+impl KnownMethod {
+    /// The method of that name, if any.
+    pub fn find(name: &str) -> Option<&'static KnownMethod> {
+        KNOWN_METHODS.iter().find(|m| m.name == name)
+    }
+
+    /// The method of that name, or the message that names the unknown one and lists the rest.
+    pub fn lookup(name: &str) -> Result<&'static KnownMethod, String> {
+        Self::find(name.trim()).ok_or_else(|| {
+            format!(
+                "unknown method `{}`; known methods: {}",
+                name.trim(),
+                Self::list()
+            )
+        })
+    }
+
+    /// All names, comma-separated, for error messages.
+    pub fn list() -> String {
+        let names: Vec<&str> = KNOWN_METHODS.iter().map(|m| m.name).collect();
+        names.join(", ")
+    }
+
+    /// The names of the methods that run a fork with walls, each in backquotes,
+    /// comma-separated, for error messages.
+    pub fn list_walls() -> String {
+        let names: Vec<String> = KNOWN_METHODS
+            .iter()
+            .filter(|m| m.handles_walls())
+            .map(|m| format!("`{}`", m.name))
+            .collect();
+        names.join(", ")
+    }
+
+    /// The names of the methods that run a system, comma-separated, for error messages.
+    pub fn list_for(kind: SystemKind) -> String {
+        let names: Vec<&str> = KNOWN_METHODS
+            .iter()
+            .filter(|m| m.applies_to(kind))
+            .map(|m| m.name)
+            .collect();
+        names.join(", ")
+    }
+
+    /// True when the method runs the system.
+    pub fn applies_to(&self, kind: SystemKind) -> bool {
+        self.systems.contains(&kind)
+    }
+
+    /// True for the methods that run a fork with walls: the one list to extend as the engine
+    /// and the other references learn the walls (issue 9). [`KnownMethod::check`] refuses the
+    /// others on a scene with walls, so that a walls file's default `methods` leave them out.
+    pub fn handles_walls(&self) -> bool {
+        self.name == "chaplygin" || self.name.starts_with("rapier-")
+    }
+
+    /// Whether the method can run a scene of this system with these forces, or why not.
+    pub fn check(&self, system: &SystemScene) -> Result<(), String> {
+        let kind = system.kind();
+        if !self.applies_to(kind) {
+            let runs: Vec<&str> = self.systems.iter().map(|k| k.name()).collect();
+            return Err(format!(
+                "`{}` does not apply to the {kind} (it runs the {}); the {kind}'s methods are: {}",
+                self.name,
+                runs.join(" and the "),
+                Self::list_for(kind)
+            ));
+        }
+        if self.inertial_only && !system.is_inertial() {
+            return Err(format!(
+                "`{}` is the inertial closed form and cannot run a scene with forces; use \
+                 `chaplygin`",
+                self.name
+            ));
+        }
+        if system.walls().is_some() {
+            self.check_walls()?;
+        }
+        Ok(())
+    }
+
+    /// Why the method cannot run a scene with walls, if it cannot.
+    fn check_walls(&self) -> Result<(), String> {
+        if self.inertial_only {
+            return Err(format!(
+                "`{}` is the force-free, wall-free motion and cannot run a scene with walls; \
+                 use `chaplygin`",
+                self.name
+            ));
+        }
+        if !self.handles_walls() {
+            let handle = KNOWN_METHODS.iter().filter(|m| m.handles_walls()).count();
+            return Err(format!(
+                "`{}` does not handle walls yet (only {} {})",
+                self.name,
+                Self::list_walls(),
+                if handle == 1 { "does" } else { "do" }
+            ));
+        }
+        Ok(())
+    }
+}
