@@ -87,7 +87,7 @@
 //! | 1 | [`joints`] | the plugin: knife edges and the geometric step on rapier bodies, in f64 and f32 | nothing of the crate |
 //! | 2 | [`fork`] | the fork's model: state, constraints, forces, energy, first integrals, reactions, walls; its docs derive the physics | layer 1 |
 //! | 2 | [`sleigh`] | the sleigh's model, its equations and closed form, with its physics in the docs | layer 1 |
-//! | 3 | [`scenario`] | a TOML file loaded and validated into a [`scenario::Scenario`] | layers 1–2 |
+//! | 3 | [`scenario`] | a TOML file loaded and validated into a [`scenario::Scenario`], holding its methods by name, and the rapier worlds' settings | layers 1–2 |
 //! | 4 | [`method`] | the one interface of every solver: [`method::Method`], its [`method::Sample`]s and [`method::Stop`]s | layers 1–3 |
 //! | 5 | [`reference`](mod@reference) | the reference side: closed forms, DOP853, RK4, McLachlan & Perlmutter, the vakonomic motion | layers 1–4 |
 //! | 5 | [`engine`] | the engine side: the fork and the sleigh in rapier on the plugin, with their settings | layers 1–4 |
@@ -104,10 +104,10 @@
 //! The record sits under the studies, not above them: it reads no study, and the sweep and
 //! the stability map write their files through it. The chart draws a sweep, so it sits above.
 //!
-//! Features: [`joints`], [`fork`], [`sleigh`]'s model and [`engine`] need `f64` alone (the
-//! rest of the sleigh and the engine's methods need `reference`); `reference` adds
-//! [`scenario`], [`method`], [`reference`](mod@reference), [`methods`] and [`run`]; `cli`
-//! the rest.
+//! Features: [`joints`], [`fork`], [`sleigh`]'s model, [`engine`] and the scenario's
+//! [`scenario::RapierSettings`] need `f64` alone (the rest of the sleigh and the engine's
+//! methods need `reference`); `reference` adds the rest of [`scenario`], [`method`],
+//! [`reference`](mod@reference), [`methods`] and [`run`]; `cli` the rest.
 //!
 //! ## Example
 //!
@@ -158,7 +158,7 @@ pub mod record;
 pub mod reference;
 #[cfg(feature = "reference")]
 pub mod run;
-#[cfg(feature = "reference")]
+#[cfg(feature = "f64")]
 pub mod scenario;
 #[cfg(feature = "f64")]
 pub mod sleigh;

@@ -84,7 +84,7 @@ macro_rules! bench_sleigh {
                     &scene.forces,
                     scheme,
                     dt,
-                    &scenario.rapier.into(),
+                    &scenario.rapier,
                     count,
                 )
             }

@@ -6,9 +6,8 @@
 //! against `rapier2d-f64` (module [`f64`](mod@f64)). Clippy's `duplicate_mod` is allowed for
 //! exactly that.
 
-mod settings;
-
-pub use settings::RapierSettings;
+// The scenario layer's plain data, which the engine's worlds are built from.
+pub use crate::scenario::RapierSettings;
 
 /// The fork and the sleigh on `rapier2d` (single precision).
 #[cfg(feature = "f32")]
@@ -119,7 +118,7 @@ pub fn build_sleigh(
                     &scene.forces,
                     e.scheme,
                     dt,
-                    &scenario.rapier.into(),
+                    &scenario.rapier,
                 ),
                 dt,
             ))

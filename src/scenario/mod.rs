@@ -14,6 +14,7 @@
 //! `[bodies]`, `[forces]`, `[[walls]]`, `[contacts]`, `[tolerances]` and `[rapier]` are optional.
 //!
 //! ```
+//! # #[cfg(feature = "reference")] {
 //! # let text = r##"
 //! system = "fork"            # the default
 //! name = "paper-walled"      # defaults to the file's stem
@@ -67,6 +68,7 @@
 //! # let walls = scenario.fork().walls.as_ref().unwrap();
 //! # assert_eq!((walls.walls.len(), walls.radii, walls.restitution), (1, [0.1, 0.1], 1.0));
 //! # assert_eq!(scenario.reference, "chaplygin");
+//! # }
 //! ```
 //!
 //! With `[[walls]]`, `chaplygin` is exact: DOP853 from impact to impact, each impact located
@@ -87,6 +89,7 @@
 //! `[bodies]`, `xi`, …, `spring`, `[[walls]]` and `[contacts]` are refused in it.
 //!
 //! ```
+//! # #[cfg(feature = "reference")] {
 //! # let text = r##"
 //! system = "sleigh"
 //! description = "a sleigh on an inclined plane"
@@ -119,6 +122,7 @@
 //! # assert_eq!(scenario.kind(), SystemKind::Sleigh);
 //! # assert_eq!((scenario.name.as_str(), scenario.methods.len()), ("incline", 3));
 //! # assert_eq!(scenario.sleigh().params.inertia, 0.2);
+//! # }
 //! ```
 //!
 //! # Tolerances
@@ -134,27 +138,41 @@
 //! The masses are taken to meet when ξ ≤ 1e-6 ξ0. The energy drift is relative to |E0|,
 //! absolute where E0 = 0.
 
+// With `f64` alone the module holds the `[rapier]` settings only, which the engine builds its
+// worlds from; the rest needs `reference`.
+#[cfg(feature = "reference")]
 mod error;
+#[cfg(feature = "reference")]
 mod known;
+#[cfg(feature = "reference")]
 mod load;
 mod rapier;
+#[cfg(feature = "reference")]
 mod schema;
+#[cfg(feature = "reference")]
 mod system;
 
+#[cfg(feature = "reference")]
 use std::collections::BTreeMap;
 
-pub use error::ScenarioError;
-pub use known::{KNOWN_METHODS, KnownMethod};
 pub use rapier::RapierSettings;
-pub use system::{ForkScene, SleighScene, SystemKind, SystemScene};
+#[cfg(feature = "reference")]
+pub use {
+    error::ScenarioError,
+    known::{KNOWN_METHODS, KnownMethod},
+    system::{ForkScene, SleighScene, SystemKind, SystemScene},
+};
 
 /// The default scenario, compiled into the binary.
+#[cfg(feature = "reference")]
 pub const EMBEDDED_PAPER: &str = include_str!("../../comparisons/paper.toml");
 
 /// Where the embedded scenario says it comes from in messages.
+#[cfg(feature = "reference")]
 pub const EMBEDDED_ORIGIN: &str = "<embedded paper.toml>";
 
 /// Per-method limits from `[tolerances.<method>]`; an absent key is not checked.
+#[cfg(feature = "reference")]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Tolerances {
     /// Max over samples of the position error ([`crate::run::SampleMetrics::position_error`]).
@@ -167,6 +185,7 @@ pub struct Tolerances {
 }
 
 /// A validated scenario.
+#[cfg(feature = "reference")]
 #[derive(Clone, Debug)]
 pub struct Scenario {
     /// Name (the file's stem unless given).
@@ -194,6 +213,7 @@ pub struct Scenario {
     pub rapier: RapierSettings,
 }
 
+#[cfg(feature = "reference")]
 impl Scenario {
     /// Loads and validates a file.
     pub fn from_file(path: &std::path::Path) -> Result<Self, ScenarioError> {

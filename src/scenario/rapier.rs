@@ -1,8 +1,10 @@
-//! The `[rapier]` table of a scenario file: the settings of the rapier worlds, as read.
+//! The `[rapier]` table of a scenario file: the settings of the rapier worlds, plain data that
+//! the engine builds its worlds from (as `engine::RapierSettings`, with feature `f64` alone).
 
-/// A scenario's `[rapier]`, with rapier's defaults; the speed cap is off unless set. The engine
-/// builds its worlds from it (`engine::RapierSettings` has the same fields).
+/// The settings of a rapier world, with rapier's defaults; the speed cap is off unless set. A
+/// scenario's `[rapier]` gives them.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RapierSettings {
     /// Solver substeps per step (`IntegrationParameters::num_solver_iterations`, default 4).
     pub substeps: usize,

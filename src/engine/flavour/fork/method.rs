@@ -19,7 +19,7 @@ impl RapierForks {
             scenario.fork().masses,
             scenario.fork().forces,
             &scenario.fork().initial_state(),
-            &scenario.rapier.into(),
+            &scenario.rapier,
             scheme,
             dt,
             count,
