@@ -30,8 +30,10 @@
 //! two points that draw nothing, holds the motion's region in the view's first fit.
 //!
 //! The timelines are `time` (seconds, the time panel's default in the blueprint) and `step` (the
-//! fixed-step index, t / dt rounded). The wall-clock `log_time` timeline is off and chunks are cut by size, not by time, so two writes
-//! of the same run hold the same chunks, rows and values. The files still differ in bytes: Rerun
+//! fixed-step index, t / dt rounded). The time panel follows the data, so the viewer opens a file
+//! at its end, where the trajectories are whole (else it plays it from t = 0). The wall-clock
+//! `log_time` timeline is off and chunks are cut by size, not by time, so two writes of the same
+//! run hold the same chunks, rows and values. The files still differ in bytes: Rerun
 //! gives every row and chunk a time-based id, the blueprint's views random ids, and the footer
 //! lists its recordings in hash-map order.
 
@@ -43,6 +45,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Duration;
 
 use nalgebra::Vector2;
+use rerun::blueprint::components::PlayState;
 use rerun::blueprint::{
     Blueprint, BlueprintActivation, ContainerLike, Grid, Horizontal, Spatial2DView, TextLogView,
     TimePanel, TimeSeriesView, Vertical,
@@ -776,7 +779,8 @@ fn method_names(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Vec<(&'static str, Syst
 
 /// The default blueprint of application `nhfork`, as the messages of its own blueprint store:
 /// the 2D world view left of a grid of time series (one per metric of the systems in `runs`),
-/// the text log below, and the time panel on `time`.
+/// the text log below, and the time panel on `time`, following the data: the viewer plays a file
+/// from its start unless told otherwise, and the trajectories are whole only at the end.
 fn blueprint_messages(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Result<Vec<LogMsg>, String> {
     let methods = method_names(runs);
     let systems: Vec<SystemKind> = runs.iter().map(|(r, _)| r.scenario.kind()).collect();
@@ -816,7 +820,11 @@ fn blueprint_messages(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Result<Vec<LogMsg
     let blueprint = Blueprint::new(root)
         .with_auto_views(false)
         .with_auto_layout(false)
-        .with_time_panel(TimePanel::new().with_timeline(TIME));
+        .with_time_panel(
+            TimePanel::new()
+                .with_timeline(TIME)
+                .with_play_state(PlayState::Following),
+        );
 
     let messages = blueprint_store(blueprint, APPLICATION_ID)?;
     let mut messages = messages;

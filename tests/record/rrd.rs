@@ -10,13 +10,13 @@ use nhfork::record::OutputFile;
 use nhfork::record::rrd::write_rrd;
 use nhfork::run::{Metrics, ScenarioRun, run_scenario};
 use nhfork::scenario::Scenario;
-use rerun::blueprint::components::{ViewClass, ViewOrigin};
+use rerun::blueprint::components::{PlayState, ViewClass, ViewOrigin};
 use rerun::components::{Color, LineStrip2D, Position2D, Scalar, Text, TextLogLevel, Vector2D};
 use rerun::external::arrow::array::Array as _;
 use rerun::external::re_log_encoding::{DecoderApp, RawRrdManifest};
 use rerun::external::re_log_types::{BlueprintActivationCommand, StoreInfo};
 use rerun::external::re_sdk_types::blueprint::archetypes::{
-    PlotLegend, ViewBlueprint, VisibleTimeRanges,
+    PlotLegend, TimePanelBlueprint, ViewBlueprint, VisibleTimeRanges,
 };
 use rerun::log::{Chunk, LogMsg};
 use rerun::{
@@ -666,6 +666,35 @@ fn the_blueprint_lays_out_the_views_and_accumulates_trajectories() {
         })
         .collect();
     assert_eq!(legends, vec![false; 8]);
+}
+
+/// The viewer plays a file from its start unless the blueprint says otherwise, so a screenshot
+/// taken as it loads caught the cursor at t ≈ 0.8 s, where the trajectories were short and lay
+/// under the rods and masses (M2 moves along the rod). Following the data, it opens at the end.
+#[test]
+fn the_viewer_opens_a_file_at_its_end_where_the_trajectories_are_whole() {
+    let dir = TempDir::new("play-state");
+    let path = dir.join("paper.rrd");
+    write(&path, &[run(&paper_short())]);
+    let file = decode(&path);
+    let store = file
+        .stores
+        .iter()
+        .find(|s| s.store_id.kind() == StoreKind::Blueprint)
+        .expect("a blueprint")
+        .store_id
+        .clone();
+    let play_state = TimePanelBlueprint::descriptor_play_state().component;
+    let states: Vec<PlayState> = file
+        .chunks_of(&store)
+        .filter(|c| c.entity_path() == &rerun::EntityPath::from("time_panel"))
+        .flat_map(|c| {
+            c.iter_component::<PlayState>(play_state)
+                .flat_map(|v| v.to_vec())
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    assert_eq!(states, [PlayState::Following]);
 }
 
 /// Rerun gives rows and chunks time-based ids and the blueprint random view ids, so two files
