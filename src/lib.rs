@@ -86,6 +86,7 @@
 //! |---|---|---|---|
 //! | 1 | [`joints`] | the plugin: knife edges and the geometric step on rapier bodies, in f64 and f32 | nothing of the crate |
 //! | 2 | [`fork`] | the fork's model: state, constraints, forces, energy, first integrals, reactions, walls; its docs derive the physics | layer 1 |
+//! | 2 | [`bodies`] | planar rigid bodies with knife edges, revolutes, springs, walls and disks: the scene, state, constraint rows, forces, energy, projection and impact law; its docs derive the physics | layer 1 |
 //! | 2 | [`sleigh`] | the sleigh's model, its equations and closed form, with its physics in the docs | layer 1 |
 //! | 3 | [`scenario`] | a TOML file loaded and validated into a [`scenario::Scenario`] | layers 1–2 |
 //! | 4 | [`method`] | the one interface of every solver: [`method::Method`], its [`method::Sample`]s and [`method::Stop`]s | layers 1–3 |
@@ -112,7 +113,7 @@
 //!   whose builders take a scenario: a circle that only a scenario holding method names
 //!   instead, and every call site that reads its methods, can break.
 //!
-//! Features: [`joints`], [`fork`], [`sleigh`]'s model and [`engine`] need `f64` alone (the
+//! Features: [`joints`], [`fork`], [`bodies`], [`sleigh`]'s model and [`engine`] need `f64` alone (the
 //! rest of the sleigh and the engine's methods need `reference`); `reference` adds
 //! [`scenario`], [`method`], [`reference`](mod@reference), [`methods`] and [`run`]; `cli`
 //! the rest.
@@ -145,6 +146,8 @@ pub struct ReadmeDoctests;
 
 #[cfg(feature = "cli")]
 pub mod bench;
+#[cfg(feature = "f64")]
+pub mod bodies;
 #[cfg(feature = "cli")]
 pub mod chart;
 #[cfg(feature = "cli")]

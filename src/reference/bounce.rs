@@ -22,12 +22,12 @@ pub const SIMULTANEOUS: f64 = 1e-10;
 
 /// After an impact the disk leaves the wall slower than this (relative to the speed before),
 /// or comes back within [`SIMULTANEOUS`]: the impacts accumulate (resting contact).
-const RESTING_SPEED: f64 = 1e-9;
+pub const RESTING_SPEED: f64 = 1e-9;
 
 /// A bounce lower than this (m) is below what the integration resolves (its tolerance of
 /// 1e-12 per step, accumulated): with a force pressing the disk on the wall, the bounces that
 /// follow accumulate at t + τ/(1 − e), τ the flight time of this one.
-const RESTING_HEIGHT: f64 = 1e-9;
+pub const RESTING_HEIGHT: f64 = 1e-9;
 
 /// The fork's motion between walls.
 pub struct Bouncing {

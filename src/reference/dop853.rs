@@ -307,8 +307,10 @@ impl<Y: StateVector> Dop853Stepper<Y> {
             c2.components_mut()[i] = bspl;
             c3.components_mut()[i] = dy - h * f_new[i] - bspl;
             for (row, c) in bi.iter().skip(4).zip(rest.iter_mut()) {
-                c.components_mut()[i] =
-                    h * (0..ALL_STAGES).map(|j| row[j] * k[j].components()[i]).sum::<f64>();
+                c.components_mut()[i] = h
+                    * (0..ALL_STAGES)
+                        .map(|j| row[j] * k[j].components()[i])
+                        .sum::<f64>();
             }
         }
     }

@@ -6,11 +6,14 @@
 //! - [`McLachlan`]: McLachlan & Perlmutter's discrete Lagrange–d'Alembert integrator (4.18) at
 //!   a fixed step, on the fork in Cartesian coordinates ([`CartesianFork`]), generic over a
 //!   [`ConstrainedSystem`];
+//! - [`bodies`](mod@bodies): the planar bodies' reference, their equations with multipliers by
+//!   DOP853, with impacts;
 //! - [`sleigh`](mod@sleigh): the sleigh's reference, closed form and (4.18) as methods;
 //! - [`vakonomic`]: the vakonomic motion of the paper's section 4 (Euler–Lagrange equations of
 //!   L + λ_ν f^ν), and the nonholonomic equations with multipliers in the same charts.
 
 mod adaptive;
+pub mod bodies;
 pub mod bounce;
 mod cartesian_fork;
 mod closed_form;

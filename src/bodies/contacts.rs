@@ -1,0 +1,177 @@
+//! The disks' contacts: walls (half-planes) and other disks, their gaps by parry, their rows
+//! G, and the impact law of ideal constraints through every knife edge and joint.
+
+use nalgebra::{DVector, Vector2};
+use parry2d_f64::math::{Pose, Vector};
+use parry2d_f64::query::contact::{contact_ball_ball, contact_halfspace_support_map};
+use parry2d_f64::shape::{Ball, HalfSpace};
+
+use super::constraints::{factor, jacobian};
+use super::error::RankLoss;
+use super::scene::BodiesScene;
+use super::state::BodiesState;
+
+/// A half-plane wall: the line through `point`, solid on the side opposite `normal`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wall {
+    /// A point on the wall's line.
+    pub point: Vector2<f64>,
+    /// Unit normal into the free side.
+    pub normal: Vector2<f64>,
+}
+
+impl Wall {
+    /// A wall through `point` whose free side is along `normal` (normalised); None for a zero
+    /// or non-finite normal or a non-finite point.
+    pub fn new(point: Vector2<f64>, normal: Vector2<f64>) -> Option<Self> {
+        let n = normal.norm();
+        (n > 0.0 && n.is_finite() && point.iter().all(|x| x.is_finite())).then(|| Self {
+            point,
+            normal: normal / n,
+        })
+    }
+
+    /// The signed gap between a disk of `radius` at `center` and the wall: positive while the
+    /// disk is clear of it (parry's ball–half-space contact).
+    pub fn gap(&self, center: Vector2<f64>, radius: f64) -> f64 {
+        let d = center - self.point;
+        let relative = Pose::from_translation(Vector::new(d.x, d.y));
+        let wall = HalfSpace::new(Vector::new(self.normal.x, self.normal.y));
+        contact_halfspace_support_map(&relative, &wall, &Ball::new(radius), f64::MAX)
+            .map_or(f64::INFINITY, |c| c.dist)
+    }
+}
+
+/// The signed gap between two disks (parry's ball–ball contact): positive while apart.
+pub fn disk_gap(c0: Vector2<f64>, r0: f64, c1: Vector2<f64>, r1: f64) -> f64 {
+    let d = c1 - c0;
+    let relative = Pose::from_translation(Vector::new(d.x, d.y));
+    contact_ball_ball(&relative, &Ball::new(r0), &Ball::new(r1), f64::MAX)
+        .map_or(f64::INFINITY, |c| c.dist)
+}
+
+/// A pair that may touch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Contact {
+    /// The disk of `body` and wall `wall`.
+    Wall {
+        /// Index of the body.
+        body: usize,
+        /// Index of the wall.
+        wall: usize,
+    },
+    /// The disks of two bodies (the first index the smaller), at least one of them dynamic.
+    Disks {
+        /// The two bodies.
+        bodies: [usize; 2],
+    },
+}
+
+/// Every pair that may touch: each dynamic disk with each wall, then each pair of disks with
+/// a dynamic one among them.
+pub fn contacts(scene: &BodiesScene) -> Vec<Contact> {
+    let b = scene.bodies();
+    let disks: Vec<usize> = (0..b.len()).filter(|&i| b[i].radius.is_some()).collect();
+    let mut out = Vec::new();
+    for &body in disks.iter().filter(|&&i| !b[i].fixed) {
+        out.extend((0..scene.walls().len()).map(|wall| Contact::Wall { body, wall }));
+    }
+    for (k, &i) in disks.iter().enumerate() {
+        for &j in &disks[k + 1..] {
+            if !(b[i].fixed && b[j].fixed) {
+                out.push(Contact::Disks { bodies: [i, j] });
+            }
+        }
+    }
+    out
+}
+
+fn radius(scene: &BodiesScene, i: usize) -> f64 {
+    scene.bodies()[i]
+        .radius
+        .expect("a contact's body has a disk")
+}
+
+/// The contact's signed gap at `s`.
+pub fn contact_gap(scene: &BodiesScene, s: &BodiesState, c: Contact) -> f64 {
+    match c {
+        Contact::Wall { body, wall } => {
+            scene.walls()[wall].gap(s.bodies[body].position, radius(scene, body))
+        }
+        Contact::Disks { bodies: [i, j] } => disk_gap(
+            s.bodies[i].position,
+            radius(scene, i),
+            s.bodies[j].position,
+            radius(scene, j),
+        ),
+    }
+}
+
+/// The contact's normal: the wall's, or the unit vector from the first disk's centre to the
+/// second's.
+pub fn contact_normal(scene: &BodiesScene, s: &BodiesState, c: Contact) -> Vector2<f64> {
+    match c {
+        Contact::Wall { wall, .. } => scene.walls()[wall].normal,
+        Contact::Disks { bodies: [i, j] } => {
+            (s.bodies[j].position - s.bodies[i].position).normalize()
+        }
+    }
+}
+
+/// The contact's row G on the dofs: G v is the normal separation speed (positive apart).
+/// [nᵀ, 0] on a body against a wall; [−nᵀ, 0] on i and [nᵀ, 0] on j for two disks (the disks
+/// are centred on the centres of mass, so no torque); a fixed body's part dropped.
+pub fn contact_row(scene: &BodiesScene, s: &BodiesState, c: Contact) -> DVector<f64> {
+    let n = contact_normal(scene, s, c);
+    let mut g = DVector::zeros(scene.dof_count());
+    let sides: Vec<(usize, f64)> = match c {
+        Contact::Wall { body, .. } => vec![(body, 1.0)],
+        Contact::Disks { bodies: [i, j] } => vec![(i, -1.0), (j, 1.0)],
+    };
+    for (i, sign) in sides {
+        if let Some(o) = scene.dof(i) {
+            g[o] = sign * n.x;
+            g[o + 1] = sign * n.y;
+        }
+    }
+    g
+}
+
+/// Why an impact law does not apply.
+#[derive(Clone, Debug, PartialEq)]
+pub enum NoImpact {
+    /// The pair is not approaching (G v ≥ 0).
+    Separating,
+    /// G W Gᵀ = 0: the constraints allow no normal motion, so the contact takes no impulse.
+    Blocked,
+    /// The constraint rows lost rank.
+    RankLoss(RankLoss),
+}
+
+/// The velocities after an impact of contact `c` at `s`, by the law of ideal constraints: with
+/// W = M⁻¹ − M⁻¹ Jᵀ (J M⁻¹ Jᵀ)⁻¹ J M⁻¹ through every knife edge and joint,
+/// u⁺ = u⁻ − (1 + e) (G u⁻) / (G W Gᵀ) W Gᵀ; then J u⁺ = J u⁻ and G u⁺ = −e G u⁻.
+pub fn impact(scene: &BodiesScene, s: &BodiesState, c: Contact) -> Result<BodiesState, NoImpact> {
+    let g = contact_row(scene, s, c);
+    let u = s.velocities(scene);
+    let approach = g.dot(&u);
+    if approach >= 0.0 {
+        return Err(NoImpact::Separating);
+    }
+    let m = scene.mass_diagonal();
+    let minv_g = g.component_div(&m);
+    let j = jacobian(scene, s);
+    let w_g = if j.nrows() == 0 {
+        minv_g
+    } else {
+        let a = factor(scene, &j, &m).map_err(NoImpact::RankLoss)?;
+        let mu = a.solve(&(&j * &minv_g));
+        &minv_g - (j.transpose() * mu).component_div(&m)
+    };
+    let g_w_g = g.dot(&w_g);
+    if g_w_g.is_nan() || g_w_g <= 0.0 {
+        return Err(NoImpact::Blocked);
+    }
+    let after = u - (1.0 + scene.restitution()) * approach / g_w_g * w_g;
+    Ok(s.with_velocities(scene, &after))
+}

@@ -1,0 +1,115 @@
+//! Planar rigid bodies with knife edges, revolute joints, springs, gravity, walls and disk
+//! colliders: the crate's third system (`system = "bodies"`).
+//!
+//! A [`BodiesScene`] holds bodies by index (each with a unique name), knife edges, revolutes,
+//! springs, gravity, walls and a restitution, checked once by [`BodiesScene::new`]
+//! ([`BodiesError`] names the offending entry). A dynamic body i has q_i = (x, y, θ) at its
+//! centre of mass and M_i = diag(m, m, I); a fixed body is an infinite mass that keeps its
+//! pose. The dofs are the dynamic bodies' (x, y, θ), in body order ([`BodiesScene::dof`]).
+//! Here perp(a) = (−a_y, a_x), R = R(θ), and a body point p (body frame, from the centre of
+//! mass) is at r + R p with velocity v + ω perp(R p) ([`BodyState::point_velocity`]).
+//!
+//! # The constraints
+//!
+//! All velocity constraints stack as J(q) v = 0 ([`jacobian`], rows in the order of
+//! [`constraint_rows`]); a fixed body's part of a row is dropped (its velocity is zero).
+//!
+//! - **Knife edge** on body i at p with unit blade b (normalised by the scene) and
+//!   n = R perp(b): n · (v + ω perp(R p)) = 0. Rotations keep dot products and commute with
+//!   perp, so n · perp(R p) = perp(b) · perp(p) = b · p, independent of θ: the row is
+//!   [nᵀ, b · p], as the sleigh's ([`crate::sleigh::constraint_row`]). Since ṅ = ω perp(n) and
+//!   b · p is constant, J̇ v = ω perp(n) · v ([`jacobian_dot_v`]).
+//! - **Revolute** between bodies i and j with anchors a_i, a_j: r_i + R_i a_i = r_j + R_j a_j.
+//!   Its time derivative gives the two rows [I₂, perp(R_i a_i)] on i and −[I₂, perp(R_j a_j)]
+//!   on j. With d(R a)/dt = ω perp(R a) and perp(perp(x)) = −x,
+//!   d(perp(R a))/dt = −ω R a, so J̇ v = −ω_i² R_i a_i + ω_j² R_j a_j.
+//!
+//! The knife edges' residuals n · v_P ([`knife_edge_residuals`]) and the revolutes' gaps
+//! |r_i + R_i a_i − r_j − R_j a_j| ([`revolute_gaps`]) are what the integrations keep only up to
+//! their errors. The scene refuses a revolute whose anchors start more than
+//! [`REVOLUTE_START_GAP`] apart.
+//!
+//! # The forces and the energy
+//!
+//! Gravity m g at each centre of mass. A spring between body points P_i = r_i + R_i a_i and
+//! P_j, with d = P_j − P_i, pulls i with f = k (|d| − L₀) d/|d| at P_i (torque (R_i a_i) × f)
+//! and j with −f at P_j ([`loads`], [`applied_forces`]). Its potential ½ k (|d| − L₀)² has
+//! gradient −f at P_i (d|d|/dP_i = −d/|d|), which confirms the sign. The energy
+//! ([`total_energy`]) is E = Σ ½ m |v|² + ½ I ω² − m g · r + Σ ½ k (|d| − L₀)².
+//!
+//! # The equations of motion
+//!
+//! Lagrange–d'Alembert: M v̇ = F + Jᵀ λ, with λ such that the constraints' rate vanishes,
+//! J v̇ + J̇ v = 0 (index 1):
+//!
+//! ```text
+//! λ = −(J M⁻¹ Jᵀ)⁻¹ (J M⁻¹ F + J̇ v),     v̇ = M⁻¹ (F + Jᵀ λ)          ([`accelerations`]).
+//! ```
+//!
+//! The reaction Jᵀ λ does no work on J v = 0, so E is conserved. The equations impose the
+//! constraints' rate, not the constraints, and the holonomic rows (revolutes) impose only the
+//! velocity of the gap: the integration keeps J v and the gaps at zero only up to its error,
+//! which the reference ([`crate::reference::bodies`]) reports rather than corrects.
+//! J M⁻¹ Jᵀ is factored by Cholesky ([`factor`]); a pivot below [`RANK_TOLERANCE`] of its
+//! diagonal is a dependent row, reported with the rows ([`RankLoss`]), never a NaN.
+//!
+//! For one body with one knife edge these are the sleigh's equations
+//! ([`crate::sleigh::SleighEquations`]). A body on a revolute to a fixed pivot at its body
+//! point a = (−l, 0), with gravity (0, −g), has r = pivot + l (cos θ, sin θ): the constraint
+//! force does no work about the pivot and J θ̈ = −m g l cos θ with J = I + m l², the compound
+//! pendulum.
+//!
+//! # The initial velocities
+//!
+//! A scenario's velocities need not satisfy J v = 0. [`project_velocities`] moves them to the
+//! nearest feasible ones in the kinetic metric: minimising ½ (v' − v)ᵀ M (v' − v) subject to
+//! J v' = 0 gives M (v' − v) = Jᵀ μ and J v' = 0, so
+//! v' = v − M⁻¹ Jᵀ (J M⁻¹ Jᵀ)⁻¹ J v. It reports how far each body's velocity moved.
+//!
+//! # Impacts
+//!
+//! A disk is centred on its body's centre of mass ([`Contact`]): against a wall with normal n
+//! the contact row is G = [nᵀ, 0] on the body; between the disks of i and j, with n the unit
+//! vector from i to j, G = [−nᵀ on i, nᵀ on j] (no torque). G u is the normal separation
+//! speed. As in the walls of the fork ([`crate::fork::impact`]), the impulse lies in the span
+//! of Jᵀ and Gᵀ and leaves J u⁺ = 0, G u⁺ = −e G u⁻: with W = M⁻¹ − M⁻¹ Jᵀ (J M⁻¹ Jᵀ)⁻¹ J M⁻¹
+//! taken through every knife edge and joint,
+//!
+//! ```text
+//! u⁺ = u⁻ − (1 + e) (G u⁻) / (G W Gᵀ) W Gᵀ          ([`impact`]).
+//! ```
+//!
+//! W is the M-orthogonal projector onto J v = 0 times M⁻¹, so J W = 0 (J u⁺ = J u⁻) and
+//! G W Gᵀ ≥ 0; the kinetic energy changes by −(1 − e²) (G u⁻)² / (2 G W Gᵀ), none at e = 1.
+//!
+//! # Where this departs from the shared notes
+//!
+//! The notes' formulas are the ones derived here. Two things they leave open are decided:
+//! springs whose anchors coincide exert no force (d/|d| has no direction there), and disks
+//! that start overlapping are refused ([`BodiesError::DisksOverlap`]), as a disk starting in a
+//! wall is, since the reference detects a contact by its gap turning negative. The notes'
+//! sliding contact (a closed contact held as a holonomic row while it pushes) is not modelled:
+//! the reference stops at accumulating impacts, as the fork's does.
+
+mod constraints;
+mod contacts;
+mod equations;
+mod error;
+mod forces;
+mod scene;
+mod state;
+
+pub use constraints::{
+    Projection, RANK_TOLERANCE, VelocityMove, constraint_rows, factor, jacobian, jacobian_dot_v,
+    knife_edge_residuals, project_velocities, revolute_gaps,
+};
+pub use contacts::{
+    Contact, NoImpact, Wall, contact_gap, contact_normal, contact_row, contacts, disk_gap, impact,
+};
+pub use equations::{Accelerations, accelerations, rhs};
+pub use error::{BodiesError, ConstraintRow, RankLoss, Table};
+pub use forces::{
+    Load, applied_forces, kinetic_energy, loads, potential_energy, spring_force, total_energy,
+};
+pub use scene::{BodiesScene, BodiesSpec, Body, KnifeEdge, REVOLUTE_START_GAP, Revolute, Spring};
+pub use state::{BodiesState, BodyState, TrackedPoint, perp, rotate, tracked_points};

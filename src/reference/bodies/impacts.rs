@@ -1,0 +1,172 @@
+//! Impacts in the bodies' reference: the step bound, touches located on the dense output, and
+//! the law applied with its checks for resting contact.
+
+use crate::bodies::{
+    BodiesState, Contact, NoImpact, accelerations, contact_gap, contact_row, impact,
+    kinetic_energy, knife_edge_residuals,
+};
+use crate::method::{Stop, StopReason};
+use crate::reference::bounce::{
+    IMPACT_TIME_TOLERANCE, RESTING_HEIGHT, RESTING_SPEED, SIMULTANEOUS,
+};
+
+use super::BodiesReference;
+
+/// One impact the reference resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodiesImpact {
+    /// Its time (the clear side of the located touch).
+    pub t: f64,
+    /// The pair.
+    pub contact: Contact,
+    /// Kinetic energy before.
+    pub energy_before: f64,
+    /// Kinetic energy after.
+    pub energy_after: f64,
+    /// The largest |knife-edge residual| after it.
+    pub residual_after: f64,
+}
+
+impl BodiesReference {
+    /// A step no longer than twice any gap over its closing speed: long enough to cross a
+    /// touch, so that the step ends inside and the touch is found, too short to pass through.
+    pub(super) fn h_max(&self) -> f64 {
+        let s = self.state_of(self.solver.y());
+        let v = s.velocities(self.scene());
+        let mut h = f64::INFINITY;
+        for &c in &self.contacts {
+            let gap = contact_gap(self.scene(), &s, c);
+            let closing = -contact_row(self.scene(), &s, c).dot(&v);
+            if closing > 0.0 && gap > 0.0 {
+                h = h.min(2.0 * gap / closing);
+            }
+        }
+        h
+    }
+
+    /// The time in [lo, hi) where contact `c`'s gap turns negative, by bisection on the dense
+    /// output to [`IMPACT_TIME_TOLERANCE`], on its clear side; `lo` must be clear.
+    fn touch_time(&self, c: Contact, mut lo: f64, mut hi: f64) -> f64 {
+        let gap =
+            |t: f64| contact_gap(self.scene(), &self.state_of(&self.solver.interpolate(t)), c);
+        while hi - lo > IMPACT_TIME_TOLERANCE {
+            let mid = 0.5 * (lo + hi);
+            if gap(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+
+    /// The first touch in the last step, kept in `touch`; two at once are a stop.
+    pub(super) fn find_touch(&mut self) -> Result<(), Stop> {
+        let (t0, t1) = (self.solver.t_prev(), self.solver.t());
+        let (before, after) = (
+            self.state_of(&self.solver.interpolate(t0)),
+            self.state_of(self.solver.y()),
+        );
+        let scene = self.scene();
+        let mut touches: Vec<(Contact, f64)> = (self.contacts.iter())
+            .filter(|&&c| {
+                contact_gap(scene, &after, c) < 0.0 && contact_gap(scene, &before, c) >= 0.0
+            })
+            .map(|&c| (c, self.touch_time(c, t0, t1)))
+            .collect();
+        touches.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let Some(&(first, t)) = touches.first() else {
+            return Ok(());
+        };
+        if let Some(&(other, t2)) = touches.get(1).filter(|(_, t2)| t2 - t < SIMULTANEOUS) {
+            return Err(Stop {
+                t,
+                reason: StopReason::SimultaneousImpacts {
+                    detail: format!("{first:?} at t = {t:.12} and {other:?} at t = {t2:.12}"),
+                },
+            });
+        }
+        self.touch = Some((first, t));
+        Ok(())
+    }
+
+    /// Resolves the touch of `c` at `t`: the law, the checks for resting contact, the restart.
+    pub(super) fn bounce(&mut self, c: Contact, t: f64) -> Result<(), Stop> {
+        let s = self.state_of(&self.solver.interpolate(t));
+        let stop = |reason| Stop { t, reason };
+        let after = match impact(self.scene(), &s, c) {
+            Ok(after) => after,
+            Err(NoImpact::Separating) => return Ok(()),
+            Err(NoImpact::Blocked) => {
+                return Err(stop(StopReason::RestingContact {
+                    detail: format!(
+                        "{c:?} at t = {t:.10} approaches where the constraints allow no normal motion"
+                    ),
+                }));
+            }
+            Err(NoImpact::RankLoss(loss)) => {
+                return Err(stop(StopReason::LostRank {
+                    detail: loss.to_string(),
+                }));
+            }
+        };
+        self.check_not_resting(c, t, &s, &after)?;
+        let scene = self.scene();
+        let residual_after =
+            (knife_edge_residuals(scene, &after).into_iter()).fold(0.0, |m: f64, r| m.max(r.abs()));
+        self.impacts.push(BodiesImpact {
+            t,
+            contact: c,
+            energy_before: kinetic_energy(scene, &s),
+            energy_after: kinetic_energy(scene, &after),
+            residual_after,
+        });
+        self.restart(t, &after);
+        Ok(())
+    }
+
+    /// A stop when the pair leaves too slowly, comes back at once, or bounces lower than the
+    /// integration resolves: the impacts accumulate (resting contact).
+    fn check_not_resting(
+        &self,
+        c: Contact,
+        t: f64,
+        s: &BodiesState,
+        after: &BodiesState,
+    ) -> Result<(), Stop> {
+        let scene = self.scene();
+        let g = contact_row(scene, s, c);
+        let (arriving, leaving) = (
+            -g.dot(&s.velocities(scene)),
+            g.dot(&after.velocities(scene)),
+        );
+        // The normal acceleration after, from the equations (a rank loss was met by the law).
+        let pressing = accelerations(scene, after).map_or(0.0, |a| -g.dot(&a.dv));
+        let returning = (self.impacts.last())
+            .is_some_and(|last| last.contact == c && t - last.t < SIMULTANEOUS);
+        let low = pressing > 0.0 && leaving * leaving / (2.0 * pressing) < RESTING_HEIGHT;
+        if leaving >= RESTING_SPEED * arriving && !returning && !low {
+            return Ok(());
+        }
+        let flight = if pressing > 0.0 {
+            2.0 * leaving / pressing
+        } else {
+            0.0
+        };
+        let e = scene.restitution();
+        let end = if e < 1.0 {
+            t + flight / (1.0 - e)
+        } else {
+            f64::INFINITY
+        };
+        Err(Stop {
+            t,
+            reason: StopReason::RestingContact {
+                detail: format!(
+                    "resting contact at t = {t:.10}: {c:?} leaves at {leaving:.3e} m/s, pressed at \
+                     {pressing:.3e} m/s²; its bounces end by t = {end:.10}"
+                ),
+            },
+        })
+    }
+}

@@ -1,0 +1,45 @@
+//! The bodies' equations as the integrator's system, keeping a rank loss for the caller.
+
+use std::cell::RefCell;
+
+use nalgebra::DVector;
+
+use crate::bodies::{BodiesScene, RankLoss, rhs};
+use crate::reference::dop853::Dynamics;
+
+/// [`crate::bodies::rhs`] as a [`Dynamics`]: on a rank loss the derivative is NaN (the stepper
+/// retries smaller steps, then gives up) and the loss is kept, so that the reference reports it
+/// instead of the integrator's failure.
+pub struct BodiesSystem {
+    scene: BodiesScene,
+    rank_loss: RefCell<Option<RankLoss>>,
+}
+
+impl BodiesSystem {
+    /// The equations of `scene`.
+    pub fn new(scene: BodiesScene) -> Self {
+        Self {
+            scene,
+            rank_loss: RefCell::new(None),
+        }
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &BodiesScene {
+        &self.scene
+    }
+
+    /// The rank loss met since the last call, if any.
+    pub fn take_rank_loss(&self) -> Option<RankLoss> {
+        self.rank_loss.borrow_mut().take()
+    }
+}
+
+impl Dynamics<DVector<f64>> for BodiesSystem {
+    fn derivative(&self, y: &DVector<f64>) -> DVector<f64> {
+        rhs(&self.scene, y).unwrap_or_else(|loss| {
+            self.rank_loss.borrow_mut().get_or_insert(loss);
+            DVector::from_element(y.len(), f64::NAN)
+        })
+    }
+}
