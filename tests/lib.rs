@@ -1,6 +1,7 @@
 //! nhfork's tests, laid out like src/.
 
 mod bench;
+mod bodies;
 mod claims;
 mod cli;
 mod common;

@@ -1,46 +1,15 @@
-//! The disks' contacts: walls (half-planes) and other disks, their gaps by parry, their rows
+//! The disks' contacts: walls and other disks, their gaps by parry, their rows
 //! G, and the impact law of ideal constraints through every knife edge and joint.
 
 use nalgebra::{DVector, Vector2};
 use parry2d_f64::math::{Pose, Vector};
-use parry2d_f64::query::contact::{contact_ball_ball, contact_halfspace_support_map};
-use parry2d_f64::shape::{Ball, HalfSpace};
+use parry2d_f64::query::contact::contact_ball_ball;
+use parry2d_f64::shape::Ball;
 
 use super::constraints::{factor, jacobian};
 use super::error::RankLoss;
 use super::scene::BodiesScene;
 use super::state::BodiesState;
-
-/// A half-plane wall: the line through `point`, solid on the side opposite `normal`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Wall {
-    /// A point on the wall's line.
-    pub point: Vector2<f64>,
-    /// Unit normal into the free side.
-    pub normal: Vector2<f64>,
-}
-
-impl Wall {
-    /// A wall through `point` whose free side is along `normal` (normalised); None for a zero
-    /// or non-finite normal or a non-finite point.
-    pub fn new(point: Vector2<f64>, normal: Vector2<f64>) -> Option<Self> {
-        let n = normal.norm();
-        (n > 0.0 && n.is_finite() && point.iter().all(|x| x.is_finite())).then(|| Self {
-            point,
-            normal: normal / n,
-        })
-    }
-
-    /// The signed gap between a disk of `radius` at `center` and the wall: positive while the
-    /// disk is clear of it (parry's ball–half-space contact).
-    pub fn gap(&self, center: Vector2<f64>, radius: f64) -> f64 {
-        let d = center - self.point;
-        let relative = Pose::from_translation(Vector::new(d.x, d.y));
-        let wall = HalfSpace::new(Vector::new(self.normal.x, self.normal.y));
-        contact_halfspace_support_map(&relative, &wall, &Ball::new(radius), f64::MAX)
-            .map_or(f64::INFINITY, |c| c.dist)
-    }
-}
 
 /// The signed gap between two disks (parry's ball–ball contact): positive while apart.
 pub fn disk_gap(c0: Vector2<f64>, r0: f64, c1: Vector2<f64>, r1: f64) -> f64 {

@@ -144,12 +144,15 @@ pub enum BodiesError {
         /// The blade given.
         blade: Vector2<f64>,
     },
-    /// A revolute's anchors apart at t = 0 by more than [`super::REVOLUTE_START_GAP`].
+    /// A revolute's anchors apart at t = 0 by more than `allowed`
+    /// ([`super::REVOLUTE_START_GAP`]).
     RevoluteGap {
         /// Index of the revolute.
         revolute: usize,
         /// The anchors' distance.
         distance: f64,
+        /// The largest distance allowed.
+        allowed: f64,
     },
     /// A revolute or spring anchor with a non-finite component.
     Anchor {
@@ -274,11 +277,14 @@ impl fmt::Display for BodiesError {
                  finite), got [{}, {}]",
                 blade.x, blade.y
             ),
-            Self::RevoluteGap { revolute, distance } => write!(
+            Self::RevoluteGap {
+                revolute,
+                distance,
+                allowed,
+            } => write!(
                 f,
-                "revolute {revolute}: its anchors are {distance:e} apart at t = 0 (at most {:e} \
-                 allowed)",
-                super::REVOLUTE_START_GAP
+                "revolute {revolute}: its anchors are {distance:e} apart at t = 0 (at most \
+                 {allowed:e} allowed)"
             ),
             Self::Anchor { table, entry } => {
                 write!(f, "{} {entry}: anchors must be finite", table.name())
@@ -291,6 +297,15 @@ impl fmt::Display for BodiesError {
                 f,
                 "spring {spring}: rest_length must be non-negative and finite, got {value}"
             ),
+            _ => self.fmt_world(f),
+        }
+    }
+}
+
+impl BodiesError {
+    /// The walls', the disks' and the scene-wide refusals.
+    fn fmt_world(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
             Self::Wall { wall } => write!(
                 f,
                 "walls {wall}: the point must be finite and the normal finite and non-zero"
@@ -307,6 +322,7 @@ impl fmt::Display for BodiesError {
             Self::Restitution(e) => write!(f, "restitution must lie in [0, 1], got {e}"),
             Self::Gravity(g) => write!(f, "gravity must be finite, got [{}, {}]", g.x, g.y),
             Self::DependentRows(loss) => write!(f, "at t = 0, {loss}"),
+            _ => unreachable!("the table entries' refusals are written by Display"),
         }
     }
 }

@@ -98,18 +98,22 @@ mod error;
 mod forces;
 mod scene;
 mod state;
+mod validate;
+mod wall;
 
 pub use constraints::{
     Projection, RANK_TOLERANCE, VelocityMove, constraint_rows, factor, jacobian, jacobian_dot_v,
     knife_edge_residuals, project_velocities, revolute_gaps,
 };
 pub use contacts::{
-    Contact, NoImpact, Wall, contact_gap, contact_normal, contact_row, contacts, disk_gap, impact,
+    Contact, NoImpact, contact_gap, contact_normal, contact_row, contacts, disk_gap, impact,
 };
 pub use equations::{Accelerations, accelerations, rhs};
 pub use error::{BodiesError, ConstraintRow, RankLoss, Table};
 pub use forces::{
     Load, applied_forces, kinetic_energy, loads, potential_energy, spring_force, total_energy,
 };
-pub use scene::{BodiesScene, BodiesSpec, Body, KnifeEdge, REVOLUTE_START_GAP, Revolute, Spring};
+pub use scene::{BodiesScene, BodiesSpec, Body, KnifeEdge, Revolute, Spring};
 pub use state::{BodiesState, BodyState, TrackedPoint, perp, rotate, tracked_points};
+pub use validate::REVOLUTE_START_GAP;
+pub use wall::Wall;

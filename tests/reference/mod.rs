@@ -1,4 +1,5 @@
 mod adaptive;
+mod bodies;
 mod bounce;
 mod closed_form;
 mod mclachlan;

@@ -23,8 +23,10 @@ pub struct BodiesImpact {
     pub energy_before: f64,
     /// Kinetic energy after.
     pub energy_after: f64,
-    /// The largest |knife-edge residual| after it.
-    pub residual_after: f64,
+    /// Each knife edge's residual n · v_P before it (the integration's drift).
+    pub residuals_before: Vec<f64>,
+    /// Each knife edge's residual after it: the law keeps J u, so the same up to round-off.
+    pub residuals_after: Vec<f64>,
 }
 
 impl BodiesReference {
@@ -112,14 +114,13 @@ impl BodiesReference {
         };
         self.check_not_resting(c, t, &s, &after)?;
         let scene = self.scene();
-        let residual_after =
-            (knife_edge_residuals(scene, &after).into_iter()).fold(0.0, |m: f64, r| m.max(r.abs()));
         self.impacts.push(BodiesImpact {
             t,
             contact: c,
             energy_before: kinetic_energy(scene, &s),
             energy_after: kinetic_energy(scene, &after),
-            residual_after,
+            residuals_before: knife_edge_residuals(scene, &s),
+            residuals_after: knife_edge_residuals(scene, &after),
         });
         self.restart(t, &after);
         Ok(())
