@@ -16,7 +16,8 @@ enum Scene {
     /// The tractor with a slider on a prismatic joint along its x axis (no knife edge on the
     /// slider), on the incline.
     Slider,
-    /// The tractor and the trailer welded by a fixed joint: one rigid body on two knife edges.
+    /// The tractor and the trailer welded by a fixed joint: one rigid body on two knife edges
+    /// whose normals meet, so that it swings round that point under gravity.
     Welded,
 }
 
@@ -100,8 +101,15 @@ fn bodies_of(
         Scene::Trailer | Scene::Welded => {
             let tractor = body(&mut bodies, 0.0, 1.0, 0.08);
             let trailer = body(&mut bodies, -1.0, 0.6, 0.05);
+            // Welded, two parallel blades on one line would only let the pair slide straight
+            // (a motion the step integrates exactly): the trailer's turns it round a point.
+            let trailer_blade = match scene {
+                Scene::Welded => Blade::Fixed(Vector::new(1.0, 1.0)),
+                _ => blade,
+            };
             joints.insert(KnifeEdge::new(tractor, blade).local_point(Vector::new(0.2, 0.0)));
-            joints.insert(KnifeEdge::new(trailer, blade).local_point(Vector::new(-0.3, 0.0)));
+            let trailer_knife = KnifeEdge::new(trailer, trailer_blade);
+            joints.insert(trailer_knife.local_point(Vector::new(-0.3, 0.0)));
             [tractor, trailer]
         }
         Scene::TowedSleigh => {

@@ -151,6 +151,8 @@ impl NonholonomicSolver {
     ///
     /// On an error before rapier's step, nothing has moved; after it, the bodies have moved
     /// and keep rapier's velocities.
+    // Rapier's own `PhysicsPipeline::step` takes its sets one by one too.
+    #[allow(clippy::too_many_arguments)]
     pub fn step(
         &mut self,
         joints: &mut NonholonomicJointSet,

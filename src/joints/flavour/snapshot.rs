@@ -5,7 +5,7 @@ use nalgebra::Vector2;
 
 use super::rapier::prelude::{RigidBody, RigidBodyHandle};
 use super::wide;
-use super::holonomic::LockedAxis;
+use super::holonomic::{Axis, LockedAxis};
 use super::joint::{Blade, JointKind};
 
 /// A velocity of one body: linear (of the centre of mass) and angular.
@@ -397,5 +397,76 @@ impl JointSlots {
         }
         grad.d_angle = d_angle;
         Some((row, grad))
+    }
+}
+
+fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// A frame's world rotation, as (cos, sin): its body's pose, then its rotation in the body.
+fn world_frame(pose: &Pose, (c, s): (f64, f64)) -> (f64, f64) {
+    (pose.cos * c - pose.sin * s, pose.sin * c + pose.cos * s)
+}
+
+/// What a locked axis needs at some poses: each body's lever from its centre of mass to its
+/// anchor, the anchors' separation d = P₂ − P₁, and the first frame's world rotation.
+struct Geometry {
+    levers: [Vector2<f64>; 2],
+    d: Vector2<f64>,
+    frame1: (f64, f64),
+}
+
+impl LockedAxis {
+    fn geometry(&self, states: [&BodyState; 2], poses: [&Pose; 2]) -> Geometry {
+        let lever = |k: usize| poses[k].rotate(self.anchors[k] - states[k].local_com);
+        let levers = [lever(0), lever(1)];
+        let d = poses[1].com + levers[1] - poses[0].com - levers[0];
+        Geometry {
+            levers,
+            d,
+            frame1: world_frame(poses[0], self.frames[0]),
+        }
+    }
+
+    /// The first frame's axis that a linear row locks, in the world.
+    fn direction(&self, frame1: (f64, f64)) -> Vector2<f64> {
+        let x = Vector2::new(frame1.0, frame1.1);
+        if self.axis == Axis::LinY { perp(x) } else { x }
+    }
+
+    /// Φ at the poses: the anchors' separation along the axis (m), or the frames' relative
+    /// angle (rad, in (−π, π]).
+    pub fn position_error(&self, states: [&BodyState; 2], poses: [&Pose; 2]) -> f64 {
+        if self.axis == Axis::Ang {
+            let (c1, s1) = world_frame(poses[0], self.frames[0]);
+            let (c2, s2) = world_frame(poses[1], self.frames[1]);
+            // The second frame in the first: conj(R₁) R₂.
+            return (c1 * s2 - s1 * c2).atan2(c1 * c2 + s1 * s2);
+        }
+        let g = self.geometry(states, poses);
+        self.direction(g.frame1).dot(&g.d)
+    }
+
+    /// G = ∂Φ/∂q at the poses, on the slots `slots`: for a linear axis along e,
+    /// [−eᵀ, perp(e)·d − r₁ × e] on the first body and [eᵀ, r₂ × e] on the second.
+    pub fn row(&self, states: [&BodyState; 2], poses: [&Pose; 2], slots: [usize; 2]) -> Row {
+        let entry = |slot, lin, ang| Some(Entry { slot, lin, ang });
+        if self.axis == Axis::Ang {
+            return Row {
+                entries: [
+                    entry(slots[0], Vector2::zeros(), -1.0),
+                    entry(slots[1], Vector2::zeros(), 1.0),
+                ],
+            };
+        }
+        let g = self.geometry(states, poses);
+        let e = self.direction(g.frame1);
+        Row {
+            entries: [
+                entry(slots[0], -e, perp(e).dot(&g.d) - cross(g.levers[0], e)),
+                entry(slots[1], e, cross(g.levers[1], e)),
+            ],
+        }
     }
 }
