@@ -85,34 +85,16 @@ fn steady_state_allocations(integrator: Integrator, n: usize, steps: usize) -> u
             }
         }
     };
+    let mut step = || {
+        let (p, g) = (&params, Vector::ZERO);
+        solver
+            .step(&mut joints, &mut bodies, &mut ij, p, g, &(), drift)
+            .unwrap();
+    };
     // The first steps size the scratch buffers and build the groups.
-    for _ in 0..3 {
-        solver
-            .step(
-                &mut joints,
-                &mut bodies,
-                &mut ij,
-                &params,
-                Vector::ZERO,
-                &(),
-                drift,
-            )
-            .unwrap();
-    }
+    (0..3).for_each(|_| step());
     let before = allocations();
-    for _ in 0..steps {
-        solver
-            .step(
-                &mut joints,
-                &mut bodies,
-                &mut ij,
-                &params,
-                Vector::ZERO,
-                &(),
-                drift,
-            )
-            .unwrap();
-    }
+    (0..steps).for_each(|_| step());
     allocations() - before
 }
 

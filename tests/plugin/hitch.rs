@@ -16,6 +16,9 @@ enum Scene {
     /// The tractor with a slider on a prismatic joint along its x axis (no knife edge on the
     /// slider), on the incline.
     Slider,
+    /// A compound pendulum: a body on a revolute to a fixed pivot, no knife edge anywhere
+    /// (so only [`RapierJoints::All`] takes the joint).
+    Pendulum,
     /// The tractor and the trailer welded by a fixed joint: one rigid body on two knife edges
     /// whose normals meet, so that it swings round that point under gravity.
     Welded,
@@ -26,6 +29,7 @@ impl Scene {
         match self {
             Scene::TowedSleigh => [Vector::new(0.5, 0.0), Vector::new(-0.5, 0.0)],
             Scene::Slider => [Vector::new(-0.5, 0.0), Vector::ZERO],
+            Scene::Pendulum => [Vector::new(-1.0, 0.0), Vector::ZERO],
             Scene::Trailer | Scene::Welded => [Vector::new(-0.5, 0.0), Vector::new(0.5, 0.0)],
         }
     }
@@ -33,7 +37,7 @@ impl Scene {
     fn joint(self) -> GenericJoint {
         let [a1, a2] = self.hitch();
         match self {
-            Scene::Trailer | Scene::TowedSleigh => RevoluteJointBuilder::new()
+            Scene::Trailer | Scene::TowedSleigh | Scene::Pendulum => RevoluteJointBuilder::new()
                 .local_anchor1(a1)
                 .local_anchor2(a2)
                 .build()
@@ -126,6 +130,11 @@ fn bodies_of(
             joints.insert(KnifeEdge::new(sleigh, blade).local_point(Vector::new(-0.5, 0.0)));
             [sleigh, tractor]
         }
+        Scene::Pendulum => {
+            let bob = body(&mut bodies, 1.0, 0.7, 0.03);
+            let pivot = bodies.insert(RigidBodyBuilder::fixed());
+            [bob, pivot]
+        }
         Scene::Slider => {
             let tractor = body(&mut bodies, 0.0, 1.0, 0.08);
             let slider = body(&mut bodies, -0.5, 0.5, 0.02);
@@ -140,7 +149,7 @@ fn bodies_of(
 }
 
 impl Hitched {
-    fn new(dt: f64, integrator: Integrator, scene: Scene) -> Self {
+    fn new(dt: f64, integrator: Integrator, scene: Scene, rapier: RapierJoints) -> Self {
         let mut joints = NonholonomicJointSet::new();
         let (bodies, pair) = bodies_of(scene, &mut joints);
         let colliders = ColliderSet::new();
@@ -173,7 +182,9 @@ impl Hitched {
             &mut world.bodies,
             &mut world.impulse_joints,
         );
+        world.solver.set_rapier_joints(RapierJoints::All);
         world.solver.project(j, b, ij).unwrap();
+        world.solver.set_rapier_joints(rapier);
         world
     }
 
@@ -226,7 +237,7 @@ impl Hitched {
         let d = b2.position() * a2 - b1.position() * a1;
         let turn = (b2.rotation().angle() - b1.rotation().angle()).abs();
         match self.scene {
-            Scene::Trailer | Scene::TowedSleigh => d.length(),
+            Scene::Trailer | Scene::TowedSleigh | Scene::Pendulum => d.length(),
             Scene::Slider => {
                 let (c, s) = (b1.rotation().cos(), b1.rotation().sin());
                 Vector::new(-s, c).dot(d).abs().max(turn)
@@ -243,8 +254,7 @@ impl Hitched {
 
 /// Runs to t = 2 at `dt`: both centres there, and the largest hitch gap after any step.
 fn run(dt: f64, integrator: Integrator, scene: Scene, rapier: RapierJoints) -> ([Vector; 2], f64) {
-    let mut world = Hitched::new(dt, integrator, scene);
-    world.solver.set_rapier_joints(rapier);
+    let mut world = Hitched::new(dt, integrator, scene, rapier);
     let steps = (2.0 / dt).round() as usize;
     let mut gap = 0.0f64;
     for _ in 0..steps {
@@ -276,16 +286,41 @@ fn errors(integrator: Integrator, scene: Scene, rapier: RapierJoints) -> (Vec<f6
     (errors, ratios, gap)
 }
 
+/// The geometric step on `scene`, with rapier's joint in its solve: its errors fall ≥ 3.5×
+/// per halving of dt from 1/60, and the joint holds to 1e-9 after every step.
+fn assert_second_order(scene: Scene) {
+    let rapier = match scene {
+        Scene::Pendulum => RapierJoints::All,
+        _ => RapierJoints::Attached,
+    };
+    let (_, ratios, gap) = errors(Integrator::Geometric, scene, rapier);
+    assert!(ratios.iter().all(|r| *r >= 3.5), "{scene:?}: {ratios:?}");
+    assert!(gap <= 1e-9, "{scene:?}: {gap:e}");
+}
+
 // Measured: ratios 4.01, 4.05, 4.20, gap 9.6e-15 m.
 #[test]
 fn a_hitched_trailer_keeps_the_geometric_step_second_order() {
-    let (_, ratios, gap) = errors(
-        Integrator::Geometric,
-        Scene::Trailer,
-        RapierJoints::Attached,
-    );
-    assert!(ratios.iter().all(|r| *r >= 3.5), "{ratios:?}");
-    assert!(gap <= 1e-9, "{gap:e}");
+    assert_second_order(Scene::Trailer);
+}
+
+// Measured: ratios 4.00, 4.04, 4.20, gap 7.5e-15 m.
+#[test]
+fn the_guides_towed_sleigh_is_second_order() {
+    assert_second_order(Scene::TowedSleigh);
+}
+
+// Measured: the slider 4.01, 4.05, 4.20 (gap 2.7e-14); welded 4.02, 4.05, 4.20 (3.0e-14).
+#[test]
+fn prismatic_and_fixed_joints_keep_the_geometric_step_second_order() {
+    assert_second_order(Scene::Slider);
+    assert_second_order(Scene::Welded);
+}
+
+// The joints alone: a pendulum on a fixed pivot. Measured: 4.02, 4.05, 4.20; gap 2.3e-15 m.
+#[test]
+fn a_pendulum_on_rapiers_revolute_is_second_order() {
+    assert_second_order(Scene::Pendulum);
 }
 
 // Measured: ratios 2.01, 2.12, 2.32 (against its own dt = 1/1920), gap 1.1e-12 m.
@@ -301,7 +336,7 @@ fn the_projection_holds_the_hitch_at_first_order() {
 }
 
 // The premise: left to rapier's solve, the hitch makes the geometric step first order, and
-// rapier's soft joint leaves its anchors apart.
+// rapier's soft joint leaves its anchors apart. Measured: 1.99, 2.10, 2.31; gap 5.8e-5 m.
 #[test]
 fn left_to_rapier_the_hitch_makes_the_geometric_step_first_order() {
     let (_, ratios, gap) = errors(Integrator::Geometric, Scene::Trailer, RapierJoints::None);
@@ -309,32 +344,15 @@ fn left_to_rapier_the_hitch_makes_the_geometric_step_first_order() {
     assert!(gap > 1e-7, "{gap:e}");
 }
 
-// The guide's towed sleigh.
-#[test]
-fn the_guides_towed_sleigh_is_second_order() {
-    let (_, ratios, gap) = errors(
-        Integrator::Geometric,
-        Scene::TowedSleigh,
-        RapierJoints::Attached,
-    );
-    assert!(ratios.iter().all(|r| *r >= 3.5), "{ratios:?}");
-    assert!(gap <= 1e-9, "{gap:e}");
-}
-
-// A prismatic and a fixed joint, each between knife-edge bodies or to a free body.
-#[test]
-fn prismatic_and_fixed_joints_keep_the_geometric_step_second_order() {
-    for scene in [Scene::Slider, Scene::Welded] {
-        let (_, ratios, gap) = errors(Integrator::Geometric, scene, RapierJoints::Attached);
-        assert!(ratios.iter().all(|r| *r >= 3.5), "{scene:?}: {ratios:?}");
-        assert!(gap <= 1e-9, "{scene:?}: {gap:e}");
-    }
-}
-
 // A joint with a motor stays rapier's: enabled, and solved inside rapier's step.
 #[test]
 fn a_motorised_joint_is_left_to_rapier() {
-    let mut world = Hitched::new(1.0 / 60.0, Integrator::Geometric, Scene::Trailer);
+    let mut world = Hitched::new(
+        1.0 / 60.0,
+        Integrator::Geometric,
+        Scene::Trailer,
+        RapierJoints::Attached,
+    );
     let joint = world.impulse_joints.get_mut(world.hitch, false).unwrap();
     joint.data.set_motor_velocity(JointAxis::AngX, 0.5, 1.0);
     for _ in 0..30 {
@@ -354,7 +372,12 @@ fn a_motorised_joint_is_left_to_rapier() {
 
 #[test]
 fn the_solver_holds_the_hitch_out_of_rapiers_solve_and_gives_it_back() {
-    let mut world = Hitched::new(1.0 / 60.0, Integrator::Geometric, Scene::Trailer);
+    let mut world = Hitched::new(
+        1.0 / 60.0,
+        Integrator::Geometric,
+        Scene::Trailer,
+        RapierJoints::Attached,
+    );
     assert!(
         world
             .impulse_joints
