@@ -400,6 +400,9 @@ impl NonholonomicSolver {
     /// Reads the frames of the rapier joints in the groups again (a user may move a joint's
     /// anchors between steps); false if one no longer locks the same axes.
     fn refresh_rapier_rows(&mut self, impulse_joints: &ImpulseJointSet) -> bool {
+        if !self.groups.any_locked {
+            return true;
+        }
         let mut i = 0;
         while i < self.groups.joints.len() {
             let RowOwner::Rapier(h) = self.groups.handles[i] else {
@@ -444,8 +447,13 @@ impl NonholonomicSolver {
             self.sleeping.push(rb.is_sleeping());
         }
         self.out.extend(self.states.iter().map(|s| s.vel));
-        self.poses.clear();
-        self.poses.extend(self.states.iter().map(|s| s.pose));
+        // Only a projection onto rapier's joints moves poses: without any, they are not read.
+        if self.groups.any_locked {
+            self.poses.clear();
+            self.poses.extend(self.states.iter().map(|s| s.pose));
+        } else {
+            self.poses.resize(self.states.len(), Pose::default());
+        }
         true
     }
 
@@ -553,7 +561,7 @@ impl NonholonomicSolver {
         }
         for (k, h) in self.active_dynamic_bodies() {
             if let Some(rb) = bodies.get_mut(h) {
-                if self.poses[k] != self.states[k].pose {
+                if self.groups.any_locked && self.poses[k] != self.states[k].pose {
                     set_pose(rb, &self.poses[k], &self.states[k]);
                 }
                 set_velocity(rb, self.out[k], self.out[k].ang);

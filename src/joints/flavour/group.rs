@@ -78,7 +78,7 @@ pub(super) struct GroupSolver<'a> {
     /// computes it before the drift and the end applies it again after it.
     pub(super) kick: &'a mut [Vel],
     /// Every row on a body of its own (see [`super::groups::Group`]).
-    diagonal: bool,
+    pub(super) diagonal: bool,
 }
 
 /// Makes `v` n long, keeping what it holds (every buffer is written before it is read).

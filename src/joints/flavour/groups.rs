@@ -38,6 +38,8 @@ pub(super) struct Groups {
     /// Each group's bodies (its slots), group by group, and whether each was dynamic.
     pub bodies: Vec<RigidBodyHandle>,
     pub dynamic: Vec<bool>,
+    /// Some group holds a rapier joint.
+    pub any_locked: bool,
 }
 
 /// Whose row it is: a joint of the set, or a rapier joint (one row per locked axis).
@@ -147,6 +149,7 @@ impl Groups {
         self.handles.clear();
         self.bodies.clear();
         self.dynamic.clear();
+        self.any_locked = false;
         for group in by_root.into_values() {
             self.push_group(group.into_iter().map(|k| &members[k]), bodies);
         }
@@ -176,6 +179,7 @@ impl Groups {
                 && j.slots[0].is_some()
                 && rows[..i].iter().all(|k| k.slots[0] != j.slots[0])
         });
+        self.any_locked |= rows.iter().any(|j| matches!(j.kind, RowKind::Locked(_)));
         self.list.push(Group {
             joints: j0..self.joints.len(),
             bodies: b0..self.bodies.len(),

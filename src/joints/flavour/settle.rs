@@ -19,6 +19,10 @@ impl GroupSolver<'_> {
     /// the scratch whether anything moved. The poses must be prepared.
     pub(super) fn settle_positions(&mut self, joints: &[JointSlots]) -> Result<(), GroupFailure> {
         self.s.settled = false;
+        if self.diagonal {
+            // Knife edges on bodies of their own: no rapier joint among them.
+            return Ok(());
+        }
         let locked: Vec<usize> = (0..joints.len())
             .filter(|&i| joints[i].locked().is_some())
             .collect();
