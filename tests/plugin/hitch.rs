@@ -406,3 +406,41 @@ fn the_solver_holds_the_hitch_out_of_rapiers_solve_and_gives_it_back() {
             .is_enabled()
     );
 }
+
+/// The trailer after a second, its bodies given overlapping disks (no mass) and the hitch's
+/// `contacts_enabled` set to `contacts`.
+fn trailer_with_disks(disks: bool, contacts: bool) -> [Vector; 2] {
+    let dt = 1.0 / 60.0;
+    let mut world = Hitched::new(
+        dt,
+        Integrator::Geometric,
+        Scene::Trailer,
+        RapierJoints::Attached,
+    );
+    let joint = world.impulse_joints.get_mut(world.hitch, false).unwrap();
+    joint.data.contacts_enabled = contacts;
+    if disks {
+        for b in world.pair {
+            let disk = ColliderBuilder::ball(0.6).density(0.0);
+            world
+                .colliders
+                .insert_with_parent(disk, b, &mut world.bodies);
+        }
+    }
+    for _ in 0..60 {
+        world.step().unwrap();
+    }
+    world.centres()
+}
+
+// Rapier reads `contacts_enabled` from the joints it no longer solves: the disks, 0.2 deep in
+// each other, do not touch. Measured: 0 without contacts, 0.24 m with them.
+#[test]
+fn a_held_joint_keeps_its_contacts_flag() {
+    let bare = trailer_with_disks(false, true);
+    let apart = error(bare, trailer_with_disks(true, false));
+    let pushed = error(bare, trailer_with_disks(true, true));
+    eprintln!("disks apart {apart:e}, pushed {pushed:e}");
+    assert!(apart < 1e-12, "{apart:e}");
+    assert!(pushed > 1e-3, "{pushed:e}");
+}
