@@ -20,11 +20,13 @@
 //! constraint rows is a [`StopReason::LostRank`] naming the rows.
 
 mod impacts;
+pub mod mclachlan;
 mod system;
 
 use nalgebra::DVector;
 
 pub use impacts::BodiesImpact;
+pub use mclachlan::{BodiesMcLachlan, BodiesStepFailure};
 pub use system::BodiesSystem;
 
 use crate::bodies::{BodiesScene, BodiesState, Contact, contacts, revolute_gaps};
