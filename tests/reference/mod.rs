@@ -1,5 +1,6 @@
 mod adaptive;
 mod bodies;
+mod bodies_mclachlan;
 mod bounce;
 mod closed_form;
 mod mclachlan;
