@@ -422,9 +422,9 @@ impl RapierForks {
                 let step = StepInputs::new(&params, gravity, &self.field, contacts);
                 let (joints, bodies, solver) =
                     (&mut self.joints, &mut self.bodies, &mut self.solver);
-                self.sets.with_impulse_joints(|sets, ij| {
+                self.sets.with_impulse_joints(|pipeline, ij| {
                     let drift =
-                        |bodies: &mut RigidBodySet, ij: &mut _, g| sets.step_with(bodies, ij, g);
+                        |b: &mut RigidBodySet, ij: &mut ImpulseJointSet, g| pipeline(b, ij, g);
                     solver.step_in_f64(joints, bodies, ij, step, drift)
                 })?;
                 self.sets.quarantined()?;

@@ -239,9 +239,9 @@ impl RapierSleigh {
                 let params = self.sets.params;
                 let (joints, bodies, solver) =
                     (&mut self.joints, &mut self.bodies, &mut self.solver);
-                self.sets.with_impulse_joints(|sets, ij| {
+                self.sets.with_impulse_joints(|pipeline, ij| {
                     let drift =
-                        |bodies: &mut RigidBodySet, ij: &mut _, g| sets.step_with(bodies, ij, g);
+                        |b: &mut RigidBodySet, ij: &mut ImpulseJointSet, g| pipeline(b, ij, g);
                     solver.step(joints, bodies, ij, &params, gravity, &(), drift)
                 })?;
             }

@@ -32,6 +32,9 @@ pub struct Sets {
     pub ccd: CCDSolver,
 }
 
+/// One pipeline step of the bodies with the impulse joints given, under the gravity given.
+pub type PipelineStep<'a> = dyn FnMut(&mut RigidBodySet, &mut ImpulseJointSet, Vector) + 'a;
+
 /// Writes each body's own velocity back through [`RigidBodySet::get_mut`], changing nothing:
 /// what any plugin that sets velocities between pipeline steps pays inside rapier's next step
 /// (rapier handles every body taken through `get_mut` as a user change). The floor row of the
@@ -78,45 +81,46 @@ impl Sets {
 
     /// One pipeline step of `bodies`.
     pub fn step(&mut self, bodies: &mut RigidBodySet, gravity: Vector) {
-        let mut impulse_joints = std::mem::take(&mut self.impulse_joints);
-        self.step_with(bodies, &mut impulse_joints, gravity);
-        self.impulse_joints = impulse_joints;
+        self.with_impulse_joints(|step, impulse_joints| step(bodies, impulse_joints, gravity));
     }
 
-    /// `f` with the world and its impulse joints apart, as the plugin's step takes them
-    /// (its closure steps the world with the joints it is handed back).
+    /// `f` with the world's impulse joints apart from a step of the rest of it, as the plugin's
+    /// step takes them (its closure steps the world with the joints it is handed back). The
+    /// sets are borrowed apart, not moved: an empty `ImpulseJointSet` allocates.
     pub fn with_impulse_joints<T>(
         &mut self,
-        f: impl FnOnce(&mut Self, &mut ImpulseJointSet) -> T,
+        f: impl FnOnce(&mut PipelineStep, &mut ImpulseJointSet) -> T,
     ) -> T {
-        let mut impulse_joints = std::mem::take(&mut self.impulse_joints);
-        let out = f(self, &mut impulse_joints);
-        self.impulse_joints = impulse_joints;
-        out
-    }
-
-    /// One pipeline step of `bodies` with `impulse_joints` in place of the world's own.
-    pub fn step_with(
-        &mut self,
-        bodies: &mut RigidBodySet,
-        impulse_joints: &mut ImpulseJointSet,
-        gravity: Vector,
-    ) {
-        self.pipeline.step(
-            gravity,
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            bodies,
-            &mut self.colliders,
+        let Sets {
+            pipeline,
+            params,
+            islands,
+            broad_phase,
+            narrow_phase,
+            colliders,
             impulse_joints,
-            &mut self.multibody_joints,
-            &mut self.soft_bodies,
-            &mut self.ccd,
-            &(),
-            &(),
-        );
+            multibody_joints,
+            soft_bodies,
+            ccd,
+        } = self;
+        let mut step = |bodies: &mut RigidBodySet, joints: &mut ImpulseJointSet, g: Vector| {
+            pipeline.step(
+                g,
+                params,
+                islands,
+                broad_phase,
+                narrow_phase,
+                bodies,
+                colliders,
+                joints,
+                multibody_joints,
+                soft_bodies,
+                ccd,
+                &(),
+                &(),
+            );
+        };
+        f(&mut step, impulse_joints)
     }
 
     /// An error if rapier quarantined a body in the last step (it would otherwise hide the

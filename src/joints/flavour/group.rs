@@ -378,13 +378,16 @@ impl<'a> GroupSolver<'a> {
     /// edge's value is A(q₁) u; a locked axis' is 2Φ(q₁)/h, whose derivative in λ is then
     /// h G(q₁) M⁻¹ A½ᵀ like a knife edge's (q₁ moves by h²/2 M⁻¹ A½ᵀ per unit of λ), with no
     /// turn of the row to add.
+    #[inline]
     fn step_row(&self, joint: &JointSlots, h: f64) -> Option<(Row, RowGradient, f64)> {
-        if let Some(phi) = joint.position_error(self.states, &self.s.poses) {
-            let row = joint.row(self.states, &self.s.poses, &self.s.u);
-            return Some((row, RowGradient::default(), 2.0 * phi / h));
+        if let Some((row, grad)) =
+            joint.knife_row_and_gradient(self.states, &self.s.poses, &self.s.u)
+        {
+            return Some((row, grad, row.apply(&self.s.u)));
         }
-        let (row, grad) = joint.knife_row_and_gradient(self.states, &self.s.poses, &self.s.u)?;
-        Some((row, grad, row.apply(&self.s.u)))
+        let phi = joint.position_error(self.states, &self.s.poses)?;
+        let row = joint.row(self.states, &self.s.poses, &self.s.u);
+        Some((row, RowGradient::default(), 2.0 * phi / h))
     }
 
     /// u = v₀ + 2K(λ) = v₀ + h M⁻¹ (F(q½) + A(q½)ᵀ λ) into `u` (`kick` holds h/2 M⁻¹ F(q½)).

@@ -294,6 +294,7 @@ fn knife_geometry(
 impl JointSlots {
     /// True for rows that depend only on positions (knife edges), which the geometric step
     /// can take (its Newton solve needs their derivative with respect to the poses).
+    #[inline]
     pub fn is_geometric(&self) -> bool {
         matches!(
             self.kind,
@@ -302,6 +303,7 @@ impl JointSlots {
     }
 
     /// A locked axis of a rapier joint, with its two slots.
+    #[inline]
     pub fn locked(&self) -> Option<(&LockedAxis, [usize; 2])> {
         match (&self.kind, self.slots) {
             (RowKind::Locked(axis), [Some(a), Some(b)]) => Some((axis, [a, b])),
@@ -310,6 +312,7 @@ impl JointSlots {
     }
 
     /// A locked axis' Φ at `poses`; None for any other row.
+    #[inline]
     pub fn position_error(&self, states: &[BodyState], poses: &[Pose]) -> Option<f64> {
         let (axis, [a, b]) = self.locked()?;
         Some(axis.position_error([&states[a], &states[b]], [&poses[a], &poses[b]]))
@@ -318,10 +321,8 @@ impl JointSlots {
     /// The row at the poses `poses` (indexed by slot), for velocities `vel` where the row
     /// depends on them (the orthogonality row). A joint without its slots (which the groups
     /// never build) gets an empty row, which the solve reports as dependent.
+    #[inline]
     pub fn row(&self, states: &[BodyState], poses: &[Pose], vel: &[Vel]) -> Row {
-        if let Some((axis, [a, b])) = self.locked() {
-            return axis.row([&states[a], &states[b]], [&poses[a], &poses[b]], [a, b]);
-        }
         match (&self.kind, self.slots) {
             (RowKind::Joint(JointKind::KnifeEdge(_)), _) => self
                 .knife(states, poses)
@@ -340,8 +341,18 @@ impl JointSlots {
                     }),
                 ],
             },
+            (RowKind::Locked(_), _) => self.locked_row(states, poses),
             _ => Row::default(),
         }
+    }
+
+    /// A locked axis' row, out of the knife edges' way.
+    #[cold]
+    #[inline(never)]
+    fn locked_row(&self, states: &[BodyState], poses: &[Pose]) -> Row {
+        self.locked().map_or_else(Row::default, |(axis, [a, b])| {
+            axis.row([&states[a], &states[b]], [&poses[a], &poses[b]], [a, b])
+        })
     }
 
     /// A knife edge's body slot, normal, lever arm and line (see [`knife_geometry`]).
@@ -470,3 +481,4 @@ impl LockedAxis {
         }
     }
 }
+
