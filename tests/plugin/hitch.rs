@@ -444,3 +444,19 @@ fn a_held_joint_keeps_its_contacts_flag() {
     assert!(apart < 1e-12, "{apart:e}");
     assert!(pushed > 1e-3, "{pushed:e}");
 }
+
+// A hitch whose anchors start 1 cm apart is closed by the first geometric step.
+#[test]
+fn a_joint_that_starts_apart_is_closed_in_the_first_step() {
+    let mut world = Hitched::new(
+        1.0 / 60.0,
+        Integrator::Geometric,
+        Scene::Trailer,
+        RapierJoints::Attached,
+    );
+    let trailer = &mut world.bodies[world.pair[1]];
+    trailer.set_translation(trailer.translation() + Vector::new(0.0, 0.01), true);
+    assert!(world.gap() > 0.009, "{:e}", world.gap());
+    world.step().unwrap();
+    assert!(world.gap() <= 1e-9, "{:e}", world.gap());
+}
