@@ -415,7 +415,7 @@ impl NonholonomicSolver {
             else {
                 return false;
             };
-            for axis in axes {
+            for &axis in axes.iter() {
                 match self.groups.joints.get_mut(i) {
                     Some(JointSlots {
                         kind: RowKind::Locked(old),

@@ -44,6 +44,8 @@ pub(super) struct Scratch {
     pub(super) poses: Vec<Pose>,
     /// Whether the last projection moved the poses onto rapier's joints.
     pub(super) settled: bool,
+    /// The buffers of that projection (see [`super::settle`]).
+    pub(super) settle: SettleScratch,
     u: Vec<Vel>,
     pub(super) rows: Vec<Row>,
     rows0: Vec<Row>,
@@ -65,6 +67,18 @@ pub(super) struct Scratch {
     pub(super) contacts: Vec<super::contacts::ObstacleContact>,
     /// The (bodies, rows) the buffers were last sized for.
     sized: (usize, usize),
+}
+
+/// The buffers of the projection of poses onto rapier's joints: the locked rows' indices,
+/// their rows, G M⁻¹ Gᵀ and its scales, −Φ (then ν), and the moves M⁻¹Gᵀν.
+#[derive(Clone, Debug, Default)]
+pub(super) struct SettleScratch {
+    pub locked: Vec<usize>,
+    pub rows: Vec<Row>,
+    pub g: Vec<f64>,
+    pub scales: Vec<f64>,
+    pub phi: Vec<f64>,
+    pub moves: Vec<Vel>,
 }
 
 /// One group's solve: the scratch buffers, and the group's bodies as the set gathered them.

@@ -8,7 +8,7 @@ use super::rapier::data::Arena;
 use super::rapier::prelude::{ImpulseJointHandle, RigidBodyHandle, RigidBodySet};
 use super::NonholonomicJointHandle;
 use super::error::NonholonomicError;
-use super::holonomic::LockedAxis;
+use super::holonomic::LockedAxes;
 use super::joint::NonholonomicJoint;
 use super::snapshot::{JointSlots, RowKind};
 
@@ -51,13 +51,15 @@ pub(super) enum RowOwner {
 
 /// Something that adds rows to a group: one of the set's joints, or one of rapier's joints
 /// with its locked axes.
+// Members live only while the groups are rebuilt.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug)]
 pub(super) enum Member<'a> {
     Joint(NonholonomicJointHandle, &'a NonholonomicJoint),
     Rapier {
         handle: ImpulseJointHandle,
         bodies: [RigidBodyHandle; 2],
-        axes: Vec<LockedAxis>,
+        axes: LockedAxes,
     },
 }
 

@@ -10,9 +10,10 @@ use super::rapier::prelude::{GenericJoint, JointAxesMask};
 use super::wide;
 
 /// How a rapier joint's frames lock its bodies: which axis of the first body's joint frame.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub(super) enum Axis {
     /// The second frame's origin along the first frame's x axis.
+    #[default]
     LinX,
     /// The second frame's origin along the first frame's y axis.
     LinY,
@@ -22,7 +23,7 @@ pub(super) enum Axis {
 
 /// One locked axis of a rapier joint, in f64: the joint's frames in their bodies, each from
 /// its body's origin as rapier keeps them.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(super) struct LockedAxis {
     pub axis: Axis,
     /// The frames' origins in their bodies' frames.
@@ -40,8 +41,22 @@ pub(super) enum NotTaken {
     Free,
 }
 
+/// The locked axes of one joint, at most three, kept without allocating (they are read at
+/// every step).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct LockedAxes {
+    axes: [LockedAxis; 3],
+    len: usize,
+}
+
+impl LockedAxes {
+    pub fn iter(&self) -> impl Iterator<Item = &LockedAxis> {
+        self.axes[..self.len].iter()
+    }
+}
+
 /// The axes of `joint` the plugin can solve, in the order x, y, angle; or why it cannot.
-pub(super) fn locked_axes(joint: &GenericJoint) -> Result<Vec<LockedAxis>, NotTaken> {
+pub(super) fn locked_axes(joint: &GenericJoint) -> Result<LockedAxes, NotTaken> {
     if !joint.motor_axes.is_empty() || !joint.limit_axes.is_empty() || !joint.coupled_axes.is_empty()
     {
         return Err(NotTaken::Driven);
@@ -58,16 +73,16 @@ pub(super) fn locked_axes(joint: &GenericJoint) -> Result<Vec<LockedAxis>, NotTa
         (JointAxesMask::LIN_Y, Axis::LinY),
         (JointAxesMask::ANG_X, Axis::Ang),
     ];
-    let out: Vec<LockedAxis> = axes
-        .into_iter()
-        .filter(|(mask, _)| joint.locked_axes.contains(*mask))
-        .map(|(_, axis)| LockedAxis {
+    let mut out = LockedAxes::default();
+    for (_, axis) in axes.into_iter().filter(|(mask, _)| joint.locked_axes.contains(*mask)) {
+        out.axes[out.len] = LockedAxis {
             axis,
             anchors: [a1, a2],
             frames: [r1, r2],
-        })
-        .collect();
-    if out.is_empty() {
+        };
+        out.len += 1;
+    }
+    if out.len == 0 {
         return Err(NotTaken::Free);
     }
     Ok(out)

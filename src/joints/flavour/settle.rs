@@ -3,7 +3,7 @@
 //! Φ(q₁) = 0 in its own equations).
 
 use super::RANK_TOLERANCE;
-use super::group::{GroupFailure, GroupSolver, gram, respond};
+use super::group::{GroupFailure, GroupSolver, SettleScratch, gram, respond};
 use super::snapshot::{JointSlots, Row, Vel};
 use crate::joints::dense;
 
@@ -23,43 +23,54 @@ impl GroupSolver<'_> {
             // Knife edges on bodies of their own: no rapier joint among them.
             return Ok(());
         }
-        let locked: Vec<usize> = (0..joints.len())
-            .filter(|&i| joints[i].locked().is_some())
-            .collect();
-        if locked.is_empty() {
-            return Ok(());
-        }
-        let m = locked.len();
-        let (mut rows, mut g, mut scales) = (vec![Row::default(); m], vec![0.0; m * m], vec![0.0; m]);
-        let mut phi = vec![0.0; m];
+        let mut b = std::mem::take(&mut self.s.settle);
+        b.locked.clear();
+        b.locked.extend((0..joints.len()).filter(|&i| joints[i].locked().is_some()));
+        let result = if b.locked.is_empty() {
+            Ok(())
+        } else {
+            self.settle_with(joints, &mut b)
+        };
+        self.s.settle = b;
+        result
+    }
+
+    /// [`Self::settle_positions`]' Newton iterations, with its buffers `b`.
+    fn settle_with(&mut self, joints: &[JointSlots], b: &mut SettleScratch) -> Result<(), GroupFailure> {
+        let m = b.locked.len();
+        b.rows.resize(m, Row::default());
+        b.g.resize(m * m, 0.0);
+        b.scales.resize(m, 0.0);
+        b.phi.resize(m, 0.0);
+        b.moves.resize(self.states.len(), Vel::default());
         let mut largest = f64::INFINITY;
         for _ in 0..MAX_ITERATIONS {
-            for (k, &i) in locked.iter().enumerate() {
-                phi[k] = -joints[i]
+            for (k, &i) in b.locked.iter().enumerate() {
+                b.phi[k] = -joints[i]
                     .position_error(self.states, &self.s.poses)
                     .unwrap_or(0.0);
             }
-            largest = phi.iter().fold(0.0f64, |a, p| a.max(p.abs()));
+            largest = b.phi.iter().fold(0.0f64, |a, p| a.max(p.abs()));
             if !largest.is_finite() {
                 return Err(GroupFailure::NonFinite { slot: 0 });
             }
             if largest <= POSITION_TOLERANCE {
                 return Ok(());
             }
-            for (k, &i) in locked.iter().enumerate() {
-                rows[k] = joints[i].row(self.states, &self.s.poses, self.vel);
+            for (k, &i) in b.locked.iter().enumerate() {
+                b.rows[k] = joints[i].row(self.states, &self.s.poses, self.vel);
             }
-            gram(self.states, &rows, &rows, &mut g);
-            let factor = dense::factor_spd(&mut g, &mut scales, m, RANK_TOLERANCE).map_err(|d| {
-                GroupFailure::Dependent {
-                    rows: vec![locked[d.row]],
+            gram(self.states, &b.rows, &b.rows, &mut b.g);
+            let factor = dense::factor_spd(&mut b.g, &mut b.scales, m, RANK_TOLERANCE).map_err(
+                |d| GroupFailure::Dependent {
+                    rows: vec![b.locked[d.row]],
                     pivot: d.pivot,
-                }
-            })?;
-            dense::solve_factored(&g, &scales, factor, &mut phi, m);
-            let mut moves = vec![Vel::default(); self.states.len()];
-            respond(self.states, &rows, &phi, &mut moves);
-            for (p, d) in self.s.poses.iter_mut().zip(&moves) {
+                },
+            )?;
+            dense::solve_factored(&b.g, &b.scales, factor, &mut b.phi, m);
+            b.moves.fill(Vel::default());
+            respond(self.states, &b.rows, &b.phi, &mut b.moves);
+            for (p, d) in self.s.poses.iter_mut().zip(&b.moves) {
                 *p = p.drifted(*d, 1.0);
             }
             self.s.settled = true;
