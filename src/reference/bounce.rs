@@ -6,6 +6,7 @@ use nalgebra::Vector2;
 
 use super::dop853::Dop853;
 use super::equations::Chaplygin;
+use super::events::{BetweenImpacts, cover};
 use super::track::integrator_stop;
 use crate::fork::{
     ForkState, ImpactEvent, MEETING_FRACTION, NoImpact, PaperCoords, Touching, Walls, e_phi, e_r,
@@ -284,46 +285,38 @@ impl Bouncing {
         })
     }
 
-    /// Integrates up to `t` (or to a stop, which is kept for the sample where it falls).
-    fn cover(&mut self, t: f64) -> Result<(), Stop> {
-        loop {
-            if let Some((pair, at)) = self.touch {
-                if t <= at {
-                    return Ok(());
-                }
-                self.touch = None;
-                self.bounce(pair, at).or_else(|stop| self.keep(stop, t))?;
-                if self.pending.is_some() {
-                    return Ok(());
-                }
-                continue;
-            }
-            if self.solver.t() >= t {
-                return Ok(());
-            }
-            if let Err(stop) = self.step() {
-                return self.keep(stop, t);
-            }
-        }
-    }
-
-    /// A stop: now if it falls by `t`, else kept for the sample where it falls.
-    fn keep(&mut self, stop: Stop, t: f64) -> Result<(), Stop> {
-        if stop.t <= t {
-            return Err(stop);
-        }
-        self.pending = Some(stop);
-        Ok(())
-    }
-
     /// The state at `t` (never earlier than the last time asked for).
     pub fn advance_to(&mut self, t: f64) -> Result<[f64; 6], Stop> {
         if let Some(stop) = self.pending.take_if(|s| t >= s.t) {
             return Err(stop);
         }
         if self.pending.is_none() {
-            self.cover(t)?;
+            cover(self, t)?;
         }
         Ok(self.solver.state_at(t))
+    }
+}
+
+impl BetweenImpacts for Bouncing {
+    type Contact = (usize, usize);
+
+    fn touch(&mut self) -> &mut Option<((usize, usize), f64)> {
+        &mut self.touch
+    }
+
+    fn pending(&mut self) -> &mut Option<Stop> {
+        &mut self.pending
+    }
+
+    fn time(&self) -> f64 {
+        self.solver.t()
+    }
+
+    fn bounce(&mut self, contact: (usize, usize), at: f64) -> Result<(), Stop> {
+        Bouncing::bounce(self, contact, at)
+    }
+
+    fn step(&mut self) -> Result<(), Stop> {
+        Bouncing::step(self)
     }
 }

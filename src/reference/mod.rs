@@ -20,6 +20,7 @@ mod closed_form;
 mod constrained;
 pub mod dop853;
 mod equations;
+mod events;
 pub mod mclachlan;
 mod rk4;
 pub mod sleigh;

@@ -32,6 +32,7 @@ pub use system::BodiesSystem;
 use crate::bodies::{BodiesScene, BodiesState, Contact, contacts, revolute_gaps};
 use crate::method::{Stop, StopReason};
 use crate::reference::dop853::Dop853Stepper;
+use crate::reference::events::{BetweenImpacts, cover};
 use crate::reference::track::integrator_stop;
 
 /// The bodies' motion by DOP853, from impact to impact.
@@ -119,39 +120,6 @@ impl BodiesReference {
         self.find_touch()
     }
 
-    /// Integrates up to `t` (or to a stop, which is kept for the sample where it falls).
-    fn cover(&mut self, t: f64) -> Result<(), Stop> {
-        loop {
-            if let Some((contact, at)) = self.touch {
-                if t <= at {
-                    return Ok(());
-                }
-                self.touch = None;
-                self.bounce(contact, at)
-                    .or_else(|stop| self.keep(stop, t))?;
-                if self.pending.is_some() {
-                    return Ok(());
-                }
-                continue;
-            }
-            if self.solver.t() >= t {
-                return Ok(());
-            }
-            if let Err(stop) = self.step() {
-                return self.keep(stop, t);
-            }
-        }
-    }
-
-    /// A stop: now if it falls by `t`, else kept for the sample where it falls.
-    fn keep(&mut self, stop: Stop, t: f64) -> Result<(), Stop> {
-        if stop.t <= t {
-            return Err(stop);
-        }
-        self.pending = Some(stop);
-        Ok(())
-    }
-
     /// The state at `t` (never earlier than the last time asked for), or why the motion
     /// stopped before it.
     pub fn advance_to(&mut self, t: f64) -> Result<BodiesState, Stop> {
@@ -159,7 +127,7 @@ impl BodiesReference {
             return Err(stop);
         }
         if self.pending.is_none() {
-            self.cover(t)?;
+            cover(self, t)?;
         }
         let s = self.state_of(&self.solver.state_at(t));
         self.note_gaps(&s);
@@ -171,5 +139,29 @@ impl BodiesReference {
         self.earlier_steps += self.solver.accepted();
         let y = s.to_vector(self.scene());
         self.solver = Dop853Stepper::new(&self.system, t, y, self.tolerance, self.tolerance);
+    }
+}
+
+impl BetweenImpacts for BodiesReference {
+    type Contact = Contact;
+
+    fn touch(&mut self) -> &mut Option<(Contact, f64)> {
+        &mut self.touch
+    }
+
+    fn pending(&mut self) -> &mut Option<Stop> {
+        &mut self.pending
+    }
+
+    fn time(&self) -> f64 {
+        self.solver.t()
+    }
+
+    fn bounce(&mut self, contact: Contact, at: f64) -> Result<(), Stop> {
+        BodiesReference::bounce(self, contact, at)
+    }
+
+    fn step(&mut self) -> Result<(), Stop> {
+        BodiesReference::step(self)
     }
 }
