@@ -6,7 +6,7 @@ use nalgebra::Vector2;
 
 use super::dop853::Dop853;
 use super::equations::Chaplygin;
-use super::events::{BetweenImpacts, cover};
+use super::events::{BetweenImpacts, cover, last_clear};
 use super::track::integrator_stop;
 use crate::fork::{
     ForkState, ImpactEvent, MEETING_FRACTION, NoImpact, PaperCoords, Touching, Walls, e_phi, e_r,
@@ -14,8 +14,7 @@ use crate::fork::{
 };
 use crate::method::{Stop, StopReason};
 
-/// How closely an impact's time is located: the bisection stops when its bracket is this wide.
-pub const IMPACT_TIME_TOLERANCE: f64 = 1e-13;
+pub use super::events::IMPACT_TIME_TOLERANCE;
 
 /// Two impacts closer in time than this are simultaneous: the law of one wall at a time does
 /// not decide them, so they are reported rather than guessed.
@@ -125,21 +124,12 @@ impl Bouncing {
 
     /// The time in [lo, hi) where `gap` of pair `p` turns negative, by bisection on the dense
     /// output to [`IMPACT_TIME_TOLERANCE`], on its clear side; `lo` must be clear.
-    fn touch_time(&self, p: (usize, usize), mut lo: f64, mut hi: f64) -> f64 {
-        let gap = |t: f64| {
+    fn touch_time(&self, p: (usize, usize), lo: f64, hi: f64) -> f64 {
+        // The clear end: the integration restarts with the disk (just) out of the wall.
+        last_clear(lo, hi, |t: f64| {
             let s = state_of(&self.solver.interpolate(t));
             self.walls.walls[p.1].gap(bodies(&s)[p.0].0, self.walls.radii[p.0])
-        };
-        while hi - lo > IMPACT_TIME_TOLERANCE {
-            let mid = 0.5 * (lo + hi);
-            if gap(mid) > 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        // The clear end: the integration restarts with the disk (just) out of the wall.
-        lo
+        })
     }
 
     /// The touches inside the last step: each pair whose gap went from clear to negative, with

@@ -4,6 +4,9 @@
 
 use crate::method::Stop;
 
+/// How closely an impact's time is located: the bisection stops when its bracket is this wide.
+pub const IMPACT_TIME_TOLERANCE: f64 = 1e-13;
+
 /// A reference integrating between impacts, as [`cover`] drives it.
 pub(crate) trait BetweenImpacts {
     /// What touches: a pair of the fork's mass and wall, or a bodies' contact.
@@ -50,4 +53,18 @@ fn keep<R: BetweenImpacts>(r: &mut R, stop: Stop, t: f64) -> Result<(), Stop> {
     }
     *r.pending() = Some(stop);
     Ok(())
+}
+
+/// The last time in [`lo`, `hi`] at which `gap` is still positive (the clear side of a
+/// touch), by bisection down to [`IMPACT_TIME_TOLERANCE`]; `lo` must be clear.
+pub(crate) fn last_clear(mut lo: f64, mut hi: f64, gap: impl Fn(f64) -> f64) -> f64 {
+    while hi - lo > IMPACT_TIME_TOLERANCE {
+        let mid = 0.5 * (lo + hi);
+        if gap(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
 }

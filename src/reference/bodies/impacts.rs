@@ -6,9 +6,8 @@ use crate::bodies::{
     kinetic_energy, knife_edge_residuals,
 };
 use crate::method::{Stop, StopReason};
-use crate::reference::bounce::{
-    IMPACT_TIME_TOLERANCE, RESTING_HEIGHT, RESTING_SPEED, SIMULTANEOUS,
-};
+use crate::reference::bounce::{RESTING_HEIGHT, RESTING_SPEED, SIMULTANEOUS};
+use crate::reference::events::last_clear;
 
 use super::BodiesReference;
 
@@ -47,19 +46,12 @@ impl BodiesReference {
     }
 
     /// The time in [lo, hi) where contact `c`'s gap turns negative, by bisection on the dense
-    /// output to [`IMPACT_TIME_TOLERANCE`], on its clear side; `lo` must be clear.
-    fn touch_time(&self, c: Contact, mut lo: f64, mut hi: f64) -> f64 {
-        let gap =
-            |t: f64| contact_gap(self.scene(), &self.state_of(&self.solver.interpolate(t)), c);
-        while hi - lo > IMPACT_TIME_TOLERANCE {
-            let mid = 0.5 * (lo + hi);
-            if gap(mid) > 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        lo
+    /// output to [`IMPACT_TIME_TOLERANCE`](crate::reference::bounce::IMPACT_TIME_TOLERANCE), on
+    /// its clear side; `lo` must be clear.
+    fn touch_time(&self, c: Contact, lo: f64, hi: f64) -> f64 {
+        last_clear(lo, hi, |t: f64| {
+            contact_gap(self.scene(), &self.state_of(&self.solver.interpolate(t)), c)
+        })
     }
 
     /// The first touch in the last step, kept in `touch`; two at once are a stop.
