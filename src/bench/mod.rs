@@ -588,6 +588,12 @@ fn measure(
         (SystemKind::Sleigh, Precision::F32) => {
             time_batch::<f32::sleigh::RapierSleigh>(scenario, scheme, n, warmup, steps)
         }
+        (SystemKind::Bodies, Precision::F64) => {
+            time_batch::<f64::bodies::RapierBodies>(scenario, scheme, n, warmup, steps)
+        }
+        (SystemKind::Bodies, Precision::F32) => {
+            time_batch::<f32::bodies::RapierBodies>(scenario, scheme, n, warmup, steps)
+        }
     }
 }
 

@@ -17,6 +17,7 @@ impl Units {
         let (unit, units, bodies) = match system {
             SystemKind::Fork => ("fork", "forks", "two bodies"),
             SystemKind::Sleigh => ("sleigh", "sleighs", "one body"),
+            SystemKind::Bodies => ("scene", "scenes", "the scene's bodies"),
         };
         Self {
             unit,

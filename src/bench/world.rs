@@ -107,3 +107,30 @@ macro_rules! bench_sleigh {
 
 bench_sleigh!(f32);
 bench_sleigh!(f64);
+
+/// The bodies' world: N copies of the scene side by side, on a bodies scenario.
+macro_rules! bench_bodies {
+    ($flavour:ident) => {
+        impl BenchWorld for engine::$flavour::bodies::RapierBodies {
+            fn build(scenario: &Scenario, scheme: Option<Scheme>, dt: f64, count: usize) -> Self {
+                Self::of_scenario(scenario, scheme, dt, count)
+            }
+
+            #[inline]
+            fn step(&mut self) -> Result<(), String> {
+                engine::$flavour::bodies::RapierBodies::step(self).map_err(|e| e.to_string())
+            }
+
+            fn rewrite_velocities(&mut self) {
+                engine::$flavour::bodies::RapierBodies::rewrite_velocities(self);
+            }
+
+            fn hold_motor_frames(&mut self) {
+                engine::$flavour::bodies::RapierBodies::hold_motor_frames(self);
+            }
+        }
+    };
+}
+
+bench_bodies!(f32);
+bench_bodies!(f64);

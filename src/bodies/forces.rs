@@ -3,7 +3,7 @@
 use nalgebra::{DVector, Vector2};
 
 use super::scene::{BodiesScene, Spring};
-use super::state::{BodiesState, rotate};
+use super::state::{BodiesState, BodyState, rotate};
 
 /// One body's applied load: the force at its centre of mass and the torque about it.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -14,21 +14,33 @@ pub struct Load {
     pub torque: f64,
 }
 
-/// The spring's world anchors P₀, P₁ and d = P₁ − P₀.
-fn spring_span(s: &BodiesState, spring: &Spring) -> (Vector2<f64>, Vector2<f64>) {
-    let at = |side: usize| s.bodies[spring.bodies[side]].point(spring.anchors[side]);
-    (at(0), at(1) - at(0))
-}
-
 /// The spring's force on its first body, k (|d| − L₀) d/|d| (its second body gets the
 /// opposite). Zero when the anchors coincide, where d/|d| has no direction.
 pub fn spring_force(s: &BodiesState, spring: &Spring) -> Vector2<f64> {
-    let (_, d) = spring_span(s, spring);
+    spring_force_between(spring, spring.bodies.map(|i| &s.bodies[i]))
+}
+
+/// [`spring_force`] with the spring's two bodies given as they are: `ends[0]` is
+/// `spring.bodies[0]`'s state, `ends[1]` the other's.
+pub fn spring_force_between(spring: &Spring, ends: [&BodyState; 2]) -> Vector2<f64> {
+    let d = ends[1].point(spring.anchors[1]) - ends[0].point(spring.anchors[0]);
     let length = d.norm();
     if length == 0.0 {
         return Vector2::zeros();
     }
     spring.stiffness * (length - spring.rest_length) / length * d
+}
+
+/// The spring's load on its body `side` (0 or 1), the two bodies at `ends`: ±f at the anchor,
+/// with its torque (R a) × (±f).
+pub fn spring_load(spring: &Spring, ends: [&BodyState; 2], side: usize) -> Load {
+    let sign = if side == 0 { 1.0 } else { -1.0 };
+    let force = sign * spring_force_between(spring, ends);
+    let arm = rotate(ends[side].angle, spring.anchors[side]);
+    Load {
+        force,
+        torque: arm.perp(&force),
+    }
 }
 
 /// Every body's load, by body index: m g at the centre of mass, and each spring's force at its
@@ -41,12 +53,11 @@ pub fn loads(scene: &BodiesScene, s: &BodiesState) -> Vec<Load> {
         })
         .collect();
     for spring in scene.springs() {
-        let f = spring_force(s, spring);
-        for (side, sign) in [(0, 1.0), (1, -1.0)] {
-            let i = spring.bodies[side];
-            let arm = rotate(s.bodies[i].angle, spring.anchors[side]);
-            out[i].force += sign * f;
-            out[i].torque += sign * arm.perp(&f);
+        let ends = spring.bodies.map(|i| &s.bodies[i]);
+        for side in 0..2 {
+            let load = spring_load(spring, ends, side);
+            out[spring.bodies[side]].force += load.force;
+            out[spring.bodies[side]].torque += load.torque;
         }
     }
     out
@@ -81,7 +92,9 @@ pub fn potential_energy(scene: &BodiesScene, s: &BodiesState) -> f64 {
         .sum();
     let springs: f64 = (scene.springs().iter())
         .map(|spring| {
-            let stretch = spring_span(s, spring).1.norm() - spring.rest_length;
+            let [a, b] = spring.bodies.map(|i| &s.bodies[i]);
+            let length = (b.point(spring.anchors[1]) - a.point(spring.anchors[0])).norm();
+            let stretch = length - spring.rest_length;
             0.5 * spring.stiffness * stretch * stretch
         })
         .sum();

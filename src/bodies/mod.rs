@@ -111,7 +111,8 @@ pub use contacts::{
 pub use equations::{Accelerations, accelerations, rhs};
 pub use error::{BodiesError, ConstraintRow, RankLoss, Table};
 pub use forces::{
-    Load, applied_forces, kinetic_energy, loads, potential_energy, spring_force, total_energy,
+    Load, applied_forces, kinetic_energy, loads, potential_energy, spring_force,
+    spring_force_between, spring_load, total_energy,
 };
 pub use scene::{BodiesScene, BodiesSpec, Body, KnifeEdge, Revolute, Spring};
 pub use state::{BodiesState, BodyState, TrackedPoint, perp, rotate, tracked_points};

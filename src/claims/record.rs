@@ -25,6 +25,7 @@ pub static VAKONOMIC_PAPER_FORM: MethodInfo = MethodInfo {
         ))
     }),
     sleigh: None,
+    bodies: None,
 };
 
 /// The scenario of one data set: closed form (the reference) and `vakonomic`; [`runs`] adds

@@ -26,6 +26,7 @@ pub mod f32 {
         f64::from(x)
     }
     use crate::joints::f32 as joints;
+    pub mod bodies;
     pub mod fork;
     pub mod sleigh;
     pub mod world;
@@ -47,6 +48,7 @@ pub mod f64 {
         x
     }
     use crate::joints::f64 as joints;
+    pub mod bodies;
     pub mod fork;
     pub mod sleigh;
     pub mod world;
@@ -127,6 +129,19 @@ pub fn build_sleigh(
     match e.precision {
         Precision::F64 => sleigh!(f64),
         Precision::F32 => sleigh!(f32),
+    }
+}
+
+/// The bodies in rapier with `e`'s scheme and precision, as a method of the run loop (on a
+/// bodies scenario).
+#[cfg(feature = "reference")]
+pub fn build_bodies(
+    e: EngineMethod,
+    scenario: &crate::scenario::Scenario,
+) -> Box<dyn crate::method::Method> {
+    match e.precision {
+        Precision::F64 => Box::new(f64::bodies::RapierBodies::method(scenario, e.scheme)),
+        Precision::F32 => Box::new(f32::bodies::RapierBodies::method(scenario, e.scheme)),
     }
 }
 

@@ -1,16 +1,19 @@
 use nalgebra::Vector2;
 
+use crate::bodies::BodiesState;
 use crate::fork::ForkState;
 use crate::scenario::SystemKind;
 use crate::sleigh::SleighState;
 
-/// The state of either system at a sample.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The state of a system at a sample.
+#[derive(Clone, Debug, PartialEq)]
 pub enum SystemState {
     /// Positions and velocities of the fork's two masses.
     Fork(ForkState),
     /// Pose and velocities of the sleigh's centre of mass.
     Sleigh(SleighState),
+    /// Every body's pose and velocity, by body index.
+    Bodies(BodiesState),
 }
 
 impl SystemState {
@@ -19,6 +22,7 @@ impl SystemState {
         match self {
             Self::Fork(_) => SystemKind::Fork,
             Self::Sleigh(_) => SystemKind::Sleigh,
+            Self::Bodies(_) => SystemKind::Bodies,
         }
     }
 
@@ -26,7 +30,7 @@ impl SystemState {
     pub fn fork(&self) -> Option<&ForkState> {
         match self {
             Self::Fork(s) => Some(s),
-            Self::Sleigh(_) => None,
+            _ => None,
         }
     }
 
@@ -34,7 +38,15 @@ impl SystemState {
     pub fn sleigh(&self) -> Option<&SleighState> {
         match self {
             Self::Sleigh(s) => Some(s),
-            Self::Fork(_) => None,
+            _ => None,
+        }
+    }
+
+    /// The bodies' state, if this is one.
+    pub fn bodies(&self) -> Option<&BodiesState> {
+        match self {
+            Self::Bodies(s) => Some(s),
+            _ => None,
         }
     }
 
@@ -43,6 +55,7 @@ impl SystemState {
         match self {
             Self::Fork(s) => s.is_finite(),
             Self::Sleigh(s) => s.is_finite(),
+            Self::Bodies(s) => s.is_finite(),
         }
     }
 }
@@ -95,9 +108,9 @@ impl Reactions {
     }
 }
 
-/// What a method reports at a sample time. Build it with [`Sample::fork`] or
-/// [`Sample::sleigh`], which keep the state and the reactions of one system.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// What a method reports at a sample time. Build it with [`Sample::fork`], [`Sample::sleigh`]
+/// or [`Sample::bodies`], which keep the state and the reactions of one system.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Sample {
     /// Simulated time.
     pub t: f64,
@@ -125,6 +138,20 @@ impl Sample {
             state: SystemState::Sleigh(state),
             reactions: reaction.map(Reactions::Sleigh),
         }
+    }
+
+    /// A sample of the bodies (no reactions are reported for them).
+    pub fn bodies(t: f64, state: BodiesState) -> Self {
+        Self {
+            t,
+            state: SystemState::Bodies(state),
+            reactions: None,
+        }
+    }
+
+    /// The bodies' state, if this is a sample of the bodies.
+    pub fn bodies_state(&self) -> Option<&BodiesState> {
+        self.state.bodies()
     }
 
     /// The fork's state, if this is a sample of the fork.

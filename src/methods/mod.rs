@@ -32,6 +32,8 @@ pub struct MethodInfo {
     pub fork: Option<Build>,
     /// Builds the method on a sleigh scenario; None where it does not run the sleigh.
     pub sleigh: Option<Build>,
+    /// Builds the method on a bodies scenario; None where it does not run planar bodies.
+    pub bodies: Option<Build>,
 }
 
 impl MethodInfo {
@@ -40,6 +42,7 @@ impl MethodInfo {
         match kind {
             SystemKind::Fork => self.fork,
             SystemKind::Sleigh => self.sleigh,
+            SystemKind::Bodies => self.bodies,
         }
     }
 
@@ -100,7 +103,7 @@ impl MethodInfo {
 /// `engine` field, so the two cannot disagree.
 macro_rules! engine_method {
     ($name:literal, $summary:literal, $scheme:ident, $precision:ident) => {
-        engine_method!($name, $summary, $scheme, $precision, sleigh: None)
+        engine_method!($name, $summary, $scheme, $precision, sleigh: None, bodies: None)
     };
     ($name:literal, $summary:literal, $scheme:ident, $precision:ident, sleigh) => {
         engine_method!($name, $summary, $scheme, $precision, sleigh: Some(|s| {
@@ -111,9 +114,20 @@ macro_rules! engine_method {
                 },
                 s,
             )
+        }), bodies: Some(|s| {
+            engine::build_bodies(
+                EngineMethod {
+                    scheme: Scheme::$scheme,
+                    precision: Precision::$precision,
+                },
+                s,
+            )
         }))
     };
-    ($name:literal, $summary:literal, $scheme:ident, $precision:ident, sleigh: $sleigh:expr) => {
+    (
+        $name:literal, $summary:literal, $scheme:ident, $precision:ident,
+        sleigh: $sleigh:expr, bodies: $bodies:expr
+    ) => {
         MethodInfo {
             name: $name,
             summary: $summary,
@@ -132,6 +146,7 @@ macro_rules! engine_method {
                 )
             }),
             sleigh: $sleigh,
+            bodies: $bodies,
         }
     };
 }
@@ -144,15 +159,22 @@ static METHODS: &[MethodInfo] = &[
         engine: None,
         fork: Some(|s| Box::new(reference::ClosedForm::new(s))),
         sleigh: Some(|s| Box::new(reference::sleigh::SleighExact::new(s))),
+        bodies: None,
     },
     MethodInfo {
         name: "chaplygin",
-        summary: "Chaplygin equations (the fork's six reduced, the sleigh's six with λ), adaptive DOP853 at rtol = atol = 1e-12",
+        summary: "Chaplygin equations (the fork's six reduced, the sleigh's and the bodies' with λ), adaptive DOP853 at rtol = atol = 1e-12",
         fixed_step: false,
         engine: None,
         fork: Some(|s| Box::new(reference::Adaptive::new(s, reference::REFERENCE_TOLERANCE))),
         sleigh: Some(|s| {
             Box::new(reference::sleigh::SleighChaplygin::new(
+                s,
+                reference::REFERENCE_TOLERANCE,
+            ))
+        }),
+        bodies: Some(|s| {
+            Box::new(reference::bodies::BodiesChaplygin::new(
                 s,
                 reference::REFERENCE_TOLERANCE,
             ))
@@ -165,14 +187,16 @@ static METHODS: &[MethodInfo] = &[
         engine: None,
         fork: Some(|s| Box::new(reference::Rk4::new(s))),
         sleigh: None,
+        bodies: None,
     },
     MethodInfo {
         name: "mclachlan-perlmutter",
-        summary: "Cartesian fork or sleigh (x, y, θ), McLachlan & Perlmutter's (4.18) at the scenario's dt, λ by Newton",
+        summary: "Cartesian fork, sleigh or bodies (x, y, θ), McLachlan & Perlmutter's (4.18) at the scenario's dt, λ by Newton (the bodies' revolutes as positions, RATTLE)",
         fixed_step: true,
         engine: None,
         fork: Some(|s| Box::new(reference::McLachlan::new(s))),
         sleigh: Some(|s| Box::new(reference::sleigh::SleighMcLachlan::method(s))),
+        bodies: Some(|s| Box::new(reference::bodies::BodiesMcLachlanMethod::new(s))),
     },
     MethodInfo {
         name: "vakonomic",
@@ -181,6 +205,7 @@ static METHODS: &[MethodInfo] = &[
         engine: None,
         fork: Some(|s| Box::new(reference::Vakonomic::new(s))),
         sleigh: None,
+        bodies: None,
     },
     engine_method!(
         "rapier-motor-f64",

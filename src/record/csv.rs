@@ -5,7 +5,10 @@
 //! - the fork ([`COLUMNS`]): both masses, ξ, φ, the energy, and the reactions R1 = (r1x, r1y)
 //!   and R2 = (r2x, r2y);
 //! - the sleigh ([`SLEIGH_COLUMNS`]): the centre of mass's pose and velocities, the energy, and
-//!   the blade's reaction R = (rx, ry) at the blade point.
+//!   the blade's reaction R = (rx, ry) at the blade point;
+//! - the bodies ([`BODIES_COLUMNS`]): a row per dynamic body, named, with its centre of mass's
+//!   pose (θ unwrapped) and velocities, and the system's total energy repeated on each of its
+//!   rows. The bodies report no reactions.
 //!
 //! The reaction columns are empty (not NaN) where the method reports none, e.g. an engine
 //! method at t = 0 before its first step (or, which a finite state should never give, where
@@ -25,11 +28,16 @@ pub const COLUMNS: &str = "t,x1,y1,x2,y2,vx1,vy1,vx2,vy2,xi,phi,energy,r1x,r1y,r
 /// the centre of mass (θ unwrapped, as the method reports it) and the blade's reaction.
 pub const SLEIGH_COLUMNS: &str = "t,x,y,theta,vx,vy,omega,energy,rx,ry";
 
+/// The bodies' columns after `method` (and before them `scenario`, with several scenarios):
+/// one row per dynamic body.
+pub const BODIES_COLUMNS: &str = "t,body,x,y,theta,vx,vy,omega,energy";
+
 /// The columns of a system's CSV after `method`.
 pub fn columns(kind: SystemKind) -> &'static str {
     match kind {
         SystemKind::Fork => COLUMNS,
         SystemKind::Sleigh => SLEIGH_COLUMNS,
+        SystemKind::Bodies => BODIES_COLUMNS,
     }
 }
 
@@ -42,8 +50,8 @@ pub fn system_of(runs: &[&crate::scenario::Scenario]) -> Result<Option<SystemKin
         None => Ok(Some(first.kind())),
         Some(other) => Err(format!(
             "--csv: {} ({}) is a {} scenario and {} ({}) a {} one; their columns differ \
-             (fork: {COLUMNS}; sleigh: {SLEIGH_COLUMNS}), so one CSV cannot hold both: write \
-             one CSV per system",
+             (fork: {COLUMNS}; sleigh: {SLEIGH_COLUMNS}; bodies: {BODIES_COLUMNS}), so one CSV \
+             cannot hold both: write one CSV per system",
             first.name,
             first.origin,
             first.kind(),
@@ -101,12 +109,47 @@ fn state_values(s: &Sample, sm: &SampleMetrics, phi: &mut f64) -> Vec<f64> {
         SystemState::Sleigh(st) => {
             vec![s.t, st.x, st.y, st.theta, st.vx, st.vy, st.omega, sm.energy]
         }
+        SystemState::Bodies(_) => unreachable!("the bodies' rows are written by body_rows"),
     }
+}
+
+/// The bodies' rows of one sample: one per dynamic body, after the row's leading fields.
+fn body_rows(
+    w: &mut impl Write,
+    lead: &str,
+    scene: &crate::scenario::PlanarScene,
+    s: &Sample,
+    sm: &SampleMetrics,
+) -> std::io::Result<()> {
+    let Some(st) = s.bodies_state() else {
+        return Ok(());
+    };
+    for &i in scene.scene.dynamic_bodies() {
+        let b = &st.bodies[i];
+        write!(w, "{lead},{},{}", number(s.t), scene.scene.bodies()[i].name)?;
+        let values = [
+            b.position.x,
+            b.position.y,
+            b.angle,
+            b.velocity.x,
+            b.velocity.y,
+            b.omega,
+        ];
+        for v in values.into_iter().chain([sm.energy]) {
+            write!(w, ",{}", number(v))?;
+        }
+        writeln!(w)?;
+    }
+    Ok(())
 }
 
 /// The reactions' columns: the numbers, or as many empty fields.
 fn reaction_fields(w: &mut impl Write, s: &Sample, kind: SystemKind) -> std::io::Result<()> {
-    match s.reactions.filter(|r| r.is_finite() && r.kind() == kind) {
+    match s
+        .reactions
+        .as_ref()
+        .filter(|r| r.is_finite() && r.kind() == kind)
+    {
         Some(r) => {
             for v in r.components() {
                 write!(w, ",{}", number(v))?;
@@ -115,6 +158,7 @@ fn reaction_fields(w: &mut impl Write, s: &Sample, kind: SystemKind) -> std::io:
         None => match kind {
             SystemKind::Fork => write!(w, ",,,,")?,
             SystemKind::Sleigh => write!(w, ",,")?,
+            SystemKind::Bodies => {}
         },
     }
     Ok(())
@@ -134,13 +178,18 @@ fn write_rows(
         for (method_run, m) in run.runs.iter().zip(metrics) {
             let mut phi = match &run.scenario.system {
                 crate::scenario::SystemScene::Fork(f) => f.initial.phi,
-                crate::scenario::SystemScene::Sleigh(_) => 0.0,
+                _ => 0.0,
             };
             for (s, sm) in method_run.samples.iter().zip(&m.series) {
-                if with_scenario {
-                    write!(w, "{},", run.scenario.name)?;
+                let lead = match with_scenario {
+                    true => format!("{},{}", run.scenario.name, method_run.method.name),
+                    false => method_run.method.name.to_string(),
+                };
+                if let crate::scenario::SystemScene::Bodies(scene) = &run.scenario.system {
+                    body_rows(w, &lead, scene, s, sm)?;
+                    continue;
                 }
-                write!(w, "{}", method_run.method.name)?;
+                write!(w, "{lead}")?;
                 for v in state_values(s, sm, &mut phi) {
                     write!(w, ",{}", number(v))?;
                 }

@@ -66,10 +66,11 @@ use rerun::{
     Transform3D,
 };
 
+mod bodies;
 mod sleigh;
 
 use super::OutputFile;
-use crate::fork::{ForkState, ImpactEvent, Walls};
+use crate::fork::{ForkState, ImpactEvent};
 use crate::method::{Sample, Stop, method_rgb};
 use crate::run::{MethodRun, Metrics, SampleMetrics, ScenarioRun};
 use crate::scenario::{Scenario, SystemKind, SystemScene};
@@ -107,17 +108,31 @@ struct Metric {
     systems: &'static [SystemKind],
 }
 
+const ALL: &[SystemKind] = &SystemKind::ALL;
 const BOTH: &[SystemKind] = &[SystemKind::Fork, SystemKind::Sleigh];
 const FORK: &[SystemKind] = &[SystemKind::Fork];
 const SLEIGH: &[SystemKind] = &[SystemKind::Sleigh];
+const BODIES: &[SystemKind] = &[SystemKind::Bodies];
 
 /// The metrics recorded, in the order of their views.
-const METRICS: [Metric; 9] = [
+const METRICS: [Metric; 11] = [
     Metric {
         key: "position_error",
         title: "position error vs reference",
         value: |m| m.position_error,
-        systems: BOTH,
+        systems: ALL,
+    },
+    Metric {
+        key: "knife_edges",
+        title: "knife edges: max |n·v_P|",
+        value: |m| m.residuals.joint_gap().map(|_| m.constraint_violation()),
+        systems: BODIES,
+    },
+    Metric {
+        key: "joint_gap",
+        title: "revolutes: max anchor gap (m)",
+        value: |m| m.residuals.joint_gap(),
+        systems: BODIES,
     },
     Metric {
         key: "knife1",
@@ -141,7 +156,7 @@ const METRICS: [Metric; 9] = [
         key: "energy_drift",
         title: "relative energy drift",
         value: |m| Some(m.energy_drift),
-        systems: BOTH,
+        systems: ALL,
     },
     Metric {
         key: "xi_dot",
@@ -182,6 +197,7 @@ fn trajectories_of(kind: SystemKind) -> &'static [&'static str] {
     match kind {
         SystemKind::Fork => &MASSES,
         SystemKind::Sleigh => &sleigh::TRAJECTORIES,
+        SystemKind::Bodies => &bodies::TRAJECTORIES,
     }
 }
 
@@ -371,8 +387,19 @@ fn record_scenario(
     rec.log_static(WORLD, &Transform3D::from_scale(Y_UP))
         .map_err(rerun_error)?;
     let extent = motion_extent(run);
-    if let Some(walls) = scenario.system.walls() {
-        log_walls(rec, walls, &extent)?;
+    let walls: Vec<(Vector2<f64>, Vector2<f64>)> = match &scenario.system {
+        SystemScene::Bodies(b) => b
+            .scene
+            .walls()
+            .iter()
+            .map(|w| (w.point, w.normal))
+            .collect(),
+        other => (other.walls().iter())
+            .flat_map(|w| w.walls.iter().map(|w| (w.point, w.normal)))
+            .collect(),
+    };
+    if !walls.is_empty() {
+        log_walls(rec, &walls, &extent)?;
     }
     let names: Vec<&str> = run.runs.iter().map(|r| r.method.name).collect();
     log_legend(rec, &names, &extent)?;
@@ -423,6 +450,8 @@ fn drawn_points(sample: &Sample) -> Vec<Vector2<f64>> {
         vec![s.r1, s.r2]
     } else if let Some(s) = sample.sleigh_state() {
         vec![s.position()]
+    } else if let Some(s) = sample.bodies_state() {
+        s.bodies.iter().map(|b| b.position).collect()
     } else {
         Vec::new()
     }
@@ -449,13 +478,13 @@ fn motion_extent(run: &ScenarioRun) -> (Vector2<f64>, f64) {
 /// (`extent`: a centre and a radius), so that the view keeps the masses' scale.
 fn log_walls(
     rec: &RecordingStream,
-    walls: &Walls,
+    walls: &[(Vector2<f64>, Vector2<f64>)],
     extent: &(Vector2<f64>, f64),
 ) -> Result<(), String> {
     let (centre, radius) = *extent;
-    let lines = walls.walls.iter().map(|w| {
-        let along = Vector2::new(-w.normal.y, w.normal.x);
-        let foot = w.point + along * along.dot(&(centre - w.point));
+    let lines = walls.iter().map(|&(at, normal)| {
+        let along = Vector2::new(-normal.y, normal.x);
+        let foot = at + along * along.dot(&(centre - at));
         let half = along * (1.2 * radius + 0.5);
         [point(&(foot - half)), point(&(foot + half))]
     });
@@ -546,6 +575,7 @@ fn log_method(
                 SystemScene::Sleigh(s) => {
                     sleigh::log_sample(rec, pen, &s.params, previous, sample)?
                 }
+                SystemScene::Bodies(b) => bodies::log_sample(rec, pen, &b.scene, previous, sample)?,
             }
             previous = Some(sample);
         }

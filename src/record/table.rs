@@ -8,9 +8,6 @@ fn sci(x: f64) -> String {
     format!("{x:.2e}")
 }
 
-/// Columns of the table: the method, then its figures, then the verdict.
-const COLUMNS: usize = 11;
-
 /// The table for one scenario run, as printed by `nhfork run`.
 ///
 /// `constraint` is the largest constraint violation (the fork's max(|v1·e_r|, |v2·e_φ|), the
@@ -18,12 +15,18 @@ const COLUMNS: usize = 11;
 /// [`crate::fork::reactions`] or [`crate::sleigh::reaction`] at the reference's state, and
 /// `R1·R2` the fork's largest |R1·R2| / max(|R1|, |R2|)² (0 when perpendicular); "-" for a
 /// method that reports no reactions. The sleigh has no ξ̇, ξφ̇ or R1·R2: "-" there.
+///
+/// The bodies have their own columns ([`BODIES_HEADER`]): `constraint` is the largest
+/// knife-edge residual |n·v_P|, `joint gap` the largest distance between a revolute's anchors,
+/// and there are no first integrals or reactions.
 pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
     let mut out = heading(run);
-    let mut rows: Vec<[String; COLUMNS]> = vec![HEADER.map(String::from)];
+    let bodies = run.scenario.kind() == crate::scenario::SystemKind::Bodies;
+    let header: &[&str] = if bodies { &BODIES_HEADER } else { &HEADER };
+    let mut rows: Vec<Vec<String>> = vec![header.iter().map(|h| h.to_string()).collect()];
     let mut notes = Vec::new();
     for (r, m) in run.runs.iter().zip(metrics) {
-        rows.push(row(r, m));
+        rows.push(if bodies { bodies_row(r, m) } else { row(r, m) });
         notes.extend(notes_of(run, r, m));
     }
     out.push_str(&aligned(&rows));
@@ -34,7 +37,7 @@ pub fn summary(run: &ScenarioRun, metrics: &[Metrics]) -> String {
 }
 
 /// The table's column heads.
-const HEADER: [&str; COLUMNS] = [
+const HEADER: [&str; 11] = [
     "method",
     "steps",
     "wall ms",
@@ -48,6 +51,18 @@ const HEADER: [&str; COLUMNS] = [
     "verdict",
 ];
 
+/// The bodies' column heads.
+pub const BODIES_HEADER: [&str; 8] = [
+    "method",
+    "steps",
+    "wall ms",
+    "pos err",
+    "constraint",
+    "joint gap",
+    "energy",
+    "verdict",
+];
+
 /// The scenario's name, timing and reference, and a sleigh's parameters.
 fn heading(run: &ScenarioRun) -> String {
     let s = &run.scenario;
@@ -58,6 +73,25 @@ fn heading(run: &ScenarioRun) -> String {
         "  duration {} s, dt {}, sample every {}, reference {}",
         s.duration, s.dt, s.sample_every, s.reference
     );
+    if let crate::scenario::SystemScene::Bodies(b) = &s.system {
+        let sc = &b.scene;
+        let fixed = sc.bodies().iter().filter(|b| b.fixed).count();
+        let _ = writeln!(
+            out,
+            "  system bodies: {} bodies ({fixed} fixed), {} knife edges, {} revolutes, {} \
+             springs, {} walls, gravity [{}, {}]",
+            sc.bodies().len(),
+            sc.knife_edges().len(),
+            sc.revolutes().len(),
+            sc.springs().len(),
+            sc.walls().len(),
+            sc.gravity().x,
+            sc.gravity().y
+        );
+        for line in b.moves() {
+            let _ = writeln!(out, "  {line}");
+        }
+    }
     if let crate::scenario::SystemScene::Sleigh(sleigh) = &s.system {
         let p = &sleigh.params;
         let _ = writeln!(
@@ -76,14 +110,32 @@ fn heading(run: &ScenarioRun) -> String {
     out
 }
 
-/// One method's cells.
-fn row(r: &crate::run::MethodRun, m: &Metrics) -> [String; COLUMNS] {
-    let verdict = match &m.verdict {
+fn verdict(m: &Metrics) -> String {
+    match &m.verdict {
         Verdict::Pass => "pass".to_string(),
         Verdict::Unchecked => "-".to_string(),
         Verdict::Fail(_) => "FAIL".to_string(),
-    };
-    [
+    }
+}
+
+/// One bodies method's cells.
+fn bodies_row(r: &crate::run::MethodRun, m: &Metrics) -> Vec<String> {
+    vec![
+        r.method.name.to_string(),
+        r.steps.to_string(),
+        format!("{:.3}", r.wall.as_secs_f64() * 1e3),
+        m.max_position_error.map_or("-".into(), sci),
+        sci(m.max_constraint_violation),
+        m.max_joint_gap.map_or("-".into(), sci),
+        sci(m.max_energy_drift),
+        verdict(m),
+    ]
+}
+
+/// One method's cells.
+fn row(r: &crate::run::MethodRun, m: &Metrics) -> Vec<String> {
+    let verdict = verdict(m);
+    vec![
         r.method.name.to_string(),
         r.steps.to_string(),
         format!("{:.3}", r.wall.as_secs_f64() * 1e3),
@@ -140,9 +192,9 @@ fn notes_of(run: &ScenarioRun, r: &crate::run::MethodRun, m: &Metrics) -> Vec<St
 
 /// The rows in columns: the method left-aligned, the figures right-aligned, a rule under the
 /// head.
-fn aligned(rows: &[[String; COLUMNS]]) -> String {
+fn aligned(rows: &[Vec<String>]) -> String {
     let mut out = String::new();
-    let widths: Vec<usize> = (0..COLUMNS)
+    let widths: Vec<usize> = (0..rows[0].len())
         .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
         .collect();
     for (i, row) in rows.iter().enumerate() {

@@ -5,7 +5,7 @@ use nalgebra::Vector2;
 
 use crate::fork::{Integrals, Residuals};
 use crate::method::{Reactions, Sample, SystemState};
-use crate::scenario::{ForkScene, SleighScene, SystemScene};
+use crate::scenario::{ForkScene, PlanarScene, SleighScene, SystemScene};
 
 /// The constraint residuals of a sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -14,6 +14,13 @@ pub enum ConstraintResiduals {
     Fork(Residuals),
     /// The sleigh's knife edge: the blade point's velocity across the blade, n · v_P.
     Sleigh(f64),
+    /// The bodies' largest knife-edge residual |n · v_P| and largest revolute gap.
+    Bodies {
+        /// max |n · v_P| over the knife edges (0 without any).
+        knife: f64,
+        /// max over the revolutes of the anchors' distance (0 without any).
+        joint_gap: f64,
+    },
 }
 
 impl ConstraintResiduals {
@@ -23,6 +30,15 @@ impl ConstraintResiduals {
         match self {
             Self::Fork(r) => r.max_knife(),
             Self::Sleigh(r) => r.abs(),
+            Self::Bodies { knife, .. } => *knife,
+        }
+    }
+
+    /// The bodies' largest revolute gap, if these are the bodies'.
+    pub fn joint_gap(&self) -> Option<f64> {
+        match self {
+            Self::Bodies { joint_gap, .. } => Some(*joint_gap),
+            _ => None,
         }
     }
 
@@ -30,7 +46,7 @@ impl ConstraintResiduals {
     pub fn fork(&self) -> Option<&Residuals> {
         match self {
             Self::Fork(r) => Some(r),
-            Self::Sleigh(_) => None,
+            _ => None,
         }
     }
 
@@ -38,7 +54,7 @@ impl ConstraintResiduals {
     pub fn sleigh(&self) -> Option<f64> {
         match self {
             Self::Sleigh(r) => Some(*r),
-            Self::Fork(_) => None,
+            _ => None,
         }
     }
 }
@@ -110,6 +126,7 @@ impl<'a> Measure<'a> {
         let e0 = match system {
             SystemScene::Fork(f) => f.energy(&f.initial_state()),
             SystemScene::Sleigh(s) => s.energy(&s.initial_state()),
+            SystemScene::Bodies(b) => b.energy(&b.start),
         };
         Self { system, e0, engine }
     }
@@ -132,6 +149,9 @@ impl<'a> Measure<'a> {
             (SystemScene::Fork(scene), SystemState::Fork(_)) => self.fork(scene, s, reference),
             (SystemScene::Sleigh(scene), SystemState::Sleigh(_)) => {
                 self.sleigh(scene, s, reference)
+            }
+            (SystemScene::Bodies(scene), SystemState::Bodies(_)) => {
+                self.bodies(scene, s, reference)
             }
             _ => panic!(
                 "a {} sample in a {} scene",
@@ -199,7 +219,7 @@ impl<'a> Measure<'a> {
             .compared(s)
             .and_then(|r| match r {
                 Reactions::Sleigh(r) => Some(r),
-                Reactions::Fork(..) => None,
+                _ => None,
             })
             .zip(at_reference)
             .map(|(r, at)| (r - crate::sleigh::reaction(p, &scene.forces, at)).norm());
@@ -214,6 +234,57 @@ impl<'a> Measure<'a> {
             reaction_error,
             reaction_orthogonality: None,
             penetration: None,
+        }
+    }
+}
+
+impl Measure<'_> {
+    /// The bodies: position error max |r − r_ref| over every centre of mass and knife-edge
+    /// point ([`crate::bodies::tracked_points`]), the largest knife-edge residual, the largest
+    /// revolute gap; no reactions. With contacts the energy drift is taken from the
+    /// reference's energy at the same time, as the fork's with walls.
+    fn bodies(&self, scene: &PlanarScene, s: &Sample, reference: Option<&Sample>) -> SampleMetrics {
+        use crate::bodies::{
+            contact_gap, contacts, knife_edge_residuals, revolute_gaps, tracked_points,
+        };
+        let st = s.bodies_state().expect("a bodies sample");
+        let sc = &scene.scene;
+        let at_reference = reference.and_then(Sample::bodies_state);
+        let position_error = at_reference.map(|r| {
+            let (mine, theirs) = (tracked_points(sc, st), tracked_points(sc, r));
+            (mine.iter().zip(&theirs))
+                .map(|((_, a), (_, b))| (a - b).norm())
+                .fold(0.0, f64::max)
+        });
+        let energy = scene.energy(st);
+        let touching = contacts(sc);
+        let energy_drift = match (touching.is_empty(), at_reference) {
+            (false, Some(r)) => {
+                (energy - scene.energy(r)).abs() / self.e0.abs().max(f64::MIN_POSITIVE)
+            }
+            (false, None) => 0.0,
+            (true, _) => self.drift(energy),
+        };
+        let largest = |v: Vec<f64>| v.into_iter().map(f64::abs).fold(0.0, f64::max);
+        let penetration = (!touching.is_empty()).then(|| {
+            (touching.iter())
+                .map(|&c| -contact_gap(sc, st, c))
+                .fold(0.0, f64::max)
+        });
+        SampleMetrics {
+            t: s.t,
+            position_error,
+            residuals: ConstraintResiduals::Bodies {
+                knife: largest(knife_edge_residuals(sc, st)),
+                joint_gap: largest(revolute_gaps(sc, st)),
+            },
+            energy,
+            energy_drift,
+            integrals: None,
+            reactions: None,
+            reaction_error: None,
+            reaction_orthogonality: None,
+            penetration,
         }
     }
 }

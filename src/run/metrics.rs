@@ -51,6 +51,8 @@ pub struct Metrics {
     pub drifts: Option<Drifts>,
     /// With walls: the deepest penetration of a disk into a wall over the samples.
     pub max_penetration: Option<f64>,
+    /// The bodies' largest revolute gap over the samples (None for the fork and the sleigh).
+    pub max_joint_gap: Option<f64>,
     /// With walls: the worst impact-time error against the reference's impacts (see
     /// [`impact_time_error`]).
     pub max_impact_time_error: Option<f64>,
@@ -122,6 +124,7 @@ impl Metrics {
         let max_energy_drift = max_of(series.iter().map(|m| m.energy_drift));
         let drifts = drifts(&series, i0);
         let max_penetration = max_present(series.iter().map(|m| m.penetration));
+        let max_joint_gap = max_present(series.iter().map(|m| m.residuals.joint_gap()));
         let max_impact_time_error = impact_time_error(&run.impacts, &reference.impacts);
         let max_reaction_error = max_present(series.iter().map(|m| m.reaction_error));
         let max_reaction_orthogonality =
@@ -133,6 +136,7 @@ impl Metrics {
             max_energy_drift,
             drifts,
             max_penetration,
+            max_joint_gap,
             max_impact_time_error,
             max_reaction_error,
             max_reaction_orthogonality,

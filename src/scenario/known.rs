@@ -15,7 +15,8 @@ pub struct KnownMethod {
     pub inertial_only: bool,
 }
 
-const BOTH: &[SystemKind] = &SystemKind::ALL;
+const ALL: &[SystemKind] = &SystemKind::ALL;
+const FORK_SLEIGH: &[SystemKind] = &[SystemKind::Fork, SystemKind::Sleigh];
 const FORK: &[SystemKind] = &[SystemKind::Fork];
 
 const fn known(name: &'static str, systems: &'static [SystemKind]) -> KnownMethod {
@@ -30,20 +31,20 @@ const fn known(name: &'static str, systems: &'static [SystemKind]) -> KnownMetho
 pub static KNOWN_METHODS: &[KnownMethod] = &[
     KnownMethod {
         inertial_only: true,
-        ..known("closed-form", BOTH)
+        ..known("closed-form", FORK_SLEIGH)
     },
-    known("chaplygin", BOTH),
+    known("chaplygin", ALL),
     known("chaplygin-rk4", FORK),
-    known("mclachlan-perlmutter", BOTH),
+    known("mclachlan-perlmutter", ALL),
     known("vakonomic", FORK),
-    known("rapier-motor-f64", BOTH),
-    known("rapier-motor-f32", BOTH),
+    known("rapier-motor-f64", ALL),
+    known("rapier-motor-f32", ALL),
     known("rapier-chetayev-f64", FORK),
     known("rapier-chetayev-f32", FORK),
-    known("rapier-projection-f64", BOTH),
-    known("rapier-projection-f32", BOTH),
-    known("rapier-geometric-f64", BOTH),
-    known("rapier-geometric-f32", BOTH),
+    known("rapier-projection-f64", ALL),
+    known("rapier-projection-f32", ALL),
+    known("rapier-geometric-f64", ALL),
+    known("rapier-geometric-f32", ALL),
 ];
 
 impl KnownMethod {
@@ -121,8 +122,31 @@ impl KnownMethod {
                 self.name
             ));
         }
-        if system.walls().is_some() {
+        if system.has_walls() {
             self.check_walls()?;
+        }
+        if let SystemScene::Bodies(b) = system {
+            self.check_moving_disks(b)?;
+        }
+        Ok(())
+    }
+
+    /// The plugin's contacts are with obstacles that stay still over a step: two dynamic
+    /// bodies' disks that may meet are left to `chaplygin` and rapier's own solve.
+    fn check_moving_disks(&self, b: &super::PlanarScene) -> Result<(), String> {
+        let plugin =
+            self.name.starts_with("rapier-projection") || self.name.starts_with("rapier-geometric");
+        let bodies = b.scene.bodies();
+        let moving = crate::bodies::contacts(&b.scene).iter().any(|c| {
+            matches!(c, crate::bodies::Contact::Disks { bodies: [i, j] }
+                if !bodies[*i].fixed && !bodies[*j].fixed)
+        });
+        if plugin && moving {
+            return Err(format!(
+                "`{}` cannot run a scene where two bodies' disks may meet: the plugin's contacts \
+                 are with still obstacles (walls); use `chaplygin` or `rapier-motor-*`",
+                self.name
+            ));
         }
         Ok(())
     }

@@ -4,6 +4,7 @@ use std::collections::BTreeMap;
 use std::ops::Range;
 use std::path::Path;
 
+mod bodies;
 mod fork;
 mod sleigh;
 mod walls;
@@ -11,8 +12,8 @@ mod walls;
 use serde::de::DeserializeOwned;
 
 use super::schema::{
-    At, FORK_KEYS, RawForces, RawInitial, RawScenario, RawSleighForces, RawSleighInitial,
-    RawSystem, SLEIGH_KEYS,
+    At, BODIES_KEYS, FORK_KEYS, RawBodiesInitial, RawForces, RawInitial, RawScenario,
+    RawSleighForces, RawSleighInitial, RawSystem, SLEIGH_KEYS,
 };
 use super::{
     KNOWN_METHODS, KnownMethod, RapierSettings, Scenario, ScenarioError, SystemKind, SystemScene,
@@ -40,6 +41,10 @@ pub fn parse(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         SystemKind::Sleigh => {
             let raw: RawScenario<RawSleighInitial, RawSleighForces> = checker.toml(Some(kind))?;
             checker.scenario(raw, |c, raw| Ok(SystemScene::Sleigh(c.sleigh_scene(raw)?)))
+        }
+        SystemKind::Bodies => {
+            let raw: RawScenario<RawBodiesInitial, RawSleighForces> = checker.toml(Some(kind))?;
+            checker.scenario(raw, |c, raw| Ok(SystemScene::Bodies(c.bodies_scene(raw)?)))
         }
     }
 }
@@ -204,6 +209,35 @@ impl Checker<'_> {
     ) -> Result<(), ScenarioError> {
         match table {
             Some(t) => Err(self.error(t.span(), field, message)),
+            None => Ok(()),
+        }
+    }
+
+    /// The bodies' `[[body]]`, `[[knife_edge]]`, `[[revolute]]` and `[[spring]]` in a fork or
+    /// sleigh file, refused at the first entry.
+    pub(super) fn no_bodies_tables<I, F>(
+        &self,
+        raw: &RawScenario<I, F>,
+        kind: SystemKind,
+    ) -> Result<(), ScenarioError> {
+        fn first<T>(list: &Option<At<Vec<At<T>>>>) -> Option<Range<usize>> {
+            list.as_ref()?.get_ref().first().map(At::span)
+        }
+        let found = [
+            ("body", first(&raw.body)),
+            ("knife_edge", first(&raw.knife_edge)),
+            ("revolute", first(&raw.revolute)),
+            ("spring", first(&raw.spring)),
+        ];
+        match found
+            .into_iter()
+            .find_map(|(name, span)| Some((name, span?)))
+        {
+            Some((name, span)) => Err(self.error(
+                span,
+                name,
+                format!("[[{name}]] in a {kind} scenario: it is a table of system = \"bodies\""),
+            )),
             None => Ok(()),
         }
     }
@@ -430,6 +464,7 @@ fn other_system_of(kind: SystemKind, field: &str) -> Option<SystemKind> {
     let keys = |k: SystemKind| match k {
         SystemKind::Fork => FORK_KEYS,
         SystemKind::Sleigh => SLEIGH_KEYS,
+        SystemKind::Bodies => BODIES_KEYS,
     };
     if keys(kind).contains(&field) {
         return None;

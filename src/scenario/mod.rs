@@ -160,7 +160,7 @@ pub use rapier::RapierSettings;
 pub use {
     error::ScenarioError,
     known::{KNOWN_METHODS, KnownMethod},
-    system::{ForkScene, SleighScene, SystemKind, SystemScene},
+    system::{ForkScene, PlanarScene, SleighScene, SystemKind, SystemScene},
 };
 
 /// The default scenario, compiled into the binary.
@@ -264,7 +264,7 @@ impl Scenario {
     pub fn fork(&self) -> &ForkScene {
         match &self.system {
             SystemScene::Fork(f) => f,
-            SystemScene::Sleigh(_) => panic!("{} is a sleigh scenario, not a fork", self.name),
+            other => panic!("{} is a {} scenario, not a fork", self.name, other.kind()),
         }
     }
 
@@ -276,7 +276,7 @@ impl Scenario {
     pub fn fork_mut(&mut self) -> &mut ForkScene {
         match &mut self.system {
             SystemScene::Fork(f) => f,
-            SystemScene::Sleigh(_) => panic!("{} is a sleigh scenario, not a fork", self.name),
+            other => panic!("{} is a {} scenario, not a fork", self.name, other.kind()),
         }
     }
 
@@ -288,7 +288,19 @@ impl Scenario {
     pub fn sleigh(&self) -> &SleighScene {
         match &self.system {
             SystemScene::Sleigh(s) => s,
-            SystemScene::Fork(_) => panic!("{} is a fork scenario, not a sleigh", self.name),
+            other => panic!("{} is a {} scenario, not a sleigh", self.name, other.kind()),
+        }
+    }
+
+    /// The bodies of a bodies scenario.
+    ///
+    /// # Panics
+    ///
+    /// On a fork or sleigh scenario, as [`Scenario::fork`] on a sleigh.
+    pub fn bodies(&self) -> &PlanarScene {
+        match &self.system {
+            SystemScene::Bodies(b) => b,
+            other => panic!("{} is a {} scenario, not bodies", self.name, other.kind()),
         }
     }
 

@@ -33,6 +33,10 @@ pub struct RawScenario<I, F> {
     pub reference: Option<At<String>>,
     pub bodies: Option<At<RawBodies>>,
     pub sleigh: Option<At<RawSleighBody>>,
+    pub body: Option<At<Vec<At<RawBody>>>>,
+    pub knife_edge: Option<At<Vec<At<RawKnifeEdge>>>>,
+    pub revolute: Option<At<Vec<At<RawRevolute>>>>,
+    pub spring: Option<At<Vec<At<RawBodySpring>>>>,
     pub initial: I,
     pub forces: Option<F>,
     pub walls: Option<At<Vec<At<RawWall>>>>,
@@ -125,6 +129,52 @@ pub struct RawSleighForces {
     pub gravity: Option<At<[f64; 2]>>,
 }
 
+/// One of the bodies' `[[body]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBody {
+    pub name: At<String>,
+    pub mass: At<f64>,
+    pub inertia: At<f64>,
+    pub position: At<[f64; 2]>,
+    pub angle: At<f64>,
+    pub velocity: At<[f64; 2]>,
+    pub omega: At<f64>,
+    pub radius: Option<At<f64>>,
+    pub fixed: Option<At<bool>>,
+}
+
+/// One of the bodies' `[[knife_edge]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawKnifeEdge {
+    pub body: At<String>,
+    pub point: At<[f64; 2]>,
+    pub blade: At<[f64; 2]>,
+}
+
+/// One of the bodies' `[[revolute]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawRevolute {
+    pub bodies: At<[At<String>; 2]>,
+    pub anchors: At<[[f64; 2]; 2]>,
+}
+
+/// One of the bodies' `[[spring]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBodySpring {
+    pub bodies: At<[At<String>; 2]>,
+    pub anchors: At<[[f64; 2]; 2]>,
+    pub stiffness: At<f64>,
+    pub rest_length: At<f64>,
+}
+
+/// The bodies' `[initial]`: there is none (each `[[body]]` holds its own start), so any such
+/// table is refused with its place.
+pub type RawBodiesInitial = Option<At<toml::Table>>;
+
 /// The keys of the fork's `[initial]` and `[forces]`, as dotted paths.
 pub const FORK_KEYS: &[&str] = &[
     "initial.xi",
@@ -146,6 +196,9 @@ pub const SLEIGH_KEYS: &[&str] = &[
     "initial.omega",
     "forces.gravity",
 ];
+
+/// The keys of the bodies' `[forces]`, as dotted paths.
+pub const BODIES_KEYS: &[&str] = &["forces.gravity"];
 
 /// `[forces] spring = { ... }`.
 #[derive(Debug, Deserialize)]

@@ -1,8 +1,9 @@
-//! The mechanical system a scenario runs: the fork or the Chaplygin sleigh, with its bodies,
-//! initial data and forces.
+//! The mechanical system a scenario runs: the fork, the Chaplygin sleigh or planar bodies, with
+//! their bodies, initial data and forces.
 
 use std::fmt;
 
+use crate::bodies::{BodiesScene, BodiesState, VelocityMove, total_energy as bodies_energy};
 use crate::fork::{Forces, ForkState, Masses, PaperCoords, Walls};
 use crate::sleigh::{SleighForces, SleighInitial, SleighParams, SleighState, total_energy};
 
@@ -13,17 +14,20 @@ pub enum SystemKind {
     Fork,
     /// The Chaplygin sleigh: one rigid body on one knife edge ([`crate::sleigh`]).
     Sleigh,
+    /// Planar rigid bodies with knife edges, revolutes, springs and walls ([`crate::bodies`]).
+    Bodies,
 }
 
 impl SystemKind {
     /// Every system, in the order messages list them.
-    pub const ALL: [SystemKind; 2] = [SystemKind::Fork, SystemKind::Sleigh];
+    pub const ALL: [SystemKind; 3] = [SystemKind::Fork, SystemKind::Sleigh, SystemKind::Bodies];
 
-    /// The name a scenario file's `system` key gives: `fork` or `sleigh`.
+    /// The name a scenario file's `system` key gives: `fork`, `sleigh` or `bodies`.
     pub fn name(self) -> &'static str {
         match self {
             Self::Fork => "fork",
             Self::Sleigh => "sleigh",
+            Self::Bodies => "bodies",
         }
     }
 
@@ -88,6 +92,49 @@ impl SleighScene {
     }
 }
 
+/// The bodies of a scenario: the checked scene and its start, whose velocities are the file's
+/// projected onto every velocity constraint ([`crate::bodies::project_velocities`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanarScene {
+    /// The bodies, knife edges, revolutes, springs, gravity and walls.
+    pub scene: BodiesScene,
+    /// The state at t = 0, on J v = 0.
+    pub start: BodiesState,
+    /// How far the projection moved each body's velocity, by body index.
+    pub moved: Vec<VelocityMove>,
+}
+
+impl PlanarScene {
+    /// The smallest move [`PlanarScene::moves`] reports.
+    pub const REPORTED_MOVE: f64 = 1e-12;
+
+    /// The start, on the constraints.
+    pub fn initial_state(&self) -> BodiesState {
+        self.start.clone()
+    }
+
+    /// The total energy of a state (kinetic, gravity's and the springs').
+    pub fn energy(&self, s: &BodiesState) -> f64 {
+        bodies_energy(&self.scene, s)
+    }
+
+    /// One line per body whose velocity the projection moved by more than
+    /// [`PlanarScene::REPORTED_MOVE`]: what the run says before it starts.
+    pub fn moves(&self) -> Vec<String> {
+        let bodies = self.scene.bodies().iter().zip(&self.moved);
+        bodies
+            .filter(|(_, m)| m.linear.max(m.angular) > Self::REPORTED_MOVE)
+            .map(|(b, m)| {
+                format!(
+                    "body `{}`: its initial velocity was projected onto the constraints, moving \
+                     v by {:.3e} and ω by {:.3e}",
+                    b.name, m.linear, m.angular
+                )
+            })
+            .collect()
+    }
+}
+
 /// The system of a scenario, with its data.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SystemScene {
@@ -95,6 +142,8 @@ pub enum SystemScene {
     Fork(ForkScene),
     /// The Chaplygin sleigh.
     Sleigh(SleighScene),
+    /// Planar bodies.
+    Bodies(PlanarScene),
 }
 
 impl SystemScene {
@@ -103,6 +152,7 @@ impl SystemScene {
         match self {
             Self::Fork(_) => SystemKind::Fork,
             Self::Sleigh(_) => SystemKind::Sleigh,
+            Self::Bodies(_) => SystemKind::Bodies,
         }
     }
 
@@ -112,14 +162,27 @@ impl SystemScene {
         match self {
             Self::Fork(f) => f.forces.is_inertial(),
             Self::Sleigh(s) => s.forces.is_inertial(),
+            Self::Bodies(b) => {
+                b.scene.gravity() == nalgebra::Vector2::zeros() && b.scene.springs().is_empty()
+            }
         }
     }
 
-    /// The fork's walls, if it has any (a sleigh has none).
+    /// The fork's walls, if it has any (a sleigh has none; the bodies' are their own, see
+    /// [`SystemScene::has_walls`]).
     pub fn walls(&self) -> Option<&Walls> {
         match self {
             Self::Fork(f) => f.walls.as_ref(),
-            Self::Sleigh(_) => None,
+            Self::Sleigh(_) | Self::Bodies(_) => None,
+        }
+    }
+
+    /// True when something can collide: the fork's walls, or the bodies' disks with walls or
+    /// with each other.
+    pub fn has_walls(&self) -> bool {
+        match self {
+            Self::Bodies(b) => !crate::bodies::contacts(&b.scene).is_empty(),
+            _ => self.walls().is_some(),
         }
     }
 }

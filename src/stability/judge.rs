@@ -20,7 +20,7 @@ use std::fmt;
 
 use crate::method::{Stop, StopReason};
 use crate::run::{MethodRun, Metrics};
-use crate::scenario::{ForkScene, Scenario, SleighScene, SystemScene};
+use crate::scenario::{ForkScene, PlanarScene, Scenario, SleighScene, SystemScene};
 
 /// The stability limits, as fractions of the scene's own scales; the same at every dt.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -72,6 +72,7 @@ impl SceneScale {
         let (mut extent, mut speed, still) = match &scenario.system {
             SystemScene::Fork(f) => fork_scale(f, reference),
             SystemScene::Sleigh(s) => sleigh_scale(s, reference),
+            SystemScene::Bodies(b) => bodies_scale(b, reference),
         };
         if !(extent.is_finite() && extent > 0.0) {
             extent = still;
@@ -94,6 +95,28 @@ fn fork_scale(f: &ForkScene, reference: &MethodRun) -> (f64, f64, f64) {
         speed = speed.max(st.v1.norm()).max(st.v2.norm());
     }
     (extent, speed, f.initial.xi)
+}
+
+/// The bodies' (extent, speed, extent where nothing moves): over every centre of mass and
+/// knife-edge point, as the position error tracks them; 1 m where nothing moves.
+fn bodies_scale(b: &PlanarScene, reference: &MethodRun) -> (f64, f64, f64) {
+    use crate::bodies::{TrackedPoint, tracked_points};
+    let start = tracked_points(&b.scene, &b.start);
+    let (mut extent, mut speed) = (0.0_f64, 0.0_f64);
+    for st in reference.samples.iter().filter_map(|s| s.bodies_state()) {
+        for ((which, p), (_, p0)) in tracked_points(&b.scene, st).iter().zip(&start) {
+            extent = extent.max((p - p0).norm());
+            let v = match *which {
+                TrackedPoint::Centre(i) => st.bodies[i].velocity,
+                TrackedPoint::KnifeEdge(k) => {
+                    let e = &b.scene.knife_edges()[k];
+                    st.bodies[e.body].point_velocity(e.point)
+                }
+            };
+            speed = speed.max(v.norm());
+        }
+    }
+    (extent, speed, 1.0)
 }
 
 /// The sleigh's (extent, speed, extent where nothing moves).

@@ -316,7 +316,17 @@ fn length_scale(scenario: &Scenario, run: &MethodRun) -> f64 {
                 .position()
                 .norm()
                 .max(st.blade_point(&scene.params).norm()),
-            (SystemState::Sleigh(st), SystemScene::Fork(_)) => st.position().norm(),
+            (SystemState::Sleigh(st), _) => st.position().norm(),
+            (SystemState::Bodies(st), SystemScene::Bodies(scene)) => {
+                (crate::bodies::tracked_points(&scene.scene, st).iter())
+                    .map(|(_, p)| p.norm())
+                    .fold(0.0, f64::max)
+            }
+            (SystemState::Bodies(st), _) => st
+                .bodies
+                .iter()
+                .map(|b| b.position.norm())
+                .fold(0.0, f64::max),
         })
         .fold(1.0, f64::max)
 }

@@ -5,6 +5,7 @@ use std::time::Duration;
 
 use crate::methods::{self, MethodInfo, MethodName};
 use crate::reference::Adaptive;
+use crate::reference::bodies::BodiesChaplygin;
 use crate::reference::sleigh::SleighChaplygin;
 use crate::scenario::Scenario;
 
@@ -32,6 +33,7 @@ macro_rules! adaptive_table {
                 engine: None,
                 fork: Some(|s| Box::new(Adaptive::new(s, $tol))),
                 sleigh: Some(|s| Box::new(SleighChaplygin::new(s, $tol))),
+                bodies: Some(|s| Box::new(BodiesChaplygin::new(s, $tol))),
             }),
         )*]
     };

@@ -175,6 +175,7 @@ static CONFUSED: MethodInfo = MethodInfo {
     engine: None,
     fork: None,
     sleigh: Some(|_| Box::new(Confused)),
+    bodies: None,
 };
 
 #[test]

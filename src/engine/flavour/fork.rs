@@ -12,8 +12,8 @@ use super::joints::{
 };
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
+use super::real;
 use super::world::Sets;
-use super::{Real, real};
 use crate::engine::{RapierSettings, Scheme};
 use crate::fork::{Forces, ForkState, Masses, Walls};
 
@@ -21,10 +21,6 @@ use crate::fork::{Forces, ForkState, Masses, Walls};
 mod method;
 #[cfg(feature = "reference")]
 pub use method::RapierFork;
-
-/// Damping of the motors: infinite in effect (rapier's constraint-force mixing goes to 0),
-/// which makes each motor a hard velocity constraint.
-const MOTOR_DAMPING: Real = Real::MAX;
 
 fn to64(v: Vector) -> Vector2<f64> {
     Vector2::new(super::wide(v.x), super::wide(v.y))
@@ -141,10 +137,7 @@ impl RapierForks {
                 }
                 let motors = ground.map(|g| {
                     [m1, m2].map(|m| {
-                        let joint = GenericJointBuilder::new(JointAxesMask::empty())
-                            .motor_velocity(JointAxis::LinX, 0.0, MOTOR_DAMPING)
-                            .motor_max_force(JointAxis::LinX, Real::MAX)
-                            .build();
+                        let joint = super::world::knife_motor();
                         impulse_joints.insert(g, m, joint, true)
                     })
                 });

@@ -9,13 +9,10 @@ use super::joints::{
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
 use super::world::Sets;
-use super::{Real, real, wide};
+use super::{real, wide};
 use crate::engine::RapierSettings;
 use crate::engine::Scheme;
 use crate::sleigh::{SleighForces, SleighParams, SleighState};
-
-/// Damping of the motor: infinite in effect, which makes it a hard velocity constraint.
-const MOTOR_DAMPING: Real = Real::MAX;
 
 fn from64(v: Vector2<f64>) -> Vector {
     Vector::new(real(v.x), real(v.y))
@@ -100,10 +97,7 @@ impl RapierSleigh {
                 // before.
                 bodies[body].recompute_mass_properties_from_colliders(&sets.colliders);
                 let motor = ground.map(|g| {
-                    let joint = GenericJointBuilder::new(JointAxesMask::empty())
-                        .motor_velocity(JointAxis::LinX, 0.0, MOTOR_DAMPING)
-                        .motor_max_force(JointAxis::LinX, Real::MAX)
-                        .build();
+                    let joint = super::world::knife_motor();
                     sets.impulse_joints.insert(g, body, joint, true)
                 });
                 if scheme.is_some() && motor.is_none() {

@@ -32,6 +32,20 @@ pub struct Sets {
     pub ccd: CCDSolver,
 }
 
+/// Damping of a knife edge's motor: infinite in effect (rapier's constraint-force mixing goes
+/// to 0), which makes the motor a hard velocity constraint.
+const MOTOR_DAMPING: Real = Real::MAX;
+
+/// A knife edge as rapier's own solve takes it (the motor scheme): a joint to the ground that
+/// locks nothing and drives its free linear axis X to zero velocity. Its frames are turned onto
+/// the blade's normal at the blade point before each step.
+pub fn knife_motor() -> GenericJoint {
+    GenericJointBuilder::new(JointAxesMask::empty())
+        .motor_velocity(JointAxis::LinX, 0.0, MOTOR_DAMPING)
+        .motor_max_force(JointAxis::LinX, Real::MAX)
+        .build()
+}
+
 /// One pipeline step of the bodies with the impulse joints given, under the gravity given.
 pub type PipelineStep<'a> = dyn FnMut(&mut RigidBodySet, &mut ImpulseJointSet, Vector) + 'a;
 

@@ -63,7 +63,12 @@ impl<'a> BodyPoses<'a> {
 
     /// The body's rotation angle at this stage, if the body belongs to the group.
     pub fn angle(&self, body: RigidBodyHandle) -> Option<Real> {
-        self.find(body).map(|(_, p)| real(p.sin.atan2(p.cos)))
+        self.angle_in_f64(body).map(real)
+    }
+
+    /// [`Self::angle`] as the solver holds it, in f64 whatever the flavour.
+    pub(crate) fn angle_in_f64(&self, body: RigidBodyHandle) -> Option<f64> {
+        self.find(body).map(|(_, p)| p.sin.atan2(p.cos))
     }
 }
 

@@ -21,12 +21,14 @@
 
 mod impacts;
 pub mod mclachlan;
+mod method;
 mod system;
 
 use nalgebra::DVector;
 
 pub use impacts::BodiesImpact;
 pub use mclachlan::{BodiesMcLachlan, BodiesStepFailure};
+pub use method::{BodiesChaplygin, BodiesMcLachlanMethod};
 pub use system::BodiesSystem;
 
 use crate::bodies::{BodiesScene, BodiesState, Contact, contacts, revolute_gaps};

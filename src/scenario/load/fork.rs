@@ -13,6 +13,7 @@ impl Checker<'_> {
         &self,
         raw: &RawScenario<RawInitial, RawForces>,
     ) -> Result<ForkScene, ScenarioError> {
+        self.no_bodies_tables(raw, crate::scenario::SystemKind::Fork)?;
         self.foreign_table(
             &raw.sleigh,
             "sleigh",

@@ -12,6 +12,7 @@ impl Checker<'_> {
         &self,
         raw: &RawScenario<RawSleighInitial, RawSleighForces>,
     ) -> Result<SleighScene, ScenarioError> {
+        self.no_bodies_tables(raw, crate::scenario::SystemKind::Sleigh)?;
         self.foreign_table(
             &raw.bodies,
             "bodies",

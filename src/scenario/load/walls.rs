@@ -76,7 +76,10 @@ impl Checker<'_> {
     }
 
     /// `[contacts] restitution`, in [0, 1]; 1 when absent.
-    fn restitution(&self, contacts: Option<&At<RawContacts>>) -> Result<f64, ScenarioError> {
+    pub(super) fn restitution(
+        &self,
+        contacts: Option<&At<RawContacts>>,
+    ) -> Result<f64, ScenarioError> {
         let Some(e) = contacts.and_then(|c| c.get_ref().restitution.as_ref()) else {
             return Ok(DEFAULT_RESTITUTION);
         };

@@ -1,0 +1,492 @@
+//! Planar bodies ([`crate::bodies`]) in rapier: each body a rapier body with its mass and
+//! inertia, each knife edge a joint from [`super::joints`] (or a motor under
+//! [`Scheme::Motor`]), each revolute rapier's own `RevoluteJoint`, each disk a ball collider
+//! and each wall a half-space. One or more copies of the scene side by side (for benchmarks;
+//! the first is the one reported).
+//!
+//! Under the plugin's schemes the solver takes every revolute into its solve
+//! ([`RapierJoints::All`]), so a body hung on a revolute with no knife edge anywhere (a
+//! pendulum) is stepped at the integrator's order too. A spring between bodies of one joint
+//! group is a force field the geometric step evaluates at its stages; any other spring is a
+//! rapier user force, set at each step's start (first order).
+
+use nalgebra::Vector2;
+
+use super::joints::{
+    Blade, BodyPoses, ColliderContacts, ForceFieldInF64, Integrator, KnifeEdge, NonholonomicError,
+    NonholonomicJointSet, NonholonomicSolver, RapierJoints, StepInputs,
+};
+use super::rapier::math::Vector;
+use super::rapier::prelude::*;
+use super::world::Sets;
+use super::{real, wide};
+use crate::bodies::{BodiesScene, BodiesState, BodyState, spring_load};
+use crate::engine::{RapierSettings, Scheme};
+
+#[cfg(feature = "reference")]
+mod method;
+#[cfg(feature = "reference")]
+pub use method::{BodiesStepError, RapierBodiesMethod};
+
+fn from64(v: Vector2<f64>) -> Vector {
+    Vector::new(real(v.x), real(v.y))
+}
+
+fn to64(v: Vector) -> Vector2<f64> {
+    Vector2::new(wide(v.x), wide(v.y))
+}
+
+/// Where each copy's bodies are, and which springs the geometric step takes as a field.
+struct SpringField {
+    scene: BodiesScene,
+    /// Per rapier body (by its handle's index): its copy and its body index.
+    body_of: Vec<Option<(usize, usize)>>,
+    /// The handles, per copy, by body index.
+    handles: Vec<Vec<RigidBodyHandle>>,
+    /// Per spring: true when the field applies it (both ends in one group, or fixed).
+    in_field: Vec<bool>,
+}
+
+impl SpringField {
+    /// Body `i` of `copy` at this stage: from the group's poses, or the scene for a fixed one.
+    fn end(&self, copy: usize, i: usize, at: &BodyPoses) -> Option<BodyState> {
+        let b = &self.scene.bodies()[i];
+        if b.fixed {
+            return Some(self.scene.initial_state().bodies[i]);
+        }
+        let h = self.handles[copy][i];
+        Some(BodyState {
+            position: at.center_of_mass_in_f64(h)?,
+            angle: at.angle_in_f64(h)?,
+            velocity: Vector2::zeros(),
+            omega: 0.0,
+        })
+    }
+}
+
+impl ForceFieldInF64 for SpringField {
+    fn force_in_f64(&self, body: RigidBodyHandle, at: &BodyPoses) -> (Vector2<f64>, f64) {
+        let mut total = (Vector2::zeros(), 0.0);
+        let index = body.into_raw_parts().0 as usize;
+        let Some(Some((copy, i))) = self.body_of.get(index).copied() else {
+            return total;
+        };
+        let springs = self.scene.springs().iter().zip(&self.in_field);
+        for (spring, _) in springs.filter(|(s, f)| **f && s.bodies.contains(&i)) {
+            let ends = spring.bodies.map(|j| self.end(copy, j, at));
+            let [Some(a), Some(b)] = ends else { continue };
+            for side in (0..2).filter(|&side| spring.bodies[side] == i) {
+                let load = spring_load(spring, [&a, &b], side);
+                total.0 += load.force;
+                total.1 += load.torque;
+            }
+        }
+        total
+    }
+}
+
+/// The joint groups the solver will form: dynamic bodies joined by revolutes, each with a
+/// knife edge or a revolute, as a label per body (None for a body in no group).
+fn groups(scene: &BodiesScene) -> Vec<Option<usize>> {
+    let n = scene.bodies().len();
+    let mut root: Vec<usize> = (0..n).collect();
+    fn find(root: &mut [usize], mut i: usize) -> usize {
+        while root[i] != i {
+            root[i] = root[root[i]];
+            i = root[i];
+        }
+        i
+    }
+    let dynamic = |i: usize| !scene.bodies()[i].fixed;
+    let mut member = vec![false; n];
+    for e in scene.knife_edges() {
+        member[e.body] = true;
+    }
+    for r in scene.revolutes() {
+        let [i, j] = r.bodies;
+        member[i] |= dynamic(i);
+        member[j] |= dynamic(j);
+        if dynamic(i) && dynamic(j) {
+            let (a, b) = (find(&mut root, i), find(&mut root, j));
+            root[a] = b;
+        }
+    }
+    (0..n)
+        .map(|i| member[i].then(|| find(&mut root, i)))
+        .collect()
+}
+
+/// True when the geometric step's field can apply the spring: its dynamic ends share a group.
+fn spring_in_field(scene: &BodiesScene, labels: &[Option<usize>], bodies: [usize; 2]) -> bool {
+    let ends: Vec<Option<usize>> = (bodies.iter())
+        .filter(|&&i| !scene.bodies()[i].fixed)
+        .map(|&i| labels[i])
+        .collect();
+    ends.iter().all(Option::is_some) && ends.windows(2).all(|w| w[0] == w[1])
+}
+
+/// One or more copies of a scene of planar bodies in one rapier world, advanced by a
+/// [`Scheme`], or by bare pipeline steps without joints (`scheme = None`, the cost baseline).
+pub struct RapierBodies {
+    scheme: Option<Scheme>,
+    sets: Sets,
+    bodies: RigidBodySet,
+    joints: NonholonomicJointSet,
+    solver: NonholonomicSolver,
+    field: SpringField,
+    /// Under [`Scheme::Motor`]: each copy's knife edges' motors, by knife-edge index.
+    motors: Vec<Vec<ImpulseJointHandle>>,
+    /// The disks' contacts with the walls and fixed disks, when the joints solve them.
+    contacts: Option<ColliderContacts>,
+    /// Each body's angle of the first copy, unwrapped from step to step.
+    angles: Vec<f64>,
+    /// The bench's motor floor: the motors' frames are never re-aligned.
+    motor_frames_held: bool,
+}
+
+impl RapierBodies {
+    /// `count` copies of `scene` starting from `start` (on the constraints), side by side in one
+    /// world of `settings` stepping at `dt`; `scheme` None makes bare pipeline steps.
+    pub fn new(
+        scene: &BodiesScene,
+        start: &BodiesState,
+        settings: &RapierSettings,
+        scheme: Option<Scheme>,
+        dt: f64,
+        count: usize,
+    ) -> Self {
+        let mut sets = Sets::new(dt, settings);
+        let mut bodies = RigidBodySet::new();
+        let integrator = match scheme {
+            Some(Scheme::Geometric) => Integrator::Geometric,
+            _ => Integrator::Projection,
+        };
+        let mut solver = NonholonomicSolver::with_integrator(integrator);
+        solver.set_rapier_joints(RapierJoints::All);
+        let spacing = Self::spacing(scene, start);
+        let handles: Vec<Vec<RigidBodyHandle>> = (0..count)
+            .map(|k| {
+                let shift = Vector2::new(k as f64 * spacing, 0.0);
+                Self::insert_bodies(scene, start, shift, &mut bodies, &mut sets)
+            })
+            .collect();
+        let mut joints = NonholonomicJointSet::new();
+        let mut motors = Vec::new();
+        let ground =
+            (scheme == Some(Scheme::Motor)).then(|| bodies.insert(RigidBodyBuilder::fixed()));
+        for copy in &handles {
+            Self::insert_revolutes(scene, copy, &mut sets.impulse_joints);
+            match (scheme, ground) {
+                (Some(_), Some(g)) => motors.push(Self::insert_motors(scene, copy, g, &mut sets)),
+                (Some(_), None) => Self::insert_knife_edges(scene, copy, &mut joints),
+                (None, _) => {}
+            }
+        }
+        let labels = groups(scene);
+        let geometric = scheme == Some(Scheme::Geometric);
+        let in_field = (scene.springs().iter())
+            .map(|s| geometric && spring_in_field(scene, &labels, s.bodies))
+            .collect();
+        let mut body_of = vec![None; bodies.len() + 1];
+        for (copy, hs) in handles.iter().enumerate() {
+            for (i, h) in hs.iter().enumerate() {
+                let index = h.into_raw_parts().0 as usize;
+                body_of.resize(body_of.len().max(index + 1), None);
+                body_of[index] = Some((copy, i));
+            }
+        }
+        let mut world = Self {
+            scheme,
+            sets,
+            bodies,
+            joints,
+            solver,
+            field: SpringField {
+                scene: scene.clone(),
+                body_of,
+                handles,
+                in_field,
+            },
+            motors,
+            contacts: None,
+            angles: start.bodies.iter().map(|b| b.angle).collect(),
+            motor_frames_held: false,
+        };
+        world.add_colliders();
+        world.align_motors();
+        world
+    }
+
+    /// How far apart the copies stand: past the scene's extent, so that no two copies' disks
+    /// meet.
+    fn spacing(scene: &BodiesScene, start: &BodiesState) -> f64 {
+        let reach = (scene.bodies().iter().zip(&start.bodies))
+            .map(|(b, s)| s.position.norm() + b.radius.unwrap_or(0.0))
+            .fold(0.0, f64::max);
+        4.0 * (reach + 1.0)
+    }
+
+    /// The scene's bodies, shifted by `shift`, by body index.
+    fn insert_bodies(
+        scene: &BodiesScene,
+        start: &BodiesState,
+        shift: Vector2<f64>,
+        bodies: &mut RigidBodySet,
+        sets: &mut Sets,
+    ) -> Vec<RigidBodyHandle> {
+        let parts = scene.bodies().iter().zip(&start.bodies);
+        parts
+            .map(|(b, s)| {
+                let pose = Pose::new(from64(s.position + shift), real(s.angle));
+                let builder = if b.fixed {
+                    RigidBodyBuilder::fixed().pose(pose)
+                } else {
+                    RigidBodyBuilder::dynamic()
+                        .pose(pose)
+                        .linvel(from64(s.velocity))
+                        .angvel(real(s.omega))
+                        .additional_mass_properties(MassProperties::new(
+                            Vector::ZERO,
+                            real(b.mass),
+                            real(b.inertia),
+                        ))
+                        .can_sleep(false)
+                };
+                let h = bodies.insert(builder);
+                // Rapier applies additional mass inside its first step; the joints need it
+                // before.
+                bodies[h].recompute_mass_properties_from_colliders(&sets.colliders);
+                h
+            })
+            .collect()
+    }
+
+    fn insert_revolutes(scene: &BodiesScene, copy: &[RigidBodyHandle], set: &mut ImpulseJointSet) {
+        for r in scene.revolutes() {
+            let joint = RevoluteJointBuilder::new()
+                .local_anchor1(from64(r.anchors[0]))
+                .local_anchor2(from64(r.anchors[1]));
+            set.insert(copy[r.bodies[0]], copy[r.bodies[1]], joint, true);
+        }
+    }
+
+    fn insert_knife_edges(
+        scene: &BodiesScene,
+        copy: &[RigidBodyHandle],
+        joints: &mut NonholonomicJointSet,
+    ) {
+        for e in scene.knife_edges() {
+            let blade = Blade::Fixed(from64(e.blade));
+            joints.insert(KnifeEdge::new(copy[e.body], blade).local_point(from64(e.point)));
+        }
+    }
+
+    fn insert_motors(
+        scene: &BodiesScene,
+        copy: &[RigidBodyHandle],
+        ground: RigidBodyHandle,
+        sets: &mut Sets,
+    ) -> Vec<ImpulseJointHandle> {
+        (scene.knife_edges().iter())
+            .map(|e| {
+                let joint = super::world::knife_motor();
+                sets.impulse_joints
+                    .insert(ground, copy[e.body], joint, true)
+            })
+            .collect()
+    }
+
+    /// Each disk a ball, each wall a half-space on a fixed body. Under the plugin's schemes
+    /// the dynamic disks are in no solver group and the joints solve their contacts with the
+    /// walls and the fixed disks; under the motors (and bare steps) rapier solves them.
+    fn add_colliders(&mut self) {
+        let scene = &self.field.scene;
+        let e = real(scene.restitution());
+        let collider = |shape: ColliderBuilder| shape.friction(0.0).restitution(e).density(0.0);
+        let joints_solve = matches!(self.scheme, Some(Scheme::Projection | Scheme::Geometric));
+        let (mut movers, mut obstacles) = (Vec::new(), Vec::new());
+        for copy in &self.field.handles {
+            for (i, b) in scene.bodies().iter().enumerate() {
+                let Some(radius) = b.radius else { continue };
+                let mut ball = collider(ColliderBuilder::ball(real(radius)));
+                if joints_solve && !b.fixed {
+                    ball = ball.solver_groups(InteractionGroups::none());
+                }
+                let h = (self.sets.colliders).insert_with_parent(ball, copy[i], &mut self.bodies);
+                if b.fixed {
+                    obstacles.push(h)
+                } else {
+                    movers.push(h)
+                }
+            }
+        }
+        for w in scene.walls() {
+            let wall = self
+                .bodies
+                .insert(RigidBodyBuilder::fixed().translation(from64(w.point)));
+            // The model normalised it: rapier takes it as it is.
+            let normal = super::rapier::na::Unit::new_unchecked(from64(w.normal));
+            let half_space = collider(ColliderBuilder::halfspace(normal));
+            obstacles.push(self.sets.colliders.insert_with_parent(
+                half_space,
+                wall,
+                &mut self.bodies,
+            ));
+        }
+        if joints_solve && !movers.is_empty() {
+            self.contacts = Some(ColliderContacts::new(
+                &self.sets.colliders,
+                movers,
+                obstacles,
+            ));
+        }
+    }
+
+    /// From now on the motors' frames stay where they are (the bench's motor floor).
+    pub fn hold_motor_frames(&mut self) {
+        self.motor_frames_held = true;
+    }
+
+    /// Turns each motor's free axis X onto its blade's normal at its blade point.
+    fn align_motors(&mut self) {
+        if self.motor_frames_held {
+            return;
+        }
+        let scene = &self.field.scene;
+        for (copy, motors) in self.field.handles.iter().zip(&self.motors) {
+            for (e, &m) in scene.knife_edges().iter().zip(motors) {
+                let b = &self.bodies[copy[e.body]];
+                let point = b.translation() + *b.rotation() * from64(e.point);
+                let normal = *b.rotation() * from64(crate::bodies::perp(e.blade.normalize()));
+                if let Some(j) = self.sets.impulse_joints.get_mut(m, false) {
+                    j.data
+                        .set_local_frame1(Pose::new(point, normal.y.atan2(normal.x)));
+                    j.data
+                        .set_local_frame2(Pose::from_translation(from64(e.point)));
+                }
+            }
+        }
+    }
+
+    /// The springs the field does not apply, as rapier user forces at the step's start.
+    fn set_rapier_springs(&mut self) {
+        let scene = &self.field.scene;
+        if self.field.in_field.iter().all(|&f| f) {
+            return;
+        }
+        for copy in 0..self.field.handles.len() {
+            let s = self.copy_state(copy);
+            let hs = &self.field.handles[copy];
+            for h in hs {
+                let b = &mut self.bodies[*h];
+                if b.is_dynamic() {
+                    b.reset_forces(false);
+                    b.reset_torques(false);
+                }
+            }
+            let springs = scene.springs().iter().zip(&self.field.in_field);
+            for (spring, _) in springs.filter(|(_, f)| !**f) {
+                let ends = spring.bodies.map(|i| &s.bodies[i]);
+                for side in 0..2 {
+                    let load = spring_load(spring, ends, side);
+                    let b = &mut self.bodies[hs[spring.bodies[side]]];
+                    b.add_force(from64(load.force), false);
+                    b.add_torque(real(load.torque), false);
+                }
+            }
+        }
+    }
+
+    /// One step of every copy.
+    pub fn step(&mut self) -> Result<(), NonholonomicError> {
+        let gravity = from64(self.field.scene.gravity());
+        self.set_rapier_springs();
+        match self.scheme {
+            None => self.sets.step(&mut self.bodies, gravity),
+            Some(Scheme::Motor) => {
+                self.align_motors();
+                self.sets.step(&mut self.bodies, gravity);
+            }
+            Some(Scheme::Projection | Scheme::Chetayev) => {
+                self.sets.step(&mut self.bodies, gravity);
+                self.sets.quarantined()?;
+                let (joints, bodies) = (&mut self.joints, &mut self.bodies);
+                let (solver, contacts) = (&mut self.solver, &self.contacts);
+                self.sets.with_impulse_joints(|_, ij| match contacts {
+                    Some(c) => solver.project_with_contacts(joints, bodies, ij, c),
+                    None => solver.project(joints, bodies, ij),
+                })?;
+            }
+            Some(Scheme::Geometric) => {
+                let params = self.sets.params;
+                let contacts = self.contacts.as_ref().map(|c| c as _);
+                let step = StepInputs::new(&params, gravity, &self.field, contacts);
+                let (joints, bodies, solver) =
+                    (&mut self.joints, &mut self.bodies, &mut self.solver);
+                self.sets.with_impulse_joints(|pipeline, ij| {
+                    let drift =
+                        |b: &mut RigidBodySet, ij: &mut ImpulseJointSet, g| pipeline(b, ij, g);
+                    solver.step_in_f64(joints, bodies, ij, step, drift)
+                })?;
+            }
+        }
+        self.sets.quarantined()?;
+        self.unwrap_angles();
+        Ok(())
+    }
+
+    fn unwrap_angles(&mut self) {
+        use std::f64::consts::{PI, TAU};
+        for (i, h) in self.field.handles[0].iter().enumerate() {
+            let now = wide(self.bodies[*h].rotation().angle());
+            let turn = (now - self.angles[i] + PI).rem_euclid(TAU) - PI;
+            self.angles[i] += turn;
+        }
+    }
+
+    /// The state of copy `copy` (angles as rapier holds them, in (−π, π]).
+    fn copy_state(&self, copy: usize) -> BodiesState {
+        let bodies = self.field.handles[copy].iter().map(|h| {
+            let b = &self.bodies[*h];
+            BodyState {
+                position: to64(b.translation()),
+                angle: wide(b.rotation().angle()),
+                velocity: to64(b.linvel()),
+                omega: wide(b.angvel()),
+            }
+        });
+        BodiesState {
+            bodies: bodies.collect(),
+        }
+    }
+
+    /// The first copy's state, its angles unwrapped; fixed bodies at their pose, at rest.
+    pub fn state(&self) -> BodiesState {
+        let mut s = self.copy_state(0);
+        for (b, angle) in s.bodies.iter_mut().zip(&self.angles) {
+            b.angle = *angle;
+        }
+        s
+    }
+
+    /// The knife edges (none under the motors).
+    pub fn joints(&self) -> &NonholonomicJointSet {
+        &self.joints
+    }
+
+    /// The bodies.
+    pub fn bodies(&self) -> &RigidBodySet {
+        &self.bodies
+    }
+
+    /// The copies' bodies, per copy by body index.
+    pub fn handles(&self) -> &[Vec<RigidBodyHandle>] {
+        &self.field.handles
+    }
+
+    /// Writes every body's velocity back unchanged (see [`super::world::rewrite_velocities`]).
+    pub fn rewrite_velocities(&mut self) {
+        let handles = self.field.handles.iter().flatten().copied();
+        super::world::rewrite_velocities(&mut self.bodies, handles);
+    }
+}

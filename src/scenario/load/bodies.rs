@@ -1,0 +1,333 @@
+//! The bodies' tables: `[[body]]`, `[[knife_edge]]`, `[[revolute]]`, `[[spring]]`, their
+//! `[forces]`, `[[walls]]` and `[contacts]`; the fork's and the sleigh's tables are refused.
+
+use std::ops::Range;
+
+use nalgebra::Vector2;
+
+use super::Checker;
+use crate::bodies::{
+    BodiesError, BodiesScene, BodiesSpec, Body, KnifeEdge, Revolute, Spring, Table, Wall,
+    project_velocities,
+};
+use crate::scenario::schema::{
+    At, RawBodiesInitial, RawBody, RawBodySpring, RawKnifeEdge, RawRevolute, RawScenario,
+    RawSleighForces,
+};
+use crate::scenario::{PlanarScene, ScenarioError};
+
+type Raw = RawScenario<RawBodiesInitial, RawSleighForces>;
+
+/// Where each entry of each table is, for the refusals the scene itself finds.
+struct Places {
+    body: Vec<Range<usize>>,
+    knife_edge: Vec<Range<usize>>,
+    revolute: Vec<Range<usize>>,
+    spring: Vec<Range<usize>>,
+    walls: Vec<Range<usize>>,
+}
+
+fn entries<T>(list: &Option<At<Vec<At<T>>>>) -> &[At<T>] {
+    list.as_ref().map_or(&[], |l| l.get_ref().as_slice())
+}
+
+impl Checker<'_> {
+    /// The bodies of a bodies file, their velocities projected onto the constraints.
+    pub(super) fn bodies_scene(&self, raw: &Raw) -> Result<PlanarScene, ScenarioError> {
+        self.no_fork_or_sleigh_tables(raw)?;
+        let bodies = entries(&raw.body);
+        if bodies.is_empty() {
+            let span = raw.system.as_ref().map(|s| s.span()).unwrap_or(0..0);
+            return Err(self.error(
+                span,
+                "body",
+                "a bodies scenario needs at least one [[body]]",
+            ));
+        }
+        let bodies = (bodies.iter().enumerate())
+            .map(|(k, b)| self.body(b.get_ref(), k))
+            .collect::<Result<Vec<_>, _>>()?;
+        self.unique_names(entries(&raw.body))?;
+        let spec = BodiesSpec {
+            knife_edges: self.knife_edges(raw, &bodies)?,
+            revolutes: self.revolutes(raw, &bodies)?,
+            springs: self.springs(raw, &bodies)?,
+            gravity: match raw.forces.as_ref().and_then(|f| f.gravity.as_ref()) {
+                Some(g) => self.pair(g, "forces.gravity")?,
+                None => Vector2::zeros(),
+            },
+            walls: self.body_walls(raw)?,
+            restitution: self.restitution(raw.contacts.as_ref())?,
+            bodies,
+        };
+        let places = Places {
+            body: entries(&raw.body).iter().map(At::span).collect(),
+            knife_edge: entries(&raw.knife_edge).iter().map(At::span).collect(),
+            revolute: entries(&raw.revolute).iter().map(At::span).collect(),
+            spring: entries(&raw.spring).iter().map(At::span).collect(),
+            walls: entries(&raw.walls).iter().map(At::span).collect(),
+        };
+        let scene = BodiesScene::new(spec).map_err(|e| self.scene_error(&e, raw, &places))?;
+        let projection = project_velocities(&scene, &scene.initial_state())
+            .map_err(|loss| self.scene_error(&BodiesError::DependentRows(loss), raw, &places))?;
+        Ok(PlanarScene {
+            scene,
+            start: projection.state,
+            moved: projection.moved,
+        })
+    }
+
+    /// The fork's `[bodies]` and `[initial]` and the sleigh's `[sleigh]`, refused at their
+    /// headers.
+    fn no_fork_or_sleigh_tables(&self, raw: &Raw) -> Result<(), ScenarioError> {
+        self.foreign_table(
+            &raw.bodies,
+            "bodies",
+            "the fork's [bodies] in a bodies scenario: each body is a [[body]] table",
+        )?;
+        self.foreign_table(
+            &raw.sleigh,
+            "sleigh",
+            "a [sleigh] table in a bodies scenario: a sleigh is a [[body]] with a [[knife_edge]]",
+        )?;
+        self.foreign_table(
+            &raw.initial,
+            "initial",
+            "[initial] in a bodies scenario: each [[body]] gives its own position, angle, \
+             velocity and omega",
+        )
+    }
+
+    /// The `k`-th `[[body]]` (from 0).
+    fn body(&self, b: &RawBody, k: usize) -> Result<Body, ScenarioError> {
+        let field = |key: &str| format!("body[{k}].{key}");
+        let fixed = b.fixed.as_ref().is_some_and(|f| *f.get_ref());
+        Ok(Body {
+            name: b.name.get_ref().clone(),
+            mass: self.positive(&b.mass, &field("mass"))?,
+            inertia: self.positive(&b.inertia, &field("inertia"))?,
+            position: self.pair(&b.position, &field("position"))?,
+            angle: self.finite(&b.angle, &field("angle"))?,
+            velocity: self.pair(&b.velocity, &field("velocity"))?,
+            omega: self.finite(&b.omega, &field("omega"))?,
+            radius: (b.radius.as_ref())
+                .map(|r| self.positive(r, &field("radius")))
+                .transpose()?,
+            fixed,
+        })
+    }
+
+    /// Each body's name unique and not blank.
+    fn unique_names(&self, bodies: &[At<RawBody>]) -> Result<(), ScenarioError> {
+        for (k, b) in bodies.iter().enumerate() {
+            let name = &b.get_ref().name;
+            let field = format!("body[{k}].name");
+            if name.get_ref().trim().is_empty() {
+                return Err(self.error(name.span(), &field, "a body's name must not be blank"));
+            }
+            if let Some(first) = bodies[..k]
+                .iter()
+                .position(|o| o.get_ref().name.get_ref() == name.get_ref())
+            {
+                return Err(self.error(
+                    name.span(),
+                    &field,
+                    format!("`{}` is already the name of body[{first}]", name.get_ref()),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The index of the body a table names.
+    fn body_named(
+        &self,
+        name: &At<String>,
+        field: &str,
+        bodies: &[Body],
+    ) -> Result<usize, ScenarioError> {
+        bodies
+            .iter()
+            .position(|b| &b.name == name.get_ref())
+            .ok_or_else(|| {
+                let names: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
+                self.error(
+                    name.span(),
+                    field,
+                    format!(
+                        "no [[body]] is named `{}`; the bodies are: {}",
+                        name.get_ref(),
+                        names.join(", ")
+                    ),
+                )
+            })
+    }
+
+    fn knife_edges(&self, raw: &Raw, bodies: &[Body]) -> Result<Vec<KnifeEdge>, ScenarioError> {
+        let edge = |k: usize, e: &RawKnifeEdge| -> Result<KnifeEdge, ScenarioError> {
+            let field = |key: &str| format!("knife_edge[{k}].{key}");
+            let body = self.body_named(&e.body, &field("body"), bodies)?;
+            if bodies[body].fixed {
+                return Err(self.error(
+                    e.body.span(),
+                    &field("body"),
+                    format!(
+                        "`{}` is fixed: a knife edge needs a body that moves",
+                        bodies[body].name
+                    ),
+                ));
+            }
+            let blade = self.pair(&e.blade, &field("blade"))?;
+            if blade.norm() == 0.0 {
+                return Err(self.error(
+                    e.blade.span(),
+                    &field("blade"),
+                    "must be a non-zero direction (the blade's, in the body frame), got [0, 0]",
+                ));
+            }
+            let point = self.pair(&e.point, &field("point"))?;
+            Ok(KnifeEdge { body, point, blade })
+        };
+        (entries(&raw.knife_edge).iter().enumerate())
+            .map(|(k, e)| edge(k, e.get_ref()))
+            .collect()
+    }
+
+    /// The two bodies and anchors of a revolute or a spring.
+    fn pair_of_bodies(
+        &self,
+        names: &At<[At<String>; 2]>,
+        anchors: &At<[[f64; 2]; 2]>,
+        field: &str,
+        bodies: &[Body],
+    ) -> Result<([usize; 2], [Vector2<f64>; 2]), ScenarioError> {
+        let [a, b] = names.get_ref();
+        let i = self.body_named(a, &format!("{field}.bodies"), bodies)?;
+        let j = self.body_named(b, &format!("{field}.bodies"), bodies)?;
+        if i == j {
+            return Err(self.error(
+                names.span(),
+                &format!("{field}.bodies"),
+                format!(
+                    "joins `{}` to itself: name two different bodies",
+                    bodies[i].name
+                ),
+            ));
+        }
+        let [p, q] = *anchors.get_ref();
+        let finite = p.iter().chain(&q).all(|x| x.is_finite());
+        if !finite {
+            return Err(self.error(
+                anchors.span(),
+                &format!("{field}.anchors"),
+                "must hold two points of two finite numbers",
+            ));
+        }
+        Ok(([i, j], [Vector2::from(p), Vector2::from(q)]))
+    }
+
+    fn revolutes(&self, raw: &Raw, bodies: &[Body]) -> Result<Vec<Revolute>, ScenarioError> {
+        let joint = |k: usize, r: &RawRevolute| -> Result<Revolute, ScenarioError> {
+            let field = format!("revolute[{k}]");
+            let (bodies, anchors) = self.pair_of_bodies(&r.bodies, &r.anchors, &field, bodies)?;
+            Ok(Revolute { bodies, anchors })
+        };
+        (entries(&raw.revolute).iter().enumerate())
+            .map(|(k, r)| joint(k, r.get_ref()))
+            .collect()
+    }
+
+    fn springs(&self, raw: &Raw, bodies: &[Body]) -> Result<Vec<Spring>, ScenarioError> {
+        let spring = |k: usize, s: &RawBodySpring| -> Result<Spring, ScenarioError> {
+            let field = format!("spring[{k}]");
+            let (bodies, anchors) = self.pair_of_bodies(&s.bodies, &s.anchors, &field, bodies)?;
+            Ok(Spring {
+                bodies,
+                anchors,
+                stiffness: self.positive(&s.stiffness, &format!("{field}.stiffness"))?,
+                rest_length: self.non_negative(&s.rest_length, &format!("{field}.rest_length"))?,
+            })
+        };
+        (entries(&raw.spring).iter().enumerate())
+            .map(|(k, s)| spring(k, s.get_ref()))
+            .collect()
+    }
+
+    fn body_walls(&self, raw: &Raw) -> Result<Vec<Wall>, ScenarioError> {
+        (entries(&raw.walls).iter().enumerate())
+            .map(|(k, w)| {
+                let w = w.get_ref();
+                let point = self.pair(&w.point, &format!("walls[{k}].point"))?;
+                let field = format!("walls[{k}].normal");
+                let normal = self.pair(&w.normal, &field)?;
+                Wall::new(point, normal).ok_or_else(|| {
+                    self.error(
+                        w.normal.span(),
+                        &field,
+                        "must be a non-zero direction (into the wall's free side)",
+                    )
+                })
+            })
+            .collect()
+    }
+
+    /// A refusal of the scene itself (a gap, a disk in a wall, dependent rows), at the entry
+    /// it names, or at the `system` key for the scene-wide ones.
+    fn scene_error(&self, e: &BodiesError, raw: &Raw, places: &Places) -> ScenarioError {
+        let field_span = |k: usize| -> Option<(String, Range<usize>)> {
+            let r = entries(&raw.revolute).get(k)?;
+            Some((format!("revolute[{k}].anchors"), r.get_ref().anchors.span()))
+        };
+        let (field, span) = match e.entry() {
+            Some((Table::Revolute, k)) => field_span(k).unwrap_or_default(),
+            Some((table, k)) => {
+                let list = match table {
+                    Table::Body => &places.body,
+                    Table::KnifeEdge => &places.knife_edge,
+                    Table::Revolute => &places.revolute,
+                    Table::Spring => &places.spring,
+                    Table::Walls => &places.walls,
+                };
+                (
+                    format!("{}[{k}]", table.name()),
+                    list.get(k).cloned().unwrap_or(0..0),
+                )
+            }
+            None => (
+                "body".to_string(),
+                raw.system.as_ref().map(|s| s.span()).unwrap_or(0..0),
+            ),
+        };
+        self.error(span, &field, self.named(e, raw))
+    }
+
+    /// The scene's message with the bodies' names for their indices.
+    fn named(&self, e: &BodiesError, raw: &Raw) -> String {
+        let name = |i: usize| {
+            entries(&raw.body).get(i).map_or(format!("{i}"), |b| {
+                format!("`{}`", b.get_ref().name.get_ref())
+            })
+        };
+        match e {
+            BodiesError::DiskInWall { body, wall, gap } => format!(
+                "the disk of body {} starts {:.3e} inside walls[{wall}]: every disk must start \
+                 on the free side of every wall",
+                name(*body),
+                -gap
+            ),
+            BodiesError::DisksOverlap { bodies, gap } => format!(
+                "the disks of bodies {} and {} start overlapping by {:.3e}",
+                name(bodies[0]),
+                name(bodies[1]),
+                -gap
+            ),
+            BodiesError::RevoluteGap {
+                distance, allowed, ..
+            } => format!(
+                "the anchors are {distance:.3e} apart at t = 0 (at most {allowed:e} allowed): \
+                 place the bodies so that the joint is closed"
+            ),
+            other => other.to_string(),
+        }
+    }
+}
