@@ -54,9 +54,16 @@ fn every_method_runs_some_system_and_the_sleighs_are_named() {
     let sleigh = MethodName::list_for(SystemKind::Sleigh);
     for name in ["closed-form", "chaplygin", "mclachlan-perlmutter"] {
         let m = MethodName::find(name).unwrap();
-        assert_eq!(m.systems(), SystemKind::ALL, "{name}");
+        assert!(m.applies_to(SystemKind::Sleigh), "{name}");
         assert!(sleigh.contains(name), "{sleigh}");
     }
+    // The bodies have no closed form among the methods; the reference and (4.18) run them.
+    let bodies = MethodName::list_for(SystemKind::Bodies);
+    for name in ["chaplygin", "mclachlan-perlmutter"] {
+        assert_eq!(MethodName::find(name).unwrap().systems(), SystemKind::ALL);
+        assert!(bodies.contains(name), "{bodies}");
+    }
+    assert!(!MethodName::find("closed-form").unwrap().applies_to(SystemKind::Bodies));
     for name in ["chaplygin-rk4", "vakonomic"] {
         assert!(
             !MethodName::find(name)
