@@ -3,6 +3,7 @@
 
 mod accuracy;
 mod allocations;
+mod bodies;
 mod joint_set;
 mod joints;
 mod sleigh;

@@ -63,7 +63,11 @@ fn every_method_runs_some_system_and_the_sleighs_are_named() {
         assert_eq!(MethodName::find(name).unwrap().systems(), SystemKind::ALL);
         assert!(bodies.contains(name), "{bodies}");
     }
-    assert!(!MethodName::find("closed-form").unwrap().applies_to(SystemKind::Bodies));
+    assert!(
+        !MethodName::find("closed-form")
+            .unwrap()
+            .applies_to(SystemKind::Bodies)
+    );
     for name in ["chaplygin-rk4", "vakonomic"] {
         assert!(
             !MethodName::find(name)

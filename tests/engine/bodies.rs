@@ -1,0 +1,180 @@
+//! The bodies in rapier against the bodies' reference (`chaplygin`): the order per halving of
+//! dt from 1/60 on every bodies scene, the joints' gaps after every step, and the pendulum
+//! against its closed form.
+
+use nhfork::methods::MethodName;
+use nhfork::run::{Metrics, run_method};
+use nhfork::scenario::Scenario;
+
+use crate::common::comparison;
+
+/// The bodies' scenes of comparisons/.
+const SCENES: [&str; 4] = [
+    "train.toml",
+    "trailer.toml",
+    "roller-racer.toml",
+    "pendulum.toml",
+];
+
+/// The first step of the order ratios, and how many halvings.
+const DT: f64 = 1.0 / 60.0;
+
+/// The scene at step `dt` over [0, 2], sampled every 1/2 s.
+fn at_dt(file: &str, dt: f64) -> Scenario {
+    let mut s = comparison(file);
+    s.dt = dt;
+    s.sample_every = 0.5;
+    s.duration = 2.0;
+    s
+}
+
+/// The largest position error of `method` in `file` at step `dt`, over the samples.
+fn error(file: &str, method: &str, dt: f64) -> f64 {
+    let s = at_dt(file, dt);
+    let (m, r) = (
+        MethodName::find(method).unwrap(),
+        nhfork::methods::reference_of(&s),
+    );
+    let (run, reference) = (run_method(&s, m), run_method(&s, r));
+    assert!(
+        run.stop.is_none(),
+        "{method} {file} dt {dt}: {:?}",
+        run.stop
+    );
+    Metrics::of(&s, &run, &reference)
+        .max_position_error
+        .unwrap()
+}
+
+/// The error's ratios per halving from 1/60: e(1/60)/e(1/120), e(1/120)/e(1/240), e(1/240)/e(1/480).
+fn ratios(file: &str, method: &str) -> [f64; 3] {
+    let e: Vec<f64> = (0..4)
+        .map(|k| error(file, method, DT / f64::powi(2.0, k)))
+        .collect();
+    [e[0] / e[1], e[1] / e[2], e[2] / e[3]]
+}
+
+/// The knife-edge scenes, the representative case first.
+const KNIFE_SCENES: [&str; 3] = ["train.toml", "trailer.toml", "roller-racer.toml"];
+
+#[test]
+fn the_geometric_step_is_second_order_on_every_knife_edge_scene() {
+    // Measured: train 4.009, 4.004, 4.002; trailer 4.001, 4.000, 4.000; roller racer 4.000,
+    // 4.000, 4.000 (e(1/60) = 5.1e-5, 9.2e-5, 8.8e-5 m).
+    for file in KNIFE_SCENES {
+        let r = ratios(file, "rapier-geometric-f64");
+        assert!(r.iter().all(|&x| x >= 3.5), "{file}: {r:?}");
+    }
+}
+
+#[test]
+fn the_projection_and_the_motors_are_first_order() {
+    // Measured from 1/60: projection 1.996 to 2.031, motors 1.999 to 2.042 on the knife-edge
+    // scenes; 1.925, 1.961, 1.980 (both) on the pendulum.
+    for file in SCENES {
+        for method in ["rapier-projection-f64", "rapier-motor-f64"] {
+            let r = ratios(file, method);
+            assert!(
+                r.iter().all(|x| (1.8..=2.2).contains(x)),
+                "{file} {method}: {r:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_plugin_and_the_independent_mclachlan_perlmutter_agree() {
+    // Two implementations of (4.18) with the revolutes' positions at the step's end and every
+    // row's velocity after: the plugin inside rapier and src/reference/bodies/mclachlan apart.
+    // Measured at 1/60, their errors differ by 6.4 % (train), 0.3 % (trailer), 14 % (roller
+    // racer) and 6e-10 of themselves (pendulum, the revolute alone).
+    for file in SCENES {
+        let (a, b) = (
+            error(file, "rapier-geometric-f64", DT),
+            error(file, "mclachlan-perlmutter", DT),
+        );
+        assert!((a - b).abs() <= 0.2 * a.max(b), "{file}: {a:e} {b:e}");
+    }
+}
+
+#[test]
+fn the_pendulum_reaches_second_order_later() {
+    // The geometric step on the compound pendulum (no knife edge: the revolute alone), from
+    // 1/60: 5.34, 3.79, 3.43, then 3.73, 3.87, 3.94 (the independent (4.18) the same to 1e-9):
+    // e = a h² (1 − 61 h) fits them, an odd term of the scheme (see the note of issue 18).
+    let e: Vec<f64> = (0..7)
+        .map(|k| {
+            error(
+                "pendulum.toml",
+                "rapier-geometric-f64",
+                DT / f64::powi(2.0, k),
+            )
+        })
+        .collect();
+    let late: Vec<f64> = (3..6).map(|k| e[k] / e[k + 1]).collect();
+    assert!(late.windows(2).all(|w| w[1] > w[0]), "{late:?}");
+    assert!(late[2] >= 3.9 && late[2] <= 4.1, "{late:?}");
+}
+
+#[test]
+fn every_joint_is_closed_to_1e_9_after_every_step() {
+    use nhfork::bodies::revolute_gaps;
+    use nhfork::engine::Scheme;
+    use nhfork::engine::f64::bodies::RapierBodies;
+    // Measured, largest over 120 steps of 1/60: geometric 3.6e-14 m (pendulum), projection
+    // 1.0e-12 m (roller racer).
+    for file in SCENES {
+        let s = at_dt(file, DT);
+        let scene = &s.bodies().scene;
+        for scheme in [Scheme::Geometric, Scheme::Projection] {
+            let mut world = RapierBodies::of_scenario(&s, Some(scheme), DT, 1);
+            let mut worst = 0.0_f64;
+            for _ in 0..120 {
+                world.step().unwrap();
+                let gaps = revolute_gaps(scene, &world.state());
+                worst = gaps.into_iter().fold(worst, f64::max);
+            }
+            assert!(worst <= 1e-9, "{file} {scheme:?}: {worst:e}");
+        }
+    }
+}
+
+/// K(k), the complete elliptic integral of the first kind, by the arithmetic-geometric mean.
+fn elliptic_k(k: f64) -> f64 {
+    let (mut a, mut b) = (1.0_f64, (1.0 - k * k).sqrt());
+    while (a - b).abs() > 1e-16 * a {
+        (a, b) = (0.5 * (a + b), (a * b).sqrt());
+    }
+    std::f64::consts::PI / (2.0 * a)
+}
+
+#[test]
+fn the_reference_swings_the_pendulum_as_its_closed_form() {
+    // The compound pendulum: J θ̈ = −m g l cos θ with J = I + m l², at rest at θ0, swings about
+    // θ = −π/2 with amplitude α = π/2 + θ0 and period T = 4 √(J / (m g l)) K(sin(α/2)). At T/2
+    // it is at rest at −π − θ0; at T back at θ0. Measured: at most 4.4e-14 rad and
+    // 6.3e-14 rad/s.
+    let mut s = comparison("pendulum.toml");
+    let bob = s.bodies().scene.body_index("bob").unwrap();
+    let b = &s.bodies().scene.bodies()[bob];
+    let (m, l, theta0) = (b.mass, 0.5, b.angle);
+    let j = b.inertia + m * l * l;
+    let g = -s.bodies().scene.gravity().y;
+    let alpha = std::f64::consts::FRAC_PI_2 + theta0;
+    let period = 4.0 * (j / (m * g * l)).sqrt() * elliptic_k((alpha / 2.0).sin());
+    s.sample_every = period / 2.0;
+    s.duration = period;
+    s.dt = period / 2.0;
+    let run = run_method(&s, nhfork::methods::registered("chaplygin"));
+    let at = |k: usize| run.samples[k].bodies_state().unwrap().bodies[bob];
+    let (half, whole) = (at(1), at(2));
+    let expected = -std::f64::consts::PI - theta0;
+    for (state, angle) in [(half, expected), (whole, theta0)] {
+        assert!(
+            (state.angle - angle).abs() < 2e-13,
+            "{} vs {angle}",
+            state.angle
+        );
+        assert!(state.omega.abs() < 2e-13, "{}", state.omega);
+    }
+}
