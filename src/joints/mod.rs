@@ -356,6 +356,7 @@ macro_rules! flavour {
             }
 
             mod apply;
+            mod carry;
             mod contacts;
             mod error;
             mod forces;

@@ -54,14 +54,13 @@ fn ratios(file: &str, method: &str) -> [f64; 3] {
     [e[0] / e[1], e[1] / e[2], e[2] / e[3]]
 }
 
-/// The knife-edge scenes, the representative case first.
-const KNIFE_SCENES: [&str; 3] = ["train.toml", "trailer.toml", "roller-racer.toml"];
-
 #[test]
-fn the_geometric_step_is_second_order_on_every_knife_edge_scene() {
-    // Measured: train 4.009, 4.004, 4.002; trailer 4.001, 4.000, 4.000; roller racer 4.000,
-    // 4.000, 4.000 (e(1/60) = 5.1e-5, 9.2e-5, 8.8e-5 m).
-    for file in KNIFE_SCENES {
+fn the_geometric_step_is_second_order_on_every_bodies_scene() {
+    // Measured: train 4.000, 4.000, 4.000; trailer 4.000, 4.000, 4.000; roller racer 4.000,
+    // 4.000, 4.000; pendulum 4.058, 4.015, 4.004 (e(1/60) = 5.1e-5, 9.2e-5, 8.8e-5, 1.6e-4 m).
+    // The pendulum's were 5.34, 3.79, 3.43 when the next step drifted from the projected
+    // velocity (src/joints/flavour/carry.rs).
+    for file in SCENES {
         let r = ratios(file, "rapier-geometric-f64");
         assert!(r.iter().all(|&x| x >= 3.5), "{file}: {r:?}");
     }
@@ -86,8 +85,8 @@ fn the_projection_and_the_motors_are_first_order() {
 fn the_plugin_and_the_independent_mclachlan_perlmutter_agree() {
     // Two implementations of (4.18) with the revolutes' positions at the step's end and every
     // row's velocity after: the plugin inside rapier and src/reference/bodies/mclachlan apart.
-    // Measured at 1/60, their errors differ by 6.4 % (train), 0.3 % (trailer), 14 % (roller
-    // racer) and 6e-10 of themselves (pendulum, the revolute alone).
+    // Measured at 1/60, their errors differ by 6.2 % (train), 0.3 % (trailer), 13 % (roller
+    // racer) and 1e-9 of themselves (pendulum, the revolute alone).
     for file in SCENES {
         let (a, b) = (
             error(file, "rapier-geometric-f64", DT),
@@ -95,25 +94,6 @@ fn the_plugin_and_the_independent_mclachlan_perlmutter_agree() {
         );
         assert!((a - b).abs() <= 0.2 * a.max(b), "{file}: {a:e} {b:e}");
     }
-}
-
-#[test]
-fn the_pendulum_reaches_second_order_later() {
-    // The geometric step on the compound pendulum (no knife edge: the revolute alone), from
-    // 1/60: 5.34, 3.79, 3.43, then 3.73, 3.87, 3.94 (the independent (4.18) the same to 1e-9):
-    // e = a h² (1 − 61 h) fits them, an odd term of the scheme (see the note of issue 18).
-    let e: Vec<f64> = (0..7)
-        .map(|k| {
-            error(
-                "pendulum.toml",
-                "rapier-geometric-f64",
-                DT / f64::powi(2.0, k),
-            )
-        })
-        .collect();
-    let late: Vec<f64> = (3..6).map(|k| e[k] / e[k + 1]).collect();
-    assert!(late.windows(2).all(|w| w[1] > w[0]), "{late:?}");
-    assert!(late[2] >= 3.9 && late[2] <= 4.1, "{late:?}");
 }
 
 #[test]

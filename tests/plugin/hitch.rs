@@ -298,26 +298,26 @@ fn assert_second_order(scene: Scene) {
     assert!(gap <= 1e-9, "{scene:?}: {gap:e}");
 }
 
-// Measured: ratios 4.01, 4.05, 4.20, gap 9.6e-15 m.
+// Measured: ratios 4.01, 4.05, 4.20, gap 1.0e-14 m.
 #[test]
 fn a_hitched_trailer_keeps_the_geometric_step_second_order() {
     assert_second_order(Scene::Trailer);
 }
 
-// Measured: ratios 4.00, 4.04, 4.20, gap 7.5e-15 m.
+// Measured: ratios 4.01, 4.05, 4.20, gap 1.5e-14 m.
 #[test]
 fn the_guides_towed_sleigh_is_second_order() {
     assert_second_order(Scene::TowedSleigh);
 }
 
-// Measured: the slider 4.01, 4.05, 4.20 (gap 2.7e-14); welded 4.02, 4.05, 4.20 (3.0e-14).
+// Measured: the slider 4.01, 4.05, 4.20 (gap 2.6e-14); welded 4.01, 4.05, 4.20 (3.4e-14).
 #[test]
 fn prismatic_and_fixed_joints_keep_the_geometric_step_second_order() {
     assert_second_order(Scene::Slider);
     assert_second_order(Scene::Welded);
 }
 
-// The joints alone: a pendulum on a fixed pivot. Measured: 4.02, 4.05, 4.20; gap 2.3e-15 m.
+// The joints alone: a pendulum on a fixed pivot. Measured: 4.01, 4.05, 4.20; gap 2.7e-15 m.
 #[test]
 fn a_pendulum_on_rapiers_revolute_is_second_order() {
     assert_second_order(Scene::Pendulum);

@@ -210,6 +210,7 @@ impl NonholonomicSolver {
         } = step;
         match self.integrator() {
             Integrator::Projection => {
+                self.carried.clear();
                 let owned = Rapier::Owned(&mut *impulse_joints);
                 self.kick_field(joints, bodies, owned, solve.h, solve.field)?;
                 rapier_step(bodies, impulse_joints, gravity);
@@ -217,7 +218,10 @@ impl NonholonomicSolver {
             }
             Integrator::Geometric => {
                 let owned = Rapier::Owned(&mut *impulse_joints);
-                self.gather(joints, bodies, owned, solve.gravity)?;
+                match self.gather(joints, bodies, owned, solve.gravity)? {
+                    Loaded::AsGrouped => self.use_drift_velocities(),
+                    Loaded::Regrouped => self.carried.clear(),
+                }
                 self.load_multipliers(joints);
                 self.solve_all(Stage::Start(drift), solve)?;
                 self.write_back(joints, bodies, Stage::Start(drift));
@@ -261,6 +265,9 @@ impl NonholonomicSolver {
         };
         self.solve_all(stage, solve)?;
         self.write_back(joints, bodies, stage);
+        if stage == Stage::End && solve.contacts.is_none() {
+            self.keep_drift_velocities(bodies);
+        }
         Ok(())
     }
 }
@@ -636,6 +643,14 @@ fn set_pose(rb: &mut RigidBody, pose: &Pose, state: &BodyState) {
 }
 
 /// Sets a body's velocity to `v` with the angular velocity `spin`, waking it if it sleeps.
+/// The body's velocity as the solver reads it.
+pub(super) fn v64_of(rb: &RigidBody) -> Vel {
+    Vel {
+        lin: v64(rb.linvel()),
+        ang: wide(rb.angvel()),
+    }
+}
+
 fn set_velocity(rb: &mut RigidBody, v: Vel, spin: f64) {
     let wake = rb.is_sleeping();
     rb.set_linvel(Vector::new(real(v.lin.x), real(v.lin.y)), wake);

@@ -462,15 +462,49 @@ impl<'a> GroupSolver<'a> {
 
     /// End of the geometric step, where rapier's drift took the bodies: the start's half kick
     /// `kick` again, and the velocities projected onto the rows here (a correction of the
-    /// order of Newton's tolerance, or of what rapier's own joints and contacts did).
+    /// order of Newton's tolerance, or of what rapier's own joints and contacts did, or the
+    /// locked axes' velocity). Leaves in `kick` what the next step drifts with (`carry.rs`):
+    /// the velocities before the projection, put on the knife edges' rows alone.
     pub fn end(&mut self, joints: &[JointSlots]) -> Result<(), GroupFailure> {
         self.prepare(joints.len());
-        for (v, k) in self.vel.iter_mut().zip(self.kick.iter()) {
+        for (v, k) in self.vel.iter_mut().zip(self.kick.iter_mut()) {
             *v = v.plus(*k);
+            *k = *v;
         }
         self.rows_and_factor(joints)?;
         self.project_onto_rows(false);
+        self.drift_on_knife_edges(joints);
         self.check_finite()
+    }
+
+    /// `kick` projected M-orthogonally onto the knife edges' rows at q₁ (their Gram block of
+    /// `g0`), the locked axes' left free: the end met the knife edges only where Newton's q₁
+    /// was, and rapier's drift (in f32, say) lands beside it. Without locked axes, nothing is
+    /// carried and nothing is done; a singular block carries the projected velocities.
+    fn drift_on_knife_edges(&mut self, joints: &[JointSlots]) {
+        let m = joints.len();
+        let knife = |i: usize| joints[i].locked().is_none();
+        if (0..m).all(knife) {
+            return;
+        }
+        let n = (0..m).filter(|&i| knife(i)).count();
+        for (a, i) in (0..m).filter(|&i| knife(i)).enumerate() {
+            self.s.col[a] = -self.s.rows[i].apply(self.kick);
+            for (b, j) in (0..m).filter(|&j| knife(j)).enumerate() {
+                self.s.jac[a * n + b] = self.s.g0[i * m + j];
+            }
+        }
+        if dense::solve_general(&mut self.s.jac[..n * n], &mut self.s.col[..n], n).is_none() {
+            self.kick.copy_from_slice(self.vel);
+            return;
+        }
+        for (a, i) in (0..m).filter(|&i| knife(i)).enumerate() {
+            let l = self.s.col[a];
+            self.s.rows[i].each(|e| {
+                let d = self.states[e.slot].respond(e.lin * l, e.ang * l);
+                self.kick[e.slot] = self.kick[e.slot].plus(d);
+            });
+        }
     }
 
     /// Adds the last stage's impulses to `out`, row by row: on each row's first body (linear,

@@ -116,8 +116,12 @@ pub struct NonholonomicSolver {
     /// Per grouped body: its pose after the stage (a projection moves it onto rapier's
     /// joints).
     pub(super) poses: Vec<Pose>,
-    /// Per grouped body: the geometric step's half kick, from its start to its end.
+    /// Per grouped body: the geometric step's half kick, from its start to its end (after the
+    /// end, its velocity before the projection).
     pub(super) kicks: Vec<Vel>,
+    /// Per grouped body of a group with rapier's joints: the velocity the last geometric end
+    /// wrote and the one the next start drifts from instead (see `carry.rs`).
+    pub(super) carried: Vec<Option<super::carry::Carried>>,
     /// Per grouped joint: its impulse over the step, stored once every group has succeeded.
     pub(super) impulses: Vec<JointImpulse>,
     /// Per grouped joint: the geometric step's multiplier λ, loaded from the joints at the

@@ -26,6 +26,8 @@ pub struct BodiesMcLachlan {
     scene: BodiesScene,
     q: DVector<f64>,
     v: DVector<f64>,
+    /// The velocity the next step drifts with ([`BodiesStep::v_drift`]).
+    v_drift: DVector<f64>,
     lambda: DVector<f64>,
     dt: f64,
     steps: u64,
@@ -53,6 +55,7 @@ impl BodiesMcLachlan {
             lambda: DVector::zeros(constraint_rows(&scene).len()),
             q: y.rows(0, n).into_owned(),
             v: y.rows(n, n).into_owned(),
+            v_drift: y.rows(n, n).into_owned(),
             scene,
             dt,
             steps: 0,
@@ -92,9 +95,10 @@ impl BodiesMcLachlan {
 
     /// One step; on a failure the state stays the one before it.
     pub fn step(&mut self) -> Result<(), BodiesStepFailure> {
-        let next = bodies_step(&self.scene, &self.q, &self.v, &self.lambda, self.dt)?;
+        let next = bodies_step(&self.scene, &self.q, &self.v_drift, &self.lambda, self.dt)?;
         self.q = next.q;
         self.v = next.v;
+        self.v_drift = next.v_drift;
         self.lambda = next.lambda;
         self.most_iterations = self.most_iterations.max(next.iterations);
         self.steps += 1;

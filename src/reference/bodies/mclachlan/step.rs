@@ -1,5 +1,7 @@
 //! One step of (4.18) for a scene of bodies: λ by Newton's method on the knife rows' velocity
 //! at q₁ and the revolutes' positions at q₁, then the end velocity projected onto every row.
+//! The projected velocity is the step's result; the next step drifts with the unprojected one,
+//! as SHAKE does (the revolutes held at position level).
 
 use nalgebra::{DMatrix, DVector};
 
@@ -23,6 +25,9 @@ pub struct BodiesStep {
     pub q: DVector<f64>,
     /// v₁, projected onto every row at q₁.
     pub v: DVector<f64>,
+    /// v₀ + 2K before the projection, on the knife edges at q₁ but not on the revolutes' rows:
+    /// what the next step drifts with.
+    pub v_drift: DVector<f64>,
     /// λ in row order ([`crate::bodies::constraint_rows`]), acting through A(q½)ᵀ.
     pub lambda: DVector<f64>,
     /// Newton iterations taken (0 for a scene without rows).
@@ -137,6 +142,12 @@ fn solve_multipliers(
 /// exact rotation: it is a coordinate), with λ such that A_k(q₁) (v₀ + 2K) = 0 for the knife
 /// edges and Φ(q₁) = 0 for the revolutes; then v₁ = v₀ + 2K projected M-orthogonally onto
 /// A(q₁) v = 0 ([`project_velocities`]), every row at velocity level (nonholonomic RATTLE).
+///
+/// Give it as `v0` the last step's [`BodiesStep::v_drift`], not its projected `v`: the
+/// projection moves the velocity along the revolutes' rows at q₁, which the next reaction (at
+/// its q½) does not take back, and the step is then not symmetric (on a pendulum its error
+/// carries an odd term, a h² (1 − 61 h)). Drifting with the unprojected velocity, the step is
+/// SHAKE on the revolutes, symmetric, and the projection only reports the velocity.
 pub fn bodies_step(
     scene: &BodiesScene,
     q0: &DVector<f64>,
@@ -172,6 +183,7 @@ pub fn bodies_step(
     Ok(BodiesStep {
         q,
         v,
+        v_drift: v_unprojected,
         lambda,
         iterations,
     })
