@@ -7,8 +7,8 @@ use nalgebra::Vector2;
 
 use super::Checker;
 use crate::bodies::{
-    BodiesError, BodiesScene, BodiesSpec, Body, KnifeEdge, Revolute, Spring, Table, Wall,
-    project_velocities,
+    BodiesError, BodiesScene, BodiesSpec, Body, ConstraintRow, KnifeEdge, Revolute, Spring, Table,
+    Wall, project_velocities, rotate,
 };
 use crate::scenario::schema::{
     At, RawBodiesInitial, RawBody, RawBodySpring, RawKnifeEdge, RawRevolute, RawScenario,
@@ -271,48 +271,60 @@ impl Checker<'_> {
             .collect()
     }
 
-    /// A refusal of the scene itself (a gap, a disk in a wall, dependent rows), at the entry
-    /// it names, or at the `system` key for the scene-wide ones.
+    /// A refusal of the scene itself at what the user must change: a revolute's anchors, the
+    /// wall a disk starts in, the first dependent row's entry, else the entry the error names
+    /// (or the `system` key for the scene-wide ones).
     fn scene_error(&self, e: &BodiesError, raw: &Raw, places: &Places) -> ScenarioError {
-        let field_span = |k: usize| -> Option<(String, Range<usize>)> {
-            let r = entries(&raw.revolute).get(k)?;
-            Some((format!("revolute[{k}].anchors"), r.get_ref().anchors.span()))
+        let entry = |table: Table, k: usize| {
+            let list = match table {
+                Table::Body => &places.body,
+                Table::KnifeEdge => &places.knife_edge,
+                Table::Revolute => &places.revolute,
+                Table::Spring => &places.spring,
+                Table::Walls => &places.walls,
+            };
+            let span = list.get(k).cloned().unwrap_or(0..0);
+            (format!("{}[{k}]", table.name()), span)
         };
-        let (field, span) = match e.entry() {
-            Some((Table::Revolute, k)) => field_span(k).unwrap_or_default(),
-            Some((table, k)) => {
-                let list = match table {
-                    Table::Body => &places.body,
-                    Table::KnifeEdge => &places.knife_edge,
-                    Table::Revolute => &places.revolute,
-                    Table::Spring => &places.spring,
-                    Table::Walls => &places.walls,
-                };
-                (
-                    format!("{}[{k}]", table.name()),
-                    list.get(k).cloned().unwrap_or(0..0),
-                )
-            }
-            None => (
-                "body".to_string(),
-                raw.system.as_ref().map(|s| s.span()).unwrap_or(0..0),
-            ),
+        let (field, span) = match e {
+            BodiesError::RevoluteGap { revolute: k, .. } => entries(&raw.revolute)
+                .get(*k)
+                .map(|r| (format!("revolute[{k}].anchors"), r.get_ref().anchors.span()))
+                .unwrap_or_else(|| entry(Table::Revolute, *k)),
+            BodiesError::DiskInWall { wall, .. } => entry(Table::Walls, *wall),
+            BodiesError::DependentRows(loss) => match loss.rows.first() {
+                Some(ConstraintRow::KnifeEdge(k)) => entry(Table::KnifeEdge, *k),
+                Some(ConstraintRow::Revolute { revolute, .. }) => entry(Table::Revolute, *revolute),
+                None => self.system_place(raw),
+            },
+            _ => match e.entry() {
+                Some((table, k)) => entry(table, k),
+                None => self.system_place(raw),
+            },
         };
         self.error(span, &field, self.named(e, raw))
     }
 
-    /// The scene's message with the bodies' names for their indices.
+    /// The `system` key, where the scene-wide refusals point.
+    fn system_place(&self, raw: &Raw) -> (String, Range<usize>) {
+        let span = raw.system.as_ref().map(|s| s.span()).unwrap_or(0..0);
+        ("body".to_string(), span)
+    }
+
+    /// The scene's message with the bodies' names for their indices, and the places at t = 0
+    /// that the user must move apart or together.
     fn named(&self, e: &BodiesError, raw: &Raw) -> String {
-        let name = |i: usize| {
-            entries(&raw.body).get(i).map_or(format!("{i}"), |b| {
-                format!("`{}`", b.get_ref().name.get_ref())
-            })
-        };
+        let body = |i: usize| entries(&raw.body).get(i).map(At::get_ref);
+        let name = |i: usize| body(i).map_or(format!("{i}"), |b| format!("`{}`", b.name.get_ref()));
         match e {
-            BodiesError::DiskInWall { body, wall, gap } => format!(
-                "the disk of body {} starts {:.3e} inside walls[{wall}]: every disk must start \
-                 on the free side of every wall",
-                name(*body),
+            BodiesError::DiskInWall { body: i, wall, gap } => format!(
+                "the disk of body {} (radius {} at {}) starts {:.3e} inside walls[{wall}]: \
+                 every disk must start clear of every wall",
+                name(*i),
+                body(*i)
+                    .and_then(|b| b.radius.as_ref())
+                    .map_or(0.0, |r| *r.get_ref()),
+                body(*i).map_or("?".into(), |b| point(Vector2::from(*b.position.get_ref()))),
                 -gap
             ),
             BodiesError::DisksOverlap { bodies, gap } => format!(
@@ -322,12 +334,42 @@ impl Checker<'_> {
                 -gap
             ),
             BodiesError::RevoluteGap {
-                distance, allowed, ..
+                revolute,
+                distance,
+                allowed,
             } => format!(
-                "the anchors are {distance:.3e} apart at t = 0 (at most {allowed:e} allowed): \
-                 place the bodies so that the joint is closed"
+                "the anchors are {distance:.3e} apart at t = 0 ({}; at most {allowed:e} \
+                 allowed): place the bodies so that the joint is closed",
+                anchors_at_start(raw, *revolute)
             ),
             other => other.to_string(),
         }
     }
+}
+
+/// `(x, y)`, each number as short as reads back the same.
+fn point(p: Vector2<f64>) -> String {
+    format!("({}, {})", p.x, p.y)
+}
+
+/// Where revolute `k`'s anchors are at t = 0, as the file places its bodies:
+/// "`a`'s at (x, y), `b`'s at (x, y)".
+fn anchors_at_start(raw: &Raw, k: usize) -> String {
+    let Some(joint) = entries(&raw.revolute).get(k).map(At::get_ref) else {
+        return String::new();
+    };
+    let at = |side: usize| {
+        let name = joint.bodies.get_ref()[side].get_ref();
+        let anchor = Vector2::from(joint.anchors.get_ref()[side]);
+        let body = entries(&raw.body)
+            .iter()
+            .map(At::get_ref)
+            .find(|b| b.name.get_ref() == name);
+        let world = body.map_or("?".into(), |b| {
+            let centre = Vector2::from(*b.position.get_ref());
+            point(centre + rotate(*b.angle.get_ref(), anchor))
+        });
+        format!("`{name}`'s at {world}")
+    };
+    format!("{}, {}", at(0), at(1))
 }
