@@ -1,3 +1,4 @@
+mod bodies;
 mod comparisons;
 mod refused;
 mod sleigh;
