@@ -1,3 +1,4 @@
+mod bodies_csv;
 mod rrd;
 mod rrd_sleigh;
 mod rrd_view;
