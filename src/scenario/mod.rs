@@ -5,7 +5,7 @@
 //!
 //! The files are TOML (`comparisons/*.toml`, one scene each). Unknown keys, wrong types and
 //! impossible values are refused with the file, line, column and field, and so are the keys of
-//! the other system. Each example below is a complete file, loaded by [`Scenario::parse`] as a
+//! the other systems. Each example below is a complete file, loaded by [`Scenario::parse`] as a
 //! doc test, so it cannot go stale.
 //!
 //! ## A fork
@@ -125,6 +125,118 @@
 //! # }
 //! ```
 //!
+//! ## Bodies
+//!
+//! `system = "bodies"`: planar rigid bodies ([`crate::bodies`]), with the same timing,
+//! `methods`, `reference`, `[tolerances]` and `[rapier]` as a fork file. Each body is a
+//! `[[body]]` and gives its own start, so there is no `[initial]`; the fork's `[bodies]` and
+//! spring and the sleigh's `[sleigh]` are refused, and so are the bodies' tables in a fork or
+//! sleigh file. Knife edges, revolutes and springs name their bodies; `[forces]` holds gravity
+//! alone. `[[body]]` needs at least one entry; the other tables are optional.
+//!
+//! ```
+//! # #[cfg(feature = "reference")] {
+//! # let text = r##"
+//! system = "bodies"
+//! name = "cart-and-arm"      # defaults to the file's stem
+//! description = "a cart on a knife edge, an arm on a revolute and a spring to a post"
+//! duration = 2.0
+//! dt = 0.001
+//! sample_every = 0.01
+//! methods = ["chaplygin", "rapier-geometric-f64"]  # default: every method that runs the file
+//! reference = "chaplygin"    # the default
+//!
+//! [[body]]
+//! name = "post"              # unique; the other tables name the bodies by it
+//! mass = 1.0                 # > 0
+//! inertia = 1.0              # > 0, about the centre of mass
+//! position = [0.0, 0.0]      # of the centre of mass at t = 0
+//! angle = 0.0                # of the body frame (rad)
+//! velocity = [0.0, 0.0]      # of the centre of mass
+//! omega = 0.0
+//! radius = 0.1               # optional: a disk about the centre of mass, which collides
+//! fixed = true               # optional, default false: the body keeps its pose
+//!
+//! [[body]]
+//! name = "cart"
+//! mass = 2.0
+//! inertia = 0.5
+//! position = [1.0, 0.5]
+//! angle = 0.0
+//! velocity = [1.0, 0.0]
+//! omega = 0.0
+//! radius = 0.2
+//!
+//! [[body]]
+//! name = "arm"
+//! mass = 1.0
+//! inertia = 0.1
+//! position = [1.5, 0.5]
+//! angle = 0.0
+//! velocity = [1.0, 0.3]      # off the revolute: the start is projected (see below)
+//! omega = 0.0
+//!
+//! [[knife_edge]]             # on a body that is not fixed
+//! body = "cart"
+//! point = [0.0, 0.0]         # where the blade touches, body frame, from the centre of mass
+//! blade = [2.0, 0.0]         # the blade's direction, body frame (normalised on load)
+//!
+//! [[revolute]]
+//! bodies = ["cart", "arm"]
+//! anchors = [[0.25, 0.0], [-0.25, 0.0]]  # each in its body's frame; at most 1e-9 apart at t = 0
+//!
+//! [[spring]]
+//! bodies = ["post", "arm"]
+//! anchors = [[0.0, 0.0], [0.0, 0.0]]    # each in its body's frame
+//! stiffness = 1.0            # > 0
+//! rest_length = 1.0          # >= 0
+//!
+//! [forces]
+//! gravity = [0.0, -1.0]
+//!
+//! [[walls]]                  # as the fork's; no disk may start inside or touching one
+//! point = [0.0, -1.0]
+//! normal = [0.0, 1.0]
+//!
+//! [contacts]
+//! restitution = 0.5          # for the walls and between disks; default 1.0
+//!
+//! [tolerances.rapier-geometric-f64]
+//! max_position_error = 1e-3
+//!
+//! [rapier]
+//! substeps = 4
+//! # "##;
+//! # use nhfork::scenario::{Scenario, SystemKind};
+//! # let scenario = Scenario::parse(text, "cart-and-arm.toml").unwrap();
+//! # assert_eq!(scenario.kind(), SystemKind::Bodies);
+//! # assert_eq!((scenario.methods.len(), scenario.reference), (2, "chaplygin"));
+//! # let bodies = scenario.bodies();
+//! # let scene = &bodies.scene;
+//! # assert_eq!((scene.bodies().len(), scene.dynamic_bodies()), (3, &[1, 2][..]));
+//! # assert_eq!(scene.knife_edges()[0].blade.as_slice(), [1.0, 0.0]);
+//! # assert_eq!((scene.walls().len(), scene.restitution()), (1, 0.5));
+//! # // The arm's velocity (and so the cart's) was projected onto J v = 0, and reported.
+//! # let j = nhfork::bodies::jacobian(scene, &bodies.start);
+//! # assert!((j * bodies.start.velocities(scene)).amax() < 1e-15);
+//! # let moves = bodies.moves();
+//! # assert!(moves.iter().any(|l| l.starts_with("body `arm`")), "{moves:?}");
+//! # assert!(!moves.iter().any(|l| l.starts_with("body `post`")), "{moves:?}");
+//! # }
+//! ```
+//!
+//! `chaplygin` (the reference), `mclachlan-perlmutter` and the rapier methods `rapier-motor-*`,
+//! `rapier-projection-*` and `rapier-geometric-*` run the bodies; `closed-form`,
+//! `chaplygin-rk4`, `vakonomic` and `rapier-chetayev-*` are refused. A fixed body keeps its
+//! pose and never moves (no knife edge may sit on it, and the CSV has no rows for it); its
+//! disk is an obstacle. The file's velocities need not satisfy the knife edges and revolutes:
+//! they are projected onto them in the kinetic metric, the change Δv of least kinetic energy
+//! ½ Δvᵀ M Δv (Gauss; [`crate::bodies::project_velocities`]), and the run says how far each
+//! body's velocity moved wherever that is more than 1e-12 ([`PlanarScene::moves`]). With contacts (a moving disk and
+//! a wall, or two disks), `mclachlan-perlmutter` is refused; where the disks of two moving
+//! bodies may meet, only `chaplygin` and `rapier-motor-*` run the file, since the plugin's
+//! contacts are with still obstacles.
+//!
 //! # Tolerances
 //!
 //! Every tolerance in `comparisons/` is a measured figure times 3, rounded up, and never below
@@ -205,7 +317,8 @@ pub struct Scenario {
     pub methods: Vec<&'static str>,
     /// The name of the method every other is compared with.
     pub reference: &'static str,
-    /// The system (`system = "fork"` or `"sleigh"`) with its bodies, initial data and forces.
+    /// The system (`system = "fork"`, `"sleigh"` or `"bodies"`) with its bodies, initial data
+    /// and forces.
     pub system: SystemScene,
     /// Tolerances by method name.
     pub tolerances: BTreeMap<String, Tolerances>,
@@ -259,7 +372,7 @@ impl Scenario {
     ///
     /// # Panics
     ///
-    /// On a sleigh scenario: a fork method built on one is a bug of its caller, since the
+    /// On a sleigh or bodies scenario: a fork method built on one is a bug of its caller, since the
     /// registry and the loader only pair methods with the systems they apply to.
     pub fn fork(&self) -> &ForkScene {
         match &self.system {
@@ -272,7 +385,7 @@ impl Scenario {
     ///
     /// # Panics
     ///
-    /// On a sleigh scenario, as [`Scenario::fork`].
+    /// On a sleigh or bodies scenario, as [`Scenario::fork`].
     pub fn fork_mut(&mut self) -> &mut ForkScene {
         match &mut self.system {
             SystemScene::Fork(f) => f,
@@ -284,7 +397,7 @@ impl Scenario {
     ///
     /// # Panics
     ///
-    /// On a fork scenario, as [`Scenario::fork`] on a sleigh.
+    /// On a fork or bodies scenario, as [`Scenario::fork`] on a sleigh.
     pub fn sleigh(&self) -> &SleighScene {
         match &self.system {
             SystemScene::Sleigh(s) => s,
