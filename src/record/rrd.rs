@@ -398,39 +398,44 @@ fn record_scenario(
             .flat_map(|w| w.walls.iter().map(|w| (w.point, w.normal)))
             .collect(),
     };
+    let margin = margin(scenario.kind(), extent.1);
     if !walls.is_empty() {
-        log_walls(rec, &walls, &extent)?;
+        log_walls(rec, &walls, &extent, margin)?;
     }
     let names: Vec<&str> = run.runs.iter().map(|r| r.method.name).collect();
-    log_legend(rec, &names, &extent)?;
-    log_bounds(rec, &extent)?;
+    log_legend(rec, &names, &extent, margin)?;
+    log_bounds(rec, bounds(scenario.kind(), &extent, margin, names.len()))?;
     // The static drawings into the file first: the viewer fits the 2D view to what it has when it
     // first draws it, and a large file is still loading then (seen in a screenshot of box.toml).
     rec.flush_blocking().map_err(rerun_error)?;
     for (k, (method_run, method_metrics)) in run.runs.iter().zip(metrics).enumerate() {
-        let pen = Pen::of(method_run.method.name, k == 0);
+        let pen = Pen::of(method_run.method.name, k == 0, extent.1);
         log_method(rec, scenario, pen, method_run, method_metrics)?;
         log_impacts(rec, scenario, pen, method_run, &run.reference.impacts)?;
     }
     Ok(recording.finish())
 }
 
-/// How a method is drawn: its name, its colour, and whether it carries the point labels (only
-/// the first method does, so that they do not pile up where the methods' bodies coincide).
+/// How a method is drawn: its name, its colour, whether it carries the point labels (only
+/// the first method does, so that they do not pile up where the methods' bodies coincide), and
+/// the radius of the motion's extent, which the view fits (the bodies' names stand off their
+/// outlines by a share of it, so that they clear them at the view's scale).
 #[derive(Clone, Copy)]
 struct Pen<'a> {
     name: &'a str,
     color: Color,
     labelled: bool,
+    reach: f64,
 }
 
 impl<'a> Pen<'a> {
-    fn of(name: &'a str, labelled: bool) -> Self {
+    fn of(name: &'a str, labelled: bool, reach: f64) -> Self {
         let color = method_color(name);
         Self {
             name,
             color,
             labelled,
+            reach,
         }
     }
 
@@ -444,25 +449,27 @@ impl<'a> Pen<'a> {
     }
 }
 
-/// The points a sample draws that the view must hold: the fork's masses, the sleigh's centre.
-fn drawn_points(sample: &Sample) -> Vec<Vector2<f64>> {
+/// The points a sample draws that the view must hold: the fork's masses, the sleigh's centre
+/// (its outline is in the margin), every vertex and name the bodies draw.
+fn drawn_points(system: &SystemScene, sample: &Sample) -> Vec<Vector2<f64>> {
     if let Some(s) = sample.fork_state() {
         vec![s.r1, s.r2]
     } else if let Some(s) = sample.sleigh_state() {
         vec![s.position()]
-    } else if let Some(s) = sample.bodies_state() {
-        s.bodies.iter().map(|b| b.position).collect()
+    } else if let (Some(s), SystemScene::Bodies(b)) = (sample.bodies_state(), system) {
+        bodies::drawn_points(&b.scene, s)
     } else {
         Vec::new()
     }
 }
 
-/// The centre and radius of a circle round every position the methods' samples reach.
+/// The centre and radius of a circle round every point the methods' samples draw.
 fn motion_extent(run: &ScenarioRun) -> (Vector2<f64>, f64) {
+    let system = &run.scenario.system;
     let points: Vec<Vector2<f64>> = run
         .runs
         .iter()
-        .flat_map(|m| m.samples.iter().flat_map(drawn_points))
+        .flat_map(|m| m.samples.iter().flat_map(|s| drawn_points(system, s)))
         .filter(|p| p.x.is_finite() && p.y.is_finite())
         .collect();
     let n = points.len().max(1) as f64;
@@ -475,17 +482,19 @@ fn motion_extent(run: &ScenarioRun) -> (Vector2<f64>, f64) {
 }
 
 /// The walls, once: each a segment of its line across the region the motion covers
-/// (`extent`: a centre and a radius), so that the view keeps the masses' scale.
+/// (`extent`: a centre and a radius) and `margin` beyond, so that the view keeps the masses'
+/// scale.
 fn log_walls(
     rec: &RecordingStream,
     walls: &[(Vector2<f64>, Vector2<f64>)],
     extent: &(Vector2<f64>, f64),
+    margin: f64,
 ) -> Result<(), String> {
     let (centre, radius) = *extent;
     let lines = walls.iter().map(|&(at, normal)| {
         let along = Vector2::new(-normal.y, normal.x);
         let foot = at + along * along.dot(&(centre - at));
-        let half = along * (1.2 * radius + 0.5);
+        let half = along * (1.2 * radius + margin);
         [point(&(foot - half)), point(&(foot + half))]
     });
     let strips = LineStrips2D::new(lines)
@@ -494,15 +503,46 @@ fn log_walls(
     rec.log_static("world/walls", &strips).map_err(rerun_error)
 }
 
-/// How far the bodies reach beyond the points [`motion_extent`] holds: the sleigh's outline.
+/// How far the fork's and the sleigh's drawings reach beyond the points [`motion_extent`]
+/// holds: the sleigh's outline, the disks.
 const BODY_MARGIN: f64 = 0.5;
 
-/// The corners of the region the motion covers, as points that draw nothing (no radius, no
-/// opacity): the viewer fits the 2D view to what it holds when it first draws it, which else
-/// would be the bodies at t = 0 and the static drawings, and not the motion to come.
-fn log_bounds(rec: &RecordingStream, extent: &(Vector2<f64>, f64)) -> Result<(), String> {
-    let (centre, reach) = (extent.0, Vector2::repeat(extent.1 + BODY_MARGIN));
-    let corners = Points2D::new([point(&(centre - reach)), point(&(centre + reach))])
+/// The bodies' margin, in radii of the motion's extent: the extent holds all they draw but
+/// their names (which stand 0.2 of it off their outlines), and a fixed margin would shrink a
+/// small scene (in the pendulum's screenshot, 0.5 m round a motion 0.6 m across crowded the
+/// legend's rows onto each other).
+const BODIES_MARGIN: f64 = 0.3;
+
+/// The room left round the motion's extent of radius `radius` for what it does not hold.
+fn margin(kind: SystemKind, radius: f64) -> f64 {
+    match kind {
+        SystemKind::Fork | SystemKind::Sleigh => BODY_MARGIN,
+        SystemKind::Bodies => BODIES_MARGIN * radius,
+    }
+}
+
+/// The corners of the region the view must hold: the motion's extent and `margin` beyond; for
+/// the bodies, whose margin is a share of the extent, down to the name below the legend's last
+/// bar too (in train.toml's screenshot it was cut off).
+fn bounds(
+    kind: SystemKind,
+    extent: &(Vector2<f64>, f64),
+    margin: f64,
+    methods: usize,
+) -> [Vector2<f64>; 2] {
+    let (centre, reach) = (extent.0, Vector2::repeat(extent.1 + margin));
+    let (mut lo, hi) = (centre - reach, centre + reach);
+    if kind == SystemKind::Bodies {
+        lo.y = lo.y.min(legend_row(extent, methods));
+    }
+    [lo, hi]
+}
+
+/// The corners of the region the motion covers (`bounds`), as points that draw nothing (no
+/// radius, no opacity): the viewer fits the 2D view to what it holds when it first draws it,
+/// which else would be the bodies at t = 0 and the static drawings, and not the motion to come.
+fn log_bounds(rec: &RecordingStream, [lo, hi]: [Vector2<f64>; 2]) -> Result<(), String> {
+    let corners = Points2D::new([point(&lo), point(&hi)])
         .with_radii([Radius::new_ui_points(0.0)])
         .with_colors([Color::from_unmultiplied_rgba(0, 0, 0, 0)]);
     rec.log_static(BOUNDS, &corners).map_err(rerun_error)
@@ -520,17 +560,19 @@ const LEGEND_BAR: f64 = 1.2;
 const LEGEND_MIN_RADIUS: f64 = 0.25;
 
 /// Each method's name once, in its colour: a column of bars right of the region the motion and
-/// the walls cover (`extent`: a centre and a radius), each named below, the first at the top.
+/// the walls cover (`extent`: a centre and a radius; `margin` beyond), each named below, the
+/// first at the top.
 fn log_legend(
     rec: &RecordingStream,
     names: &[&str],
     extent: &(Vector2<f64>, f64),
+    margin: f64,
 ) -> Result<(), String> {
     let (centre, radius) = (extent.0, extent.1.max(LEGEND_MIN_RADIUS));
-    // Beyond the walls' ends (1.2 radii + 0.5 from the centre, as `log_walls` draws them).
-    let x = centre.x + 1.3 * radius + 0.6;
+    // Beyond the walls' ends (1.2 radii + margin from the centre, as `log_walls` draws them).
+    let x = centre.x + 1.3 * radius + (margin + 0.1);
     let bars = (0..names.len()).map(|k| {
-        let y = centre.y + radius - LEGEND_SPACING * radius * k as f64;
+        let y = legend_row(extent, k);
         let end = x + LEGEND_BAR * radius;
         [point(&Vector2::new(x, y)), point(&Vector2::new(end, y))]
     });
@@ -540,6 +582,12 @@ fn log_legend(
         .with_labels(names.iter().copied())
         .with_show_labels(true);
     rec.log_static(LEGEND, &legend).map_err(rerun_error)
+}
+
+/// The y of the legend's row `k` (0 at the top).
+fn legend_row(extent: &(Vector2<f64>, f64), k: usize) -> f64 {
+    let (centre, radius) = (extent.0, extent.1.max(LEGEND_MIN_RADIUS));
+    centre.y + radius - LEGEND_SPACING * radius * k as f64
 }
 
 /// Sets both timelines to simulated time `t`.

@@ -1,4 +1,5 @@
 mod rrd;
+mod rrd_bodies;
 mod rrd_sleigh;
 mod rrd_view;
 mod sleigh;
