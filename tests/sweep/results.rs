@@ -1,7 +1,8 @@
 //! comparisons/results/{paper,box}-sweep.csv stay what the sweeps compute: the sweeps of
-//! `nhfork results` are run again, one run per point (the timings are left out: they are the
-//! machine's), and every other field of every point is compared with the committed row,
-//! numbers to 1e-9 of their size. The fitted orders follow from those points.
+//! `nhfork results` are run again (and the roller racer's, roller-racer-sweep.csv), one run
+//! per point (the timings are left out: they are the machine's), and every other field of
+//! every point is compared with the committed row, numbers to 1e-9 of their size. The fitted
+//! orders follow from those points.
 
 use std::time::Duration;
 
@@ -77,6 +78,17 @@ fn the_committed_walls_sweep_is_what_the_sweep_computes() {
     assert!(
         d.is_empty(),
         "run `nhfork results` and commit:\n{}",
+        d.join("\n")
+    );
+}
+
+#[test]
+fn the_committed_roller_racer_sweep_is_what_the_sweep_computes() {
+    let d = differences("roller-racer.toml", None, "roller-racer-sweep.csv");
+    assert!(
+        d.is_empty(),
+        "run `nhfork sweep comparisons/roller-racer.toml --svg comparisons/results/ --csv \
+         comparisons/results/roller-racer-sweep.csv` and commit:\n{}",
         d.join("\n")
     );
 }
