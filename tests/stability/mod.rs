@@ -1,6 +1,7 @@
 //! `nhfork stability` and [`nhfork::stability`]: every verdict class from real scenes, the
 //! verdicts against their thresholds, the common sampling, and the outputs (never a NaN).
 
+mod bodies;
 mod classes;
 mod cli;
 mod quarantine;
