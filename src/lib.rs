@@ -3,7 +3,9 @@
 //! Nonholonomic velocity joints for the rapier2d physics engine, cross-checked against a
 //! reference solver of the Chaplygin equations. The first system is the "fork" of Zeković
 //! (2008): two point masses whose velocities stay perpendicular, because a weightless fork
-//! carries two knife edges.
+//! carries two knife edges. The second is the Chaplygin sleigh; the third, any planar bodies
+//! on knife edges with revolutes, springs, walls and disks (`system = "bodies"`: trailers,
+//! trains, pendulums), in rapier with rapier's own joints.
 //!
 //! ## Features
 //!
@@ -92,7 +94,7 @@
 //! | 3 | [`scenario`] | a TOML file loaded and validated into a [`scenario::Scenario`], holding its methods by name, and the rapier worlds' settings | layers 1–2 |
 //! | 4 | [`method`] | the one interface of every solver: [`method::Method`], its [`method::Sample`]s and [`method::Stop`]s | layers 1–3 |
 //! | 5 | [`reference`](mod@reference) | the reference side: closed forms, DOP853, RK4, McLachlan & Perlmutter, the vakonomic motion | layers 1–4 |
-//! | 5 | [`engine`] | the engine side: the fork and the sleigh in rapier on the plugin, with their settings | layers 1–4 |
+//! | 5 | [`engine`] | the engine side: the fork, the sleigh and planar bodies in rapier on the plugin, with their settings | layers 1–4 |
 //! | 6 | [`methods`] | the registry: every method by name, with the builders that make it from a scenario | layers 1–5 |
 //! | 7 | [`run`] | the run loop through the sample times, and the [`run::Metrics`] of each run | layers 1–6 |
 //! | 8 | [`record`] | the table, the CSV and the Rerun recording of a run, and the output files the studies write through | layers 1–7 |

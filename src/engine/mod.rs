@@ -1,5 +1,6 @@
-//! The engine side: the fork built from two rapier bodies and the sleigh built from one, on the
-//! joints plugin ([`crate::joints`]).
+//! The engine side: the fork built from two rapier bodies, the sleigh built from one, and
+//! planar bodies with rapier's revolutes ([`f64::bodies`]), on the joints plugin
+//! ([`crate::joints`]).
 //!
 //! One source serves both precisions, the way rapier builds its own flavours: the files in
 //! `flavour/` are compiled once against `rapier2d` (module `f32`, feature `f32`) and once

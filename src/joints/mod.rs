@@ -78,10 +78,16 @@
 //! - The geometric step imposes Φ(q₁) = 0 at the step's end in its Newton solve (the
 //!   reactions along the rows at q½, as the knife edges'), then the end projects the
 //!   velocities onto the knife edges and Φ's rows at q₁ together, as nonholonomic RATTLE
-//!   does (Ferraro, Iglesias & Martín de Diego 2009). It stays second order, and the anchors
-//!   meet to Newton's tolerance after every step: on a tractor towing a trailer up an
-//!   incline, errors fall 4.01, 4.05, 4.20× per halving of dt from 1/60, with the anchors
-//!   at most 1e-14 m apart (`tests/plugin/hitch.rs`).
+//!   does (Ferraro, Iglesias & Martín de Diego 2009). The bodies show the projected
+//!   velocities; in f64 the next step drifts from the end's velocity before the projection
+//!   (on the knife edges alone), which holds the locked axes as SHAKE does and keeps the step
+//!   symmetric: drifting from the projected ones, a pendulum's error carries an odd term and
+//!   falls only 5.34, 3.79, 3.43× per halving from 1/60, against 4.06, 4.01, 4.00×. A body
+//!   whose velocity was set between steps starts from it. It stays second order, and the
+//!   anchors meet to Newton's tolerance after every step: on a tractor towing a trailer up an
+//!   incline, errors fall 4.01, 4.05, 4.20× per halving of dt from 1/60 (against dt = 1/1920),
+//!   with the anchors at most 1e-14 m apart (`tests/plugin/hitch.rs`); on a train of four
+//!   bodies 4.00× against the reference (`tests/engine/bodies.rs`).
 //! - The projection integrator, and [`NonholonomicSolver::project`], move the poses onto
 //!   Φ = 0 (Newton's method in the kinetic metric, to [`POSITION_TOLERANCE`]) and then the
 //!   velocities onto all the rows: first order.
@@ -94,7 +100,12 @@
 //!   is closed in the first step.
 //! - A joint with a motor, a limit or coupled axes stays rapier's, and works as in plain
 //!   rapier: inside rapier's step, its impulses carried through the end's projection, at
-//!   first order. So do rapier's contacts (see below) and its multibody joints.
+//!   first order. So do rapier's contacts (see below).
+//! - A multibody joint on a body of the joints is refused: rapier steps a multibody in its
+//!   reduced coordinates, out of the joints' sight. [`NonholonomicSolver::step_world`], one
+//!   call a frame on rapier's `PhysicsWorld`, checks it before anything moves
+//!   ([`NonholonomicError::MultibodyLink`]); the closure forms, which do not see rapier's
+//!   `MultibodyJointSet`, can call [`NonholonomicSolver::check_multibody_joints`].
 //!
 //! # Contacts solved with the joints
 //!
@@ -371,6 +382,7 @@ macro_rules! flavour {
             mod set;
             mod settle;
             mod snapshot;
+            mod world;
             mod solver;
 
             pub use contacts::{ColliderContacts, ContactField, Impact, ObstacleContact};

@@ -109,7 +109,7 @@ impl KnownMethod {
         if !self.applies_to(kind) {
             let runs: Vec<&str> = self.systems.iter().map(|k| k.name()).collect();
             return Err(format!(
-                "`{}` does not apply to the {kind} (it runs the {}); the {kind}'s methods are: {}",
+                "`{}` does not apply to the {kind} (it runs the {}); the methods of the {kind} are: {}",
                 self.name,
                 runs.join(" and the "),
                 Self::list_for(kind)

@@ -14,3 +14,5 @@ mod prelude;
 mod serde;
 #[cfg(feature = "f64")]
 mod sleigh;
+#[cfg(feature = "f64")]
+mod world;

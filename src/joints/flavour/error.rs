@@ -68,6 +68,18 @@ pub enum NonholonomicError {
         /// The joint.
         joint: NonholonomicJointHandle,
     },
+    /// A joint's body is a link of a multibody in rapier's `MultibodyJointSet`: rapier steps a
+    /// multibody in its reduced coordinates, which the joints' solve does not see, so it is
+    /// refused rather than solved wrong (found by
+    /// [`NonholonomicSolver::step_world`](super::NonholonomicSolver::step_world) and
+    /// [`NonholonomicSolver::check_multibody_joints`](super::NonholonomicSolver::check_multibody_joints)).
+    /// Join such bodies with impulse joints instead.
+    MultibodyLink {
+        /// The joint.
+        joint: NonholonomicJointHandle,
+        /// Its body that is a multibody link.
+        body: RigidBodyHandle,
+    },
 }
 
 impl std::fmt::Display for NonholonomicError {
@@ -124,6 +136,12 @@ impl std::fmt::Display for NonholonomicError {
             Self::Unsupported { joint } => write!(
                 f,
                 "joint {joint} (v1 · v2 = 0) has no geometric step; use the projection integrator"
+            ),
+            Self::MultibodyLink { joint, body } => write!(
+                f,
+                "joint {joint} is on body {:?}, a link of a multibody, which the joints cannot \
+                 solve; join it with an impulse joint instead",
+                body.into_raw_parts()
             ),
         }
     }

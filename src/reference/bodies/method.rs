@@ -38,8 +38,8 @@ impl Method for BodiesChaplygin {
 /// `mclachlan-perlmutter` on a bodies scenario: [`BodiesMcLachlan`] at the scenario's `dt`, or
 /// the reason it cannot start, reported as a stop at t = 0.
 pub enum BodiesMcLachlanMethod {
-    /// Stepping.
-    Running(Stepped<BodiesMcLachlan>),
+    /// Stepping (boxed: the stepper is large beside a refusal).
+    Running(Box<Stepped<BodiesMcLachlan>>),
     /// The scene or the step was refused.
     Refused(Option<BodiesStepFailure>),
 }
@@ -53,7 +53,7 @@ impl BodiesMcLachlanMethod {
     pub fn new(scenario: &Scenario) -> Self {
         let b = scenario.bodies();
         match BodiesMcLachlan::new(b.scene.clone(), &b.start, scenario.dt) {
-            Ok(m) => Self::Running(Stepped::new(m, scenario.dt)),
+            Ok(m) => Self::Running(Box::new(Stepped::new(m, scenario.dt))),
             Err(e) => Self::Refused(Some(e)),
         }
     }

@@ -1,0 +1,84 @@
+//! One call a frame: the joints and rapier's whole `PhysicsWorld` stepped together, with
+//! rapier's multibodies checked first.
+
+use super::forces::ForceField;
+use super::rapier::prelude::{MultibodyJointSet, PhysicsWorld};
+use super::{NonholonomicError, NonholonomicJointSet, NonholonomicSolver};
+
+impl NonholonomicSolver {
+    /// One step of rapier's `world` with the joints: [`Self::step`] with the world's gravity,
+    /// parameters and sets, and `field`'s forces (`&()` for none). A joint on a body that is a
+    /// link of one of the world's multibodies is refused first
+    /// ([`NonholonomicError::MultibodyLink`]), before anything moves.
+    ///
+    /// ```
+    /// use nhfork::joints::f64::prelude::*;
+    ///
+    /// let mut world = PhysicsWorld::default();
+    /// world.gravity = Vector::ZERO;
+    /// let sleigh = world.bodies.insert(
+    ///     RigidBodyBuilder::dynamic()
+    ///         .additional_mass_properties(MassProperties::new(Vector::ZERO, 1.0, 0.2))
+    ///         .linvel(Vector::new(1.0, 0.25)),
+    /// );
+    /// world.bodies[sleigh].recompute_mass_properties_from_colliders(&world.colliders);
+    /// let mut joints = NonholonomicJointSet::new();
+    /// let knife = joints.insert(
+    ///     KnifeEdge::new(sleigh, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.5, 0.0)),
+    /// );
+    /// let mut solver = NonholonomicSolver::new();
+    /// for _ in 0..60 {
+    ///     solver.step_world(&mut joints, &mut world, &())?;
+    /// }
+    /// assert!(joints.residual(&world.bodies, knife).unwrap().abs() < 1e-15);
+    /// # Ok::<(), NonholonomicError>(())
+    /// ```
+    pub fn step_world(
+        &mut self,
+        joints: &mut NonholonomicJointSet,
+        world: &mut PhysicsWorld,
+        field: &dyn ForceField,
+    ) -> Result<(), NonholonomicError> {
+        self.check_multibody_joints(joints, &world.multibody_joints)?;
+        let PhysicsWorld {
+            gravity,
+            integration_parameters,
+            physics_pipeline,
+            islands,
+            broad_phase,
+            narrow_phase,
+            bodies,
+            colliders,
+            impulse_joints,
+            multibody_joints,
+            soft_bodies,
+            ccd_solver,
+            ..
+        } = world;
+        let params = *integration_parameters;
+        self.step(joints, bodies, impulse_joints, &params, *gravity, field, |b, ij, g| {
+            physics_pipeline.step(
+                g, &params, islands, broad_phase, narrow_phase, b, colliders, ij,
+                multibody_joints, soft_bodies, ccd_solver, &(), &(),
+            );
+        })
+    }
+
+    /// The first enabled joint with a body that is a link of a multibody of
+    /// `multibody_joints`, as [`NonholonomicError::MultibodyLink`]; the closure forms of the
+    /// step, which do not see rapier's multibodies, can call it themselves.
+    pub fn check_multibody_joints(
+        &self,
+        joints: &NonholonomicJointSet,
+        multibody_joints: &MultibodyJointSet,
+    ) -> Result<(), NonholonomicError> {
+        for (joint, j) in joints.iter().filter(|(_, j)| j.enabled) {
+            for body in j.kind.bodies().into_iter().flatten() {
+                if multibody_joints.rigid_body_link(body).is_some() {
+                    return Err(NonholonomicError::MultibodyLink { joint, body });
+                }
+            }
+        }
+        Ok(())
+    }
+}
