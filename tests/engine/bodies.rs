@@ -158,3 +158,88 @@ fn the_reference_swings_the_pendulum_as_its_closed_form() {
         assert!(state.omega.abs() < 2e-13, "{}", state.omega);
     }
 }
+
+#[test]
+fn a_train_far_from_the_origin_projects_onto_its_hitches() {
+    use nhfork::engine::Scheme;
+    use nhfork::engine::f64::bodies::RapierBodies;
+    // 30 km out, Φ is known to 8 ε · 3e4 = 5.3e-11 m only: an absolute 1e-12 failed there
+    // (the bench's copies, 25 km out, did not converge).
+    let s = at_dt("train.toml", DT);
+    let b = s.bodies();
+    let mut start = b.start.clone();
+    for body in &mut start.bodies {
+        body.position.x += 3e4;
+    }
+    for scheme in [Scheme::Projection, Scheme::Geometric] {
+        let mut world = RapierBodies::new(&b.scene, &start, &s.rapier, Some(scheme), DT, 1);
+        for step in 0..60 {
+            world
+                .step()
+                .unwrap_or_else(|e| panic!("{scheme:?} step {step}: {e}"));
+        }
+        let gaps = nhfork::bodies::revolute_gaps(&b.scene, &world.state());
+        assert!(gaps.iter().all(|g| *g <= 1e-9), "{scheme:?}: {gaps:?}");
+    }
+}
+
+/// A sleigh with a disk that runs into a wall (e = 1) at t = 1.0 s.
+const PUCK: &str = r#"
+system = "bodies"
+name = "puck"
+description = "a sleigh with a disk runs into a wall"
+duration = 3.0
+dt = 0.001
+sample_every = 0.01
+
+[[body]]
+name = "sleigh"
+mass = 1.0
+inertia = 0.05
+position = [0.0, 0.0]
+angle = 0.3
+velocity = [0.9553364891256060, 0.2955202066613396]
+omega = 0.5
+radius = 0.2
+
+[[knife_edge]]
+body = "sleigh"
+point = [-0.2, 0.0]
+blade = [1.0, 0.0]
+
+[[walls]]
+point = [1.2, 0.0]
+normal = [-1.0, 0.0]
+
+[contacts]
+restitution = 1.0
+"#;
+
+#[test]
+fn a_bodies_disk_bounces_off_a_wall_in_the_plugins_contact_solve() {
+    // Measured at dt = 1e-3 over 3 s: geometric 2.5e-7 m, projection 1.5e-3 m from the
+    // reference, which locates the impact to 1e-13 s.
+    let s = Scenario::parse(PUCK, "puck.toml").unwrap();
+    let reference = run_method(&s, nhfork::methods::reference_of(&s));
+    let vx = |r: &nhfork::run::MethodRun| {
+        r.samples.last().unwrap().bodies_state().unwrap().bodies[0]
+            .velocity
+            .x
+    };
+    assert!(
+        vx(&reference) < 0.0,
+        "the reference bounced: {}",
+        vx(&reference)
+    );
+    for (method, limit) in [
+        ("rapier-geometric-f64", 8e-7),
+        ("rapier-projection-f64", 5e-3),
+    ] {
+        let run = run_method(&s, MethodName::find(method).unwrap());
+        assert!(run.stop.is_none(), "{method}: {:?}", run.stop);
+        let m = Metrics::of(&s, &run, &reference);
+        let error = m.max_position_error.unwrap();
+        assert!(error <= limit, "{method}: {error:e}");
+        assert!(vx(&run) < 0.0, "{method} bounced");
+    }
+}

@@ -5,9 +5,14 @@ use nhfork::joints::f64::prelude::*;
 
 /// A sleigh in a world of its own, gravity along −y, hitched to a trailer by rapier's revolute.
 fn world() -> (PhysicsWorld, NonholonomicJointSet, [RigidBodyHandle; 2]) {
-    let mut world = PhysicsWorld::default();
-    world.gravity = Vector::new(0.0, -1.0);
-    world.integration_parameters.dt = 1.0 / 60.0;
+    let mut world = PhysicsWorld {
+        gravity: Vector::new(0.0, -1.0),
+        integration_parameters: IntegrationParameters {
+            dt: 1.0 / 60.0,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
     let mut body = |x: f64| {
         let h = world.bodies.insert(
             RigidBodyBuilder::dynamic()

@@ -7,8 +7,13 @@ use super::group::{GroupFailure, GroupSolver, SettleScratch, gram, respond};
 use super::snapshot::{JointSlots, Row, Vel};
 use crate::joints::dense;
 
-/// The largest |Φ| (m for a linear axis, rad for an angle) the projection leaves.
+/// The largest |Φ| (m for a linear axis, rad for an angle) the projection leaves, near the
+/// origin; far from it, Φ is only known to the round-off of the positions, and the tolerance
+/// grows to 8 ε times the group's largest coordinate (4.4e-12 m at 2.5 km).
 pub const POSITION_TOLERANCE: f64 = 1e-12;
+
+/// Units of round-off of the group's largest coordinate that Φ cannot get below.
+const ROUND_OFF_ULPS: f64 = 8.0;
 
 /// Newton iterations allowed for the projection (1–3 are used).
 const MAX_ITERATIONS: usize = 12;
@@ -43,6 +48,8 @@ impl GroupSolver<'_> {
         b.scales.resize(m, 0.0);
         b.phi.resize(m, 0.0);
         b.moves.resize(self.states.len(), Vel::default());
+        let reach = (self.s.poses.iter()).fold(0.0f64, |a, p| a.max(p.com.amax()));
+        let tolerance = POSITION_TOLERANCE.max(ROUND_OFF_ULPS * f64::EPSILON * reach);
         let mut largest = f64::INFINITY;
         for _ in 0..MAX_ITERATIONS {
             for (k, &i) in b.locked.iter().enumerate() {
@@ -54,7 +61,7 @@ impl GroupSolver<'_> {
             if !largest.is_finite() {
                 return Err(GroupFailure::NonFinite { slot: 0 });
             }
-            if largest <= POSITION_TOLERANCE {
+            if largest <= tolerance {
                 return Ok(());
             }
             for (k, &i) in b.locked.iter().enumerate() {
