@@ -122,14 +122,14 @@ fn the_compound_pendulum_converges_at_second_order() {
 }
 
 #[test]
-fn a_wide_swing_reaches_second_order_once_the_step_resolves_it() {
+fn a_wide_swing_is_second_order_from_1_60() {
     // 1.87 rad from hanging, through the bottom at 6.7 rad/s (h ω = 0.11 at 1/60).
     let e = errors(&pendulum_at(0.3, 0.8));
     let r = ratios(&e);
-    // Measured: errors 2.41e-3, 1.15e-3, 3.56e-4, 9.76e-5 (in ω); ratios 2.09, 3.23, 3.65,
-    // then 3.83, 3.92, 3.96 at 1/960 to 1/3840: second order, short of it at 1/60.
-    assert!(r.windows(2).all(|w| w[1] > w[0]), "{e:?} {r:?}");
-    assert!(r[2] >= 3.5 && r[0] > 1.5, "{e:?} {r:?}");
+    // Measured: errors 6.82e-3, 1.70e-3, 4.25e-4, 1.06e-4 (in ω); ratios 4.01, 4.00, 4.00.
+    // Drifting from the projected velocity (before SHAKE's carried one) they were 2.09, 3.23,
+    // 3.65, an odd term of the unsymmetric step.
+    assert!(r.iter().all(|&x| x >= 3.5), "{e:?} {r:?}");
 }
 
 #[test]

@@ -14,7 +14,7 @@ use nalgebra::Vector2;
 
 use super::joints::{
     Blade, BodyPoses, ColliderContacts, ForceFieldInF64, Integrator, KnifeEdge, NonholonomicError,
-    NonholonomicJointSet, NonholonomicSolver, RapierJoints, StepInputs,
+    NonholonomicJointSet, NonholonomicSolver, RapierJoints,
 };
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
@@ -407,28 +407,21 @@ impl RapierBodies {
                 self.align_motors();
                 self.sets.step(&mut self.bodies, gravity);
             }
-            Some(Scheme::Projection | Scheme::Chetayev) => {
-                self.sets.step(&mut self.bodies, gravity);
-                self.sets.quarantined()?;
-                let (joints, bodies) = (&mut self.joints, &mut self.bodies);
-                let (solver, contacts) = (&mut self.solver, &self.contacts);
-                self.sets.with_impulse_joints(|_, ij| match contacts {
-                    Some(c) => solver.project_with_contacts(joints, bodies, ij, c),
-                    None => solver.project(joints, bodies, ij),
-                })?;
-            }
-            Some(Scheme::Geometric) => {
-                let params = self.sets.params;
-                let contacts = self.contacts.as_ref().map(|c| c as _);
-                let step = StepInputs::new(&params, gravity, &self.field, contacts);
-                let (joints, bodies, solver) =
-                    (&mut self.joints, &mut self.bodies, &mut self.solver);
-                self.sets.with_impulse_joints(|pipeline, ij| {
-                    let drift =
-                        |b: &mut RigidBodySet, ij: &mut ImpulseJointSet, g| pipeline(b, ij, g);
-                    solver.step_in_f64(joints, bodies, ij, step, drift)
-                })?;
-            }
+            Some(Scheme::Projection | Scheme::Chetayev) => self.sets.step_then_project(
+                &mut self.bodies,
+                gravity,
+                &mut self.joints,
+                &mut self.solver,
+                self.contacts.as_ref(),
+            )?,
+            Some(Scheme::Geometric) => self.sets.geometric_step(
+                &mut self.bodies,
+                gravity,
+                &mut self.joints,
+                &mut self.solver,
+                &self.field,
+                self.contacts.as_ref(),
+            )?,
         }
         self.sets.quarantined()?;
         self.unwrap_angles();

@@ -222,23 +222,21 @@ impl RapierSleigh {
                 self.align_motors();
                 self.sets.step(&mut self.bodies, gravity);
             }
-            Some(Scheme::Projection | Scheme::Chetayev) => {
-                self.sets.step(&mut self.bodies, gravity);
-                let (joints, bodies, solver) =
-                    (&mut self.joints, &mut self.bodies, &mut self.solver);
-                self.sets
-                    .with_impulse_joints(|_, ij| solver.project(joints, bodies, ij))?;
-            }
-            Some(Scheme::Geometric) => {
-                let params = self.sets.params;
-                let (joints, bodies, solver) =
-                    (&mut self.joints, &mut self.bodies, &mut self.solver);
-                self.sets.with_impulse_joints(|pipeline, ij| {
-                    let drift =
-                        |b: &mut RigidBodySet, ij: &mut ImpulseJointSet, g| pipeline(b, ij, g);
-                    solver.step(joints, bodies, ij, &params, gravity, &(), drift)
-                })?;
-            }
+            Some(Scheme::Projection | Scheme::Chetayev) => self.sets.step_then_project(
+                &mut self.bodies,
+                gravity,
+                &mut self.joints,
+                &mut self.solver,
+                None,
+            )?,
+            Some(Scheme::Geometric) => self.sets.geometric_step(
+                &mut self.bodies,
+                gravity,
+                &mut self.joints,
+                &mut self.solver,
+                &(),
+                None,
+            )?,
         }
         self.sets.quarantined()?;
         let after = self.state();

@@ -1,7 +1,10 @@
 //! A rapier world without its bodies: what the fork and the sleigh step through, and the
 //! joints' step hands the bodies to.
 
-use super::joints::NonholonomicError;
+use super::joints::{
+    ColliderContacts, ForceFieldInF64, NonholonomicError, NonholonomicJointSet, NonholonomicSolver,
+    StepInputs,
+};
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
 use super::{Real, real};
@@ -135,6 +138,44 @@ impl Sets {
             );
         };
         f(&mut step, impulse_joints)
+    }
+
+    /// Rapier's step of `bodies`, then the joints' projection (with `contacts`, where the
+    /// joints solve them): the projection schemes of every system.
+    pub fn step_then_project(
+        &mut self,
+        bodies: &mut RigidBodySet,
+        gravity: Vector,
+        joints: &mut NonholonomicJointSet,
+        solver: &mut NonholonomicSolver,
+        contacts: Option<&ColliderContacts>,
+    ) -> Result<(), NonholonomicError> {
+        self.step(bodies, gravity);
+        self.quarantined()?;
+        self.with_impulse_joints(|_, ij| match contacts {
+            Some(c) => solver.project_with_contacts(joints, bodies, ij, c),
+            None => solver.project(joints, bodies, ij),
+        })
+    }
+
+    /// The joints' geometric step around rapier's step of `bodies`, with `field`'s forces (in
+    /// f64, as the models compute them) and `contacts`: the geometric scheme of every system.
+    pub(crate) fn geometric_step(
+        &mut self,
+        bodies: &mut RigidBodySet,
+        gravity: Vector,
+        joints: &mut NonholonomicJointSet,
+        solver: &mut NonholonomicSolver,
+        field: &dyn ForceFieldInF64,
+        contacts: Option<&ColliderContacts>,
+    ) -> Result<(), NonholonomicError> {
+        let params = self.params;
+        let contacts = contacts.map(|c| c as _);
+        let step = StepInputs::new(&params, gravity, field, contacts);
+        self.with_impulse_joints(|pipeline, ij| {
+            let drift = |b: &mut RigidBodySet, ij: &mut ImpulseJointSet, g| pipeline(b, ij, g);
+            solver.step_in_f64(joints, bodies, ij, step, drift)
+        })
     }
 
     /// An error if rapier quarantined a body in the last step (it would otherwise hide the

@@ -643,14 +643,6 @@ fn set_pose(rb: &mut RigidBody, pose: &Pose, state: &BodyState) {
 }
 
 /// Sets a body's velocity to `v` with the angular velocity `spin`, waking it if it sleeps.
-/// The body's velocity as the solver reads it.
-pub(super) fn v64_of(rb: &RigidBody) -> Vel {
-    Vel {
-        lin: v64(rb.linvel()),
-        ang: wide(rb.angvel()),
-    }
-}
-
 fn set_velocity(rb: &mut RigidBody, v: Vel, spin: f64) {
     let wake = rb.is_sleeping();
     rb.set_linvel(Vector::new(real(v.lin.x), real(v.lin.y)), wake);

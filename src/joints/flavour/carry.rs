@@ -15,17 +15,9 @@
 //! so f32 drifts from the projected velocity, as before.
 
 use super::Real;
-use super::apply::v64_of;
 use super::rapier::prelude::RigidBodySet;
-use super::snapshot::Vel;
-use super::solver::NonholonomicSolver;
-
-/// One grouped body's velocity as the end wrote it, and the one to drift with instead.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(super) struct Carried {
-    written: Vel,
-    drift: Vel,
-}
+use super::snapshot::v64_of;
+use super::solver::{Carried, NonholonomicSolver};
 
 impl NonholonomicSolver {
     /// After a geometric end (no contacts): for each dynamic body of an active group with a

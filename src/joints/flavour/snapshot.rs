@@ -102,6 +102,14 @@ pub(super) fn v64(v: super::rapier::math::Vector) -> Vector2<f64> {
     Vector2::new(wide(v.x), wide(v.y))
 }
 
+/// The body's velocity as the solver reads it.
+pub(super) fn v64_of(rb: &RigidBody) -> Vel {
+    Vel {
+        lin: v64(rb.linvel()),
+        ang: wide(rb.angvel()),
+    }
+}
+
 impl BodyState {
     /// The body now, under `gravity`.
     #[inline]

@@ -94,6 +94,16 @@ impl Default for StepStage {
     }
 }
 
+/// One grouped body's velocity as the last geometric end wrote it, and the one the next
+/// start drifts with instead (`carry.rs`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct Carried {
+    /// As rapier holds it.
+    pub written: Vel,
+    /// Before the projection, on the knife edges alone.
+    pub drift: Vel,
+}
+
 /// Applies a [`NonholonomicJointSet`](super::NonholonomicJointSet) to rapier's bodies, as
 /// rapier's own solver applies its `ImpulseJointSet`: its [`Integrator`], the joints' groups
 /// (rebuilt when the set changes), its scratch buffers, and the impacts of its last step. One
@@ -121,7 +131,7 @@ pub struct NonholonomicSolver {
     pub(super) kicks: Vec<Vel>,
     /// Per grouped body of a group with rapier's joints: the velocity the last geometric end
     /// wrote and the one the next start drifts from instead (see `carry.rs`).
-    pub(super) carried: Vec<Option<super::carry::Carried>>,
+    pub(super) carried: Vec<Option<Carried>>,
     /// Per grouped joint: its impulse over the step, stored once every group has succeeded.
     pub(super) impulses: Vec<JointImpulse>,
     /// Per grouped joint: the geometric step's multiplier λ, loaded from the joints at the

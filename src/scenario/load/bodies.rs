@@ -253,19 +253,14 @@ impl Checker<'_> {
             .collect()
     }
 
+    /// The walls, as the fork's are read ([`Checker::wall`]).
     fn body_walls(&self, raw: &Raw) -> Result<Vec<Wall>, ScenarioError> {
         (entries(&raw.walls).iter().enumerate())
             .map(|(k, w)| {
-                let w = w.get_ref();
-                let point = self.pair(&w.point, &format!("walls[{k}].point"))?;
-                let field = format!("walls[{k}].normal");
-                let normal = self.pair(&w.normal, &field)?;
-                Wall::new(point, normal).ok_or_else(|| {
-                    self.error(
-                        w.normal.span(),
-                        &field,
-                        "must be a non-zero direction (into the wall's free side)",
-                    )
+                let w = self.wall(w.get_ref(), k)?;
+                Ok(Wall {
+                    point: w.point,
+                    normal: w.normal,
                 })
             })
             .collect()

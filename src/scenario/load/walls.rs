@@ -97,7 +97,7 @@ impl Checker<'_> {
     }
 
     /// The `k`-th (from 0) of `[[walls]]`, its normal normalised.
-    fn wall(&self, w: &RawWall, k: usize) -> Result<Wall, ScenarioError> {
+    pub(super) fn wall(&self, w: &RawWall, k: usize) -> Result<Wall, ScenarioError> {
         let point = self.pair(&w.point, &format!("walls[{k}].point"))?;
         let field = format!("walls[{k}].normal");
         let normal = self.pair(&w.normal, &field)?;
