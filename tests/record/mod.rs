@@ -1,4 +1,5 @@
 mod bodies_csv;
+mod bodies_table;
 mod rrd;
 mod rrd_bodies;
 mod rrd_sleigh;
