@@ -124,7 +124,7 @@ fn handles_are_generational_and_the_set_is_complete() {
 }
 
 #[test]
-fn a_removed_body_is_an_error_not_a_panic_and_its_joints_can_be_removed() {
+fn a_removed_body_takes_its_joints_with_it_and_the_world_steps_on() {
     let mut bodies = RigidBodySet::new();
     let mut rest = Rest::new(1.0 / 60.0);
     let (a, b) = (
@@ -134,9 +134,8 @@ fn a_removed_body_is_an_error_not_a_panic_and_its_joints_can_be_removed() {
     let mut joints = NonholonomicJointSet::new();
     let across = joints.insert(KnifeEdge::new(a, Blade::AcrossLineTo(b)));
     let along = joints.insert(KnifeEdge::new(b, Blade::AlongLineTo(a)));
-    let alone = joints.insert(KnifeEdge::new(a, Blade::Fixed(Vector::Y)));
-    joints.remove(alone);
     rest.step(&mut joints, &mut bodies, Vector::ZERO).unwrap();
+    assert_eq!(joints.drain_dropped().count(), 0);
     bodies.remove(
         b,
         &mut rest.islands,
@@ -146,30 +145,25 @@ fn a_removed_body_is_an_error_not_a_panic_and_its_joints_can_be_removed() {
         &mut rest.soft,
         true,
     );
+    let y = bodies[a].translation().y;
     for integrator in [Integrator::Geometric, Integrator::Projection] {
         rest.solver.set_integrator(integrator);
-        let err = rest
-            .step(&mut joints, &mut bodies, Vector::ZERO)
-            .unwrap_err();
-        assert!(
-            matches!(err, NonholonomicError::MissingBody { body, .. } if body == b),
-            "{err:?}"
-        );
-        assert!(
-            err.to_string().contains("not in the rigid-body set"),
-            "{err}"
-        );
-        assert!(
-            rest.solver
-                .project(&mut joints, &mut bodies, &mut rest.ij)
-                .is_err()
-        );
+        rest.step(&mut joints, &mut bodies, Vector::ZERO).unwrap();
     }
-    let mut gone = joints.remove_joints_attached_to_rigid_body(b);
+    let mut gone: Vec<_> = joints.drain_dropped().map(|(h, _)| h).collect();
     gone.sort();
     assert_eq!(gone, vec![across, along]);
+    assert_eq!(joints.drain_dropped().count(), 0, "drained once");
     assert!(joints.is_empty());
-    rest.step(&mut joints, &mut bodies, Vector::ZERO).unwrap();
+    // The body left steps on.
+    assert!(
+        bodies[a].translation().y > y,
+        "{} {y}",
+        bodies[a].translation().y
+    );
+    rest.solver
+        .project(&mut joints, &mut bodies, &mut rest.ij)
+        .unwrap();
 }
 
 #[test]

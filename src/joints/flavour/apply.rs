@@ -481,7 +481,14 @@ impl NonholonomicSolver {
         if !owning {
             self.taken.release(rapier.set());
         }
-        let mut members = Groups::members(&joints.joints, bodies)?;
+        let mut members = match Groups::members(&joints.joints, bodies) {
+            // A body left rapier's set: its joints go with it, and the rest steps on.
+            Err(NonholonomicError::MissingBody { .. }) => {
+                joints.drop_joints_of_missing_bodies(bodies);
+                Groups::members(&joints.joints, bodies)?
+            }
+            other => other?,
+        };
         let seeds: Vec<RigidBodyHandle> = members
             .iter()
             .flat_map(|m| m.bodies().into_iter().flatten())
@@ -495,7 +502,7 @@ impl NonholonomicSolver {
         members.extend(taken);
         self.groups.rebuild(&members, bodies);
         self.taken.hold(held, owning, rapier.set());
-        self.groups.built_for = Some(revision);
+        self.groups.built_for = Some(joints.revision());
         if changed {
             for (_, j) in joints.joints.iter_mut() {
                 j.impulse = JointImpulse::default();

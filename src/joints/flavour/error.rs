@@ -19,8 +19,10 @@ pub enum NonholonomicError {
         /// angle to the span of the others (at most [`RANK_TOLERANCE`](super::RANK_TOLERANCE)).
         pivot: f64,
     },
-    /// A joint names a body that is not in the rigid-body set (it was removed without
-    /// [`NonholonomicJointSet::remove_joints_attached_to_rigid_body`](super::NonholonomicJointSet::remove_joints_attached_to_rigid_body)).
+    /// A joint names a body that is not in the rigid-body set. The solver's steps and
+    /// projections no longer return it: they drop such joints and step on, and
+    /// [`NonholonomicJointSet::drain_dropped`](super::NonholonomicJointSet::drain_dropped)
+    /// gives them back.
     MissingBody {
         /// The joint.
         joint: NonholonomicJointHandle,

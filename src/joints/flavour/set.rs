@@ -77,6 +77,10 @@ pub struct NonholonomicJointSet {
     /// Counts the changes to the joints (added, removed, taken to change).
     #[cfg_attr(feature = "serde", serde(skip))]
     version: u64,
+    /// The joints the solver dropped because a body of theirs left the rigid-body set, until
+    /// the user drains them ([`Self::drain_dropped`]).
+    #[cfg_attr(feature = "serde", serde(skip))]
+    dropped: Vec<(NonholonomicJointHandle, NonholonomicJoint)>,
 }
 
 impl NonholonomicJointSet {
@@ -119,6 +123,31 @@ impl NonholonomicJointSet {
             self.remove(*h);
         }
         attached
+    }
+
+    /// Removes every joint that names a body no longer in `bodies`, keeping them for
+    /// [`Self::drain_dropped`]; the number removed. The solver calls it when it meets such a
+    /// joint, so that a body removed from rapier's set takes its joints with it.
+    pub(super) fn drop_joints_of_missing_bodies(&mut self, bodies: &RigidBodySet) -> usize {
+        let missing: Vec<NonholonomicJointHandle> = (self.joints.iter())
+            .filter(|(_, j)| j.kind.bodies().into_iter().flatten().any(|b| !bodies.contains(b)))
+            .map(|(i, _)| NonholonomicJointHandle(i))
+            .collect();
+        for h in &missing {
+            if let Some(j) = self.remove(*h) {
+                self.dropped.push((*h, j));
+            }
+        }
+        missing.len()
+    }
+
+    /// The joints dropped since the last call, because a body of theirs was removed from the
+    /// rigid-body set (as rapier's event collectors give their events: drain them once a
+    /// frame, or they pile up).
+    pub fn drain_dropped(
+        &mut self,
+    ) -> impl Iterator<Item = (NonholonomicJointHandle, NonholonomicJoint)> + '_ {
+        self.dropped.drain(..)
     }
 
     /// The joint, if the handle names one.
