@@ -123,3 +123,26 @@ fn a_knife_edge_on_a_multibody_link_is_refused_before_anything_moves() {
     let check = solver.check_multibody_joints(&joints, &world.multibody_joints);
     assert_eq!(check, Err(err));
 }
+
+#[test]
+fn a_body_given_additional_mass_steps_from_the_first_call() {
+    // Rapier applies a builder's additional mass inside its first step; the closure form then
+    // fails with NoMass unless the user recomputes it. One call gives the body its mass first.
+    let mut world = PhysicsWorld {
+        gravity: Vector::ZERO,
+        ..Default::default()
+    };
+    let sleigh = world.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .additional_mass_properties(MassProperties::new(Vector::ZERO, 1.0, 0.2))
+            .linvel(Vector::new(1.0, 0.3))
+            .angvel(1.0),
+    );
+    assert_eq!(world.bodies[sleigh].mass(), 0.0);
+    let mut joints = NonholonomicJointSet::new();
+    let knife = joints.insert(KnifeEdge::new(sleigh, Blade::Fixed(Vector::X)));
+    let mut solver = NonholonomicSolver::new();
+    solver.step_world(&mut joints, &mut world, &()).unwrap();
+    assert_eq!(world.bodies[sleigh].mass(), 1.0);
+    assert!(joints.residual(&world.bodies, knife).unwrap().abs() < 1e-15);
+}

@@ -2,14 +2,16 @@
 //! rapier's multibodies checked first.
 
 use super::forces::ForceField;
-use super::rapier::prelude::{MultibodyJointSet, PhysicsWorld};
+use super::rapier::prelude::{ColliderSet, MultibodyJointSet, PhysicsWorld, RigidBodySet};
 use super::{NonholonomicError, NonholonomicJointSet, NonholonomicSolver};
 
 impl NonholonomicSolver {
     /// One step of rapier's `world` with the joints: [`Self::step`] with the world's gravity,
     /// parameters and sets, and `field`'s forces (`&()` for none). A joint on a body that is a
     /// link of one of the world's multibodies is refused first
-    /// ([`NonholonomicError::MultibodyLink`]), before anything moves.
+    /// ([`NonholonomicError::MultibodyLink`]), before anything moves. A joint's dynamic body
+    /// that has no mass yet gets it from its colliders and additional mass first, as rapier
+    /// would give it in its step (no `recompute_mass_properties_from_colliders` needed).
     ///
     /// ```
     /// use nhfork::joints::f64::prelude::*;
@@ -40,6 +42,7 @@ impl NonholonomicSolver {
         field: &dyn ForceField,
     ) -> Result<(), NonholonomicError> {
         self.check_multibody_joints(joints, &world.multibody_joints)?;
+        give_mass(joints, &mut world.bodies, &world.colliders);
         let PhysicsWorld {
             gravity,
             integration_parameters,
@@ -80,5 +83,19 @@ impl NonholonomicSolver {
             }
         }
         Ok(())
+    }
+}
+
+/// Each dynamic body of an enabled joint with no mass yet, its mass properties computed from
+/// its colliders and additional mass (rapier does it only inside its step).
+fn give_mass(joints: &NonholonomicJointSet, bodies: &mut RigidBodySet, colliders: &ColliderSet) {
+    for (_, j) in joints.iter().filter(|(_, j)| j.enabled) {
+        for body in j.kind.bodies().into_iter().flatten() {
+            // `get_mut` marks the body changed for rapier: taken only when there is work.
+            let massless = bodies.get(body).is_some_and(|b| b.is_dynamic() && b.mass() == 0.0);
+            if let Some(rb) = bodies.get_mut(body).filter(|_| massless) {
+                rb.recompute_mass_properties_from_colliders(colliders);
+            }
+        }
     }
 }
