@@ -45,6 +45,8 @@ struct SpringField {
     handles: Vec<Vec<RigidBodyHandle>>,
     /// Per spring: true when the field applies it (both ends in one group, or fixed).
     in_field: Vec<bool>,
+    /// Every body at its start, for the fixed ones' poses (read at every stage: not rebuilt).
+    start: Vec<BodyState>,
 }
 
 impl SpringField {
@@ -52,7 +54,7 @@ impl SpringField {
     fn end(&self, copy: usize, i: usize, at: &BodyPoses) -> Option<BodyState> {
         let b = &self.scene.bodies()[i];
         if b.fixed {
-            return Some(self.scene.initial_state().bodies[i]);
+            return Some(self.start[i]);
         }
         let h = self.handles[copy][i];
         Some(BodyState {
@@ -206,6 +208,7 @@ impl RapierBodies {
                 body_of,
                 handles,
                 in_field,
+                start: scene.initial_state().bodies,
             },
             motors,
             contacts: None,
@@ -320,19 +323,13 @@ impl RapierBodies {
                 }
             }
         }
-        for w in scene.walls() {
-            let wall = self
-                .bodies
-                .insert(RigidBodyBuilder::fixed().translation(from64(w.point)));
-            // The model normalised it: rapier takes it as it is.
-            let normal = super::rapier::na::Unit::new_unchecked(from64(w.normal));
-            let half_space = collider(ColliderBuilder::halfspace(normal));
-            obstacles.push(self.sets.colliders.insert_with_parent(
-                half_space,
-                wall,
-                &mut self.bodies,
-            ));
-        }
+        let walls = scene.walls().iter().map(|w| (w.point, w.normal));
+        obstacles.extend(super::world::insert_walls(
+            &mut self.sets,
+            &mut self.bodies,
+            walls,
+            e,
+        ));
         if joints_solve && !movers.is_empty() {
             self.contacts = Some(ColliderContacts::new(
                 &self.sets.colliders,

@@ -251,20 +251,8 @@ impl RapierForks {
                 );
             }
         }
-        let mut halfspaces = Vec::new();
-        for w in &walls.walls {
-            let wall = self
-                .bodies
-                .insert(RigidBodyBuilder::fixed().translation(from64(w.point)));
-            // The model normalised it: rapier takes it as it is.
-            let normal = super::rapier::na::Unit::new_unchecked(from64(w.normal));
-            let half_space = collider(ColliderBuilder::halfspace(normal));
-            halfspaces.push(self.sets.colliders.insert_with_parent(
-                half_space,
-                wall,
-                &mut self.bodies,
-            ));
-        }
+        let lines = walls.walls.iter().map(|w| (w.point, w.normal));
+        let halfspaces = super::world::insert_walls(&mut self.sets, &mut self.bodies, lines, e);
         if joints_solve {
             self.contacts = Some(ColliderContacts::new(
                 &self.sets.colliders,
