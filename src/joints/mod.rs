@@ -383,6 +383,7 @@ macro_rules! flavour {
             mod settle;
             mod snapshot;
             mod world;
+            mod world_contacts;
             mod solver;
 
             pub use contacts::{ColliderContacts, ContactField, Impact, ObstacleContact};

@@ -16,3 +16,5 @@ mod serde;
 mod sleigh;
 #[cfg(feature = "f64")]
 mod world;
+#[cfg(feature = "f64")]
+mod world_contacts;

@@ -110,6 +110,7 @@ impl NonholonomicSolver {
         impulse_joints: &mut ImpulseJointSet,
     ) -> Result<(), NonholonomicError> {
         self.impacts.clear();
+        self.find_reach(None);
         let rapier = Rapier::Shared(impulse_joints);
         self.projection(joints, bodies, rapier, Solve::default())
     }
@@ -126,6 +127,7 @@ impl NonholonomicSolver {
         contacts: &dyn ContactField,
     ) -> Result<(), NonholonomicError> {
         self.impacts.clear();
+        self.find_reach(Some(contacts));
         let solve = Solve {
             contacts: Some(contacts),
             ..Solve::default()
@@ -208,6 +210,7 @@ impl NonholonomicSolver {
             drift,
             gravity,
         } = step;
+        self.find_reach(solve.contacts);
         match self.integrator() {
             Integrator::Projection => {
                 self.carried.clear();
@@ -231,6 +234,19 @@ impl NonholonomicSolver {
                 self.give_back_forces(bodies);
                 end
             }
+        }
+    }
+
+    /// The pairs of bodies `contacts` may bring together in this step, into `reach`.
+    fn find_reach(&mut self, contacts: Option<&dyn ContactField>) {
+        self.reach.clear();
+        if let Some(field) = contacts {
+            field.pairs_in_reach(&mut self.reach);
+            for pair in &mut self.reach {
+                pair.sort_by_key(|h| h.into_raw_parts());
+            }
+            self.reach.sort_by_key(|p| p.map(|h| h.into_raw_parts()));
+            self.reach.dedup();
         }
     }
 
@@ -265,7 +281,7 @@ impl NonholonomicSolver {
         };
         self.solve_all(stage, solve)?;
         self.write_back(joints, bodies, stage);
-        if stage == Stage::End && solve.contacts.is_none() {
+        if stage == Stage::End && (solve.contacts.is_none() || self.impacts.is_empty()) {
             self.keep_drift_velocities(bodies);
         }
         Ok(())
@@ -376,6 +392,7 @@ impl NonholonomicSolver {
         gravity: Vector2<f64>,
     ) -> Result<Loaded, NonholonomicError> {
         let current = self.groups.built_for == Some(joints.revision())
+            && self.groups.reach == self.reach
             && self.taken.owning() == rapier.owns()
             && self.taken.unchanged(rapier.set(), bodies)
             && self.refresh_rapier_rows(rapier.set());
@@ -489,6 +506,12 @@ impl NonholonomicSolver {
             }
             other => other?,
         };
+        members.extend(
+            self.reach
+                .iter()
+                .filter(|pair| pair.iter().all(|b| bodies.get(*b).is_some_and(|b| b.is_enabled())))
+                .map(|&pair| Member::Contact(pair)),
+        );
         let seeds: Vec<RigidBodyHandle> = members
             .iter()
             .flat_map(|m| m.bodies().into_iter().flatten())
@@ -503,6 +526,7 @@ impl NonholonomicSolver {
         self.groups.rebuild(&members, bodies);
         self.taken.hold(held, owning, rapier.set());
         self.groups.built_for = Some(joints.revision());
+        self.groups.reach.clone_from(&self.reach);
         if changed {
             for (_, j) in joints.joints.iter_mut() {
                 j.impulse = JointImpulse::default();

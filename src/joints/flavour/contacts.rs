@@ -11,13 +11,20 @@ use super::rapier::prelude::{
 use super::{Real, real, wide};
 use super::forces::BodyPoses;
 
-/// A contact of one of the joints' bodies with an obstacle that stays still over the step.
+/// A contact of one of a group's bodies with an obstacle: a still collider, or another body
+/// of the same group (a knife-edge body, or a plain dynamic or kinematic body that joined the
+/// group for the step because it may touch one).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ObstacleContact {
     /// The body that touches.
     pub body: RigidBodyHandle,
+    /// The body it touches, when that body is in the group (it takes the opposite impulse);
+    /// None for a still obstacle.
+    pub other: Option<RigidBodyHandle>,
     /// Where it touches (on its own surface), in world coordinates.
     pub point: Vector,
+    /// Where the obstacle is touched (on its surface), in world coordinates.
+    pub other_point: Vector,
     /// The unit direction in which the obstacle pushes the body.
     pub normal: Vector,
     /// The signed distance to the obstacle: positive while apart, negative when penetrating
@@ -50,6 +57,8 @@ impl ObstacleContact {
 pub struct Impact {
     /// The body that touched.
     pub body: RigidBodyHandle,
+    /// The body it touched, if one of the group's (see [`ObstacleContact::other`]).
+    pub other: Option<RigidBodyHandle>,
     /// When, in seconds after the start of the step (at its end, `dt`, for the projection
     /// integrator, which finds impacts after rapier's step; 0 from
     /// [`NonholonomicSolver::project_with_contacts`](super::NonholonomicSolver::project_with_contacts)).
@@ -71,6 +80,7 @@ pub struct Impact {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct ImpactInF64 {
     pub body: RigidBodyHandle,
+    pub other: Option<RigidBodyHandle>,
     pub time: f64,
     pub point: Vector2<f64>,
     pub normal: Vector2<f64>,
@@ -85,6 +95,7 @@ impl ImpactInF64 {
         let vector = |v: Vector2<f64>| Vector::new(real(v.x), real(v.y));
         Impact {
             body: self.body,
+            other: self.other,
             time: real(self.time),
             point: vector(self.point),
             normal: vector(self.normal),
@@ -102,6 +113,28 @@ pub trait ContactField {
     /// Appends to `out` the contacts of the bodies of `at` whose distance is below
     /// `prediction`.
     fn contacts(&self, at: &BodyPoses, prediction: Real, out: &mut Vec<ObstacleContact>);
+
+    /// Appends to `out` the pairs of bodies that may touch each other in the coming step
+    /// (none by default): each pair is solved in one group, so that a plain dynamic body a
+    /// knife-edge body may push joins that body's group for the step.
+    fn pairs_in_reach(&self, out: &mut Vec<[RigidBodyHandle; 2]>) {
+        let _ = out;
+    }
+
+    /// The earliest time in (0, `duration`) at which two shapes of the bodies of `at` touch,
+    /// each body moving rigidly from there with the velocity `motion` gives it (its centre of
+    /// mass at the linear velocity, turning about it at the angular one); None if none does.
+    /// A step checks for penetration at its end: this finds a thin body crossed within one
+    /// step, which that check misses. None by default (the end's check alone).
+    fn first_touch(
+        &self,
+        at: &BodyPoses,
+        motion: &dyn Fn(RigidBodyHandle) -> Option<(Vector, Real)>,
+        duration: Real,
+    ) -> Option<Real> {
+        let _ = (at, motion, duration);
+        None
+    }
 }
 
 /// No contacts.
@@ -217,7 +250,9 @@ impl ContactField for ColliderContacts {
                     );
                     out.push(ObstacleContact {
                         body,
+                        other: None,
                         point: c.point2,
+                        other_point: c.point1,
                         normal: c.normal1,
                         dist: c.dist,
                         restitution: e.clamp(0.0, 1.0),

@@ -40,6 +40,9 @@ pub(super) struct Groups {
     pub dynamic: Vec<bool>,
     /// Some group holds a rapier joint.
     pub any_locked: bool,
+    /// The pairs of bodies in reach of each other they were built with (see
+    /// [`ContactField::pairs_in_reach`](super::ContactField::pairs_in_reach)).
+    pub reach: Vec<[RigidBodyHandle; 2]>,
 }
 
 /// Whose row it is: a joint of the set, or a rapier joint (one row per locked axis).
@@ -61,13 +64,16 @@ pub(super) enum Member<'a> {
         bodies: [RigidBodyHandle; 2],
         axes: LockedAxes,
     },
+    /// Two bodies that may touch in the step (no rows: their contacts are solved in the
+    /// group).
+    Contact([RigidBodyHandle; 2]),
 }
 
 impl Member<'_> {
     pub fn bodies(&self) -> [Option<RigidBodyHandle>; 2] {
         match self {
             Member::Joint(_, j) => j.kind.bodies(),
-            Member::Rapier { bodies, .. } => bodies.map(Some),
+            Member::Rapier { bodies, .. } | Member::Contact(bodies) => bodies.map(Some),
         }
     }
 
@@ -75,7 +81,7 @@ impl Member<'_> {
     pub fn rapier_handle(&self) -> Option<ImpulseJointHandle> {
         match self {
             Member::Rapier { handle, .. } => Some(*handle),
-            Member::Joint(..) => None,
+            Member::Joint(..) | Member::Contact(_) => None,
         }
     }
 
@@ -87,6 +93,7 @@ impl Member<'_> {
                 .iter()
                 .map(|a| (RowOwner::Rapier(*handle), RowKind::Locked(*a)))
                 .collect(),
+            Member::Contact(_) => Vec::new(),
         }
     }
 }

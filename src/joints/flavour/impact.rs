@@ -3,6 +3,8 @@
 
 use nalgebra::Vector2;
 
+use super::rapier::math::Vector;
+use super::rapier::prelude::RigidBodyHandle;
 use super::{Real, real, wide};
 use super::RANK_TOLERANCE;
 use super::contacts::{ContactField, ImpactInF64, ObstacleContact};
@@ -52,6 +54,14 @@ struct Search<'a> {
     ignore: &'a [usize],
 }
 
+/// A check for a body crossed within a piece: the piece's length, the gap tolerance and the
+/// contacts left out.
+struct Crossing<'a> {
+    rest: f64,
+    touch: f64,
+    ignore: &'a [usize],
+}
+
 fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
     a.x * b.y - a.y * b.x
 }
@@ -85,25 +95,27 @@ impl GroupSolver<'_> {
         field.contacts(&at, real(prediction), &mut self.s.contacts);
     }
 
-    fn slot_of(&self, c: &ObstacleContact) -> Option<usize> {
-        self.states.iter().position(|s| s.handle == c.body)
+    fn slot_of(&self, body: RigidBodyHandle) -> Option<usize> {
+        self.states.iter().position(|s| s.handle == body)
     }
 
     /// A contact's row at `probe`: the normal for the body's velocity, lever × normal for its
-    /// spin.
+    /// spin; and the opposite for the other body's, if it is one of the group's (equal and
+    /// opposite impulses, so that the pair's momentum along the normal is kept).
     fn contact_row(&self, c: &ObstacleContact) -> Option<Row> {
-        let slot = self.slot_of(c)?;
+        let slot = self.slot_of(c.body)?;
         let (point, normal, _, _) = c.in_f64();
-        let lever = point - self.s.probe[slot].com;
+        let entry = |slot: usize, point: Vector2<f64>, sign: f64| Entry {
+            slot,
+            lin: normal * sign,
+            ang: sign * cross(point - self.s.probe[slot].com, normal),
+        };
+        let other = c.other.and_then(|b| self.slot_of(b)).map(|k| {
+            let p = c.other_point;
+            entry(k, Vector2::new(wide(p.x), wide(p.y)), -1.0)
+        });
         Some(Row {
-            entries: [
-                Some(Entry {
-                    slot,
-                    lin: normal,
-                    ang: cross(lever, normal),
-                }),
-                None,
-            ],
+            entries: [Some(entry(slot, point, 1.0)), other],
         })
     }
 
@@ -245,6 +257,7 @@ impl GroupSolver<'_> {
             let (point, normal, _, _) = c.in_f64();
             impacts.push(ImpactInF64 {
                 body: c.body,
+                other: c.other,
                 time,
                 point,
                 normal,
@@ -315,13 +328,19 @@ impl GroupSolver<'_> {
             {
                 *p = q.drifted(*v, rest);
             }
-            let end_gap = self.penetration(stage.field, 0.0, &ignore);
+            let mut end_gap = self.penetration(stage.field, 0.0, &ignore);
+            let mut until = rest;
             if end_gap >= -touch {
-                self.add_impulses(out);
-                break;
+                let crossing = Crossing { rest, touch, ignore: &ignore };
+                let Some((t, gap)) = self.crossed(joints, crossing, field, stage.field, lambda)?
+                else {
+                    self.add_impulses(out);
+                    break;
+                };
+                (until, end_gap) = (t, gap);
             }
             let search = Search {
-                rest,
+                rest: until,
                 touch,
                 end_gap,
                 ignore: &ignore,
@@ -351,6 +370,43 @@ impl GroupSolver<'_> {
             self.drift_over_pieces(h, h - done);
         }
         self.check_finite()
+    }
+
+    /// A body crossed within the piece though its end is clear: where parry's cast of the
+    /// piece's rigid motion finds a first touch, the scheme's own motion is tried a little
+    /// after it (1/256 of the rest of the piece, then doubling) until a trial penetrates.
+    /// Returns that trial's length and gap, or None, the piece then solved again whole.
+    fn crossed(
+        &mut self,
+        joints: &[JointSlots],
+        crossing: Crossing,
+        force: &dyn ForceFieldInF64,
+        field: &dyn ContactField,
+        lambda: &mut [f64],
+    ) -> Result<Option<(f64, f64)>, GroupFailure> {
+        let Crossing { rest, touch, ignore } = crossing;
+        let (states, vel) = (self.states, &*self.vel);
+        let motion = |b: RigidBodyHandle| {
+            let v = vel[states.iter().position(|s| s.handle == b)?];
+            Some((Vector::new(real(v.lin.x), real(v.lin.y)), real(v.ang)))
+        };
+        let at = BodyPoses::new(self.states, &self.s.q0);
+        let Some(hit) = field.first_touch(&at, &motion, real(rest)).map(wide) else {
+            return Ok(None);
+        };
+        for k in (1..=8).rev() {
+            let t = hit + (rest - hit) * 0.5f64.powi(k);
+            self.piece(joints, t, force, lambda)?;
+            for i in 0..self.states.len() {
+                self.s.probe[i] = self.s.q0[i].drifted(self.vel[i], t);
+            }
+            let gap = self.penetration(field, 0.0, ignore);
+            if gap < -touch {
+                return Ok(Some((t, gap)));
+            }
+        }
+        self.piece(joints, rest, force, lambda)?;
+        Ok(None)
     }
 
     /// The contacts already penetrating beyond `touch` at the piece's start `q0` without

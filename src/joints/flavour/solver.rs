@@ -8,7 +8,7 @@ use super::group::Scratch;
 use super::groups::Groups;
 use super::joint::JointImpulse;
 use super::rapier::math::Vector;
-use super::rapier::prelude::RigidBody;
+use super::rapier::prelude::{ColliderHandle, InteractionGroups, RigidBody, RigidBodyHandle};
 use super::rapier_joints::{RapierJoints, Taken};
 use super::snapshot::{BodyState, Pose, Vel};
 
@@ -139,6 +139,12 @@ pub struct NonholonomicSolver {
     pub(super) mus: Vec<f64>,
     /// The impacts of the last step or projection with contacts.
     pub(super) impacts: Vec<ImpactInF64>,
+    /// The pairs of bodies that may touch in the current step (sorted, each pair once): each
+    /// pair is grouped together.
+    pub(super) reach: Vec<[RigidBodyHandle; 2]>,
+    /// The colliders [`Self::step_world`] holds in no solver group (the joints solve their
+    /// contacts), with the groups the user gave them.
+    pub(super) held: std::collections::HashMap<ColliderHandle, InteractionGroups>,
     /// Per group: false when all its bodies sleep (it is left alone).
     pub(super) active: Vec<bool>,
     pub(super) stage: StepStage,

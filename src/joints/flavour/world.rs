@@ -2,7 +2,10 @@
 //! rapier's multibodies checked first.
 
 use super::forces::ForceField;
-use super::rapier::prelude::{ColliderSet, MultibodyJointSet, PhysicsWorld, RigidBodySet};
+use super::rapier::prelude::{
+    ColliderSet, InteractionGroups, MultibodyJointSet, PhysicsWorld, RigidBodyHandle, RigidBodySet,
+};
+use super::world_contacts::{WorldContacts, WorldParts};
 use super::{NonholonomicError, NonholonomicJointSet, NonholonomicSolver};
 
 impl NonholonomicSolver {
@@ -59,12 +62,68 @@ impl NonholonomicSolver {
             ..
         } = world;
         let params = *integration_parameters;
-        self.step(joints, bodies, impulse_joints, &params, *gravity, field, |b, ij, g| {
-            physics_pipeline.step(
-                g, &params, islands, broad_phase, narrow_phase, b, colliders, ij,
-                multibody_joints, soft_bodies, ccd_solver, &(), &(),
-            );
-        })
+        let parts = WorldParts {
+            bodies,
+            colliders,
+            impulse_joints,
+            broad_phase,
+            narrow_phase,
+        };
+        let held = &self.held;
+        let contacts = WorldContacts::new(
+            joints,
+            parts,
+            params.dt,
+            *gravity,
+            params.prediction_distance(),
+            &|h, c| held.get(&h).copied().unwrap_or(c.solver_groups()),
+        );
+        give_mass_to(contacts.moving_bodies(), bodies, colliders);
+        self.hold_colliders(contacts.moving_bodies(), bodies, colliders);
+        self.step_with_contacts(
+            joints,
+            bodies,
+            impulse_joints,
+            &params,
+            *gravity,
+            field,
+            &contacts,
+            |b, ij, g| {
+                physics_pipeline.step(
+                    g, &params, islands, broad_phase, narrow_phase, b, colliders, ij,
+                    multibody_joints, soft_bodies, ccd_solver, &(), &(),
+                );
+            },
+        )
+    }
+
+    /// Keeps rapier's solver off the contacts the joints solve: the colliders of the dynamic
+    /// `moving` bodies are held in no solver group (their own groups kept, and given back when
+    /// the body leaves the joints' contacts).
+    fn hold_colliders(
+        &mut self,
+        moving: &[RigidBodyHandle],
+        bodies: &RigidBodySet,
+        colliders: &mut ColliderSet,
+    ) {
+        let wanted: std::collections::HashSet<_> = moving
+            .iter()
+            .filter_map(|h| bodies.get(*h).filter(|b| b.is_dynamic()))
+            .flat_map(|b| b.colliders().iter().copied())
+            .collect();
+        self.held.retain(|h, groups| {
+            let keep = wanted.contains(h);
+            if let Some(c) = colliders.get_mut(*h).filter(|_| !keep) {
+                c.set_solver_groups(*groups);
+            }
+            keep && colliders.get(*h).is_some()
+        });
+        for h in wanted {
+            if let Some(c) = colliders.get_mut(h).filter(|_| !self.held.contains_key(&h)) {
+                self.held.insert(h, c.solver_groups());
+                c.set_solver_groups(InteractionGroups::none());
+            }
+        }
     }
 
     /// The first enabled joint with a body that is a link of a multibody of
@@ -90,12 +149,21 @@ impl NonholonomicSolver {
 /// its colliders and additional mass (rapier does it only inside its step).
 fn give_mass(joints: &NonholonomicJointSet, bodies: &mut RigidBodySet, colliders: &ColliderSet) {
     for (_, j) in joints.iter().filter(|(_, j)| j.enabled) {
-        for body in j.kind.bodies().into_iter().flatten() {
-            // `get_mut` marks the body changed for rapier: taken only when there is work.
-            let massless = bodies.get(body).is_some_and(|b| b.is_dynamic() && b.mass() == 0.0);
-            if let Some(rb) = bodies.get_mut(body).filter(|_| massless) {
-                rb.recompute_mass_properties_from_colliders(colliders);
-            }
+        give_mass_to(j.kind.bodies().iter().flatten(), bodies, colliders);
+    }
+}
+
+/// [`give_mass`] for the dynamic bodies of `handles`.
+fn give_mass_to<'h>(
+    handles: impl IntoIterator<Item = &'h RigidBodyHandle>,
+    bodies: &mut RigidBodySet,
+    colliders: &ColliderSet,
+) {
+    for &body in handles {
+        // `get_mut` marks the body changed for rapier: taken only when there is work.
+        let massless = bodies.get(body).is_some_and(|b| b.is_dynamic() && b.mass() == 0.0);
+        if let Some(rb) = bodies.get_mut(body).filter(|_| massless) {
+            rb.recompute_mass_properties_from_colliders(colliders);
         }
     }
 }

@@ -1,0 +1,330 @@
+//! Contacts from rapier's world: every collider that the joints' bodies, and the plain bodies
+//! they may push, can touch within a step, found over rapier's broad phase; and their contacts
+//! by parry's queries at the poses the step asks about.
+
+use std::collections::{HashMap, HashSet};
+
+use super::Real;
+use super::contacts::{ContactField, ObstacleContact};
+use super::forces::BodyPoses;
+use super::rapier::math::{Pose, Vector};
+use super::rapier::parry::bounding_volume::BoundingVolume;
+use super::rapier::parry::query::{self, NonlinearRigidMotion};
+use super::rapier::prelude::{
+    BroadPhaseBvh, CoefficientCombineRule, Collider, ColliderHandle, ColliderSet,
+    ImpulseJointSet, InteractionGroups, NarrowPhase, QueryFilter, RigidBodyHandle, RigidBodySet,
+    SharedShape, ShapeType,
+};
+use super::set::NonholonomicJointSet;
+
+/// The parts of a rapier world that the contacts are read from.
+#[derive(Clone, Copy)]
+pub(super) struct WorldParts<'a> {
+    pub bodies: &'a RigidBodySet,
+    pub colliders: &'a ColliderSet,
+    pub impulse_joints: &'a ImpulseJointSet,
+    pub broad_phase: &'a BroadPhaseBvh,
+    pub narrow_phase: &'a NarrowPhase,
+}
+
+/// One collider of a pair: with its body if that body moves with the group (dynamic or
+/// kinematic), or still where it is (a fixed body's collider, or one with no body).
+#[derive(Clone)]
+struct Side {
+    body: Option<RigidBodyHandle>,
+    shape: SharedShape,
+    /// Relative to the body's frame if it has one that moves, else in the world.
+    pose: Pose,
+    restitution: Real,
+    rule: CoefficientCombineRule,
+}
+
+/// The contacts of one step: the pairs of colliders in reach of each other, the first of each
+/// pair on a body that moves with a group.
+#[derive(Clone, Default)]
+pub(super) struct WorldContacts {
+    sides: Vec<Side>,
+    pairs: Vec<[usize; 2]>,
+    reach: Vec<[RigidBodyHandle; 2]>,
+    /// The bodies whose contacts the joints solve this step (rapier must not).
+    moving: Vec<RigidBodyHandle>,
+}
+
+/// How far a step of `h` may take any point of a collider of a body moving at `speed` and
+/// `spin`, `radius` from its centre of mass, under `gravity`.
+fn reach_of(speed: Real, spin: Real, radius: Real, gravity: Real, h: Real) -> Real {
+    (speed + spin.abs() * radius + gravity * h) * h
+}
+
+impl WorldContacts {
+    /// The pairs in reach within a step of `h` under `gravity`: from each dynamic body of the
+    /// enabled joints (and the bodies joined to them by rapier's impulse joints), every
+    /// collider whose box rapier's broad phase holds within the body's reach; a plain
+    /// dynamic body met joins, and its own reach is searched in turn. `groups` gives a
+    /// collider's solver groups as the user set them (the solver holds some at none).
+    pub fn new(
+        joints: &NonholonomicJointSet,
+        world: WorldParts,
+        h: Real,
+        gravity: Vector,
+        margin: Real,
+        groups: &dyn Fn(ColliderHandle, &Collider) -> InteractionGroups,
+    ) -> Self {
+        let mut found = Finder {
+            world,
+            h,
+            gravity: gravity.length(),
+            margin: margin + others_reach(world.bodies, h),
+            groups,
+            contacts: Self::default(),
+            side_of: HashMap::new(),
+            paired: HashSet::new(),
+            queue: Vec::new(),
+            seen: HashSet::new(),
+        };
+        found.seed(joints);
+        while let Some(body) = found.queue.pop() {
+            found.search(body);
+        }
+        found.contacts
+    }
+
+    /// The bodies whose contacts the joints solve this step.
+    pub fn moving_bodies(&self) -> &[RigidBodyHandle] {
+        &self.moving
+    }
+
+    /// The side's rigid motion from its pose at `at`.
+    fn motion_of(
+        &self,
+        side: &Side,
+        at: &BodyPoses,
+        motion: &dyn Fn(RigidBodyHandle) -> Option<(Vector, Real)>,
+    ) -> Option<NonlinearRigidMotion> {
+        let pose = self.pose_at(side, at)?;
+        let Some(body) = side.body else {
+            return Some(NonlinearRigidMotion::constant_position(pose));
+        };
+        let com = at.center_of_mass(body)?;
+        let (linvel, angvel) = motion(body).unwrap_or((Vector::ZERO, 0.0));
+        let local_center = pose.inverse_transform_point(com);
+        Some(NonlinearRigidMotion::new(pose, local_center, linvel, angvel))
+    }
+
+    fn pose_at(&self, side: &Side, at: &BodyPoses) -> Option<Pose> {
+        match side.body {
+            Some(b) => at.frame(b).map(|frame| frame * side.pose),
+            None => Some(side.pose),
+        }
+    }
+}
+
+/// The fastest any awake body's centre moves over a step of `h` (the boxes in rapier's broad
+/// phase are where the bodies were at the end of the last step).
+fn others_reach(bodies: &RigidBodySet, h: Real) -> Real {
+    let fastest = bodies
+        .iter()
+        .filter(|(_, b)| !b.is_fixed() && !b.is_sleeping())
+        .map(|(_, b)| b.linvel().length())
+        .fold(0.0, Real::max);
+    fastest * h
+}
+
+/// The search of [`WorldContacts::new`].
+struct Finder<'a, 'g> {
+    world: WorldParts<'a>,
+    h: Real,
+    gravity: Real,
+    margin: Real,
+    groups: &'g dyn Fn(ColliderHandle, &Collider) -> InteractionGroups,
+    contacts: WorldContacts,
+    side_of: HashMap<ColliderHandle, usize>,
+    paired: HashSet<(ColliderHandle, ColliderHandle)>,
+    queue: Vec<RigidBodyHandle>,
+    seen: HashSet<RigidBodyHandle>,
+}
+
+impl Finder<'_, '_> {
+    /// The dynamic bodies of the enabled joints, and those rapier's joints tie to them.
+    fn seed(&mut self, joints: &NonholonomicJointSet) {
+        for (_, j) in joints.iter().filter(|(_, j)| j.enabled) {
+            for body in j.kind.bodies().into_iter().flatten() {
+                self.visit(body);
+            }
+        }
+        let mut k = 0;
+        while k < self.queue.len() {
+            let body = self.queue[k];
+            for (a, b, _, _) in self.world.impulse_joints.attached_joints(body) {
+                self.visit(if a == body { b } else { a });
+            }
+            k += 1;
+        }
+    }
+
+    /// Queues a dynamic body not yet met.
+    fn visit(&mut self, body: RigidBodyHandle) {
+        let dynamic = self.world.bodies.get(body).is_some_and(|b| b.is_dynamic() && b.is_enabled());
+        if dynamic && self.seen.insert(body) {
+            self.queue.push(body);
+        }
+    }
+
+    /// Every collider in reach of `body`'s colliders.
+    fn search(&mut self, body: RigidBodyHandle) {
+        let world = self.world;
+        let rb = &world.bodies[body];
+        let (speed, spin) = (rb.linvel().length(), rb.angvel());
+        let com = rb.center_of_mass();
+        let pipeline = world.broad_phase.as_query_pipeline(
+            world.narrow_phase.query_dispatcher(),
+            world.bodies,
+            world.colliders,
+            QueryFilter::default().exclude_sensors(),
+        );
+        for &ch in rb.colliders() {
+            let Some(co) = world.colliders.get(ch).filter(|c| c.is_enabled() && !c.is_sensor())
+            else {
+                continue;
+            };
+            let radius = co.compute_aabb().center().distance(com)
+                + co.shape().compute_local_bounding_sphere().radius;
+            let reach = reach_of(speed, spin, radius, self.gravity, self.h) + self.margin;
+            let aabb = co.compute_aabb().loosened(reach);
+            for (oh, other) in pipeline.intersect_aabb_conservative(aabb) {
+                if other.parent() != Some(body) && self.may_touch(ch, co, oh, other) {
+                    self.pair(body, ch, co, oh, other);
+                }
+            }
+        }
+    }
+
+    /// Whether rapier would let the two colliders touch and respond: their collision and
+    /// (the user's) solver groups, and neither a half-space on a moving body.
+    fn may_touch(&self, ch: ColliderHandle, co: &Collider, oh: ColliderHandle, other: &Collider) -> bool {
+        co.collision_groups().test(other.collision_groups())
+            && (self.groups)(ch, co).test((self.groups)(oh, other))
+            && co.shape().shape_type() != ShapeType::HalfSpace
+    }
+
+    /// The pair of `co` on `body` with `other`, once; a dynamic or kinematic body of `other`
+    /// is in reach of `body` (a dynamic one is searched in turn).
+    fn pair(&mut self, body: RigidBodyHandle, ch: ColliderHandle, co: &Collider, oh: ColliderHandle, other: &Collider) {
+        let key = if ch.into_raw_parts() < oh.into_raw_parts() {
+            (ch, oh)
+        } else {
+            (oh, ch)
+        };
+        if !self.paired.insert(key) {
+            return;
+        }
+        let moving = other
+            .parent()
+            .filter(|b| self.world.bodies.get(*b).is_some_and(|b| !b.is_fixed()));
+        if let Some(o) = moving {
+            if other.shape().shape_type() == ShapeType::HalfSpace {
+                return;
+            }
+            self.contacts.reach.push([body, o]);
+            self.visit(o);
+        }
+        let a = self.side(ch, co, Some(body));
+        let b = self.side(oh, other, moving);
+        self.contacts.pairs.push([a, b]);
+        for b in [Some(body), moving].into_iter().flatten() {
+            if !self.contacts.moving.contains(&b) {
+                self.contacts.moving.push(b);
+            }
+        }
+    }
+
+    fn side(&mut self, handle: ColliderHandle, co: &Collider, body: Option<RigidBodyHandle>) -> usize {
+        if let Some(&k) = self.side_of.get(&handle) {
+            return k;
+        }
+        let pose = match body {
+            Some(_) => co.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY),
+            None => *co.position(),
+        };
+        self.contacts.sides.push(Side {
+            body,
+            shape: co.shared_shape().clone(),
+            pose,
+            restitution: co.restitution(),
+            rule: co.restitution_combine_rule(),
+        });
+        self.side_of.insert(handle, self.contacts.sides.len() - 1);
+        self.contacts.sides.len() - 1
+    }
+}
+
+impl ContactField for WorldContacts {
+    fn contacts(&self, at: &BodyPoses, prediction: Real, out: &mut Vec<ObstacleContact>) {
+        for (pair, &[a, b]) in self.pairs.iter().enumerate() {
+            let (sa, sb) = (&self.sides[a], &self.sides[b]);
+            let Some(body) = sa.body.filter(|h| at.frame(*h).is_some()) else {
+                continue;
+            };
+            let (Some(pa), Some(pb)) = (self.pose_at(sa, at), self.pose_at(sb, at)) else {
+                continue;
+            };
+            // The other first: parry 0.31 answers a half-space second with the wrong side.
+            let Ok(Some(c)) = query::contact(&pb, sb.shape.as_ref(), &pa, sa.shape.as_ref(), prediction)
+            else {
+                continue;
+            };
+            let e = CoefficientCombineRule::combine(sa.restitution, sb.restitution, sa.rule, sb.rule);
+            out.push(ObstacleContact {
+                body,
+                other: sb.body,
+                point: c.point2,
+                other_point: c.point1,
+                normal: c.normal1,
+                dist: c.dist,
+                restitution: e.clamp(0.0, 1.0),
+                pair,
+            });
+        }
+    }
+
+    fn pairs_in_reach(&self, out: &mut Vec<[RigidBodyHandle; 2]>) {
+        out.extend_from_slice(&self.reach);
+    }
+
+    /// By parry's nonlinear shape cast, pair by pair (a pair with a half-space, which parry
+    /// 0.31 cannot cast, is left to the end's check: nothing crosses a half-space).
+    fn first_touch(
+        &self,
+        at: &BodyPoses,
+        motion: &dyn Fn(RigidBodyHandle) -> Option<(Vector, Real)>,
+        duration: Real,
+    ) -> Option<Real> {
+        let mut first: Option<Real> = None;
+        for &[a, b] in &self.pairs {
+            let (sa, sb) = (&self.sides[a], &self.sides[b]);
+            if !sa.body.is_some_and(|h| at.frame(h).is_some()) {
+                continue;
+            }
+            let (Some(ma), Some(mb)) = (self.motion_of(sa, at, motion), self.motion_of(sb, at, motion))
+            else {
+                continue;
+            };
+            let cast = query::cast_shapes_nonlinear(
+                &mb,
+                sb.shape.as_ref(),
+                &ma,
+                sa.shape.as_ref(),
+                0.0,
+                duration,
+                false,
+            );
+            if let Ok(Some(hit)) = cast
+                && hit.time_of_impact > 0.0
+                && hit.time_of_impact < duration
+            {
+                first = Some(first.map_or(hit.time_of_impact, |t| t.min(hit.time_of_impact)));
+            }
+        }
+        first
+    }
+}

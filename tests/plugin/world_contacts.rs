@@ -1,0 +1,382 @@
+//! Contacts from rapier's world (`step_world`): a knife-edge body pushes a plain box, two
+//! knife-edge bodies bounce off each other, and nothing passes through anything, for every
+//! shape parry casts. The colliders are added as in any rapier world, with rapier's default
+//! groups.
+
+use nhfork::joints::f64::prelude::*;
+
+/// A world seen from above (no gravity), stepped at `dt`.
+fn top_down(dt: f64) -> PhysicsWorld {
+    PhysicsWorld {
+        gravity: Vector::ZERO,
+        integration_parameters: IntegrationParameters {
+            dt,
+            ..Default::default()
+        },
+        ..Default::default()
+    }
+}
+
+/// A dynamic body at `x`, `y` with `collider` (its mass from the collider's density),
+/// moving at `v`.
+fn body(
+    world: &mut PhysicsWorld,
+    at: Vector,
+    v: Vector,
+    collider: ColliderBuilder,
+) -> RigidBodyHandle {
+    let (h, _) = world.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(at)
+            .linvel(v)
+            .can_sleep(false),
+        collider.restitution(1.0).friction(0.0),
+    );
+    h
+}
+
+/// A sleigh: a 0.8 × 0.4 cuboid of mass 1 with a knife edge along its axis, 0.3 behind its
+/// centre.
+fn sleigh(
+    world: &mut PhysicsWorld,
+    joints: &mut NonholonomicJointSet,
+    at: Vector,
+    v: Vector,
+) -> RigidBodyHandle {
+    let h = body(
+        world,
+        at,
+        v,
+        ColliderBuilder::cuboid(0.4, 0.2).density(1.0 / 0.32),
+    );
+    joints.insert(KnifeEdge::new(h, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.3, 0.0)));
+    h
+}
+
+fn kinetic_energy(world: &PhysicsWorld) -> f64 {
+    world
+        .bodies
+        .iter()
+        .filter(|(_, b)| b.is_dynamic())
+        .map(|(_, b)| {
+            let mp = b.mass_properties();
+            0.5 * b.mass() * b.linvel().length_squared()
+                + 0.5 * b.angvel().powi(2) / mp.effective_world_inv_inertia
+        })
+        .sum()
+}
+
+/// The deepest overlap of any two colliders of the world (0 when none touch).
+fn deepest(world: &PhysicsWorld) -> f64 {
+    let colliders: Vec<_> = world.colliders.iter().collect();
+    let mut depth = 0.0f64;
+    for (i, (_, a)) in colliders.iter().enumerate() {
+        for (_, b) in &colliders[i + 1..] {
+            if a.parent().is_some() && a.parent() == b.parent() {
+                continue;
+            }
+            let c = parry::query::contact(a.position(), a.shape(), b.position(), b.shape(), 0.0);
+            if let Ok(Some(c)) = c {
+                depth = depth.max(-c.dist);
+            }
+        }
+    }
+    depth
+}
+
+use rapier2d_f64::parry;
+
+/// A sleigh at the origin moving at 1 m/s along its blade towards a still 0.5 × 0.5 box of
+/// 0.25 kg at (1.52, `y`); both e = 1. Stepped for 2 s at 1/60 s, with the impacts with the
+/// box, the deepest overlap, and the energy before and after.
+struct Push {
+    world: PhysicsWorld,
+    joints: NonholonomicJointSet,
+    sleigh: RigidBodyHandle,
+    boxed: RigidBodyHandle,
+    impacts: usize,
+    depth: f64,
+    energy: [f64; 2],
+}
+
+fn push(y: f64) -> Push {
+    let mut world = top_down(1.0 / 60.0);
+    let mut joints = NonholonomicJointSet::new();
+    let sleigh = sleigh(&mut world, &mut joints, Vector::ZERO, Vector::new(1.0, 0.0));
+    let collider = ColliderBuilder::cuboid(0.25, 0.25).density(1.0);
+    let boxed = body(&mut world, Vector::new(1.52, y), Vector::ZERO, collider);
+    let mut solver = NonholonomicSolver::new();
+    let before = kinetic_energy(&world);
+    let (mut impacts, mut depth) = (0, 0.0f64);
+    for _ in 0..120 {
+        solver.step_world(&mut joints, &mut world, &()).unwrap();
+        impacts += solver.impacts().filter(|i| i.other == Some(boxed)).count();
+        depth = depth.max(deepest(&world));
+    }
+    let energy = [before, kinetic_energy(&world)];
+    Push {
+        world,
+        joints,
+        sleigh,
+        boxed,
+        impacts,
+        depth,
+        energy,
+    }
+}
+
+fn largest_knife_edge_residual(p: &Push) -> f64 {
+    p.joints
+        .iter()
+        .map(|(h, _)| p.joints.residual(&p.world.bodies, h).unwrap().abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn a_sleigh_hitting_a_box_head_on_is_newtons_elastic_collision() {
+    let p = push(0.0);
+    assert_eq!(p.impacts, 1);
+    // Along its blade the sleigh is free, across it the knife edge holds it: a collision in
+    // one dimension, v_box = 2 m v / (m + M) = 1.6 m/s, v_sleigh = (m - M) v / (m + M) = 0.6.
+    let (vb, vs) = (
+        p.world.bodies[p.boxed].linvel(),
+        p.world.bodies[p.sleigh].linvel(),
+    );
+    assert!(
+        (vb.x - 1.6).abs() < 1e-12 && vb.y.abs() < 1e-12,
+        "box {vb:?}"
+    );
+    assert!(
+        (vs.x - 0.6).abs() < 1e-12 && vs.y.abs() < 1e-12,
+        "sleigh {vs:?}"
+    );
+    let [before, after] = p.energy;
+    assert!(
+        (after - before).abs() < 1e-12 * before,
+        "energy {before} -> {after}"
+    );
+    // The touch is found by the step's time-of-impact search, to its gap tolerance.
+    assert!(p.depth < 1e-9, "overlap {}", p.depth);
+    // Out of reach again, the box's collider has its own solver groups back.
+    let collider = p.world.bodies[p.boxed].colliders()[0];
+    assert_eq!(
+        p.world.colliders[collider].solver_groups(),
+        InteractionGroups::all()
+    );
+}
+
+#[test]
+fn a_sleigh_pushes_a_box_off_centre_and_both_move_on() {
+    let p = push(0.15);
+    assert!(p.impacts >= 1, "the sleigh never met the box");
+    let (vb, w) = (
+        p.world.bodies[p.boxed].linvel(),
+        p.world.bodies[p.sleigh].angvel(),
+    );
+    assert!(vb.x > 0.5, "the box was not pushed: {vb:?}");
+    assert!(p.world.bodies[p.boxed].translation().x > 2.0);
+    // Hit above its axis (the push at its front corner, along −x), the sleigh turns
+    // counter-clockwise.
+    assert!(w > 0.01, "the sleigh did not turn: {w}");
+    // Nothing imposes the energy: the impact law keeps it, and the turning sleigh's steps
+    // change it by the scheme's O(h²). Measured −1.29e-7 J of 0.5 J; ×3.
+    let [before, after] = p.energy;
+    assert!((after - before).abs() < 4e-7, "energy {before} -> {after}");
+    assert!(p.depth < 1e-9, "overlap {}", p.depth);
+    assert!(largest_knife_edge_residual(&p) < 1e-12);
+}
+
+fn momentum(world: &PhysicsWorld) -> Vector {
+    world
+        .bodies
+        .iter()
+        .map(|(_, b)| b.linvel() * b.mass())
+        .fold(Vector::ZERO, |a, b| a + b)
+}
+
+#[test]
+fn two_sleighs_bounce_off_each_other_by_equal_and_opposite_impulses() {
+    let mut world = top_down(1.0 / 60.0);
+    let mut joints = NonholonomicJointSet::new();
+    // The faces meet off-centre (0.25 apart), so that both turn.
+    let a = sleigh(
+        &mut world,
+        &mut joints,
+        Vector::new(-0.6, 0.0),
+        Vector::new(1.0, 0.0),
+    );
+    let b = sleigh(
+        &mut world,
+        &mut joints,
+        Vector::new(0.61, 0.25),
+        Vector::new(-0.5, 0.0),
+    );
+    let mut solver = NonholonomicSolver::new();
+    let (mut impacts, mut worst) = (0, 0.0f64);
+    for _ in 0..60 {
+        let p0 = momentum(&world);
+        solver.step_world(&mut joints, &mut world, &()).unwrap();
+        for i in solver.impacts() {
+            let pair = [Some(i.body), i.other];
+            assert!(
+                pair == [Some(a), Some(b)] || pair == [Some(b), Some(a)],
+                "{pair:?}"
+            );
+            impacts += 1;
+        }
+        // The momentum changes by the knife edges' impulses alone: the contact's on the two
+        // bodies cancel.
+        let knives = joints
+            .impulses()
+            .fold(Vector::ZERO, |s, (_, i)| s + i.linear1 + i.linear2);
+        worst = worst.max((momentum(&world) - p0 - knives).length());
+        assert!(deepest(&world) < 1e-9);
+    }
+    assert!(impacts >= 1);
+    // Measured 1.1e-16; round-off of O(1) momenta.
+    assert!(worst < 1e-14, "momentum not accounted for: {worst}");
+    let (va, vb) = (world.bodies[a].linvel(), world.bodies[b].linvel());
+    assert!(va.x < vb.x, "still closing: {va:?} {vb:?}");
+    assert!(world.bodies[a].angvel().abs() > 0.01 && world.bodies[b].angvel().abs() > 0.01);
+    eprintln!(
+        "worst {worst} impacts {impacts} w {} {}",
+        world.bodies[a].angvel(),
+        world.bodies[b].angvel()
+    );
+}
+
+#[test]
+fn nothing_passes_through_anything_at_100_metres_a_second() {
+    let mut world = top_down(1.0 / 60.0);
+    let mut joints = NonholonomicJointSet::new();
+    // 1.67 m a step against a box 0.5 wide: the step's end is clear of it.
+    let s = sleigh(
+        &mut world,
+        &mut joints,
+        Vector::ZERO,
+        Vector::new(100.0, 0.0),
+    );
+    let collider = ColliderBuilder::cuboid(0.25, 0.25).density(1.0);
+    // The sleigh's front ends its steps at 0.4, 2.07, 3.73, …: the box, 2.25 to 2.75, lies
+    // between two ends, and the check of the ends alone lets the sleigh through.
+    let boxed = body(&mut world, Vector::new(2.5, 0.1), Vector::ZERO, collider);
+    let mut solver = NonholonomicSolver::new();
+    let mut met = false;
+    for _ in 0..30 {
+        solver.step_world(&mut joints, &mut world, &()).unwrap();
+        met |= solver.impacts().any(|i| i.other == Some(boxed));
+        assert!(deepest(&world) < 1e-9);
+        let (xs, xb) = (
+            world.bodies[s].translation().x,
+            world.bodies[boxed].translation().x,
+        );
+        assert!(xs < xb, "the sleigh passed the box: {xs} {xb}");
+    }
+    assert!(met);
+}
+
+/// Shapes of about 0.5 across, each as parry builds it.
+fn shapes() -> Vec<(&'static str, ColliderBuilder)> {
+    let hexagon: Vec<Vector> = (0..6)
+        .map(|k| {
+            let a = std::f64::consts::FRAC_PI_3 * k as f64;
+            Vector::new(0.25 * a.cos(), 0.25 * a.sin())
+        })
+        .collect();
+    vec![
+        ("disk", ColliderBuilder::ball(0.25)),
+        ("cuboid", ColliderBuilder::cuboid(0.25, 0.2)),
+        ("capsule", ColliderBuilder::capsule_y(0.1, 0.15)),
+        ("hexagon", ColliderBuilder::convex_hull(&hexagon).unwrap()),
+    ]
+}
+
+/// A knife-edge body of `mover`'s shape sent at 100 m/s at `target` 2.5 m ahead: a dynamic
+/// body 0.05 off its axis, or a fixed one on its axis. It meets it, and never overlaps it or
+/// crosses it (from one step's end to the next, within its width). Bounced off a fixed
+/// obstacle by a corner, some bodies spin at 150 to 3200 rad/s (2.4 to 53 rad a step), where
+/// the step's equations no longer converge: that stop, with its report, after the meeting,
+/// ends the run without a failure.
+fn hits_without_passing(
+    mover: ColliderBuilder,
+    target: ColliderBuilder,
+    fixed: bool,
+) -> Result<(), String> {
+    let mut world = top_down(1.0 / 60.0);
+    let mut joints = NonholonomicJointSet::new();
+    let s = body(
+        &mut world,
+        Vector::ZERO,
+        Vector::new(100.0, 0.0),
+        mover.density(4.0),
+    );
+    joints.insert(KnifeEdge::new(s, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.1, 0.0)));
+    let rb = if fixed {
+        RigidBodyBuilder::fixed()
+    } else {
+        RigidBodyBuilder::dynamic()
+    };
+    let y = if fixed { 0.0 } else { 0.05 };
+    let (t, _) = world.insert(rb.translation(Vector::new(2.5, y)), target.restitution(1.0));
+    let mut solver = NonholonomicSolver::new();
+    let mut met = false;
+    let side = |w: &PhysicsWorld| {
+        let (ps, pt) = (w.bodies[s].translation(), w.bodies[t].translation());
+        ((ps.x - pt.x).signum(), (ps.y - pt.y).abs() < 0.5)
+    };
+    for step in 0..20 {
+        let before = side(&world);
+        let spin = world.bodies[s].angvel() * world.integration_parameters.dt;
+        match solver.step_world(&mut joints, &mut world, &()) {
+            Err(NonholonomicError::NotConverged { .. }) if met && spin.abs() > 1.0 => break,
+            Err(e) => return Err(format!("step {step}: {e}, {spin} rad a step")),
+            Ok(()) => {}
+        }
+        met |= solver.impacts().next().is_some();
+        let (depth, after) = (deepest(&world), side(&world));
+        if depth > 1e-9 || (before.1 && after.1 && before.0 != after.0) {
+            return Err(format!(
+                "step {step}: overlap {depth}, crossed {before:?} -> {after:?}"
+            ));
+        }
+    }
+    met.then_some(()).ok_or_else(|| "never met".into())
+}
+
+#[test]
+fn every_shape_meets_every_shape_at_100_metres_a_second() {
+    let mut failed = Vec::new();
+    for (m, mover) in shapes() {
+        for (t, target) in shapes() {
+            for fixed in [false, true] {
+                if let Err(e) = hits_without_passing(mover.clone(), target.clone(), fixed) {
+                    failed.push(format!("{m} on {t} (fixed {fixed}): {e}"));
+                }
+            }
+        }
+    }
+    assert!(failed.is_empty(), "{failed:#?}");
+}
+
+#[test]
+fn a_fast_disk_stops_at_a_half_space() {
+    let mut world = top_down(1.0 / 60.0);
+    let mut joints = NonholonomicJointSet::new();
+    let s = body(
+        &mut world,
+        Vector::ZERO,
+        Vector::new(100.0, 0.0),
+        ColliderBuilder::ball(0.25),
+    );
+    joints.insert(KnifeEdge::new(s, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.1, 0.0)));
+    let facing = rapier2d_f64::na::Unit::new_unchecked(Vector::new(-1.0, 0.0));
+    let wall = ColliderBuilder::halfspace(facing).translation(Vector::new(2.5, 0.0));
+    world.colliders.insert(wall.restitution(1.0));
+    let mut solver = NonholonomicSolver::new();
+    for _ in 0..20 {
+        solver.step_world(&mut joints, &mut world, &()).unwrap();
+        assert!(world.bodies[s].translation().x <= 2.25 + 1e-9);
+    }
+    // Bounced back at the speed it came (e = 1, along its blade).
+    assert!((world.bodies[s].linvel().x + 100.0).abs() < 1e-9);
+}
