@@ -392,6 +392,8 @@ macro_rules! flavour {
             pub(crate) use apply::StepInputs;
             #[cfg(feature = "f64")]
             pub(crate) use contacts::ImpactInF64;
+            #[cfg(feature = "f64")]
+            pub(crate) use world::WorldMut;
             pub use error::NonholonomicError;
             pub use forces::{BodyPoses, ForceField};
             #[cfg(feature = "f64")]

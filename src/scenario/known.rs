@@ -125,29 +125,6 @@ impl KnownMethod {
         if system.has_walls() {
             self.check_walls()?;
         }
-        if let SystemScene::Bodies(b) = system {
-            self.check_moving_disks(b)?;
-        }
-        Ok(())
-    }
-
-    /// The plugin's contacts are with obstacles that stay still over a step: two dynamic
-    /// bodies' disks that may meet are left to `chaplygin` and rapier's own solve.
-    fn check_moving_disks(&self, b: &super::PlanarScene) -> Result<(), String> {
-        let plugin =
-            self.name.starts_with("rapier-projection") || self.name.starts_with("rapier-geometric");
-        let bodies = b.scene.bodies();
-        let moving = crate::bodies::contacts(&b.scene).iter().any(|c| {
-            matches!(c, crate::bodies::Contact::Disks { bodies: [i, j] }
-                if !bodies[*i].fixed && !bodies[*j].fixed)
-        });
-        if plugin && moving {
-            return Err(format!(
-                "`{}` cannot run a scene where two bodies' disks may meet: the plugin's contacts \
-                 are with still obstacles (walls); use `chaplygin` or `rapier-motor-*`",
-                self.name
-            ));
-        }
         Ok(())
     }
 

@@ -233,9 +233,8 @@
 //! they are projected onto them in the kinetic metric, the change Δv of least kinetic energy
 //! ½ Δvᵀ M Δv (Gauss; [`crate::bodies::project_velocities`]), and the run says how far each
 //! body's velocity moved wherever that is more than 1e-12 ([`PlanarScene::moves`]). With contacts (a moving disk and
-//! a wall, or two disks), `mclachlan-perlmutter` is refused; where the disks of two moving
-//! bodies may meet, only `chaplygin` and `rapier-motor-*` run the file, since the plugin's
-//! contacts are with still obstacles.
+//! a wall, or two disks), `mclachlan-perlmutter` is refused; the plugin's methods solve every
+//! contact, the disks of two moving bodies too.
 //!
 //! # Tolerances
 //!

@@ -349,33 +349,30 @@ fn methods_that_do_not_run_the_bodies_are_refused_at_their_name() {
 }
 
 #[test]
-fn the_plugins_contacts_are_refused_where_two_moving_disks_may_meet() {
+fn the_plugins_methods_run_scenes_where_two_moving_disks_may_meet() {
     let with = |text: &str, methods: &str| edit(text, "methods = [\"chaplygin\"]", methods);
-    // The post's disk is fixed: the plugin's contacts take it as an obstacle.
-    let one = with(SCENE, "methods = [\"chaplygin\", \"rapier-geometric-f64\"]");
-    assert!(Scenario::parse(&one, "ok.toml").is_ok());
     // The arm's disk and the cart's may meet.
     let two = edit(
         SCENE,
         "position = [1.5, 0.5]",
         "position = [1.5, 0.5]\nradius = 0.1",
     );
-    for name in ["rapier-geometric-f64", "rapier-projection-f64"] {
+    for name in [
+        "rapier-geometric-f64",
+        "rapier-projection-f64",
+        "rapier-motor-f64",
+    ] {
         let t = with(&two, &format!("methods = [\"chaplygin\", \"{name}\"]"));
-        let msg = refused_at(&t, nth(&t, &format!("\"{name}\""), 0), "methods");
-        assert!(msg.contains("two bodies' disks may meet"), "{msg}");
-        assert!(msg.contains("use `chaplygin` or `rapier-motor-*`"), "{msg}");
-    }
-    for name in ["chaplygin", "rapier-motor-f64"] {
-        let t = with(&two, &format!("methods = [\"{name}\"]"));
         let s = Scenario::parse(&t, "ok.toml").unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(s.methods, [name]);
+        assert_eq!(s.methods, ["chaplygin", name]);
     }
-    // Without `methods`, the default leaves the plugin's contacts out.
+    // Without `methods`, the default has the plugin's methods.
     let s = Scenario::parse(&two.replace("methods = [\"chaplygin\"]\n", ""), "ok.toml").unwrap();
-    assert!(s.methods.contains(&"chaplygin") && s.methods.contains(&"rapier-motor-f64"));
-    let plugin = |m: &&str| m.starts_with("rapier-geometric") || m.starts_with("rapier-projection");
-    assert!(!s.methods.iter().any(plugin), "{:?}", s.methods);
+    assert!(
+        s.methods.contains(&"rapier-geometric-f64"),
+        "{:?}",
+        s.methods
+    );
 }
 
 /// The file's velocities (v_x, v_y, ω) of the cart and the arm, off the constraints: the cart

@@ -13,7 +13,7 @@
 use nalgebra::Vector2;
 
 use super::joints::{
-    Blade, BodyPoses, ColliderContacts, ForceFieldInF64, Integrator, KnifeEdge, NonholonomicError,
+    Blade, BodyPoses, ContactField, ForceFieldInF64, Integrator, KnifeEdge, NonholonomicError,
     NonholonomicJointSet, NonholonomicSolver, RapierJoints,
 };
 use super::rapier::math::Vector;
@@ -138,8 +138,8 @@ pub struct RapierBodies {
     field: SpringField,
     /// Under [`Scheme::Motor`]: each copy's knife edges' motors, by knife-edge index.
     motors: Vec<Vec<ImpulseJointHandle>>,
-    /// The disks' contacts with the walls and fixed disks, when the joints solve them.
-    contacts: Option<ColliderContacts>,
+    /// The joints solve the disks' contacts, found in the world at each step.
+    joints_solve_contacts: bool,
     /// Each body's angle of the first copy, unwrapped from step to step.
     angles: Vec<f64>,
     /// The bench's motor floor: the motors' frames are never re-aligned.
@@ -211,7 +211,7 @@ impl RapierBodies {
                 start: scene.initial_state().bodies,
             },
             motors,
-            contacts: None,
+            joints_solve_contacts: false,
             angles: start.bodies.iter().map(|b| b.angle).collect(),
             motor_frames_held: false,
         };
@@ -300,43 +300,26 @@ impl RapierBodies {
     }
 
     /// Each disk a ball, each wall a half-space on a fixed body. Under the plugin's schemes
-    /// the dynamic disks are in no solver group and the joints solve their contacts with the
-    /// walls and the fixed disks; under the motors (and bare steps) rapier solves them.
+    /// the joints solve the dynamic disks' contacts with everything in reach (the walls, the
+    /// fixed disks and each other), found in the world at each step as `step_world` finds
+    /// them; under the motors (and bare steps) rapier solves them.
     fn add_colliders(&mut self) {
         let scene = &self.field.scene;
         let e = real(scene.restitution());
         let collider = |shape: ColliderBuilder| shape.friction(0.0).restitution(e).density(0.0);
-        let joints_solve = matches!(self.scheme, Some(Scheme::Projection | Scheme::Geometric));
-        let (mut movers, mut obstacles) = (Vec::new(), Vec::new());
+        let mut movers = false;
         for copy in &self.field.handles {
             for (i, b) in scene.bodies().iter().enumerate() {
                 let Some(radius) = b.radius else { continue };
-                let mut ball = collider(ColliderBuilder::ball(real(radius)));
-                if joints_solve && !b.fixed {
-                    ball = ball.solver_groups(InteractionGroups::none());
-                }
-                let h = (self.sets.colliders).insert_with_parent(ball, copy[i], &mut self.bodies);
-                if b.fixed {
-                    obstacles.push(h)
-                } else {
-                    movers.push(h)
-                }
+                let ball = collider(ColliderBuilder::ball(real(radius)));
+                (self.sets.colliders).insert_with_parent(ball, copy[i], &mut self.bodies);
+                movers |= !b.fixed;
             }
         }
         let walls = scene.walls().iter().map(|w| (w.point, w.normal));
-        obstacles.extend(super::world::insert_walls(
-            &mut self.sets,
-            &mut self.bodies,
-            walls,
-            e,
-        ));
-        if joints_solve && !movers.is_empty() {
-            self.contacts = Some(ColliderContacts::new(
-                &self.sets.colliders,
-                movers,
-                obstacles,
-            ));
-        }
+        super::world::insert_walls(&mut self.sets, &mut self.bodies, walls, e);
+        let joints_solve = matches!(self.scheme, Some(Scheme::Projection | Scheme::Geometric));
+        self.joints_solve_contacts = joints_solve && movers;
     }
 
     /// From now on the motors' frames stay where they are (the bench's motor floor).
@@ -404,21 +387,35 @@ impl RapierBodies {
                 self.align_motors();
                 self.sets.step(&mut self.bodies, gravity);
             }
-            Some(Scheme::Projection | Scheme::Chetayev) => self.sets.step_then_project(
-                &mut self.bodies,
-                gravity,
-                &mut self.joints,
-                &mut self.solver,
-                self.contacts.as_ref(),
-            )?,
-            Some(Scheme::Geometric) => self.sets.geometric_step(
-                &mut self.bodies,
-                gravity,
-                &mut self.joints,
-                &mut self.solver,
-                &self.field,
-                self.contacts.as_ref(),
-            )?,
+            Some(scheme @ (Scheme::Projection | Scheme::Chetayev | Scheme::Geometric)) => {
+                let contacts = self.joints_solve_contacts.then(|| {
+                    (self.sets).contacts_in_reach(
+                        &mut self.bodies,
+                        gravity,
+                        &self.joints,
+                        &mut self.solver,
+                    )
+                });
+                let contacts = contacts.as_ref().map(|c| c as &dyn ContactField);
+                if scheme == Scheme::Geometric {
+                    self.sets.geometric_step(
+                        &mut self.bodies,
+                        gravity,
+                        &mut self.joints,
+                        &mut self.solver,
+                        &self.field,
+                        contacts,
+                    )?
+                } else {
+                    self.sets.step_then_project(
+                        &mut self.bodies,
+                        gravity,
+                        &mut self.joints,
+                        &mut self.solver,
+                        contacts,
+                    )?
+                }
+            }
         }
         self.sets.quarantined()?;
         self.unwrap_angles();

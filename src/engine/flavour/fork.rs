@@ -392,7 +392,7 @@ impl RapierForks {
                     gravity,
                     &mut self.joints,
                     &mut self.solver,
-                    self.contacts.as_ref(),
+                    self.contacts.as_ref().map(|c| c as _),
                 )?;
             }
             Some(Scheme::Geometric) => {
@@ -402,7 +402,7 @@ impl RapierForks {
                     &mut self.joints,
                     &mut self.solver,
                     &self.field,
-                    self.contacts.as_ref(),
+                    self.contacts.as_ref().map(|c| c as _),
                 )?;
                 self.sets.quarantined()?;
             }

@@ -2,8 +2,8 @@
 //! joints' step hands the bodies to.
 
 use super::joints::{
-    ColliderContacts, ForceFieldInF64, NonholonomicError, NonholonomicJointSet, NonholonomicSolver,
-    StepInputs,
+    ContactField, ForceFieldInF64, NonholonomicError, NonholonomicJointSet, NonholonomicSolver,
+    StepInputs, WorldMut,
 };
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
@@ -170,7 +170,7 @@ impl Sets {
         gravity: Vector,
         joints: &mut NonholonomicJointSet,
         solver: &mut NonholonomicSolver,
-        contacts: Option<&ColliderContacts>,
+        contacts: Option<&dyn ContactField>,
     ) -> Result<(), NonholonomicError> {
         self.step(bodies, gravity);
         self.quarantined()?;
@@ -189,15 +189,33 @@ impl Sets {
         joints: &mut NonholonomicJointSet,
         solver: &mut NonholonomicSolver,
         field: &dyn ForceFieldInF64,
-        contacts: Option<&ColliderContacts>,
+        contacts: Option<&dyn ContactField>,
     ) -> Result<(), NonholonomicError> {
         let params = self.params;
-        let contacts = contacts.map(|c| c as _);
         let step = StepInputs::new(&params, gravity, field, contacts);
         self.with_impulse_joints(|pipeline, ij| {
             let drift = |b: &mut RigidBodySet, ij: &mut ImpulseJointSet, g| pipeline(b, ij, g);
             solver.step_in_f64(joints, bodies, ij, step, drift)
         })
+    }
+
+    /// The contacts in reach of the joints' bodies over the next step, found in the world as
+    /// the plugin's `step_world` finds them (rapier's solver kept off them).
+    pub fn contacts_in_reach(
+        &mut self,
+        bodies: &mut RigidBodySet,
+        gravity: Vector,
+        joints: &NonholonomicJointSet,
+        solver: &mut NonholonomicSolver,
+    ) -> impl ContactField + use<> {
+        let world = WorldMut {
+            bodies,
+            colliders: &mut self.colliders,
+            impulse_joints: &self.impulse_joints,
+            broad_phase: &self.broad_phase,
+            narrow_phase: &self.narrow_phase,
+        };
+        solver.contacts_in_reach(joints, world, &self.params, gravity)
     }
 
     /// An error if rapier quarantined a body in the last step (it would otherwise hide the

@@ -1,16 +1,31 @@
-//! One call a frame: the joints and rapier's whole `PhysicsWorld` stepped together, with
-//! rapier's multibodies checked first.
+//! One call a frame: the joints and rapier's world stepped together (its `PhysicsWorld`, or
+//! its pipeline and sets apart), with every contact in reach of the joints' bodies solved with
+//! the joints, and rapier's multibodies checked first.
 
 use super::forces::ForceField;
+use super::rapier::math::Vector;
 use super::rapier::prelude::{
-    ColliderSet, InteractionGroups, MultibodyJointSet, PhysicsWorld, RigidBodyHandle, RigidBodySet,
+    BroadPhaseBvh, CCDSolver, ColliderSet, EventHandler, ImpulseJointSet, IntegrationParameters,
+    InteractionGroups, IslandManager, MultibodyJointSet, NarrowPhase, PhysicsHooks,
+    PhysicsPipeline, PhysicsWorld, RigidBodyHandle, RigidBodySet, SoftBodySet,
 };
 use super::world_contacts::{WorldContacts, WorldParts};
 use super::{NonholonomicError, NonholonomicJointSet, NonholonomicSolver};
 
+/// The parts of rapier's world that [`NonholonomicSolver::contacts_in_reach`] reads, and
+/// changes (the masses of bodies without one, and the solver groups it holds).
+pub(crate) struct WorldMut<'a> {
+    pub bodies: &'a mut RigidBodySet,
+    pub colliders: &'a mut ColliderSet,
+    pub impulse_joints: &'a ImpulseJointSet,
+    pub broad_phase: &'a BroadPhaseBvh,
+    pub narrow_phase: &'a NarrowPhase,
+}
+
 impl NonholonomicSolver {
-    /// One step of rapier's `world` with the joints: [`Self::step`] with the world's gravity,
-    /// parameters and sets, and `field`'s forces (`&()` for none). A joint on a body that is a
+    /// One step of rapier's `world` with the joints: [`Self::step_with_contacts`] with the
+    /// world's gravity, parameters and sets, `field`'s forces (`&()` for none), and every
+    /// contact in reach of the joints' bodies (see [`Self::step_pipeline`]). A joint on a body that is a
     /// link of one of the world's multibodies is refused first
     /// ([`NonholonomicError::MultibodyLink`]), before anything moves. A joint's dynamic body
     /// that has no mass yet gets it from its colliders and additional mass first, as rapier
@@ -26,7 +41,6 @@ impl NonholonomicSolver {
     ///         .additional_mass_properties(MassProperties::new(Vector::ZERO, 1.0, 0.2))
     ///         .linvel(Vector::new(1.0, 0.25)),
     /// );
-    /// world.bodies[sleigh].recompute_mass_properties_from_colliders(&world.colliders);
     /// let mut joints = NonholonomicJointSet::new();
     /// let knife = joints.insert(
     ///     KnifeEdge::new(sleigh, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.5, 0.0)),
@@ -44,24 +58,113 @@ impl NonholonomicSolver {
         world: &mut PhysicsWorld,
         field: &dyn ForceField,
     ) -> Result<(), NonholonomicError> {
-        self.check_multibody_joints(joints, &world.multibody_joints)?;
-        give_mass(joints, &mut world.bodies, &world.colliders);
-        let PhysicsWorld {
-            gravity,
-            integration_parameters,
-            physics_pipeline,
-            islands,
-            broad_phase,
-            narrow_phase,
+        let w = world;
+        self.step_pipeline(
+            &mut w.physics_pipeline, w.gravity, &w.integration_parameters, &mut w.islands,
+            &mut w.broad_phase, &mut w.narrow_phase, &mut w.bodies, &mut w.colliders,
+            &mut w.impulse_joints, &mut w.multibody_joints, &mut w.soft_bodies,
+            &mut w.ccd_solver, joints, field, &(), &(),
+        )
+    }
+
+    /// [`Self::step_world`] with rapier's pipeline and sets apart, as
+    /// [`PhysicsPipeline::step`] takes them, the joint set and the force field after them,
+    /// then the hooks and the event handler rapier's step is given.
+    ///
+    /// Every contact of a joint's body that rapier's broad phase holds in reach of the step is
+    /// solved with the joints, by the impact law of ideal constraints: with fixed and
+    /// kinematic bodies' colliders, with other knife-edge bodies, and with plain dynamic
+    /// bodies, which join the joints' group for the steps in which they may touch. While the
+    /// joints solve a body's contacts its colliders are held in no solver group (rapier's
+    /// narrow phase still finds their contacts and sends their events); a collider leaving
+    /// the joints' reach gets its own groups back. Rapier's `filter_contact_pair` hook does
+    /// not act on the contacts the joints solve.
+    ///
+    /// ```
+    /// use nhfork::joints::f64::prelude::*;
+    ///
+    /// let (mut bodies, mut colliders) = (RigidBodySet::new(), ColliderSet::new());
+    /// let sleigh = bodies.insert(RigidBodyBuilder::dynamic().linvel(Vector::new(1.0, 0.0)));
+    /// colliders.insert_with_parent(ColliderBuilder::cuboid(0.4, 0.2), sleigh, &mut bodies);
+    /// let crate_ = bodies.insert(RigidBodyBuilder::dynamic().translation(Vector::new(1.5, 0.0)));
+    /// colliders.insert_with_parent(ColliderBuilder::cuboid(0.25, 0.25), crate_, &mut bodies);
+    /// let mut joints = NonholonomicJointSet::new();
+    /// joints.insert(KnifeEdge::new(sleigh, Blade::Fixed(Vector::X)));
+    /// let (mut pipeline, mut solver) = (PhysicsPipeline::new(), NonholonomicSolver::new());
+    /// let (mut islands, mut broad_phase, mut narrow_phase) =
+    ///     (IslandManager::new(), BroadPhaseBvh::new(), NarrowPhase::new());
+    /// let (mut impulse_joints, mut multibody_joints) =
+    ///     (ImpulseJointSet::new(), MultibodyJointSet::new());
+    /// let (mut soft_bodies, mut ccd) = (SoftBodySet::new(), CCDSolver::new());
+    /// let params = IntegrationParameters::default();
+    /// for _ in 0..120 {
+    ///     solver.step_pipeline(
+    ///         &mut pipeline, Vector::ZERO, &params, &mut islands, &mut broad_phase,
+    ///         &mut narrow_phase, &mut bodies, &mut colliders, &mut impulse_joints,
+    ///         &mut multibody_joints, &mut soft_bodies, &mut ccd, &mut joints, &(), &(), &(),
+    ///     )?;
+    /// }
+    /// // The sleigh pushed the crate along.
+    /// assert!(bodies[crate_].linvel().x > 0.5);
+    /// # Ok::<(), NonholonomicError>(())
+    /// ```
+    // Rapier's own `PhysicsPipeline::step` takes its sets one by one too.
+    #[allow(clippy::too_many_arguments)]
+    pub fn step_pipeline(
+        &mut self,
+        pipeline: &mut PhysicsPipeline,
+        gravity: Vector,
+        params: &IntegrationParameters,
+        islands: &mut IslandManager,
+        broad_phase: &mut BroadPhaseBvh,
+        narrow_phase: &mut NarrowPhase,
+        bodies: &mut RigidBodySet,
+        colliders: &mut ColliderSet,
+        impulse_joints: &mut ImpulseJointSet,
+        multibody_joints: &mut MultibodyJointSet,
+        soft_bodies: &mut SoftBodySet,
+        ccd_solver: &mut CCDSolver,
+        joints: &mut NonholonomicJointSet,
+        field: &dyn ForceField,
+        hooks: &dyn PhysicsHooks,
+        events: &dyn EventHandler,
+    ) -> Result<(), NonholonomicError> {
+        self.check_multibody_joints(joints, multibody_joints)?;
+        let world = WorldMut {
             bodies,
             colliders,
             impulse_joints,
-            multibody_joints,
-            soft_bodies,
-            ccd_solver,
-            ..
+            broad_phase,
+            narrow_phase,
+        };
+        let contacts = self.contacts_in_reach(joints, world, params, gravity);
+        let rapier_step = |b: &mut RigidBodySet, ij: &mut ImpulseJointSet, g: Vector| {
+            pipeline.step(
+                g, params, islands, broad_phase, narrow_phase, b, colliders, ij,
+                multibody_joints, soft_bodies, ccd_solver, hooks, events,
+            );
+        };
+        self.step_with_contacts(joints, bodies, impulse_joints, params, gravity, field, &contacts, rapier_step)
+    }
+
+    /// The contacts in reach of the joints' bodies over a step of `params.dt`, the bodies that
+    /// will touch given their mass, and rapier's solver kept off their colliders (see
+    /// [`Self::step_pipeline`]).
+    pub(crate) fn contacts_in_reach(
+        &mut self,
+        joints: &NonholonomicJointSet,
+        world: WorldMut,
+        params: &IntegrationParameters,
+        gravity: Vector,
+    ) -> WorldContacts {
+        let WorldMut {
+            bodies,
+            colliders,
+            impulse_joints,
+            broad_phase,
+            narrow_phase,
         } = world;
-        let params = *integration_parameters;
+        give_mass(joints, bodies, colliders);
         let parts = WorldParts {
             bodies,
             colliders,
@@ -74,27 +177,13 @@ impl NonholonomicSolver {
             joints,
             parts,
             params.dt,
-            *gravity,
+            gravity,
             params.prediction_distance(),
             &|h, c| held.get(&h).copied().unwrap_or(c.solver_groups()),
         );
         give_mass_to(contacts.moving_bodies(), bodies, colliders);
         self.hold_colliders(contacts.moving_bodies(), bodies, colliders);
-        self.step_with_contacts(
-            joints,
-            bodies,
-            impulse_joints,
-            &params,
-            *gravity,
-            field,
-            &contacts,
-            |b, ij, g| {
-                physics_pipeline.step(
-                    g, &params, islands, broad_phase, narrow_phase, b, colliders, ij,
-                    multibody_joints, soft_bodies, ccd_solver, &(), &(),
-                );
-            },
-        )
+        contacts
     }
 
     /// Keeps rapier's solver off the contacts the joints solve: the colliders of the dynamic

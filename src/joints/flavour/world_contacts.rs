@@ -42,7 +42,7 @@ struct Side {
 /// The contacts of one step: the pairs of colliders in reach of each other, the first of each
 /// pair on a body that moves with a group.
 #[derive(Clone, Default)]
-pub(super) struct WorldContacts {
+pub(crate) struct WorldContacts {
     sides: Vec<Side>,
     pairs: Vec<[usize; 2]>,
     reach: Vec<[RigidBodyHandle; 2]>,
@@ -62,7 +62,7 @@ impl WorldContacts {
     /// collider whose box rapier's broad phase holds within the body's reach; a plain
     /// dynamic body met joins, and its own reach is searched in turn. `groups` gives a
     /// collider's solver groups as the user set them (the solver holds some at none).
-    pub fn new(
+    pub(super) fn new(
         joints: &NonholonomicJointSet,
         world: WorldParts,
         h: Real,
@@ -90,7 +90,7 @@ impl WorldContacts {
     }
 
     /// The bodies whose contacts the joints solve this step.
-    pub fn moving_bodies(&self) -> &[RigidBodyHandle] {
+    pub(super) fn moving_bodies(&self) -> &[RigidBodyHandle] {
         &self.moving
     }
 
