@@ -65,6 +65,9 @@ pub fn jacobian(scene: &BodiesScene, s: &BodiesState) -> DMatrix<f64> {
                     add_anchor(scene, s, i, a, sign, axis, &mut entries);
                 }
             }
+            // Not among `constraint_rows`: the active contacts' rows are stacked after these
+            // ([`crate::bodies::accelerations_in_contact`]).
+            ConstraintRow::Contact(_) => {}
         }
         j.row_mut(r).copy_from_slice(&entries);
     }
@@ -89,6 +92,7 @@ pub fn jacobian_dot_v(scene: &BodiesScene, s: &BodiesState) -> DVector<f64> {
                 };
                 (centripetal(1) - centripetal(0))[axis]
             }
+            ConstraintRow::Contact(_) => 0.0,
         }),
     )
 }
@@ -129,6 +133,16 @@ pub fn factor(
     j: &DMatrix<f64>,
     m: &DVector<f64>,
 ) -> Result<Cholesky<f64, nalgebra::Dyn>, RankLoss> {
+    factor_rows(constraint_rows(scene), j, m)
+}
+
+/// [`factor`] for the rows `labels` of `j` (the knife edges and revolutes, then any active
+/// contacts), which name the dependent ones.
+pub fn factor_rows(
+    labels: Vec<ConstraintRow>,
+    j: &DMatrix<f64>,
+    m: &DVector<f64>,
+) -> Result<Cholesky<f64, nalgebra::Dyn>, RankLoss> {
     let j_minv = DMatrix::from_fn(j.nrows(), j.ncols(), |r, c| j[(r, c)] / m[c]);
     let a = &j_minv * j.transpose();
     if let Some(c) = Cholesky::new(a.clone()) {
@@ -137,7 +151,6 @@ pub fn factor(
             return Ok(c);
         }
     }
-    let labels = constraint_rows(scene);
     let (mut kept, mut dependent) = (Vec::new(), Vec::new());
     for (r, label) in labels.into_iter().enumerate() {
         kept.push(r);

@@ -1,13 +1,13 @@
 //! The disks' contacts: walls and other disks, their gaps by parry, their rows
 //! G, and the impact law of ideal constraints through every knife edge and joint.
 
-use nalgebra::{DVector, Vector2};
+use nalgebra::{DMatrix, DVector, Vector2};
 use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::query::contact::contact_ball_ball;
 use parry2d_f64::shape::Ball;
 
-use super::constraints::{factor, jacobian};
-use super::error::RankLoss;
+use super::constraints::{constraint_rows, factor_rows, jacobian};
+use super::error::{ConstraintRow, RankLoss};
 use super::scene::BodiesScene;
 use super::state::BodiesState;
 
@@ -121,6 +121,18 @@ pub enum NoImpact {
 /// W = M⁻¹ − M⁻¹ Jᵀ (J M⁻¹ Jᵀ)⁻¹ J M⁻¹ through every knife edge and joint,
 /// u⁺ = u⁻ − (1 + e) (G u⁻) / (G W Gᵀ) W Gᵀ; then J u⁺ = J u⁻ and G u⁺ = −e G u⁻.
 pub fn impact(scene: &BodiesScene, s: &BodiesState, c: Contact) -> Result<BodiesState, NoImpact> {
+    let held = (jacobian(scene, s), constraint_rows(scene));
+    impact_through(scene, s, c, held, scene.restitution())
+}
+
+/// [`impact`] through the rows `held` (J with their labels) at restitution `e`.
+pub(super) fn impact_through(
+    scene: &BodiesScene,
+    s: &BodiesState,
+    c: Contact,
+    held: (DMatrix<f64>, Vec<ConstraintRow>),
+    e: f64,
+) -> Result<BodiesState, NoImpact> {
     let g = contact_row(scene, s, c);
     let u = s.velocities(scene);
     let approach = g.dot(&u);
@@ -129,11 +141,11 @@ pub fn impact(scene: &BodiesScene, s: &BodiesState, c: Contact) -> Result<Bodies
     }
     let m = scene.mass_diagonal();
     let minv_g = g.component_div(&m);
-    let j = jacobian(scene, s);
+    let (j, labels) = held;
     let w_g = if j.nrows() == 0 {
         minv_g
     } else {
-        let a = factor(scene, &j, &m).map_err(NoImpact::RankLoss)?;
+        let a = factor_rows(labels, &j, &m).map_err(NoImpact::RankLoss)?;
         let mu = a.solve(&(&j * &minv_g));
         &minv_g - (j.transpose() * mu).component_div(&m)
     };
@@ -141,6 +153,6 @@ pub fn impact(scene: &BodiesScene, s: &BodiesState, c: Contact) -> Result<Bodies
     if g_w_g.is_nan() || g_w_g <= 0.0 {
         return Err(NoImpact::Blocked);
     }
-    let after = u - (1.0 + scene.restitution()) * approach / g_w_g * w_g;
+    let after = u - (1.0 + e) * approach / g_w_g * w_g;
     Ok(s.with_velocities(scene, &after))
 }

@@ -32,7 +32,8 @@ impl Table {
     }
 }
 
-/// One velocity constraint row of J(q): a knife edge, or one axis (0: x, 1: y) of a revolute.
+/// One velocity constraint row of J(q): a knife edge, one axis (0: x, 1: y) of a revolute, or
+/// an active contact's normal row.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ConstraintRow {
     /// The knife edge of this index.
@@ -44,6 +45,8 @@ pub enum ConstraintRow {
         /// 0 for x, 1 for y.
         axis: usize,
     },
+    /// An active contact, by its index in [`crate::bodies::contacts`] of the scene.
+    Contact(usize),
 }
 
 impl fmt::Display for ConstraintRow {
@@ -53,6 +56,7 @@ impl fmt::Display for ConstraintRow {
             Self::Revolute { revolute, axis } => {
                 write!(f, "revolute {revolute} ({})", ["x", "y"][*axis])
             }
+            Self::Contact(k) => write!(f, "active contact {k}"),
         }
     }
 }

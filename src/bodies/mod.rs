@@ -82,15 +82,36 @@
 //! W is the M-orthogonal projector onto J v = 0 times M⁻¹, so J W = 0 (J u⁺ = J u⁻) and
 //! G W Gᵀ ≥ 0; the kinetic energy changes by −(1 − e²) (G u⁻)² / (2 G W Gᵀ), none at e = 1.
 //!
+//! # Resting and sliding contact
+//!
+//! A closed contact that pushes is held as one more row ([`accelerations_in_contact`]). Its
+//! gap φ (n · (r − p) − ρ on a wall; |r_j − r_i| − ρ_i − ρ_j for two disks) has φ̇ = G v, so
+//! holding φ = 0 at index 1 adds G v̇ + Ġ v = 0 to the rows: with the stack K = [J; G_A] of the
+//! knife edges, the revolutes and the active contacts,
+//!
+//! ```text
+//! M v̇ = F + Jᵀ λ + G_Aᵀ μ,    (λ, μ) = −(K M⁻¹ Kᵀ)⁻¹ (K M⁻¹ F + K̇ v),
+//! ```
+//!
+//! Ġ v = 0 on a wall (G is constant) and (|Δv|² − (n · Δv)²)/|d| between disks
+//! ([`contact_row_dot_v`]). μ is the normal force along G, so the contact pushes while
+//! μ ≥ 0 ([`normal_forces`]); where μ would turn negative the wall would pull, and the
+//! unilateral contact lets go instead: the row leaves the stack and the gap opens. Without the
+//! row, φ̈ = G v̇ + Ġ v = −(G W Gᵀ) μ (W of [`impact`], through J alone), so from where μ
+//! crosses 0 the gap's acceleration grows from 0 with the sign of −μ: the gap opens as the cube
+//! of the time after the release. An impact of another contact meanwhile goes through the
+//! active rows as through J ([`impact_in_contact`]): G_A u⁺ = G_A u⁻ = 0.
+//!
 //! # Where this departs from the shared notes
 //!
 //! The notes' formulas are the ones derived here. Two things they leave open are decided:
 //! springs whose anchors coincide exert no force (d/|d| has no direction there), and disks
 //! that start overlapping are refused ([`BodiesError::DisksOverlap`]), as a disk starting in a
 //! wall is, since the reference detects a contact by its gap turning negative. The notes'
-//! sliding contact (a closed contact held as a holonomic row while it pushes) is not modelled:
-//! the reference stops at accumulating impacts, as the fork's does.
+//! sliding contact is the section above; when it starts and ends is the reference's
+//! ([`crate::reference::bodies`]).
 
+mod active;
 mod constraints;
 mod contacts;
 mod equations;
@@ -101,9 +122,12 @@ mod state;
 mod validate;
 mod wall;
 
+pub use active::{
+    accelerations_in_contact, contact_row_dot_v, impact_in_contact, normal_forces, rhs_in_contact,
+};
 pub use constraints::{
-    Projection, RANK_TOLERANCE, VelocityMove, constraint_rows, factor, jacobian, jacobian_dot_v,
-    knife_edge_residuals, project_velocities, revolute_gaps,
+    Projection, RANK_TOLERANCE, VelocityMove, constraint_rows, factor, factor_rows, jacobian,
+    jacobian_dot_v, knife_edge_residuals, project_velocities, revolute_gaps,
 };
 pub use contacts::{
     Contact, NoImpact, contact_gap, contact_normal, contact_row, contacts, disk_gap, impact,

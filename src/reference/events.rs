@@ -57,7 +57,13 @@ fn keep<R: BetweenImpacts>(r: &mut R, stop: Stop, t: f64) -> Result<(), Stop> {
 
 /// The last time in [`lo`, `hi`] at which `gap` is still positive (the clear side of a
 /// touch), by bisection down to [`IMPACT_TIME_TOLERANCE`]; `lo` must be clear.
-pub(crate) fn last_clear(mut lo: f64, mut hi: f64, gap: impl Fn(f64) -> f64) -> f64 {
+pub(crate) fn last_clear(lo: f64, hi: f64, gap: impl Fn(f64) -> f64) -> f64 {
+    clear_bracket(lo, hi, gap).0
+}
+
+/// The bracket of [`last_clear`]: `gap` positive at its first end, not at its second, at most
+/// [`IMPACT_TIME_TOLERANCE`] apart.
+pub(crate) fn clear_bracket(mut lo: f64, mut hi: f64, gap: impl Fn(f64) -> f64) -> (f64, f64) {
     while hi - lo > IMPACT_TIME_TOLERANCE {
         let mid = 0.5 * (lo + hi);
         if gap(mid) > 0.0 {
@@ -66,5 +72,5 @@ pub(crate) fn last_clear(mut lo: f64, mut hi: f64, gap: impl Fn(f64) -> f64) -> 
             hi = mid;
         }
     }
-    lo
+    (lo, hi)
 }

@@ -1,15 +1,15 @@
 //! Impacts in the bodies' reference: the step bound, touches located on the dense output, and
-//! the law applied with its checks for resting contact.
+//! the law applied, plastic where the contact comes to rest on it.
 
 use crate::bodies::{
-    BodiesState, Contact, NoImpact, accelerations, contact_gap, contact_row, impact,
-    kinetic_energy, knife_edge_residuals,
+    BodiesState, Contact, NoImpact, accelerations_in_contact, contact_gap, contact_row,
+    impact_in_contact, kinetic_energy, knife_edge_residuals,
 };
 use crate::method::{Stop, StopReason};
 use crate::reference::bounce::{RESTING_HEIGHT, RESTING_SPEED, SIMULTANEOUS};
 use crate::reference::events::last_clear;
 
-use super::BodiesReference;
+use super::{BodiesEvent, BodiesReference};
 
 /// One impact the reference resolved.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,7 +35,11 @@ impl BodiesReference {
         let s = self.state_of(self.solver.y());
         let v = s.velocities(self.scene());
         let mut h = f64::INFINITY;
-        for &c in &self.contacts {
+        for &c in self
+            .contacts
+            .iter()
+            .filter(|c| !self.system.active().contains(c))
+        {
             let gap = contact_gap(self.scene(), &s, c);
             let closing = -contact_row(self.scene(), &s, c).dot(&v);
             if closing > 0.0 && gap > 0.0 {
@@ -54,22 +58,27 @@ impl BodiesReference {
         })
     }
 
-    /// The first touch in the last step, kept in `touch`; two at once are a stop.
-    pub(super) fn find_touch(&mut self) -> Result<(), Stop> {
+    /// The first event in the last step, kept in `touch`: a touch of a contact not held, or
+    /// a release of one held; two touches at once are a stop.
+    pub(super) fn find_event(&mut self) -> Result<(), Stop> {
         let (t0, t1) = (self.solver.t_prev(), self.solver.t());
         let (before, after) = (
             self.state_of(&self.solver.interpolate(t0)),
             self.state_of(self.solver.y()),
         );
-        let scene = self.scene();
+        let (scene, held) = (self.scene(), self.system.active());
         let mut touches: Vec<(Contact, f64)> = (self.contacts.iter())
             .filter(|&&c| {
-                contact_gap(scene, &after, c) < 0.0 && contact_gap(scene, &before, c) >= 0.0
+                !held.contains(&c)
+                    && contact_gap(scene, &after, c) < 0.0
+                    && contact_gap(scene, &before, c) >= 0.0
             })
             .map(|&c| (c, self.touch_time(c, t0, t1)))
             .collect();
         touches.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let release = self.find_release();
         let Some(&(first, t)) = touches.first() else {
+            self.touch = release;
             return Ok(());
         };
         if let Some(&(other, t2)) = touches.get(1).filter(|(_, t2)| t2 - t < SIMULTANEOUS) {
@@ -80,17 +89,25 @@ impl BodiesReference {
                 },
             });
         }
-        self.touch = Some((first, t));
+        self.touch = match release {
+            Some((event, at)) if at < t => Some((event, at)),
+            _ => Some((BodiesEvent::Touch(first), t)),
+        };
         Ok(())
     }
 
-    /// Resolves the touch of `c` at `t`: the law, the checks for resting contact, the restart.
+    /// Resolves the touch of `c` at `t`: the law (plastic, and the contact held while it
+    /// pushes, at e = 0 or once the bounces accumulate), the restart.
     pub(super) fn bounce(&mut self, c: Contact, t: f64) -> Result<(), Stop> {
         let s = self.state_of(&self.solver.interpolate(t));
         let stop = |reason| Stop { t, reason };
-        let after = match impact(self.scene(), &s, c) {
+        let e = self.scene().restitution();
+        let after = match self.law(c, &s, e) {
             Ok(after) => after,
-            Err(NoImpact::Separating) => return Ok(()),
+            Err(NoImpact::Separating) => {
+                self.graze(c, t, &s);
+                return Ok(());
+            }
             Err(NoImpact::Blocked) => {
                 return Err(stop(StopReason::RestingContact {
                     detail: format!(
@@ -104,7 +121,12 @@ impl BodiesReference {
                 }));
             }
         };
-        self.check_not_resting(c, t, &s, &after)?;
+        let plastic = e == 0.0 || self.accumulates(c, t, &s, &after);
+        let after = if plastic && e > 0.0 {
+            self.law(c, &s, 0.0).unwrap_or(after)
+        } else {
+            after
+        };
         let scene = self.scene();
         self.impacts.push(BodiesImpact {
             t,
@@ -114,19 +136,29 @@ impl BodiesReference {
             residuals_before: knife_edge_residuals(scene, &s),
             residuals_after: knife_edge_residuals(scene, &after),
         });
+        if plastic {
+            self.hold_if_pushing(c, t, &after);
+        }
         self.restart(t, &after);
         Ok(())
     }
 
-    /// A stop when the pair leaves too slowly, comes back at once, or bounces lower than the
+    /// The impact law of `c` at `s` and restitution `e`, through the contacts held.
+    fn law(&self, c: Contact, s: &BodiesState, e: f64) -> Result<BodiesState, NoImpact> {
+        impact_in_contact(self.scene(), s, c, self.system.active(), e)
+    }
+
+    /// A touch at zero normal speed (a disk starting on a wall): held from `t` if it pushes.
+    fn graze(&mut self, c: Contact, t: f64, s: &BodiesState) {
+        let normal_speed = contact_row(self.scene(), s, c).dot(&s.velocities(self.scene()));
+        if normal_speed == 0.0 && self.hold_if_pushing(c, t, s) {
+            self.restart(t, s);
+        }
+    }
+
+    /// True when the pair leaves too slowly, comes back at once, or bounces lower than the
     /// integration resolves: the impacts accumulate (resting contact).
-    fn check_not_resting(
-        &self,
-        c: Contact,
-        t: f64,
-        s: &BodiesState,
-        after: &BodiesState,
-    ) -> Result<(), Stop> {
+    fn accumulates(&self, c: Contact, t: f64, s: &BodiesState, after: &BodiesState) -> bool {
         let scene = self.scene();
         let g = contact_row(scene, s, c);
         let (arriving, leaving) = (
@@ -134,32 +166,11 @@ impl BodiesReference {
             g.dot(&after.velocities(scene)),
         );
         // The normal acceleration after, from the equations (a rank loss was met by the law).
-        let pressing = accelerations(scene, after).map_or(0.0, |a| -g.dot(&a.dv));
+        let pressing = accelerations_in_contact(scene, after, self.system.active())
+            .map_or(0.0, |a| -g.dot(&a.dv));
         let returning = (self.impacts.last())
             .is_some_and(|last| last.contact == c && t - last.t < SIMULTANEOUS);
         let low = pressing > 0.0 && leaving * leaving / (2.0 * pressing) < RESTING_HEIGHT;
-        if leaving >= RESTING_SPEED * arriving && !returning && !low {
-            return Ok(());
-        }
-        let flight = if pressing > 0.0 {
-            2.0 * leaving / pressing
-        } else {
-            0.0
-        };
-        let e = scene.restitution();
-        let end = if e < 1.0 {
-            t + flight / (1.0 - e)
-        } else {
-            f64::INFINITY
-        };
-        Err(Stop {
-            t,
-            reason: StopReason::RestingContact {
-                detail: format!(
-                    "resting contact at t = {t:.10}: {c:?} leaves at {leaving:.3e} m/s, pressed at \
-                     {pressing:.3e} m/s²; its bounces end by t = {end:.10}"
-                ),
-            },
-        })
+        leaving < RESTING_SPEED * arriving || returning || low
     }
 }

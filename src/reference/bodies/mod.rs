@@ -11,8 +11,33 @@
 //! [`IMPACT_TIME_TOLERANCE`](crate::reference::bounce::IMPACT_TIME_TOLERANCE), the impact law
 //! of ideal constraints ([`crate::bodies::impact`]) is applied on the clear side, and the
 //! integration restarts from the state after. Two touches closer than
-//! [`SIMULTANEOUS`](crate::reference::bounce::SIMULTANEOUS) and accumulating impacts (resting
-//! contact) are stops with a reason, not guesses.
+//! [`SIMULTANEOUS`](crate::reference::bounce::SIMULTANEOUS) are a stop with a reason, not a
+//! guess.
+//!
+//! # Resting and sliding contact
+//!
+//! A contact becomes *active* ([`BodiesReference::active_contacts`]) when an impact leaves its
+//! normal speed at 0 and, held, it pushes (its normal force μ > 0,
+//! [`crate::bodies::normal_forces`]): every impact at e = 0, and at e > 0 the impact where the
+//! bounces accumulate, which is then made plastic. "Accumulate" is the rule the fork's
+//! reference stops at ([`crate::reference::Bouncing`]): the contact leaves slower than
+//! [`RESTING_SPEED`](crate::reference::bounce::RESTING_SPEED) of its arriving speed, comes back
+//! within `SIMULTANEOUS`, or its next bounce would rise less than
+//! [`RESTING_HEIGHT`](crate::reference::bounce::RESTING_HEIGHT) = 1e-9 m. The speed alone
+//! would ask the integration to follow bounces of 1e-18 m, far below its own error; a bounce
+//! under 1e-9 m is below what it resolves, and the active contact's gap is held to the same
+//! 1e-9 m. Merging the remaining bounces into one plastic impact moves no position by more
+//! than that height, and drops a normal speed of at most √(2 a · 1e-9) (a the pressing
+//! acceleration) a little before the bounces would have ended. A disk that starts on a wall at
+//! zero normal speed is held from its first touch if it pushes.
+//!
+//! While active, the contact's row is one of the equations' ([`crate::bodies::accelerations_in_contact`])
+//! and its gap is not watched for touches. After each step its normal force is evaluated on the
+//! dense output: where it goes from positive to not, its zero is bracketed by bisection to
+//! [`IMPACT_TIME_TOLERANCE`](crate::reference::bounce::IMPACT_TIME_TOLERANCE) (as a touch is)
+//! and the integration restarts at the bracket's second end without the row
+//! ([`BodiesReference::releases`]). The gap is held at velocity level only, so it drifts with
+//! the integration's error; [`BodiesReference::max_contact_gap`] reports the largest.
 //!
 //! The equations keep the constraints only up to the integration's error: the reference
 //! corrects nothing and reports its own revolute drift, the largest anchor gap at any accepted
@@ -22,6 +47,7 @@
 mod impacts;
 pub mod mclachlan;
 mod method;
+mod resting;
 mod system;
 
 use nalgebra::DVector;
@@ -29,6 +55,7 @@ use nalgebra::DVector;
 pub use impacts::BodiesImpact;
 pub use mclachlan::{BodiesMcLachlan, BodiesStepFailure};
 pub use method::{BodiesChaplygin, BodiesMcLachlanMethod};
+pub use resting::{BodiesEvent, BodiesRelease};
 pub use system::BodiesSystem;
 
 use crate::bodies::{BodiesScene, BodiesState, Contact, contacts, revolute_gaps};
@@ -44,12 +71,16 @@ pub struct BodiesReference {
     solver: Dop853Stepper<DVector<f64>>,
     contacts: Vec<Contact>,
     impacts: Vec<BodiesImpact>,
+    /// Each contact made active, with the time.
+    activations: Vec<(Contact, f64)>,
+    releases: Vec<BodiesRelease>,
     /// Steps of the integrations before the current one (each impact restarts it).
     earlier_steps: u64,
-    /// A touch found in the current step, resolved once no sample before it is wanted.
-    touch: Option<(Contact, f64)>,
+    /// An event found in the current step, resolved once no sample before it is wanted.
+    touch: Option<(BodiesEvent, f64)>,
     pending: Option<Stop>,
     max_revolute_gap: f64,
+    max_contact_gap: f64,
 }
 
 impl BodiesReference {
@@ -65,10 +96,13 @@ impl BodiesReference {
             tolerance,
             contacts,
             impacts: Vec::new(),
+            activations: Vec::new(),
+            releases: Vec::new(),
             earlier_steps: 0,
             touch: None,
             pending: None,
             max_revolute_gap,
+            max_contact_gap: 0.0,
         }
     }
 
@@ -93,9 +127,31 @@ impl BodiesReference {
         self.max_revolute_gap
     }
 
+    /// Each contact made active so far, with the time.
+    pub fn activations(&self) -> &[(Contact, f64)] {
+        &self.activations
+    }
+
+    /// The releases of active contacts so far.
+    pub fn releases(&self) -> &[BodiesRelease] {
+        &self.releases
+    }
+
+    /// The contacts held active now.
+    pub fn active_contacts(&self) -> &[Contact] {
+        self.system.active()
+    }
+
+    /// The largest |gap| of an active contact at any accepted step's end or sample so far:
+    /// held at velocity level, it drifts with the integration's error, as the revolutes do.
+    pub fn max_contact_gap(&self) -> f64 {
+        self.max_contact_gap
+    }
+
     fn note_gaps(&mut self, s: &BodiesState) {
         let gaps = revolute_gaps(self.scene(), s);
         self.max_revolute_gap = gaps.into_iter().fold(self.max_revolute_gap, f64::max);
+        self.note_contact_gaps(s);
     }
 
     /// The state of the equations' vector `y`.
@@ -119,7 +175,7 @@ impl BodiesReference {
         stepped.map_err(|e| integrator_stop(&e))?;
         let end = self.state_of(self.solver.y());
         self.note_gaps(&end);
-        self.find_touch()
+        self.find_event()
     }
 
     /// The state at `t` (never earlier than the last time asked for), or why the motion
@@ -145,9 +201,9 @@ impl BodiesReference {
 }
 
 impl BetweenImpacts for BodiesReference {
-    type Contact = Contact;
+    type Contact = BodiesEvent;
 
-    fn touch(&mut self) -> &mut Option<(Contact, f64)> {
+    fn touch(&mut self) -> &mut Option<(BodiesEvent, f64)> {
         &mut self.touch
     }
 
@@ -159,8 +215,17 @@ impl BetweenImpacts for BodiesReference {
         self.solver.t()
     }
 
-    fn bounce(&mut self, contact: Contact, at: f64) -> Result<(), Stop> {
-        BodiesReference::bounce(self, contact, at)
+    fn bounce(&mut self, event: BodiesEvent, at: f64) -> Result<(), Stop> {
+        match event {
+            BodiesEvent::Touch(contact) => BodiesReference::bounce(self, contact, at),
+            BodiesEvent::Release {
+                contact,
+                pushing_until,
+            } => {
+                self.release(contact, pushing_until, at);
+                Ok(())
+            }
+        }
     }
 
     fn step(&mut self) -> Result<(), Stop> {

@@ -1,10 +1,11 @@
-//! The bodies' equations as the integrator's system, keeping a rank loss for the caller.
+//! The bodies' equations as the integrator's system, with the contacts it holds active,
+//! keeping a rank loss for the caller.
 
 use std::cell::RefCell;
 
 use nalgebra::DVector;
 
-use crate::bodies::{BodiesScene, RankLoss, rhs};
+use crate::bodies::{BodiesScene, Contact, RankLoss, rhs, rhs_in_contact};
 use crate::reference::dop853::Dynamics;
 
 /// [`crate::bodies::rhs`] as a [`Dynamics`]: on a rank loss the derivative is NaN (the stepper
@@ -12,6 +13,8 @@ use crate::reference::dop853::Dynamics;
 /// instead of the integrator's failure.
 pub struct BodiesSystem {
     scene: BodiesScene,
+    /// The contacts held as rows ([`crate::bodies::rhs_in_contact`]); none: [`rhs`].
+    active: Vec<Contact>,
     rank_loss: RefCell<Option<RankLoss>>,
 }
 
@@ -20,6 +23,7 @@ impl BodiesSystem {
     pub fn new(scene: BodiesScene) -> Self {
         Self {
             scene,
+            active: Vec::new(),
             rank_loss: RefCell::new(None),
         }
     }
@@ -27,6 +31,21 @@ impl BodiesSystem {
     /// The scene.
     pub fn scene(&self) -> &BodiesScene {
         &self.scene
+    }
+
+    /// The contacts held active.
+    pub fn active(&self) -> &[Contact] {
+        &self.active
+    }
+
+    /// Holds `c` active from now on.
+    pub fn activate(&mut self, c: Contact) {
+        self.active.push(c);
+    }
+
+    /// Lets `c` go.
+    pub fn release(&mut self, c: Contact) {
+        self.active.retain(|&o| o != c);
     }
 
     /// The rank loss met since the last call, if any.
@@ -37,7 +56,12 @@ impl BodiesSystem {
 
 impl Dynamics<DVector<f64>> for BodiesSystem {
     fn derivative(&self, y: &DVector<f64>) -> DVector<f64> {
-        rhs(&self.scene, y).unwrap_or_else(|loss| {
+        let rate = if self.active.is_empty() {
+            rhs(&self.scene, y)
+        } else {
+            rhs_in_contact(&self.scene, &self.active, y)
+        };
+        rate.unwrap_or_else(|loss| {
             self.rank_loss.borrow_mut().get_or_insert(loss);
             DVector::from_element(y.len(), f64::NAN)
         })

@@ -290,7 +290,8 @@ impl Checker<'_> {
             BodiesError::DependentRows(loss) => match loss.rows.first() {
                 Some(ConstraintRow::KnifeEdge(k)) => entry(Table::KnifeEdge, *k),
                 Some(ConstraintRow::Revolute { revolute, .. }) => entry(Table::Revolute, *revolute),
-                None => self.system_place(raw),
+                // The start's projection has no contact rows.
+                Some(ConstraintRow::Contact(_)) | None => self.system_place(raw),
             },
             _ => match e.entry() {
                 Some((table, k)) => entry(table, k),
