@@ -339,21 +339,3 @@ fn a_disk_into_a_corner_is_two_impacts_at_once_and_stops() {
     // Both walls are met when the centre is 0.2 from each: t = 0.8.
     assert!((stop.t - 0.8).abs() < 1e-12, "{}", stop.t);
 }
-
-#[test]
-fn bounces_that_accumulate_stop_as_resting_contact() {
-    let floor = [([0.0, 0.0], [0.0, 1.0])];
-    let stop = first_stop(&disk_scene([0.0, 1.0], [0.0, 0.0], &floor, 1.0, 0.5), 5.0).unwrap();
-    assert!(
-        matches!(stop.reason, StopReason::RestingContact { .. }),
-        "{stop:?}"
-    );
-    // A fall of 0.8 at g = 1 takes √1.6; the bounces after, 2 √1.6 e / (1 − e) more: they end by
-    // 3√1.6 = 3.7947. The stop comes once a bounce is lower than 1e-9.
-    let end = 3.0 * 1.6f64.sqrt();
-    assert!(
-        stop.t < end && stop.t > end - 1e-3,
-        "{} against {end}",
-        stop.t
-    );
-}

@@ -1,6 +1,7 @@
 mod adaptive;
 mod bodies;
 mod bodies_mclachlan;
+mod bodies_resting;
 mod bounce;
 mod closed_form;
 mod mclachlan;
