@@ -67,6 +67,16 @@ fn the_geometric_step_is_second_order_on_every_bodies_scene() {
 }
 
 #[test]
+fn the_geometric_step_stays_second_order_across_impacts_between_movers() {
+    // Two knife-edge bodies' disks meeting off-centre, found in the world, the step split
+    // at the time of impact. Measured 4.017, 4.008, 4.003 (e(1/60) = 4.0e-5 m).
+    // Not yet push.toml (a plain puck pushed into a wall): 3.63, 1.88, 33.1, its errors
+    // 2.2e-2, 6.0e-3, 3.2e-3, 9.7e-5 m from 1/60; the cause is not found (issue 19).
+    let r = ratios("two-sleighs.toml", "rapier-geometric-f64");
+    assert!(r.iter().all(|&x| x >= 3.5), "two-sleighs: {r:?}");
+}
+
+#[test]
 fn the_projection_and_the_motors_are_first_order() {
     // Measured from 1/60: projection 1.996 to 2.031, motors 1.999 to 2.042 on the knife-edge
     // scenes; 1.925, 1.961, 1.980 (both) on the pendulum.
