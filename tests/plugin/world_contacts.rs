@@ -238,11 +238,6 @@ fn two_sleighs_bounce_off_each_other_by_equal_and_opposite_impulses() {
     let (va, vb) = (world.bodies[a].linvel(), world.bodies[b].linvel());
     assert!(va.x < vb.x, "still closing: {va:?} {vb:?}");
     assert!(world.bodies[a].angvel().abs() > 0.01 && world.bodies[b].angvel().abs() > 0.01);
-    eprintln!(
-        "worst {worst} impacts {impacts} w {} {}",
-        world.bodies[a].angvel(),
-        world.bodies[b].angvel()
-    );
 }
 
 #[test]

@@ -302,7 +302,7 @@ impl ContactField for WorldContacts {
         let mut first: Option<Real> = None;
         for &[a, b] in &self.pairs {
             let (sa, sb) = (&self.sides[a], &self.sides[b]);
-            if !sa.body.is_some_and(|h| at.frame(h).is_some()) {
+            if sa.body.is_none_or(|h| at.frame(h).is_none()) {
                 continue;
             }
             let (Some(ma), Some(mb)) = (self.motion_of(sa, at, motion), self.motion_of(sb, at, motion))
