@@ -379,6 +379,7 @@ macro_rules! flavour {
             #[cfg(feature = "parallel")]
             mod parallel;
             mod rapier_joints;
+            mod resting;
             mod set;
             mod settle;
             mod snapshot;

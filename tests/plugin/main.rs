@@ -11,6 +11,8 @@ mod hitch;
 mod parallel;
 mod prelude;
 #[cfg(feature = "f64")]
+mod resting;
+#[cfg(feature = "f64")]
 mod serde;
 #[cfg(feature = "f64")]
 mod sleigh;

@@ -281,9 +281,13 @@ impl NonholonomicSolver {
         };
         self.solve_all(stage, solve)?;
         self.write_back(joints, bodies, stage);
-        if stage == Stage::End && (solve.contacts.is_none() || self.impacts.is_empty()) {
+        let carry = !self.newly_held && (solve.contacts.is_none() || self.impacts.is_empty());
+        if stage == Stage::End && carry {
             self.keep_drift_velocities(bodies);
+        } else {
+            self.carried.clear();
         }
+        self.update_resting(bodies);
         Ok(())
     }
 }
@@ -370,9 +374,12 @@ impl NonholonomicSolver {
                 poses: &mut self.poses[group.bodies.clone()],
                 diagonal: group.diagonal,
             };
+            let holds = matches!(stage, Stage::Start(_) | Stage::End);
             let contacts = solve.contacts.map(|field| ContactStage {
                 field,
                 impacts: &mut self.impacts,
+                held: &self.resting_pairs,
+                resting: holds.then_some((&mut self.new_resting, solve.h)),
             });
             part.solve(&mut self.scratch, stage, solve.h, solve.field, contacts)
                 .map_err(|f| failure(&self.groups, gi, f))?;
@@ -393,6 +400,7 @@ impl NonholonomicSolver {
     ) -> Result<Loaded, NonholonomicError> {
         let current = self.groups.built_for == Some(joints.revision())
             && self.groups.reach == self.reach
+            && self.groups.held == self.resting_pairs
             && self.taken.owning() == rapier.owns()
             && self.taken.unchanged(rapier.set(), bodies)
             && self.refresh_rapier_rows(rapier.set());
@@ -512,6 +520,12 @@ impl NonholonomicSolver {
                 .filter(|pair| pair.iter().all(|b| bodies.get(*b).is_some_and(|b| b.is_enabled())))
                 .map(|&pair| Member::Contact(pair)),
         );
+        self.resting.retain(|c| c.locked_axis(bodies).is_some());
+        members.extend(self.resting.iter().filter_map(|c| {
+            let axis = c.locked_axis(bodies)?;
+            let (pair, bodies) = (c.pair, [c.other, c.body]);
+            Some(Member::Held { pair, bodies, axis })
+        }));
         let seeds: Vec<RigidBodyHandle> = members
             .iter()
             .flat_map(|m| m.bodies().into_iter().flatten())
@@ -527,6 +541,8 @@ impl NonholonomicSolver {
         self.taken.hold(held, owning, rapier.set());
         self.groups.built_for = Some(joints.revision());
         self.groups.reach.clone_from(&self.reach);
+        self.resting_pairs = self.resting.iter().map(|c| c.pair).collect();
+        self.groups.held.clone_from(&self.resting_pairs);
         if changed {
             for (_, j) in joints.joints.iter_mut() {
                 j.impulse = JointImpulse::default();
@@ -731,7 +747,9 @@ pub(super) fn failure(groups: &Groups, group: usize, f: GroupFailure) -> Nonholo
         GroupFailure::NonFinite { slot } => NonholonomicError::NonFinite { body: body(slot) },
         GroupFailure::Unsupported { row } => match owners[row] {
             RowOwner::Joint(joint) => NonholonomicError::Unsupported { joint },
-            RowOwner::Rapier(_) => unreachable!("a rapier joint's rows are all geometric"),
+            RowOwner::Rapier(_) | RowOwner::Contact(_) => {
+                unreachable!("a rapier joint's and a held contact's rows are all geometric")
+            }
         },
         GroupFailure::ImpactsAccumulate { body: hit } => NonholonomicError::ImpactsAccumulate {
             body: hit.unwrap_or_else(|| body(0)),

@@ -18,8 +18,8 @@ use super::forces::BodyPoses;
 pub struct ObstacleContact {
     /// The body that touches.
     pub body: RigidBodyHandle,
-    /// The body it touches, when that body is in the group (it takes the opposite impulse);
-    /// None for a still obstacle.
+    /// The body of the collider it touches, if it has one (fixed, kinematic or dynamic);
+    /// when that body is one of the group's it takes the opposite impulse.
     pub other: Option<RigidBodyHandle>,
     /// Where it touches (on its own surface), in world coordinates.
     pub point: Vector,
@@ -36,6 +36,21 @@ pub struct ObstacleContact {
     /// Which of the field's pairs this is: the same pair keeps the same number from call to
     /// call.
     pub pair: usize,
+    /// The radius of the body's shape about the point `rounding` inside `point` along the
+    /// normal: a disk's or a capsule's radius (that inner point stays on the body as it
+    /// turns), 0 for a polygon. A contact held at rest keeps that point at this distance.
+    pub rounding: Real,
+}
+
+/// The radius about which a shape is rounded (see [`ObstacleContact::rounding`]).
+pub(super) fn rounding_of(shape: &dyn super::rapier::parry::shape::Shape) -> Real {
+    if let Some(ball) = shape.as_ball() {
+        ball.radius
+    } else if let Some(capsule) = shape.as_capsule() {
+        capsule.radius
+    } else {
+        0.0
+    }
 }
 
 impl ObstacleContact {
@@ -153,6 +168,7 @@ struct Mover {
 
 #[derive(Clone)]
 struct Obstacle {
+    body: Option<RigidBodyHandle>,
     shape: SharedShape,
     position: Pose,
     restitution: Real,
@@ -199,6 +215,7 @@ impl ColliderContacts {
             .into_iter()
             .filter_map(|h| colliders.get(h))
             .map(|c| Obstacle {
+                body: c.parent(),
                 shape: c.shared_shape().clone(),
                 position: *c.position(),
                 restitution: c.restitution(),
@@ -250,13 +267,14 @@ impl ContactField for ColliderContacts {
                     );
                     out.push(ObstacleContact {
                         body,
-                        other: None,
+                        other: obstacle.body,
                         point: c.point2,
                         other_point: c.point1,
                         normal: c.normal1,
                         dist: c.dist,
                         restitution: e.clamp(0.0, 1.0),
                         pair: (first + k) * n + i,
+                        rounding: rounding_of(mover.shape.as_ref()),
                     });
                 }
             }

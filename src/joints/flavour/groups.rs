@@ -8,7 +8,7 @@ use super::rapier::data::Arena;
 use super::rapier::prelude::{ImpulseJointHandle, RigidBodyHandle, RigidBodySet};
 use super::NonholonomicJointHandle;
 use super::error::NonholonomicError;
-use super::holonomic::LockedAxes;
+use super::holonomic::{LockedAxes, LockedAxis};
 use super::joint::NonholonomicJoint;
 use super::snapshot::{JointSlots, RowKind};
 
@@ -43,6 +43,8 @@ pub(super) struct Groups {
     /// The pairs of bodies in reach of each other they were built with (see
     /// [`ContactField::pairs_in_reach`](super::ContactField::pairs_in_reach)).
     pub reach: Vec<[RigidBodyHandle; 2]>,
+    /// The pairs of the contacts held at rest they were built with.
+    pub held: Vec<usize>,
 }
 
 /// Whose row it is: a joint of the set, or a rapier joint (one row per locked axis).
@@ -50,6 +52,8 @@ pub(super) struct Groups {
 pub(super) enum RowOwner {
     Joint(NonholonomicJointHandle),
     Rapier(ImpulseJointHandle),
+    /// A contact held at rest (its pair).
+    Contact(usize),
 }
 
 /// Something that adds rows to a group: one of the set's joints, or one of rapier's joints
@@ -67,13 +71,21 @@ pub(super) enum Member<'a> {
     /// Two bodies that may touch in the step (no rows: their contacts are solved in the
     /// group).
     Contact([RigidBodyHandle; 2]),
+    /// A contact held at rest (the obstacle's body, then the touching one): one locked row.
+    Held {
+        pair: usize,
+        bodies: [RigidBodyHandle; 2],
+        axis: LockedAxis,
+    },
 }
 
 impl Member<'_> {
     pub fn bodies(&self) -> [Option<RigidBodyHandle>; 2] {
         match self {
             Member::Joint(_, j) => j.kind.bodies(),
-            Member::Rapier { bodies, .. } | Member::Contact(bodies) => bodies.map(Some),
+            Member::Rapier { bodies, .. } | Member::Contact(bodies) | Member::Held { bodies, .. } => {
+                bodies.map(Some)
+            }
         }
     }
 
@@ -81,7 +93,7 @@ impl Member<'_> {
     pub fn rapier_handle(&self) -> Option<ImpulseJointHandle> {
         match self {
             Member::Rapier { handle, .. } => Some(*handle),
-            Member::Joint(..) | Member::Contact(_) => None,
+            Member::Joint(..) | Member::Contact(_) | Member::Held { .. } => None,
         }
     }
 
@@ -94,6 +106,7 @@ impl Member<'_> {
                 .map(|a| (RowOwner::Rapier(*handle), RowKind::Locked(*a)))
                 .collect(),
             Member::Contact(_) => Vec::new(),
+            Member::Held { pair, axis, .. } => vec![(RowOwner::Contact(*pair), RowKind::Locked(*axis))],
         }
     }
 }

@@ -8,6 +8,7 @@ use super::rapier::prelude::RigidBodyHandle;
 use super::{Real, real, wide};
 use super::RANK_TOLERANCE;
 use super::contacts::{ContactField, ImpactInF64, ObstacleContact};
+use super::resting::HeldContact;
 use super::forces::{BodyPoses, ForceFieldInF64};
 use super::group::{GroupFailure, GroupSolver, gram, respond};
 use super::joint::JointImpulse;
@@ -26,6 +27,25 @@ const TOI_ITERATIONS: usize = 100;
 pub(super) struct ContactStage<'c> {
     pub field: &'c dyn ContactField,
     pub impacts: &'c mut Vec<ImpactInF64>,
+    /// The pairs held at rest (rows of the group): no impact, no search.
+    pub held: &'c [usize],
+    /// Where contacts an impact leaves at rest go, if this stage holds them (the geometric
+    /// step's), and the step's length.
+    pub resting: Option<(&'c mut Vec<HeldContact>, f64)>,
+}
+
+impl ContactStage<'_> {
+    /// Whether `pair` is held, or was held in this stage.
+    fn holds(&self, pair: usize) -> bool {
+        self.held.contains(&pair)
+            || (self.resting.as_ref()).is_some_and(|(new, _)| new.iter().any(|c| c.pair == pair))
+    }
+
+    /// The pairs held, and newly held.
+    fn held_pairs(&self) -> Vec<usize> {
+        let new = self.resting.iter().flat_map(|(new, _)| new.iter().map(|c| c.pair));
+        self.held.iter().copied().chain(new).collect()
+    }
 }
 
 /// What the impact law's trials share: the joints' rows, the touching contacts with their
@@ -138,7 +158,7 @@ impl GroupSolver<'_> {
         joints: &[JointSlots],
         touch: f64,
         time: f64,
-        impacts: &mut Vec<ImpactInF64>,
+        stage: &mut ContactStage,
     ) -> Result<bool, GroupFailure> {
         let speed = self.vel.iter().fold(0.0f64, |a, v| a.max(v.lin.norm()));
         let closing = 1e-12 * speed.max(f64::MIN_POSITIVE);
@@ -146,7 +166,7 @@ impl GroupSolver<'_> {
             .s
             .contacts
             .iter()
-            .filter(|c| wide(c.dist) <= touch)
+            .filter(|c| wide(c.dist) <= touch && !stage.holds(c.pair))
             .filter_map(|c| Some((*c, self.contact_row(c)?)))
             .collect();
         let before: Vec<f64> = touching.iter().map(|(_, r)| r.apply(self.vel)).collect();
@@ -170,7 +190,7 @@ impl GroupSolver<'_> {
             let Some(solved) = self.try_active_set(&law, &mut active)? else {
                 continue;
             };
-            self.accept_impact(&law, &active, &solved, time, impacts);
+            self.accept_impact(&law, &active, &solved, time, stage);
             return Ok(true);
         }
         Err(GroupFailure::Dependent {
@@ -247,7 +267,7 @@ impl GroupSolver<'_> {
         active: &[usize],
         solved: &ImpactSolution,
         time: f64,
-        impacts: &mut Vec<ImpactInF64>,
+        stage: &mut ContactStage,
     ) {
         let nj = law.joint_rows.len();
         let (rows, lambda) = (&solved.rows, &solved.lambda);
@@ -255,7 +275,12 @@ impl GroupSolver<'_> {
         for (k, &i) in active.iter().enumerate() {
             let c = law.touching[i].0;
             let (point, normal, _, _) = c.in_f64();
-            impacts.push(ImpactInF64 {
+            if let Some((new, h)) = &mut stage.resting
+                && let Some(held) = self.resting(&c, lambda[nj + k], -law.before[i], *h)
+            {
+                new.push(held);
+            }
+            stage.impacts.push(ImpactInF64 {
                 body: c.body,
                 other: c.other,
                 time,
@@ -294,7 +319,8 @@ impl GroupSolver<'_> {
         self.s.probe.clone_from(&self.s.q0);
         let touch = self.touch_tolerance(0.0);
         self.contacts_at(stage.field, touch);
-        self.impact_law(joints, touch, time, stage.impacts)?;
+        let mut stage = stage;
+        self.impact_law(joints, touch, time, &mut stage)?;
         self.check_finite()
     }
 
@@ -310,7 +336,7 @@ impl GroupSolver<'_> {
         joints: &[JointSlots],
         h: f64,
         field: &dyn ForceFieldInF64,
-        stage: ContactStage,
+        mut stage: ContactStage,
         lambda: &mut [f64],
         out: &mut [JointImpulse],
     ) -> Result<(), GroupFailure> {
@@ -319,7 +345,8 @@ impl GroupSolver<'_> {
         let touch = self.touch_tolerance(h);
         loop {
             let rest = h - done;
-            let ignore = self.penetrating_apart(stage.field, touch);
+            let mut ignore = self.penetrating_apart(stage.field, touch);
+            ignore.extend(stage.held_pairs());
             for (p, (q, v)) in self
                 .s
                 .probe
@@ -353,7 +380,7 @@ impl GroupSolver<'_> {
             }
             self.contacts_at(stage.field, touch);
             self.s.impulse.fill(0.0);
-            if self.impact_law(joints, touch, done + tau, stage.impacts)? {
+            if self.impact_law(joints, touch, done + tau, &mut stage)? {
                 self.add_impulses(out);
             }
             pieces += 1;

@@ -10,6 +10,7 @@ use super::joint::JointImpulse;
 use super::rapier::math::Vector;
 use super::rapier::prelude::{ColliderHandle, InteractionGroups, RigidBody, RigidBodyHandle};
 use super::rapier_joints::{RapierJoints, Taken};
+use super::resting::HeldContact;
 use super::snapshot::{BodyState, Pose, Vel};
 
 /// How [`NonholonomicSolver::step`] advances the bodies.
@@ -145,6 +146,14 @@ pub struct NonholonomicSolver {
     /// The colliders [`Self::step_world`] holds in no solver group (the joints solve their
     /// contacts), with the groups the user gave them.
     pub(super) held: std::collections::HashMap<ColliderHandle, InteractionGroups>,
+    /// The contacts held at rest (rows of their groups), and those the current step's
+    /// impacts left at rest (held from the next step on).
+    pub(super) resting: Vec<HeldContact>,
+    pub(super) resting_pairs: Vec<usize>,
+    pub(super) new_resting: Vec<HeldContact>,
+    /// The last step held a contact it had not held: the step after it does not hand on its
+    /// drift velocity.
+    pub(super) newly_held: bool,
     /// Per group: false when all its bodies sleep (it is left alone).
     pub(super) active: Vec<bool>,
     pub(super) stage: StepStage,

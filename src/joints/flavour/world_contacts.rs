@@ -5,7 +5,7 @@
 use std::collections::{HashMap, HashSet};
 
 use super::Real;
-use super::contacts::{ContactField, ObstacleContact};
+use super::contacts::{ContactField, ObstacleContact, rounding_of};
 use super::forces::BodyPoses;
 use super::rapier::math::{Pose, Vector};
 use super::rapier::parry::bounding_volume::BoundingVolume;
@@ -32,6 +32,9 @@ pub(super) struct WorldParts<'a> {
 #[derive(Clone)]
 struct Side {
     body: Option<RigidBodyHandle>,
+    /// The collider's body, moving or not.
+    owner: Option<RigidBodyHandle>,
+    handle: ColliderHandle,
     shape: SharedShape,
     /// Relative to the body's frame if it has one that moves, else in the world.
     pose: Pose,
@@ -117,6 +120,12 @@ impl WorldContacts {
             None => Some(side.pose),
         }
     }
+}
+
+/// A pair's number, the same from step to step: its colliders' indices.
+fn pair_key(a: ColliderHandle, b: ColliderHandle) -> usize {
+    let (a, b) = (a.into_raw_parts().0 as usize, b.into_raw_parts().0 as usize);
+    (a << 32) | b
 }
 
 /// The fastest any awake body's centre moves over a step of `h` (the boxes in rapier's broad
@@ -248,6 +257,8 @@ impl Finder<'_, '_> {
         };
         self.contacts.sides.push(Side {
             body,
+            owner: co.parent(),
+            handle,
             shape: co.shared_shape().clone(),
             pose,
             restitution: co.restitution(),
@@ -260,7 +271,7 @@ impl Finder<'_, '_> {
 
 impl ContactField for WorldContacts {
     fn contacts(&self, at: &BodyPoses, prediction: Real, out: &mut Vec<ObstacleContact>) {
-        for (pair, &[a, b]) in self.pairs.iter().enumerate() {
+        for &[a, b] in &self.pairs {
             let (sa, sb) = (&self.sides[a], &self.sides[b]);
             let Some(body) = sa.body.filter(|h| at.frame(*h).is_some()) else {
                 continue;
@@ -276,13 +287,14 @@ impl ContactField for WorldContacts {
             let e = CoefficientCombineRule::combine(sa.restitution, sb.restitution, sa.rule, sb.rule);
             out.push(ObstacleContact {
                 body,
-                other: sb.body,
+                other: sb.owner,
                 point: c.point2,
                 other_point: c.point1,
                 normal: c.normal1,
                 dist: c.dist,
                 restitution: e.clamp(0.0, 1.0),
-                pair,
+                pair: pair_key(sa.handle, sb.handle),
+                rounding: rounding_of(sa.shape.as_ref()),
             });
         }
     }
