@@ -76,6 +76,28 @@ fn the_geometric_step_stays_second_order_across_impacts_between_movers() {
     assert!(r.iter().all(|&x| x >= 3.5), "two-sleighs: {r:?}");
 }
 
+/// The largest position error of `method` on all of `file` at step `dt`, sampled every 1/10 s.
+fn whole_run_error(file: &str, method: &str, dt: f64) -> f64 {
+    let mut s = comparison(file);
+    (s.dt, s.sample_every) = (dt, 0.1);
+    let (m, r) = (MethodName::find(method).unwrap(), nhfork::methods::reference_of(&s));
+    let (run, reference) = (run_method(&s, m), run_method(&s, r));
+    assert!(run.stop.is_none(), "{method} {file} dt {dt}: {:?}", run.stop);
+    Metrics::of(&s, &run, &reference).max_position_error.unwrap()
+}
+
+#[test]
+fn the_geometric_step_is_second_order_sliding_on_a_floor_and_leaving_it() {
+    // slide.toml: dropped at e = 0, held on the floor from the landing, released when the
+    // blade's reaction would lift it (t = 4.4272), landing again (4.80); all 6 s. Measured
+    // 5.42, 4.12, 4.21 (e = 2.2e-5, 4.1e-6, 1.0e-6, 2.4e-7 m from 1/240).
+    let e: Vec<f64> = (0..4)
+        .map(|k| whole_run_error("slide.toml", "rapier-geometric-f64", 1.0 / (240.0 * f64::powi(2.0, k))))
+        .collect();
+    let r = [e[0] / e[1], e[1] / e[2], e[2] / e[3]];
+    assert!(r.iter().all(|&x| x >= 3.5), "slide: {e:?} {r:?}");
+}
+
 #[test]
 fn the_projection_and_the_motors_are_first_order() {
     // Measured from 1/60: projection 1.996 to 2.031, motors 1.999 to 2.042 on the knife-edge

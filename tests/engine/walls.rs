@@ -205,17 +205,23 @@ fn a_mass_at_100_m_per_s_bounces_off_a_wall_at_dt_one_sixtieth() {
 }
 
 #[test]
-fn geometric_stops_at_resting_contact_when_the_reference_does() {
+fn geometric_comes_to_rest_on_the_floor_where_the_bounces_accumulate_and_stays() {
     // resting.toml: gravity presses M2's disk on the floor, e = 0.5. The bounces accumulate at
-    // t∞ = 3.0375 (the reference stops there with a resting-contact report); the geometric
-    // step follows them one by one until a step meets more than its limit of impacts, and
-    // stops with the same report within a step of t∞ (measured 3.037).
+    // t∞ = 3.0375 (the reference stops there with a resting-contact report). The geometric
+    // step follows them one by one until a bounce would land within a step, then holds the
+    // contact (src/joints/flavour/resting.rs): the disk stays on the floor, at rest, to the
+    // end. Measured: 11 impacts, the last at t = 3.0294; after it, M2 within 5.6e-17 m of the
+    // floor and its vertical speed 0 at every sample.
     let s = comparison("resting.toml");
     let run = run_method(&s, MethodName::find("rapier-geometric-f64").unwrap());
-    let stop = run.stop.as_ref().expect("a stop");
-    assert!(
-        matches!(stop.reason, StopReason::RestingContact { .. }),
-        "{stop:?}"
-    );
-    assert!((stop.t - 3.0375).abs() <= 2.0 * s.dt, "{stop:?}");
+    assert!(run.stop.is_none(), "{:?}", run.stop);
+    let floor = 0.387421875 + 0.1;
+    let mut worst = (0.0f64, 0.0f64);
+    for sample in run.samples.iter().filter(|x| x.t > 3.04) {
+        let f = sample.state.fork().unwrap();
+        worst.0 = worst.0.max((f.r2.y - floor).abs());
+        worst.1 = worst.1.max(f.v2.y.abs());
+    }
+    assert!(run.samples.last().unwrap().t > s.duration - s.sample_every);
+    assert!(worst.0 < 1e-9 && worst.1 < 1e-9, "{worst:?}");
 }

@@ -20,11 +20,11 @@ fn cell<'a>(
 }
 
 #[test]
-fn a_stop_at_the_references_resting_contact_is_rested_and_ok() {
-    // resting.toml: the reference's bounces accumulate at t = 3.0375; the geometric step stops
-    // there too, when a step meets more than its limit of impacts (at t = 3.033 at 1/30 and
-    // 3.033 at 1/60, within a sample of the reference's 3.03738). The projection runs on, the
-    // disk bouncing on the floor each step.
+fn the_geometric_step_runs_on_through_the_references_resting_contact() {
+    // resting.toml: the reference's bounces accumulate at t = 3.0375, where it stops; the
+    // geometric step holds the contact there and runs to the end, judged up to the
+    // reference's stop (ok, not rested: 4.0e-7 at both). The projection runs on, the disk
+    // bouncing on the floor each step (at 1/30 beyond the map's position limit at t = 2.47).
     let report = map(
         &["resting.toml"],
         methods(&["rapier-geometric-f64", "rapier-projection-f64"]),
@@ -33,14 +33,8 @@ fn a_stop_at_the_references_resting_contact_is_rested_and_ok() {
     );
     for column in [0, 1] {
         let c = cell(&report, "resting", "rapier-geometric-f64", column);
-        match &c.outcome {
-            Outcome::Rested { t, expected, .. } => {
-                assert!(*expected && (t - 3.0375).abs() < DT30, "{c:?}")
-            }
-            o => panic!("{o:?}"),
-        }
-        assert!(c.outcome.ok() && c.outcome.tag() == "rest", "{c:?}");
-        assert!(markdown::render(&report).contains("rested t="));
+        assert!(c.outcome.ok() && c.outcome.tag() == "passed", "{c:?}");
+        assert!(c.max_position_error.unwrap() < 1e-6, "{c:?}");
         let c = cell(&report, "resting", "rapier-projection-f64", column);
         assert!(!matches!(c.outcome, Outcome::Rested { .. }), "{c:?}");
     }
