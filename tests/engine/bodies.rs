@@ -70,10 +70,22 @@ fn the_geometric_step_is_second_order_on_every_bodies_scene() {
 fn the_geometric_step_stays_second_order_across_impacts_between_movers() {
     // Two knife-edge bodies' disks meeting off-centre, found in the world, the step split
     // at the time of impact. Measured 4.017, 4.008, 4.003 (e(1/60) = 4.0e-5 m).
-    // Not yet push.toml (a plain puck pushed into a wall): 3.63, 1.88, 33.1, its errors
-    // 2.2e-2, 6.0e-3, 3.2e-3, 9.7e-5 m from 1/60; the cause is not found (issue 19).
+    // Not yet push.toml: see the next test.
     let r = ratios("two-sleighs.toml", "rapier-geometric-f64");
     assert!(r.iter().all(|&x| x >= 3.5), "two-sleighs: {r:?}");
+}
+
+#[test]
+#[ignore = "fails: the puck's wall hit is out of the joints' reach, bounced by rapier"]
+fn the_geometric_step_stays_second_order_when_a_plain_body_it_pushed_hits_a_wall() {
+    // Fails today: 3.63, 1.88, 33.1 (errors 2.2e-2, 6.0e-3, 3.2e-3, 9.7e-5 m from 1/60), all
+    // the puck's: its wall hit (t = 1.252, 0.72 m from the sleigh) is out of the joints'
+    // reach, so rapier bounces it at a step's end, off by up to v dt with a phase set by the
+    // grid (from 1/480 every grid ends a step 6.5e-5 s after the touch: 1.497 m/s x 6.5e-5 s
+    // = 9.7e-5 m). The sleigh's own error falls 4.00x. The threshold is the other scenes'.
+    // On the plugin alone: tests/plugin/plain_bodies.rs.
+    let r = ratios("push.toml", "rapier-geometric-f64");
+    assert!(r.iter().all(|&x| x >= 3.5), "push: {r:?}");
 }
 
 #[test]
