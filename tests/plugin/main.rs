@@ -9,6 +9,8 @@ mod fork;
 mod hitch;
 #[cfg(all(feature = "f64", feature = "parallel"))]
 mod parallel;
+#[cfg(feature = "f64")]
+mod plain_bodies;
 mod prelude;
 #[cfg(feature = "f64")]
 mod serde;
