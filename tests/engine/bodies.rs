@@ -70,7 +70,6 @@ fn the_geometric_step_is_second_order_on_every_bodies_scene() {
 fn the_geometric_step_stays_second_order_across_impacts_between_movers() {
     // Two knife-edge bodies' disks meeting off-centre, found in the world, the step split
     // at the time of impact. Measured 4.017, 4.008, 4.003 (e(1/60) = 4.0e-5 m).
-    // Not yet push.toml: see the next test.
     let r = ratios("two-sleighs.toml", "rapier-geometric-f64");
     assert!(r.iter().all(|&x| x >= 3.5), "two-sleighs: {r:?}");
 }
@@ -79,10 +78,19 @@ fn the_geometric_step_stays_second_order_across_impacts_between_movers() {
 fn whole_run_error(file: &str, method: &str, dt: f64) -> f64 {
     let mut s = comparison(file);
     (s.dt, s.sample_every) = (dt, 0.1);
-    let (m, r) = (MethodName::find(method).unwrap(), nhfork::methods::reference_of(&s));
+    let (m, r) = (
+        MethodName::find(method).unwrap(),
+        nhfork::methods::reference_of(&s),
+    );
     let (run, reference) = (run_method(&s, m), run_method(&s, r));
-    assert!(run.stop.is_none(), "{method} {file} dt {dt}: {:?}", run.stop);
-    Metrics::of(&s, &run, &reference).max_position_error.unwrap()
+    assert!(
+        run.stop.is_none(),
+        "{method} {file} dt {dt}: {:?}",
+        run.stop
+    );
+    Metrics::of(&s, &run, &reference)
+        .max_position_error
+        .unwrap()
 }
 
 #[test]
@@ -91,21 +99,24 @@ fn the_geometric_step_is_second_order_sliding_on_a_floor_and_leaving_it() {
     // blade's reaction would lift it (t = 4.4272), landing again (4.80); all 6 s. Measured
     // 5.42, 4.12, 4.21 (e = 2.2e-5, 4.1e-6, 1.0e-6, 2.4e-7 m from 1/240).
     let e: Vec<f64> = (0..4)
-        .map(|k| whole_run_error("slide.toml", "rapier-geometric-f64", 1.0 / (240.0 * f64::powi(2.0, k))))
+        .map(|k| {
+            whole_run_error(
+                "slide.toml",
+                "rapier-geometric-f64",
+                1.0 / (240.0 * f64::powi(2.0, k)),
+            )
+        })
         .collect();
     let r = [e[0] / e[1], e[1] / e[2], e[2] / e[3]];
     assert!(r.iter().all(|&x| x >= 3.5), "slide: {e:?} {r:?}");
 }
 
 #[test]
-#[ignore = "fails: the puck's wall hit is out of the joints' reach, bounced by rapier"]
 fn the_geometric_step_stays_second_order_when_a_plain_body_it_pushed_hits_a_wall() {
-    // Fails today: 3.63, 1.88, 33.1 (errors 2.2e-2, 6.0e-3, 3.2e-3, 9.7e-5 m from 1/60), all
-    // the puck's: its wall hit (t = 1.252, 0.72 m from the sleigh) is out of the joints'
-    // reach, so rapier bounces it at a step's end, off by up to v dt with a phase set by the
-    // grid (from 1/480 every grid ends a step 6.5e-5 s after the touch: 1.497 m/s x 6.5e-5 s
-    // = 9.7e-5 m). The sleigh's own error falls 4.00x. The threshold is the other scenes'.
-    // On the plugin alone: tests/plugin/plain_bodies.rs.
+    // The puck's wall hit (t = 1.252, 0.72 m from the sleigh) is out of the sleigh's reach:
+    // the engine has the joints solve every contact (`set_every_contact`), so that it is found
+    // at its time. Measured 4.000, 3.999, 3.999; when rapier bounced it at a step's end they
+    // were 3.63, 1.88, 33.1 (the puck's error stuck at 9.7e-5 m from 1/480).
     let r = ratios("push.toml", "rapier-geometric-f64");
     assert!(r.iter().all(|&x| x >= 3.5), "push: {r:?}");
 }

@@ -6,7 +6,6 @@ use nalgebra::Vector2;
 use nhfork::engine::f64::fork::RapierForks;
 use nhfork::engine::{RapierSettings, Scheme};
 use nhfork::fork::{Forces, ForkState, Masses, Wall, Walls};
-use nhfork::method::StopReason;
 use nhfork::methods::MethodName;
 use nhfork::run::{Metrics, run_method};
 use nhfork::scenario::Scenario;

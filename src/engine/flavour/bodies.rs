@@ -165,6 +165,8 @@ impl RapierBodies {
         };
         let mut solver = NonholonomicSolver::with_integrator(integrator);
         solver.set_rapier_joints(RapierJoints::All);
+        // The science's comparison: every disk's impacts at their times, plain pucks' too.
+        solver.set_every_contact(true);
         let spacing = Self::spacing(scene, start);
         let handles: Vec<Vec<RigidBodyHandle>> = (0..count)
             .map(|k| {

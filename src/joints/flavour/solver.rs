@@ -154,6 +154,8 @@ pub struct NonholonomicSolver {
     /// The last step held a contact it had not held: the step after it does not hand on its
     /// drift velocity.
     pub(super) newly_held: bool,
+    /// `step_pipeline` solves every awake dynamic body's contacts.
+    pub(super) every_contact: bool,
     /// Per group: false when all its bodies sleep (it is left alone).
     pub(super) active: Vec<bool>,
     pub(super) stage: StepStage,

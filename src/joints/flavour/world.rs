@@ -182,11 +182,20 @@ impl NonholonomicSolver {
             params.dt,
             gravity,
             params.prediction_distance(),
+            self.every_contact,
             &|h, c| held.get(&h).copied().unwrap_or(c.solver_groups()),
         );
         give_mass_to(contacts.moving_bodies(), bodies, colliders);
         self.hold_colliders(contacts.moving_bodies(), bodies, colliders);
         contacts
+    }
+
+    /// Whether [`Self::step_pipeline`] solves the contacts of every awake dynamic body, not
+    /// only those in reach of the joints' bodies (rapier's solver then resolves none: every
+    /// impact is at its time, as the joints' step finds it). Off by default: a plain body
+    /// away from the knife-edge bodies is rapier's, which bounces it at the end of a step.
+    pub fn set_every_contact(&mut self, every: bool) {
+        self.every_contact = every;
     }
 
     /// Keeps rapier's solver off the contacts the joints solve: the colliders of the dynamic

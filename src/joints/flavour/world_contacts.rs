@@ -71,6 +71,7 @@ impl WorldContacts {
         h: Real,
         gravity: Vector,
         margin: Real,
+        every_body: bool,
         groups: &dyn Fn(ColliderHandle, &Collider) -> InteractionGroups,
     ) -> Self {
         let mut found = Finder {
@@ -86,6 +87,12 @@ impl WorldContacts {
             seen: HashSet::new(),
         };
         found.seed(joints);
+        if every_body {
+            let awake = world.bodies.iter().filter(|(_, b)| !b.is_sleeping());
+            for (h, _) in awake {
+                found.visit(h);
+            }
+        }
         while let Some(body) = found.queue.pop() {
             found.search(body);
         }
@@ -234,9 +241,10 @@ impl Finder<'_, '_> {
             if other.shape().shape_type() == ShapeType::HalfSpace {
                 return;
             }
-            self.contacts.reach.push([body, o]);
             self.visit(o);
         }
+        // A body with still obstacles alone is a group of its own for the step.
+        self.contacts.reach.push([body, moving.unwrap_or(body)]);
         let a = self.side(ch, co, Some(body));
         let b = self.side(oh, other, moving);
         self.contacts.pairs.push([a, b]);
