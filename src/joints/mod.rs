@@ -373,6 +373,7 @@ macro_rules! flavour {
             mod forces;
             mod group;
             mod groups;
+            mod hold;
             mod holonomic;
             mod impact;
             mod joint;

@@ -5,6 +5,7 @@ use nalgebra::Vector2;
 
 use super::rapier::math::{Pose, Vector};
 use super::rapier::parry::query;
+use super::rapier::parry::shape::{Shape, ShapeType};
 use super::rapier::prelude::{
     CoefficientCombineRule, ColliderHandle, ColliderSet, RigidBodyHandle, SharedShape,
 };
@@ -36,21 +37,22 @@ pub struct ObstacleContact {
     /// Which of the field's pairs this is: the same pair keeps the same number from call to
     /// call.
     pub pair: usize,
-    /// The radius of the body's shape about the point `rounding` inside `point` along the
-    /// normal: a disk's or a capsule's radius (that inner point stays on the body as it
-    /// turns), 0 for a polygon. A contact held at rest keeps that point at this distance.
+    /// A disk's radius (its centre is `rounding` inside `point` along the normal, and stays
+    /// there as it turns); 0 for any other shape.
     pub rounding: Real,
+    /// A disk on a half-space (a floor or a wall): the one contact the joints hold at rest
+    /// when an impact leaves it closed (its held row is then exact; see the module's guide).
+    pub holdable: bool,
 }
 
-/// The radius about which a shape is rounded (see [`ObstacleContact::rounding`]).
-pub(super) fn rounding_of(shape: &dyn super::rapier::parry::shape::Shape) -> Real {
-    if let Some(ball) = shape.as_ball() {
-        ball.radius
-    } else if let Some(capsule) = shape.as_capsule() {
-        capsule.radius
-    } else {
-        0.0
-    }
+/// A disk's radius, 0 for any other shape (see [`ObstacleContact::rounding`]).
+pub(super) fn rounding_of(shape: &dyn Shape) -> Real {
+    shape.as_ball().map_or(0.0, |ball| ball.radius)
+}
+
+/// Whether a contact of `shape` with `obstacle` can be held at rest: a disk on a half-space.
+pub(super) fn holdable(shape: &dyn Shape, obstacle: &dyn Shape) -> bool {
+    shape.as_ball().is_some() && obstacle.shape_type() == ShapeType::HalfSpace
 }
 
 impl ObstacleContact {
@@ -275,6 +277,7 @@ impl ContactField for ColliderContacts {
                         restitution: e.clamp(0.0, 1.0),
                         pair: (first + k) * n + i,
                         rounding: rounding_of(mover.shape.as_ref()),
+                        holdable: holdable(mover.shape.as_ref(), obstacle.shape.as_ref()),
                     });
                 }
             }

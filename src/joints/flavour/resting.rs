@@ -15,15 +15,15 @@
 //! velocity instead (not the carried one, `carry.rs`), or the held row's impulse would swing
 //! and seem to pull.
 //!
-//! Φ is exact for a disk on a flat obstacle and for a polygon's corner on a face; a disk on a
-//! disk is held on the tangent at the touch (it drifts off as it slides round).
+//! Only a disk on a half-space (a floor or a wall) is held, where Φ is exact. Other contacts
+//! stay with the impact law: held at one point, a polygon could turn about it and put another
+//! corner through the obstacle, and a disk on a disk would be held on the tangent at the touch;
+//! their resting contact is still [`NonholonomicError::ImpactsAccumulate`](super::NonholonomicError::ImpactsAccumulate).
 
 use nalgebra::Vector2;
 
 use super::contacts::ObstacleContact;
 use super::group::GroupSolver;
-use super::groups::RowOwner;
-use super::solver::NonholonomicSolver;
 use super::holonomic::{Axis, LockedAxis};
 use super::rapier::prelude::{RigidBodyHandle, RigidBodySet};
 use super::snapshot::{Pose, v64};
@@ -73,7 +73,7 @@ impl GroupSolver<'_> {
         let st = &self.states[slot];
         let push = -(st.inv_mass.component_mul(&st.force)).dot(&n);
         let lands_within_step = push > 0.0 && 2.0 * e * closing < push * h;
-        if impulse <= 0.0 || !(e == 0.0 || lands_within_step) {
+        if !c.holdable || impulse <= 0.0 || !(e == 0.0 || lands_within_step) {
             return None;
         }
         let rounding = wide(c.rounding);
@@ -136,34 +136,5 @@ impl HeldContact {
         let (c, s) = (wide(r.cos()), wide(r.sin()));
         let n = self.normal;
         Some(Vector2::new(c * n.x - s * n.y, s * n.x + c * n.y))
-    }
-}
-
-impl NonholonomicSolver {
-    /// After a step: the held contacts whose impulse over it pulled are released, and those
-    /// its impacts left at rest are held from the next step on (which regroups).
-    pub(super) fn update_resting(&mut self, bodies: &RigidBodySet) {
-        let mut released = Vec::new();
-        for (owner, imp) in self.groups.handles.iter().zip(&self.impulses) {
-            let RowOwner::Contact(pair) = *owner else {
-                continue;
-            };
-            let held = self.resting.iter().find(|c| c.pair == pair);
-            if let Some(n) = held.and_then(|c| c.world_normal(bodies))
-                && v64(imp.linear2).dot(&n) < 0.0
-            {
-                released.push(pair);
-            }
-        }
-        self.resting.retain(|c| !released.contains(&c.pair));
-        let before = self.resting.len();
-        for c in std::mem::take(&mut self.new_resting) {
-            if !self.resting.iter().any(|r| r.pair == c.pair) {
-                self.resting.push(c);
-            }
-        }
-        self.newly_held = self.resting.len() > before;
-        self.resting_pairs.clear();
-        self.resting_pairs.extend(self.resting.iter().map(|c| c.pair));
     }
 }

@@ -5,7 +5,7 @@
 use super::forces::ForceField;
 use super::rapier::math::Vector;
 use super::rapier::prelude::{
-    BroadPhaseBvh, CCDSolver, ColliderSet, EventHandler, ImpulseJointSet, IntegrationParameters,
+    BroadPhaseBvh, CCDSolver, ColliderHandle, ColliderSet, EventHandler, ImpulseJointSet, IntegrationParameters,
     InteractionGroups, IslandManager, MultibodyJointSet, NarrowPhase, PhysicsHooks,
     PhysicsPipeline, PhysicsWorld, RigidBodyHandle, RigidBodySet, SoftBodySet,
 };
@@ -207,18 +207,22 @@ impl NonholonomicSolver {
         bodies: &RigidBodySet,
         colliders: &mut ColliderSet,
     ) {
-        let wanted: std::collections::HashSet<_> = moving
+        // In the order of `moving`, not a hash's: rapier's contact order follows the order in
+        // which colliders are changed, and a run must repeat itself exactly.
+        let mut wanted: Vec<ColliderHandle> = moving
             .iter()
             .filter_map(|h| bodies.get(*h).filter(|b| b.is_dynamic()))
             .flat_map(|b| b.colliders().iter().copied())
             .collect();
-        self.held.retain(|h, groups| {
-            let keep = wanted.contains(h);
-            if let Some(c) = colliders.get_mut(*h).filter(|_| !keep) {
-                c.set_solver_groups(*groups);
+        wanted.dedup();
+        let mut released: Vec<_> = self.held.keys().copied().filter(|h| !wanted.contains(h)).collect();
+        released.sort_by_key(|h| h.into_raw_parts());
+        for h in released {
+            let groups = self.held.remove(&h);
+            if let (Some(c), Some(groups)) = (colliders.get_mut(h), groups) {
+                c.set_solver_groups(groups);
             }
-            keep && colliders.get(*h).is_some()
-        });
+        }
         for h in wanted {
             if let Some(c) = colliders.get_mut(h).filter(|_| !self.held.contains_key(&h)) {
                 self.held.insert(h, c.solver_groups());

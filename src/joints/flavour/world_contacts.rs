@@ -5,7 +5,7 @@
 use std::collections::{HashMap, HashSet};
 
 use super::Real;
-use super::contacts::{ContactField, ObstacleContact, rounding_of};
+use super::contacts::{ContactField, ObstacleContact, holdable, rounding_of};
 use super::forces::BodyPoses;
 use super::rapier::math::{Pose, Vector};
 use super::rapier::parry::bounding_volume::BoundingVolume;
@@ -303,6 +303,7 @@ impl ContactField for WorldContacts {
                 restitution: e.clamp(0.0, 1.0),
                 pair: pair_key(sa.handle, sb.handle),
                 rounding: rounding_of(sa.shape.as_ref()),
+                holdable: holdable(sa.shape.as_ref(), sb.shape.as_ref()),
             });
         }
     }
