@@ -129,12 +129,19 @@
 //!   where the pieces end, and the end velocity is restored after it.
 //! - The projection integrator meets an impact after rapier's step, where the body has gone
 //!   into the obstacle: the projection, then the impact law there (first order).
-//! - A step that meets more than [`MAX_IMPACTS_PER_STEP`] impacts fails with
-//!   [`NonholonomicError::ImpactsAccumulate`]: a body coming to rest on an obstacle, a lasting
-//!   contact that an impact law does not describe.
+//! - Resting and sliding contact: a disk that an impact leaves on a half-space (e = 0, or
+//!   bounces that would land within a step) is held there as a holonomic row of its group,
+//!   at the step's order, and let go when its impulse would pull (the geometric integrator).
+//! - Any other lasting contact (a polygon resting on a floor, a disk on a disk) is still a
+//!   sequence of impacts: a step that meets more than [`MAX_IMPACTS_PER_STEP`] fails with
+//!   [`NonholonomicError::ImpactsAccumulate`].
 //!
-//! Give the colliders of the joints' bodies `solver_groups(InteractionGroups::none())`, so
-//! that rapier finds their contacts but leaves them to the joints.
+//! [`NonholonomicSolver::step_pipeline`] and [`NonholonomicSolver::step_world`] find the
+//! contacts in rapier's world themselves (every collider in reach of the joints' bodies, and
+//! the plain bodies they may push), and keep rapier's solver off them. With the closure forms
+//! and a field of your own such as [`ColliderContacts`], give the colliders of the joints'
+//! bodies `solver_groups(InteractionGroups::none())`, so that rapier finds their contacts but
+//! leaves them to the joints.
 //!
 //! ```
 //! use nhfork::joints::f64::prelude::*;
