@@ -209,8 +209,8 @@ fn geometric_comes_to_rest_on_the_floor_where_the_bounces_accumulate_and_stays()
     // t∞ = 3.0375 (the reference stops there with a resting-contact report). The geometric
     // step follows them one by one until a bounce would land within a step, then holds the
     // contact (src/joints/flavour/resting.rs): the disk stays on the floor, at rest, to the
-    // end. Measured: 11 impacts, the last at t = 3.0294; after it, M2 within 5.6e-17 m of the
-    // floor and its vertical speed 0 at every sample.
+    // end. Measured: 11 impacts (the reference's 14 before its stop); after t = 3.04, M2
+    // within 1.1e-16 m of the floor and its vertical speed 0 at every sample.
     let s = comparison("resting.toml");
     let run = run_method(&s, MethodName::find("rapier-geometric-f64").unwrap());
     assert!(run.stop.is_none(), "{:?}", run.stop);
