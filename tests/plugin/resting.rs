@@ -57,7 +57,8 @@ fn a_sleigh_pressed_onto_a_floor_slides_along_it_turning_as_its_blade_steers() {
         }
     }
     let landed = landed.expect("it never landed");
-    // Held from the step after the landing: on the floor to round-off.
+    // Held from the step after the landing: on the floor to round-off (measured 0; the
+    // landing step itself ends 6.4e-5 m in, the rest of that step's fall).
     assert!(worst < 1e-9, "gap {worst} after landing at step {landed}");
     assert!(impacts <= 2, "{impacts} impacts");
     let turned = world.bodies[s].rotation().angle() - heading0;
@@ -67,8 +68,4 @@ fn a_sleigh_pressed_onto_a_floor_slides_along_it_turning_as_its_blade_steers() {
         .map(|(h, _)| joints.residual(&world.bodies, h).unwrap().abs())
         .fold(0.0, f64::max);
     assert!(r < 1e-12, "knife edge {r}");
-    eprintln!(
-        "landed {landed} worst {worst} impacts {impacts} turned {turned} x {:?}",
-        world.bodies[s].translation()
-    );
 }
