@@ -28,22 +28,26 @@ fn at_dt(file: &str, dt: f64) -> Scenario {
     s
 }
 
-/// The largest position error of `method` in `file` at step `dt`, over the samples.
-fn error(file: &str, method: &str, dt: f64) -> f64 {
-    let s = at_dt(file, dt);
+/// The largest position error of `method` in `s` against its reference, over the samples.
+fn error_in(s: &Scenario, method: &str) -> f64 {
     let (m, r) = (
         MethodName::find(method).unwrap(),
-        nhfork::methods::reference_of(&s),
+        nhfork::methods::reference_of(s),
     );
-    let (run, reference) = (run_method(&s, m), run_method(&s, r));
+    let (run, reference) = (run_method(s, m), run_method(s, r));
     assert!(
         run.stop.is_none(),
-        "{method} {file} dt {dt}: {:?}",
+        "{method} {} dt {}: {:?}",
+        s.name,
+        s.dt,
         run.stop
     );
-    Metrics::of(&s, &run, &reference)
-        .max_position_error
-        .unwrap()
+    Metrics::of(s, &run, &reference).max_position_error.unwrap()
+}
+
+/// The largest position error of `method` in `file` at step `dt`, over [0, 2].
+fn error(file: &str, method: &str, dt: f64) -> f64 {
+    error_in(&at_dt(file, dt), method)
 }
 
 /// The error's ratios per halving from 1/60: e(1/60)/e(1/120), e(1/120)/e(1/240), e(1/240)/e(1/480).
@@ -78,19 +82,7 @@ fn the_geometric_step_stays_second_order_across_impacts_between_movers() {
 fn whole_run_error(file: &str, method: &str, dt: f64) -> f64 {
     let mut s = comparison(file);
     (s.dt, s.sample_every) = (dt, 0.1);
-    let (m, r) = (
-        MethodName::find(method).unwrap(),
-        nhfork::methods::reference_of(&s),
-    );
-    let (run, reference) = (run_method(&s, m), run_method(&s, r));
-    assert!(
-        run.stop.is_none(),
-        "{method} {file} dt {dt}: {:?}",
-        run.stop
-    );
-    Metrics::of(&s, &run, &reference)
-        .max_position_error
-        .unwrap()
+    error_in(&s, method)
 }
 
 #[test]
