@@ -233,7 +233,7 @@ fn two_sleighs_bounce_off_each_other_by_equal_and_opposite_impulses() {
         assert!(deepest(&world) < 1e-9);
     }
     assert!(impacts >= 1);
-    // Measured 1.1e-16; round-off of O(1) momenta.
+    // Measured 2.0e-16; round-off of O(1) momenta.
     assert!(worst < 1e-14, "momentum not accounted for: {worst}");
     let (va, vb) = (world.bodies[a].linvel(), world.bodies[b].linvel());
     assert!(va.x < vb.x, "still closing: {va:?} {vb:?}");
