@@ -13,8 +13,8 @@
 use nalgebra::Vector2;
 
 use super::joints::{
-    Blade, BodyPoses, ContactField, ForceFieldInF64, Integrator, KnifeEdge, NonholonomicError,
-    NonholonomicJointSet, NonholonomicSolver, RapierJoints,
+    Blade, BodyPoses, ContactField, ForceFieldInF64, Impact, Integrator, KnifeEdge,
+    NonholonomicError, NonholonomicJointSet, NonholonomicSolver, RapierJoints,
 };
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
@@ -459,6 +459,19 @@ impl RapierBodies {
     /// The knife edges (none under the motors).
     pub fn joints(&self) -> &NonholonomicJointSet {
         &self.joints
+    }
+
+    /// The impacts that the joints solved in the last step, each with its time after the
+    /// step's start in f64 (none under the motors, whose contacts rapier solves). The
+    /// projection scheme meets them at the step's end, where it projects.
+    pub fn impacts(&self) -> impl Iterator<Item = (f64, Impact)> + '_ {
+        let projected = matches!(self.scheme, Some(Scheme::Projection | Scheme::Chetayev));
+        let offset = if projected {
+            wide(self.sets.params.dt)
+        } else {
+            0.0
+        };
+        (self.solver.impacts_in_f64().iter()).map(move |i| (offset + i.time, i.narrowed()))
     }
 
     /// The bodies.
