@@ -4,6 +4,7 @@
 mod accuracy;
 mod allocations;
 mod bodies;
+mod contacts;
 mod joint_set;
 mod joints;
 mod sleigh;
