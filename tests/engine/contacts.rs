@@ -228,8 +228,11 @@ fn contacts_of(run: &Run) -> Vec<Contact> {
     out
 }
 
+/// A method's run on a scenario.
+type RunOf = fn(&Scenario) -> Run;
+
 /// The methods measured, and how to run them.
-const METHODS: [(&str, fn(&Scenario) -> Run); 3] = [
+const METHODS: [(&str, RunOf); 3] = [
     ("rapier-geometric-f64", |s| {
         plugin_run_f64(s, Scheme::Geometric)
     }),
