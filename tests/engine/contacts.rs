@@ -145,7 +145,8 @@ macro_rules! plugin_run {
             let b = s.bodies();
             let mut world = RapierBodies::of_scenario(s, Some(scheme), s.dt, 1);
             let handles = world.handles()[0].clone();
-            let index = |h| handles.iter().position(|&x| x == h).expect("a scene body");
+            let scene_body = |h| handles.iter().position(|&x| x == h);
+            let index = |h| scene_body(h).expect("a scene body");
             let mut watch = Watch::new(&b.scene, &b.start);
             let steps = (s.duration / s.dt).round() as usize;
             for k in 0..steps {
@@ -156,7 +157,13 @@ macro_rules! plugin_run {
                 let hits: Vec<Hit> = (world.impacts())
                     .map(|(t, i)| Hit {
                         t: k as f64 * s.dt + t,
-                        contact: pair_of(&b.scene, &state, index(i.body), i.other.map(index)),
+                        // A wall's fixed body is no scene body: the pair is the wall.
+                        contact: pair_of(
+                            &b.scene,
+                            &state,
+                            index(i.body),
+                            i.other.and_then(scene_body),
+                        ),
                         by: Resolver::Joints,
                     })
                     .collect();
@@ -326,23 +333,24 @@ fn contacts_table() {
 /// energy's drift; each 3x the figure measured on 2026-12-18 (2-core Intel Xeon @ 2.00GHz VM)
 /// rounded up, 1e-14 where the measured figure is 0.
 const ELASTIC_BOUNDS: [(&str, &str, [f64; 4]); 6] = [
-    // Measured 6.83e-9, 1.84e-5 (the puck's wall impact, rapier's, at a step's end), 0, 1.09e-7.
+    // Measured 6.83e-9, 6.83e-9, 0, 1.09e-7 (the puck's wall impact the joints' too, with
+    // `set_every_contact`; it was rapier's, 1.84e-5 s off at a step's end).
     (
         "push.toml",
         "rapier-geometric-f64",
-        [3e-8, 6e-5, 1e-14, 4e-7],
+        [3e-8, 3e-8, 1e-14, 4e-7],
     ),
-    // Measured 1.05e-5, 1.84e-5, 0, 3.85e-6.
+    // Measured 4.02e-5, 4.02e-5, 0, 3.71e-6.
     (
         "push.toml",
         "rapier-geometric-f32",
-        [4e-5, 6e-5, 1e-14, 2e-5],
+        [2e-4, 2e-4, 1e-14, 2e-5],
     ),
-    // Measured 8.43e-4, 1.98e-3, 7.94e-4, 5.86e-4.
+    // Measured 1.98e-3, 1.98e-3, 1.03e-3, 5.86e-4.
     (
         "push.toml",
         "rapier-projection-f64",
-        [3e-3, 6e-3, 3e-3, 2e-3],
+        [6e-3, 6e-3, 4e-3, 2e-3],
     ),
     // Measured 1.82e-13, 1.82e-13, 0, 2.94e-7.
     (
@@ -411,25 +419,25 @@ fn the_pileup_has_impacts_of_every_kind_and_the_reference_steps_over_no_touch() 
 }
 
 #[test]
-fn in_the_pileup_the_joints_time_impacts_until_rapiers_solve_meets_one() {
-    // Per method, bounds on: the worst time error of the joints' impacts before the first that
-    // rapier's own solve resolves (a puck out of every sleigh's reach), and the deepest
-    // penetration; 3x the measured figure rounded up. The first impacts agree with the
-    // reference's pair for pair; asked: a third of the 25 measured. The f32 methods are left
-    // out: their runs differ from process to process (see comparisons/results/contacts.md).
+fn in_the_pileup_the_first_impacts_agree_with_the_references_pair_for_pair() {
+    // Per method: how many of the first impacts name the reference's pairs in its order, the
+    // worst time error over them, and the deepest penetration. Every contact is the joints'
+    // (`set_every_contact`). Asked: a third of the agreeing impacts measured, 3x the errors.
     let bounds = [
-        // Measured 1.96e-8, 1.39e-16.
-        ("rapier-geometric-f64", [6e-8, 5e-16]),
-        // Measured 2.35e-3, 1.70e-3.
-        ("rapier-projection-f64", [8e-3, 6e-3]),
+        // Measured 69 agreeing, 4.82e-2 s (the chaos at work by the 69th), 0 m.
+        ("rapier-geometric-f64", [23.0, 0.15, 1e-14]),
+        // Measured 25, 8.98e-4 s, 0 m (f32 runs repeat exactly).
+        ("rapier-geometric-f32", [8.0, 3e-3, 1e-14]),
+        // Measured 19, 3.25e-2 s, 1.75e-3 m.
+        ("rapier-projection-f64", [6.0, 0.1, 6e-3]),
     ];
     let s = comparison("pileup.toml");
     let reference = reference_run(&s);
-    for (method, [time, deepest]) in bounds {
+    for (method, [agreeing, time, deepest]) in bounds {
         let run = method_run(method, &s);
         let m = matched(&run, &reference);
         assert!(
-            m.agreeing >= 8 && m.joints_first_error < time,
+            m.agreeing as f64 >= agreeing && m.joints_first_error < time,
             "{method}: {m:?}"
         );
         assert!(run.deepest < deepest, "{method}: {:e} deep", run.deepest);
