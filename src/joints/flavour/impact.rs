@@ -42,9 +42,9 @@ impl ContactStage<'_> {
     }
 
     /// The pairs held, and newly held.
-    fn held_pairs(&self) -> Vec<usize> {
+    fn held_pairs(&self) -> impl Iterator<Item = usize> + '_ {
         let new = self.resting.iter().flat_map(|(new, _)| new.iter().map(|c| c.pair));
-        self.held.iter().copied().chain(new).collect()
+        self.held.iter().copied().chain(new)
     }
 }
 
