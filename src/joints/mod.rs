@@ -392,10 +392,12 @@ macro_rules! flavour {
             mod settle;
             mod snapshot;
             mod world;
+            mod touch;
             mod world_contacts;
             mod solver;
 
             pub use contacts::{ColliderContacts, ContactField, Impact, ObstacleContact};
+            pub use touch::ContactFace;
             // The engine's fork and sleigh (feature `f64`) step in the science's f64.
             #[cfg(feature = "f64")]
             pub(crate) use apply::StepInputs;
@@ -421,7 +423,7 @@ macro_rules! flavour {
             pub mod prelude {
                 pub use $rapier::prelude::*;
                 pub use super::{
-                    BodyPoses, Blade, ColliderContacts, ContactField, ForceField, Impact,
+                    BodyPoses, Blade, ColliderContacts, ContactFace, ContactField, ForceField, Impact,
                     Integrator, JointImpulse, JointKind, KnifeEdge, MAX_IMPACTS_PER_STEP,
                     NonholonomicError, NonholonomicJoint, NonholonomicJointHandle,
                     NonholonomicJointSet, NonholonomicSolver, ObstacleContact, Orthogonality,

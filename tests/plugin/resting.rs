@@ -69,3 +69,168 @@ fn a_sleigh_pressed_onto_a_floor_slides_along_it_turning_as_its_blade_steers() {
         .fold(0.0, f64::max);
     assert!(r < 1e-12, "knife edge {r}");
 }
+
+use super::world_contacts::{body, deepest, sleigh, top_down};
+
+/// Every collider's restitution set to `e`.
+fn with_restitution(world: &mut PhysicsWorld, e: f64) {
+    for (_, c) in world.colliders.iter_mut() {
+        c.set_restitution(e);
+    }
+}
+
+/// The distance between the colliders of `a` and `b` (negative when they overlap); `b` first,
+/// as parry 0.31 answers a half-space second with the wrong side.
+fn distance(world: &PhysicsWorld, a: RigidBodyHandle, b: RigidBodyHandle) -> f64 {
+    let (ca, cb) = (
+        &world.colliders[world.bodies[a].colliders()[0]],
+        &world.colliders[world.bodies[b].colliders()[0]],
+    );
+    let c = rapier2d_f64::parry::query::contact(
+        cb.position(),
+        cb.shape(),
+        ca.position(),
+        ca.shape(),
+        1.0,
+    );
+    c.ok().flatten().map_or(f64::INFINITY, |c| c.dist)
+}
+
+#[test]
+fn a_sleigh_pushing_a_box_at_e_0_holds_it_at_both_corners_and_both_move_on_as_one() {
+    let mut world = top_down(1.0 / 60.0);
+    let mut joints = NonholonomicJointSet::new();
+    let s = sleigh(&mut world, &mut joints, Vector::ZERO, Vector::new(1.0, 0.0));
+    let collider = ColliderBuilder::cuboid(0.25, 0.25).density(1.0);
+    let b = body(&mut world, Vector::new(1.52, 0.0), Vector::ZERO, collider);
+    with_restitution(&mut world, 0.0);
+    let mut solver = NonholonomicSolver::new();
+    let (mut impacts, mut worst, mut depth) = (0, 0.0f64, 0.0f64);
+    for step in 0..180 {
+        solver
+            .step_world(&mut joints, &mut world, &())
+            .unwrap_or_else(|e| panic!("step {step}: {e}"));
+        impacts += solver.impacts().len();
+        depth = depth.max(deepest(&world));
+        if impacts > 0 {
+            worst = worst.max(distance(&world, s, b).abs());
+        }
+    }
+    // Held at both corners: one body of 1.25 kg at 1 m/s · 1 kg / 1.25 kg (measured to
+    // 2.2e-15), face to face (measured 1.2e-13 m).
+    assert!((1..=2).contains(&impacts), "{impacts} impacts");
+    for v in [world.bodies[s].linvel(), world.bodies[b].linvel()] {
+        assert!((v - Vector::new(0.8, 0.0)).length() < 1e-12, "{v:?}");
+    }
+    assert!(
+        worst < 1e-9 && depth < 1e-9,
+        "apart {worst}, overlap {depth}"
+    );
+}
+
+/// What a box resting on a floor came to: its impacts, the step of the last, the farthest it
+/// was from the floor (its lowest point) after that step, and its largest knife-edge residual.
+struct Settled {
+    impacts: usize,
+    last_impact: usize,
+    worst: f64,
+    residual: f64,
+}
+
+/// A box sleigh (`sleigh`'s 0.8 × 0.4 cuboid) released 0.15 above a floor y = 0 (e = 0)
+/// under gravity (0.4, −1), heading `heading` at 0.5 m/s, stepped for 4 s.
+fn box_on_floor(heading: f64) -> Settled {
+    let mut world = top_down(1.0 / 60.0);
+    world.gravity = Vector::new(0.4, -1.0);
+    let mut joints = NonholonomicJointSet::new();
+    let v = Vector::new(heading.cos(), heading.sin()) * 0.5;
+    let lowest = 0.4 * heading.sin().abs() + 0.2 * heading.cos().abs();
+    let s = sleigh(&mut world, &mut joints, Vector::new(0.0, lowest + 0.15), v);
+    world.bodies[s].set_rotation(Rotation::new(heading), true);
+    let (floor, _) = world.insert(
+        RigidBodyBuilder::fixed(),
+        ColliderBuilder::halfspace(Unit::new_unchecked(Vector::Y)),
+    );
+    with_restitution(&mut world, 0.0);
+    let mut solver = NonholonomicSolver::new();
+    let mut settled = Settled {
+        impacts: 0,
+        last_impact: 0,
+        worst: 0.0,
+        residual: 0.0,
+    };
+    for step in 0..240 {
+        solver
+            .step_world(&mut joints, &mut world, &())
+            .unwrap_or_else(|e| panic!("heading {heading}, step {step}: {e}"));
+        let n = solver.impacts().len();
+        settled.impacts += n;
+        if n > 0 {
+            (settled.last_impact, settled.worst) = (step, 0.0);
+        } else if settled.impacts > 0 {
+            settled.worst = settled.worst.max(distance(&world, s, floor).abs());
+        }
+        let r = joints
+            .iter()
+            .map(|(h, _)| joints.residual(&world.bodies, h).unwrap().abs());
+        settled.residual = r.fold(settled.residual, f64::max);
+    }
+    settled
+}
+
+#[test]
+fn a_box_sleigh_pressed_onto_a_floor_rests_on_it_and_slides() {
+    // Landing on a corner and pivoting on it as the blade steers (0, ±0.3, 3); tumbling and
+    // landing again on other corners (2, π/2: it ends upright, jammed by its blade).
+    for heading in [0.0, -0.3, 0.3, 2.0, std::f64::consts::FRAC_PI_2, 3.0] {
+        let s = box_on_floor(heading);
+        let at = format!(
+            "heading {heading}: {} impacts, the last at step {}",
+            s.impacts, s.last_impact
+        );
+        assert!((1..=4).contains(&s.impacts) && s.last_impact < 180, "{at}");
+        // Measured at most 1.4e-14.
+        assert!(s.worst < 1e-9, "{at}: {} m off the floor", s.worst);
+        assert!(s.residual < 1e-12, "{at}: knife edge {}", s.residual);
+    }
+}
+
+#[test]
+fn a_box_sliding_off_a_tables_end_lets_go_of_it_and_falls() {
+    // Seen from the side: a plain 0.8 × 0.4 box (the joints solve its contacts) resting on a
+    // fixed 2 × 1 table whose top is y = 0 and ends at x = 1, sliding at 1 m/s, frictionless.
+    let mut world = top_down(1.0 / 60.0);
+    world.gravity = Vector::new(0.0, -1.0);
+    let collider = ColliderBuilder::cuboid(0.4, 0.2).density(1.0);
+    let b = body(
+        &mut world,
+        Vector::new(0.0, 0.2),
+        Vector::new(1.0, 0.0),
+        collider,
+    );
+    let (table, _) = world.insert(
+        RigidBodyBuilder::fixed().translation(Vector::new(0.0, -0.5)),
+        ColliderBuilder::cuboid(1.0, 0.5),
+    );
+    with_restitution(&mut world, 0.0);
+    let mut joints = NonholonomicJointSet::new();
+    let mut solver = NonholonomicSolver::new();
+    solver.set_every_contact(true);
+    let (mut impacts, mut worst_on_table) = (0, 0.0f64);
+    for step in 0..180 {
+        solver
+            .step_world(&mut joints, &mut world, &())
+            .unwrap_or_else(|e| panic!("step {step}: {e}"));
+        impacts += solver.impacts().len();
+        // From the third step (the first two hold the pressed contacts and end up to 1.4e-4 m
+        // in, the rest of their fall), while the box is whole on the table.
+        if step > 1 && world.bodies[b].translation().x < 0.5 {
+            worst_on_table = worst_on_table.max(distance(&world, b, table).abs());
+        }
+    }
+    // Measured 3.3e-15 m.
+    assert!(worst_on_table < 1e-9, "{worst_on_table} m off the table");
+    assert!(impacts <= 2, "{impacts} impacts");
+    let end = world.bodies[b].translation();
+    assert!(end.x > 1.4 && end.y < -0.2, "it did not fall off: {end:?}");
+}

@@ -6,7 +6,7 @@
 use nhfork::joints::f64::prelude::*;
 
 /// A world seen from above (no gravity), stepped at `dt`.
-fn top_down(dt: f64) -> PhysicsWorld {
+pub(crate) fn top_down(dt: f64) -> PhysicsWorld {
     PhysicsWorld {
         gravity: Vector::ZERO,
         integration_parameters: IntegrationParameters {
@@ -19,7 +19,7 @@ fn top_down(dt: f64) -> PhysicsWorld {
 
 /// A dynamic body at `x`, `y` with `collider` (its mass from the collider's density),
 /// moving at `v`.
-fn body(
+pub(crate) fn body(
     world: &mut PhysicsWorld,
     at: Vector,
     v: Vector,
@@ -37,7 +37,7 @@ fn body(
 
 /// A sleigh: a 0.8 × 0.4 cuboid of mass 1 with a knife edge along its axis, 0.3 behind its
 /// centre.
-fn sleigh(
+pub(crate) fn sleigh(
     world: &mut PhysicsWorld,
     joints: &mut NonholonomicJointSet,
     at: Vector,
@@ -67,7 +67,7 @@ fn kinetic_energy(world: &PhysicsWorld) -> f64 {
 }
 
 /// The deepest overlap of any two colliders of the world (0 when none touch).
-fn deepest(world: &PhysicsWorld) -> f64 {
+pub(crate) fn deepest(world: &PhysicsWorld) -> f64 {
     let colliders: Vec<_> = world.colliders.iter().collect();
     let mut depth = 0.0f64;
     for (i, (_, a)) in colliders.iter().enumerate() {
@@ -135,7 +135,8 @@ fn largest_knife_edge_residual(p: &Push) -> f64 {
 #[test]
 fn a_sleigh_hitting_a_box_head_on_is_newtons_elastic_collision() {
     let p = push(0.0);
-    assert_eq!(p.impacts, 1);
+    // At both of the sleigh's front corners, on the box's face, at one instant.
+    assert_eq!(p.impacts, 2);
     // Along its blade the sleigh is free, across it the knife edge holds it: a collision in
     // one dimension, v_box = 2 m v / (m + M) = 1.6 m/s, v_sleigh = (m - M) v / (m + M) = 0.6.
     let (vb, vs) = (
@@ -178,10 +179,12 @@ fn a_sleigh_pushes_a_box_off_centre_and_both_move_on() {
     // Hit above its axis (the push at its front corner, along −x), the sleigh turns
     // counter-clockwise.
     assert!(w > 0.01, "the sleigh did not turn: {w}");
-    // Nothing imposes the energy: the impact law keeps it, and the turning sleigh's steps
-    // change it by the scheme's O(h²). Measured −1.29e-7 J of 0.5 J; ×3.
+    // Nothing imposes the energy: the turning sleigh's steps change it by the scheme's O(h²),
+    // and the face-to-face hit is at two points (the sleigh's corner on the box's face, the
+    // box's on the sleigh's), where a contact the other's impulse pushes in joins at rest.
+    // Measured −6.27e-7 J of 0.5 J (−1.29e-7 J at one point per pair); ×3.
     let [before, after] = p.energy;
-    assert!((after - before).abs() < 4e-7, "energy {before} -> {after}");
+    assert!((after - before).abs() < 2e-6, "energy {before} -> {after}");
     assert!(p.depth < 1e-9, "overlap {}", p.depth);
     assert!(largest_knife_edge_residual(&p) < 1e-12);
 }

@@ -287,7 +287,7 @@ impl NonholonomicSolver {
         } else {
             self.carried.clear();
         }
-        self.update_resting(bodies);
+        self.update_resting(bodies, solve.contacts);
         Ok(())
     }
 }
@@ -523,7 +523,7 @@ impl NonholonomicSolver {
         self.resting.retain(|c| c.locked_axis(bodies).is_some());
         members.extend(self.resting.iter().filter_map(|c| {
             let axis = c.locked_axis(bodies)?;
-            let (pair, bodies) = (c.pair, [c.other, c.body]);
+            let (pair, bodies) = (c.id, c.bodies);
             Some(Member::Held { pair, bodies, axis })
         }));
         let seeds: Vec<RigidBodyHandle> = members
@@ -541,7 +541,7 @@ impl NonholonomicSolver {
         self.taken.hold(held, owning, rapier.set());
         self.groups.built_for = Some(joints.revision());
         self.groups.reach.clone_from(&self.reach);
-        self.resting_pairs = self.resting.iter().map(|c| c.pair).collect();
+        self.resting_pairs = self.resting.iter().map(|c| c.id).collect();
         self.groups.held.clone_from(&self.resting_pairs);
         if changed {
             for (_, j) in joints.joints.iter_mut() {

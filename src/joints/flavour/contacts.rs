@@ -4,13 +4,12 @@
 use nalgebra::Vector2;
 
 use super::rapier::math::{Pose, Vector};
-use super::rapier::parry::query;
-use super::rapier::parry::shape::{Shape, ShapeType};
 use super::rapier::prelude::{
     CoefficientCombineRule, ColliderHandle, ColliderSet, RigidBodyHandle, SharedShape,
 };
 use super::{Real, real, wide};
 use super::forces::BodyPoses;
+use super::touch::{ContactFace, Touch, touches};
 
 /// A contact of one of a group's bodies with an obstacle: a still collider, or another body
 /// of the same group (a knife-edge body, or a plain dynamic or kinematic body that joined the
@@ -28,6 +27,10 @@ pub struct ObstacleContact {
     pub other_point: Vector,
     /// The unit direction in which the obstacle pushes the body.
     pub normal: Vector,
+    /// The touching face's own normal (see [`face`](Self::face)), as the direction in which
+    /// the obstacle pushes the body: the contact normal may lean off it while the shapes
+    /// overlap. The normal itself where no face touches.
+    pub face_normal: Vector,
     /// The signed distance to the obstacle: positive while apart, negative when penetrating
     /// (rapier's and parry's `dist`).
     pub dist: Real,
@@ -37,25 +40,48 @@ pub struct ObstacleContact {
     /// Which of the field's pairs this is: the same pair keeps the same number from call to
     /// call.
     pub pair: usize,
-    /// A disk's radius (its centre is `rounding` inside `point` along the normal, and stays
-    /// there as it turns); 0 for any other shape.
+    /// Which point of the pair this is (a box lying on a floor touches it at two): the same
+    /// point keeps the same number from call to call; 0 where the pair touches at one point.
+    pub feature: u64,
+    /// The body's rounding: its point fixed in it (a disk's centre, a capsule's end's) is
+    /// `rounding` inside `point` along the normal; 0 for a sharp shape.
     pub rounding: Real,
-    /// A disk on a half-space (a floor or a wall): the one contact the joints hold at rest
-    /// when an impact leaves it closed (its held row is then exact; see the module's guide).
-    pub holdable: bool,
+    /// The obstacle's rounding, the same way.
+    pub other_rounding: Real,
+    /// Which side touches with a face while the other touches with a point: the contacts the
+    /// joints hold at rest when an impact leaves them closed (their held row is then exact;
+    /// see the solver's guide). None for a disk on a disk, or two corners.
+    pub face: Option<ContactFace>,
 }
 
-/// A disk's radius, 0 for any other shape (see [`ObstacleContact::rounding`]).
-pub(super) fn rounding_of(shape: &dyn Shape) -> Real {
-    shape.as_ball().map_or(0.0, |ball| ball.radius)
-}
-
-/// Whether a contact of `shape` with `obstacle` can be held at rest: a disk on a half-space.
-pub(super) fn holdable(shape: &dyn Shape, obstacle: &dyn Shape) -> bool {
-    shape.as_ball().is_some() && obstacle.shape_type() == ShapeType::HalfSpace
-}
+/// A contact's identity: its pair and its point of the pair.
+pub(super) type ContactId = (usize, u64);
 
 impl ObstacleContact {
+    /// Its identity (see [`ContactId`]).
+    pub(super) fn id(&self) -> ContactId {
+        (self.pair, self.feature)
+    }
+
+    /// The contact of `body` at a point where it touches.
+    pub(super) fn of(body: RigidBodyHandle, other: Option<RigidBodyHandle>, t: &Touch, restitution: Real, pair: usize) -> Self {
+        Self {
+            body,
+            other,
+            point: t.point,
+            other_point: t.other_point,
+            normal: t.normal,
+            face_normal: t.face_normal,
+            dist: t.dist,
+            restitution: restitution.clamp(0.0, 1.0),
+            pair,
+            feature: t.feature,
+            rounding: t.rounding,
+            other_rounding: t.other_rounding,
+            face: t.face,
+        }
+    }
+
     /// The point, normal, distance and restitution as the solver takes them, in f64.
     pub(super) fn in_f64(&self) -> (Vector2<f64>, Vector2<f64>, f64, f64) {
         let (p, n) = (self.point, self.normal);
@@ -250,35 +276,18 @@ impl ContactField for ColliderContacts {
             for (k, mover) in mine.enumerate() {
                 let pose = frame * mover.local;
                 for (i, obstacle) in self.obstacles.iter().enumerate() {
-                    // The obstacle first: parry 0.31 answers a half-space second with the
-                    // wrong side (a ball 0.6 clear of a floor came out 0.8 into it).
-                    let Ok(Some(c)) = query::contact(
-                        &obstacle.position,
-                        obstacle.shape.as_ref(),
-                        &pose,
-                        mover.shape.as_ref(),
-                        prediction,
-                    ) else {
-                        continue;
-                    };
                     let e = CoefficientCombineRule::combine(
                         mover.restitution,
                         obstacle.restitution,
                         mover.rule,
                         obstacle.rule,
                     );
-                    out.push(ObstacleContact {
-                        body,
-                        other: obstacle.body,
-                        point: c.point2,
-                        other_point: c.point1,
-                        normal: c.normal1,
-                        dist: c.dist,
-                        restitution: e.clamp(0.0, 1.0),
-                        pair: (first + k) * n + i,
-                        rounding: rounding_of(mover.shape.as_ref()),
-                        holdable: holdable(mover.shape.as_ref(), obstacle.shape.as_ref()),
-                    });
+                    let pair = (first + k) * n + i;
+                    let mut found = |t: Touch| {
+                        out.push(ObstacleContact::of(body, obstacle.body, &t, e, pair));
+                    };
+                    let (other, shape) = (obstacle.shape.as_ref(), mover.shape.as_ref());
+                    touches(&obstacle.position, other, &pose, shape, prediction, &mut found);
                 }
             }
         }

@@ -343,6 +343,10 @@ impl<'a> GroupSolver<'a> {
         let m = joints.len();
         let mut residual = f64::INFINITY;
         let mut scale = 0.0f64;
+        // A residual that moves the step's end by less than the round-off of the positions is
+        // as small as it can be (bodies held still, where the terms' scale vanishes).
+        let size = self.s.q0.iter().fold(1.0f64, |a, p| a.max(p.com.abs().max()));
+        let floor = f64::EPSILON * size / h;
         for iteration in 0..MAX_NEWTON {
             self.end_velocity(h);
             for (i, p) in self.s.poses.iter_mut().enumerate() {
@@ -362,7 +366,7 @@ impl<'a> GroupSolver<'a> {
             if !residual.is_finite() {
                 return Err(GroupFailure::NonFinite { slot: 0 });
             }
-            let tolerance = NEWTON_TOLERANCE * scale.max(f64::MIN_POSITIVE);
+            let tolerance = (NEWTON_TOLERANCE * scale).max(floor);
             if residual <= tolerance {
                 self.accept(h);
                 return Ok(());

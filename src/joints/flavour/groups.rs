@@ -7,6 +7,7 @@ use std::ops::Range;
 use super::rapier::data::Arena;
 use super::rapier::prelude::{ImpulseJointHandle, RigidBodyHandle, RigidBodySet};
 use super::NonholonomicJointHandle;
+use super::contacts::ContactId;
 use super::error::NonholonomicError;
 use super::holonomic::{LockedAxes, LockedAxis};
 use super::joint::NonholonomicJoint;
@@ -44,7 +45,7 @@ pub(super) struct Groups {
     /// [`ContactField::pairs_in_reach`](super::ContactField::pairs_in_reach)).
     pub reach: Vec<[RigidBodyHandle; 2]>,
     /// The pairs of the contacts held at rest they were built with.
-    pub held: Vec<usize>,
+    pub held: Vec<ContactId>,
 }
 
 /// Whose row it is: a joint of the set, or a rapier joint (one row per locked axis).
@@ -52,8 +53,8 @@ pub(super) struct Groups {
 pub(super) enum RowOwner {
     Joint(NonholonomicJointHandle),
     Rapier(ImpulseJointHandle),
-    /// A contact held at rest (its pair).
-    Contact(usize),
+    /// A contact held at rest.
+    Contact(ContactId),
 }
 
 /// Something that adds rows to a group: one of the set's joints, or one of rapier's joints
@@ -71,9 +72,9 @@ pub(super) enum Member<'a> {
     /// Two bodies that may touch in the step (no rows: their contacts are solved in the
     /// group).
     Contact([RigidBodyHandle; 2]),
-    /// A contact held at rest (the obstacle's body, then the touching one): one locked row.
+    /// A contact held at rest (the face's body, then the point's): one locked row.
     Held {
-        pair: usize,
+        pair: ContactId,
         bodies: [RigidBodyHandle; 2],
         axis: LockedAxis,
     },

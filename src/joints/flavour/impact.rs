@@ -7,7 +7,7 @@ use super::rapier::math::Vector;
 use super::rapier::prelude::RigidBodyHandle;
 use super::{Real, real, wide};
 use super::RANK_TOLERANCE;
-use super::contacts::{ContactField, ImpactInF64, ObstacleContact};
+use super::contacts::{ContactField, ContactId, ImpactInF64, ObstacleContact};
 use super::resting::HeldContact;
 use super::forces::{BodyPoses, ForceFieldInF64};
 use super::group::{GroupFailure, GroupSolver, gram, respond};
@@ -28,7 +28,7 @@ pub(super) struct ContactStage<'c> {
     pub field: &'c dyn ContactField,
     pub impacts: &'c mut Vec<ImpactInF64>,
     /// The pairs held at rest (rows of the group): no impact, no search.
-    pub held: &'c [usize],
+    pub held: &'c [ContactId],
     /// Where contacts an impact leaves at rest go, if this stage holds them (the geometric
     /// step's), and the step's length.
     pub resting: Option<(&'c mut Vec<HeldContact>, f64)>,
@@ -36,14 +36,14 @@ pub(super) struct ContactStage<'c> {
 
 impl ContactStage<'_> {
     /// Whether `pair` is held, or was held in this stage.
-    fn holds(&self, pair: usize) -> bool {
-        self.held.contains(&pair)
-            || (self.resting.as_ref()).is_some_and(|(new, _)| new.iter().any(|c| c.pair == pair))
+    fn holds(&self, id: ContactId) -> bool {
+        self.held.contains(&id)
+            || (self.resting.as_ref()).is_some_and(|(new, _)| new.iter().any(|c| c.id == id))
     }
 
     /// The pairs held, and newly held.
-    fn held_pairs(&self) -> impl Iterator<Item = usize> + '_ {
-        let new = self.resting.iter().flat_map(|(new, _)| new.iter().map(|c| c.pair));
+    fn held_pairs(&self) -> impl Iterator<Item = ContactId> + '_ {
+        let new = self.resting.iter().flat_map(|(new, _)| new.iter().map(|c| c.id));
         self.held.iter().copied().chain(new)
     }
 }
@@ -71,7 +71,7 @@ struct Search<'a> {
     rest: f64,
     touch: f64,
     end_gap: f64,
-    ignore: &'a [usize],
+    ignore: &'a [ContactId],
 }
 
 /// A check for a body crossed within a piece: the piece's length, the gap tolerance and the
@@ -79,7 +79,7 @@ struct Search<'a> {
 struct Crossing<'a> {
     rest: f64,
     touch: f64,
-    ignore: &'a [usize],
+    ignore: &'a [ContactId],
 }
 
 fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
@@ -141,9 +141,9 @@ impl GroupSolver<'_> {
 
     /// The smallest gap at `probe` among the contacts not in `ignore` (infinite if none is
     /// within `prediction`).
-    fn penetration(&mut self, field: &dyn ContactField, prediction: f64, ignore: &[usize]) -> f64 {
+    fn penetration(&mut self, field: &dyn ContactField, prediction: f64, ignore: &[ContactId]) -> f64 {
         self.contacts_at(field, prediction);
-        let gaps = self.s.contacts.iter().filter(|c| !ignore.contains(&c.pair));
+        let gaps = self.s.contacts.iter().filter(|c| !ignore.contains(&c.id()));
         gaps.map(|c| wide(c.dist)).fold(f64::INFINITY, f64::min)
     }
 
@@ -166,7 +166,7 @@ impl GroupSolver<'_> {
             .s
             .contacts
             .iter()
-            .filter(|c| wide(c.dist) <= touch && !stage.holds(c.pair))
+            .filter(|c| wide(c.dist) <= touch && !stage.holds(c.id()))
             .filter_map(|c| Some((*c, self.contact_row(c)?)))
             .collect();
         let before: Vec<f64> = touching.iter().map(|(_, r)| r.apply(self.vel)).collect();
@@ -272,11 +272,13 @@ impl GroupSolver<'_> {
         let nj = law.joint_rows.len();
         let (rows, lambda) = (&solved.rows, &solved.lambda);
         self.vel.copy_from_slice(&solved.after);
+        let mut holding = self.holding_rows(law.joint_rows, stage);
         for (k, &i) in active.iter().enumerate() {
-            let c = law.touching[i].0;
+            let (c, row) = law.touching[i];
             let (point, normal, _, _) = c.in_f64();
             if let Some((new, h)) = &mut stage.resting
                 && let Some(held) = self.resting(&c, lambda[nj + k], -law.before[i], *h)
+                && self.independent(&mut holding, row)
             {
                 new.push(held);
             }
@@ -295,6 +297,60 @@ impl GroupSolver<'_> {
         for (imp, l) in self.s.impulse.iter_mut().zip(&lambda[..nj]) {
             *imp += l;
         }
+    }
+
+    /// The rows a contact held now must be independent of: the joints' (held contacts' among
+    /// them) and those of the contacts held earlier in this step, where the bodies are.
+    fn holding_rows(&self, joint_rows: &[Row], stage: &ContactStage) -> Vec<Row> {
+        let mut rows = joint_rows.to_vec();
+        let Some((new, _)) = &stage.resting else {
+            return rows;
+        };
+        let held_now = self.s.contacts.iter().filter(|c| new.iter().any(|h| h.id == c.id()));
+        rows.extend(held_now.filter_map(|c| self.contact_row(c)));
+        rows
+    }
+
+    /// At a touch where nothing closes (a body placed on a floor, or pressed onto it from
+    /// rest): the touching contacts the forces push in are held at rest, as if an impact had
+    /// left them closed.
+    fn hold_pressed(&mut self, joints: &[JointSlots], touch: f64, stage: &mut ContactStage) {
+        let Some(h) = stage.resting.as_ref().map(|(_, h)| *h) else {
+            return;
+        };
+        let joint_rows: Vec<Row> = joints
+            .iter()
+            .map(|j| j.row(self.states, &self.s.probe, self.vel))
+            .collect();
+        let mut holding = self.holding_rows(&joint_rows, stage);
+        let pressed: Vec<(ObstacleContact, Row)> = (self.s.contacts.iter())
+            .filter(|c| wide(c.dist) <= touch && !stage.holds(c.id()))
+            .filter(|c| self.push_into(c).is_some_and(|push| push > 0.0))
+            .filter_map(|c| Some((*c, self.contact_row(c)?)))
+            .collect();
+        for (c, row) in pressed {
+            if let Some(held) = self.resting(&c, 1.0, 0.0, h)
+                && self.independent(&mut holding, row)
+                && let Some((new, _)) = &mut stage.resting
+            {
+                new.push(held);
+            }
+        }
+    }
+
+    /// Whether `row` is independent of `rows` (then it joins them): a contact whose row the
+    /// others already hold (a box's side flat on a wall along its knife edge) is not held,
+    /// or the group's rows would lose rank; the others keep it closed.
+    fn independent(&self, rows: &mut Vec<Row>, row: Row) -> bool {
+        rows.push(row);
+        let m = rows.len();
+        let (mut g, mut scales) = (vec![0.0; m * m], vec![0.0; m]);
+        gram(self.states, rows, rows, &mut g);
+        let ok = dense::factor_spd(&mut g, &mut scales, m, RANK_TOLERANCE).is_ok();
+        if !ok {
+            rows.pop();
+        }
+        ok
     }
 
     /// The projection where the bodies are and, if a contact touches and closes, the impact
@@ -382,6 +438,8 @@ impl GroupSolver<'_> {
             self.s.impulse.fill(0.0);
             if self.impact_law(joints, touch, done + tau, &mut stage)? {
                 self.add_impulses(out);
+            } else {
+                self.hold_pressed(joints, touch, &mut stage);
             }
             pieces += 1;
             if pieces >= MAX_IMPACTS_PER_STEP {
@@ -438,7 +496,7 @@ impl GroupSolver<'_> {
 
     /// The contacts already penetrating beyond `touch` at the piece's start `q0` without
     /// closing (left behind by a late step): they do not start a search.
-    fn penetrating_apart(&mut self, field: &dyn ContactField, touch: f64) -> Vec<usize> {
+    fn penetrating_apart(&mut self, field: &dyn ContactField, touch: f64) -> Vec<ContactId> {
         self.s.probe.clone_from(&self.s.q0);
         self.contacts_at(field, 0.0);
         let contacts = std::mem::take(&mut self.s.contacts);
@@ -449,7 +507,7 @@ impl GroupSolver<'_> {
                 self.contact_row(c)
                     .is_none_or(|r| r.apply(&self.s.v0) >= 0.0)
             })
-            .map(|c| c.pair)
+            .map(|c| c.id())
             .collect();
         self.s.contacts = contacts;
         ignore

@@ -15,35 +15,40 @@
 //! velocity instead (not the carried one, `carry.rs`), or the held row's impulse would swing
 //! and seem to pull.
 //!
-//! Only a disk on a half-space (a floor or a wall) is held, where Φ is exact. Other contacts
-//! stay with the impact law: held at one point, a polygon could turn about it and put another
-//! corner through the obstacle, and a disk on a disk would be held on the tangent at the touch;
-//! their resting contact is still [`NonholonomicError::ImpactsAccumulate`](super::NonholonomicError::ImpactsAccumulate).
+//! A contact is held where one side touches with a face and the other with a point fixed in its
+//! body ([`ContactFace`]: a disk or a box's corner on a floor, a box's side on a post's corner),
+//! where Φ is exact: n and P are fixed in the face's body, X in the point's. A box lying on a
+//! floor is held at both corners (the contact manifold's two points), so it cannot turn about
+//! one and put the other through. A disk on a disk, or two corners, stay with the impact law:
+//! held on the tangent at the touch, the row would part from the curved surfaces; their resting
+//! contact is still [`NonholonomicError::ImpactsAccumulate`](super::NonholonomicError::ImpactsAccumulate).
 
 use nalgebra::Vector2;
 
-use super::contacts::ObstacleContact;
+use super::contacts::{ContactId, ObstacleContact};
+use super::touch::ContactFace;
 use super::group::GroupSolver;
 use super::holonomic::{Axis, LockedAxis};
 use super::rapier::prelude::{RigidBodyHandle, RigidBodySet};
 use super::snapshot::{Pose, v64};
 use super::wide;
 
-/// A contact held at rest.
+/// A contact held at rest: the point body's point X on the face body's line n · (X − P) = 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct HeldContact {
-    /// The field's pair (see [`ObstacleContact::pair`]).
-    pub pair: usize,
-    /// The body that touches, and the obstacle's body.
-    pub body: RigidBodyHandle,
-    pub other: RigidBodyHandle,
-    /// The body's inner point, in its frame (from its origin).
-    pub inner: Vector2<f64>,
-    /// The obstacle's point (pushed out by the rounding) and normal: in the obstacle's frame,
-    /// or in the world's when it was not one of the group's (a fixed body) when held.
+    pub id: ContactId,
+    /// The body whose face holds the contact, and the body whose point it holds: the held
+    /// row's first and second bodies.
+    pub bodies: [RigidBodyHandle; 2],
+    /// The face's point P (pushed out by the point's rounding) and its normal n, towards the
+    /// point body, in the face body's frame (from its origin).
     pub anchor: Vector2<f64>,
     pub normal: Vector2<f64>,
-    pub in_world: bool,
+    /// The point X, in the point body's frame.
+    pub inner: Vector2<f64>,
+    /// Which of the two are in the world's frame instead: their body was not one of the group's
+    /// (a fixed body) when held.
+    pub in_world: [bool; 2],
 }
 
 /// A body's frame at a pose of its centre of mass: its origin and rotation.
@@ -57,6 +62,18 @@ fn to_local(world: Vector2<f64>, origin: Vector2<f64>, pose: &Pose) -> Vector2<f
     Vector2::new(pose.cos * d.x + pose.sin * d.y, -pose.sin * d.x + pose.cos * d.y)
 }
 
+/// The world's pose of a body's frame as rapier holds it now.
+fn pose_in(bodies: &RigidBodySet, body: RigidBodyHandle) -> Option<(Vector2<f64>, Pose)> {
+    let rb = bodies.get(body)?;
+    let (t, r) = (v64(rb.translation()), rb.rotation());
+    let pose = Pose {
+        com: t,
+        cos: wide(r.cos()),
+        sin: wide(r.sin()),
+    };
+    Some((t, pose))
+}
+
 impl GroupSolver<'_> {
     /// Whether a contact just resolved by an impact (its impulse `impulse`, closing speed
     /// `closing`, in a step of `h`) is now at rest, and if so its held form.
@@ -67,74 +84,84 @@ impl GroupSolver<'_> {
         closing: f64,
         h: f64,
     ) -> Option<HeldContact> {
-        let other = c.other?;
-        let slot = self.states.iter().position(|s| s.handle == c.body)?;
-        let (point, n, _, e) = c.in_f64();
-        let st = &self.states[slot];
-        let push = -(st.inv_mass.component_mul(&st.force)).dot(&n);
+        let (other, face) = (c.other?, c.face?);
+        let (point, _, _, e) = c.in_f64();
+        let push = self.push_into(c)?;
         let lands_within_step = push > 0.0 && 2.0 * e * closing < push * h;
-        if !c.holdable || impulse <= 0.0 || !(e == 0.0 || lands_within_step) {
+        if impulse <= 0.0 || !(e == 0.0 || lands_within_step) {
             return None;
         }
-        let rounding = wide(c.rounding);
-        let (origin, pose) = frame_of(&self.s.probe[slot], st.local_com);
-        let inner = to_local(point + n * rounding, origin, &pose);
-        let p = c.other_point;
-        let surface = Vector2::new(wide(p.x), wide(p.y)) + n * rounding;
-        let held = match self.states.iter().position(|s| s.handle == other) {
-            Some(k) => {
-                let (o, q) = frame_of(&self.s.probe[k], self.states[k].local_com);
-                let normal = to_local(n + o, o, &q);
-                (to_local(surface, o, &q), normal, false)
-            }
-            None => (surface, n, true),
+        let other_point = Vector2::new(wide(c.other_point.x), wide(c.other_point.y));
+        let (r, r_other) = (wide(c.rounding), wide(c.other_rounding));
+        let f = Vector2::new(wide(c.face_normal.x), wide(c.face_normal.y));
+        let (bodies, anchor, normal, inner) = match face {
+            ContactFace::Other => ([other, c.body], other_point + f * r, f, point + f * r),
+            ContactFace::Body => ([c.body, other], point - f * r_other, -f, other_point - f * r_other),
         };
+        let local = |body: RigidBodyHandle, world: Vector2<f64>, direction: bool| {
+            let Some(k) = self.states.iter().position(|s| s.handle == body) else {
+                return (world, true);
+            };
+            let (o, q) = frame_of(&self.s.probe[k], self.states[k].local_com);
+            let from = if direction { o } else { Vector2::zeros() };
+            (to_local(world + from, o, &q), false)
+        };
+        let ((anchor, face_world), (normal, _)) = (local(bodies[0], anchor, false), local(bodies[0], normal, true));
+        let (inner, point_world) = local(bodies[1], inner, false);
         Some(HeldContact {
-            pair: c.pair,
-            body: c.body,
-            other,
+            id: c.id(),
+            bodies,
+            anchor,
+            normal,
             inner,
-            anchor: held.0,
-            normal: held.1,
-            in_world: held.2,
+            in_world: [face_world, point_world],
         })
     }
 }
 
+impl GroupSolver<'_> {
+    /// How fast the forces on the contact's body accelerate it into the obstacle, along the
+    /// normal (negative away from it).
+    pub(super) fn push_into(&self, c: &ObstacleContact) -> Option<f64> {
+        let st = self.states.iter().find(|s| s.handle == c.body)?;
+        let (_, n, _, _) = c.in_f64();
+        Some(-(st.inv_mass.component_mul(&st.force)).dot(&n))
+    }
+}
+
 impl HeldContact {
-    /// Its row as a locked axis: the first frame on the obstacle (at the anchor, its x axis
-    /// along the normal), the second's origin at the body's inner point. None if a body is
+    /// Its row as a locked axis: the first frame on the face body (at the anchor, its x axis
+    /// along the normal), the second's origin at the point body's point. None if a body is
     /// gone.
     pub fn locked_axis(&self, bodies: &RigidBodySet) -> Option<LockedAxis> {
-        bodies.get(self.body)?;
-        let (mut anchor, mut normal) = (self.anchor, self.normal);
-        if self.in_world {
-            let rb = bodies.get(self.other)?;
-            let (t, r) = (v64(rb.translation()), rb.rotation());
-            let pose = Pose {
-                com: t,
-                cos: wide(r.cos()),
-                sin: wide(r.sin()),
-            };
+        let [face, point] = self.bodies;
+        let (mut anchor, mut normal, mut inner) = (self.anchor, self.normal, self.inner);
+        let (face_pose, point_pose) = (pose_in(bodies, face)?, pose_in(bodies, point)?);
+        if self.in_world[0] {
+            let (t, pose) = face_pose;
             anchor = to_local(anchor, t, &pose);
             normal = to_local(normal + t, t, &pose);
+        }
+        if self.in_world[1] {
+            let (t, pose) = point_pose;
+            inner = to_local(inner, t, &pose);
         }
         let normal = normal.normalize();
         Some(LockedAxis {
             axis: Axis::LinX,
-            anchors: [anchor, self.inner],
+            anchors: [anchor, inner],
             frames: [(normal.x, normal.y), (1.0, 0.0)],
         })
     }
 
-    /// The normal in the world, with the obstacle where it is now.
+    /// The normal in the world, with the face body where it is now: the direction of the held
+    /// row's push on the point body.
     pub fn world_normal(&self, bodies: &RigidBodySet) -> Option<Vector2<f64>> {
-        if self.in_world {
+        if self.in_world[0] {
             return Some(self.normal);
         }
-        let r = bodies.get(self.other)?.rotation();
-        let (c, s) = (wide(r.cos()), wide(r.sin()));
+        let (_, pose) = pose_in(bodies, self.bodies[0])?;
         let n = self.normal;
-        Some(Vector2::new(c * n.x - s * n.y, s * n.x + c * n.y))
+        Some(Vector2::new(pose.cos * n.x - pose.sin * n.y, pose.sin * n.x + pose.cos * n.y))
     }
 }

@@ -3,7 +3,7 @@
 //! `ImpulseJointSet`.
 
 use super::Real;
-use super::contacts::{Impact, ImpactInF64};
+use super::contacts::{ContactId, Impact, ImpactInF64};
 use super::group::Scratch;
 use super::groups::Groups;
 use super::joint::JointImpulse;
@@ -149,7 +149,7 @@ pub struct NonholonomicSolver {
     /// The contacts held at rest (rows of their groups), and those the current step's
     /// impacts left at rest (held from the next step on).
     pub(super) resting: Vec<HeldContact>,
-    pub(super) resting_pairs: Vec<usize>,
+    pub(super) resting_pairs: Vec<ContactId>,
     pub(super) new_resting: Vec<HeldContact>,
     /// The last step held a contact it had not held: the step after it does not hand on its
     /// drift velocity.

@@ -5,7 +5,8 @@
 use std::collections::{HashMap, HashSet};
 
 use super::Real;
-use super::contacts::{ContactField, ObstacleContact, holdable, rounding_of};
+use super::contacts::{ContactField, ObstacleContact};
+use super::touch::{Touch, touches};
 use super::forces::BodyPoses;
 use super::rapier::math::{Pose, Vector};
 use super::rapier::parry::bounding_volume::BoundingVolume;
@@ -287,24 +288,10 @@ impl ContactField for WorldContacts {
             let (Some(pa), Some(pb)) = (self.pose_at(sa, at), self.pose_at(sb, at)) else {
                 continue;
             };
-            // The other first: parry 0.31 answers a half-space second with the wrong side.
-            let Ok(Some(c)) = query::contact(&pb, sb.shape.as_ref(), &pa, sa.shape.as_ref(), prediction)
-            else {
-                continue;
-            };
             let e = CoefficientCombineRule::combine(sa.restitution, sb.restitution, sa.rule, sb.rule);
-            out.push(ObstacleContact {
-                body,
-                other: sb.owner,
-                point: c.point2,
-                other_point: c.point1,
-                normal: c.normal1,
-                dist: c.dist,
-                restitution: e.clamp(0.0, 1.0),
-                pair: pair_key(sa.handle, sb.handle),
-                rounding: rounding_of(sa.shape.as_ref()),
-                holdable: holdable(sa.shape.as_ref(), sb.shape.as_ref()),
-            });
+            let pair = pair_key(sa.handle, sb.handle);
+            let mut found = |t: Touch| out.push(ObstacleContact::of(body, sb.owner, &t, e, pair));
+            touches(&pb, sb.shape.as_ref(), &pa, sa.shape.as_ref(), prediction, &mut found);
         }
     }
 
