@@ -129,12 +129,18 @@
 //!   where the pieces end, and the end velocity is restored after it.
 //! - The projection integrator meets an impact after rapier's step, where the body has gone
 //!   into the obstacle: the projection, then the impact law there (first order).
-//! - Resting and sliding contact: a disk that an impact leaves on a half-space (e = 0, or
-//!   bounces that would land within a step) is held there as a holonomic row of its group,
-//!   at the step's order, and let go when its impulse would pull (the geometric integrator).
-//! - Any other lasting contact (a polygon resting on a floor, a disk on a disk) is still a
-//!   sequence of impacts: a step that meets more than [`MAX_IMPACTS_PER_STEP`] fails with
-//!   [`NonholonomicError::ImpactsAccumulate`].
+//! - Resting and sliding contact (the geometric integrator): a contact that an impact leaves
+//!   closed (e = 0, or bounces that would land within a step), or that the forces press
+//!   closed from rest, is held as a holonomic row of its group at the step's order, and let
+//!   go when its impulse would pull or its point leaves the face it is held on (a box sliding
+//!   off a table's end). A pair touches at up to two points, parry's contact manifold (a box
+//!   lying on a floor, at both corners), each held where one side touches with a face and
+//!   the other with a point fixed in its body ([`ContactFace`]), where the row is exact. A
+//!   contact whose row the others already hold (a box's side flat on a wall, along its knife
+//!   edge) is left to them.
+//! - A lasting contact of two curved surfaces or two corners (a disk resting on a disk) is
+//!   still a sequence of impacts: a step that meets more than [`MAX_IMPACTS_PER_STEP`] fails
+//!   with [`NonholonomicError::ImpactsAccumulate`].
 //!
 //! [`NonholonomicSolver::step_pipeline`] and [`NonholonomicSolver::step_world`] find the
 //! contacts in rapier's world themselves (every collider in reach of the joints' bodies, and
@@ -338,6 +344,7 @@
 //! [`NonholonomicSolver::step_with_contacts`]: f64::NonholonomicSolver::step_with_contacts
 //! [`NonholonomicSolver::project_with_contacts`]: f64::NonholonomicSolver::project_with_contacts
 //! [`ContactField`]: f64::ContactField
+//! [`ContactFace`]: f64::ContactFace
 //! [`ColliderContacts`]: f64::ColliderContacts
 //! [`MAX_IMPACTS_PER_STEP`]: f64::MAX_IMPACTS_PER_STEP
 //! [`RapierJoints`]: f64::RapierJoints

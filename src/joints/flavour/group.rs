@@ -344,7 +344,7 @@ impl<'a> GroupSolver<'a> {
         let mut residual = f64::INFINITY;
         let mut scale = 0.0f64;
         // A residual that moves the step's end by less than the round-off of the positions is
-        // as small as it can be (bodies held still, where the terms' scale vanishes).
+        // as small as it can be: bodies held still, where the terms' scale vanishes, end there.
         let size = self.s.q0.iter().fold(1.0f64, |a, p| a.max(p.com.abs().max()));
         let floor = f64::EPSILON * size / h;
         for iteration in 0..MAX_NEWTON {
@@ -366,7 +366,7 @@ impl<'a> GroupSolver<'a> {
             if !residual.is_finite() {
                 return Err(GroupFailure::NonFinite { slot: 0 });
             }
-            let tolerance = (NEWTON_TOLERANCE * scale).max(floor);
+            let tolerance = NEWTON_TOLERANCE * scale.max(f64::MIN_POSITIVE);
             if residual <= tolerance {
                 self.accept(h);
                 return Ok(());
@@ -387,6 +387,10 @@ impl<'a> GroupSolver<'a> {
                 self.accept(h);
                 return Ok(());
             }
+        }
+        if residual <= floor {
+            self.accept(h);
+            return Ok(());
         }
         Err(GroupFailure::NotConverged { residual })
     }
