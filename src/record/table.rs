@@ -16,6 +16,10 @@ fn sci(x: f64) -> String {
 /// `R1·R2` the fork's largest |R1·R2| / max(|R1|, |R2|)² (0 when perpendicular); "-" for a
 /// method that reports no reactions. The sleigh has no ξ̇, ξφ̇ or R1·R2: "-" there.
 ///
+/// `pos err` is the largest position error over the whole run, or, where the method's
+/// tolerance has a horizon (`position_error_until`), over the samples up to it, marked
+/// `(t≤…s)`, with the whole run's figure in a note under the table.
+///
 /// The bodies have their own columns ([`BODIES_HEADER`]): `constraint` is the largest
 /// knife-edge residual |n·v_P|, `joint gap` the largest distance between a revolute's anchors,
 /// and there are no first integrals or reactions.
@@ -118,13 +122,21 @@ fn verdict(m: &Metrics) -> String {
     }
 }
 
+/// The `pos err` cell: the whole run's, or the horizon's with the horizon.
+fn position_error(m: &Metrics) -> String {
+    match m.horizon_position_error {
+        Some(h) => format!("{}(t≤{}s)", h.max.map_or("-".into(), sci), h.until),
+        None => m.max_position_error.map_or("-".into(), sci),
+    }
+}
+
 /// One bodies method's cells.
 fn bodies_row(r: &crate::run::MethodRun, m: &Metrics) -> Vec<String> {
     vec![
         r.method.name.to_string(),
         r.steps.to_string(),
         format!("{:.3}", r.wall.as_secs_f64() * 1e3),
-        m.max_position_error.map_or("-".into(), sci),
+        position_error(m),
         sci(m.max_constraint_violation),
         m.max_joint_gap.map_or("-".into(), sci),
         sci(m.max_energy_drift),
@@ -139,7 +151,7 @@ fn row(r: &crate::run::MethodRun, m: &Metrics) -> Vec<String> {
         r.method.name.to_string(),
         r.steps.to_string(),
         format!("{:.3}", r.wall.as_secs_f64() * 1e3),
-        m.max_position_error.map_or("-".into(), sci),
+        position_error(m),
         sci(m.max_constraint_violation),
         sci(m.max_energy_drift),
         m.drifts.map_or("-".into(), |d| sci(d.xi_dot)),
@@ -150,9 +162,18 @@ fn row(r: &crate::run::MethodRun, m: &Metrics) -> Vec<String> {
     ]
 }
 
-/// The notes under the table for one method: penetration, impacts, an early stop, a failure.
+/// The notes under the table for one method: a horizon, penetration, impacts, an early stop, a
+/// failure.
 fn notes_of(run: &ScenarioRun, r: &crate::run::MethodRun, m: &Metrics) -> Vec<String> {
     let mut notes = Vec::new();
+    if let Some(h) = m.horizon_position_error {
+        notes.push(format!(
+            "  {}: pos err up to t = {} s only (its tolerance's horizon); over the whole run {}",
+            r.method.name,
+            h.until,
+            m.max_position_error.map_or("-".into(), sci)
+        ));
+    }
     if let Some(depth) = m.max_penetration.filter(|d| *d > 0.0) {
         notes.push(format!(
             "  {}: a disk went {} m into a wall (deepest over the samples)",

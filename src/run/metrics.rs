@@ -36,6 +36,32 @@ impl Verdict {
     }
 }
 
+/// The position error up to a tolerance's horizon (`position_error_until`), for scenes whose
+/// trajectories part from the reference's later on (chaotic ones).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HorizonError {
+    /// The horizon (s).
+    pub until: f64,
+    /// Max position error over the samples with t ≤ `until` (None if none has one).
+    pub max: Option<f64>,
+}
+
+impl HorizonError {
+    /// The largest position error of `series` up to `until`.
+    pub fn of(series: &[SampleMetrics], until: f64, sample_every: f64) -> Self {
+        // A sample at the horizon counts, however its time was rounded.
+        let last = until + 1e-9 * sample_every;
+        let errors = series
+            .iter()
+            .filter(|m| m.t <= last)
+            .filter_map(|m| m.position_error);
+        Self {
+            until,
+            max: errors.reduce(f64::max),
+        }
+    }
+}
+
 /// A method's metrics over its whole run.
 #[derive(Clone, Debug)]
 pub struct Metrics {
@@ -43,6 +69,9 @@ pub struct Metrics {
     pub series: Vec<SampleMetrics>,
     /// Max position error over the samples both have (None if none).
     pub max_position_error: Option<f64>,
+    /// The position error up to the horizon of the method's tolerance, where it has one; the
+    /// tolerance is checked against this instead of `max_position_error`.
+    pub horizon_position_error: Option<HorizonError>,
     /// Max constraint violation ([`SampleMetrics::constraint_violation`]).
     pub max_constraint_violation: f64,
     /// Max relative energy drift.
@@ -120,6 +149,10 @@ impl Metrics {
         };
         let errors: Vec<f64> = series.iter().filter_map(|m| m.position_error).collect();
         let max_position_error = (!errors.is_empty()).then(|| max_of(errors.iter().copied()));
+        let tolerances = scenario.tolerances_for(run.method.name);
+        let horizon_position_error = tolerances
+            .position_error_until
+            .map(|until| HorizonError::of(&series, until, scenario.sample_every));
         let max_constraint_violation = max_of(series.iter().map(|m| m.constraint_violation()));
         let max_energy_drift = max_of(series.iter().map(|m| m.energy_drift));
         let drifts = drifts(&series, i0);
@@ -132,6 +165,7 @@ impl Metrics {
         let mut metrics = Self {
             series,
             max_position_error,
+            horizon_position_error,
             max_constraint_violation,
             max_energy_drift,
             drifts,
@@ -142,12 +176,7 @@ impl Metrics {
             max_reaction_orthogonality,
             verdict: Verdict::Unchecked,
         };
-        metrics.verdict = metrics.judge(
-            &scenario.tolerances_for(run.method.name),
-            run,
-            reference,
-            scenario.sample_every,
-        );
+        metrics.verdict = metrics.judge(&tolerances, run, reference, scenario.sample_every);
         metrics
     }
 
@@ -170,11 +199,18 @@ impl Metrics {
                 failures.push(format!("{name} {v:.3e} > {l:.3e}"));
             }
         };
-        check(
-            "position error",
-            self.max_position_error,
-            tol.max_position_error,
-        );
+        match self.horizon_position_error {
+            Some(h) => check(
+                &format!("position error up to t = {} s", h.until),
+                h.max,
+                tol.max_position_error,
+            ),
+            None => check(
+                "position error",
+                self.max_position_error,
+                tol.max_position_error,
+            ),
+        }
         check(
             "constraint violation",
             Some(self.max_constraint_violation),

@@ -8,7 +8,7 @@ use crate::fork::ImpactEvent;
 use std::time::{Duration, Instant};
 
 pub use measure::{ConstraintResiduals, SampleMetrics};
-pub use metrics::{Drifts, Metrics, Verdict, impact_time_error};
+pub use metrics::{Drifts, HorizonError, Metrics, Verdict, impact_time_error};
 
 use crate::method::{Sample, Stop};
 

@@ -13,7 +13,7 @@ use serde::de::DeserializeOwned;
 
 use super::schema::{
     At, BODIES_KEYS, FORK_KEYS, RawBodiesInitial, RawForces, RawInitial, RawScenario,
-    RawSleighForces, RawSleighInitial, RawSystem, SLEIGH_KEYS,
+    RawSleighForces, RawSleighInitial, RawSystem, RawTolerances, SLEIGH_KEYS,
 };
 use super::{
     KNOWN_METHODS, KnownMethod, RapierSettings, Scenario, ScenarioError, SystemKind, SystemScene,
@@ -266,7 +266,7 @@ impl Checker<'_> {
             Some(name) => self.applicable(name, "reference", &system)?.name,
             None => default_reference(&system),
         };
-        let tolerances = self.tolerances(&raw, &methods, reference)?;
+        let tolerances = self.tolerances(&raw, &methods, reference, duration)?;
         let rapier = self.rapier(raw.rapier.as_ref())?;
         let stem = Path::new(self.origin.trim_matches(['<', '>']))
             .file_stem()
@@ -369,6 +369,7 @@ impl Checker<'_> {
         raw: &RawScenario<I, F>,
         methods: &[&'static str],
         reference: &'static str,
+        duration: f64,
     ) -> Result<BTreeMap<String, Tolerances>, ScenarioError> {
         let mut tolerances = BTreeMap::new();
         for (name, t) in raw.tolerances.iter().flatten() {
@@ -390,6 +391,7 @@ impl Checker<'_> {
                 m.name.to_string(),
                 Tolerances {
                     max_position_error: check(&t.max_position_error, "max_position_error")?,
+                    position_error_until: self.horizon(t, &field, duration)?,
                     max_constraint_violation: check(
                         &t.max_constraint_violation,
                         "max_constraint_violation",
@@ -399,6 +401,36 @@ impl Checker<'_> {
             );
         }
         Ok(tolerances)
+    }
+
+    /// `position_error_until` of `[tolerances.<method>]` (at `field`): a time in (0, duration],
+    /// and only beside the `max_position_error` it bounds.
+    fn horizon(
+        &self,
+        t: &RawTolerances,
+        field: &str,
+        duration: f64,
+    ) -> Result<Option<f64>, ScenarioError> {
+        let Some(v) = &t.position_error_until else {
+            return Ok(None);
+        };
+        let field = format!("{field}.position_error_until");
+        let until = self.positive(v, &field)?;
+        if t.max_position_error.is_none() {
+            return Err(self.error(
+                v.span(),
+                &field,
+                "is the horizon of max_position_error, which this table does not give",
+            ));
+        }
+        if until > duration {
+            return Err(self.error(
+                v.span(),
+                &field,
+                format!("must not exceed the duration {duration} s, got {until}"),
+            ));
+        }
+        Ok(Some(until))
     }
 
     fn count(&self, v: &At<i64>, field: &str) -> Result<usize, ScenarioError> {

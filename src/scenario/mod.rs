@@ -52,6 +52,7 @@
 //!
 //! [tolerances.rapier-geometric-f64]  # one table per method; each key optional
 //! max_position_error = 1e-3
+//! position_error_until = 4.0  # optional: max_position_error over t <= 4 s only, in (0, duration]
 //! max_constraint_violation = 1e-12
 //! max_energy_drift = 1e-3
 //!
@@ -68,6 +69,8 @@
 //! # let walls = scenario.fork().walls.as_ref().unwrap();
 //! # assert_eq!((walls.walls.len(), walls.radii, walls.restitution), (1, [0.1, 0.1], 1.0));
 //! # assert_eq!(scenario.reference, "chaplygin");
+//! # let horizon = scenario.tolerances_for("rapier-geometric-f64").position_error_until;
+//! # assert_eq!(horizon, Some(4.0));
 //! # }
 //! ```
 //!
@@ -246,6 +249,13 @@
 //! (`tests/scenario/comparisons.rs` checks every file). Where 3 × the measured figure would not
 //! bind, the file checks nothing there and says why.
 //!
+//! In a chaotic scene (disks scattering disks, `pileup.toml`) every method's trajectories part
+//! from the reference's, and the position error soon reaches the scene's size whatever the
+//! method. There `position_error_until` bounds the check in time: `max_position_error` is
+//! checked over the samples with t ≤ the horizon, set before the method parts from the
+//! reference, and the table shows that figure, marked `(t≤…s)`. It needs `max_position_error`
+//! beside it, and must lie in (0, duration].
+//!
 //! The masses are taken to meet when ξ ≤ 1e-6 ξ0. The energy drift is relative to |E0|,
 //! absolute where E0 = 0.
 
@@ -288,6 +298,9 @@ pub const EMBEDDED_ORIGIN: &str = "<embedded paper.toml>";
 pub struct Tolerances {
     /// Max over samples of the position error ([`crate::run::SampleMetrics::position_error`]).
     pub max_position_error: Option<f64>,
+    /// The horizon (s) of `max_position_error`: only the samples with t ≤ it are checked.
+    /// None checks the whole run.
+    pub position_error_until: Option<f64>,
     /// Max over samples of the constraint violation
     /// ([`crate::run::SampleMetrics::constraint_violation`]).
     pub max_constraint_violation: Option<f64>,

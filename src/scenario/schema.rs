@@ -213,6 +213,7 @@ pub struct RawSpring {
 #[serde(deny_unknown_fields)]
 pub struct RawTolerances {
     pub max_position_error: Option<At<f64>>,
+    pub position_error_until: Option<At<f64>>,
     pub max_constraint_violation: Option<At<f64>>,
     pub max_energy_drift: Option<At<f64>>,
 }

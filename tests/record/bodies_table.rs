@@ -57,3 +57,32 @@ fn the_bodies_table_has_a_joint_gap_column_from_the_metrics() {
     .unwrap();
     assert!(geometric < 1e-12, "{geometric:e}");
 }
+
+#[test]
+fn a_horizon_shows_in_the_position_error_cell_and_the_whole_run_in_a_note() {
+    // The pileup's motor is checked up to 0.5 s; over 1 s its error has grown past that.
+    let mut s = comparison("pileup.toml").with_methods(vec!["rapier-motor-f64"]);
+    s.duration = 1.0;
+    let run = run_scenario(&s);
+    let metrics = run.metrics();
+    let out = table::summary(&run, &metrics);
+    let m = &metrics[0];
+    let horizon = m.horizon_position_error.unwrap();
+    let (until, up_to, whole) = (
+        horizon.until,
+        horizon.max.unwrap(),
+        m.max_position_error.unwrap(),
+    );
+    assert!(up_to < whole, "{up_to:e} {whole:e}");
+    let row = out
+        .lines()
+        .find(|l| l.split_whitespace().next() == Some("rapier-motor-f64"))
+        .unwrap();
+    let cells: Vec<&str> = row.split_whitespace().collect();
+    assert_eq!(cells[3], format!("{up_to:.2e}(t≤{until}s)"), "{row}");
+    let note = format!(
+        "rapier-motor-f64: pos err up to t = {until} s only (its tolerance's horizon); over the \
+         whole run {whole:.2e}"
+    );
+    assert!(out.contains(&note), "{out}");
+}

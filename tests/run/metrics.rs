@@ -1,4 +1,4 @@
-use nhfork::run::{Metrics, Verdict, run_method, run_scenario};
+use nhfork::run::{HorizonError, Metrics, Verdict, run_method, run_scenario};
 
 use crate::common::{PAPER, scenario, text};
 
@@ -23,6 +23,51 @@ fn a_tolerance_below_the_measured_error_fails_and_above_passes() {
         let v = &run.metrics()[0].verdict;
         assert_eq!(v.ok(), pass, "{v:?}");
         assert_eq!(matches!(v, Verdict::Pass), pass);
+    }
+}
+
+#[test]
+fn a_position_tolerance_with_a_horizon_checks_the_samples_up_to_it_alone() {
+    // RK4 at a coarse dt: its error grows with time, so the first half's is the smaller.
+    let base = text(
+        PAPER,
+        "duration = 1.0\ndt = 0.01\nsample_every = 0.01\nmethods = [\"chaplygin-rk4\"]",
+        "",
+    );
+    let whole_run = run_scenario(&scenario(&base)).metrics().remove(0);
+    let whole = whole_run.max_position_error.unwrap();
+    let first_half = (whole_run.series.iter())
+        .filter(|m| m.t <= 0.5)
+        .filter_map(|m| m.position_error)
+        .fold(0.0, f64::max);
+    // Measured 3.76e-11 and 5.09e-11.
+    assert!(
+        first_half > 0.0 && first_half < whole,
+        "{first_half:e} {whole:e}"
+    );
+    let with = |limit: f64, horizon: &str| {
+        let t = format!(
+            "{base}\n[tolerances.chaplygin-rk4]\nmax_position_error = {limit:e}\n{horizon}\n"
+        );
+        run_scenario(&scenario(&t)).metrics().remove(0)
+    };
+    // Between the two figures: it holds up to 0.5 s, and not over the whole run.
+    let between = (first_half * whole).sqrt();
+    let checked = with(between, "position_error_until = 0.5");
+    assert_eq!(checked.verdict, Verdict::Pass);
+    let expected = HorizonError {
+        until: 0.5,
+        max: Some(first_half),
+    };
+    assert_eq!(checked.horizon_position_error, Some(expected));
+    assert_eq!(checked.max_position_error, Some(whole));
+    let unbounded = with(between, "");
+    assert!(!unbounded.verdict.ok(), "{:?}", unbounded.verdict);
+    assert_eq!(unbounded.horizon_position_error, None);
+    // Below the horizon's own figure it fails, and says over what.
+    match with(0.9 * first_half, "position_error_until = 0.5").verdict {
+        Verdict::Fail(why) => assert!(why[0].contains("up to t = 0.5 s"), "{why:?}"),
+        v => panic!("{v:?}"),
     }
 }
 

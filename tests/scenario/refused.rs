@@ -186,6 +186,37 @@ fn impossible_forces_and_tolerances() {
 }
 
 #[test]
+fn a_position_error_horizon_outside_the_run_or_without_its_tolerance() {
+    // GOOD runs 1 s; the horizon must lie in (0, 1] and bound a max_position_error.
+    let field = "tolerances.chaplygin.position_error_until";
+    for (until, why) in [
+        ("0.0", "must be positive"),
+        ("-1.0", "must be positive"),
+        ("nan", "must be a finite number"),
+        ("inf", "must be a finite number"),
+        ("1.5", "must not exceed the duration 1 s"),
+    ] {
+        let t = format!(
+            "{GOOD}\n[tolerances.chaplygin]\nmax_position_error = 1e-9\nposition_error_until = {until}\n"
+        );
+        let msg = refused_at(&t, line_of(&t, "position_error_until"), field);
+        assert!(msg.contains(why), "{until}: {msg}");
+    }
+    let t = format!("{GOOD}\n[tolerances.chaplygin]\nposition_error_until = 0.5\n");
+    let msg = refused_at(&t, line_of(&t, "position_error_until"), field);
+    assert!(msg.contains("max_position_error"), "{msg}");
+    // At the duration itself it is accepted.
+    let t = format!(
+        "{GOOD}\n[tolerances.chaplygin]\nmax_position_error = 1e-9\nposition_error_until = 1.0\n"
+    );
+    let s = Scenario::parse(&t, "good.toml").unwrap();
+    assert_eq!(
+        s.tolerances_for("chaplygin").position_error_until,
+        Some(1.0)
+    );
+}
+
+#[test]
 fn a_file_that_cannot_be_read_is_named() {
     let e = Scenario::from_file(std::path::Path::new("/nonexistent/scene.toml")).unwrap_err();
     assert!(
