@@ -15,11 +15,6 @@ fn files() -> Vec<std::path::PathBuf> {
     files
 }
 
-/// Scenes whose trajectories part from the reference's within their duration, whatever the
-/// method (disks scattering disks): a position tolerance there would exceed the scene's extent,
-/// so their files give the reason instead of one.
-const CHAOTIC: [&str; 1] = ["pileup"];
-
 #[test]
 fn every_comparison_file_meets_its_own_tolerances() {
     let files = files();
@@ -39,7 +34,8 @@ fn every_comparison_file_meets_its_own_tolerances() {
                 failures.push(format!("{} {}: {}", s.name, r.method.name, why.join("; ")));
             }
             let t = s.tolerances_for(r.method.name);
-            if r.method.name != s.reference && !CHAOTIC.contains(&s.name.as_str()) {
+            // A chaotic scene's is checked up to a horizon (`position_error_until`).
+            if r.method.name != s.reference {
                 assert!(
                     t.max_position_error.is_some(),
                     "{} {}: no position tolerance",
