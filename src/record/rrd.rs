@@ -14,6 +14,7 @@
 //! - `world/<m>/trajectory/m1`, `.../m2`: one segment per sample, from the previous position.
 //!   The blueprint shows these two entities over the time range from the beginning to the time
 //!   cursor (a per-entity visible time range), so the segments add up to the path so far;
+//!   the sleigh's paths and the bodies' alike, except a busy bodies run's (below);
 //! - `metrics/<metric>/<m>`: one scalar series per metric, styled once with the method's colour;
 //!
 //! for each method of a sleigh scenario, the same under `world/<m>/` as `rrd/sleigh.rs` draws it
@@ -28,6 +29,13 @@
 //! upright in screen space, so the turn mirrors no text. `world/legend` names each method once,
 //! in its colour, in a static column right of the motion, one row per method; `world/bounds`,
 //! two points that draw nothing, holds the motion's region in the view's first fit.
+//!
+//! A bodies run that would draw more than 32 paths (methods × moving bodies) or runs longer
+//! than 10 s draws its paths as `trajectory/recent_centres` instead, shown from 2 s before the
+//! cursor (`RECENT_SECONDS`): the pileup's 56 whole paths over 20 s covered its box and hid
+//! the disks (seen in its headless screenshot), while the train's 32 over 5 s and the fork's
+//! and the sleigh's read well whole. One blueprint serves every recording of a file, so the
+//! two trails are two entity names, each with its own range.
 //!
 //! The timelines are `time` (seconds, the time panel's default in the blueprint) and `step` (the
 //! fixed-step index, t / dt rounded). The time panel follows the data, so the viewer opens a file
@@ -51,7 +59,7 @@ use rerun::blueprint::{
     TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::components::Radius;
-use rerun::datatypes::{TimeRange, TimeRangeBoundary, VisibleTimeRange};
+use rerun::datatypes::{TimeInt, TimeRange, TimeRangeBoundary, VisibleTimeRange};
 use rerun::external::re_build_info::CrateVersion;
 use rerun::external::re_log_encoding::{EncodeError, Encoder, EncodingOptions};
 use rerun::external::re_sdk_types::blueprint::archetypes::{
@@ -193,11 +201,47 @@ fn metrics_of(kind: SystemKind) -> impl Iterator<Item = &'static Metric> {
 const MASSES: [&str; 2] = ["m1", "m2"];
 
 /// The trajectories a system's methods draw, under `world/<method>/trajectory/`.
-fn trajectories_of(kind: SystemKind) -> &'static [&'static str] {
-    match kind {
-        SystemKind::Fork => &MASSES,
-        SystemKind::Sleigh => &sleigh::TRAJECTORIES,
-        SystemKind::Bodies => &bodies::TRAJECTORIES,
+fn trajectories_of(kind: SystemKind, trail: Trail) -> &'static [&'static str] {
+    match (kind, trail) {
+        (SystemKind::Fork, _) => &MASSES,
+        (SystemKind::Sleigh, _) => &sleigh::TRAJECTORIES,
+        (SystemKind::Bodies, Trail::Whole) => &bodies::TRAJECTORIES,
+        (SystemKind::Bodies, Trail::Recent) => &bodies::RECENT_TRAJECTORIES,
+    }
+}
+
+/// How much of a trajectory the world view shows at the time cursor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Trail {
+    /// From the beginning: the path so far.
+    Whole,
+    /// The last [`RECENT_SECONDS`]: for a busy bodies run, whose whole paths tangle.
+    Recent,
+}
+
+/// The trailing window of [`Trail::Recent`], in simulated seconds.
+const RECENT_SECONDS: f64 = 2.0;
+
+/// A bodies run draws its recent paths alone beyond this many (methods × moving bodies): the
+/// train's 8 × 4 whole paths read well; the pileup's 7 × 8 cover its box.
+const BUSY_PATHS: usize = 32;
+
+/// ... or when it is longer than this (s): disks in a box cross it again and again.
+const BUSY_DURATION: f64 = 10.0;
+
+impl Trail {
+    /// The trail of a scenario's runs: the bodies' recent paths where many or long, else whole
+    /// (the fork's two masses and the sleigh's one body read well whole).
+    fn of(scenario: &Scenario) -> Self {
+        let SystemScene::Bodies(b) = &scenario.system else {
+            return Trail::Whole;
+        };
+        let paths = scenario.methods.len() * b.scene.dynamic_bodies().len();
+        if paths > BUSY_PATHS || scenario.duration > BUSY_DURATION {
+            Trail::Recent
+        } else {
+            Trail::Whole
+        }
     }
 }
 
@@ -409,7 +453,12 @@ fn record_scenario(
     // first draws it, and a large file is still loading then (seen in a screenshot of box.toml).
     rec.flush_blocking().map_err(rerun_error)?;
     for (k, (method_run, method_metrics)) in run.runs.iter().zip(metrics).enumerate() {
-        let pen = Pen::of(method_run.method.name, k == 0, extent.1);
+        let pen = Pen::of(
+            method_run.method.name,
+            k == 0,
+            extent.1,
+            Trail::of(scenario),
+        );
         log_method(rec, scenario, pen, method_run, method_metrics)?;
         log_impacts(rec, scenario, pen, method_run, &run.reference.impacts)?;
     }
@@ -419,23 +468,26 @@ fn record_scenario(
 /// How a method is drawn: its name, its colour, whether it carries the point labels (only
 /// the first method does, so that they do not pile up where the methods' bodies coincide), and
 /// the radius of the motion's extent, which the view fits (the bodies' names stand off their
-/// outlines by a share of it, so that they clear them at the view's scale).
+/// outlines by a share of it, so that they clear them at the view's scale), and the trail its
+/// trajectories are drawn for.
 #[derive(Clone, Copy)]
 struct Pen<'a> {
     name: &'a str,
     color: Color,
     labelled: bool,
     reach: f64,
+    trail: Trail,
 }
 
 impl<'a> Pen<'a> {
-    fn of(name: &'a str, labelled: bool, reach: f64) -> Self {
+    fn of(name: &'a str, labelled: bool, reach: f64, trail: Trail) -> Self {
         let color = method_color(name);
         Self {
             name,
             color,
             labelled,
             reach,
+            trail,
         }
     }
 
@@ -837,16 +889,13 @@ fn log_stop(
     .map_err(rerun_error)
 }
 
-/// The methods of all runs with the system each runs, each pair once, in order of first
-/// appearance.
-fn method_names(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Vec<(&'static str, SystemKind)> {
+/// The methods of all runs with the system each runs and its trail, each once, in order of
+/// first appearance.
+fn method_names(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Vec<(&'static str, SystemKind, Trail)> {
     let mut names = Vec::new();
     for (run, _) in runs {
-        for method in run
-            .runs
-            .iter()
-            .map(|r| (r.method.name, run.scenario.kind()))
-        {
+        let (kind, trail) = (run.scenario.kind(), Trail::of(&run.scenario));
+        for method in run.runs.iter().map(|r| (r.method.name, kind, trail)) {
             if !names.contains(&method) {
                 names.push(method);
             }
@@ -915,7 +964,7 @@ fn blueprint_messages(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Result<Vec<LogMsg
         .iter()
         .position(|m| matches!(m, LogMsg::BlueprintActivationCommand(_)))
         .unwrap_or(messages.len());
-    let mut properties = trajectory_time_ranges(&store, world_id, &methods)?;
+    let mut properties = trajectory_time_ranges(&store, world_id, &methods, recent_steps(runs))?;
     properties.extend(hidden_legends(&store, &chart_ids)?);
     messages.splice(at..at, properties);
     Ok(messages)
@@ -985,29 +1034,55 @@ fn hidden_legends(store: &StoreId, views: &[Uuid]) -> Result<Vec<LogMsg>, String
         .collect()
 }
 
-/// Per-entity visible time ranges for the trajectories in the world view: from the beginning
-/// to the time cursor on both timelines (other entities keep latest-at).
+/// [`RECENT_SECONDS`] on the `step` timeline: in steps of the finest dt among the runs drawn
+/// with [`Trail::Recent`] (the blueprint is one for the file), so that none shows less.
+fn recent_steps(runs: &[(ScenarioRun, Vec<Metrics>)]) -> i64 {
+    let recent = runs.iter().map(|(r, _)| &r.scenario);
+    let dt = recent
+        .filter(|s| Trail::of(s) == Trail::Recent)
+        .map(|s| s.dt)
+        .fold(f64::INFINITY, f64::min);
+    (RECENT_SECONDS / dt).round() as i64
+}
+
+/// The visible time ranges of a trail on both timelines: to the cursor, from the beginning
+/// or from [`RECENT_SECONDS`] (`recent_steps` on `step`) before it.
+fn trail_ranges(trail: Trail, recent_steps: i64) -> VisibleTimeRanges {
+    let start = |timeline: &str| match trail {
+        Trail::Whole => TimeRangeBoundary::Infinite,
+        // `time` counts nanoseconds.
+        Trail::Recent if timeline == TIME => {
+            TimeRangeBoundary::CursorRelative(TimeInt(-(RECENT_SECONDS * 1e9).round() as i64))
+        }
+        Trail::Recent => TimeRangeBoundary::CursorRelative(TimeInt(-recent_steps)),
+    };
+    VisibleTimeRanges::new([TIME, STEP].map(|timeline| VisibleTimeRange {
+        timeline: timeline.into(),
+        range: TimeRange {
+            start: start(timeline),
+            end: TimeRangeBoundary::AT_CURSOR,
+        },
+    }))
+}
+
+/// Per-entity visible time ranges for the trajectories in the world view, on both timelines:
+/// to the time cursor from the beginning, or from [`RECENT_SECONDS`] before it for a busy
+/// bodies run's (other entities keep latest-at).
 ///
 /// The SDK's view builders do not offer per-entity overrides of the time range, so these are
 /// written where the viewer reads them: at the entity's override path in the view's contents.
 fn trajectory_time_ranges(
     store: &StoreId,
     view: Uuid,
-    methods: &[(&str, SystemKind)],
+    methods: &[(&str, SystemKind, Trail)],
+    recent_steps: i64,
 ) -> Result<Vec<LogMsg>, String> {
-    let up_to_cursor = TimeRange {
-        start: TimeRangeBoundary::Infinite,
-        end: TimeRangeBoundary::AT_CURSOR,
-    };
-    let ranges = VisibleTimeRanges::new([TIME, STEP].map(|timeline| VisibleTimeRange {
-        timeline: timeline.into(),
-        range: up_to_cursor,
-    }));
     // Blueprint data is logged at time 0 of the `blueprint` timeline, as the SDK does.
     let at = TimePoint::default().with(Timeline::new_sequence("blueprint"), 0);
     let mut messages = Vec::new();
-    for (method, kind) in methods {
-        for what in trajectories_of(*kind) {
+    for (method, kind, trail) in methods {
+        let ranges = trail_ranges(*trail, recent_steps);
+        for what in trajectories_of(*kind, *trail) {
             let entity = EntityPath::from(trajectory_path(method, what));
             let path = ViewContents::blueprint_base_visualizer_path_for_entity(view, &entity);
             let chunk = Chunk::builder(path)

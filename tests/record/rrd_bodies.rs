@@ -11,6 +11,7 @@ use nhfork::bodies::{BodiesState, BodyState, rotate};
 use nhfork::run::ScenarioRun;
 use nhfork::scenario::Scenario;
 use rerun::components::{LineStrip2D, Position2D, Scalar, Text};
+use rerun::datatypes::TimeRangeBoundary;
 use rerun::external::re_sdk_types::blueprint::archetypes::VisibleTimeRanges;
 use rerun::{Component, ComponentIdentifier, LineStrips2D, Points2D, Scalars, StoreId, StoreKind};
 
@@ -370,4 +371,69 @@ fn a_fixed_pivot_is_drawn_crossed_in_grey_and_a_small_scene_keeps_its_legend_apa
     }
     let gap = assert_view_holds_all(&file, &store);
     println!("pendulum: legend gap / bounds' height {gap:.3}");
+}
+
+#[test]
+fn a_busy_run_shows_the_last_two_seconds_of_each_path() {
+    // The pileup draws 7 methods × 8 bodies' paths, more than the 32 that read well whole.
+    let dir = TempDir::new("busy");
+    let mut s = crate::common::comparison("pileup.toml");
+    s.duration = 0.2;
+    let (scenario_run, metrics) = run(&s);
+    let path = dir.join("pileup.rrd");
+    write(&path, &[(scenario_run.clone(), metrics)]);
+    let file = decode(&path);
+    let store = file.recording("nhfork-pileup");
+    for r in &scenario_run.runs {
+        let name = r.method.name;
+        let recent = strips(
+            &file,
+            &store,
+            &format!("world/{name}/trajectory/recent_centres"),
+        );
+        assert_eq!(recent.len(), r.samples.len() - 1, "{name}");
+        assert!(recent.iter().all(|row| row.len() == 8), "{name}");
+        let whole = format!("/world/{name}/trajectory/centres");
+        assert!(!file.entity_paths(&store).contains(&whole), "{name}");
+    }
+    let expected: BTreeSet<String> = (scenario_run.runs.iter())
+        .map(|r| format!("{}/trajectory/recent_centres", r.method.name))
+        .collect();
+    assert_eq!(overridden(&file), expected);
+    // From 2 s before the cursor to it: 2e9 ns on `time`, 2 s / dt = 2000 steps on `step`.
+    let starts = trail_starts(&file);
+    assert_eq!(starts.len(), 2 * expected.len());
+    for (timeline, start) in starts {
+        let back = if timeline == "time" {
+            2_000_000_000
+        } else {
+            2000
+        };
+        assert_eq!(
+            start,
+            TimeRangeBoundary::CursorRelative((-back).into()),
+            "{timeline}"
+        );
+    }
+}
+
+/// Each trajectory override's timeline and the start of its range (all end at the cursor).
+fn trail_starts(file: &Decoded) -> Vec<(String, TimeRangeBoundary)> {
+    let blueprint = file
+        .stores
+        .iter()
+        .find(|s| s.store_id.kind() == StoreKind::Blueprint);
+    let store = blueprint.expect("a blueprint").store_id.clone();
+    let ranges = VisibleTimeRanges::descriptor_ranges().component;
+    (file.chunks_of(&store))
+        .flat_map(|c| {
+            c.iter_component::<rerun::blueprint::components::VisibleTimeRange>(ranges)
+                .flat_map(|v| v.to_vec())
+                .collect::<Vec<_>>()
+        })
+        .map(|v| {
+            assert_eq!(v.range.end, TimeRangeBoundary::AT_CURSOR);
+            (v.timeline.as_str().to_owned(), v.range.start)
+        })
+        .collect()
 }

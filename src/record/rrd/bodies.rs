@@ -15,7 +15,8 @@
 //!   the names of a train's bodies covered each other and the blades (seen in the headless
 //!   screenshots of train.toml);
 //! - `trajectory/centres`: one segment per dynamic body per sample, from the previous one
-//!   (shown from the beginning to the cursor, as the fork's).
+//!   (shown from the beginning to the cursor, as the fork's); `trajectory/recent_centres`
+//!   instead in a busy run, shown over the last 2 s (the module `rrd`'s docs give the rule).
 //!
 //! [`drawn_points`] gives what these draw, so that the view's first fit holds it all.
 
@@ -24,14 +25,17 @@ use rerun::components::Radius;
 use rerun::{Color, LineStrips2D, Points2D, RecordingStream};
 
 use super::{
-    MASS_RADIUS, Pen, ROD_RADIUS, TRAJECTORY_RADIUS, point, reaction_color, rerun_error,
+    MASS_RADIUS, Pen, ROD_RADIUS, TRAJECTORY_RADIUS, Trail, point, reaction_color, rerun_error,
     trajectory_path,
 };
 use crate::bodies::{BodiesScene, BodiesState, BodyState, KnifeEdge, rotate};
 use crate::method::Sample;
 
-/// The trajectories a bodies method draws.
+/// The trajectories a bodies method draws: whole ([`super::Trail::Whole`]).
 pub(super) const TRAJECTORIES: [&str; 1] = ["centres"];
+
+/// The same, where only their recent pieces are shown ([`super::Trail::Recent`]).
+pub(super) const RECENT_TRAJECTORIES: [&str; 1] = ["recent_centres"];
 
 /// The blade is drawn this much thicker than the outline.
 const BLADE_RADIUS: f32 = 2.5 * ROD_RADIUS;
@@ -316,6 +320,10 @@ fn log_trajectory_segments(
     let segments = LineStrips2D::new(pieces)
         .with_radii([Radius::new_ui_points(TRAJECTORY_RADIUS)])
         .with_colors([pen.color]);
-    rec.log(trajectory_path(pen.name, TRAJECTORIES[0]), &segments)
+    let what = match pen.trail {
+        Trail::Whole => TRAJECTORIES[0],
+        Trail::Recent => RECENT_TRAJECTORIES[0],
+    };
+    rec.log(trajectory_path(pen.name, what), &segments)
         .map_err(rerun_error)
 }
