@@ -155,7 +155,7 @@ fn face_normal(shape: &dyn Shape, approx: Vector) -> Vector {
 /// cannot serve: parry2d-f64 0.31 numbers every corner of a cuboid alike (its
 /// `vertex_feature_id` reads f32 sign bits out of f64 coordinates).
 fn feature_key(kind: u64, a: Vector, b: Vector) -> u64 {
-    let round = |x: Real| (f64::from(x) * 1e7).round() as i64 as u64;
+    let round = |x: Real| (super::wide(x) * 1e7).round() as i64 as u64;
     // FNV-1a over the rounded coordinates.
     [kind, round(a.x), round(a.y), round(b.x), round(b.y)]
         .iter()
