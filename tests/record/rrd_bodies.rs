@@ -13,6 +13,7 @@ use nhfork::scenario::Scenario;
 use rerun::components::{LineStrip2D, Position2D, Scalar, Text};
 use rerun::datatypes::TimeRangeBoundary;
 use rerun::external::re_sdk_types::blueprint::archetypes::VisibleTimeRanges;
+use rerun::log::Chunk;
 use rerun::{Component, ComponentIdentifier, LineStrips2D, Points2D, Scalars, StoreId, StoreKind};
 
 use super::rrd::{Decoded, TempDir, decode, run, write};
@@ -165,16 +166,26 @@ fn a_bodies_recording_holds_each_body_edge_joint_spring_and_path_with_its_metric
     );
 }
 
-/// The trajectories with a visible-time-range override in the blueprint.
-fn overridden(file: &Decoded) -> BTreeSet<String> {
+/// The blueprint's chunks that override a visible time range, with that component.
+fn range_overrides(file: &Decoded) -> (Vec<&Chunk>, ComponentIdentifier) {
     let blueprint = file
         .stores
         .iter()
         .find(|s| s.store_id.kind() == StoreKind::Blueprint);
-    let store = blueprint.expect("a blueprint").store_id.clone();
+    let store = &blueprint.expect("a blueprint").store_id;
     let ranges = VisibleTimeRanges::descriptor_ranges().component;
-    (file.chunks_of(&store))
-        .filter(|c| c.components().contains_component(ranges))
+    let chunks = file.chunks_of(store);
+    (
+        chunks
+            .filter(|c| c.components().contains_component(ranges))
+            .collect(),
+        ranges,
+    )
+}
+
+/// The trajectories with a visible-time-range override in the blueprint.
+fn overridden(file: &Decoded) -> BTreeSet<String> {
+    (range_overrides(file).0.into_iter())
         .map(|c| {
             let path = c.entity_path().to_string();
             let at =
@@ -419,13 +430,8 @@ fn a_busy_run_shows_the_last_two_seconds_of_each_path() {
 
 /// Each trajectory override's timeline and the start of its range (all end at the cursor).
 fn trail_starts(file: &Decoded) -> Vec<(String, TimeRangeBoundary)> {
-    let blueprint = file
-        .stores
-        .iter()
-        .find(|s| s.store_id.kind() == StoreKind::Blueprint);
-    let store = blueprint.expect("a blueprint").store_id.clone();
-    let ranges = VisibleTimeRanges::descriptor_ranges().component;
-    (file.chunks_of(&store))
+    let (chunks, ranges) = range_overrides(file);
+    (chunks.into_iter())
         .flat_map(|c| {
             c.iter_component::<rerun::blueprint::components::VisibleTimeRange>(ranges)
                 .flat_map(|v| v.to_vec())

@@ -9,6 +9,7 @@ use super::rapier::prelude::{
 };
 use super::{Real, real, wide};
 use super::forces::BodyPoses;
+use super::rapier::parry::shape::Shape;
 use super::touch::{ContactFace, Touch, touches};
 
 /// A contact of one of a group's bodies with an obstacle: a still collider, or another body
@@ -54,6 +55,16 @@ pub struct ObstacleContact {
     pub face: Option<ContactFace>,
 }
 
+/// One collider of a pair, where a contact field has it: its shape and pose, and its
+/// restitution with rapier's rule for combining it.
+#[derive(Clone, Copy)]
+pub(super) struct Surface<'a> {
+    pub shape: &'a dyn Shape,
+    pub pose: Pose,
+    pub restitution: Real,
+    pub rule: CoefficientCombineRule,
+}
+
 /// A contact's identity: its pair and its point of the pair.
 pub(super) type ContactId = (usize, u64);
 
@@ -63,23 +74,36 @@ impl ObstacleContact {
         (self.pair, self.feature)
     }
 
-    /// The contact of `body` at a point where it touches.
-    pub(super) fn of(body: RigidBodyHandle, other: Option<RigidBodyHandle>, t: &Touch, restitution: Real, pair: usize) -> Self {
-        Self {
-            body,
-            other,
-            point: t.point,
-            other_point: t.other_point,
-            normal: t.normal,
-            face_normal: t.face_normal,
-            dist: t.dist,
-            restitution: restitution.clamp(0.0, 1.0),
-            pair,
-            feature: t.feature,
-            rounding: t.rounding,
-            other_rounding: t.other_rounding,
-            face: t.face,
-        }
+    /// The contacts of `body`'s surface `mine` with `theirs` (a collider of `other`'s, if it
+    /// has a body) within `prediction`, one per point where they touch, into `out`; their
+    /// restitution combined as rapier combines it.
+    pub(super) fn between(
+        (body, other): (RigidBodyHandle, Option<RigidBodyHandle>),
+        pair: usize,
+        mine: Surface,
+        theirs: Surface,
+        prediction: Real,
+        out: &mut Vec<Self>,
+    ) {
+        let e = CoefficientCombineRule::combine(mine.restitution, theirs.restitution, mine.rule, theirs.rule);
+        let mut found = |t: Touch| {
+            out.push(Self {
+                body,
+                other,
+                point: t.point,
+                other_point: t.other_point,
+                normal: t.normal,
+                face_normal: t.face_normal,
+                dist: t.dist,
+                restitution: e.clamp(0.0, 1.0),
+                pair,
+                feature: t.feature,
+                rounding: t.rounding,
+                other_rounding: t.other_rounding,
+                face: t.face,
+            })
+        };
+        touches(&theirs.pose, theirs.shape, &mine.pose, mine.shape, prediction, &mut found);
     }
 
     /// The point, normal, distance and restitution as the solver takes them, in f64.
@@ -276,18 +300,21 @@ impl ContactField for ColliderContacts {
             for (k, mover) in mine.enumerate() {
                 let pose = frame * mover.local;
                 for (i, obstacle) in self.obstacles.iter().enumerate() {
-                    let e = CoefficientCombineRule::combine(
-                        mover.restitution,
-                        obstacle.restitution,
-                        mover.rule,
-                        obstacle.rule,
-                    );
                     let pair = (first + k) * n + i;
-                    let mut found = |t: Touch| {
-                        out.push(ObstacleContact::of(body, obstacle.body, &t, e, pair));
+                    let mine = Surface {
+                        shape: mover.shape.as_ref(),
+                        pose,
+                        restitution: mover.restitution,
+                        rule: mover.rule,
                     };
-                    let (other, shape) = (obstacle.shape.as_ref(), mover.shape.as_ref());
-                    touches(&obstacle.position, other, &pose, shape, prediction, &mut found);
+                    let theirs = Surface {
+                        shape: obstacle.shape.as_ref(),
+                        pose: obstacle.position,
+                        restitution: obstacle.restitution,
+                        rule: obstacle.rule,
+                    };
+                    let bodies = (body, obstacle.body);
+                    ObstacleContact::between(bodies, pair, mine, theirs, prediction, out);
                 }
             }
         }

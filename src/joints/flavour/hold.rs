@@ -7,7 +7,7 @@ use super::forces::BodyPoses;
 use super::groups::RowOwner;
 use super::rapier::prelude::RigidBodySet;
 use super::real;
-use super::snapshot::{Pose, v64};
+use super::snapshot::v64;
 use super::solver::NonholonomicSolver;
 
 /// How far (m) a held contact's point may be from its face and still touch it: a held row
@@ -16,8 +16,9 @@ use super::solver::NonholonomicSolver;
 const STILL_TOUCHING: f64 = 1e-6;
 
 impl NonholonomicSolver {
-    /// After a step: the held contacts whose impulse over it pulled are released, and those
-    /// its impacts left at rest are held from the next step on (which regroups).
+    /// After a step: the held contacts whose point left its face or whose impulse over it
+    /// pulled are released, and those its impacts left at rest are held from the next step on
+    /// (which regroups).
     pub(super) fn update_resting(&mut self, bodies: &RigidBodySet, field: Option<&dyn ContactField>) {
         if let Some(field) = field {
             self.release_vanished(field);
@@ -55,10 +56,16 @@ impl NonholonomicSolver {
         if self.resting.is_empty() {
             return;
         }
-        let poses: Vec<Pose> = self.states.iter().map(|s| s.pose).collect();
-        let at = BodyPoses::new(&self.states, &poses);
-        let mut found = Vec::new();
-        field.contacts(&at, real(STILL_TOUCHING), &mut found);
+        // In the groups' scratch buffers, free between steps.
+        let (mut poses, mut found) = (
+            std::mem::take(&mut self.scratch.probe),
+            std::mem::take(&mut self.scratch.contacts),
+        );
+        poses.clear();
+        poses.extend(self.states.iter().map(|s| s.pose));
+        found.clear();
+        field.contacts(&BodyPoses::new(&self.states, &poses), real(STILL_TOUCHING), &mut found);
         self.resting.retain(|c| found.iter().any(|f| f.id() == c.id));
+        (self.scratch.probe, self.scratch.contacts) = (poses, found);
     }
 }

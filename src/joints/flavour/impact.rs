@@ -277,7 +277,9 @@ impl GroupSolver<'_> {
             let (c, row) = law.touching[i];
             let (point, normal, _, _) = c.in_f64();
             if let Some((new, h)) = &mut stage.resting
-                && let Some(held) = self.resting(&c, lambda[nj + k], -law.before[i], *h)
+                && lambda[nj + k] > 0.0
+                && self.comes_to_rest(&c, -law.before[i], *h)
+                && let Some(held) = self.held_form(&c)
                 && self.independent(&mut holding, row)
             {
                 new.push(held);
@@ -315,9 +317,9 @@ impl GroupSolver<'_> {
     /// rest): the touching contacts the forces push in are held at rest, as if an impact had
     /// left them closed.
     fn hold_pressed(&mut self, joints: &[JointSlots], touch: f64, stage: &mut ContactStage) {
-        let Some(h) = stage.resting.as_ref().map(|(_, h)| *h) else {
+        if stage.resting.is_none() {
             return;
-        };
+        }
         let joint_rows: Vec<Row> = joints
             .iter()
             .map(|j| j.row(self.states, &self.s.probe, self.vel))
@@ -329,7 +331,7 @@ impl GroupSolver<'_> {
             .filter_map(|c| Some((*c, self.contact_row(c)?)))
             .collect();
         for (c, row) in pressed {
-            if let Some(held) = self.resting(&c, 1.0, 0.0, h)
+            if let Some(held) = self.held_form(&c)
                 && self.independent(&mut holding, row)
                 && let Some((new, _)) = &mut stage.resting
             {

@@ -1,12 +1,14 @@
 //! Resting and sliding contact: a contact that an impact leaves closed is held as a holonomic
-//! row of the group, Φ(q) = n · (X − P) = 0 (the body's inner point X at the obstacle's
-//! surface point P pushed out by the body's rounding, along the obstacle's normal n, both
-//! fixed in their bodies), solved at the step's order as rapier's locked axes are
-//! (`holonomic.rs`); and released when its impulse would pull.
+//! row of the group, Φ(q) = n · (X − P) = 0 (the point X fixed in one body on the face of the
+//! other, through its point P along its normal n, both fixed in the face's body; X and P
+//! pushed out by the roundings), solved at the step's order as rapier's locked axes are
+//! (`holonomic.rs`); and released when its impulse would pull, or its point leaves the face
+//! (`hold.rs`).
 //!
 //! A contact is held after an impact that leaves its normal speed at 0 (e = 0), or whose bounce
 //! would land again within one step (2 e u / aₙ < h, aₙ the forces' push into the obstacle):
-//! the bounces of a body coming to rest accumulate there. Held, it is left out of the impact
+//! the bounces of a body coming to rest accumulate there. A touching contact that nothing
+//! closes is held too if the forces press it (a body placed on a floor). Held, it is left out of the impact
 //! law and the time-of-impact search; in the step that holds it, it may go in by the rest of
 //! that step's motion (O(h²)), which the next step's Φ(q₁) = 0 takes back.
 //!
@@ -56,41 +58,49 @@ fn frame_of(pose: &Pose, local_com: Vector2<f64>) -> (Vector2<f64>, Pose) {
     (pose.com - pose.rotate(local_com), *pose)
 }
 
-/// `world` in the frame of a body at `pose` (its rotation), from `origin`.
-fn to_local(world: Vector2<f64>, origin: Vector2<f64>, pose: &Pose) -> Vector2<f64> {
-    let d = world - origin;
-    Vector2::new(pose.cos * d.x + pose.sin * d.y, -pose.sin * d.x + pose.cos * d.y)
+/// A direction of the world in the frame of a body at `pose` (its rotation).
+fn rotate_back(v: Vector2<f64>, pose: &Pose) -> Vector2<f64> {
+    Vector2::new(pose.cos * v.x + pose.sin * v.y, -pose.sin * v.x + pose.cos * v.y)
 }
 
-/// The world's pose of a body's frame as rapier holds it now.
-fn pose_in(bodies: &RigidBodySet, body: RigidBodyHandle) -> Option<(Vector2<f64>, Pose)> {
+/// `world` in the frame of a body at `pose` (its rotation), from `origin`.
+fn to_local(world: Vector2<f64>, origin: Vector2<f64>, pose: &Pose) -> Vector2<f64> {
+    rotate_back(world - origin, pose)
+}
+
+/// A body's frame as rapier holds it now: its origin (in `com`) and rotation.
+fn frame_in(bodies: &RigidBodySet, body: RigidBodyHandle) -> Option<Pose> {
     let rb = bodies.get(body)?;
-    let (t, r) = (v64(rb.translation()), rb.rotation());
-    let pose = Pose {
-        com: t,
+    let r = rb.rotation();
+    Some(Pose {
+        com: v64(rb.translation()),
         cos: wide(r.cos()),
         sin: wide(r.sin()),
-    };
-    Some((t, pose))
+    })
 }
 
 impl GroupSolver<'_> {
-    /// Whether a contact just resolved by an impact (its impulse `impulse`, closing speed
-    /// `closing`, in a step of `h`) is now at rest, and if so its held form.
-    pub(super) fn resting(
-        &self,
-        c: &ObstacleContact,
-        impulse: f64,
-        closing: f64,
-        h: f64,
-    ) -> Option<HeldContact> {
+    /// Whether a contact that an impact just resolved (closing at `closing`, in a step of `h`)
+    /// comes to rest: it stays closed (e = 0), or its bounce would land within the step.
+    pub(super) fn comes_to_rest(&self, c: &ObstacleContact, closing: f64, h: f64) -> bool {
+        let (_, _, _, e) = c.in_f64();
+        let push = self.push_into(c).unwrap_or(0.0);
+        e == 0.0 || (push > 0.0 && 2.0 * e * closing < push * h)
+    }
+
+    /// How fast the forces on the contact's body accelerate it into the obstacle, along the
+    /// normal (negative away from it).
+    pub(super) fn push_into(&self, c: &ObstacleContact) -> Option<f64> {
+        let st = self.states.iter().find(|s| s.handle == c.body)?;
+        let (_, n, _, _) = c.in_f64();
+        Some(-(st.inv_mass.component_mul(&st.force)).dot(&n))
+    }
+
+    /// The contact's held form where the bodies are now (`probe`), if it can be held: a face
+    /// on a point, the obstacle a collider of a body.
+    pub(super) fn held_form(&self, c: &ObstacleContact) -> Option<HeldContact> {
         let (other, face) = (c.other?, c.face?);
-        let (point, _, _, e) = c.in_f64();
-        let push = self.push_into(c)?;
-        let lands_within_step = push > 0.0 && 2.0 * e * closing < push * h;
-        if impulse <= 0.0 || !(e == 0.0 || lands_within_step) {
-            return None;
-        }
+        let (point, _, _, _) = c.in_f64();
         let other_point = Vector2::new(wide(c.other_point.x), wide(c.other_point.y));
         let (r, r_other) = (wide(c.rounding), wide(c.other_rounding));
         let f = Vector2::new(wide(c.face_normal.x), wide(c.face_normal.y));
@@ -98,16 +108,19 @@ impl GroupSolver<'_> {
             ContactFace::Other => ([other, c.body], other_point + f * r, f, point + f * r),
             ContactFace::Body => ([c.body, other], point - f * r_other, -f, other_point - f * r_other),
         };
-        let local = |body: RigidBodyHandle, world: Vector2<f64>, direction: bool| {
-            let Some(k) = self.states.iter().position(|s| s.handle == body) else {
-                return (world, true);
-            };
-            let (o, q) = frame_of(&self.s.probe[k], self.states[k].local_com);
-            let from = if direction { o } else { Vector2::zeros() };
-            (to_local(world + from, o, &q), false)
+        // A body not of the group (a fixed one) keeps its side in the world's frame.
+        let frame = |body: RigidBodyHandle| {
+            let k = self.states.iter().position(|s| s.handle == body)?;
+            Some(frame_of(&self.s.probe[k], self.states[k].local_com))
         };
-        let ((anchor, face_world), (normal, _)) = (local(bodies[0], anchor, false), local(bodies[0], normal, true));
-        let (inner, point_world) = local(bodies[1], inner, false);
+        let (anchor, normal, face_world) = match frame(bodies[0]) {
+            Some((o, q)) => (to_local(anchor, o, &q), rotate_back(normal, &q), false),
+            None => (anchor, normal, true),
+        };
+        let (inner, point_world) = match frame(bodies[1]) {
+            Some((o, q)) => (to_local(inner, o, &q), false),
+            None => (inner, true),
+        };
         Some(HeldContact {
             id: c.id(),
             bodies,
@@ -119,16 +132,6 @@ impl GroupSolver<'_> {
     }
 }
 
-impl GroupSolver<'_> {
-    /// How fast the forces on the contact's body accelerate it into the obstacle, along the
-    /// normal (negative away from it).
-    pub(super) fn push_into(&self, c: &ObstacleContact) -> Option<f64> {
-        let st = self.states.iter().find(|s| s.handle == c.body)?;
-        let (_, n, _, _) = c.in_f64();
-        Some(-(st.inv_mass.component_mul(&st.force)).dot(&n))
-    }
-}
-
 impl HeldContact {
     /// Its row as a locked axis: the first frame on the face body (at the anchor, its x axis
     /// along the normal), the second's origin at the point body's point. None if a body is
@@ -136,15 +139,13 @@ impl HeldContact {
     pub fn locked_axis(&self, bodies: &RigidBodySet) -> Option<LockedAxis> {
         let [face, point] = self.bodies;
         let (mut anchor, mut normal, mut inner) = (self.anchor, self.normal, self.inner);
-        let (face_pose, point_pose) = (pose_in(bodies, face)?, pose_in(bodies, point)?);
+        let (face_frame, point_frame) = (frame_in(bodies, face)?, frame_in(bodies, point)?);
         if self.in_world[0] {
-            let (t, pose) = face_pose;
-            anchor = to_local(anchor, t, &pose);
-            normal = to_local(normal + t, t, &pose);
+            anchor = to_local(anchor, face_frame.com, &face_frame);
+            normal = rotate_back(normal, &face_frame);
         }
         if self.in_world[1] {
-            let (t, pose) = point_pose;
-            inner = to_local(inner, t, &pose);
+            inner = to_local(inner, point_frame.com, &point_frame);
         }
         let normal = normal.normalize();
         Some(LockedAxis {
@@ -160,8 +161,6 @@ impl HeldContact {
         if self.in_world[0] {
             return Some(self.normal);
         }
-        let (_, pose) = pose_in(bodies, self.bodies[0])?;
-        let n = self.normal;
-        Some(Vector2::new(pose.cos * n.x - pose.sin * n.y, pose.sin * n.x + pose.cos * n.y))
+        Some(frame_in(bodies, self.bodies[0])?.rotate(self.normal))
     }
 }

@@ -5,8 +5,7 @@
 use std::collections::{HashMap, HashSet};
 
 use super::Real;
-use super::contacts::{ContactField, ObstacleContact};
-use super::touch::{Touch, touches};
+use super::contacts::{ContactField, ObstacleContact, Surface};
 use super::forces::BodyPoses;
 use super::rapier::math::{Pose, Vector};
 use super::rapier::parry::bounding_volume::BoundingVolume;
@@ -41,6 +40,18 @@ struct Side {
     pose: Pose,
     restitution: Real,
     rule: CoefficientCombineRule,
+}
+
+impl Side {
+    /// The side at `pose` in the world, as the contacts take it.
+    fn surface(&self, pose: Pose) -> Surface<'_> {
+        Surface {
+            shape: self.shape.as_ref(),
+            pose,
+            restitution: self.restitution,
+            rule: self.rule,
+        }
+    }
 }
 
 /// The contacts of one step: the pairs of colliders in reach of each other, the first of each
@@ -288,10 +299,9 @@ impl ContactField for WorldContacts {
             let (Some(pa), Some(pb)) = (self.pose_at(sa, at), self.pose_at(sb, at)) else {
                 continue;
             };
-            let e = CoefficientCombineRule::combine(sa.restitution, sb.restitution, sa.rule, sb.rule);
             let pair = pair_key(sa.handle, sb.handle);
-            let mut found = |t: Touch| out.push(ObstacleContact::of(body, sb.owner, &t, e, pair));
-            touches(&pb, sb.shape.as_ref(), &pa, sa.shape.as_ref(), prediction, &mut found);
+            let (mine, theirs) = (sa.surface(pa), sb.surface(pb));
+            ObstacleContact::between((body, sb.owner), pair, mine, theirs, prediction, out);
         }
     }
 
