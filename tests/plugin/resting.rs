@@ -234,3 +234,95 @@ fn a_box_sliding_off_a_tables_end_lets_go_of_it_and_falls() {
     let end = world.bodies[b].translation();
     assert!(end.x > 1.4 && end.y < -0.2, "it did not fall off: {end:?}");
 }
+
+/// A plain puck (radius 0.15) released at rest on top of a fixed round post (radius 0.3),
+/// `theta0` off its top, frictionless and seen from the side (gravity 1), stepped at `dt`
+/// for 3 s: the angle from the top at which it leaves (the first step that ends 1e-9 m off
+/// the post), and the farthest it is off the post before (from the second step: the first
+/// holds the pressed contact and ends by the rest of its fall inside).
+fn off_a_post(theta0: f64, dt: f64) -> (f64, f64) {
+    let mut world = top_down(dt);
+    world.gravity = Vector::new(0.0, -1.0);
+    let at = Vector::new(theta0.sin(), theta0.cos()) * 0.45;
+    let puck = body(
+        &mut world,
+        at,
+        Vector::ZERO,
+        ColliderBuilder::ball(0.15).density(1.0),
+    );
+    let (post, _) = world.insert(RigidBodyBuilder::fixed(), ColliderBuilder::ball(0.3));
+    with_restitution(&mut world, 0.0);
+    let (mut joints, mut solver) = (NonholonomicJointSet::new(), NonholonomicSolver::new());
+    solver.set_every_contact(true);
+    let (mut left, mut worst) = (None, 0.0f64);
+    for step in 0..(3.0 / dt) as usize {
+        solver
+            .step_world(&mut joints, &mut world, &())
+            .unwrap_or_else(|e| panic!("step {step}: {e}"));
+        let c = world.bodies[puck].translation();
+        let gap = distance(&world, puck, post);
+        if left.is_none() && gap > 1e-9 {
+            left = Some(c.x.atan2(c.y));
+        } else if left.is_none() && step > 1 {
+            worst = worst.max(gap.abs());
+        }
+    }
+    (left.expect("it never left the post"), worst)
+}
+
+#[test]
+fn a_puck_sliding_off_a_round_post_leaves_it_where_its_weight_no_longer_holds_it() {
+    // Its centre slides on the circle of radius 0.45 until the post's push would pull:
+    // where cos θ = (2/3) cos θ₀ (energy, and the normal force m g cos θ − m v²/R = 0).
+    let theta0 = 0.2f64;
+    let expected = (2.0 / 3.0 * theta0.cos()).acos();
+    // Measured: 3.80e-2, 1.21e-2, 1.99e-3 rad late (the step that finds the pull, then the
+    // first 1e-9 m of parting), on the post to 4.6e-15 m; bounds 3x.
+    let mut errors = Vec::new();
+    for (dt, bound) in [(1.0 / 60.0, 0.12), (1.0 / 240.0, 0.04), (1.0 / 960.0, 6e-3)] {
+        let (left, worst) = off_a_post(theta0, dt);
+        let error = (left - expected).abs();
+        assert!(error < bound, "dt {dt}: left at {left}, not {expected}");
+        assert!(worst < 1e-9, "dt {dt}: {worst} m off the post while on it");
+        errors.push(error);
+    }
+    // It converges: measured 3.1x and 6.1x per quartering of dt.
+    assert!(
+        errors[0] > 2.0 * errors[1] && errors[1] > 2.0 * errors[2],
+        "{errors:?}"
+    );
+}
+
+#[test]
+fn a_puck_dropped_on_a_puck_on_a_floor_comes_to_rest_on_it() {
+    // Seen from the side: a plain puck (radius 0.15) resting on a floor, and another dropped
+    // onto it from 0.1 above, straight over it; e = 0. Before, a disk on a disk was a string
+    // of impacts ending in ImpactsAccumulate.
+    let mut world = top_down(1.0 / 60.0);
+    world.gravity = Vector::new(0.0, -1.0);
+    let disk = || ColliderBuilder::ball(0.15).density(1.0);
+    let low = body(&mut world, Vector::new(0.0, 0.15), Vector::ZERO, disk());
+    let high = body(&mut world, Vector::new(0.0, 0.55), Vector::ZERO, disk());
+    let (floor, _) = world.insert(
+        RigidBodyBuilder::fixed(),
+        ColliderBuilder::halfspace(Unit::new_unchecked(Vector::Y)),
+    );
+    with_restitution(&mut world, 0.0);
+    let (mut joints, mut solver) = (NonholonomicJointSet::new(), NonholonomicSolver::new());
+    solver.set_every_contact(true);
+    let (mut impacts, mut worst) = (0, 0.0f64);
+    for step in 0..240 {
+        solver
+            .step_world(&mut joints, &mut world, &())
+            .unwrap_or_else(|e| panic!("step {step}: {e}"));
+        impacts += solver.impacts().len();
+        // From 1 s, well after the landing (at 0.45 s).
+        if step >= 60 {
+            let gaps = [distance(&world, low, floor), distance(&world, high, low)];
+            worst = gaps.iter().fold(worst, |w, g| w.max(g.abs()));
+        }
+    }
+    // Measured: 2 impacts (the landing on the puck, then the pair on the floor), 2.8e-17 m.
+    assert!((1..=3).contains(&impacts), "{impacts} impacts");
+    assert!(worst < 1e-9, "{worst} m apart");
+}

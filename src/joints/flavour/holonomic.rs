@@ -19,6 +19,9 @@ pub(super) enum Axis {
     LinY,
     /// The frames' relative angle.
     Ang,
+    /// The distance between the frames' origins, at [`LockedAxis::length`]: a contact of two
+    /// curved surfaces (a disk on a disk) held at rest, not one of rapier's axes.
+    Distance,
 }
 
 /// One locked axis of a rapier joint, in f64: the joint's frames in their bodies, each from
@@ -30,6 +33,8 @@ pub(super) struct LockedAxis {
     pub anchors: [Vector2<f64>; 2],
     /// The frames' rotations in their bodies, as (cos, sin).
     pub frames: [(f64, f64); 2],
+    /// The distance an [`Axis::Distance`] holds (0 for the other axes).
+    pub length: f64,
 }
 
 /// Why the plugin leaves a rapier joint to rapier's own solve (at first order).
@@ -79,6 +84,7 @@ pub(super) fn locked_axes(joint: &GenericJoint) -> Result<LockedAxes, NotTaken> 
             axis,
             anchors: [a1, a2],
             frames: [r1, r2],
+            length: 0.0,
         };
         out.len += 1;
     }

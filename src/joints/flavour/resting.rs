@@ -21,9 +21,10 @@
 //! body ([`ContactFace`]: a disk or a box's corner on a floor, a box's side on a post's corner),
 //! where Φ is exact: n and P are fixed in the face's body, X in the point's. A box lying on a
 //! floor is held at both corners (the contact manifold's two points), so it cannot turn about
-//! one and put the other through. A disk on a disk, or two corners, stay with the impact law:
-//! held on the tangent at the touch, the row would part from the curved surfaces; their resting
-//! contact is still [`NonholonomicError::ImpactsAccumulate`](super::NonholonomicError::ImpactsAccumulate).
+//! one and put the other through. Two points, one of them rounded (a disk on a disk, or on a
+//! corner: [`ContactFace::Neither`]), are held by their distance, |X − Y| = the sum of the
+//! roundings, exact as well. Only two sharp corners stay with the impact law; their resting
+//! contact is [`NonholonomicError::ImpactsAccumulate`](super::NonholonomicError::ImpactsAccumulate).
 
 use nalgebra::Vector2;
 
@@ -51,6 +52,9 @@ pub(super) struct HeldContact {
     /// Which of the two are in the world's frame instead: their body was not one of the group's
     /// (a fixed body) when held.
     pub in_world: [bool; 2],
+    /// For two points ([`ContactFace::Neither`]): the distance held between `anchor` (then the
+    /// first body's point) and `inner`, the sum of the roundings; 0 for a face.
+    pub distance: f64,
 }
 
 /// A body's frame at a pose of its centre of mass: its origin and rotation.
@@ -107,7 +111,13 @@ impl GroupSolver<'_> {
         let (bodies, anchor, normal, inner) = match face {
             ContactFace::Other => ([other, c.body], other_point + f * r, f, point + f * r),
             ContactFace::Body => ([c.body, other], point - f * r_other, -f, other_point - f * r_other),
+            ContactFace::Neither => ([other, c.body], other_point - f * r_other, f, point + f * r),
         };
+        let distance = if face == ContactFace::Neither { r + r_other } else { 0.0 };
+        if face == ContactFace::Neither && distance <= 0.0 {
+            // Two sharp corners: no direction to hold them along.
+            return None;
+        }
         // A body not of the group (a fixed one) keeps its side in the world's frame.
         let frame = |body: RigidBodyHandle| {
             let k = self.states.iter().position(|s| s.handle == body)?;
@@ -128,6 +138,7 @@ impl GroupSolver<'_> {
             normal,
             inner,
             in_world: [face_world, point_world],
+            distance,
         })
     }
 }
@@ -148,19 +159,35 @@ impl HeldContact {
             inner = to_local(inner, point_frame.com, &point_frame);
         }
         let normal = normal.normalize();
+        let axis = if self.distance > 0.0 { Axis::Distance } else { Axis::LinX };
         Some(LockedAxis {
-            axis: Axis::LinX,
+            axis,
             anchors: [anchor, inner],
             frames: [(normal.x, normal.y), (1.0, 0.0)],
+            length: self.distance,
         })
     }
 
     /// The normal in the world, with the face body where it is now: the direction of the held
     /// row's push on the point body.
     pub fn world_normal(&self, bodies: &RigidBodySet) -> Option<Vector2<f64>> {
+        if self.distance > 0.0 {
+            let d = self.world_point(1, bodies)? - self.world_point(0, bodies)?;
+            return Some(d / d.norm());
+        }
         if self.in_world[0] {
             return Some(self.normal);
         }
         Some(frame_in(bodies, self.bodies[0])?.rotate(self.normal))
+    }
+
+    /// The first body's point (the anchor) or the second's (the inner point), in the world.
+    fn world_point(&self, k: usize, bodies: &RigidBodySet) -> Option<Vector2<f64>> {
+        let p = if k == 0 { self.anchor } else { self.inner };
+        if self.in_world[k] {
+            return Some(p);
+        }
+        let frame = frame_in(bodies, self.bodies[k])?;
+        Some(frame.com + frame.rotate(p))
     }
 }

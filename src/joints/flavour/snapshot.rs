@@ -448,10 +448,15 @@ impl LockedAxis {
         }
     }
 
-    /// The first frame's axis that a linear row locks, in the world.
-    fn direction(&self, frame1: (f64, f64)) -> Vector2<f64> {
-        let x = Vector2::new(frame1.0, frame1.1);
-        if self.axis == Axis::LinY { perp(x) } else { x }
+    /// The direction that a linear row locks, in the world: the first frame's axis, or the
+    /// line between the anchors for a distance.
+    fn direction(&self, g: &Geometry) -> Vector2<f64> {
+        let x = Vector2::new(g.frame1.0, g.frame1.1);
+        match self.axis {
+            Axis::LinY => perp(x),
+            Axis::Distance => g.d / g.d.norm(),
+            _ => x,
+        }
     }
 
     /// Φ at the poses: the anchors' separation along the axis (m), or the frames' relative
@@ -464,11 +469,15 @@ impl LockedAxis {
             return (c1 * s2 - s1 * c2).atan2(c1 * c2 + s1 * s2);
         }
         let g = self.geometry(states, poses);
-        self.direction(g.frame1).dot(&g.d)
+        if self.axis == Axis::Distance {
+            return g.d.norm() - self.length;
+        }
+        self.direction(&g).dot(&g.d)
     }
 
     /// G = ∂Φ/∂q at the poses, on the slots `slots`: for a linear axis along e,
-    /// [−eᵀ, perp(e)·d − r₁ × e] on the first body and [eᵀ, r₂ × e] on the second.
+    /// [−eᵀ, perp(e)·d − r₁ × e] on the first body and [eᵀ, r₂ × e] on the second (for a
+    /// distance, e = d/|d| turns with neither frame: no perp(e)·d).
     pub fn row(&self, states: [&BodyState; 2], poses: [&Pose; 2], slots: [usize; 2]) -> Row {
         let entry = |slot, lin, ang| Some(Entry { slot, lin, ang });
         if self.axis == Axis::Ang {
@@ -480,10 +489,11 @@ impl LockedAxis {
             };
         }
         let g = self.geometry(states, poses);
-        let e = self.direction(g.frame1);
+        let e = self.direction(&g);
+        let turn = if self.axis == Axis::Distance { 0.0 } else { perp(e).dot(&g.d) };
         Row {
             entries: [
-                entry(slots[0], -e, perp(e).dot(&g.d) - cross(g.levers[0], e)),
+                entry(slots[0], -e, turn - cross(g.levers[0], e)),
                 entry(slots[1], e, cross(g.levers[1], e)),
             ],
         }

@@ -12,15 +12,19 @@ use super::rapier::parry::shape::{FeatureId, PackedFeatureId, Shape, ShapeType};
 
 /// Which side of a contact touches with a face (a straight side: a half-space, a polygon's
 /// edge, a capsule's flank) while the other touches with a point fixed in its body (a vertex,
-/// or the centre of a disk or of a capsule's end, inside the surface by the rounding). Held at
-/// rest, such a contact's row n · (X − P) = 0 is exact: n and P are fixed in the face's body,
-/// X in the point's.
+/// or the centre of a disk or of a capsule's end, inside the surface by the rounding), or
+/// whether both touch with points. Held at rest, a face-on-point contact's row
+/// n · (X − P) = 0 is exact: n and P are fixed in the face's body, X in the point's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ContactFace {
     /// The obstacle's face and the body's point (a disk or a box's corner on a floor).
     Other,
     /// The body's face and the obstacle's point (a box's side on a post's corner).
     Body,
+    /// No face: both touch with points fixed in their bodies, one of them rounded (a disk on
+    /// a disk, or on a corner). Held at rest, such a contact's row is the distance between the
+    /// two points, at the sum of the roundings: exact too.
+    Neither,
 }
 
 /// One point where a body's shape touches an obstacle's, in world coordinates.
@@ -80,7 +84,12 @@ pub(super) fn touches(
         let Ok(Some(c)) = query::contact(other_pose, other, pose, shape, prediction) else {
             return;
         };
-        let on_floor = ball && other.shape_type() == ShapeType::HalfSpace;
+        let face = if other.shape_type() == ShapeType::HalfSpace {
+            Some(ContactFace::Other)
+        } else {
+            // A disk on a disk (or, without a manifold, on a composite shape: not held).
+            other.as_ball().map(|_| ContactFace::Neither)
+        };
         return out(Touch {
             point: c.point2,
             other_point: c.point1,
@@ -88,7 +97,7 @@ pub(super) fn touches(
             face_normal: c.normal1,
             dist: c.dist,
             feature: 0,
-            face: on_floor.then_some(ContactFace::Other),
+            face: ball.then_some(face).flatten(),
             rounding,
             other_rounding,
         });
@@ -108,7 +117,7 @@ pub(super) fn touches(
                 let n = face_normal(shape, manifold.local_n2);
                 (feature_key(1, other_core, n), -(pose.rotation * n))
             }
-            None => (feature_key(2, core, other_core), normal),
+            _ => (feature_key(2, core, other_core), normal),
         };
         out(Touch {
             point: *pose * p.local_p2,
@@ -162,8 +171,9 @@ fn feature_key(kind: u64, a: Vector, b: Vector) -> u64 {
         .fold(0xcbf2_9ce4_8422_2325, |h, x| (h ^ x).wrapping_mul(0x0000_0100_0000_01b3))
 }
 
-/// Which side touches with a face, the other with a point (a disk touches with its centre's
-/// point, whatever parry names its feature); None if both or neither do.
+/// Which side touches with a face, the other with a point, or both with points (a disk
+/// touches with its centre's point, whatever parry names its feature); None if both touch
+/// with faces, or parry does not say.
 fn face_of(
     other: PackedFeatureId,
     other_ball: bool,
@@ -176,6 +186,8 @@ fn face_of(
         Some(ContactFace::Other)
     } else if face(body, body_ball) && point(other, other_ball) {
         Some(ContactFace::Body)
+    } else if point(body, body_ball) && point(other, other_ball) {
+        Some(ContactFace::Neither)
     } else {
         None
     }
