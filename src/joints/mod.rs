@@ -135,12 +135,12 @@
 //!   go when its impulse would pull or its point leaves the face it is held on (a box sliding
 //!   off a table's end). A pair touches at up to two points, parry's contact manifold (a box
 //!   lying on a floor, at both corners), each held where one side touches with a face and
-//!   the other with a point fixed in its body ([`ContactFace`]), where the row is exact. A
-//!   contact whose row the others already hold (a box's side flat on a wall, along its knife
-//!   edge) is left to them.
-//! - A lasting contact of two curved surfaces or two corners (a disk resting on a disk) is
-//!   still a sequence of impacts: a step that meets more than [`MAX_IMPACTS_PER_STEP`] fails
-//!   with [`NonholonomicError::ImpactsAccumulate`].
+//!   the other with a point fixed in its body, or both with points, one rounded (a disk on
+//!   a disk, held by their distance) ([`ContactFace`]): the rows are exact. A contact whose
+//!   row the others already hold (a box's side flat on a wall, along its knife edge) is left
+//!   to them.
+//! - A lasting contact of two sharp corners is still a sequence of impacts: a step that meets
+//!   more than [`MAX_IMPACTS_PER_STEP`] fails with [`NonholonomicError::ImpactsAccumulate`].
 //!
 //! [`NonholonomicSolver::step_pipeline`] and [`NonholonomicSolver::step_world`] find the
 //! contacts in rapier's world themselves (every collider in reach of the joints' bodies, and
