@@ -378,3 +378,78 @@ fn a_fast_disk_stops_at_a_half_space() {
     // Bounced back at the speed it came (e = 1, along its blade).
     assert!((world.bodies[s].linvel().x + 100.0).abs() < 1e-9);
 }
+
+/// A contact filter that drops every pair with `ghost`.
+struct PassThrough {
+    ghost: ColliderHandle,
+}
+
+impl PhysicsHooks for PassThrough {
+    fn filter_contact_pair(&self, context: &PairFilterContext) -> Option<SolverFlags> {
+        let ghostly = [context.collider1, context.collider2].contains(&self.ghost);
+        (!ghostly).then_some(SolverFlags::COMPUTE_RIGID_IMPULSES)
+    }
+}
+
+#[test]
+fn a_pair_the_users_contact_filter_drops_is_no_contact_for_the_joints_either() {
+    // The head-on push of `push`, with the box's collider asking for the user's filter; the
+    // filter drops its pairs (the sleigh passes through), or keeps them (the box is pushed).
+    for drops in [true, false] {
+        let mut world = top_down(1.0 / 60.0);
+        let mut joints = NonholonomicJointSet::new();
+        let s = sleigh(&mut world, &mut joints, Vector::ZERO, Vector::new(1.0, 0.0));
+        let collider = ColliderBuilder::cuboid(0.25, 0.25)
+            .density(1.0)
+            .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS);
+        let boxed = body(&mut world, Vector::new(1.52, 0.0), Vector::ZERO, collider);
+        let ghost = world.bodies[boxed].colliders()[0];
+        let hooks = PassThrough {
+            ghost: if drops {
+                ghost
+            } else {
+                ColliderHandle::invalid()
+            },
+        };
+        let mut solver = NonholonomicSolver::new();
+        let (mut impacts, mut depth) = (0, 0.0f64);
+        let w = &mut world;
+        for _ in 0..120 {
+            solver
+                .step_pipeline(
+                    &mut w.physics_pipeline,
+                    w.gravity,
+                    &w.integration_parameters,
+                    &mut w.islands,
+                    &mut w.broad_phase,
+                    &mut w.narrow_phase,
+                    &mut w.bodies,
+                    &mut w.colliders,
+                    &mut w.impulse_joints,
+                    &mut w.multibody_joints,
+                    &mut w.soft_bodies,
+                    &mut w.ccd_solver,
+                    &mut joints,
+                    &(),
+                    &hooks,
+                    &(),
+                )
+                .unwrap();
+            impacts += solver.impacts().len();
+            depth = depth.max(deepest(w));
+        }
+        let (vs, vb) = (world.bodies[s].linvel().x, world.bodies[boxed].linvel().x);
+        if drops {
+            // Neither the joints nor rapier touch it: the sleigh goes through at 1 m/s.
+            assert_eq!(impacts, 0);
+            assert!(
+                vb == 0.0 && (vs - 1.0).abs() < 1e-12,
+                "box {vb}, sleigh {vs}"
+            );
+            assert!(depth > 0.3, "it never went through: {depth}");
+        } else {
+            assert!(impacts > 0 && (vb - 1.6).abs() < 1e-12, "box {vb}");
+            assert!(depth < 1e-9, "overlap {depth}");
+        }
+    }
+}

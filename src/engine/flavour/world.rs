@@ -214,6 +214,7 @@ impl Sets {
             impulse_joints: &self.impulse_joints,
             broad_phase: &self.broad_phase,
             narrow_phase: &self.narrow_phase,
+            hooks: &(),
         };
         solver.contacts_in_reach(joints, world, &self.params, gravity)
     }

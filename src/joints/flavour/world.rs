@@ -20,6 +20,8 @@ pub(crate) struct WorldMut<'a> {
     pub impulse_joints: &'a ImpulseJointSet,
     pub broad_phase: &'a BroadPhaseBvh,
     pub narrow_phase: &'a NarrowPhase,
+    /// The user's hooks: a pair they filter out is not a contact.
+    pub hooks: &'a dyn PhysicsHooks,
 }
 
 impl NonholonomicSolver {
@@ -77,8 +79,9 @@ impl NonholonomicSolver {
     /// bodies, which join the joints' group for the steps in which they may touch. While the
     /// joints solve a body's contacts its colliders are held in no solver group (rapier's
     /// narrow phase still finds their contacts and sends their events); a collider leaving
-    /// the joints' reach gets its own groups back. Rapier's `filter_contact_pair` hook does
-    /// not act on the contacts the joints solve.
+    /// the joints' reach gets its own groups back. A pair that the hooks' `filter_contact_pair`
+    /// drops, or keeps from the solver (for colliders with
+    /// `ActiveHooks::FILTER_CONTACT_PAIRS`), is no contact for the joints either.
     ///
     /// ```
     /// use nhfork::joints::f64::prelude::*;
@@ -106,8 +109,8 @@ impl NonholonomicSolver {
     ///         &mut multibody_joints, &mut soft_bodies, &mut ccd, &mut joints, &(), &(), &(),
     ///     )?;
     /// }
-    /// // The sleigh knocked the crate along (e = 1: with rapier's default e = 0 the two stay
-    /// // in contact, which the step does not hold yet and reports as `ImpactsAccumulate`).
+    /// // The sleigh knocked the crate along (e = 1: at rapier's default e = 0 the two would
+    /// // go on together, the crate held on the sleigh's face).
     /// assert!(bodies[crate_].linvel().x > 0.5);
     /// # Ok::<(), NonholonomicError>(())
     /// ```
@@ -139,6 +142,7 @@ impl NonholonomicSolver {
             impulse_joints,
             broad_phase,
             narrow_phase,
+            hooks,
         };
         let contacts = self.contacts_in_reach(joints, world, params, gravity);
         let rapier_step = |b: &mut RigidBodySet, ij: &mut ImpulseJointSet, g: Vector| {
@@ -166,6 +170,7 @@ impl NonholonomicSolver {
             impulse_joints,
             broad_phase,
             narrow_phase,
+            hooks,
         } = world;
         give_mass(joints, bodies, colliders);
         let parts = WorldParts {
@@ -174,6 +179,7 @@ impl NonholonomicSolver {
             impulse_joints,
             broad_phase,
             narrow_phase,
+            hooks,
         };
         let held = &self.held;
         let contacts = WorldContacts::new(

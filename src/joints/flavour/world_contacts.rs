@@ -11,9 +11,9 @@ use super::rapier::math::{Pose, Vector};
 use super::rapier::parry::bounding_volume::BoundingVolume;
 use super::rapier::parry::query::{self, NonlinearRigidMotion};
 use super::rapier::prelude::{
-    BroadPhaseBvh, CoefficientCombineRule, Collider, ColliderHandle, ColliderSet,
-    ImpulseJointSet, InteractionGroups, NarrowPhase, QueryFilter, RigidBodyHandle, RigidBodySet,
-    SharedShape, ShapeType,
+    ActiveHooks, BroadPhaseBvh, CoefficientCombineRule, Collider, ColliderHandle, ColliderSet,
+    ImpulseJointSet, InteractionGroups, NarrowPhase, PairFilterContext, PhysicsHooks,
+    QueryFilter, RigidBodyHandle, RigidBodySet, SharedShape, ShapeType, SolverFlags,
 };
 use super::set::NonholonomicJointSet;
 
@@ -25,6 +25,7 @@ pub(super) struct WorldParts<'a> {
     pub impulse_joints: &'a ImpulseJointSet,
     pub broad_phase: &'a BroadPhaseBvh,
     pub narrow_phase: &'a NarrowPhase,
+    pub hooks: &'a dyn PhysicsHooks,
 }
 
 /// One collider of a pair: with its body if that body moves with the group (dynamic or
@@ -228,11 +229,32 @@ impl Finder<'_, '_> {
     }
 
     /// Whether rapier would let the two colliders touch and respond: their collision and
-    /// (the user's) solver groups, and neither a half-space on a moving body.
+    /// (the user's) solver groups, neither a half-space on a moving body, and the user's
+    /// contact filter where either collider asks for it.
     fn may_touch(&self, ch: ColliderHandle, co: &Collider, oh: ColliderHandle, other: &Collider) -> bool {
         co.collision_groups().test(other.collision_groups())
             && (self.groups)(ch, co).test((self.groups)(oh, other))
             && co.shape().shape_type() != ShapeType::HalfSpace
+            && self.filter_lets_through(ch, co, oh, other)
+    }
+
+    /// The user's `filter_contact_pair`, as rapier's narrow phase calls it: a pair it drops, or
+    /// whose contacts it keeps from the solver, has none for the joints either.
+    fn filter_lets_through(&self, ch: ColliderHandle, co: &Collider, oh: ColliderHandle, other: &Collider) -> bool {
+        let asks = |c: &Collider| c.active_hooks().contains(ActiveHooks::FILTER_CONTACT_PAIRS);
+        if !asks(co) && !asks(other) {
+            return true;
+        }
+        let context = PairFilterContext {
+            bodies: self.world.bodies,
+            colliders: self.world.colliders,
+            collider1: ch,
+            collider2: oh,
+            rigid_body1: co.parent(),
+            rigid_body2: other.parent(),
+        };
+        let flags = self.world.hooks.filter_contact_pair(&context);
+        flags.is_some_and(|f| f.contains(SolverFlags::COMPUTE_RIGID_IMPULSES))
     }
 
     /// The pair of `co` on `body` with `other`, once; a dynamic or kinematic body of `other`
