@@ -66,6 +66,26 @@
 //!   (ω h)³/(3k²); the step gives rapier the angular velocity that turns the body by exactly
 //!   ω h, and takes the difference off again after the drift.
 //!
+//! # Blades that skid
+//!
+//! [`KnifeEdge::max_lateral_force`] gives a blade a grip: the largest lateral force it holds
+//! (a tyre's or a skate's μ times its load). Within it the blade holds exactly, and the step is
+//! the plain knife edge's bit for bit (so second order). Beyond it the blade skids: its point
+//! slides across the blade and the limit force opposes the slip, Coulomb's law on the blade.
+//!
+//! - The geometric step decides per blade, after its Newton solve: a holding blade whose
+//!   force λ passes the limit skids, its λ held at ±limit (the sign of the force it needed),
+//!   and a skidding one whose limit force would reverse its slip at the step's end holds
+//!   again; then it solves once more (an active set, warm-started from the last step). The
+//!   step's end leaves a skidding blade's slip alone. While a blade skids the energy lost is
+//!   the friction work, at second order (`tests/plugin/skid.rs`).
+//! - The projection integrator bounds the blade's impulse by the limit times the step.
+//! - [`NonholonomicJoint::skids`] tells whether a blade skidded in the last step, and
+//!   [`NonholonomicJointSet::residual`] gives its slip; [`NonholonomicJointSet::max_residual`]
+//!   leaves skidding blades out.
+//! - A negative or NaN limit is refused ([`NonholonomicError::BadLimit`]).
+//! - An impact's impulse still takes every blade as rigid.
+//!
 //! # Rapier's joints, solved with the knife edges
 //!
 //! A trailer hitched with rapier's `RevoluteJointBuilder`, a slider with its
@@ -397,6 +417,7 @@ macro_rules! flavour {
             mod resting;
             mod set;
             mod settle;
+            mod skid;
             mod snapshot;
             mod world;
             mod touch;

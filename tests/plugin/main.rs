@@ -17,6 +17,8 @@ mod resting;
 #[cfg(feature = "f64")]
 mod serde;
 #[cfg(feature = "f64")]
+mod skid;
+#[cfg(feature = "f64")]
 mod sleigh;
 #[cfg(feature = "f64")]
 mod world;

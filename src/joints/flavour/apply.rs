@@ -14,7 +14,7 @@ use super::group::{GroupFailure, GroupSolver, Scratch};
 use super::groups::{Groups, Member, RowOwner};
 use super::holonomic::locked_axes;
 use super::impact::{ContactStage, MAX_IMPACTS_PER_STEP};
-use super::joint::JointImpulse;
+use super::joint::{JointImpulse, lateral_limit};
 use super::set::NonholonomicJointSet;
 use super::snapshot::{BodyState, JointSlots, Pose, RowKind, Vel, v64};
 use super::solver::{Integrator, NonholonomicSolver, Saved, StepStage};
@@ -621,11 +621,15 @@ impl NonholonomicSolver {
                 set_velocity(rb, self.out[k], self.out[k].ang);
             }
         }
-        for (owner, imp) in self.groups.handles.iter().zip(&self.impulses) {
+        for ((owner, imp), &mu) in self.groups.handles.iter().zip(&self.impulses).zip(&self.mus) {
             if let RowOwner::Joint(h) = owner
                 && let Some(j) = joints.joints.get_mut(h.0)
             {
                 j.impulse = *imp;
+                // A projection's skidding blades (their λ at the limit) show in `skids`.
+                if stage == Stage::Project && lateral_limit(&j.kind).is_some() {
+                    j.multiplier = mu;
+                }
             }
         }
     }
@@ -791,9 +795,9 @@ impl GroupPart<'_> {
             (Stage::Start(_), Some(c)) => {
                 solver.start_with_contacts(joints, h, field, c, mus, self.impulses)
             }
-            (Stage::End, None) => solver.end(joints),
-            (Stage::Project, None) => solver.project(joints),
-            (_, Some(c)) => solver.project_with_contacts(joints, c, h, stage == Stage::End),
+            (Stage::End, None) => solver.end(joints, mus),
+            (Stage::Project, None) => solver.project(joints, h, mus),
+            (_, Some(c)) => solver.project_with_contacts(joints, c, h, stage == Stage::End, mus),
         }?;
         // The start with contacts adds its pieces' impulses itself.
         if !(matches!(stage, Stage::Start(_)) && with_contacts) {

@@ -29,6 +29,13 @@ pub enum NonholonomicError {
         /// The body it names.
         body: RigidBodyHandle,
     },
+    /// A knife edge's lateral force limit is negative or NaN.
+    BadLimit {
+        /// The joint.
+        joint: NonholonomicJointHandle,
+        /// Its limit, in newtons.
+        limit: f64,
+    },
     /// A dynamic body has no mass yet: rapier applies `additional_mass` in its first step, or
     /// after `recompute_mass_properties_from_colliders`.
     NoMass {
@@ -107,6 +114,10 @@ impl std::fmt::Display for NonholonomicError {
                 f,
                 "joint {joint} names body {:?}, which is not in the rigid-body set",
                 body.into_raw_parts()
+            ),
+            Self::BadLimit { joint, limit } => write!(
+                f,
+                "joint {joint}'s max_lateral_force is {limit}: a lateral force limit must be zero or more (infinity for none)"
             ),
             Self::NoMass { body } => write!(
                 f,

@@ -46,18 +46,23 @@ pub(super) struct Scratch {
     pub(super) settled: bool,
     /// The buffers of that projection (see [`super::settle`]).
     pub(super) settle: SettleScratch,
-    u: Vec<Vel>,
+    pub(super) u: Vec<Vel>,
     pub(super) rows: Vec<Row>,
     rows0: Vec<Row>,
     grads: Vec<RowGradient>,
-    g: Vec<f64>,
-    g0: Vec<f64>,
-    jac: Vec<f64>,
-    rhs: Vec<f64>,
-    scales: Vec<f64>,
+    pub(super) g: Vec<f64>,
+    pub(super) g0: Vec<f64>,
+    pub(super) jac: Vec<f64>,
+    pub(super) rhs: Vec<f64>,
+    pub(super) scales: Vec<f64>,
     factor: dense::Factor,
-    mu: Vec<f64>,
+    pub(super) mu: Vec<f64>,
     col: Vec<f64>,
+    /// Per row: its lateral force limit (infinite for none), whether it skids in the current
+    /// stage (0 holding, else the sign of its force), and its value at the step's end.
+    pub(super) limits: Vec<f64>,
+    pub(super) slides: Vec<f64>,
+    pub(super) slips: Vec<f64>,
     /// Where the current piece of the step starts (the bodies' poses and velocities unless an
     /// impact split the step).
     pub(super) q0: Vec<Pose>,
@@ -177,6 +182,9 @@ impl<'a> GroupSolver<'a> {
             &mut self.s.scales,
             &mut self.s.mu,
             &mut self.s.col,
+            &mut self.s.limits,
+            &mut self.s.slides,
+            &mut self.s.slips,
         ] {
             fit(v, m);
         }
@@ -256,11 +264,17 @@ impl<'a> GroupSolver<'a> {
 
     /// The projection: the poses onto rapier's joints, if the group has any, and the
     /// velocities onto the rows there.
-    pub fn project(&mut self, joints: &[JointSlots]) -> Result<(), GroupFailure> {
+    /// A blade's impulse is at most its limit times `h`; beyond it the blade skids, and its
+    /// λ (impulse / h) goes into `lambda`.
+    pub fn project(&mut self, joints: &[JointSlots], h: f64, lambda: &mut [f64]) -> Result<(), GroupFailure> {
         self.prepare(joints.len());
         self.settle_positions(joints)?;
         self.rows_and_factor(joints)?;
-        self.project_onto_rows(false);
+        if self.load_limits(joints) {
+            self.project_within_limits(h, lambda)?;
+        } else {
+            self.project_onto_rows(false);
+        }
         self.check_finite()
     }
 
@@ -330,16 +344,21 @@ impl<'a> GroupSolver<'a> {
         self.rows_and_factor(joints)?;
         std::mem::swap(&mut self.s.rows0, &mut self.s.rows);
         self.s.mu.copy_from_slice(lambda);
-        self.solve_mid_step(joints, h)?;
+        if self.load_slides(joints) {
+            self.solve_with_slides(joints, h)?;
+        } else {
+            self.solve_mid_step(joints, h)?;
+        }
+        self.accept(h);
         lambda.copy_from_slice(&self.s.mu);
         // The impulses lie along the rows at q½.
         std::mem::swap(&mut self.s.rows0, &mut self.s.rows);
         self.check_finite()
     }
 
-    /// Newton's method on λ for A(q₁) u = 0, u = v₀ + 2K(λ); on success `vel` holds v₀ + K,
-    /// `kick` K, and the impulses h λ.
-    fn solve_mid_step(&mut self, joints: &[JointSlots], h: f64) -> Result<(), GroupFailure> {
+    /// Newton's method on λ for A(q₁) u = 0, u = v₀ + 2K(λ), the skidding rows' λ held at
+    /// their limits; on success `mu` holds λ (for [`Self::accept`]).
+    pub(super) fn solve_mid_step(&mut self, joints: &[JointSlots], h: f64) -> Result<(), GroupFailure> {
         let m = joints.len();
         let mut residual = f64::INFINITY;
         let mut scale = 0.0f64;
@@ -358,6 +377,10 @@ impl<'a> GroupSolver<'a> {
                 self.s.rows[i] = row;
                 self.s.grads[i] = grad;
                 self.s.rhs[i] = -value;
+                if self.s.slides[i] != 0.0 {
+                    // A skidding row's λ is its limit: its value is the slip, not a residual.
+                    (self.s.slips[i], self.s.rhs[i]) = (value, 0.0);
+                }
                 if iteration == 0 {
                     scale = scale.max(row.magnitude(&self.s.u));
                 }
@@ -368,10 +391,10 @@ impl<'a> GroupSolver<'a> {
             }
             let tolerance = NEWTON_TOLERANCE * scale.max(f64::MIN_POSITIVE);
             if residual <= tolerance {
-                self.accept(h);
                 return Ok(());
             }
             self.jacobian(h);
+            self.hold_skidding_rows(m);
             if dense::solve_general(&mut self.s.jac, &mut self.s.rhs, m).is_none() {
                 break;
             }
@@ -384,12 +407,10 @@ impl<'a> GroupSolver<'a> {
                 change = change.max((h * self.s.g0[i * m + i] * d).abs());
             }
             if change <= NEWTON_TOLERANCE.sqrt() * scale.max(f64::MIN_POSITIVE) {
-                self.accept(h);
                 return Ok(());
             }
         }
         if residual <= floor {
-            self.accept(h);
             return Ok(());
         }
         Err(GroupFailure::NotConverged { residual })
@@ -473,14 +494,20 @@ impl<'a> GroupSolver<'a> {
     /// order of Newton's tolerance, or of what rapier's own joints and contacts did, or the
     /// locked axes' velocity). Leaves in `kick` what the next step drifts with (`carry.rs`):
     /// the velocities before the projection, put on the knife edges' rows alone.
-    pub fn end(&mut self, joints: &[JointSlots]) -> Result<(), GroupFailure> {
+    /// A blade that skidded in the start (its λ in `lambda` at its limit) is left out: its
+    /// force is in the kick, and its slip stays.
+    pub fn end(&mut self, joints: &[JointSlots], lambda: &[f64]) -> Result<(), GroupFailure> {
         self.prepare(joints.len());
         for (v, k) in self.vel.iter_mut().zip(self.kick.iter_mut()) {
             *v = v.plus(*k);
             *k = *v;
         }
         self.rows_and_factor(joints)?;
-        self.project_onto_rows(false);
+        if self.slides_of(joints, lambda) {
+            self.project_with_fixed_rows(0.0)?;
+        } else {
+            self.project_onto_rows(false);
+        }
         self.drift_on_knife_edges(joints);
         self.check_finite()
     }
@@ -491,10 +518,12 @@ impl<'a> GroupSolver<'a> {
     /// carried and nothing is done; a singular block carries the projected velocities.
     fn drift_on_knife_edges(&mut self, joints: &[JointSlots]) {
         let m = joints.len();
-        let knife = |i: usize| joints[i].locked().is_none();
-        if (0..m).all(knife) {
+        if (0..m).all(|i| joints[i].locked().is_none()) {
             return;
         }
+        // A skidding blade is no row of the carry either (taken out, not copied: no allocation).
+        let slides = std::mem::take(&mut self.s.slides);
+        let knife = |i: usize| joints[i].locked().is_none() && slides[i] == 0.0;
         let n = (0..m).filter(|&i| knife(i)).count();
         for (a, i) in (0..m).filter(|&i| knife(i)).enumerate() {
             self.s.col[a] = -self.s.rows[i].apply(self.kick);
@@ -504,15 +533,16 @@ impl<'a> GroupSolver<'a> {
         }
         if dense::solve_general(&mut self.s.jac[..n * n], &mut self.s.col[..n], n).is_none() {
             self.kick.copy_from_slice(self.vel);
-            return;
+        } else {
+            for (a, i) in (0..m).filter(|&i| knife(i)).enumerate() {
+                let l = self.s.col[a];
+                self.s.rows[i].each(|e| {
+                    let d = self.states[e.slot].respond(e.lin * l, e.ang * l);
+                    self.kick[e.slot] = self.kick[e.slot].plus(d);
+                });
+            }
         }
-        for (a, i) in (0..m).filter(|&i| knife(i)).enumerate() {
-            let l = self.s.col[a];
-            self.s.rows[i].each(|e| {
-                let d = self.states[e.slot].respond(e.lin * l, e.ang * l);
-                self.kick[e.slot] = self.kick[e.slot].plus(d);
-            });
-        }
+        self.s.slides = slides;
     }
 
     /// Adds the last stage's impulses to `out`, row by row: on each row's first body (linear,

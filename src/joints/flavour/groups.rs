@@ -10,7 +10,7 @@ use super::NonholonomicJointHandle;
 use super::contacts::ContactId;
 use super::error::NonholonomicError;
 use super::holonomic::{LockedAxes, LockedAxis};
-use super::joint::NonholonomicJoint;
+use super::joint::{NonholonomicJoint, lateral_limit};
 use super::snapshot::{JointSlots, RowKind};
 
 /// One group: its joints and its bodies, as ranges into [`Groups`]' lists.
@@ -129,6 +129,10 @@ impl Groups {
     ) -> Result<Vec<Member<'a>>, NonholonomicError> {
         let mut active = Vec::new();
         for (i, j) in joints.iter().filter(|(_, j)| j.enabled) {
+            if let Some(limit) = lateral_limit(&j.kind).filter(|l| l.is_nan() || *l < 0.0) {
+                let joint = NonholonomicJointHandle(i);
+                return Err(NonholonomicError::BadLimit { joint, limit });
+            }
             let mut enabled = true;
             for body in j.kind.bodies().into_iter().flatten() {
                 let Some(b) = bodies.get(body) else {

@@ -364,12 +364,13 @@ impl GroupSolver<'_> {
         stage: ContactStage,
         time: f64,
         kick: bool,
+        lambda: &mut [f64],
     ) -> Result<(), GroupFailure> {
         // The velocities onto the joints first: the impact law acts on a motion they allow.
         if kick {
-            self.end(joints)?;
+            self.end(joints, lambda)?;
         } else {
-            self.project(joints)?;
+            self.project(joints, time, lambda)?;
         }
         for i in 0..self.states.len() {
             (self.s.q0[i], self.s.v0[i]) = (self.states[i].pose, self.vel[i]);

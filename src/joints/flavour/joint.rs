@@ -38,6 +38,11 @@ pub struct KnifeEdge {
     pub local_point: Vector,
     /// The blade's direction.
     pub blade: Blade,
+    /// The largest lateral force the blade can hold, in newtons (a skate's or a tyre's grip,
+    /// μ times its load); None holds it whatever the force. Beyond the limit the blade skids:
+    /// its point slides across the blade, the limit force opposing the slip.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub max_lateral_force: Option<Real>,
 }
 
 impl KnifeEdge {
@@ -54,7 +59,18 @@ impl KnifeEdge {
             body,
             local_point: Vector::ZERO,
             blade,
+            max_lateral_force: None,
         }
+    }
+
+    /// The largest lateral force the blade holds before it skids (see
+    /// [`KnifeEdge::max_lateral_force`](field@KnifeEdge::max_lateral_force)); infinity for no
+    /// limit. A negative or NaN limit is refused by the solve
+    /// ([`NonholonomicError::BadLimit`](super::NonholonomicError::BadLimit)).
+    #[must_use]
+    pub fn max_lateral_force(mut self, force: Real) -> Self {
+        self.max_lateral_force = (force != Real::INFINITY).then_some(force);
+        self
     }
 
     /// Where the blade touches, in the body's frame.
@@ -164,6 +180,21 @@ impl NonholonomicJoint {
     /// The impulse of the last solve (zero before the first, and for a disabled joint).
     pub fn impulse(&self) -> JointImpulse {
         self.impulse
+    }
+
+    /// Whether the joint skidded in the last step: a knife edge whose lateral force reached
+    /// its [`KnifeEdge::max_lateral_force`](field@KnifeEdge::max_lateral_force), so that its
+    /// point slid across the blade.
+    pub fn skids(&self) -> bool {
+        lateral_limit(&self.kind).is_some_and(|limit| self.multiplier.abs() >= limit)
+    }
+}
+
+/// A knife edge's lateral force limit in f64, if it has one.
+pub(super) fn lateral_limit(kind: &JointKind) -> Option<f64> {
+    match kind {
+        JointKind::KnifeEdge(k) => k.max_lateral_force.map(super::wide),
+        JointKind::Orthogonality(_) => None,
     }
 }
 

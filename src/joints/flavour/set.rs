@@ -210,11 +210,12 @@ impl NonholonomicJointSet {
         Some(slots.row(&states, &poses, &vel).apply(&vel))
     }
 
-    /// The largest |residual| over the enabled joints.
+    /// The largest |residual| over the enabled joints that hold (a skidding blade slips by
+    /// design: [`NonholonomicJoint::skids`]).
     pub fn max_residual(&self, bodies: &RigidBodySet) -> Real {
         let largest = self
             .iter()
-            .filter(|(_, j)| j.enabled)
+            .filter(|(_, j)| j.enabled && !j.skids())
             .filter_map(|(h, _)| self.residual_in_f64(bodies, h))
             .fold(0.0f64, |a, r| a.max(r.abs()));
         real(largest)

@@ -300,6 +300,15 @@ fn knife_geometry(
 }
 
 impl JointSlots {
+    /// A knife edge's lateral force limit, if it has one.
+    #[inline]
+    pub fn lateral_limit(&self) -> Option<f64> {
+        match &self.kind {
+            RowKind::Joint(kind) => super::joint::lateral_limit(kind),
+            RowKind::Locked(_) => None,
+        }
+    }
+
     /// True for rows that depend only on positions (knife edges), which the geometric step
     /// can take (its Newton solve needs their derivative with respect to the poses).
     #[inline]
