@@ -118,9 +118,17 @@
 //!   leaves rapier solving its joints and projects onto them after rapier's step.
 //! - The solve is exact: the joint's softness is not used. A joint whose anchors start apart
 //!   is closed in the first step.
-//! - A joint with a motor, a limit or coupled axes stays rapier's, and works as in plain
-//!   rapier: inside rapier's step, its impulses carried through the end's projection, at
-//!   first order. So do rapier's contacts (see below).
+//! - **A steered wheel**: a revolute (`RevoluteJointBuilder`) whose angle a position motor
+//!   drives, and nothing else (no limit), is solved as the rheonomic constraint angle = δ:
+//!   δ the motor's `target_pos`, which the user sets each frame, held exactly at the step's
+//!   end (the motor's stiffness, damping and force limit are not used). Give the motor's
+//!   `target_vel` the steering rate δ̇ for the velocities the bodies show (G v = δ̇); the
+//!   trajectory does not depend on it. A car on two knife edges with a steered front wheel
+//!   follows the bicycle model's circle of radius L / tan δ at second order, and a steering
+//!   schedule δ(t) set each frame converges at second order (`tests/plugin/steering.rs`).
+//! - Any other joint with a motor, a limit or coupled axes stays rapier's, and works as in
+//!   plain rapier: inside rapier's step, its impulses carried through the end's projection,
+//!   at first order. So do rapier's contacts (see below).
 //! - A multibody joint on a body of the joints is refused: rapier steps a multibody in its
 //!   reduced coordinates, out of the joints' sight. [`NonholonomicSolver::step_world`], one
 //!   call a frame on rapier's `PhysicsWorld`, checks it before anything moves

@@ -21,6 +21,8 @@ mod skid;
 #[cfg(feature = "f64")]
 mod sleigh;
 #[cfg(feature = "f64")]
+mod steering;
+#[cfg(feature = "f64")]
 mod world;
 #[cfg(feature = "f64")]
 mod world_contacts;

@@ -61,6 +61,8 @@ pub(super) struct Scratch {
     /// Per row: its lateral force limit (infinite for none), whether it skids in the current
     /// stage (0 holding, else the sign of its force), and its value at the step's end.
     pub(super) limits: Vec<f64>,
+    /// Per row: the rate its velocity must have (a steered angle's δ̇), else 0.
+    pub(super) rates: Vec<f64>,
     pub(super) slides: Vec<f64>,
     pub(super) slips: Vec<f64>,
     /// Where the current piece of the step starts (the bodies' poses and velocities unless an
@@ -127,6 +129,13 @@ pub(super) fn gram(states: &[BodyState], rows: &[Row], other: &[Row], g: &mut [f
     }
 }
 
+/// A row's rate less its value, as the projection's right-hand side (the value alone, negated,
+/// for the rows with no rate: the same bits as before rates were).
+#[inline]
+pub(super) fn target_minus(rate: f64, value: f64) -> f64 {
+    if rate == 0.0 { -value } else { rate - value }
+}
+
 /// vel += M⁻¹ Jᵀ λ.
 pub(super) fn respond(states: &[BodyState], rows: &[Row], lambda: &[f64], vel: &mut [Vel]) {
     for (r, &l) in rows.iter().zip(lambda) {
@@ -183,6 +192,7 @@ impl<'a> GroupSolver<'a> {
             &mut self.s.mu,
             &mut self.s.col,
             &mut self.s.limits,
+            &mut self.s.rates,
             &mut self.s.slides,
             &mut self.s.slips,
         ] {
@@ -192,8 +202,9 @@ impl<'a> GroupSolver<'a> {
 
     /// Rows of `joints` at `poses` and the current `vel` into `rows`; G factored into `g`.
     pub(super) fn rows_and_factor(&mut self, joints: &[JointSlots]) -> Result<(), GroupFailure> {
-        for (r, j) in self.s.rows.iter_mut().zip(joints) {
+        for ((r, rate), j) in self.s.rows.iter_mut().zip(&mut self.s.rates).zip(joints) {
             *r = j.row(self.states, &self.s.poses, self.vel);
+            *rate = j.rate();
         }
         let m = joints.len();
         if self.diagonal {
@@ -247,13 +258,13 @@ impl<'a> GroupSolver<'a> {
         Ok(())
     }
 
-    /// Projects `vel` (or `kick`) M-orthogonally onto the factored rows; the multipliers are
-    /// added to `impulse`.
-    pub(super) fn project_onto_rows(&mut self, kick: bool) {
+    /// Projects `vel` M-orthogonally onto the factored rows (G v = each row's rate); the
+    /// multipliers are added to `impulse`.
+    pub(super) fn project_onto_rows(&mut self) {
         let m = self.s.rows.len();
-        let v: &mut [Vel] = if kick { self.kick } else { self.vel };
+        let v: &mut [Vel] = self.vel;
         for (i, r) in self.s.rows.iter().enumerate() {
-            self.s.rhs[i] = -r.apply(v);
+            self.s.rhs[i] = target_minus(self.s.rates[i], r.apply(v));
         }
         dense::solve_factored(&self.s.g, &self.s.scales, self.s.factor, &mut self.s.rhs, m);
         respond(self.states, &self.s.rows, &self.s.rhs, v);
@@ -273,7 +284,7 @@ impl<'a> GroupSolver<'a> {
         if self.load_limits(joints) {
             self.project_within_limits(h, lambda)?;
         } else {
-            self.project_onto_rows(false);
+            self.project_onto_rows();
         }
         self.check_finite()
     }
@@ -506,7 +517,7 @@ impl<'a> GroupSolver<'a> {
         if self.slides_of(joints, lambda) {
             self.project_with_fixed_rows(0.0)?;
         } else {
-            self.project_onto_rows(false);
+            self.project_onto_rows();
         }
         self.drift_on_knife_edges(joints);
         self.check_finite()

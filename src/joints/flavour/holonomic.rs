@@ -6,7 +6,7 @@
 
 use nalgebra::Vector2;
 
-use super::rapier::prelude::{GenericJoint, JointAxesMask};
+use super::rapier::prelude::{GenericJoint, JointAxesMask, JointAxis};
 use super::wide;
 
 /// How a rapier joint's frames lock its bodies: which axis of the first body's joint frame.
@@ -35,6 +35,9 @@ pub(super) struct LockedAxis {
     pub frames: [(f64, f64); 2],
     /// The distance an [`Axis::Distance`] holds (0 for the other axes).
     pub length: f64,
+    /// The rate at which the axis' target moves (rad/s): a steered angle's δ̇, whose row is
+    /// then G v = δ̇; 0 for a still target.
+    pub rate: f64,
 }
 
 /// Why the plugin leaves a rapier joint to rapier's own solve (at first order).
@@ -60,10 +63,25 @@ impl LockedAxes {
     }
 }
 
+/// The angle and rate a steered revolute holds: a joint that locks x and y and drives its
+/// angle by a position motor alone (stiffness > 0, no limit, no coupled axes) holds the
+/// angle at the motor's target, and its rate at the motor's target velocity.
+fn steering(joint: &GenericJoint) -> Option<(f64, f64)> {
+    let revolute = JointAxesMask::LIN_X | JointAxesMask::LIN_Y;
+    let motor = &joint.motors[JointAxis::AngX as usize];
+    (joint.locked_axes == revolute
+        && joint.motor_axes == JointAxesMask::ANG_X
+        && joint.limit_axes.is_empty()
+        && joint.coupled_axes.is_empty()
+        && motor.stiffness > 0.0)
+        .then(|| (wide(motor.target_pos), wide(motor.target_vel)))
+}
+
 /// The axes of `joint` the plugin can solve, in the order x, y, angle; or why it cannot.
 pub(super) fn locked_axes(joint: &GenericJoint) -> Result<LockedAxes, NotTaken> {
-    if !joint.motor_axes.is_empty() || !joint.limit_axes.is_empty() || !joint.coupled_axes.is_empty()
-    {
+    let steered = steering(joint);
+    let driven = !joint.motor_axes.is_empty() || !joint.limit_axes.is_empty();
+    if (driven && steered.is_none()) || !joint.coupled_axes.is_empty() {
         return Err(NotTaken::Driven);
     }
     let frame = |f: &super::rapier::math::Pose| {
@@ -78,13 +96,22 @@ pub(super) fn locked_axes(joint: &GenericJoint) -> Result<LockedAxes, NotTaken> 
         (JointAxesMask::LIN_Y, Axis::LinY),
         (JointAxesMask::ANG_X, Axis::Ang),
     ];
+    let locked = joint.locked_axes | steered.map_or(JointAxesMask::empty(), |_| JointAxesMask::ANG_X);
     let mut out = LockedAxes::default();
-    for (_, axis) in axes.into_iter().filter(|(mask, _)| joint.locked_axes.contains(*mask)) {
+    for (_, axis) in axes.into_iter().filter(|(mask, _)| locked.contains(*mask)) {
+        let (mut frames, mut rate) = ([r1, r2], 0.0);
+        if let (Axis::Ang, Some((angle, speed))) = (axis, steered) {
+            // The second frame turned back by the target: the angle left is angle − δ.
+            let (c, s) = (angle.cos(), angle.sin());
+            frames[1] = (r2.0 * c + r2.1 * s, r2.1 * c - r2.0 * s);
+            rate = speed;
+        }
         out.axes[out.len] = LockedAxis {
             axis,
             anchors: [a1, a2],
-            frames: [r1, r2],
+            frames,
             length: 0.0,
+            rate,
         };
         out.len += 1;
     }
@@ -93,4 +120,3 @@ pub(super) fn locked_axes(joint: &GenericJoint) -> Result<LockedAxes, NotTaken> 
     }
     Ok(out)
 }
-

@@ -165,6 +165,7 @@ impl HeldContact {
             anchors: [anchor, inner],
             frames: [(normal.x, normal.y), (1.0, 0.0)],
             length: self.distance,
+            rate: 0.0,
         })
     }
 

@@ -3,7 +3,7 @@
 //! force opposing the slip. In a group's solve its row is then no equation: its multiplier is
 //! held at ±limit, and the step's end leaves its slip alone.
 
-use super::group::{GroupFailure, GroupSolver, respond};
+use super::group::{GroupFailure, GroupSolver, respond, target_minus};
 use super::snapshot::JointSlots;
 use super::RANK_TOLERANCE;
 use crate::joints::dense;
@@ -133,7 +133,7 @@ impl GroupSolver<'_> {
         let m = self.s.rows.len();
         let s = &mut *self.s;
         for i in 0..m {
-            s.rhs[i] = -s.rows[i].apply(self.vel);
+            s.rhs[i] = target_minus(s.rates[i], s.rows[i].apply(self.vel));
         }
         if self.diagonal {
             for i in 0..m {

@@ -300,6 +300,15 @@ fn knife_geometry(
 }
 
 impl JointSlots {
+    /// The rate the row's velocity must have, G v = rate: a steered angle's δ̇, else 0.
+    #[inline]
+    pub fn rate(&self) -> f64 {
+        match &self.kind {
+            RowKind::Locked(axis) => axis.rate,
+            RowKind::Joint(_) => 0.0,
+        }
+    }
+
     /// A knife edge's lateral force limit, if it has one.
     #[inline]
     pub fn lateral_limit(&self) -> Option<f64> {
