@@ -86,6 +86,14 @@
 //! - A negative or NaN limit is refused ([`NonholonomicError::BadLimit`]).
 //! - An impact's impulse still takes every blade as rigid.
 //!
+//! # Drive
+//!
+//! [`Drives`] is a [`ForceField`] of a [`Drive`] per body: a force along the body's own axes
+//! at a point of it, and a torque (a car's engine and brakes). The geometric step evaluates it
+//! with the body where the scheme needs the forces, so it turns with the body inside the step:
+//! a skate driven forward while it turns follows its closed form at second order
+//! (`tests/plugin/drive.rs`).
+//!
 //! # Rapier's joints, solved with the knife edges
 //!
 //! A trailer hitched with rapier's `RevoluteJointBuilder`, a slider with its
@@ -411,6 +419,7 @@ macro_rules! flavour {
             mod apply;
             mod carry;
             mod contacts;
+            mod drive;
             mod error;
             mod forces;
             mod group;
@@ -441,6 +450,7 @@ macro_rules! flavour {
             pub(crate) use contacts::ImpactInF64;
             #[cfg(feature = "f64")]
             pub(crate) use world::WorldMut;
+            pub use drive::{Drive, Drives};
             pub use error::NonholonomicError;
             pub use forces::{BodyPoses, ForceField};
             #[cfg(feature = "f64")]
@@ -459,7 +469,7 @@ macro_rules! flavour {
             pub mod prelude {
                 pub use $rapier::prelude::*;
                 pub use super::{
-                    BodyPoses, Blade, ColliderContacts, ContactFace, ContactField, ForceField, Impact,
+                    BodyPoses, Blade, ColliderContacts, ContactFace, ContactField, Drive, Drives, ForceField, Impact,
                     Integrator, JointImpulse, JointKind, KnifeEdge, MAX_IMPACTS_PER_STEP,
                     NonholonomicError, NonholonomicJoint, NonholonomicJointHandle,
                     NonholonomicJointSet, NonholonomicSolver, ObstacleContact, Orthogonality,

@@ -2,6 +2,8 @@
 //! tests that compare with the reference solvers, or serialize, need those features. Each
 //! precision's build (`--features f64` or `--features f32` alone) tests its own flavour.
 
+#[cfg(feature = "f64")]
+mod drive;
 mod flavours;
 #[cfg(feature = "f64")]
 mod fork;
