@@ -134,6 +134,10 @@
 //!   trajectory does not depend on it. A car on two knife edges with a steered front wheel
 //!   follows the bicycle model's circle of radius L / tan δ at second order, and a steering
 //!   schedule δ(t) set each frame converges at second order (`tests/plugin/steering.rs`).
+//!   A target that jumps is reached within the step, as the wheel turning at that rate, and
+//!   the steering does work on the car, as a roller racer's does: a 0.35 rad turn in one
+//!   frame at 1/60 adds 8.9 % to a coasting car's kinetic energy, ramped over 0.25 s 0.13 %.
+//!   Ramp sharp turns, as a real steering rack does.
 //! - Any other joint with a motor, a limit or coupled axes stays rapier's, and works as in
 //!   plain rapier: inside rapier's step, its impulses carried through the end's projection,
 //!   at first order. So do rapier's contacts (see below).

@@ -98,7 +98,7 @@ fn a_car_at_a_constant_steering_angle_follows_the_bicycle_models_circle() {
         worst
     };
     let (coarse, fine) = (off_circle(60.0), off_circle(120.0));
-    // Measured: 2.91e-5 m off the 3.27 m circle over 6 s at 1/60, 7.27e-6 at 1/120, 1.82e-6
+    // Measured: 2.91e-5 m off the 3.29 m circle over 6 s at 1/60, 7.27e-6 at 1/120, 1.82e-6
     // at 1/240 (ratios 4.00, 4.00).
     assert!(coarse < 6e-5, "{coarse:e}");
     assert!(coarse / fine > 3.8, "{coarse:e} {fine:e}");
@@ -133,11 +133,66 @@ fn a_steering_schedule_set_each_frame_converges_at_second_order() {
     let errors: Vec<f64> = [60.0, 120.0, 240.0]
         .map(|r| (run(r) - truth).length())
         .to_vec();
-    // Measured: 1.40e-4, 3.45e-5, 8.22e-6 m (ratios 4.05, 4.20; the last carries the
-    // truth's own error).
+    // Measured: 1.51e-4, 3.90e-5, 1.02e-5 m (ratios 3.86, 3.82).
     assert!(errors[0] < 3e-4, "{errors:?}");
     assert!(
         errors[0] / errors[1] > 3.5 && errors[1] / errors[2] > 3.5,
         "{errors:?}"
+    );
+}
+
+fn kinetic_energy(car: &Car) -> f64 {
+    let (c, w) = (&car.world.bodies[car.chassis], &car.world.bodies[car.wheel]);
+    0.5 * (4.0 * c.linvel().length_squared() + 0.8 * c.angvel().powi(2))
+        + 0.5 * (0.2 * w.linvel().length_squared() + 0.01 * w.angvel().powi(2))
+}
+
+/// The car coasting after the wheel turned by 0.35 rad: in one frame (a key pressed), or
+/// ramped over 15 frames; the energy gained in the turn, and the relative drift over the
+/// next 10 s.
+fn turn_then_coast(frames: usize) -> (f64, f64) {
+    let mut car = car(0.0, 2.0, 60.0);
+    let mut solver = NonholonomicSolver::new();
+    let before = kinetic_energy(&car);
+    let ramp = if frames > 1 {
+        0.35 * 60.0 / frames as f64
+    } else {
+        0.0
+    };
+    for k in 1..=frames + 1 {
+        let (angle, rate) = if k <= frames {
+            (0.35 * k as f64 / frames as f64, ramp)
+        } else {
+            (0.35, 0.0)
+        };
+        let joint = car.world.impulse_joints.get_mut(car.steer, true).unwrap();
+        joint.data.set_motor(JointAxis::AngX, angle, rate, 1e4, 0.0);
+        solver
+            .step_world(&mut car.joints, &mut car.world, &())
+            .unwrap();
+    }
+    let after = kinetic_energy(&car);
+    for _ in 0..600 {
+        solver
+            .step_world(&mut car.joints, &mut car.world, &())
+            .unwrap();
+    }
+    (after / before - 1.0, kinetic_energy(&car) / after - 1.0)
+}
+
+/// The turn is closed within its frames, as the wheel turning at that rate, and the steering
+/// does work on the car (as on a roller racer, which steering alone propels): a turn in one
+/// frame gains energy; ramped, far less. Either way the car then coasts round its circle with
+/// its energy kept.
+#[test]
+fn a_turn_of_the_wheel_does_work_once_and_the_car_coasts_on() {
+    let (sudden, coast) = turn_then_coast(1);
+    let (ramped, ramped_coast) = turn_then_coast(15);
+    // Measured: +8.87 % in one frame, +0.13 % over 15 frames (0.25 s); then drifts of
+    // 4.2e-6 and 3.7e-6 over 10 s.
+    assert!(sudden > 0.0 && ramped.abs() < 4e-3, "{sudden:e} {ramped:e}");
+    assert!(
+        coast.abs() < 1e-5 && ramped_coast.abs() < 1e-5,
+        "{coast:e} {ramped_coast:e}"
     );
 }

@@ -526,10 +526,17 @@ impl<'a> GroupSolver<'a> {
     /// `kick` projected M-orthogonally onto the knife edges' rows at q₁ (their Gram block of
     /// `g0`), the locked axes' left free: the end met the knife edges only where Newton's q₁
     /// was, and rapier's drift (in f32, say) lands beside it. Without locked axes, nothing is
-    /// carried and nothing is done; a singular block carries the projected velocities.
+    /// carried and nothing is done; a singular block carries the projected velocities. So
+    /// does a group with a steered angle: its target may jump between frames, and the jump's
+    /// velocity, carried, would go on (a car's energy grew 5 % in 3 s after a 0.35 rad turn
+    /// of the wheel); projected, the order stays second (`tests/plugin/steering.rs`).
     fn drift_on_knife_edges(&mut self, joints: &[JointSlots]) {
         let m = joints.len();
         if (0..m).all(|i| joints[i].locked().is_none()) {
+            return;
+        }
+        if (0..m).any(|i| joints[i].locked().is_some_and(|(a, _)| a.steered)) {
+            self.kick.copy_from_slice(self.vel);
             return;
         }
         // A skidding blade is no row of the carry either (taken out, not copied: no allocation).

@@ -38,6 +38,9 @@ pub(super) struct LockedAxis {
     /// The rate at which the axis' target moves (rad/s): a steered angle's δ̇, whose row is
     /// then G v = δ̇; 0 for a still target.
     pub rate: f64,
+    /// A steered angle (a position motor's target): its velocity is known, G v = `rate`, so
+    /// the drift the next step takes from this one's end keeps it too.
+    pub steered: bool,
 }
 
 /// Why the plugin leaves a rapier joint to rapier's own solve (at first order).
@@ -100,6 +103,7 @@ pub(super) fn locked_axes(joint: &GenericJoint) -> Result<LockedAxes, NotTaken> 
     let mut out = LockedAxes::default();
     for (_, axis) in axes.into_iter().filter(|(mask, _)| locked.contains(*mask)) {
         let (mut frames, mut rate) = ([r1, r2], 0.0);
+        let steers = axis == Axis::Ang && steered.is_some();
         if let (Axis::Ang, Some((angle, speed))) = (axis, steered) {
             // The second frame turned back by the target: the angle left is angle − δ.
             let (c, s) = (angle.cos(), angle.sin());
@@ -112,6 +116,7 @@ pub(super) fn locked_axes(joint: &GenericJoint) -> Result<LockedAxes, NotTaken> 
             frames,
             length: 0.0,
             rate,
+            steered: steers,
         };
         out.len += 1;
     }

@@ -166,6 +166,7 @@ impl HeldContact {
             frames: [(normal.x, normal.y), (1.0, 0.0)],
             length: self.distance,
             rate: 0.0,
+            steered: false,
         })
     }
 
