@@ -522,9 +522,9 @@ impl NonholonomicSolver {
         );
         self.resting.retain(|c| c.locked_axis(bodies).is_some());
         members.extend(self.resting.iter().filter_map(|c| {
-            let axis = c.locked_axis(bodies)?;
-            let (pair, bodies) = (c.id, c.bodies);
-            Some(Member::Held { pair, bodies, axis })
+            let (axis, friction) = (c.locked_axis(bodies)?, c.tangent_axis(bodies));
+            let (pair, held) = (c.id, c.bodies);
+            Some(Member::Held { pair, bodies: held, axis, friction })
         }));
         let seeds: Vec<RigidBodyHandle> = members
             .iter()
@@ -751,7 +751,7 @@ pub(super) fn failure(groups: &Groups, group: usize, f: GroupFailure) -> Nonholo
         GroupFailure::NonFinite { slot } => NonholonomicError::NonFinite { body: body(slot) },
         GroupFailure::Unsupported { row } => match owners[row] {
             RowOwner::Joint(joint) => NonholonomicError::Unsupported { joint },
-            RowOwner::Rapier(_) | RowOwner::Contact(_) => {
+            RowOwner::Rapier(_) | RowOwner::Contact(_) | RowOwner::Friction(_) => {
                 unreachable!("a rapier joint's and a held contact's rows are all geometric")
             }
         },

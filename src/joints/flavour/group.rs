@@ -57,10 +57,13 @@ pub(super) struct Scratch {
     pub(super) scales: Vec<f64>,
     factor: dense::Factor,
     pub(super) mu: Vec<f64>,
-    col: Vec<f64>,
+    pub(super) col: Vec<f64>,
     /// Per row: its lateral force limit (infinite for none), whether it skids in the current
     /// stage (0 holding, else the sign of its force), and its value at the step's end.
     pub(super) limits: Vec<f64>,
+    /// Per row: a held contact's friction row's μ (its limit μ times the normal force of the
+    /// row before it), else 0.
+    pub(super) frictions: Vec<f64>,
     /// Per row: the rate its velocity must have (a steered angle's δ̇), else 0.
     pub(super) rates: Vec<f64>,
     pub(super) slides: Vec<f64>,
@@ -192,6 +195,7 @@ impl<'a> GroupSolver<'a> {
             &mut self.s.mu,
             &mut self.s.col,
             &mut self.s.limits,
+            &mut self.s.frictions,
             &mut self.s.rates,
             &mut self.s.slides,
             &mut self.s.slips,
@@ -439,6 +443,11 @@ impl<'a> GroupSolver<'a> {
         {
             return Some((row, grad, row.apply(&self.s.u)));
         }
+        if joint.friction().is_some() {
+            // A velocity row whose turn with q₁ Newton leaves out (it then converges linearly).
+            let row = joint.row(self.states, &self.s.poses, &self.s.u);
+            return Some((row, RowGradient::default(), row.apply(&self.s.u)));
+        }
         let phi = joint.position_error(self.states, &self.s.poses)?;
         let row = joint.row(self.states, &self.s.poses, &self.s.u);
         Some((row, RowGradient::default(), 2.0 * phi / h))
@@ -515,7 +524,8 @@ impl<'a> GroupSolver<'a> {
         }
         self.rows_and_factor(joints)?;
         if self.slides_of(joints, lambda) {
-            self.project_with_fixed_rows(0.0)?;
+            self.s.slips.fill(0.0);
+            self.project_with_fixed_rows()?;
         } else {
             self.project_onto_rows();
         }

@@ -55,6 +55,8 @@ pub(super) enum RowOwner {
     Rapier(ImpulseJointHandle),
     /// A contact held at rest.
     Contact(ContactId),
+    /// The friction of a contact held at rest.
+    Friction(ContactId),
 }
 
 /// Something that adds rows to a group: one of the set's joints, or one of rapier's joints
@@ -72,11 +74,13 @@ pub(super) enum Member<'a> {
     /// Two bodies that may touch in the step (no rows: their contacts are solved in the
     /// group).
     Contact([RigidBodyHandle; 2]),
-    /// A contact held at rest (the face's body, then the point's): one locked row.
+    /// A contact held at rest (the face's body, then the point's): one locked row, and its
+    /// friction's row after it if it has friction.
     Held {
         pair: ContactId,
         bodies: [RigidBodyHandle; 2],
         axis: LockedAxis,
+        friction: Option<LockedAxis>,
     },
 }
 
@@ -107,7 +111,14 @@ impl Member<'_> {
                 .map(|a| (RowOwner::Rapier(*handle), RowKind::Locked(*a)))
                 .collect(),
             Member::Contact(_) => Vec::new(),
-            Member::Held { pair, axis, .. } => vec![(RowOwner::Contact(*pair), RowKind::Locked(*axis))],
+            Member::Held {
+                pair,
+                axis,
+                friction,
+                ..
+            } => std::iter::once((RowOwner::Contact(*pair), RowKind::Locked(*axis)))
+                .chain(friction.map(|t| (RowOwner::Friction(*pair), RowKind::Locked(t))))
+                .collect(),
         }
     }
 }

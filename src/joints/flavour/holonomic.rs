@@ -22,6 +22,11 @@ pub(super) enum Axis {
     /// The distance between the frames' origins, at [`LockedAxis::length`]: a contact of two
     /// curved surfaces (a disk on a disk) held at rest, not one of rapier's axes.
     Distance,
+    /// A held contact's friction: the slip of the two bodies' material points at the contact,
+    /// across its normal (the first frame's x axis, or the line between the origins for a
+    /// distance). A velocity row, bounded by [`LockedAxis::friction`] times the normal row's
+    /// force (the row before it in its group); no position.
+    Tangent,
 }
 
 /// One locked axis of a rapier joint, in f64: the joint's frames in their bodies, each from
@@ -41,6 +46,11 @@ pub(super) struct LockedAxis {
     /// A steered angle (a position motor's target): its velocity is known, G v = `rate`, so
     /// the drift the next step takes from this one's end keeps it too.
     pub steered: bool,
+    /// A [`Axis::Tangent`]'s coefficient of friction μ (0 for the other axes).
+    pub friction: f64,
+    /// A [`Axis::Tangent`]'s rounding of the second body: the contact point is that far inside
+    /// the second origin, along the normal (0 for the other axes).
+    pub rounding: f64,
 }
 
 /// Why the plugin leaves a rapier joint to rapier's own solve (at first order).
@@ -117,6 +127,7 @@ pub(super) fn locked_axes(joint: &GenericJoint) -> Result<LockedAxes, NotTaken> 
             length: 0.0,
             rate,
             steered: steers,
+            ..Default::default()
         };
         out.len += 1;
     }

@@ -55,6 +55,11 @@ pub(super) struct HeldContact {
     /// For two points ([`ContactFace::Neither`]): the distance held between `anchor` (then the
     /// first body's point) and `inner`, the sum of the roundings; 0 for a face.
     pub distance: f64,
+    /// The point body's rounding: the contact point is that far inside `inner`, along the
+    /// normal.
+    pub rounding: f64,
+    /// Coulomb's coefficient of friction μ of the pair (0: it slides freely).
+    pub friction: f64,
 }
 
 /// A body's frame at a pose of its centre of mass: its origin and rotation.
@@ -114,6 +119,7 @@ impl GroupSolver<'_> {
             ContactFace::Neither => ([other, c.body], other_point - f * r_other, f, point + f * r),
         };
         let distance = if face == ContactFace::Neither { r + r_other } else { 0.0 };
+        let rounding = if face == ContactFace::Body { r_other } else { r };
         if face == ContactFace::Neither && distance <= 0.0 {
             // Two sharp corners: no direction to hold them along.
             return None;
@@ -139,8 +145,16 @@ impl GroupSolver<'_> {
             inner,
             in_world: [face_world, point_world],
             distance,
+            rounding,
+            friction: contact_friction(c),
         })
     }
+}
+
+/// The contact's coefficient of friction, as the solver takes it.
+fn contact_friction(c: &ObstacleContact) -> f64 {
+    let _ = c;
+    0.0
 }
 
 impl HeldContact {
@@ -165,8 +179,21 @@ impl HeldContact {
             anchors: [anchor, inner],
             frames: [(normal.x, normal.y), (1.0, 0.0)],
             length: self.distance,
-            rate: 0.0,
-            steered: false,
+            ..Default::default()
+        })
+    }
+
+    /// Its friction row ([`Axis::Tangent`]) on the same frames as [`Self::locked_axis`]'s,
+    /// if it has friction.
+    pub fn tangent_axis(&self, bodies: &RigidBodySet) -> Option<LockedAxis> {
+        if self.friction <= 0.0 {
+            return None;
+        }
+        Some(LockedAxis {
+            axis: Axis::Tangent,
+            friction: self.friction,
+            rounding: self.rounding,
+            ..self.locked_axis(bodies)?
         })
     }
 

@@ -30,7 +30,9 @@ impl GroupSolver<'_> {
         }
         let mut b = std::mem::take(&mut self.s.settle);
         b.locked.clear();
-        b.locked.extend((0..joints.len()).filter(|&i| joints[i].locked().is_some()));
+        // A held contact's friction row has no position to settle.
+        let positional = |i: usize| joints[i].locked().is_some() && joints[i].friction().is_none();
+        b.locked.extend((0..joints.len()).filter(|&i| positional(i)));
         let result = if b.locked.is_empty() {
             Ok(())
         } else {

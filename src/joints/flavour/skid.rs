@@ -1,39 +1,49 @@
-//! Blades that skid: a knife edge whose lateral force would pass its limit
-//! ([`KnifeEdge::max_lateral_force`](super::KnifeEdge::max_lateral_force)) slides, the limit
-//! force opposing the slip. In a group's solve its row is then no equation: its multiplier is
-//! held at ±limit, and the step's end leaves its slip alone.
+//! Rows whose force is bounded: a blade that skids (a knife edge whose lateral force would pass
+//! its [`KnifeEdge::max_lateral_force`](super::KnifeEdge::max_lateral_force)) and a held
+//! contact's friction (its slip's force at most μ times the contact's normal force, Coulomb's
+//! law). Beyond its bound such a row slides, the bound's force opposing the slip: in a group's
+//! solve it is then no equation, its multiplier held at ±bound, and the step's end leaves its
+//! slip alone.
 
 use super::group::{GroupFailure, GroupSolver, respond, target_minus};
 use super::snapshot::JointSlots;
 use super::RANK_TOLERANCE;
 use crate::joints::dense;
 
-/// Rounds of the active set (holding or skidding, per blade) allowed per solve, beyond the
-/// blades' number: each round flips at least one blade.
+/// Rounds of the active set (holding or sliding, per row) allowed per solve, beyond the
+/// rows' number: each round flips at least one row.
 const EXTRA_ROUNDS: usize = 4;
 
 impl GroupSolver<'_> {
-    /// The rows' limits into the scratch, none skidding; true if any row has a limit.
+    /// The rows' bounds into the scratch, none sliding; true if any row has one.
     pub(super) fn load_limits(&mut self, joints: &[JointSlots]) -> bool {
         let mut any = false;
         for (i, j) in joints.iter().enumerate() {
-            let limit = j.lateral_limit();
-            any |= limit.is_some();
+            let (limit, friction) = (j.lateral_limit(), j.friction().unwrap_or(0.0));
+            any |= limit.is_some() || friction > 0.0;
             self.s.limits[i] = limit.unwrap_or(f64::INFINITY);
+            self.s.frictions[i] = friction;
             self.s.slides[i] = 0.0;
         }
         any
     }
 
-    /// The rows that skid by their multipliers `lambda`, at their limits (a blade skids while
-    /// its force is the limit); true if any skids.
+    /// Row `i`'s bound on |λ| with the multipliers `lambda`: its limit, or μ times the
+    /// normal force of the row before it (0 if that pulls).
+    fn bound(&self, i: usize, lambda: &[f64]) -> f64 {
+        let mu = self.s.frictions[i];
+        if mu > 0.0 { mu * lambda[i - 1].max(0.0) } else { self.s.limits[i] }
+    }
+
+    /// The rows that slide by their multipliers `lambda`, at their bounds (a row slides while
+    /// its force is the bound); true if any slides.
     pub(super) fn slides_of(&mut self, joints: &[JointSlots], lambda: &[f64]) -> bool {
         if !self.load_limits(joints) {
             return false;
         }
         let mut any = false;
         for (i, &l) in lambda.iter().enumerate() {
-            if l.abs() >= self.s.limits[i] {
+            if l.abs() >= self.bound(i, lambda) {
                 self.s.slides[i] = l.signum();
                 any = true;
             }
@@ -41,27 +51,34 @@ impl GroupSolver<'_> {
         any
     }
 
-    /// The start's skidding rows from the warm start `mu` (a blade that skidded in the last
-    /// step starts skidding, its λ at the limit); true if any row has a limit.
+    /// The start's sliding rows from the warm start `mu` (a row that slid in the last step
+    /// starts sliding, its λ at the bound); true if any row has a bound.
     pub(super) fn load_slides(&mut self, joints: &[JointSlots]) -> bool {
         let mu = std::mem::take(&mut self.s.mu);
-        let limited = self.slides_of(joints, &mu) || self.s.limits.iter().any(|l| l.is_finite());
+        self.slides_of(joints, &mu);
         self.s.mu = mu;
-        for ((l, &slide), &limit) in self.s.mu.iter_mut().zip(&self.s.slides).zip(&self.s.limits) {
-            if slide != 0.0 {
-                *l = slide * limit;
-            }
-        }
-        limited
+        let bounded = (0..joints.len()).any(|i| self.s.limits[i].is_finite() || self.s.frictions[i] > 0.0);
+        self.snap_sliding();
+        bounded
     }
 
-    /// Newton's solve of the step's equations with blades that may skid: after each solve, a
-    /// holding blade whose force passes its limit skids (λ = ±limit, the sign of the force
-    /// it needed), and a skidding one whose limit force would reverse its slip holds again.
+    /// Each sliding row's λ exactly at its bound, in the sign it slides.
+    fn snap_sliding(&mut self) {
+        for i in 0..self.s.slides.len() {
+            if self.s.slides[i] != 0.0 {
+                self.s.mu[i] = self.s.slides[i] * self.bound(i, &self.s.mu);
+            }
+        }
+    }
+
+    /// Newton's solve of the step's equations with rows that may slide: after each solve, a
+    /// holding row whose force passes its bound slides (λ = ±bound, the sign of the force it
+    /// needed), and a sliding one whose bound's force would reverse its slip holds again.
     pub(super) fn solve_with_slides(&mut self, joints: &[JointSlots], h: f64) -> Result<(), GroupFailure> {
         let m = joints.len();
         for _ in 0..m + EXTRA_ROUNDS {
             self.solve_mid_step(joints, h)?;
+            self.snap_sliding();
             if !self.flip_slides() {
                 return Ok(());
             }
@@ -71,17 +88,18 @@ impl GroupSolver<'_> {
         })
     }
 
-    /// One round of the active set on the solved λ; true if a blade changed.
+    /// One round of the active set on the solved λ; true if a row changed.
     fn flip_slides(&mut self) -> bool {
         let mut changed = false;
         for i in 0..self.s.limits.len() {
-            let (limit, slide, l) = (self.s.limits[i], self.s.slides[i], self.s.mu[i]);
-            if slide == 0.0 && l.abs() > limit {
+            let (slide, l) = (self.s.slides[i], self.s.mu[i]);
+            let bound = self.bound(i, &self.s.mu);
+            if slide == 0.0 && l.abs() > bound {
                 self.s.slides[i] = l.signum();
-                self.s.mu[i] = l.signum() * limit;
+                self.s.mu[i] = l.signum() * bound;
                 changed = true;
             } else if slide != 0.0 && slide * self.s.slips[i] > 0.0 {
-                // The limit force opposes the slip; pushing it the other way, it holds.
+                // The bound's force opposes the slip; pushing it the other way, it holds.
                 self.s.slides[i] = 0.0;
                 changed = true;
             }
@@ -89,30 +107,47 @@ impl GroupSolver<'_> {
         changed
     }
 
-    /// Newton's Jacobian with a skidding row's equation λᵢ = its limit (its row of the
-    /// Jacobian the identity's, its residual zero).
+    /// Newton's Jacobian and residual with a sliding row's equation λᵢ = ±bound: its row of
+    /// the Jacobian the identity's (less ±μ on the normal's column for a friction row).
     pub(super) fn hold_skidding_rows(&mut self, m: usize) {
         for i in (0..m).filter(|&i| self.s.slides[i] != 0.0) {
+            let slide = self.s.slides[i];
             self.s.jac[i * m..(i + 1) * m].fill(0.0);
             self.s.jac[i * m + i] = 1.0;
+            let mu = self.s.frictions[i];
+            if mu > 0.0 && self.s.mu[i - 1] > 0.0 {
+                self.s.jac[i * m + i - 1] = -slide * mu;
+            }
+            self.s.rhs[i] = slide * self.bound(i, &self.s.mu) - self.s.mu[i];
         }
     }
 
-    /// The projection of the velocities with each blade's impulse at most its limit times
-    /// `h`: a blade whose impulse would pass it skids at the limit, and the rest are solved
-    /// again. Its λ (impulse / h) goes into `lambda`, for [`super::NonholonomicJoint::skids`].
+    /// The projection of the velocities with each row's impulse at most its bound (a limit
+    /// times `h`, or μ times the normal's impulse): a row whose impulse would pass it slides
+    /// at the bound, and the rest are solved again. Its λ (impulse / h) goes into `lambda`,
+    /// for [`super::NonholonomicJoint::skids`].
     pub(super) fn project_within_limits(&mut self, h: f64, lambda: &mut [f64]) -> Result<(), GroupFailure> {
         let m = self.s.rows.len();
         self.s.u.copy_from_slice(self.vel);
-        for _ in 0..=m {
+        for _ in 0..m + EXTRA_ROUNDS {
+            // The bounds on the impulses, by the last round's normal impulses.
+            for i in 0..m {
+                let bound = self.bound(i, &self.s.impulse);
+                self.s.slips[i] = self.s.slides[i] * if self.s.frictions[i] > 0.0 { bound } else { bound * h };
+            }
+            self.s.col.copy_from_slice(&self.s.slips);
             self.vel.copy_from_slice(&self.s.u);
             self.s.impulse.fill(0.0);
-            self.project_with_fixed_rows(h)?;
+            self.project_with_fixed_rows()?;
             let mut changed = false;
             for i in 0..m {
-                let (limit, imp) = (self.s.limits[i] * h, self.s.impulse[i]);
-                if self.s.slides[i] == 0.0 && imp.abs() > limit {
+                let imp = self.s.impulse[i];
+                let bound = self.bound(i, &self.s.impulse);
+                let bound = if self.s.frictions[i] > 0.0 { bound } else { bound * h };
+                if self.s.slides[i] == 0.0 && imp.abs() > bound {
                     self.s.slides[i] = imp.signum();
+                    changed = true;
+                } else if self.s.slides[i] != 0.0 && (self.s.slides[i] * bound - self.s.col[i]).abs() > 1e-12 * bound {
                     changed = true;
                 }
             }
@@ -120,16 +155,16 @@ impl GroupSolver<'_> {
                 break;
             }
         }
-        for i in (0..m).filter(|&i| self.s.limits[i].is_finite()) {
+        for i in (0..m).filter(|&i| self.s.limits[i].is_finite() || self.s.frictions[i] > 0.0) {
             lambda[i] = if h > 0.0 { self.s.impulse[i] / h } else { 0.0 };
         }
         Ok(())
     }
 
-    /// The velocities projected onto the rows with each skidding row's impulse given: its
-    /// limit times `scale` (0 at the geometric end, whose kick holds the force), in the
-    /// sign it skids. The others are solved with the given ones taken out.
-    pub(super) fn project_with_fixed_rows(&mut self, scale: f64) -> Result<(), GroupFailure> {
+    /// The velocities projected onto the rows with each sliding row's impulse given, in
+    /// `slips` (0 at the geometric end, whose kick holds the force); the others are solved
+    /// with the given ones taken out.
+    pub(super) fn project_with_fixed_rows(&mut self) -> Result<(), GroupFailure> {
         let m = self.s.rows.len();
         let s = &mut *self.s;
         for i in 0..m {
@@ -138,32 +173,24 @@ impl GroupSolver<'_> {
         if self.diagonal {
             for i in 0..m {
                 let d = s.scales[i] * s.scales[i];
-                let skids = s.slides[i] != 0.0;
-                s.rhs[i] = if skids { s.slides[i] * s.limits[i] * scale } else { s.rhs[i] / d };
+                s.rhs[i] = if s.slides[i] != 0.0 { s.slips[i] } else { s.rhs[i] / d };
             }
         } else {
             s.g.copy_from_slice(&s.g0[..m * m]);
-            for i in 0..m {
-                if s.slides[i] == 0.0 {
-                    continue;
-                }
-                let given = s.slides[i] * s.limits[i] * scale;
+            for i in (0..m).filter(|&i| s.slides[i] != 0.0) {
                 for j in 0..m {
                     if s.slides[j] == 0.0 {
-                        s.rhs[j] -= s.g0[j * m + i] * given;
+                        s.rhs[j] -= s.g0[j * m + i] * s.slips[i];
                     }
                 }
             }
-            for i in 0..m {
-                if s.slides[i] == 0.0 {
-                    continue;
-                }
+            for i in (0..m).filter(|&i| s.slides[i] != 0.0) {
                 for j in 0..m {
                     s.g[i * m + j] = 0.0;
                     s.g[j * m + i] = 0.0;
                 }
                 s.g[i * m + i] = 1.0;
-                s.rhs[i] = s.slides[i] * s.limits[i] * scale;
+                s.rhs[i] = s.slips[i];
             }
             let factor = dense::factor_spd(&mut s.g, &mut s.scales, m, RANK_TOLERANCE).map_err(
                 |dep| GroupFailure::Dependent {

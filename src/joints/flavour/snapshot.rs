@@ -309,6 +309,15 @@ impl JointSlots {
         }
     }
 
+    /// A held contact's coefficient of friction, for its friction row ([`Axis::Tangent`]).
+    #[inline]
+    pub fn friction(&self) -> Option<f64> {
+        match &self.kind {
+            RowKind::Locked(axis) if axis.axis == Axis::Tangent => Some(axis.friction),
+            _ => None,
+        }
+    }
+
     /// A knife edge's lateral force limit, if it has one.
     #[inline]
     pub fn lateral_limit(&self) -> Option<f64> {
@@ -480,6 +489,10 @@ impl LockedAxis {
     /// Φ at the poses: the anchors' separation along the axis (m), or the frames' relative
     /// angle (rad, in (−π, π]).
     pub fn position_error(&self, states: [&BodyState; 2], poses: [&Pose; 2]) -> f64 {
+        if self.axis == Axis::Tangent {
+            // A velocity row: no position to hold.
+            return 0.0;
+        }
         if self.axis == Axis::Ang {
             let (c1, s1) = world_frame(poses[0], self.frames[0]);
             let (c2, s2) = world_frame(poses[1], self.frames[1]);
@@ -491,6 +504,26 @@ impl LockedAxis {
             return g.d.norm() - self.length;
         }
         self.direction(&g).dot(&g.d)
+    }
+
+    /// A held contact's friction row: the slip t · (u_C2 − u_C1) of the bodies' material
+    /// points at the contact point C (the second origin less the rounding along n), t = perp(n).
+    fn tangent_row(&self, g: &Geometry, poses: [&Pose; 2], slots: [usize; 2]) -> Row {
+        let n = if self.length > 0.0 {
+            g.d / g.d.norm()
+        } else {
+            Vector2::new(g.frame1.0, g.frame1.1)
+        };
+        let t = perp(n);
+        let r2 = g.levers[1] - n * self.rounding;
+        let r1 = poses[1].com - poses[0].com + r2;
+        let entry = |slot, lin, ang| Some(Entry { slot, lin, ang });
+        Row {
+            entries: [
+                entry(slots[0], -t, -cross(r1, t)),
+                entry(slots[1], t, cross(r2, t)),
+            ],
+        }
     }
 
     /// G = ∂Φ/∂q at the poses, on the slots `slots`: for a linear axis along e,
@@ -507,6 +540,9 @@ impl LockedAxis {
             };
         }
         let g = self.geometry(states, poses);
+        if self.axis == Axis::Tangent {
+            return self.tangent_row(&g, poses, slots);
+        }
         let e = self.direction(&g);
         let turn = if self.axis == Axis::Distance { 0.0 } else { perp(e).dot(&g.d) };
         Row {
