@@ -113,13 +113,16 @@ macro_rules! flavour_tests {
                 );
                 let disk = ColliderBuilder::ball(0.1)
                     .restitution(0.5)
+                    .friction(0.0)
                     .solver_groups(InteractionGroups::none());
                 let disk = colliders.insert_with_parent(disk, skate, &mut bodies);
                 bodies[skate].recompute_mass_properties_from_colliders(&colliders);
                 let post =
                     bodies.insert(RigidBodyBuilder::fixed().translation(Vector::new(1.0, 0.0)));
                 let facing = $rapier::na::Unit::new_unchecked(Vector::new(-1.0, 1.0).normalize());
-                let wall = ColliderBuilder::halfspace(facing).restitution(0.5);
+                let wall = ColliderBuilder::halfspace(facing)
+                    .restitution(0.5)
+                    .friction(0.0);
                 let wall = colliders.insert_with_parent(wall, post, &mut bodies);
                 let mut joints = NonholonomicJointSet::new();
                 joints.insert(KnifeEdge::new(skate, Blade::Fixed(Vector::X)));

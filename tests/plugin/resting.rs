@@ -26,11 +26,13 @@ fn slide(
             .rotation(heading)
             .linvel(v)
             .can_sleep(false),
-        ColliderBuilder::ball(0.15).density(1.0 / (std::f64::consts::PI * 0.0225)),
+        ColliderBuilder::ball(0.15)
+            .density(1.0 / (std::f64::consts::PI * 0.0225))
+            .friction(0.0),
     );
     let (_, _) = world.insert(
         RigidBodyBuilder::fixed(),
-        ColliderBuilder::halfspace(Unit::new_unchecked(Vector::Y)),
+        ColliderBuilder::halfspace(Unit::new_unchecked(Vector::Y)).friction(0.0),
     );
     let mut joints = NonholonomicJointSet::new();
     joints.insert(KnifeEdge::new(s, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.2, 0.0)));
@@ -149,7 +151,7 @@ fn box_on_floor(heading: f64) -> Settled {
     world.bodies[s].set_rotation(Rotation::new(heading), true);
     let (floor, _) = world.insert(
         RigidBodyBuilder::fixed(),
-        ColliderBuilder::halfspace(Unit::new_unchecked(Vector::Y)),
+        ColliderBuilder::halfspace(Unit::new_unchecked(Vector::Y)).friction(0.0),
     );
     with_restitution(&mut world, 0.0);
     let mut solver = NonholonomicSolver::new();
@@ -210,7 +212,7 @@ fn a_box_sliding_off_a_tables_end_lets_go_of_it_and_falls() {
     );
     let (table, _) = world.insert(
         RigidBodyBuilder::fixed().translation(Vector::new(0.0, -0.5)),
-        ColliderBuilder::cuboid(1.0, 0.5),
+        ColliderBuilder::cuboid(1.0, 0.5).friction(0.0),
     );
     with_restitution(&mut world, 0.0);
     let mut joints = NonholonomicJointSet::new();
@@ -228,7 +230,7 @@ fn a_box_sliding_off_a_tables_end_lets_go_of_it_and_falls() {
             worst_on_table = worst_on_table.max(distance(&world, b, table).abs());
         }
     }
-    // Measured 3.3e-15 m.
+    // Measured 7.2e-15 m.
     assert!(worst_on_table < 1e-9, "{worst_on_table} m off the table");
     assert!(impacts <= 2, "{impacts} impacts");
     let end = world.bodies[b].translation();
@@ -248,9 +250,12 @@ fn off_a_post(theta0: f64, dt: f64) -> (f64, f64) {
         &mut world,
         at,
         Vector::ZERO,
-        ColliderBuilder::ball(0.15).density(1.0),
+        ColliderBuilder::ball(0.15).density(1.0).friction(0.0),
     );
-    let (post, _) = world.insert(RigidBodyBuilder::fixed(), ColliderBuilder::ball(0.3));
+    let (post, _) = world.insert(
+        RigidBodyBuilder::fixed(),
+        ColliderBuilder::ball(0.3).friction(0.0),
+    );
     with_restitution(&mut world, 0.0);
     let (mut joints, mut solver) = (NonholonomicJointSet::new(), NonholonomicSolver::new());
     solver.set_every_contact(true);
@@ -276,8 +281,8 @@ fn a_puck_sliding_off_a_round_post_leaves_it_where_its_weight_no_longer_holds_it
     // where cos θ = (2/3) cos θ₀ (energy, and the normal force m g cos θ − m v²/R = 0).
     let theta0 = 0.2f64;
     let expected = (2.0 / 3.0 * theta0.cos()).acos();
-    // Measured: 3.80e-2, 1.21e-2, 1.99e-3 rad late (the step that finds the pull, then the
-    // first 1e-9 m of parting), on the post to 4.6e-15 m; bounds 3x.
+    // Measured: 4.50e-2, 8.73e-3, 2.41e-3 rad late (the step that finds the pull, then the
+    // first 1e-9 m of parting), on the post to 4.4e-15 m; bounds 2.7x, 4.6x, 2.5x those.
     let mut errors = Vec::new();
     for (dt, bound) in [(1.0 / 60.0, 0.12), (1.0 / 240.0, 0.04), (1.0 / 960.0, 6e-3)] {
         let (left, worst) = off_a_post(theta0, dt);
@@ -286,7 +291,7 @@ fn a_puck_sliding_off_a_round_post_leaves_it_where_its_weight_no_longer_holds_it
         assert!(worst < 1e-9, "dt {dt}: {worst} m off the post while on it");
         errors.push(error);
     }
-    // It converges: measured 3.1x and 6.1x per quartering of dt.
+    // It converges: measured 5.2x and 3.6x per quartering of dt.
     assert!(
         errors[0] > 2.0 * errors[1] && errors[1] > 2.0 * errors[2],
         "{errors:?}"
@@ -300,12 +305,12 @@ fn a_puck_dropped_on_a_puck_on_a_floor_comes_to_rest_on_it() {
     // of impacts ending in ImpactsAccumulate.
     let mut world = top_down(1.0 / 60.0);
     world.gravity = Vector::new(0.0, -1.0);
-    let disk = || ColliderBuilder::ball(0.15).density(1.0);
+    let disk = || ColliderBuilder::ball(0.15).density(1.0).friction(0.0);
     let low = body(&mut world, Vector::new(0.0, 0.15), Vector::ZERO, disk());
     let high = body(&mut world, Vector::new(0.0, 0.55), Vector::ZERO, disk());
     let (floor, _) = world.insert(
         RigidBodyBuilder::fixed(),
-        ColliderBuilder::halfspace(Unit::new_unchecked(Vector::Y)),
+        ColliderBuilder::halfspace(Unit::new_unchecked(Vector::Y)).friction(0.0),
     );
     with_restitution(&mut world, 0.0);
     let (mut joints, mut solver) = (NonholonomicJointSet::new(), NonholonomicSolver::new());

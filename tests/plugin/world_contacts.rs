@@ -315,7 +315,10 @@ fn hits_without_passing(
         RigidBodyBuilder::dynamic()
     };
     let y = if fixed { 0.0 } else { 0.05 };
-    let (t, _) = world.insert(rb.translation(Vector::new(2.5, y)), target.restitution(1.0));
+    let (t, _) = world.insert(
+        rb.translation(Vector::new(2.5, y)),
+        target.restitution(1.0).friction(0.0),
+    );
     let mut solver = NonholonomicSolver::new();
     let mut met = false;
     let side = |w: &PhysicsWorld| {
@@ -369,7 +372,7 @@ fn a_fast_disk_stops_at_a_half_space() {
     joints.insert(KnifeEdge::new(s, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.1, 0.0)));
     let facing = rapier2d_f64::na::Unit::new_unchecked(Vector::new(-1.0, 0.0));
     let wall = ColliderBuilder::halfspace(facing).translation(Vector::new(2.5, 0.0));
-    world.colliders.insert(wall.restitution(1.0));
+    world.colliders.insert(wall.restitution(1.0).friction(0.0));
     let mut solver = NonholonomicSolver::new();
     for _ in 0..20 {
         solver.step_world(&mut joints, &mut world, &()).unwrap();

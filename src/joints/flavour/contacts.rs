@@ -1,11 +1,11 @@
 //! Contacts that the joints' solve takes together with the joints: unilateral rows with
-//! restitution, found where the step needs them (see [`ContactField`]).
+//! restitution and friction, found where the step needs them (see [`ContactField`]).
 
 use nalgebra::Vector2;
 
 use super::rapier::math::{Pose, Vector};
 use super::rapier::prelude::{
-    CoefficientCombineRule, ColliderHandle, ColliderSet, RigidBodyHandle, SharedShape,
+    CoefficientCombineRule, Collider, ColliderHandle, ColliderSet, RigidBodyHandle, SharedShape,
 };
 use super::{Real, real, wide};
 use super::forces::BodyPoses;
@@ -35,9 +35,14 @@ pub struct ObstacleContact {
     /// The signed distance to the obstacle: positive while apart, negative when penetrating
     /// (rapier's and parry's `dist`).
     pub dist: Real,
-    /// Newton's coefficient of restitution e in [0, 1]: the normal speed after an impact is
-    /// e times the speed before.
+    /// The coefficient of restitution e in [0, 1]: the normal speed after a frictionless
+    /// impact is e times the speed before (with friction, Poisson's: the impulse of
+    /// restitution is e times that of compression; see the solver's guide).
     pub restitution: Real,
+    /// Coulomb's coefficient of friction μ ≥ 0: an impact's tangential impulse is at most μ
+    /// times its normal impulse (a negative or NaN coefficient counts as 0). Contacts held at
+    /// rest slide without friction.
+    pub friction: Real,
     /// Which of the field's pairs this is: the same pair keeps the same number from call to
     /// call.
     pub pair: usize,
@@ -56,13 +61,44 @@ pub struct ObstacleContact {
 }
 
 /// One collider of a pair, where a contact field has it: its shape and pose, and its
-/// restitution with rapier's rule for combining it.
+/// restitution and friction with rapier's rules for combining them.
 #[derive(Clone, Copy)]
 pub(super) struct Surface<'a> {
     pub shape: &'a dyn Shape,
     pub pose: Pose,
+    pub coefficients: Coefficients,
+}
+
+/// A collider's restitution and friction, each with rapier's rule for combining it.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Coefficients {
     pub restitution: Real,
-    pub rule: CoefficientCombineRule,
+    pub restitution_rule: CoefficientCombineRule,
+    pub friction: Real,
+    pub friction_rule: CoefficientCombineRule,
+}
+
+impl Coefficients {
+    /// The collider's own, as rapier holds them.
+    pub fn of(collider: &Collider) -> Self {
+        Self {
+            restitution: collider.restitution(),
+            restitution_rule: collider.restitution_combine_rule(),
+            friction: collider.friction(),
+            friction_rule: collider.friction_combine_rule(),
+        }
+    }
+
+    /// The pair's restitution, clamped to [0, 1], and friction, at least 0, combined as
+    /// rapier combines them.
+    fn combined(&self, other: &Self) -> (Real, Real) {
+        let combine = CoefficientCombineRule::combine;
+        let (a, b) = (self, other);
+        let e = combine(a.restitution, b.restitution, a.restitution_rule, b.restitution_rule);
+        let mu = combine(a.friction, b.friction, a.friction_rule, b.friction_rule);
+        // `max` takes 0 over NaN.
+        (e.clamp(0.0, 1.0), mu.max(0.0))
+    }
 }
 
 /// A contact's identity: its pair and its point of the pair.
@@ -76,7 +112,7 @@ impl ObstacleContact {
 
     /// The contacts of `body`'s surface `mine` with `theirs` (a collider of `other`'s, if it
     /// has a body) within `prediction`, one per point where they touch, into `out`; their
-    /// restitution combined as rapier combines it.
+    /// restitution and friction combined as rapier combines them.
     pub(super) fn between(
         (body, other): (RigidBodyHandle, Option<RigidBodyHandle>),
         pair: usize,
@@ -85,7 +121,7 @@ impl ObstacleContact {
         prediction: Real,
         out: &mut Vec<Self>,
     ) {
-        let e = CoefficientCombineRule::combine(mine.restitution, theirs.restitution, mine.rule, theirs.rule);
+        let (e, mu) = mine.coefficients.combined(&theirs.coefficients);
         let mut found = |t: Touch| {
             out.push(Self {
                 body,
@@ -95,7 +131,8 @@ impl ObstacleContact {
                 normal: t.normal,
                 face_normal: t.face_normal,
                 dist: t.dist,
-                restitution: e.clamp(0.0, 1.0),
+                restitution: e,
+                friction: mu,
                 pair,
                 feature: t.feature,
                 rounding: t.rounding,
@@ -136,6 +173,13 @@ pub struct Impact {
     pub normal: Vector,
     /// The obstacle's impulse along `normal` (≥ 0).
     pub impulse: Real,
+    /// The obstacle's impulse along the tangent perp(`normal`) = (−n_y, n_x): friction's,
+    /// at most μ times `impulse` in size (0 without friction).
+    pub tangent_impulse: Real,
+    /// The kinetic energy the impact law changed, ½u⁺ᵀMu⁺ − ½u⁻ᵀMu⁻ over the bodies of the
+    /// group (the same figure on every contact solved together): never positive beyond
+    /// round-off.
+    pub energy_change: Real,
     /// The speed at which the contact point closed on the obstacle just before.
     pub closing_speed: Real,
     /// The field's pair (see [`ObstacleContact::pair`]).
@@ -152,6 +196,8 @@ pub(crate) struct ImpactInF64 {
     pub point: Vector2<f64>,
     pub normal: Vector2<f64>,
     pub impulse: f64,
+    pub tangent_impulse: f64,
+    pub energy_change: f64,
     pub closing_speed: f64,
     pub pair: usize,
 }
@@ -167,6 +213,8 @@ impl ImpactInF64 {
             point: vector(self.point),
             normal: vector(self.normal),
             impulse: real(self.impulse),
+            tangent_impulse: real(self.tangent_impulse),
+            energy_change: real(self.energy_change),
             closing_speed: real(self.closing_speed),
             pair: self.pair,
         }
@@ -214,8 +262,7 @@ struct Mover {
     body: RigidBodyHandle,
     shape: SharedShape,
     local: Pose,
-    restitution: Real,
-    rule: CoefficientCombineRule,
+    coefficients: Coefficients,
 }
 
 #[derive(Clone)]
@@ -223,13 +270,13 @@ struct Obstacle {
     body: Option<RigidBodyHandle>,
     shape: SharedShape,
     position: Pose,
-    restitution: Real,
-    rule: CoefficientCombineRule,
+    coefficients: Coefficients,
 }
 
 /// Contacts between rapier colliders, found with parry's contact query: the colliders of the
 /// joints' bodies (the movers) against still obstacles (colliders of fixed bodies, taken
-/// where they are when the field is built). Restitution is combined as rapier combines it.
+/// where they are when the field is built). Restitution and friction are combined as rapier
+/// combines them.
 ///
 /// Give the movers' colliders `solver_groups(InteractionGroups::none())`, so that rapier
 /// finds their contacts but leaves them to the joints' solve; otherwise rapier responds too,
@@ -257,8 +304,7 @@ impl ColliderContacts {
                     body: c.parent()?,
                     shape: c.shared_shape().clone(),
                     local: c.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY),
-                    restitution: c.restitution(),
-                    rule: c.restitution_combine_rule(),
+                    coefficients: Coefficients::of(c),
                 })
             })
             .collect();
@@ -270,8 +316,7 @@ impl ColliderContacts {
                 body: c.parent(),
                 shape: c.shared_shape().clone(),
                 position: *c.position(),
-                restitution: c.restitution(),
-                rule: c.restitution_combine_rule(),
+                coefficients: Coefficients::of(c),
             })
             .collect();
         Self { movers, obstacles }
@@ -304,14 +349,12 @@ impl ContactField for ColliderContacts {
                     let mine = Surface {
                         shape: mover.shape.as_ref(),
                         pose,
-                        restitution: mover.restitution,
-                        rule: mover.rule,
+                        coefficients: mover.coefficients,
                     };
                     let theirs = Surface {
                         shape: obstacle.shape.as_ref(),
                         pose: obstacle.position,
-                        restitution: obstacle.restitution,
-                        rule: obstacle.rule,
+                        coefficients: obstacle.coefficients,
                     };
                     let bodies = (body, obstacle.body);
                     ObstacleContact::between(bodies, pair, mine, theirs, prediction, out);

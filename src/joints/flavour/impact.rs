@@ -1,5 +1,6 @@
-//! Contacts in a group's solve: the impact law of ideal constraints, solved with the joints,
-//! and the geometric step split at each time of impact.
+//! Contacts in a group's solve: the impact law of ideal constraints, solved with the joints
+//! (frictionless here; with friction in `friction.rs`), and the geometric step split at each
+//! time of impact.
 
 use nalgebra::Vector2;
 
@@ -12,7 +13,7 @@ use super::resting::HeldContact;
 use super::forces::{BodyPoses, ForceFieldInF64};
 use super::group::{GroupFailure, GroupSolver, gram, respond};
 use super::joint::JointImpulse;
-use super::snapshot::{Entry, JointSlots, Pose, Row, Vel};
+use super::snapshot::{BodyState, Entry, JointSlots, Pose, Row, Vel};
 use crate::joints::dense;
 
 /// Impacts allowed in one step of one group; more means they accumulate (a body coming to
@@ -50,11 +51,11 @@ impl ContactStage<'_> {
 
 /// What the impact law's trials share: the joints' rows, the touching contacts with their
 /// rows, their normal speeds before, and the speed below which a contact counts as closing.
-struct ImpactLaw<'a> {
-    joint_rows: &'a [Row],
-    touching: &'a [(ObstacleContact, Row)],
-    before: &'a [f64],
-    closing: f64,
+pub(super) struct ImpactLaw<'a> {
+    pub joint_rows: &'a [Row],
+    pub touching: &'a [(ObstacleContact, Row)],
+    pub before: &'a [f64],
+    pub closing: f64,
 }
 
 /// The impact law solved for one active set: the rows, their impulses, and the velocities
@@ -84,6 +85,19 @@ struct Crossing<'a> {
 
 fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
     a.x * b.y - a.y * b.x
+}
+
+/// The kinetic energy `after` less that `before`, ½u⁺ᵀMu⁺ − ½u⁻ᵀMu⁻, summed axis by axis as
+/// ½ Δu (u⁺ + u⁻) / m⁻¹ (no cancellation of the two energies). An axis of inverse mass 0 (a
+/// fixed or kinematic body, a locked axis) takes no impulse and is left out.
+pub(super) fn energy_change(states: &[BodyState], before: &[Vel], after: &[Vel]) -> f64 {
+    let axis = |inv: f64, a: f64, b: f64| if inv > 0.0 { 0.5 * (b - a) * (b + a) / inv } else { 0.0 };
+    let body = |(st, (u, v)): (&BodyState, (&Vel, &Vel))| {
+        axis(st.inv_mass.x, u.lin.x, v.lin.x)
+            + axis(st.inv_mass.y, u.lin.y, v.lin.y)
+            + axis(st.inv_inertia, u.ang, v.ang)
+    };
+    states.iter().zip(before.iter().zip(after)).map(body).sum()
 }
 
 /// The angle that turns `from` onto `to`, in (−π, π].
@@ -123,8 +137,15 @@ impl GroupSolver<'_> {
     /// spin; and the opposite for the other body's, if it is one of the group's (equal and
     /// opposite impulses, so that the pair's momentum along the normal is kept).
     fn contact_row(&self, c: &ObstacleContact) -> Option<Row> {
+        let (_, normal, _, _) = c.in_f64();
+        self.contact_row_along(c, normal)
+    }
+
+    /// A contact's row along `direction` (its normal, or its tangent), as [`Self::contact_row`]:
+    /// the relative velocity of the two contact points along it.
+    pub(super) fn contact_row_along(&self, c: &ObstacleContact, normal: Vector2<f64>) -> Option<Row> {
         let slot = self.slot_of(c.body)?;
-        let (point, normal, _, _) = c.in_f64();
+        let (point, _, _, _) = c.in_f64();
         let entry = |slot: usize, point: Vector2<f64>, sign: f64| Entry {
             slot,
             lin: normal * sign,
@@ -271,6 +292,7 @@ impl GroupSolver<'_> {
     ) {
         let nj = law.joint_rows.len();
         let (rows, lambda) = (&solved.rows, &solved.lambda);
+        let energy_change = energy_change(self.states, self.vel, &solved.after);
         self.vel.copy_from_slice(&solved.after);
         let mut holding = self.holding_rows(law.joint_rows, stage);
         for (k, &i) in active.iter().enumerate() {
@@ -291,6 +313,8 @@ impl GroupSolver<'_> {
                 point,
                 normal,
                 impulse: lambda[nj + k],
+                tangent_impulse: 0.0,
+                energy_change,
                 closing_speed: -law.before[i],
                 pair: c.pair,
             });
@@ -303,7 +327,7 @@ impl GroupSolver<'_> {
 
     /// The rows a contact held now must be independent of: the joints' (held contacts' among
     /// them) and those of the contacts held earlier in this step, where the bodies are.
-    fn holding_rows(&self, joint_rows: &[Row], stage: &ContactStage) -> Vec<Row> {
+    pub(super) fn holding_rows(&self, joint_rows: &[Row], stage: &ContactStage) -> Vec<Row> {
         let mut rows = joint_rows.to_vec();
         let Some((new, _)) = &stage.resting else {
             return rows;
@@ -343,7 +367,7 @@ impl GroupSolver<'_> {
     /// Whether `row` is independent of `rows` (then it joins them): a contact whose row the
     /// others already hold (a box's side flat on a wall along its knife edge) is not held,
     /// or the group's rows would lose rank; the others keep it closed.
-    fn independent(&self, rows: &mut Vec<Row>, row: Row) -> bool {
+    pub(super) fn independent(&self, rows: &mut Vec<Row>, row: Row) -> bool {
         rows.push(row);
         let m = rows.len();
         let (mut g, mut scales) = (vec![0.0; m * m], vec![0.0; m]);

@@ -88,10 +88,10 @@ impl NonholonomicSolver {
     ///
     /// let (mut bodies, mut colliders) = (RigidBodySet::new(), ColliderSet::new());
     /// let sleigh = bodies.insert(RigidBodyBuilder::dynamic().linvel(Vector::new(1.0, 0.0)));
-    /// let shape = ColliderBuilder::cuboid(0.4, 0.2).restitution(1.0);
+    /// let shape = ColliderBuilder::cuboid(0.4, 0.2).restitution(1.0).friction(0.0);
     /// colliders.insert_with_parent(shape, sleigh, &mut bodies);
     /// let crate_ = bodies.insert(RigidBodyBuilder::dynamic().translation(Vector::new(1.5, 0.0)));
-    /// let shape = ColliderBuilder::cuboid(0.25, 0.25).restitution(1.0);
+    /// let shape = ColliderBuilder::cuboid(0.25, 0.25).restitution(1.0).friction(0.0);
     /// colliders.insert_with_parent(shape, crate_, &mut bodies);
     /// let mut joints = NonholonomicJointSet::new();
     /// joints.insert(KnifeEdge::new(sleigh, Blade::Fixed(Vector::X)));

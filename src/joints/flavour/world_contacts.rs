@@ -5,13 +5,13 @@
 use std::collections::{HashMap, HashSet};
 
 use super::Real;
-use super::contacts::{ContactField, ObstacleContact, Surface};
+use super::contacts::{Coefficients, ContactField, ObstacleContact, Surface};
 use super::forces::BodyPoses;
 use super::rapier::math::{Pose, Vector};
 use super::rapier::parry::bounding_volume::BoundingVolume;
 use super::rapier::parry::query::{self, NonlinearRigidMotion};
 use super::rapier::prelude::{
-    ActiveHooks, BroadPhaseBvh, CoefficientCombineRule, Collider, ColliderHandle, ColliderSet,
+    ActiveHooks, BroadPhaseBvh, Collider, ColliderHandle, ColliderSet,
     ImpulseJointSet, InteractionGroups, NarrowPhase, PairFilterContext, PhysicsHooks,
     QueryFilter, RigidBodyHandle, RigidBodySet, SharedShape, ShapeType, SolverFlags,
 };
@@ -39,8 +39,7 @@ struct Side {
     shape: SharedShape,
     /// Relative to the body's frame if it has one that moves, else in the world.
     pose: Pose,
-    restitution: Real,
-    rule: CoefficientCombineRule,
+    coefficients: Coefficients,
 }
 
 impl Side {
@@ -49,8 +48,7 @@ impl Side {
         Surface {
             shape: self.shape.as_ref(),
             pose,
-            restitution: self.restitution,
-            rule: self.rule,
+            coefficients: self.coefficients,
         }
     }
 }
@@ -303,8 +301,7 @@ impl Finder<'_, '_> {
             handle,
             shape: co.shared_shape().clone(),
             pose,
-            restitution: co.restitution(),
-            rule: co.restitution_combine_rule(),
+            coefficients: Coefficients::of(co),
         });
         self.side_of.insert(handle, self.contacts.sides.len() - 1);
         self.contacts.sides.len() - 1
