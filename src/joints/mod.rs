@@ -179,6 +179,17 @@
 //!   a disk, held by their distance) ([`ContactFace`]): the rows are exact. A contact whose
 //!   row the others already hold (a box's side flat on a wall, along its knife edge) is left
 //!   to them.
+//! - Friction at a held contact (the pair's μ, combined as rapier combines it): a velocity
+//!   row of the slip of the two bodies' material points at the contact, after its normal
+//!   row, bounded by μ times the normal force (one row for the points of a face, bounded by
+//!   their normal forces together: their slips are the same). It sticks within the bound and
+//!   slides beyond, the force μ N opposing the slip, by the active set of a skidding blade
+//!   (see "Blades that skid"), its sliding equation λ_t = ±μ λ_n in Newton's solve. A box
+//!   slides on a floor slowing at μ g to 1e-13 m/s, sticks on an incline of 20° with μ = 0.5 and
+//!   slides down it with μ = 0.2 at g (sin θ − μ cos θ), and a disk rolls down
+//!   without slipping at 2/3 g sin θ to the last bit (`tests/plugin/sliding.rs`). The first
+//!   step a contact is held takes back what the landing step went in by a normal force,
+//!   which friction follows: a landing brakes more than Coulomb's law would.
 //! - A lasting contact of two sharp corners is still a sequence of impacts: a step that meets
 //!   more than [`MAX_IMPACTS_PER_STEP`] fails with [`NonholonomicError::ImpactsAccumulate`].
 //!

@@ -23,6 +23,8 @@ mod skid;
 #[cfg(feature = "f64")]
 mod sleigh;
 #[cfg(feature = "f64")]
+mod sliding;
+#[cfg(feature = "f64")]
 mod steering;
 #[cfg(feature = "f64")]
 mod world;

@@ -14,6 +14,7 @@ use super::group::{GroupFailure, GroupSolver, Scratch};
 use super::groups::{Groups, Member, RowOwner};
 use super::holonomic::locked_axes;
 use super::impact::{ContactStage, MAX_IMPACTS_PER_STEP};
+use super::resting::held_members;
 use super::joint::{JointImpulse, lateral_limit};
 use super::set::NonholonomicJointSet;
 use super::snapshot::{BodyState, JointSlots, Pose, RowKind, Vel, v64};
@@ -521,11 +522,7 @@ impl NonholonomicSolver {
                 .map(|&pair| Member::Contact(pair)),
         );
         self.resting.retain(|c| c.locked_axis(bodies).is_some());
-        members.extend(self.resting.iter().filter_map(|c| {
-            let (axis, friction) = (c.locked_axis(bodies)?, c.tangent_axis(bodies));
-            let (pair, held) = (c.id, c.bodies);
-            Some(Member::Held { pair, bodies: held, axis, friction })
-        }));
+        members.extend(held_members(&self.resting, bodies));
         let seeds: Vec<RigidBodyHandle> = members
             .iter()
             .flat_map(|m| m.bodies().into_iter().flatten())

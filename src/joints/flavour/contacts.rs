@@ -40,8 +40,8 @@ pub struct ObstacleContact {
     /// restitution is e times that of compression; see the solver's guide).
     pub restitution: Real,
     /// Coulomb's coefficient of friction μ ≥ 0: an impact's tangential impulse is at most μ
-    /// times its normal impulse (a negative or NaN coefficient counts as 0). Contacts held at
-    /// rest slide without friction.
+    /// times its normal impulse (a negative or NaN coefficient counts as 0); a contact held
+    /// at rest sticks while its friction force is at most μ times its normal force.
     pub friction: Real,
     /// Which of the field's pairs this is: the same pair keeps the same number from call to
     /// call.

@@ -61,9 +61,9 @@ pub(super) struct Scratch {
     /// Per row: its lateral force limit (infinite for none), whether it skids in the current
     /// stage (0 holding, else the sign of its force), and its value at the step's end.
     pub(super) limits: Vec<f64>,
-    /// Per row: a held contact's friction row's μ (its limit μ times the normal force of the
-    /// row before it), else 0.
-    pub(super) frictions: Vec<f64>,
+    /// Per row: a held contact's friction row's μ and number of normal rows (its limit μ
+    /// times the normal forces of the rows before it), else 0.
+    pub(super) frictions: Vec<(f64, usize)>,
     /// Per row: the rate its velocity must have (a steered angle's δ̇), else 0.
     pub(super) rates: Vec<f64>,
     pub(super) slides: Vec<f64>,
@@ -183,6 +183,7 @@ impl<'a> GroupSolver<'a> {
         fit(&mut self.s.q0, k);
         fit(&mut self.s.v0, k);
         fit(&mut self.s.probe, k);
+        fit(&mut self.s.frictions, m);
         fit(&mut self.s.rows, m);
         fit(&mut self.s.rows0, m);
         fit(&mut self.s.grads, m);
@@ -195,7 +196,6 @@ impl<'a> GroupSolver<'a> {
             &mut self.s.mu,
             &mut self.s.col,
             &mut self.s.limits,
-            &mut self.s.frictions,
             &mut self.s.rates,
             &mut self.s.slides,
             &mut self.s.slips,
@@ -393,8 +393,11 @@ impl<'a> GroupSolver<'a> {
                 self.s.grads[i] = grad;
                 self.s.rhs[i] = -value;
                 if self.s.slides[i] != 0.0 {
-                    // A skidding row's λ is its limit: its value is the slip, not a residual.
-                    (self.s.slips[i], self.s.rhs[i]) = (value, 0.0);
+                    // A sliding row's λ is its bound: its value is the slip, and its residual
+                    // how far λ is off the bound (a friction row's moves with its normals), as
+                    // the velocity that would make.
+                    let off = h * self.s.g0[i * m + i] * self.off_bound(i);
+                    (self.s.slips[i], self.s.rhs[i]) = (value, off);
                 }
                 if iteration == 0 {
                     scale = scale.max(row.magnitude(&self.s.u));

@@ -74,12 +74,12 @@ pub(super) enum Member<'a> {
     /// Two bodies that may touch in the step (no rows: their contacts are solved in the
     /// group).
     Contact([RigidBodyHandle; 2]),
-    /// A contact held at rest (the face's body, then the point's): one locked row, and its
-    /// friction's row after it if it has friction.
+    /// Contacts held at rest (the face's body, then the point's): a locked row each, and
+    /// their friction's row after them if they have friction (one for the points of a face,
+    /// whose slips are one row).
     Held {
-        pair: ContactId,
+        held: Vec<(ContactId, LockedAxis)>,
         bodies: [RigidBodyHandle; 2],
-        axis: LockedAxis,
         friction: Option<LockedAxis>,
     },
 }
@@ -111,14 +111,11 @@ impl Member<'_> {
                 .map(|a| (RowOwner::Rapier(*handle), RowKind::Locked(*a)))
                 .collect(),
             Member::Contact(_) => Vec::new(),
-            Member::Held {
-                pair,
-                axis,
-                friction,
-                ..
-            } => std::iter::once((RowOwner::Contact(*pair), RowKind::Locked(*axis)))
-                .chain(friction.map(|t| (RowOwner::Friction(*pair), RowKind::Locked(t))))
-                .collect(),
+            Member::Held { held, friction, .. } => {
+                let normals = held.iter().map(|(id, a)| (RowOwner::Contact(*id), RowKind::Locked(*a)));
+                let tangent = friction.map(|t| (RowOwner::Friction(held[0].0), RowKind::Locked(t)));
+                normals.chain(tangent).collect()
+            }
         }
     }
 }

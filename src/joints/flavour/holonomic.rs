@@ -51,6 +51,9 @@ pub(super) struct LockedAxis {
     /// A [`Axis::Tangent`]'s rounding of the second body: the contact point is that far inside
     /// the second origin, along the normal (0 for the other axes).
     pub rounding: f64,
+    /// A [`Axis::Tangent`]'s number of normal rows before it whose forces bound it (two for a
+    /// box lying on a face at both corners: their slips are one row).
+    pub normals: usize,
 }
 
 /// Why the plugin leaves a rapier joint to rapier's own solve (at first order).

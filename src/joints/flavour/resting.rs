@@ -31,6 +31,7 @@ use nalgebra::Vector2;
 use super::contacts::{ContactId, ObstacleContact};
 use super::touch::ContactFace;
 use super::group::GroupSolver;
+use super::groups::Member;
 use super::holonomic::{Axis, LockedAxis};
 use super::rapier::prelude::{RigidBodyHandle, RigidBodySet};
 use super::snapshot::{Pose, v64};
@@ -151,10 +152,43 @@ impl GroupSolver<'_> {
     }
 }
 
+/// The groups' members of the contacts held at rest: one per contact, or one for the points
+/// of a pair held on one face (a box lying on a floor), whose friction is one row bounded by
+/// μ times their normal forces together (their slips are the same row, which two rows would
+/// make dependent).
+pub(super) fn held_members(resting: &[HeldContact], bodies: &RigidBodySet) -> Vec<Member<'static>> {
+    let mut out: Vec<(&HeldContact, Member<'static>)> = Vec::new();
+    for c in resting {
+        let Some(axis) = c.locked_axis(bodies) else {
+            continue;
+        };
+        let same_face = |o: &HeldContact| {
+            o.id.0 == c.id.0
+                && o.bodies == c.bodies
+                && o.distance == 0.0
+                && c.distance == 0.0
+                && o.in_world[0] == c.in_world[0]
+                && (o.normal - c.normal).norm() < 1e-9
+        };
+        if let Some((_, Member::Held { held, friction, .. })) =
+            out.iter_mut().find(|(o, _)| same_face(o))
+        {
+            held.push((c.id, axis));
+            if let Some(t) = friction {
+                t.normals += 1;
+            }
+            continue;
+        }
+        let friction = c.tangent_axis(bodies);
+        let member = Member::Held { held: vec![(c.id, axis)], bodies: c.bodies, friction };
+        out.push((c, member));
+    }
+    out.into_iter().map(|(_, m)| m).collect()
+}
+
 /// The contact's coefficient of friction, as the solver takes it.
 fn contact_friction(c: &ObstacleContact) -> f64 {
-    let _ = c;
-    0.0
+    wide(c.friction)
 }
 
 impl HeldContact {
@@ -193,6 +227,7 @@ impl HeldContact {
             axis: Axis::Tangent,
             friction: self.friction,
             rounding: self.rounding,
+            normals: 1,
             ..self.locked_axis(bodies)?
         })
     }

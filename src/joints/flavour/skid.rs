@@ -19,8 +19,8 @@ impl GroupSolver<'_> {
     pub(super) fn load_limits(&mut self, joints: &[JointSlots]) -> bool {
         let mut any = false;
         for (i, j) in joints.iter().enumerate() {
-            let (limit, friction) = (j.lateral_limit(), j.friction().unwrap_or(0.0));
-            any |= limit.is_some() || friction > 0.0;
+            let (limit, friction) = (j.lateral_limit(), j.friction().unwrap_or((0.0, 0)));
+            any |= limit.is_some() || friction.0 > 0.0;
             self.s.limits[i] = limit.unwrap_or(f64::INFINITY);
             self.s.frictions[i] = friction;
             self.s.slides[i] = 0.0;
@@ -29,10 +29,25 @@ impl GroupSolver<'_> {
     }
 
     /// Row `i`'s bound on |λ| with the multipliers `lambda`: its limit, or μ times the
-    /// normal force of the row before it (0 if that pulls).
+    /// normal forces of the rows before it (0 for one that pulls).
     fn bound(&self, i: usize, lambda: &[f64]) -> f64 {
-        let mu = self.s.frictions[i];
-        if mu > 0.0 { mu * lambda[i - 1].max(0.0) } else { self.s.limits[i] }
+        let (mu, normals) = self.s.frictions[i];
+        if mu > 0.0 {
+            mu * lambda[i - normals..i].iter().map(|l| l.max(0.0)).sum::<f64>()
+        } else {
+            self.s.limits[i]
+        }
+    }
+
+    /// How far a sliding row's λ is off its bound, in the sign it slides (0 for a blade's,
+    /// held at it; a friction row's bound moves with its normals' λ).
+    pub(super) fn off_bound(&self, i: usize) -> f64 {
+        self.s.slides[i] * self.bound(i, &self.s.mu) - self.s.mu[i]
+    }
+
+    /// Whether row `i` has a bound.
+    fn bounded(&self, i: usize) -> bool {
+        self.s.limits[i].is_finite() || self.s.frictions[i].0 > 0.0
     }
 
     /// The rows that slide by their multipliers `lambda`, at their bounds (a row slides while
@@ -57,7 +72,7 @@ impl GroupSolver<'_> {
         let mu = std::mem::take(&mut self.s.mu);
         self.slides_of(joints, &mu);
         self.s.mu = mu;
-        let bounded = (0..joints.len()).any(|i| self.s.limits[i].is_finite() || self.s.frictions[i] > 0.0);
+        let bounded = (0..joints.len()).any(|i| self.bounded(i));
         self.snap_sliding();
         bounded
     }
@@ -114,11 +129,13 @@ impl GroupSolver<'_> {
             let slide = self.s.slides[i];
             self.s.jac[i * m..(i + 1) * m].fill(0.0);
             self.s.jac[i * m + i] = 1.0;
-            let mu = self.s.frictions[i];
-            if mu > 0.0 && self.s.mu[i - 1] > 0.0 {
-                self.s.jac[i * m + i - 1] = -slide * mu;
+            let (mu, normals) = self.s.frictions[i];
+            for k in i - normals..i {
+                if mu > 0.0 && self.s.mu[k] > 0.0 {
+                    self.s.jac[i * m + k] = -slide * mu;
+                }
             }
-            self.s.rhs[i] = slide * self.bound(i, &self.s.mu) - self.s.mu[i];
+            self.s.rhs[i] = self.off_bound(i);
         }
     }
 
@@ -133,7 +150,7 @@ impl GroupSolver<'_> {
             // The bounds on the impulses, by the last round's normal impulses.
             for i in 0..m {
                 let bound = self.bound(i, &self.s.impulse);
-                self.s.slips[i] = self.s.slides[i] * if self.s.frictions[i] > 0.0 { bound } else { bound * h };
+                self.s.slips[i] = self.s.slides[i] * if self.s.frictions[i].0 > 0.0 { bound } else { bound * h };
             }
             self.s.col.copy_from_slice(&self.s.slips);
             self.vel.copy_from_slice(&self.s.u);
@@ -143,7 +160,7 @@ impl GroupSolver<'_> {
             for i in 0..m {
                 let imp = self.s.impulse[i];
                 let bound = self.bound(i, &self.s.impulse);
-                let bound = if self.s.frictions[i] > 0.0 { bound } else { bound * h };
+                let bound = if self.s.frictions[i].0 > 0.0 { bound } else { bound * h };
                 if self.s.slides[i] == 0.0 && imp.abs() > bound {
                     self.s.slides[i] = imp.signum();
                     changed = true;
@@ -155,7 +172,7 @@ impl GroupSolver<'_> {
                 break;
             }
         }
-        for i in (0..m).filter(|&i| self.s.limits[i].is_finite() || self.s.frictions[i] > 0.0) {
+        for i in (0..m).filter(|&i| self.bounded(i)) {
             lambda[i] = if h > 0.0 { self.s.impulse[i] / h } else { 0.0 };
         }
         Ok(())

@@ -309,11 +309,12 @@ impl JointSlots {
         }
     }
 
-    /// A held contact's coefficient of friction, for its friction row ([`Axis::Tangent`]).
+    /// A held contact's coefficient of friction, for its friction row ([`Axis::Tangent`]),
+    /// and the number of normal rows before it whose forces bound it.
     #[inline]
-    pub fn friction(&self) -> Option<f64> {
+    pub fn friction(&self) -> Option<(f64, usize)> {
         match &self.kind {
-            RowKind::Locked(axis) if axis.axis == Axis::Tangent => Some(axis.friction),
+            RowKind::Locked(axis) if axis.axis == Axis::Tangent => Some((axis.friction, axis.normals)),
             _ => None,
         }
     }
