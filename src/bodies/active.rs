@@ -29,7 +29,7 @@ pub fn contact_row_dot_v(scene: &BodiesScene, s: &BodiesState, c: Contact) -> f6
 
 /// The rows held at `s`: J's (knife edges, revolutes), then each active contact's G, with
 /// their labels and J̇ v.
-fn held_rows(scene: &BodiesScene, s: &BodiesState, active: &[Contact]) -> Rows {
+pub(super) fn held_rows(scene: &BodiesScene, s: &BodiesState, active: &[Contact]) -> Rows {
     let (j, mut labels) = (jacobian(scene, s), constraint_rows(scene));
     let all = contacts(scene);
     let mut stacked = DMatrix::zeros(j.nrows() + active.len(), scene.dof_count());

@@ -182,13 +182,24 @@ pub struct Projection {
 }
 
 /// The velocities projected onto J v = 0 in the kinetic metric, the nearest feasible ones in
-/// ‖·‖_M: v ← v − M⁻¹ Jᵀ (J M⁻¹ Jᵀ)⁻¹ J v. Positions are kept.
+/// ‖·‖_M: v ← v − M⁻¹ Jᵀ (J M⁻¹ Jᵀ)⁻¹ J v. Positions are kept. A knife edge with a lateral
+/// force limit is left out of J: a finite force gives no impulse, so its slip stays, and the
+/// blade skids on it ([`crate::bodies::start_modes`]).
 pub fn project_velocities(scene: &BodiesScene, s: &BodiesState) -> Result<Projection, RankLoss> {
-    let (j, m) = (jacobian(scene, s), scene.mass_diagonal());
+    let (mut j, m) = (jacobian(scene, s), scene.mass_diagonal());
+    let mut labels = constraint_rows(scene);
+    if scene.has_lateral_limits() {
+        let edges = scene.knife_edges();
+        let kept: Vec<usize> = (0..j.nrows())
+            .filter(|&r| edges.get(r).is_none_or(|e| e.max_lateral_force.is_none()))
+            .collect();
+        labels = kept.iter().map(|&r| labels[r]).collect();
+        j = j.select_rows(&kept);
+    }
     let v = s.velocities(scene);
     let mut projected = v.clone();
     if j.nrows() > 0 {
-        let mu = factor(scene, &j, &m)?.solve(&(&j * &v));
+        let mu = factor_rows(labels, &j, &m)?.solve(&(&j * &v));
         let correction = j.transpose() * mu;
         projected -= correction.component_div(&m);
     }

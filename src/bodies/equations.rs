@@ -40,8 +40,18 @@ pub(super) fn accelerations_on(
     s: &BodiesState,
     rows: Rows,
 ) -> Result<Accelerations, RankLoss> {
+    accelerations_under(scene, rows, applied_forces(scene, s))
+}
+
+/// [`accelerations_on`] under the generalised force `force` (the applied forces, and the
+/// skidding blades' friction, [`super::skid`]).
+pub(super) fn accelerations_under(
+    scene: &BodiesScene,
+    rows: Rows,
+    force: DVector<f64>,
+) -> Result<Accelerations, RankLoss> {
     let m = scene.mass_diagonal();
-    let minv_f = applied_forces(scene, s).component_div(&m);
+    let minv_f = force.component_div(&m);
     let j = rows.j;
     if j.nrows() == 0 {
         return Ok(Accelerations {

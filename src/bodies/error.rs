@@ -148,6 +148,13 @@ pub enum BodiesError {
         /// The blade given.
         blade: Vector2<f64>,
     },
+    /// A knife edge's lateral force limit that is not positive and finite.
+    LateralForce {
+        /// Index of the knife edge.
+        knife_edge: usize,
+        /// The value given.
+        value: f64,
+    },
     /// A revolute's anchors apart at t = 0 by more than `allowed`
     /// ([`super::REVOLUTE_START_GAP`]).
     RevoluteGap {
@@ -222,9 +229,9 @@ impl BodiesError {
             Self::BodyIndex { table, entry, .. } | Self::Anchor { table, entry } => {
                 Some((table, entry))
             }
-            Self::KnifeEdgeOnFixedBody { knife_edge, .. } | Self::Blade { knife_edge, .. } => {
-                Some((Table::KnifeEdge, knife_edge))
-            }
+            Self::KnifeEdgeOnFixedBody { knife_edge, .. }
+            | Self::Blade { knife_edge, .. }
+            | Self::LateralForce { knife_edge, .. } => Some((Table::KnifeEdge, knife_edge)),
             Self::RevoluteGap { revolute, .. } => Some((Table::Revolute, revolute)),
             Self::Stiffness { spring, .. } | Self::RestLength { spring, .. } => {
                 Some((Table::Spring, spring))
@@ -280,6 +287,11 @@ impl fmt::Display for BodiesError {
                 "knife_edge {knife_edge}: blade must be a finite non-zero direction (and point \
                  finite), got [{}, {}]",
                 blade.x, blade.y
+            ),
+            Self::LateralForce { knife_edge, value } => write!(
+                f,
+                "knife_edge {knife_edge}: max_lateral_force must be positive and finite (leave \
+                 it out for no limit), got {value}"
             ),
             Self::RevoluteGap {
                 revolute,

@@ -102,6 +102,29 @@
 //! of the time after the release. An impact of another contact meanwhile goes through the
 //! active rows as through J ([`impact_in_contact`]): G_A u⁺ = G_A u⁻ = 0.
 //!
+//! # Blades that skid
+//!
+//! A knife edge may have a lateral force limit F ([`KnifeEdge::max_lateral_force`]), Coulomb's
+//! law on the blade: its force along the row is λ with |λ| ≤ F while it holds (w = J_k v = 0),
+//! and −F sign(w) while it slides. Each limited blade has a mode ([`BladeMode`]). A holding
+//! blade's row is one of J's; a skidding one's leaves J and its force joins the applied ones:
+//!
+//! ```text
+//! M v̇ = F + Σ_skid J_kᵀ (−F_k s_k) + J_hᵀ λ,    λ = −(J_h M⁻¹ J_hᵀ)⁻¹ (J_h M⁻¹ F' + J̇_h v),
+//! ```
+//!
+//! J_h the rows that hold, F' the applied and friction forces together, s_k = sign w_k
+//! ([`accelerations_skidding`]). On one row the force it needs decides: with a the positive
+//! J_k M⁻¹ J_kᵀ, the force −F s gives ẇ = −a (λ + F s), λ the force that would hold it, so
+//! where |λ| > F the slip grows with s = −sign λ; that is the sign a blade starts to skid with
+//! ([`settle_modes`]). While it skids the energy falls at the friction's power
+//! Σ (−F_k s_k) w_k = −Σ F_k |w_k| ([`friction_power`]): the holding rows do no work.
+//!
+//! A limited blade's row is left out of the start's projection ([`project_velocities`]): no
+//! finite force stops a slip at once, so a blade that starts sliding skids
+//! ([`start_modes`]). An impact's law still takes every row of J, skidding or not, as the
+//! plugin's impacts do: J u⁺ = J u⁻ keeps each slip.
+//!
 //! # Where this departs from the shared notes
 //!
 //! The notes' formulas are the ones derived here. Two things they leave open are decided:
@@ -118,6 +141,7 @@ mod equations;
 mod error;
 mod forces;
 mod scene;
+mod skid;
 mod state;
 mod validate;
 mod wall;
@@ -139,6 +163,10 @@ pub use forces::{
     spring_force_between, spring_load, total_energy,
 };
 pub use scene::{BodiesScene, BodiesSpec, Body, KnifeEdge, Revolute, Spring};
+pub use skid::{
+    BladeMode, accelerations_skidding, friction_forces, friction_power, holding,
+    normal_forces_skidding, rhs_skidding, settle_modes, start_modes,
+};
 pub use state::{BodiesState, BodyState, TrackedPoint, perp, rotate, tracked_points};
 pub use validate::REVOLUTE_START_GAP;
 pub use wall::Wall;

@@ -38,6 +38,10 @@ pub struct KnifeEdge {
     pub point: Vector2<f64>,
     /// The blade's direction, body frame.
     pub blade: Vector2<f64>,
+    /// The largest lateral force F the blade holds (> 0 and finite), or None for no limit:
+    /// beyond it the blade skids, the force F opposing the slip (see
+    /// [the module's docs](super#blades-that-skid)).
+    pub max_lateral_force: Option<f64>,
 }
 
 /// A revolute joint: the body point `anchors[0]` of `bodies[0]` and `anchors[1]` of
@@ -100,6 +104,13 @@ impl BodiesScene {
     /// The knife edges (unit blades).
     pub fn knife_edges(&self) -> &[KnifeEdge] {
         &self.spec.knife_edges
+    }
+
+    /// True when some knife edge has a lateral force limit (it may skid).
+    pub fn has_lateral_limits(&self) -> bool {
+        self.knife_edges()
+            .iter()
+            .any(|e| e.max_lateral_force.is_some())
     }
 
     /// The revolute joints.

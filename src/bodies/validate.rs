@@ -175,6 +175,12 @@ fn check_knife_edge(bodies: &[Body], k: usize, edge: &mut KnifeEdge) -> Result<(
         });
     }
     edge.blade /= norm;
+    if let Some(value) = edge.max_lateral_force.filter(|f| !positive(*f)) {
+        return Err(BodiesError::LateralForce {
+            knife_edge: k,
+            value,
+        });
+    }
     Ok(())
 }
 

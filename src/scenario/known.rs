@@ -125,7 +125,34 @@ impl KnownMethod {
         if system.has_walls() {
             self.check_walls()?;
         }
+        if system.has_lateral_limits() && !self.handles_skids() {
+            return Err(format!(
+                "`{}` cannot run a scene with a `max_lateral_force` (its blades would not \
+                 skid as the limit says); the methods whose blades skid are: {}",
+                self.name,
+                Self::list_skids()
+            ));
+        }
         Ok(())
+    }
+
+    /// True for the methods whose blades skid past a knife edge's `max_lateral_force`: the
+    /// reference and the plugin's geometric step. A rapier motor and (4.18) here hold every
+    /// blade; the projection scheme projects after rapier's step with the plugin's
+    /// `NonholonomicSolver::project`, which has no step length, so that a limited blade's
+    /// impulse bound (its limit times the step) would be zero there.
+    pub fn handles_skids(&self) -> bool {
+        self.name == "chaplygin" || self.name.starts_with("rapier-geometric-")
+    }
+
+    /// The names of the methods whose blades skid, comma-separated, for error messages.
+    fn list_skids() -> String {
+        let names: Vec<&str> = KNOWN_METHODS
+            .iter()
+            .filter(|m| m.handles_skids())
+            .map(|m| m.name)
+            .collect();
+        names.join(", ")
     }
 
     /// Why the method cannot run a scene with walls, if it cannot.

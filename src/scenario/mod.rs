@@ -239,6 +239,51 @@
 //! a wall, or two disks), `mclachlan-perlmutter` is refused; the plugin's methods solve every
 //! contact, the disks of two moving bodies too.
 //!
+//! ### Blades that skid
+//!
+//! A `[[knife_edge]]` may give `max_lateral_force = F`, the largest force (N) the blade holds
+//! across itself, a skate's or a tyre's grip (positive and finite; without the key the blade
+//! holds whatever the force). Within it the blade holds; beyond it the blade point slides
+//! across the blade, the force F opposing the slip ([`crate::bodies#blades-that-skid`]). A
+//! limited blade's slip at t = 0 is not projected away: no finite force stops it at once, so
+//! the blade starts skidding. Only `chaplygin` and `rapier-geometric-*` skid; the other methods
+//! are refused on such a scene (the default `methods` leave them out). The table's
+//! `constraint` counts the blades that hold, and a note gives the largest slip of those that
+//! skid; the energy drift is taken from the reference's energy at the same time, since
+//! friction takes energy.
+//!
+//! ```
+//! # #[cfg(feature = "reference")] {
+//! # let text = r##"
+//! system = "bodies"
+//! description = "a skate launched across its blade: it slides, slows at F/m, then holds"
+//! duration = 4.0
+//! dt = 0.01
+//! sample_every = 0.1
+//!
+//! [[body]]
+//! name = "skate"
+//! mass = 2.0
+//! inertia = 0.3
+//! position = [0.0, 0.0]
+//! angle = 0.0
+//! velocity = [1.0, 0.81]     # across its blade: kept, not projected
+//! omega = 0.0
+//!
+//! [[knife_edge]]
+//! body = "skate"
+//! point = [0.0, 0.0]
+//! blade = [1.0, 0.0]
+//! max_lateral_force = 0.5    # optional, > 0: it stops sliding at t = m v / F = 3.24 s
+//! # "##;
+//! # use nhfork::scenario::Scenario;
+//! # let scenario = Scenario::parse(text, "skate.toml").unwrap();
+//! # assert_eq!(scenario.bodies().scene.knife_edges()[0].max_lateral_force, Some(0.5));
+//! # assert_eq!(scenario.bodies().start.bodies[0].velocity.y, 0.81);
+//! # assert_eq!(scenario.methods, ["chaplygin", "rapier-geometric-f64", "rapier-geometric-f32"]);
+//! # }
+//! ```
+//!
 //! # Tolerances
 //!
 //! Every tolerance in `comparisons/` is a measured figure times 3, rounded up, and never below

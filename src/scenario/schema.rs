@@ -151,6 +151,7 @@ pub struct RawKnifeEdge {
     pub body: At<String>,
     pub point: At<[f64; 2]>,
     pub blade: At<[f64; 2]>,
+    pub max_lateral_force: Option<At<f64>>,
 }
 
 /// One of the bodies' `[[revolute]]`.

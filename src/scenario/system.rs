@@ -177,6 +177,14 @@ impl SystemScene {
         }
     }
 
+    /// True when some knife edge has a lateral force limit (the bodies' `max_lateral_force`).
+    pub fn has_lateral_limits(&self) -> bool {
+        match self {
+            Self::Bodies(b) => b.scene.has_lateral_limits(),
+            _ => false,
+        }
+    }
+
     /// True when something can collide: the fork's walls, or the bodies' disks with walls or
     /// with each other.
     pub fn has_walls(&self) -> bool {

@@ -200,3 +200,21 @@ fn dependent_rows_at_the_start_are_refused_naming_the_row() {
     assert_eq!(loss.rows, [ConstraintRow::KnifeEdge(2)]);
     assert!(e.to_string().contains("knife_edge 2"), "{e}");
 }
+
+#[test]
+fn a_lateral_force_limit_not_positive_and_finite_is_refused() {
+    for value in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let mut spec = train();
+        spec.knife_edges[1].max_lateral_force = Some(value);
+        let e = refused(spec);
+        assert!(
+            matches!(e, BodiesError::LateralForce { knife_edge: 1, .. }),
+            "{e:?}"
+        );
+        assert_eq!(e.entry(), Some((Table::KnifeEdge, 1)));
+        assert!(e.to_string().contains("max_lateral_force"), "{e}");
+    }
+    let mut spec = train();
+    spec.knife_edges[1].max_lateral_force = Some(0.5);
+    assert!(BodiesScene::new(spec).is_ok());
+}

@@ -35,6 +35,7 @@ pub fn knife(body: usize, point: [f64; 2], blade: [f64; 2]) -> KnifeEdge {
         body,
         point: Vector2::from(point),
         blade: Vector2::from(blade),
+        max_lateral_force: None,
     }
 }
 

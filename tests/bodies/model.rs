@@ -174,3 +174,60 @@ fn an_impact_reverses_the_normal_speed_by_e_and_keeps_the_constraints() {
         assert!((&j * &u).amax() < 1.6e-15, "J u+ = {}", &j * &u);
     }
 }
+
+/// The joined train with its tractor's blade limited to `limit`, its velocities projected
+/// (the limited blade left out, so that it slides), and the modes it starts in.
+fn skidding_train(limit: f64) -> (BodiesScene, BodiesState, Vec<nhfork::bodies::BladeMode>) {
+    let base = joined_train();
+    let mut knives = base.knife_edges().to_vec();
+    knives[0].max_lateral_force = Some(limit);
+    let scene = BodiesScene::new(nhfork::bodies::BodiesSpec {
+        bodies: base.bodies().to_vec(),
+        knife_edges: knives,
+        revolutes: base.revolutes().to_vec(),
+        springs: base.springs().to_vec(),
+        gravity: base.gravity(),
+        walls: base.walls().to_vec(),
+        restitution: base.restitution(),
+    })
+    .unwrap();
+    let start = project_velocities(&scene, &scene.initial_state())
+        .unwrap()
+        .state;
+    let modes = nhfork::bodies::start_modes(&scene, &start, &[]).unwrap();
+    (scene, start, modes)
+}
+
+#[test]
+fn a_skidding_blades_force_is_its_limit_against_the_slip_and_its_power_the_energys_rate() {
+    use nhfork::bodies::{
+        BladeMode, accelerations_in_contact, accelerations_skidding, friction_power, holding,
+    };
+    let (scene, s, modes) = skidding_train(0.2);
+    let w = knife_edge_residuals(&scene, &s);
+    // Measured: the tractor's blade slides at −0.0245 m/s; the trailer's holds (2.8e-17).
+    assert_eq!(
+        modes[0],
+        BladeMode::Skidding {
+            slip: w[0].signum()
+        }
+    );
+    assert!(w[0].abs() > 0.02 && w[1].abs() < 1e-15, "{w:?}");
+    let acc = accelerations_skidding(&scene, &s, &[], &modes).unwrap();
+    assert_eq!(acc.multipliers[0], -0.2 * w[0].signum());
+    // dE/dt = vᵀ (M v̇ − F): the holding rows do no work, so it is the friction's power.
+    let (v, m) = (s.velocities(&scene), scene.mass_diagonal());
+    let rate = v.dot(&(acc.dv.component_mul(&m) - applied_forces(&scene, &s)));
+    let power = friction_power(&scene, &s, &modes);
+    // Measured: −4.89e-3 W both, 1.4e-17 apart (round-off); bound 3 times that.
+    assert!(
+        power < 0.0 && (rate - power).abs() < 4.5e-17,
+        "{rate:e} {power:e}"
+    );
+    // Every blade holding, the equations are the plain ones bit for bit.
+    let all = holding(&scene);
+    assert_eq!(
+        accelerations_skidding(&scene, &s, &[], &all).unwrap(),
+        accelerations_in_contact(&scene, &s, &[]).unwrap()
+    );
+}

@@ -500,3 +500,96 @@ fn a_start_on_the_constraints_or_moved_by_round_off_gives_no_line() {
         assert_eq!((reported, b.moves().len()), (lines == 1, lines), "{vy}");
     }
 }
+
+#[test]
+fn a_lateral_force_limit_not_positive_and_finite_is_refused_at_its_value() {
+    for value in ["0.0", "-1.0", "inf", "nan"] {
+        let line = format!("max_lateral_force = {value}");
+        let t = edit(
+            SCENE,
+            "blade = [2.0, 0.0]",
+            &format!("blade = [2.0, 0.0]\n{line}"),
+        );
+        let msg = refused_at(
+            &t,
+            value_of(&t, "max_lateral_force ="),
+            "knife_edge[0].max_lateral_force",
+        );
+        assert!(msg.contains("must be a positive, finite force"), "{msg}");
+        assert!(msg.contains("leave the key out for no limit"), "{msg}");
+    }
+    let t = edit(
+        SCENE,
+        "blade = [2.0, 0.0]",
+        "blade = [2.0, 0.0]\nmax_lateral_force = 2.5",
+    );
+    let s = Scenario::parse(&t, "ok.toml").unwrap();
+    assert_eq!(
+        s.bodies().scene.knife_edges()[0].max_lateral_force,
+        Some(2.5)
+    );
+    let plain = Scenario::parse(SCENE, "ok.toml").unwrap();
+    assert_eq!(
+        plain.bodies().scene.knife_edges()[0].max_lateral_force,
+        None
+    );
+}
+
+/// A skate launched across its limited blade, with the `methods` line `methods`.
+fn limited_skate(methods: &str) -> String {
+    format!(
+        "system = \"bodies\"\nduration = 0.1\ndt = 0.01\nsample_every = 0.01\n{methods}\n\n\
+         [[body]]\nname = \"skate\"\nmass = 1.0\ninertia = 0.2\nposition = [0.0, 0.0]\n\
+         angle = 0.0\nvelocity = [1.0, 0.5]\nomega = 0.0\n\n\
+         [[knife_edge]]\nbody = \"skate\"\npoint = [0.0, 0.0]\nblade = [1.0, 0.0]\n\
+         max_lateral_force = 0.3\n"
+    )
+}
+
+#[test]
+fn the_methods_whose_blades_cannot_skid_are_refused_on_a_scene_with_a_limit() {
+    for name in [
+        "mclachlan-perlmutter",
+        "rapier-motor-f64",
+        "rapier-motor-f32",
+        "rapier-projection-f64",
+        "rapier-projection-f32",
+    ] {
+        let t = limited_skate(&format!("methods = [\"chaplygin\", \"{name}\"]"));
+        let msg = refused_at(&t, nth(&t, &format!("\"{name}\""), 0), "methods");
+        assert!(
+            msg.contains(&format!(
+                "`{name}` cannot run a scene with a `max_lateral_force`"
+            )),
+            "{msg}"
+        );
+        assert!(
+            msg.contains("chaplygin, rapier-geometric-f64, rapier-geometric-f32"),
+            "{msg}"
+        );
+    }
+    // Without `methods`, the default is those that skid.
+    let s = Scenario::parse(&limited_skate(""), "ok.toml").unwrap();
+    let skid = ["chaplygin", "rapier-geometric-f64", "rapier-geometric-f32"];
+    assert_eq!(s.methods, skid);
+}
+
+#[test]
+fn a_limited_blades_slip_at_the_start_is_kept_and_the_rest_projected() {
+    // The cart's blade limited, the arm off the revolute: the revolute's rows are projected
+    // (the anchors' velocities agree), the blade's slip is left as the file gives it.
+    let arm = "velocity = [1.0, 0.0]\nomega = 0.0\n\n[[knife_edge]]";
+    let off = edit(SCENE, arm, &arm.replace("[1.0, 0.0]", "[1.0, 0.3]"));
+    let t = edit(
+        &off,
+        "blade = [2.0, 0.0]",
+        "blade = [2.0, 0.0]\nmax_lateral_force = 1.0",
+    );
+    let s = Scenario::parse(&t, "ok.toml").unwrap();
+    let (scene, start) = (&s.bodies().scene, &s.bodies().start);
+    let j = jacobian(scene, start) * start.velocities(scene);
+    // Measured: the revolute's rows 0 and 0 (round-off of O(1) speeds at most); the blade's
+    // slip 0.0667 m/s.
+    assert!(j[1].abs() < 1e-16 && j[2].abs() < 1e-16, "{j}");
+    assert!(j[0].abs() > 0.05, "{j}");
+}

@@ -186,11 +186,35 @@ impl Checker<'_> {
                 ));
             }
             let point = self.pair(&e.point, &field("point"))?;
-            Ok(KnifeEdge { body, point, blade })
+            let max_lateral_force = (e.max_lateral_force.as_ref())
+                .map(|f| self.lateral_limit(f, &field("max_lateral_force")))
+                .transpose()?;
+            Ok(KnifeEdge {
+                body,
+                point,
+                blade,
+                max_lateral_force,
+            })
         };
         (entries(&raw.knife_edge).iter().enumerate())
             .map(|(k, e)| edge(k, e.get_ref()))
             .collect()
+    }
+
+    /// A knife edge's `max_lateral_force`: positive and finite (no key is no limit).
+    fn lateral_limit(&self, f: &At<f64>, field: &str) -> Result<f64, ScenarioError> {
+        let x = *f.get_ref();
+        if x.is_finite() && x > 0.0 {
+            return Ok(x);
+        }
+        Err(self.error(
+            f.span(),
+            field,
+            format!(
+                "must be a positive, finite force (the most the blade holds across itself, in \
+                 N; leave the key out for no limit), got {x}"
+            ),
+        ))
     }
 
     /// The two bodies and anchors of a revolute or a spring.
