@@ -119,6 +119,9 @@ pub struct Sample {
     /// The constraint reactions the method applied over its last step, where it computes
     /// them.
     pub reactions: Option<Reactions>,
+    /// The bodies' knife edges that skid at this sample (their limit reached, so that their
+    /// slip is motion, not a violation), by knife-edge index; empty for the other systems.
+    pub skidding: Vec<usize>,
 }
 
 impl Sample {
@@ -128,6 +131,7 @@ impl Sample {
             t,
             state: SystemState::Fork(state),
             reactions: reactions.map(|(r1, r2)| Reactions::Fork(r1, r2)),
+            skidding: Vec::new(),
         }
     }
 
@@ -137,16 +141,25 @@ impl Sample {
             t,
             state: SystemState::Sleigh(state),
             reactions: reaction.map(Reactions::Sleigh),
+            skidding: Vec::new(),
         }
     }
 
-    /// A sample of the bodies (no reactions are reported for them).
+    /// A sample of the bodies (no reactions are reported for them), every blade holding.
     pub fn bodies(t: f64, state: BodiesState) -> Self {
         Self {
             t,
             state: SystemState::Bodies(state),
             reactions: None,
+            skidding: Vec::new(),
         }
+    }
+
+    /// This sample with the knife edges `skidding` (by index) skidding.
+    #[must_use]
+    pub fn with_skidding(mut self, skidding: Vec<usize>) -> Self {
+        self.skidding = skidding;
+        self
     }
 
     /// The bodies' state, if this is a sample of the bodies.

@@ -2,6 +2,7 @@ mod adaptive;
 mod bodies;
 mod bodies_mclachlan;
 mod bodies_resting;
+pub mod bodies_skid;
 mod bounce;
 mod closed_form;
 mod mclachlan;

@@ -2,7 +2,7 @@
 //! the law applied, plastic where the contact comes to rest on it.
 
 use crate::bodies::{
-    BodiesState, Contact, NoImpact, accelerations_in_contact, contact_gap, contact_row,
+    BodiesState, Contact, NoImpact, accelerations_skidding, contact_gap, contact_row,
     impact_in_contact, kinetic_energy, knife_edge_residuals,
 };
 use crate::method::{Stop, StopReason};
@@ -76,7 +76,10 @@ impl BodiesReference {
             .map(|&c| (c, self.touch_time(c, t0, t1)))
             .collect();
         touches.sort_by(|a, b| a.1.total_cmp(&b.1));
-        let release = self.find_release();
+        let release = match (self.find_release(), self.find_blade_change()) {
+            (Some(r), Some(b)) => Some(if b.1 < r.1 { b } else { r }),
+            (r, b) => r.or(b),
+        };
         let Some(&(first, t)) = touches.first() else {
             self.touch = release;
             return Ok(());
@@ -166,8 +169,9 @@ impl BodiesReference {
             g.dot(&after.velocities(scene)),
         );
         // The normal acceleration after, from the equations (a rank loss was met by the law).
-        let pressing = accelerations_in_contact(scene, after, self.system.active())
-            .map_or(0.0, |a| -g.dot(&a.dv));
+        let (active, modes) = (self.system.active(), self.system.modes());
+        let pressing =
+            accelerations_skidding(scene, after, active, modes).map_or(0.0, |a| -g.dot(&a.dv));
         let returning = (self.impacts.last())
             .is_some_and(|last| last.contact == c && t - last.t < SIMULTANEOUS);
         let low = pressing > 0.0 && leaving * leaving / (2.0 * pressing) < RESTING_HEIGHT;

@@ -27,7 +27,8 @@ impl BodiesChaplygin {
 
 impl Method for BodiesChaplygin {
     fn advance_to(&mut self, t: f64) -> Result<Sample, Stop> {
-        self.0.advance_to(t).map(|s| Sample::bodies(t, s))
+        let state = self.0.advance_to(t)?;
+        Ok(Sample::bodies(t, state).with_skidding(self.0.skidding()))
     }
 
     fn steps(&self) -> u64 {

@@ -39,6 +39,24 @@
 //! ([`BodiesReference::releases`]). The gap is held at velocity level only, so it drifts with
 //! the integration's error; [`BodiesReference::max_contact_gap`] reports the largest.
 //!
+//! # Blades that skid
+//!
+//! Each knife edge has a mode ([`crate::bodies::BladeMode`], [`BodiesReference::blade_modes`]):
+//! a holding blade's row is one of the equations', a skidding one's leaves them and its force
+//! −F sign(w) joins the applied ones ([`crate::bodies::accelerations_skidding`]). At the start
+//! a limited blade whose point slides skids that way ([`crate::bodies::start_modes`]). After
+//! each step each limited blade is watched on the dense output: a holding blade's F − |λ| and a
+//! skidding one's slip times its sign. Where one turns from positive to not, its zero is
+//! bracketed by bisection to `IMPACT_TIME_TOLERANCE` (as a release is) and the integration
+//! restarts at the bracket's second end in the new mode ([`BodiesReference::blade_changes`]): a
+//! holding blade skids with the slip −sign λ; a skidding one whose slip reached 0 holds, unless
+//! the force that would hold it passes F, and then it skids the other way. At every restart
+//! (a change, an impact, a release) the modes are settled ([`crate::bodies::settle_modes`]):
+//! a holding blade that needs more than its limit skids. A change within one step and back
+//! within the same step is not seen, as a release is not. The friction's work
+//! ∫ Σ F |w| dt is accrued by Gauss–Legendre on each step's dense output
+//! ([`BodiesReference::friction_work`]), so that the energy's balance can be checked.
+//!
 //! The equations keep the constraints only up to the integration's error: the reference
 //! corrects nothing and reports its own revolute drift, the largest anchor gap at any accepted
 //! step's end or sample so far ([`BodiesReference::max_revolute_gap`]). A rank loss of the
@@ -48,6 +66,7 @@ mod impacts;
 pub mod mclachlan;
 mod method;
 mod resting;
+mod skids;
 mod system;
 
 use nalgebra::DVector;
@@ -56,9 +75,12 @@ pub use impacts::BodiesImpact;
 pub use mclachlan::{BodiesMcLachlan, BodiesStepFailure};
 pub use method::{BodiesChaplygin, BodiesMcLachlanMethod};
 pub use resting::{BodiesEvent, BodiesRelease};
+pub use skids::BladeChange;
 pub use system::BodiesSystem;
 
-use crate::bodies::{BodiesScene, BodiesState, Contact, contacts, revolute_gaps};
+use crate::bodies::{
+    BladeMode, BodiesScene, BodiesState, Contact, contacts, revolute_gaps, start_modes,
+};
 use crate::method::{Stop, StopReason};
 use crate::reference::dop853::Dop853Stepper;
 use crate::reference::events::{BetweenImpacts, cover};
@@ -74,6 +96,8 @@ pub struct BodiesReference {
     /// Each contact made active, with the time.
     activations: Vec<(Contact, f64)>,
     releases: Vec<BodiesRelease>,
+    blade_changes: Vec<BladeChange>,
+    work: skids::FrictionWork,
     /// Steps of the integrations before the current one (each impact restarts it).
     earlier_steps: u64,
     /// An event found in the current step, resolved once no sample before it is wanted.
@@ -89,7 +113,13 @@ impl BodiesReference {
         let y0 = start.to_vector(&scene);
         let max_revolute_gap = revolute_gaps(&scene, start).into_iter().fold(0.0, f64::max);
         let contacts = contacts(&scene);
-        let system = BodiesSystem::new(scene);
+        let mut system = BodiesSystem::new(scene);
+        if system.scene().has_lateral_limits() {
+            // A rank loss here is met again, and reported, by the first step.
+            if let Ok(modes) = start_modes(system.scene(), start, &[]) {
+                system.set_modes(modes);
+            }
+        }
         Self {
             solver: Dop853Stepper::new(&system, 0.0, y0, tolerance, tolerance),
             system,
@@ -98,6 +128,8 @@ impl BodiesReference {
             impacts: Vec::new(),
             activations: Vec::new(),
             releases: Vec::new(),
+            blade_changes: Vec::new(),
+            work: skids::FrictionWork::new(),
             earlier_steps: 0,
             touch: None,
             pending: None,
@@ -142,6 +174,31 @@ impl BodiesReference {
         self.system.active()
     }
 
+    /// Each knife edge's mode now (every blade holds in a scene without limits).
+    pub fn blade_modes(&self) -> &[BladeMode] {
+        self.system.modes()
+    }
+
+    /// The knife edges that skid now, by index.
+    pub fn skidding(&self) -> Vec<usize> {
+        (self.system.modes().iter().enumerate())
+            .filter(|(_, m)| m.skids())
+            .map(|(k, _)| k)
+            .collect()
+    }
+
+    /// The changes of the blades' modes so far.
+    pub fn blade_changes(&self) -> &[BladeChange] {
+        &self.blade_changes
+    }
+
+    /// The friction's work ∫ Σ F_k |w_k| dt over the skidding blades, from t = 0 to the last
+    /// time asked for ([`BodiesReference::advance_to`]): by Gauss–Legendre on each step's
+    /// dense output, so to the integration's tolerance.
+    pub fn friction_work(&self) -> f64 {
+        self.work.work
+    }
+
     /// The largest |gap| of an active contact at any accepted step's end or sample so far:
     /// held at velocity level, it drifts with the integration's error, as the revolutes do.
     pub fn max_contact_gap(&self) -> f64 {
@@ -161,6 +218,8 @@ impl BodiesReference {
 
     /// One accepted step, its gaps noted; a rank loss met on the way is the stop.
     fn step(&mut self) -> Result<(), Stop> {
+        // The last step was not cut by an event (which restarts): its work is whole.
+        self.accrue_work(self.solver.t());
         let h_max = self.h_max();
         let t = self.solver.t();
         let stepped = self.solver.step(&self.system, h_max);
@@ -187,13 +246,17 @@ impl BodiesReference {
         if self.pending.is_none() {
             cover(self, t)?;
         }
+        self.accrue_work(t);
         let s = self.state_of(&self.solver.state_at(t));
         self.note_gaps(&s);
         Ok(s)
     }
 
-    /// Restarts the integration at `t` from `s` (after an impact).
+    /// Restarts the integration at `t` from `s` (after an impact, a release or a blade's
+    /// change), the blades' modes settled there.
     fn restart(&mut self, t: f64, s: &BodiesState) {
+        self.accrue_work(t);
+        self.settle_blades(s);
         self.earlier_steps += self.solver.accepted();
         let y = s.to_vector(self.scene());
         self.solver = Dop853Stepper::new(&self.system, t, y, self.tolerance, self.tolerance);
@@ -223,6 +286,13 @@ impl BetweenImpacts for BodiesReference {
                 pushing_until,
             } => {
                 self.release(contact, pushing_until, at);
+                Ok(())
+            }
+            BodiesEvent::Blade {
+                knife_edge,
+                consistent_until,
+            } => {
+                self.change_blade(knife_edge, consistent_until, at);
                 Ok(())
             }
         }

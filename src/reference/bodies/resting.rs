@@ -1,13 +1,13 @@
 //! Resting and sliding contact in the bodies' reference: a contact held active while it
 //! pushes, its release located where its normal force crosses 0, and its gap watched.
 
-use crate::bodies::{BodiesState, Contact, contact_gap, normal_forces};
+use crate::bodies::{BodiesState, Contact, contact_gap, normal_forces_skidding};
 use crate::reference::events::clear_bracket;
 
 use super::BodiesReference;
 
-/// What ends an integration of the bodies' reference: a contact's gap closing, or an active
-/// contact's normal force turning negative.
+/// What ends an integration of the bodies' reference: a contact's gap closing, an active
+/// contact's normal force turning negative, or a blade's mode ending.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum BodiesEvent {
     /// The contact's gap turned negative: an impact.
@@ -19,6 +19,14 @@ pub enum BodiesEvent {
         /// The bracket's first end, where the normal force is still positive (the event's time
         /// is its second end).
         pushing_until: f64,
+    },
+    /// A limited blade's mode ends from the bracket's second end on: a holding blade's force
+    /// reaches its limit, or a skidding one's slip reaches 0.
+    Blade {
+        /// The knife edge.
+        knife_edge: usize,
+        /// The bracket's first end, where the mode still holds.
+        consistent_until: f64,
     },
 }
 
@@ -45,7 +53,8 @@ impl BodiesReference {
             .iter()
             .position(|&o| o == c)
             .expect("an active contact");
-        normal_forces(self.scene(), s, active).map_or(f64::NAN, |mu| mu[k])
+        normal_forces_skidding(self.scene(), s, active, self.system.modes())
+            .map_or(f64::NAN, |mu| mu[k])
     }
 
     /// The first active contact whose normal force turns from positive to not in the last
@@ -87,7 +96,7 @@ impl BodiesReference {
     pub(super) fn hold_if_pushing(&mut self, c: Contact, t: f64, s: &BodiesState) -> bool {
         let mut active = self.system.active().to_vec();
         active.push(c);
-        let pushing = normal_forces(self.scene(), s, &active)
+        let pushing = normal_forces_skidding(self.scene(), s, &active, self.system.modes())
             .is_ok_and(|mu| mu.last().is_some_and(|&m| pushes(m)));
         if pushing {
             self.system.activate(c);

@@ -1,11 +1,13 @@
-//! The bodies' equations as the integrator's system, with the contacts it holds active,
-//! keeping a rank loss for the caller.
+//! The bodies' equations as the integrator's system, with the contacts it holds active and
+//! the blades' modes, keeping a rank loss for the caller.
 
 use std::cell::RefCell;
 
 use nalgebra::DVector;
 
-use crate::bodies::{BodiesScene, Contact, RankLoss, rhs, rhs_in_contact};
+use crate::bodies::{
+    BladeMode, BodiesScene, Contact, RankLoss, holding, rhs, rhs_in_contact, rhs_skidding,
+};
 use crate::reference::dop853::Dynamics;
 
 /// [`crate::bodies::rhs`] as a [`Dynamics`]: on a rank loss the derivative is NaN (the stepper
@@ -15,6 +17,8 @@ pub struct BodiesSystem {
     scene: BodiesScene,
     /// The contacts held as rows ([`crate::bodies::rhs_in_contact`]); none: [`rhs`].
     active: Vec<Contact>,
+    /// Each knife edge's mode ([`crate::bodies::rhs_skidding`] while one skids).
+    modes: Vec<BladeMode>,
     rank_loss: RefCell<Option<RankLoss>>,
 }
 
@@ -22,6 +26,7 @@ impl BodiesSystem {
     /// The equations of `scene`.
     pub fn new(scene: BodiesScene) -> Self {
         Self {
+            modes: holding(&scene),
             scene,
             active: Vec::new(),
             rank_loss: RefCell::new(None),
@@ -48,6 +53,17 @@ impl BodiesSystem {
         self.active.retain(|&o| o != c);
     }
 
+    /// Each knife edge's mode.
+    pub fn modes(&self) -> &[BladeMode] {
+        &self.modes
+    }
+
+    /// The knife edges' modes from now on (one per knife edge).
+    pub fn set_modes(&mut self, modes: Vec<BladeMode>) {
+        debug_assert_eq!(modes.len(), self.scene.knife_edges().len());
+        self.modes = modes;
+    }
+
     /// The rank loss met since the last call, if any.
     pub fn take_rank_loss(&self) -> Option<RankLoss> {
         self.rank_loss.borrow_mut().take()
@@ -56,7 +72,9 @@ impl BodiesSystem {
 
 impl Dynamics<DVector<f64>> for BodiesSystem {
     fn derivative(&self, y: &DVector<f64>) -> DVector<f64> {
-        let rate = if self.active.is_empty() {
+        let rate = if self.modes.iter().any(|m| m.skids()) {
+            rhs_skidding(&self.scene, &self.active, &self.modes, y)
+        } else if self.active.is_empty() {
             rhs(&self.scene, y)
         } else {
             rhs_in_contact(&self.scene, &self.active, y)
