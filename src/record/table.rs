@@ -202,6 +202,13 @@ fn notes_of(run: &ScenarioRun, r: &crate::run::MethodRun, m: &Metrics) -> Vec<St
             list.join(", ")
         ));
     }
+    if let Some(slip) = m.max_slip.filter(|w| *w > 0.0) {
+        notes.push(format!(
+            "  {}: a skidding blade slipped at up to {} m/s (its limit lets it; not in `constraint`)",
+            r.method.name,
+            sci(slip)
+        ));
+    }
     if let Some(stop) = &r.stop {
         notes.push(format!("  {}: {}", r.method.name, stop));
     }

@@ -16,10 +16,13 @@ pub enum ConstraintResiduals {
     Sleigh(f64),
     /// The bodies' largest knife-edge residual |n · v_P| and largest revolute gap.
     Bodies {
-        /// max |n · v_P| over the knife edges (0 without any).
+        /// max |n · v_P| over the knife edges that hold (0 without any).
         knife: f64,
         /// max over the revolutes of the anchors' distance (0 without any).
         joint_gap: f64,
+        /// max |n · v_P| over the knife edges that skid: their slip speed, which their limit
+        /// allows (0 when none skids).
+        slip: f64,
     },
 }
 
@@ -38,6 +41,14 @@ impl ConstraintResiduals {
     pub fn joint_gap(&self) -> Option<f64> {
         match self {
             Self::Bodies { joint_gap, .. } => Some(*joint_gap),
+            _ => None,
+        }
+    }
+
+    /// The bodies' largest slip speed of a skidding blade, if these are the bodies'.
+    pub fn slip(&self) -> Option<f64> {
+        match self {
+            Self::Bodies { slip, .. } => Some(*slip),
             _ => None,
         }
     }
@@ -240,8 +251,10 @@ impl<'a> Measure<'a> {
 
 impl Measure<'_> {
     /// The bodies: position error max |r − r_ref| over every centre of mass and knife-edge
-    /// point ([`crate::bodies::tracked_points`]), the largest knife-edge residual, the largest
-    /// revolute gap; no reactions. With contacts the energy drift is taken from the
+    /// point ([`crate::bodies::tracked_points`]), the largest knife-edge residual of the blades
+    /// that hold and the largest slip of those that skid (the sample's
+    /// [`Sample::skidding`]), the largest revolute gap; no reactions. With contacts, or blades
+    /// that may skid (whose friction takes energy), the energy drift is taken from the
     /// reference's energy at the same time, as the fork's with walls.
     fn bodies(&self, scene: &PlanarScene, s: &Sample, reference: Option<&Sample>) -> SampleMetrics {
         use crate::bodies::{
@@ -258,7 +271,9 @@ impl Measure<'_> {
         });
         let energy = scene.energy(st);
         let touching = contacts(sc);
-        let energy_drift = match (touching.is_empty(), at_reference) {
+        // A skidding blade's friction takes energy as an impact does: drift from the reference.
+        let conserved = touching.is_empty() && !sc.has_lateral_limits();
+        let energy_drift = match (conserved, at_reference) {
             (false, Some(r)) => {
                 (energy - scene.energy(r)).abs() / self.e0.abs().max(f64::MIN_POSITIVE)
             }
@@ -266,6 +281,14 @@ impl Measure<'_> {
             (true, _) => self.drift(energy),
         };
         let largest = |v: Vec<f64>| v.into_iter().map(f64::abs).fold(0.0, f64::max);
+        let (mut holding, mut skidding) = (Vec::new(), Vec::new());
+        for (k, w) in knife_edge_residuals(sc, st).into_iter().enumerate() {
+            if s.skidding.contains(&k) {
+                skidding.push(w);
+            } else {
+                holding.push(w);
+            }
+        }
         let penetration = (!touching.is_empty()).then(|| {
             (touching.iter())
                 .map(|&c| -contact_gap(sc, st, c))
@@ -275,8 +298,9 @@ impl Measure<'_> {
             t: s.t,
             position_error,
             residuals: ConstraintResiduals::Bodies {
-                knife: largest(knife_edge_residuals(sc, st)),
+                knife: largest(holding),
                 joint_gap: largest(revolute_gaps(sc, st)),
+                slip: largest(skidding),
             },
             energy,
             energy_drift,

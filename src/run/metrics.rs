@@ -82,6 +82,9 @@ pub struct Metrics {
     pub max_penetration: Option<f64>,
     /// The bodies' largest revolute gap over the samples (None for the fork and the sleigh).
     pub max_joint_gap: Option<f64>,
+    /// The bodies' largest slip speed |n · v_P| of a skidding blade over the samples: not a
+    /// violation, so not in `max_constraint_violation` (None for the fork and the sleigh).
+    pub max_slip: Option<f64>,
     /// With walls: the worst impact-time error against the reference's impacts (see
     /// [`impact_time_error`]).
     pub max_impact_time_error: Option<f64>,
@@ -158,6 +161,7 @@ impl Metrics {
         let drifts = drifts(&series, i0);
         let max_penetration = max_present(series.iter().map(|m| m.penetration));
         let max_joint_gap = max_present(series.iter().map(|m| m.residuals.joint_gap()));
+        let max_slip = max_present(series.iter().map(|m| m.residuals.slip()));
         let max_impact_time_error = impact_time_error(&run.impacts, &reference.impacts);
         let max_reaction_error = max_present(series.iter().map(|m| m.reaction_error));
         let max_reaction_orthogonality =
@@ -171,6 +175,7 @@ impl Metrics {
             drifts,
             max_penetration,
             max_joint_gap,
+            max_slip,
             max_impact_time_error,
             max_reaction_error,
             max_reaction_orthogonality,

@@ -9,12 +9,17 @@
 //! pendulum) is stepped at the integrator's order too. A spring between bodies of one joint
 //! group is a force field the geometric step evaluates at its stages; any other spring is a
 //! rapier user force, set at each step's start (first order).
+//!
+//! A knife edge with a `max_lateral_force` is the plugin's limited blade
+//! ([`KnifeEdge::max_lateral_force`]); [`RapierBodies::skidding`] says which skid, so that the
+//! metrics count their slip as slip, not as a violation.
 
 use nalgebra::Vector2;
 
 use super::joints::{
     Blade, BodyPoses, ContactField, ForceFieldInF64, Impact, Integrator, KnifeEdge,
-    NonholonomicError, NonholonomicJointSet, NonholonomicSolver, RapierJoints,
+    NonholonomicError, NonholonomicJointHandle, NonholonomicJointSet, NonholonomicSolver,
+    RapierJoints,
 };
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
@@ -134,6 +139,10 @@ pub struct RapierBodies {
     sets: Sets,
     bodies: RigidBodySet,
     joints: NonholonomicJointSet,
+    /// The first copy's knife edges, by knife-edge index (none under the motors).
+    knives: Vec<NonholonomicJointHandle>,
+    /// True once a step was taken.
+    stepped: bool,
     solver: NonholonomicSolver,
     field: SpringField,
     /// Under [`Scheme::Motor`]: each copy's knife edges' motors, by knife-edge index.
@@ -175,6 +184,7 @@ impl RapierBodies {
             })
             .collect();
         let mut joints = NonholonomicJointSet::new();
+        let mut knives = Vec::new();
         let mut motors = Vec::new();
         let ground =
             (scheme == Some(Scheme::Motor)).then(|| bodies.insert(RigidBodyBuilder::fixed()));
@@ -182,7 +192,12 @@ impl RapierBodies {
             Self::insert_revolutes(scene, copy, &mut sets.impulse_joints);
             match (scheme, ground) {
                 (Some(_), Some(g)) => motors.push(Self::insert_motors(scene, copy, g, &mut sets)),
-                (Some(_), None) => Self::insert_knife_edges(scene, copy, &mut joints),
+                (Some(_), None) => {
+                    let inserted = Self::insert_knife_edges(scene, copy, &mut joints);
+                    if knives.is_empty() {
+                        knives = inserted;
+                    }
+                }
                 (None, _) => {}
             }
         }
@@ -204,6 +219,8 @@ impl RapierBodies {
             sets,
             bodies,
             joints,
+            knives,
+            stepped: false,
             solver,
             field: SpringField {
                 scene: scene.clone(),
@@ -275,15 +292,23 @@ impl RapierBodies {
         }
     }
 
+    /// The scene's knife edges on `copy`, each with its lateral force limit; their handles by
+    /// knife-edge index.
     fn insert_knife_edges(
         scene: &BodiesScene,
         copy: &[RigidBodyHandle],
         joints: &mut NonholonomicJointSet,
-    ) {
-        for e in scene.knife_edges() {
-            let blade = Blade::Fixed(from64(e.blade));
-            joints.insert(KnifeEdge::new(copy[e.body], blade).local_point(from64(e.point)));
-        }
+    ) -> Vec<NonholonomicJointHandle> {
+        (scene.knife_edges().iter())
+            .map(|e| {
+                let blade = Blade::Fixed(from64(e.blade));
+                let mut knife = KnifeEdge::new(copy[e.body], blade).local_point(from64(e.point));
+                if let Some(f) = e.max_lateral_force {
+                    knife = knife.max_lateral_force(real(f));
+                }
+                joints.insert(knife)
+            })
+            .collect()
     }
 
     fn insert_motors(
@@ -421,6 +446,7 @@ impl RapierBodies {
         }
         self.sets.quarantined()?;
         self.unwrap_angles();
+        self.stepped = true;
         Ok(())
     }
 
@@ -461,6 +487,27 @@ impl RapierBodies {
     /// The knife edges (none under the motors).
     pub fn joints(&self) -> &NonholonomicJointSet {
         &self.joints
+    }
+
+    /// The first copy's knife edges that skidded in the last step, by knife-edge index
+    /// ([`super::joints::NonholonomicJoint::skids`]). Before the first step, the limited
+    /// blades whose point slides across them: the start the scene gives, which no step made.
+    pub fn skidding(&self) -> Vec<usize> {
+        if !self.stepped {
+            let s = self.state();
+            let w = crate::bodies::knife_edge_residuals(&self.field.scene, &s);
+            let edges = self.field.scene.knife_edges().iter().zip(w);
+            return (edges.enumerate())
+                .filter(|(k, (e, w))| {
+                    e.max_lateral_force.is_some() && *w != 0.0 && *k < self.knives.len()
+                })
+                .map(|(k, _)| k)
+                .collect();
+        }
+        (self.knives.iter().enumerate())
+            .filter(|(_, h)| self.joints.get(**h).is_some_and(|j| j.skids()))
+            .map(|(k, _)| k)
+            .collect()
     }
 
     /// The impacts that the joints solved in the last step, each with its time after the

@@ -60,7 +60,7 @@ impl Stepper for RapierBodies {
     }
 
     fn sample(&self, t: f64) -> Sample {
-        Sample::bodies(t, self.state())
+        Sample::bodies(t, self.state()).with_skidding(self.skidding())
     }
 
     fn stop_reason(&self, error: BodiesStepError, t: f64) -> StopReason {
