@@ -86,3 +86,42 @@ fn a_horizon_shows_in_the_position_error_cell_and_the_whole_run_in_a_note() {
     );
     assert!(out.contains(&note), "{out}");
 }
+
+#[test]
+fn a_skidding_blades_slip_shows_in_a_note_not_in_the_constraint_cell() {
+    // The skate launched across its blade (F = 0.5) skids for the whole second.
+    let text = crate::reference::bodies_skid::Skate {
+        mass: 2.0,
+        inertia: 0.3,
+        velocity: [1.0, 0.81],
+        limit: 0.5,
+        duration: 1.0,
+        ..Default::default()
+    }
+    .text();
+    let s = crate::common::scenario(&text).with_methods(vec!["chaplygin", "rapier-geometric-f64"]);
+    let run = run_scenario(&s);
+    let metrics = run.metrics();
+    let out = table::summary(&run, &metrics);
+    for (r, m) in run.runs.iter().zip(&metrics) {
+        let slip = m.max_slip.unwrap();
+        // The slip at t = 0, the file's 0.81 m/s, for both.
+        assert_eq!(slip, 0.81, "{}", r.method.name);
+        let note = format!(
+            "{}: a skidding blade slipped at up to {slip:.2e} m/s (its limit lets it; not in \
+             `constraint`)",
+            r.method.name
+        );
+        assert!(out.contains(&note), "{out}");
+        let row = out
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(r.method.name))
+            .unwrap();
+        assert_eq!(row.split_whitespace().nth(4), Some("0.00e0"), "{row}");
+    }
+    // A scene whose blades hold has no such note.
+    let mut plain = comparison("train.toml");
+    plain.duration = 0.2;
+    let run = run_scenario(&plain);
+    assert!(!table::summary(&run, &run.metrics()).contains("skidding"));
+}

@@ -175,4 +175,13 @@ fn steps_and_scenes_it_cannot_take_are_refused() {
     let start = start_of(&with_disk);
     let refused = BodiesMcLachlan::new(with_disk, &start, 0.01).err();
     assert_eq!(refused, Some(BodiesStepFailure::Contacts { count: 1 }));
+    // A blade that may skid: the step holds every blade, so it refuses.
+    let mut spec = train();
+    spec.knife_edges[1].max_lateral_force = Some(0.5);
+    let limited = BodiesScene::new(spec).unwrap();
+    let start = start_of(&limited);
+    let refused = BodiesMcLachlan::new(limited, &start, 0.01).err();
+    assert_eq!(refused, Some(BodiesStepFailure::LateralLimits { count: 1 }));
+    let message = refused.unwrap().to_string();
+    assert!(message.contains("max_lateral_force"), "{message}");
 }

@@ -35,8 +35,9 @@ pub struct BodiesMcLachlan {
 }
 
 impl BodiesMcLachlan {
-    /// From `start` at t = 0, stepping by `dt`; refuses a step that is not positive and finite
-    /// and a scene whose disks could meet a wall or each other (there is no impact law here).
+    /// From `start` at t = 0, stepping by `dt`; refuses a step that is not positive and finite,
+    /// a scene whose disks could meet a wall or each other (there is no impact law here) and
+    /// one whose blades may skid (no active set here).
     pub fn new(
         scene: BodiesScene,
         start: &BodiesState,
@@ -48,6 +49,12 @@ impl BodiesMcLachlan {
         let count = contacts(&scene).len();
         if count > 0 {
             return Err(BodiesStepFailure::Contacts { count });
+        }
+        let limited = (scene.knife_edges().iter())
+            .filter(|e| e.max_lateral_force.is_some())
+            .count();
+        if limited > 0 {
+            return Err(BodiesStepFailure::LateralLimits { count: limited });
         }
         let y = start.to_vector(&scene);
         let n = scene.dof_count();

@@ -21,6 +21,11 @@ pub enum BodiesStepFailure {
         /// How many contacts the scene could make.
         count: usize,
     },
+    /// The scene has knife edges with a lateral force limit: the step here holds every blade.
+    LateralLimits {
+        /// How many knife edges have one.
+        count: usize,
+    },
     /// The rows at q½ (where λ acts) or at q₁ (the end projection) are dependent.
     RankLoss(RankLoss),
     /// Newton did not settle within [`MAX_NEWTON_ITERATIONS`]; `update` is its last velocity
@@ -60,6 +65,11 @@ impl fmt::Display for BodiesStepFailure {
             Self::Contacts { count } => write!(
                 f,
                 "the scene has {count} possible contact(s); (4.18) here has no impact law"
+            ),
+            Self::LateralLimits { count } => write!(
+                f,
+                "the scene has {count} knife edge(s) with a max_lateral_force; (4.18) here \
+                 holds every blade"
             ),
             Self::RankLoss(loss) => write!(f, "{loss}"),
             Self::NotConverged { update } => write!(
