@@ -174,9 +174,10 @@ impl Sets {
     ) -> Result<(), NonholonomicError> {
         self.step(bodies, gravity);
         self.quarantined()?;
+        let dt = self.params.dt;
         self.with_impulse_joints(|_, ij| match contacts {
             Some(c) => solver.project_with_contacts(joints, bodies, ij, c),
-            None => solver.project(joints, bodies, ij),
+            None => solver.project_over(joints, bodies, ij, dt),
         })
     }
 

@@ -19,7 +19,7 @@ use super::joint::{JointImpulse, lateral_limit};
 use super::set::NonholonomicJointSet;
 use super::snapshot::{BodyState, JointSlots, Pose, RowKind, Vel, v64};
 use super::solver::{Integrator, NonholonomicSolver, Saved, StepStage};
-use super::{real, wide};
+use super::{Real, real, wide};
 
 /// Which stage of a step a group solve makes, with what its write-back needs.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -104,16 +104,36 @@ impl NonholonomicSolver {
     /// them is soft), then the velocities onto all the rows. Rapier keeps solving them in its
     /// step: `project` gives back any that [`Self::step`] took.
     /// On an error no velocity is changed.
+    ///
+    /// A blade with a [`KnifeEdge::max_lateral_force`](super::KnifeEdge::max_lateral_force)
+    /// holds here as a plain knife edge: a force limit bounds an impulse only over a step's
+    /// length, which [`Self::project_over`] is given.
     pub fn project(
         &mut self,
         joints: &mut NonholonomicJointSet,
         bodies: &mut RigidBodySet,
         impulse_joints: &mut ImpulseJointSet,
     ) -> Result<(), NonholonomicError> {
+        self.project_over(joints, bodies, impulse_joints, Real::INFINITY)
+    }
+
+    /// [`Self::project`] after a step of `dt`: a blade's impulse is at most its
+    /// `max_lateral_force` times `dt`, beyond which it skids.
+    pub fn project_over(
+        &mut self,
+        joints: &mut NonholonomicJointSet,
+        bodies: &mut RigidBodySet,
+        impulse_joints: &mut ImpulseJointSet,
+        dt: Real,
+    ) -> Result<(), NonholonomicError> {
         self.impacts.clear();
         self.find_reach(None);
         let rapier = Rapier::Shared(impulse_joints);
-        self.projection(joints, bodies, rapier, Solve::default())
+        let solve = Solve {
+            h: wide(dt),
+            ..Solve::default()
+        };
+        self.projection(joints, bodies, rapier, solve)
     }
 
     /// [`Self::project`] with contacts: where a contact of `contacts` touches (its distance at

@@ -286,6 +286,8 @@ impl<'a> GroupSolver<'a> {
         self.settle_positions(joints)?;
         self.rows_and_factor(joints)?;
         if self.load_limits(joints) {
+            // No step length (a user's projection with contacts): limits bound no impulse.
+            let h = if h > 0.0 { h } else { f64::INFINITY };
             self.project_within_limits(h, lambda)?;
         } else {
             self.project_onto_rows();

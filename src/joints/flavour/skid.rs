@@ -150,7 +150,7 @@ impl GroupSolver<'_> {
             // The bounds on the impulses, by the last round's normal impulses.
             for i in 0..m {
                 let bound = self.bound(i, &self.s.impulse);
-                self.s.slips[i] = self.s.slides[i] * if self.s.frictions[i].0 > 0.0 { bound } else { bound * h };
+                self.s.slips[i] = self.s.slides[i] * self.impulse_bound(i, bound, h);
             }
             self.s.col.copy_from_slice(&self.s.slips);
             self.vel.copy_from_slice(&self.s.u);
@@ -160,7 +160,7 @@ impl GroupSolver<'_> {
             for i in 0..m {
                 let imp = self.s.impulse[i];
                 let bound = self.bound(i, &self.s.impulse);
-                let bound = if self.s.frictions[i].0 > 0.0 { bound } else { bound * h };
+                let bound = self.impulse_bound(i, bound, h);
                 if self.s.slides[i] == 0.0 && imp.abs() > bound {
                     self.s.slides[i] = imp.signum();
                     changed = true;
@@ -173,9 +173,16 @@ impl GroupSolver<'_> {
             }
         }
         for i in (0..m).filter(|&i| self.bounded(i)) {
-            lambda[i] = if h > 0.0 { self.s.impulse[i] / h } else { 0.0 };
+            lambda[i] = if h > 0.0 && h.is_finite() { self.s.impulse[i] / h } else { 0.0 };
         }
         Ok(())
+    }
+
+    /// Row `i`'s bound on its impulse in a projection over `h`: a friction row's `bound` is one
+    /// already (μ times the normals' impulses), a blade's limit is a force, times `h` (none
+    /// over an unknown, infinite `h`, but a zero limit stays zero).
+    fn impulse_bound(&self, i: usize, bound: f64, h: f64) -> f64 {
+        if self.s.frictions[i].0 > 0.0 || bound == 0.0 { bound } else { bound * h }
     }
 
     /// The velocities projected onto the rows with each sliding row's impulse given, in
