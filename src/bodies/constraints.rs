@@ -104,6 +104,20 @@ pub fn knife_edge_residuals(scene: &BodiesScene, s: &BodiesState) -> Vec<f64> {
         .collect()
 }
 
+/// Each knife edge's slip angle: the angle between its blade and its point's velocity,
+/// atan2(|n · v_P|, |t · v_P|) in [0, π/2] (a car's drift angle at a skidding axle; 0 for a
+/// point at rest).
+pub fn knife_edge_slip_angles(scene: &BodiesScene, s: &BodiesState) -> Vec<f64> {
+    (scene.knife_edges().iter().enumerate())
+        .map(|(k, e)| {
+            let n = knife_normal(scene, s, k);
+            let v = s.bodies[e.body].point_velocity(e.point);
+            let along = Vector2::new(n.y, -n.x).dot(&v);
+            n.dot(&v).abs().atan2(along.abs())
+        })
+        .collect()
+}
+
 /// Each revolute's gap: the distance between its two anchors in the world.
 pub fn revolute_gaps(scene: &BodiesScene, s: &BodiesState) -> Vec<f64> {
     (scene.revolutes().iter())

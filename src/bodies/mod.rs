@@ -151,7 +151,8 @@ pub use active::{
 };
 pub use constraints::{
     Projection, RANK_TOLERANCE, VelocityMove, constraint_rows, factor, factor_rows, jacobian,
-    jacobian_dot_v, knife_edge_residuals, project_velocities, revolute_gaps,
+    jacobian_dot_v, knife_edge_residuals, knife_edge_slip_angles, project_velocities,
+    revolute_gaps,
 };
 pub use contacts::{
     Contact, NoImpact, contact_gap, contact_normal, contact_row, contacts, disk_gap, impact,

@@ -123,7 +123,7 @@ const SLEIGH: &[SystemKind] = &[SystemKind::Sleigh];
 const BODIES: &[SystemKind] = &[SystemKind::Bodies];
 
 /// The metrics recorded, in the order of their views.
-const METRICS: [Metric; 11] = [
+const METRICS: [Metric; 12] = [
     Metric {
         key: "position_error",
         title: "position error vs reference",
@@ -134,6 +134,12 @@ const METRICS: [Metric; 11] = [
         key: "knife_edges",
         title: "knife edges: max |n·v_P|",
         value: |m| m.residuals.joint_gap().map(|_| m.constraint_violation()),
+        systems: BODIES,
+    },
+    Metric {
+        key: "slip_angle",
+        title: "skidding blades: max slip angle (deg)",
+        value: |m| m.residuals.slip_angle().map(f64::to_degrees),
         systems: BODIES,
     },
     Metric {
@@ -192,9 +198,18 @@ const METRICS: [Metric; 11] = [
     },
 ];
 
-/// The metrics a system has, in the order of their views.
-fn metrics_of(kind: SystemKind) -> impl Iterator<Item = &'static Metric> {
-    METRICS.iter().filter(move |m| m.systems.contains(&kind))
+/// The metrics a scenario's system has, in the order of their views: the slip angle only
+/// where blades may skid.
+fn metrics_of(scenario: &Scenario) -> impl Iterator<Item = &'static Metric> {
+    let (kind, skids) = (scenario.kind(), may_skid(&scenario.system));
+    METRICS
+        .iter()
+        .filter(move |m| m.systems.contains(&kind) && (m.key != "slip_angle" || skids))
+}
+
+/// Whether a system's blades may skid (a bodies scene with a `max_lateral_force`).
+fn may_skid(system: &SystemScene) -> bool {
+    matches!(system, SystemScene::Bodies(b) if b.scene.has_lateral_limits())
 }
 
 /// The two masses, as trajectory entity names.
@@ -657,8 +672,7 @@ fn log_method(
     metrics: &Metrics,
 ) -> Result<(), String> {
     let (name, color) = (pen.name, pen.color);
-    let kind = scenario.kind();
-    for metric in metrics_of(kind) {
+    for metric in metrics_of(scenario) {
         let style = SeriesLines::new().with_names([name]).with_colors([color]);
         rec.log_static(metric_path(metric.key, name), &style)
             .map_err(rerun_error)?;
@@ -679,7 +693,7 @@ fn log_method(
             }
             previous = Some(sample);
         }
-        for metric in metrics_of(kind) {
+        for metric in metrics_of(scenario) {
             log_scalar(
                 rec,
                 &metric_path(metric.key, name),
@@ -917,9 +931,12 @@ fn blueprint_messages(runs: &[(ScenarioRun, Vec<Metrics>)]) -> Result<Vec<LogMsg
         .with_contents([format!("+ /{WORLD}/**")])
         .into();
     let world_id = view_id(&world)?;
+    // The slip angle's chart only where blades may skid.
+    let skids = runs.iter().any(|(r, _)| may_skid(&r.scenario.system));
     let shown = METRICS
         .iter()
-        .filter(|m| m.systems.iter().any(|k| systems.contains(k)));
+        .filter(|m| m.systems.iter().any(|k| systems.contains(k)))
+        .filter(|m| m.key != "slip_angle" || skids);
     let mut charts: Vec<ContainerLike> = shown
         .map(|m| {
             TimeSeriesView::new(m.title)

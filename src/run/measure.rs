@@ -23,6 +23,9 @@ pub enum ConstraintResiduals {
         /// max |n · v_P| over the knife edges that skid: their slip speed, which their limit
         /// allows (0 when none skids).
         slip: f64,
+        /// The largest slip angle of those (radians; 0 when none skids), in a scene whose
+        /// blades may skid (None in others).
+        slip_angle: Option<f64>,
     },
 }
 
@@ -41,6 +44,15 @@ impl ConstraintResiduals {
     pub fn joint_gap(&self) -> Option<f64> {
         match self {
             Self::Bodies { joint_gap, .. } => Some(*joint_gap),
+            _ => None,
+        }
+    }
+
+    /// The bodies' largest slip angle of a skidding blade (radians), if these are the
+    /// bodies'.
+    pub fn slip_angle(&self) -> Option<f64> {
+        match self {
+            Self::Bodies { slip_angle, .. } => *slip_angle,
             _ => None,
         }
     }
@@ -258,7 +270,8 @@ impl Measure<'_> {
     /// reference's energy at the same time, as the fork's with walls.
     fn bodies(&self, scene: &PlanarScene, s: &Sample, reference: Option<&Sample>) -> SampleMetrics {
         use crate::bodies::{
-            contact_gap, contacts, knife_edge_residuals, revolute_gaps, tracked_points,
+            contact_gap, contacts, knife_edge_residuals, knife_edge_slip_angles, revolute_gaps,
+            tracked_points,
         };
         let st = s.bodies_state().expect("a bodies sample");
         let sc = &scene.scene;
@@ -289,6 +302,11 @@ impl Measure<'_> {
                 holding.push(w);
             }
         }
+        let angles = knife_edge_slip_angles(sc, st).into_iter().enumerate();
+        let skidding_angles = angles
+            .filter(|(k, _)| s.skidding.contains(k))
+            .map(|(_, a)| a)
+            .collect();
         let penetration = (!touching.is_empty()).then(|| {
             (touching.iter())
                 .map(|&c| -contact_gap(sc, st, c))
@@ -301,6 +319,7 @@ impl Measure<'_> {
                 knife: largest(holding),
                 joint_gap: largest(revolute_gaps(sc, st)),
                 slip: largest(skidding),
+                slip_angle: sc.has_lateral_limits().then(|| largest(skidding_angles)),
             },
             energy,
             energy_drift,

@@ -443,3 +443,54 @@ fn trail_starts(file: &Decoded) -> Vec<(String, TimeRangeBoundary)> {
         })
         .collect()
 }
+
+/// A skate launched sideways (its blade skids until t = 3.24): the recording charts the
+/// skidding blades' slip angle, atan2(|n · v_P|, |t · v_P|) in degrees, from each sample.
+#[test]
+fn a_skidding_scene_records_the_slip_angle_of_its_blades() {
+    use crate::reference::bodies_skid::Skate;
+    let text = Skate {
+        mass: 2.0,
+        inertia: 0.3,
+        velocity: [1.0, 0.81],
+        limit: 0.5,
+        duration: 4.0,
+        ..Skate::default()
+    }
+    .text()
+    .replace(
+        "methods = [\"chaplygin\"]",
+        "methods = [\"chaplygin\", \"rapier-geometric-f64\"]",
+    );
+    let s = Scenario::parse(&text, "skate.toml").unwrap_or_else(|e| panic!("{e}"));
+    let dir = TempDir::new("skid");
+    let (scenario_run, metrics) = run(&s);
+    let path = dir.join("skate.rrd");
+    write(&path, &[(scenario_run.clone(), metrics)]);
+    let file = decode(&path);
+    let store = file.recording("nhfork-skate");
+    assert_eq!(scenario_run.runs.len(), 2, "the reference and the engine");
+    for r in &scenario_run.runs {
+        let name = r.method.name;
+        let c = Scalars::descriptor_scalars().component;
+        let series = rows::<Scalar>(&file, &store, &format!("metrics/slip_angle/{name}"), c);
+        assert_eq!(series.len(), r.samples.len(), "{name}");
+        for (row, sample) in series.iter().zip(&r.samples) {
+            let v = sample.bodies_state().unwrap().bodies[0].velocity;
+            let skids = !sample.skidding.is_empty();
+            let expected = if skids {
+                v.y.abs().atan2(v.x.abs()).to_degrees()
+            } else {
+                0.0
+            };
+            // f32 in the file: measured 1e-6 degrees; bound 1e-4.
+            assert!(
+                (row[0].0.0 as f64 - expected).abs() < 1e-4,
+                "{name} at {}",
+                sample.t
+            );
+        }
+        assert!(series[0][0].0.0 > 30.0, "{name}: it starts skidding at 39°");
+    }
+    assert_footer(&file);
+}
