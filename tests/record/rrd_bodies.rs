@@ -483,12 +483,8 @@ fn a_skidding_scene_records_the_slip_angle_of_its_blades() {
             } else {
                 0.0
             };
-            // f32 in the file: measured 1e-6 degrees; bound 1e-4.
-            assert!(
-                (row[0].0.0 as f64 - expected).abs() < 1e-4,
-                "{name} at {}",
-                sample.t
-            );
+            // The file keeps the f64: the same figure to the last bit.
+            assert!(row[0].0.0 == expected, "{name} at {}", sample.t);
         }
         assert!(series[0][0].0.0 > 30.0, "{name}: it starts skidding at 39°");
     }
