@@ -7,6 +7,6 @@ mod bodies;
 mod contacts;
 mod joint_set;
 mod joints;
-mod skid;
+pub mod skid;
 mod sleigh;
 mod walls;

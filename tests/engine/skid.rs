@@ -27,7 +27,7 @@ fn turning() -> String {
 }
 
 /// The skate launched sideways: skids, then holds from t = 3.24.
-fn sideways() -> String {
+pub fn sideways() -> String {
     Skate {
         mass: 2.0,
         inertia: 0.3,

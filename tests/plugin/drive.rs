@@ -4,14 +4,7 @@
 use nhfork::joints::f64::prelude::*;
 
 fn skate(rate: f64) -> (PhysicsWorld, NonholonomicJointSet, RigidBodyHandle) {
-    let mut world = PhysicsWorld {
-        gravity: Vector::ZERO,
-        integration_parameters: IntegrationParameters {
-            dt: 1.0 / rate,
-            ..Default::default()
-        },
-        ..Default::default()
-    };
+    let mut world = super::world::empty(Vector::ZERO, rate);
     let body = world.bodies.insert(
         RigidBodyBuilder::dynamic()
             .additional_mass_properties(MassProperties::new(Vector::ZERO, 2.0, 0.5))

@@ -19,14 +19,7 @@ fn skate(
     RigidBodyHandle,
     NonholonomicJointHandle,
 ) {
-    let mut world = PhysicsWorld {
-        gravity: Vector::ZERO,
-        integration_parameters: IntegrationParameters {
-            dt: 1.0 / rate,
-            ..Default::default()
-        },
-        ..Default::default()
-    };
+    let mut world = super::world::empty(Vector::ZERO, rate);
     let body = world.bodies.insert(
         RigidBodyBuilder::dynamic()
             .additional_mass_properties(MassProperties::new(Vector::ZERO, m, inertia))
@@ -44,6 +37,24 @@ fn skate(
     (world, joints, body, handle)
 }
 
+/// The skate of mass 2 (inertia 0.3) launched at (1, 0.81), across its blade, limit 0.5 N.
+fn sideways() -> (
+    PhysicsWorld,
+    NonholonomicJointSet,
+    RigidBodyHandle,
+    NonholonomicJointHandle,
+) {
+    skate(
+        2.0,
+        0.3,
+        Vector::ZERO,
+        Vector::new(1.0, 0.81),
+        0.0,
+        Some(0.5),
+        60.0,
+    )
+}
+
 fn energy(b: &RigidBody, m: f64, inertia: f64) -> f64 {
     0.5 * m * b.linvel().length_squared() + 0.5 * inertia * b.angvel().powi(2)
 }
@@ -53,15 +64,7 @@ fn energy(b: &RigidBody, m: f64, inertia: f64) -> f64 {
 #[test]
 fn a_skate_launched_sideways_slows_at_the_limit_over_its_mass_then_holds() {
     let (m, f, vy0) = (2.0, 0.5, 0.81);
-    let (mut world, mut joints, body, knife) = skate(
-        m,
-        0.3,
-        Vector::ZERO,
-        Vector::new(1.0, vy0),
-        0.0,
-        Some(f),
-        60.0,
-    );
+    let (mut world, mut joints, body, knife) = sideways();
     let mut solver = NonholonomicSolver::new();
     let e0 = energy(&world.bodies[body], m, 0.3);
     let h = world.integration_parameters.dt;
@@ -87,15 +90,7 @@ fn a_skate_launched_sideways_slows_at_the_limit_over_its_mass_then_holds() {
 #[test]
 fn the_projection_skids_at_the_limit_too() {
     let (m, f, vy0) = (2.0, 0.5, 0.81);
-    let (mut world, mut joints, body, knife) = skate(
-        m,
-        0.3,
-        Vector::ZERO,
-        Vector::new(1.0, vy0),
-        0.0,
-        Some(f),
-        60.0,
-    );
+    let (mut world, mut joints, body, knife) = sideways();
     let mut solver = NonholonomicSolver::with_integrator(Integrator::Projection);
     let h = world.integration_parameters.dt;
     for n in 1..=60 {

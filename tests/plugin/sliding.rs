@@ -11,14 +11,7 @@ const G: f64 = 9.81;
 /// averages them), gravity g along (sin θ, −cos θ) (the floor as an incline of θ), and every
 /// contact solved by the joints.
 fn floor(mu: f64, theta: f64) -> PhysicsWorld {
-    let mut world = PhysicsWorld {
-        gravity: Vector::new(theta.sin(), -theta.cos()) * G,
-        integration_parameters: IntegrationParameters {
-            dt: 1.0 / 60.0,
-            ..Default::default()
-        },
-        ..Default::default()
-    };
+    let mut world = super::world::empty(Vector::new(theta.sin(), -theta.cos()) * G, 60.0);
     world.insert(
         RigidBodyBuilder::fixed(),
         ColliderBuilder::halfspace(Unit::new_unchecked(Vector::Y))

@@ -19,14 +19,7 @@ struct Car {
 /// A car at the origin heading along x, its rear axle at x = −L/2 moving at `speed` on a
 /// circle for the steering angle `delta`, stepped at 1/`rate` s.
 fn car(delta: f64, speed: f64, rate: f64) -> Car {
-    let mut world = PhysicsWorld {
-        gravity: Vector::ZERO,
-        integration_parameters: IntegrationParameters {
-            dt: 1.0 / rate,
-            ..Default::default()
-        },
-        ..Default::default()
-    };
+    let mut world = super::world::empty(Vector::ZERO, rate);
     let omega = speed * delta.tan() / L;
     let body = |x: f64, vy: f64, m: f64, i: f64| {
         RigidBodyBuilder::dynamic()

@@ -3,6 +3,18 @@
 
 use nhfork::joints::f64::prelude::*;
 
+/// An empty world under `gravity`, stepped at `rate` steps a second.
+pub fn empty(gravity: Vector, rate: f64) -> PhysicsWorld {
+    PhysicsWorld {
+        gravity,
+        integration_parameters: IntegrationParameters {
+            dt: 1.0 / rate,
+            ..Default::default()
+        },
+        ..Default::default()
+    }
+}
+
 /// A sleigh in a world of its own, gravity along −y, hitched to a trailer by rapier's revolute.
 fn world() -> (PhysicsWorld, NonholonomicJointSet, [RigidBodyHandle; 2]) {
     let mut world = PhysicsWorld {

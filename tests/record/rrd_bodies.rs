@@ -448,17 +448,7 @@ fn trail_starts(file: &Decoded) -> Vec<(String, TimeRangeBoundary)> {
 /// skidding blades' slip angle, atan2(|n · v_P|, |t · v_P|) in degrees, from each sample.
 #[test]
 fn a_skidding_scene_records_the_slip_angle_of_its_blades() {
-    use crate::reference::bodies_skid::Skate;
-    let text = Skate {
-        mass: 2.0,
-        inertia: 0.3,
-        velocity: [1.0, 0.81],
-        limit: 0.5,
-        duration: 4.0,
-        ..Skate::default()
-    }
-    .text()
-    .replace(
+    let text = crate::engine::skid::sideways().replace(
         "methods = [\"chaplygin\"]",
         "methods = [\"chaplygin\", \"rapier-geometric-f64\"]",
     );

@@ -60,18 +60,30 @@ impl BodiesReference {
     /// The first active contact whose normal force turns from positive to not in the last
     /// step, with the bracket of that turn on the dense output.
     pub(super) fn find_release(&self) -> Option<(BodiesEvent, f64)> {
-        let (t0, t1) = (self.solver.t_prev(), self.solver.t());
         let force_at =
             |t: f64, c: Contact| self.normal_force(&self.state_of(&self.solver.interpolate(t)), c);
-        (self.system.active().iter())
-            .filter(|&&c| pushes(force_at(t0, c)) && !pushes(force_at(t1, c)))
-            .map(|&c| {
-                let (lo, hi) = clear_bracket(t0, t1, |t| force_at(t, c));
-                let event = BodiesEvent::Release {
-                    contact: c,
-                    pushing_until: lo,
-                };
-                (event, hi)
+        let event = |contact, pushing_until| BodiesEvent::Release {
+            contact,
+            pushing_until,
+        };
+        self.first_turn(self.system.active().iter().copied(), force_at, event)
+    }
+
+    /// The first of `items` whose `value` (at a time of the last step, on the dense output)
+    /// turns from positive to not in the last step: its `event` (given the item and the
+    /// bracket's first end) and the bracket's second end.
+    pub(super) fn first_turn<T: Copy>(
+        &self,
+        items: impl Iterator<Item = T>,
+        value: impl Fn(f64, T) -> f64,
+        event: impl Fn(T, f64) -> BodiesEvent,
+    ) -> Option<(BodiesEvent, f64)> {
+        let (t0, t1) = (self.solver.t_prev(), self.solver.t());
+        items
+            .filter(|&item| pushes(value(t0, item)) && !pushes(value(t1, item)))
+            .map(|item| {
+                let (lo, hi) = clear_bracket(t0, t1, |t| value(t, item));
+                (event(item, lo), hi)
             })
             .min_by(|a, b| a.1.total_cmp(&b.1))
     }

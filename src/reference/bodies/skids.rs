@@ -10,7 +10,6 @@ use crate::bodies::{
     BladeMode, BodiesState, accelerations_skidding, friction_power, knife_edge_residuals,
     settle_modes,
 };
-use crate::reference::events::clear_bracket;
 
 use super::{BodiesEvent, BodiesReference};
 
@@ -82,22 +81,15 @@ impl BodiesReference {
         if !self.scene().has_lateral_limits() {
             return None;
         }
-        let (t0, t1) = (self.solver.t_prev(), self.solver.t());
         let margin_at = |t: f64, k: usize| {
             let s = self.state_of(&self.solver.interpolate(t));
             self.margin(&s, k).unwrap_or(1.0)
         };
-        (0..self.scene().knife_edges().len())
-            .filter(|&k| margin_at(t0, k) > 0.0 && margin_at(t1, k) <= 0.0)
-            .map(|k| {
-                let (lo, hi) = clear_bracket(t0, t1, |t| margin_at(t, k));
-                let event = BodiesEvent::Blade {
-                    knife_edge: k,
-                    consistent_until: lo,
-                };
-                (event, hi)
-            })
-            .min_by(|a, b| a.1.total_cmp(&b.1))
+        let event = |knife_edge, consistent_until| BodiesEvent::Blade {
+            knife_edge,
+            consistent_until,
+        };
+        self.first_turn(0..self.scene().knife_edges().len(), margin_at, event)
     }
 
     /// Changes knife edge `k`'s mode at `at`: a holding blade skids, its slip −sign λ; a
