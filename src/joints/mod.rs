@@ -384,8 +384,11 @@ macro_rules! flavour {
             mod apply;
             mod carry;
             mod contacts;
+            mod coulomb_modes;
+            mod delassus;
             mod error;
             mod forces;
+            mod friction;
             mod group;
             mod groups;
             mod hold;

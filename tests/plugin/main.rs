@@ -6,6 +6,8 @@ mod flavours;
 #[cfg(feature = "f64")]
 mod fork;
 #[cfg(feature = "f64")]
+mod friction;
+#[cfg(feature = "f64")]
 mod hitch;
 #[cfg(all(feature = "f64", feature = "parallel"))]
 mod parallel;

@@ -755,6 +755,10 @@ pub(super) fn failure(groups: &Groups, group: usize, f: GroupFailure) -> Nonholo
             body: hit.unwrap_or_else(|| body(0)),
             impacts: MAX_IMPACTS_PER_STEP,
         },
+        GroupFailure::FrictionUnsolved { slot, residual } => NonholonomicError::FrictionUnsolved {
+            body: body(slot),
+            residual,
+        },
     }
 }
 

@@ -64,6 +64,16 @@ pub enum NonholonomicError {
         /// How many impacts the step met.
         impacts: usize,
     },
+    /// The impact law with friction found no impulses at an impact of this body's: its
+    /// Gauss–Seidel solve did not settle to round-off, or a contact had neither a consistent
+    /// stick nor a consistent slip. The step is not taken past it.
+    FrictionUnsolved {
+        /// The body of the first contact of the impact.
+        body: RigidBodyHandle,
+        /// The last sweep's largest change of a contact's velocity, relative to the size of
+        /// its terms (infinite where a contact could neither stick nor slip).
+        residual: f64,
+    },
     /// The joint has no geometric step: an [`Orthogonality`](super::Orthogonality) row depends
     /// on velocities, not on positions. Use the projection integrator for it.
     Unsupported {
@@ -133,6 +143,12 @@ impl std::fmt::Display for NonholonomicError {
             Self::ImpactsAccumulate { body, impacts } => write!(
                 f,
                 "{impacts} impacts in one step, the last of body {:?}: its impacts accumulate (it comes to rest on an obstacle)",
+                body.into_raw_parts()
+            ),
+            Self::FrictionUnsolved { body, residual } => write!(
+                f,
+                "the impact law with friction found no impulses at an impact of body {:?} \
+                 (its contact velocities still moved by {residual:.2e} of their terms in the last sweep)",
                 body.into_raw_parts()
             ),
             Self::Unsupported { joint } => write!(

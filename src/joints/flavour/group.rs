@@ -33,6 +33,9 @@ pub(super) enum GroupFailure {
     Unsupported { row: usize },
     /// A step met too many impacts; the last was this body's.
     ImpactsAccumulate { body: Option<RigidBodyHandle> },
+    /// The frictional impact law found no impulses (see `friction.rs`): at a contact of this
+    /// body's, the sweeps' last relative change (infinite: no consistent stick or slip).
+    FrictionUnsolved { slot: usize, residual: f64 },
 }
 
 /// Buffers for one group's solve, reused for every group and every step.

@@ -207,6 +207,9 @@ impl GroupSolver<'_> {
             before: &before,
             closing,
         };
+        if touching.iter().any(|(c, _)| c.friction > 0.0) {
+            return self.frictional_impact(&law, time, stage);
+        }
         for _ in 0..=2 * touching.len() {
             let Some(solved) = self.try_active_set(&law, &mut active)? else {
                 continue;
