@@ -202,6 +202,8 @@ pub enum BodiesError {
     },
     /// A restitution outside [0, 1].
     Restitution(f64),
+    /// A coefficient of friction negative or not finite.
+    Friction(f64),
     /// Gravity with a non-finite component.
     Gravity(Vector2<f64>),
     /// The constraint rows are dependent at t = 0.
@@ -230,7 +232,10 @@ impl BodiesError {
                 Some((Table::Spring, spring))
             }
             Self::Wall { wall } => Some((Table::Walls, wall)),
-            Self::Restitution(_) | Self::Gravity(_) | Self::DependentRows(_) => None,
+            Self::Restitution(_)
+            | Self::Friction(_)
+            | Self::Gravity(_)
+            | Self::DependentRows(_) => None,
         }
     }
 }
@@ -324,6 +329,12 @@ impl BodiesError {
                 bodies[0], bodies[1]
             ),
             Self::Restitution(e) => write!(f, "restitution must lie in [0, 1], got {e}"),
+            Self::Friction(mu) => {
+                write!(
+                    f,
+                    "the coefficient of friction must be finite and at least 0, got {mu}"
+                )
+            }
             Self::Gravity(g) => write!(f, "gravity must be finite, got [{}, {}]", g.x, g.y),
             Self::DependentRows(loss) => write!(f, "at t = 0, {loss}"),
             _ => unreachable!("the table entries' refusals are written by Display"),

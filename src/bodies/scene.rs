@@ -80,6 +80,10 @@ pub struct BodiesSpec {
     pub walls: Vec<Wall>,
     /// Newton's coefficient of restitution of every impact, in [0, 1].
     pub restitution: f64,
+    /// Coulomb's coefficient of friction of every contact, μ ≥ 0, for the engine's colliders:
+    /// the model's impact law (and its reference solvers) is frictionless, and a scenario
+    /// with μ > 0 refuses them.
+    pub friction: f64,
 }
 
 /// A checked scene of planar bodies. Its dynamic bodies' degrees of freedom (x, y, θ each) are
@@ -125,6 +129,11 @@ impl BodiesScene {
     /// Newton's coefficient of restitution.
     pub fn restitution(&self) -> f64 {
         self.spec.restitution
+    }
+
+    /// Coulomb's coefficient of friction (see [`BodiesSpec::friction`]).
+    pub fn friction(&self) -> f64 {
+        self.spec.friction
     }
 
     /// The index of the body named `name`.

@@ -195,13 +195,16 @@ fn check_spring(bodies: &[Body], s: usize, spring: &Spring) -> Result<(), Bodies
     Ok(())
 }
 
-/// Gravity, restitution and the walls' own values.
+/// Gravity, restitution, friction and the walls' own values.
 fn check_world(spec: &mut BodiesSpec) -> Result<(), BodiesError> {
     if !finite(spec.gravity) {
         return Err(BodiesError::Gravity(spec.gravity));
     }
     if !(0.0..=1.0).contains(&spec.restitution) {
         return Err(BodiesError::Restitution(spec.restitution));
+    }
+    if !(spec.friction >= 0.0 && spec.friction.is_finite()) {
+        return Err(BodiesError::Friction(spec.friction));
     }
     for (w, wall) in spec.walls.iter_mut().enumerate() {
         *wall = Wall::new(wall.point, wall.normal).ok_or(BodiesError::Wall { wall: w })?;

@@ -38,8 +38,8 @@ impl Wall {
     }
 }
 
-/// The walls of a fork scene: the masses' radii, the walls, and Newton's coefficient of
-/// restitution (the walls are frictionless).
+/// The walls of a fork scene: the masses' radii, the walls, Newton's coefficient of
+/// restitution and Coulomb's of friction.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Walls {
     /// Radii of M1's and M2's disks.
@@ -48,6 +48,9 @@ pub struct Walls {
     pub walls: Vec<Wall>,
     /// e in [0, 1].
     pub restitution: f64,
+    /// μ ≥ 0, for the engine's colliders; the model's impact law (and `chaplygin`, its
+    /// reference) is frictionless, and a scenario with μ > 0 refuses it.
+    pub friction: f64,
 }
 
 impl Walls {

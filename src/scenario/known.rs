@@ -125,7 +125,32 @@ impl KnownMethod {
         if system.has_walls() {
             self.check_walls()?;
         }
+        let mu = system.friction();
+        if mu > 0.0 && !self.takes_friction() {
+            return Err(format!(
+                "`{}` is frictionless and cannot run a scene with [contacts] friction = {mu}: \
+                 list rapier methods alone ({}), and name one of them as `reference`",
+                self.name,
+                Self::list_friction()
+            ));
+        }
         Ok(())
+    }
+
+    /// True for the methods whose contacts have friction: the rapier methods (the reference
+    /// solvers' impact laws are frictionless).
+    pub fn takes_friction(&self) -> bool {
+        self.name.starts_with("rapier-")
+    }
+
+    /// The names of the methods that take friction, each in backquotes, comma-separated, for
+    /// error messages.
+    fn list_friction() -> String {
+        let names: Vec<String> = (KNOWN_METHODS.iter())
+            .filter(|m| m.takes_friction())
+            .map(|m| format!("`{}`", m.name))
+            .collect();
+        names.join(", ")
     }
 
     /// Why the method cannot run a scene with walls, if it cannot.

@@ -264,6 +264,7 @@ impl Checker<'_> {
         let methods = self.methods(raw.methods.as_ref(), &system)?;
         let reference = match &raw.reference {
             Some(name) => self.applicable(name, "reference", &system)?.name,
+            None if system.friction() > 0.0 => return Err(self.no_frictional_reference(&raw)),
             None => default_reference(&system),
         };
         let tolerances = self.tolerances(&raw, &methods, reference, duration)?;
@@ -285,6 +286,22 @@ impl Checker<'_> {
             tolerances,
             rapier,
         })
+    }
+
+    /// The refusal of a scene with friction that names no reference: the default ones are
+    /// frictionless. At the friction's value.
+    fn no_frictional_reference<I, F>(&self, raw: &RawScenario<I, F>) -> ScenarioError {
+        let friction = raw
+            .contacts
+            .as_ref()
+            .and_then(|c| c.get_ref().friction.as_ref());
+        let span = friction.map(At::span).unwrap_or(0..0);
+        self.error(
+            span,
+            "contacts.friction",
+            "the reference solvers are frictionless: a scene with friction needs `reference` to \
+             name one of its rapier methods",
+        )
     }
 
     /// `duration`, `dt` and `sample_every`, each a whole multiple of the next.

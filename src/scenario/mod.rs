@@ -47,8 +47,9 @@
 //! point = [0.0, -1.2]
 //! normal = [0.0, 1.0]        # into the free side; normalised on load; no disk may start inside
 //!
-//! [contacts]                 # the walls are frictionless
+//! [contacts]
 //! restitution = 1.0          # Newton's coefficient e in [0, 1]; default 1.0
+//! friction = 0.0             # Coulomb's μ ≥ 0 at the walls; default 0.0 (see below)
 //!
 //! [tolerances.rapier-geometric-f64]  # one table per method; each key optional
 //! max_position_error = 1e-3
@@ -68,6 +69,7 @@
 //! # assert_eq!(scenario.kind(), SystemKind::Fork);
 //! # let walls = scenario.fork().walls.as_ref().unwrap();
 //! # assert_eq!((walls.walls.len(), walls.radii, walls.restitution), (1, [0.1, 0.1], 1.0));
+//! # assert_eq!(walls.friction, 0.0);
 //! # assert_eq!(scenario.reference, "chaplygin");
 //! # let horizon = scenario.tolerances_for("rapier-geometric-f64").position_error_until;
 //! # assert_eq!(horizon, Some(4.0));
@@ -84,6 +86,14 @@
 //! `mclachlan-perlmutter` and `vakonomic` are refused there, and `closed-form` is the
 //! wall-free motion. Without `[[walls]]` the radii and `[contacts]` are checked and have no
 //! effect, and no body has a collider.
+//!
+//! `friction` gives every collider Coulomb's coefficient μ (finite, ≥ 0; rapier combines two
+//! equal ones to the same). The rapier methods take it: `rapier-motor-*` in rapier's own
+//! contact solve, the others in the plugin's impact law with friction (Poisson's restitution,
+//! each phase a Coulomb problem; contacts held at rest slide without friction). The reference
+//! solvers' impact laws are frictionless, so a file with `friction` > 0 that lists one of
+//! them in `methods` or as `reference` is refused; it must name a rapier method as
+//! `reference`, and its default `methods` are the rapier methods alone.
 //!
 //! ## A sleigh
 //!
@@ -203,6 +213,7 @@
 //!
 //! [contacts]
 //! restitution = 0.5          # for the walls and between disks; default 1.0
+//! friction = 0.0             # Coulomb's μ ≥ 0, likewise; default 0.0 (see the fork's)
 //!
 //! [tolerances.rapier-geometric-f64]
 //! max_position_error = 1e-3
@@ -218,7 +229,7 @@
 //! # let scene = &bodies.scene;
 //! # assert_eq!((scene.bodies().len(), scene.dynamic_bodies()), (3, &[1, 2][..]));
 //! # assert_eq!(scene.knife_edges()[0].blade.as_slice(), [1.0, 0.0]);
-//! # assert_eq!((scene.walls().len(), scene.restitution()), (1, 0.5));
+//! # assert_eq!((scene.walls().len(), scene.restitution(), scene.friction()), (1, 0.5, 0.0));
 //! # // The arm's velocity (and so the cart's) was projected onto J v = 0, and reported.
 //! # let j = nhfork::bodies::jacobian(scene, &bodies.start);
 //! # assert!((j * bodies.start.velocities(scene)).amax() < 1e-15);

@@ -74,11 +74,12 @@ pub struct RawWall {
     pub normal: At<[f64; 2]>,
 }
 
-/// The fork's `[contacts]`: how the disks bounce off the walls.
+/// `[contacts]`: how the disks bounce off the walls (and, for bodies, off each other).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawContacts {
     pub restitution: Option<At<f64>>,
+    pub friction: Option<At<f64>>,
 }
 
 /// The fork's `[initial]`.

@@ -177,6 +177,16 @@ impl SystemScene {
         }
     }
 
+    /// Coulomb's coefficient of friction of the scene's contacts (`[contacts] friction`): the
+    /// fork's walls' or the bodies'; 0 for the sleigh, which has none.
+    pub fn friction(&self) -> f64 {
+        match self {
+            Self::Fork(f) => f.walls.as_ref().map_or(0.0, |w| w.friction),
+            Self::Sleigh(_) => 0.0,
+            Self::Bodies(b) => b.scene.friction(),
+        }
+    }
+
     /// True when something can collide: the fork's walls, or the bodies' disks with walls or
     /// with each other.
     pub fn has_walls(&self) -> bool {

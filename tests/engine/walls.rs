@@ -36,6 +36,7 @@ fn oblique(e: f64) -> (ForkState, Walls) {
         radii: [0.1, 0.1],
         walls: vec![floor],
         restitution: e,
+        friction: 0.0,
     };
     (state, walls)
 }
@@ -183,6 +184,7 @@ fn a_mass_at_100_m_per_s_bounces_off_a_wall_at_dt_one_sixtieth() {
         radii: [0.1, 0.1],
         walls: vec![floor],
         restitution: 1.0,
+        friction: 0.0,
     };
     let dt = 1.0 / 60.0;
     for (scheme, depth) in [

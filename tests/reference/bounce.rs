@@ -22,6 +22,7 @@ fn scene(initial: &str, gravity: f64, walls: Vec<Wall>, e: f64) -> Scenario {
         radii: [0.1, 0.1],
         walls,
         restitution: e,
+        friction: 0.0,
     });
     s
 }

@@ -1,5 +1,6 @@
 mod bodies;
 mod comparisons;
+mod friction;
 mod refused;
 mod sleigh;
 mod walls;

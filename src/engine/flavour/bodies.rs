@@ -307,8 +307,8 @@ impl RapierBodies {
     /// them; under the motors (and bare steps) rapier solves them.
     fn add_colliders(&mut self) {
         let scene = &self.field.scene;
-        let e = real(scene.restitution());
-        let collider = |shape: ColliderBuilder| shape.friction(0.0).restitution(e).density(0.0);
+        let (e, mu) = (real(scene.restitution()), real(scene.friction()));
+        let collider = |shape: ColliderBuilder| shape.friction(mu).restitution(e).density(0.0);
         let mut movers = false;
         for copy in &self.field.handles {
             for (i, b) in scene.bodies().iter().enumerate() {
@@ -319,7 +319,7 @@ impl RapierBodies {
             }
         }
         let walls = scene.walls().iter().map(|w| (w.point, w.normal));
-        super::world::insert_walls(&mut self.sets, &mut self.bodies, walls, e);
+        super::world::insert_walls(&mut self.sets, &mut self.bodies, walls, (e, mu));
         let joints_solve = matches!(self.scheme, Some(Scheme::Projection | Scheme::Geometric));
         self.joints_solve_contacts = joints_solve && movers;
     }

@@ -228,14 +228,15 @@ impl RapierForks {
 
     /// The same world with walls: each mass a ball collider of its disk's radius (no density:
     /// the mass stays the model's), each wall a fixed body with a half-space collider, all
-    /// frictionless with the walls' restitution. Under the motors and in bare steps rapier's
+    /// with the walls' restitution and friction. Under the motors and in bare steps rapier's
     /// own solve resolves the contacts (together with the motors); under the joints' schemes
     /// rapier only finds them (the balls are in no solver group) and the joints solve them
-    /// with the knife edges, by the impact law of ideal constraints.
+    /// with the knife edges, by the plugin's impact law (of ideal constraints where the walls
+    /// are frictionless).
     #[must_use]
     pub fn with_walls(mut self, walls: &Walls) -> Self {
-        let e = real(walls.restitution);
-        let collider = |shape: ColliderBuilder| shape.friction(0.0).restitution(e);
+        let (e, mu) = (real(walls.restitution), real(walls.friction));
+        let collider = |shape: ColliderBuilder| shape.friction(mu).restitution(e);
         let joints_solve = !matches!(self.scheme, None | Some(Scheme::Motor));
         let mut balls = Vec::new();
         for f in &self.forks {
@@ -252,7 +253,8 @@ impl RapierForks {
             }
         }
         let lines = walls.walls.iter().map(|w| (w.point, w.normal));
-        let halfspaces = super::world::insert_walls(&mut self.sets, &mut self.bodies, lines, e);
+        let halfspaces =
+            super::world::insert_walls(&mut self.sets, &mut self.bodies, lines, (e, mu));
         if joints_solve {
             self.contacts = Some(ColliderContacts::new(
                 &self.sets.colliders,

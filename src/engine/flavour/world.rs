@@ -49,13 +49,13 @@ pub fn knife_motor() -> GenericJoint {
         .build()
 }
 
-/// Each wall, a point and its unit normal into the free side, as a frictionless half-space
-/// of restitution `e` on a fixed body of its own; their colliders, in order.
+/// Each wall, a point and its unit normal into the free side, as a half-space of restitution
+/// `e` and friction `mu` on a fixed body of its own; their colliders, in order.
 pub fn insert_walls(
     sets: &mut Sets,
     bodies: &mut RigidBodySet,
     walls: impl IntoIterator<Item = (nalgebra::Vector2<f64>, nalgebra::Vector2<f64>)>,
-    e: Real,
+    (e, mu): (Real, Real),
 ) -> Vec<ColliderHandle> {
     let vector = |v: nalgebra::Vector2<f64>| Vector::new(real(v.x), real(v.y));
     (walls.into_iter())
@@ -64,7 +64,7 @@ pub fn insert_walls(
             // The model normalised it: rapier takes it as it is.
             let normal = super::rapier::na::Unit::new_unchecked(vector(normal));
             let half_space = ColliderBuilder::halfspace(normal)
-                .friction(0.0)
+                .friction(mu)
                 .restitution(e);
             sets.colliders.insert_with_parent(half_space, wall, bodies)
         })

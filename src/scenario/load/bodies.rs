@@ -58,6 +58,7 @@ impl Checker<'_> {
             },
             walls: self.body_walls(raw)?,
             restitution: self.restitution(raw.contacts.as_ref())?,
+            friction: self.friction(raw.contacts.as_ref())?,
             bodies,
         };
         let places = Places {

@@ -28,8 +28,8 @@ impl Checker<'_> {
         self.foreign_table(
             &raw.contacts,
             "contacts",
-            "[contacts] in a sleigh scenario: it is the restitution of the fork's [[walls]]; the \
-             sleigh has none",
+            "[contacts] in a sleigh scenario: it is the restitution and friction of the fork's \
+             [[walls]]; the sleigh has none",
         )?;
         let Some(body) = &raw.sleigh else {
             let span = raw.system.as_ref().map(|s| s.span()).unwrap_or(0..0);

@@ -1,4 +1,5 @@
-//! The fork's walls: `[[walls]]`, the disks' radii `r1`, `r2` of `[bodies]`, and `[contacts]`.
+//! The fork's walls: `[[walls]]`, the disks' radii `r1`, `r2` of `[bodies]`, and `[contacts]`
+//! (its restitution and friction, which the bodies' scenes read too).
 
 use std::ops::Range;
 
@@ -11,6 +12,9 @@ use crate::scenario::schema::{At, RawContacts, RawForces, RawInitial, RawScenari
 
 /// Newton's coefficient of restitution when `[contacts]` does not give one: elastic walls.
 pub(super) const DEFAULT_RESTITUTION: f64 = 1.0;
+
+/// Coulomb's coefficient of friction when `[contacts]` does not give one: frictionless.
+pub(super) const DEFAULT_FRICTION: f64 = 0.0;
 
 impl Checker<'_> {
     /// The walls of a fork file, None when it has none. The radii and `[contacts]` are checked
@@ -27,6 +31,7 @@ impl Checker<'_> {
         let r1 = r1.map(|r| self.positive(r, "bodies.r1")).transpose()?;
         let r2 = r2.map(|r| self.positive(r, "bodies.r2")).transpose()?;
         let restitution = self.restitution(raw.contacts.as_ref())?;
+        let friction = self.friction(raw.contacts.as_ref())?;
         let Some(list) = raw.walls.as_ref().filter(|l| !l.get_ref().is_empty()) else {
             return Ok(None);
         };
@@ -49,6 +54,7 @@ impl Checker<'_> {
             radii,
             walls,
             restitution,
+            friction,
         };
         self.disks_clear_of_walls(&walls, list.get_ref(), initial)?;
         Ok(Some(walls))
@@ -92,6 +98,27 @@ impl Checker<'_> {
                 e.span(),
                 field,
                 format!("Newton's coefficient of restitution must lie in [0, 1], got {x}"),
+            ))
+        }
+    }
+
+    /// `[contacts] friction`, finite and at least 0; 0 when absent.
+    pub(super) fn friction(
+        &self,
+        contacts: Option<&At<RawContacts>>,
+    ) -> Result<f64, ScenarioError> {
+        let Some(mu) = contacts.and_then(|c| c.get_ref().friction.as_ref()) else {
+            return Ok(DEFAULT_FRICTION);
+        };
+        let field = "contacts.friction";
+        let x = self.finite(mu, field)?;
+        if x >= 0.0 {
+            Ok(x)
+        } else {
+            Err(self.error(
+                mu.span(),
+                field,
+                format!("Coulomb's coefficient of friction must be at least 0, got {x}"),
             ))
         }
     }
