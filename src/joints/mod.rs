@@ -122,6 +122,40 @@
 //! energy is kept. Several contacts are solved together, each impulse ≥ 0 (a contact that
 //! would pull is released).
 //!
+//! With friction: a contact's Coulomb coefficient μ combines its colliders' `friction()` as
+//! rapier combines them (its `CoefficientCombineRule`; rapier's colliders default to 0.5, so
+//! say `friction(0.0)` for a frictionless contact). Where a touching contact has μ > 0 the
+//! impact law is Poisson's in two phases, each a Coulomb friction problem through the joints
+//! (Anitescu & Potra, "Formulating dynamic multi-rigid-body contact problems with friction as
+//! solvable linear complementarity problems", Nonlinear Dynamics 14, 1997; Stronge, "Impact
+//! Mechanics", 2000). With G every touching contact's normal and tangential rows (t = perp(n),
+//! the relative velocity of the two contact points), D = G W Gᵀ and v = G u:
+//!
+//! 1. compression: impulses P_c with v_c = v⁻ + D P_c and, at each contact, v_n ≥ 0 ⊥ P_n ≥ 0
+//!    and Coulomb's law, |P_t| ≤ μ P_n, sticking (v_t = 0) or slipping
+//!    (P_t = −μ P_n sign v_t);
+//! 2. restitution: the normal impulses e P_c,n fixed (e per contact), the tangential ones by
+//!    Coulomb's law again, from the velocities they leave.
+//!
+//! It never adds kinetic energy. With impulses P on velocities on the joints, the kinetic
+//! energy changes by v·P + ½PᵀDP (W M W = W). Compression: ΔT₁ = v_c·P_c − ½P_cᵀDP_c, and
+//! v_c·P_c ≤ 0 (complementarity, and friction opposes the slip). Restitution: with the
+//! normal impulses fixed, Coulomb's law is the KKT condition of the least kinetic energy over
+//! |P_t| ≤ μ e P_c,n, and e P_c,t lies in that box, so T₂ ≤ T_c + e v_c·P_c + ½e²P_cᵀDP_c.
+//! Hence ΔT ≤ (1 + e) v_c·P_c − ½(1 − e²)P_cᵀDP_c ≤ 0. The proof needs one e: where the
+//! contacts that took an impulse have different e and Poisson's rounds would add energy (a
+//! light plank dropped on two posts of e 1 and 0.5 would gain 2.3×), the impact is taken at
+//! their smallest e. With μ large a contact sticks through both phases and ends without slip,
+//! whatever e (Newton's law with friction can add energy instead: Kane's example). Where the
+//! restitution pushes another contact in, the law runs again from there (each round
+//! dissipates; at most nine rounds, the last plastic). Each phase is solved by
+//! projected Gauss–Seidel over the contacts, exact per contact (stick, or slip in the
+//! consistent direction); where the sweeps do not settle (a disk wedged in a corner by μ > 1
+//! at both walls) every contact's mode is tried, and where nothing obeys the step fails with
+//! [`NonholonomicError::FrictionUnsolved`]. The knife edges and rapier's joints hold after
+//! each impact (W is taken through them). [`Impact`] reports the tangential impulse and the
+//! kinetic energy the law changed. Contacts held at rest (below) slide without friction.
+//!
 //! - The geometric integrator finds the time of impact within the step, by a root search on
 //!   its own motion (each trial a step of the trial's length), and splits the step there: it
 //!   stays second order across impacts, and a body never enters an obstacle, whatever its
@@ -352,6 +386,8 @@
 //! [`RapierJoints::None`]: f64::RapierJoints::None
 //! [`POSITION_TOLERANCE`]: f64::POSITION_TOLERANCE
 //! [`NonholonomicError::ImpactsAccumulate`]: f64::NonholonomicError::ImpactsAccumulate
+//! [`NonholonomicError::FrictionUnsolved`]: f64::NonholonomicError::FrictionUnsolved
+//! [`Impact`]: f64::Impact
 
 #[cfg(any(feature = "f64", feature = "f32"))]
 mod dense;

@@ -117,8 +117,9 @@ impl NonholonomicSolver {
 
     /// [`Self::project`] with contacts: where a contact of `contacts` touches (its distance at
     /// most round-off, or negative) and closes, the joints and the contact are solved together
-    /// by the impact law of ideal constraints (see the module's guide), and the impact is kept
-    /// in [`Self::impacts`].
+    /// by the impact law of ideal constraints, or Poisson's with Coulomb friction where a
+    /// contact has friction (see the module's guide), and the impact is kept in
+    /// [`Self::impacts`].
     pub fn project_with_contacts(
         &mut self,
         joints: &mut NonholonomicJointSet,

@@ -174,6 +174,7 @@ impl GroupSolver<'_> {
     /// (0 on a touching one the others would push in), every contact impulse ≥ 0. With one
     /// contact this is u⁺ = u⁻ − (1 + e)(G u⁻)/(G W Gᵀ) W Gᵀ, W the inverse mass through the
     /// joints. Returns false when no contact was closing (the velocities are left alone).
+    /// Where a touching contact has friction, the frictional law (`friction.rs`) instead.
     fn impact_law(
         &mut self,
         joints: &[JointSlots],

@@ -74,7 +74,7 @@ impl NonholonomicSolver {
     /// then the hooks and the event handler rapier's step is given.
     ///
     /// Every contact of a joint's body that rapier's broad phase holds in reach of the step is
-    /// solved with the joints, by the impact law of ideal constraints: with fixed and
+    /// solved with the joints, by the impact law (with the colliders' friction): with fixed and
     /// kinematic bodies' colliders, with other knife-edge bodies, and with plain dynamic
     /// bodies, which join the joints' group for the steps in which they may touch. While the
     /// joints solve a body's contacts its colliders are held in no solver group (rapier's
