@@ -1,11 +1,11 @@
 //! The same plugin worlds in each flavour, from one source: a sleigh on a knife edge in
-//! rapier's pipeline, and a skate hitting a wall with the contacts in the joints' solve. Each
-//! bound is measured in its flavour's precision.
+//! rapier's pipeline, a skate hitting a wall with the contacts in the joints' solve, and one
+//! gripping it by friction. Each bound is measured in its flavour's precision.
 
 /// The tests of one flavour: `$flavour` names `nhfork::joints::$flavour` and `$rapier` its
 /// rapier crate; the bounds are that precision's (see each use).
 macro_rules! flavour_tests {
-    ($flavour:ident, $rapier:ident, sleigh: $sleigh_bound:expr, skate: $skate_bound:expr) => {
+    ($flavour:ident, $rapier:ident, sleigh: $sleigh_bound:expr, skate: $skate_bound:expr, grip: $grip_bound:expr) => {
         mod $flavour {
             use nhfork::joints::$flavour::prelude::*;
 
@@ -155,17 +155,61 @@ macro_rules! flavour_tests {
                 let off = (v - Vector::new(-1.0, 0.0)).length();
                 assert!(off < $skate_bound, "{v:?}");
             }
+
+            #[test]
+            fn a_skate_gripping_a_wall_ends_its_impact_without_slip() {
+                // The skate's disk (radius 0.1) touches a wall at 45° at 2 m/s along its blade,
+                // friction 10: its blade couples the contact's normal and tangent, and the
+                // contact sticks through both phases.
+                let (mut bodies, mut colliders) = (RigidBodySet::new(), ColliderSet::new());
+                let skate =
+                    bodies.insert(RigidBodyBuilder::dynamic().linvel(Vector::new(2.0, 0.0)));
+                let disk = ColliderBuilder::ball(0.1).restitution(0.5).friction(10.0);
+                let disk = colliders.insert_with_parent(disk, skate, &mut bodies);
+                bodies[skate].recompute_mass_properties_from_colliders(&colliders);
+                let facing = Vector::new(-1.0, 1.0).normalize();
+                let post = bodies.insert(RigidBodyBuilder::fixed().translation(-facing * 0.1));
+                let wall = ColliderBuilder::halfspace($rapier::na::Unit::new_unchecked(facing));
+                let wall = wall.restitution(0.5).friction(10.0);
+                let wall = colliders.insert_with_parent(wall, post, &mut bodies);
+                let mut joints = NonholonomicJointSet::new();
+                let knife = joints.insert(KnifeEdge::new(skate, Blade::Fixed(Vector::X)));
+                let contacts = ColliderContacts::new(&colliders, [disk], [wall]);
+                let mut solver = NonholonomicSolver::new();
+                solver
+                    .project_with_contacts(
+                        &mut joints,
+                        &mut bodies,
+                        &mut ImpulseJointSet::new(),
+                        &contacts,
+                    )
+                    .unwrap();
+                let impact = solver.impacts().next().expect("an impact");
+                let b = &bodies[skate];
+                let point = impact.point - b.center_of_mass();
+                let at = b.linvel() + Vector::new(-point.y, point.x) * b.angvel();
+                let slip = at.dot(Vector::new(-facing.y, facing.x));
+                assert!(
+                    impact.tangent_impulse.abs() > 0.05 * impact.impulse,
+                    "{impact:?}"
+                );
+                assert!(impact.energy_change < 0.0, "{impact:?}");
+                assert!(slip.abs() < $grip_bound, "slip {slip:e}");
+                assert!(joints.residual(&bodies, knife).unwrap().abs() < $grip_bound);
+            }
         }
     };
 }
 
 // f64: measured a residual of 2.8e-16 at worst over 600 steps, and the velocity after the
-// impact 1.0e-14 off; bounds at about 4× and 10× of those.
+// impact 1.0e-14 off; bounds at about 4× and 10× of those. The gripping skate slips at
+// 5.6e-17 m/s after its impact; bound 1e-15, round-off of its 2 m/s.
 #[cfg(feature = "f64")]
-flavour_tests!(f64, rapier2d_f64, sleigh: 1e-15, skate: 1e-13);
+flavour_tests!(f64, rapier2d_f64, sleigh: 1e-15, skate: 1e-13, grip: 1e-15);
 
 // f32: measured a residual of 6.9e-8 (f32's round-off of O(1) speeds is 6e-8) and the velocity
 // after the impact 1.25e-5 off (across the blade, from the contact's f32 geometry); bounds at
-// about 15× and 8× of those.
+// about 15× and 8× of those. The gripping skate: measured 0 slip after its impact; bound 1e-6,
+// f32's round-off of its 2 m/s.
 #[cfg(feature = "f32")]
-flavour_tests!(f32, rapier2d, sleigh: 1e-6, skate: 1e-4);
+flavour_tests!(f32, rapier2d, sleigh: 1e-6, skate: 1e-4, grip: 1e-6);
