@@ -142,16 +142,16 @@
 //! v_c·P_c ≤ 0 (complementarity, and friction opposes the slip). Restitution: with the
 //! normal impulses fixed, Coulomb's law is the KKT condition of the least kinetic energy over
 //! |P_t| ≤ μ e P_c,n, and e P_c,t lies in that box, so T₂ ≤ T_c + e v_c·P_c + ½e²P_cᵀDP_c.
-//! Hence ΔT ≤ (1 + e) v_c·P_c − ½(1 − e²)P_cᵀDP_c ≤ 0. The proof needs one e: where the
-//! contacts that took an impulse have different e and Poisson's rounds would add energy (a
-//! light plank dropped on two posts of e 1 and 0.5 would gain 2.3×), the impact is taken at
-//! their smallest e. With μ large a contact sticks through both phases and ends without slip,
+//! Hence ΔT ≤ (1 + e) v_c·P_c − ½(1 − e²)P_cᵀDP_c ≤ 0. The proof needs one e for all the
+//! contacts: where those that took an impulse have different e and Poisson's rounds would add
+//! energy (a light plank dropped on two posts of e 1 and 0.5 would leave with 2.3× its
+//! kinetic energy), the impact is taken at their smallest e. With μ large a contact sticks through both phases and ends without slip,
 //! whatever e (Newton's law with friction can add energy instead: Kane's example). Where the
 //! restitution pushes another contact in, the law runs again from there (each round
 //! dissipates; at most nine rounds, the last plastic). Each phase is solved by
 //! projected Gauss–Seidel over the contacts, exact per contact (stick, or slip in the
-//! consistent direction); where the sweeps do not settle (a disk wedged in a corner by μ > 1
-//! at both walls) every contact's mode is tried, and where nothing obeys the step fails with
+//! consistent direction); where the sweeps do not settle (a disk wedged into a corner by
+//! friction, where the problem has several solutions) every contact's mode is tried, and where nothing obeys the step fails with
 //! [`NonholonomicError::FrictionUnsolved`]. The knife edges and rapier's joints hold after
 //! each impact (W is taken through them). [`Impact`] reports the tangential impulse and the
 //! kinetic energy the law changed. Contacts held at rest (below) slide without friction.
