@@ -133,16 +133,26 @@ impl KnownMethod {
                 Self::list_skids()
             ));
         }
+        let mu = system.friction();
+        if mu > 0.0 && !self.takes_friction() {
+            return Err(format!(
+                "`{}` is frictionless and cannot run a scene with [contacts] friction = {mu}: \
+                 list rapier methods alone ({}), and name one of them as `reference`",
+                self.name,
+                Self::list_friction()
+            ));
+        }
         Ok(())
     }
 
     /// True for the methods whose blades skid past a knife edge's `max_lateral_force`: the
-    /// reference and the plugin's geometric step. A rapier motor and (4.18) here hold every
-    /// blade; the projection scheme projects after rapier's step with the plugin's
-    /// `NonholonomicSolver::project`, which has no step length, so that a limited blade's
-    /// impulse bound (its limit times the step) would be zero there.
+    /// reference and the plugin's geometric and projection steps (the projection bounds a
+    /// blade's impulse by its limit times the step, `NonholonomicSolver::project_over`). A
+    /// rapier motor and (4.18) here hold every blade.
     pub fn handles_skids(&self) -> bool {
-        self.name == "chaplygin" || self.name.starts_with("rapier-geometric-")
+        self.name == "chaplygin"
+            || self.name.starts_with("rapier-geometric-")
+            || self.name.starts_with("rapier-projection-")
     }
 
     /// The names of the methods whose blades skid, comma-separated, for error messages.
@@ -151,6 +161,22 @@ impl KnownMethod {
             .iter()
             .filter(|m| m.handles_skids())
             .map(|m| m.name)
+            .collect();
+        names.join(", ")
+    }
+
+    /// True for the methods whose contacts have friction: the rapier methods (the reference
+    /// solvers' impact laws are frictionless).
+    pub fn takes_friction(&self) -> bool {
+        self.name.starts_with("rapier-")
+    }
+
+    /// The names of the methods that take friction, each in backquotes, comma-separated, for
+    /// error messages.
+    fn list_friction() -> String {
+        let names: Vec<String> = (KNOWN_METHODS.iter())
+            .filter(|m| m.takes_friction())
+            .map(|m| format!("`{}`", m.name))
             .collect();
         names.join(", ")
     }

@@ -199,3 +199,15 @@ fn a_skidding_blades_slip_is_reported_as_slip_not_as_violation() {
         }
     }
 }
+
+/// The projection scheme skids too (`NonholonomicSolver::project_over` bounds the blade's
+/// impulse by its limit times the step): the sideways skate, at first order.
+#[test]
+fn the_projection_scheme_skids_at_first_order() {
+    let e = errors(&sideways(), "rapier-projection-f64", 5.0);
+    // Measured: 6.76e-3, 3.38e-3, 1.69e-3, 8.44e-4 m (ratios 2.002, 2.000, 2.000); before
+    // project_over the blade had no grip and the error stayed 0.5 m.
+    let r = ratios(e);
+    assert!(e[0] < 2e-2, "{e:?}");
+    assert!(r.iter().all(|x| (x - 2.0).abs() < 0.05), "{r:?}");
+}

@@ -552,8 +552,6 @@ fn the_methods_whose_blades_cannot_skid_are_refused_on_a_scene_with_a_limit() {
         "mclachlan-perlmutter",
         "rapier-motor-f64",
         "rapier-motor-f32",
-        "rapier-projection-f64",
-        "rapier-projection-f32",
     ] {
         let t = limited_skate(&format!("methods = [\"chaplygin\", \"{name}\"]"));
         let msg = refused_at(&t, nth(&t, &format!("\"{name}\""), 0), "methods");
@@ -564,13 +562,22 @@ fn the_methods_whose_blades_cannot_skid_are_refused_on_a_scene_with_a_limit() {
             "{msg}"
         );
         assert!(
-            msg.contains("chaplygin, rapier-geometric-f64, rapier-geometric-f32"),
+            msg.contains(
+                "chaplygin, rapier-projection-f64, rapier-projection-f32, rapier-geometric-f64, \
+                 rapier-geometric-f32"
+            ),
             "{msg}"
         );
     }
     // Without `methods`, the default is those that skid.
     let s = Scenario::parse(&limited_skate(""), "ok.toml").unwrap();
-    let skid = ["chaplygin", "rapier-geometric-f64", "rapier-geometric-f32"];
+    let skid = [
+        "chaplygin",
+        "rapier-projection-f64",
+        "rapier-projection-f32",
+        "rapier-geometric-f64",
+        "rapier-geometric-f32",
+    ];
     assert_eq!(s.methods, skid);
 }
 

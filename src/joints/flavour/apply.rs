@@ -138,8 +138,9 @@ impl NonholonomicSolver {
 
     /// [`Self::project`] with contacts: where a contact of `contacts` touches (its distance at
     /// most round-off, or negative) and closes, the joints and the contact are solved together
-    /// by the impact law of ideal constraints (see the module's guide), and the impact is kept
-    /// in [`Self::impacts`].
+    /// by the impact law of ideal constraints, or Poisson's with Coulomb friction where a
+    /// contact has friction (see the module's guide), and the impact is kept in
+    /// [`Self::impacts`].
     pub fn project_with_contacts(
         &mut self,
         joints: &mut NonholonomicJointSet,
@@ -775,6 +776,10 @@ pub(super) fn failure(groups: &Groups, group: usize, f: GroupFailure) -> Nonholo
         GroupFailure::ImpactsAccumulate { body: hit } => NonholonomicError::ImpactsAccumulate {
             body: hit.unwrap_or_else(|| body(0)),
             impacts: MAX_IMPACTS_PER_STEP,
+        },
+        GroupFailure::FrictionUnsolved { slot, residual } => NonholonomicError::FrictionUnsolved {
+            body: body(slot),
+            residual,
         },
     }
 }
