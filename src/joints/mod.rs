@@ -194,7 +194,7 @@
 //! friction, where the problem has several solutions) every contact's mode is tried, and where nothing obeys the step fails with
 //! [`NonholonomicError::FrictionUnsolved`]. The knife edges and rapier's joints hold after
 //! each impact (W is taken through them). [`Impact`] reports the tangential impulse and the
-//! kinetic energy the law changed. Contacts held at rest (below) slide without friction.
+//! kinetic energy the law changed. Contacts held at rest (below) stick and slide by Coulomb too.
 //!
 //! - The geometric integrator finds the time of impact within the step, by a root search on
 //!   its own motion (each trial a step of the trial's length), and splits the step there: it

@@ -76,9 +76,9 @@ fn a_box_sliding_on_a_floor_slows_at_mu_g_until_it_stops() {
         }
     }
     let (_, v1) = held.expect("it landed");
-    // Measured: 1.0e-13 m/s off v₁ − μ g (t − t₁). Before t₁ the landing and the first held
-    // step took 0.40 m/s: that step takes back what the landing step went in (1.3 mm) by a
-    // normal force, which friction follows.
+    // Measured: 1.0e-13 m/s off v₁ − μ g (t − t₁). Before t₁ the landing's impact (its
+    // friction impulse) and the first held step take their share: that step takes back what
+    // the landing step went in (1.3 mm) by a normal force, which friction follows.
     assert!(worst < 1e-12, "{worst:e}");
     assert!(v1 < v0, "{v1}");
     assert_eq!(world.bodies[b].linvel().x, 0.0, "it stopped");
