@@ -13,12 +13,26 @@ use super::state::{BodiesState, perp, rotate};
 /// construction.
 pub const RANK_TOLERANCE: f64 = 1e-10;
 
-/// The rows of J, in order: every knife edge, then both axes of every revolute.
+/// The rows of J, in order: every knife edge, then both axes of every revolute, then every
+/// steering.
 pub fn constraint_rows(scene: &BodiesScene) -> Vec<ConstraintRow> {
     let knives = (0..scene.knife_edges().len()).map(ConstraintRow::KnifeEdge);
     let joints = (0..scene.revolutes().len())
         .flat_map(|revolute| (0..2).map(move |axis| ConstraintRow::Revolute { revolute, axis }));
-    knives.chain(joints).collect()
+    let steers = (0..scene.steerings().len()).map(ConstraintRow::Steering);
+    knives.chain(joints).chain(steers).collect()
+}
+
+/// What each row of J v holds at `s.time`: δ̇(t) for a steering, 0 for the others.
+pub fn row_targets(scene: &BodiesScene, s: &BodiesState) -> DVector<f64> {
+    let rows = constraint_rows(scene);
+    DVector::from_iterator(
+        rows.len(),
+        rows.iter().map(|row| match *row {
+            ConstraintRow::Steering(k) => scene.steerings()[k].at(s.time).rate,
+            _ => 0.0,
+        }),
+    )
 }
 
 /// A knife edge's world normal n = R perp(b).
@@ -65,6 +79,14 @@ pub fn jacobian(scene: &BodiesScene, s: &BodiesState) -> DMatrix<f64> {
                     add_anchor(scene, s, i, a, sign, axis, &mut entries);
                 }
             }
+            ConstraintRow::Steering(k) => {
+                let joint = &scene.revolutes()[scene.steerings()[k].revolute];
+                for (side, sign) in [(0, -1.0), (1, 1.0)] {
+                    if let Some(o) = scene.dof(joint.bodies[side]) {
+                        entries[o + 2] += sign;
+                    }
+                }
+            }
             // Not among `constraint_rows`: the active contacts' rows are stacked after these
             // ([`crate::bodies::accelerations_in_contact`]).
             ConstraintRow::Contact(_) => {}
@@ -74,7 +96,9 @@ pub fn jacobian(scene: &BodiesScene, s: &BodiesState) -> DMatrix<f64> {
     j
 }
 
-/// J̇ v: ω perp(n) · v for a knife edge; −ω₀² R₀ a₀ + ω₁² R₁ a₁ for a revolute's two rows.
+/// J̇ v − ċ, c the rows' targets ([`row_targets`]): ω perp(n) · v for a knife edge;
+/// −ω₀² R₀ a₀ + ω₁² R₁ a₁ for a revolute's two rows; −δ̈(t) for a steering (its J is
+/// constant), so that J v̇ + (J̇ v − ċ) = 0 keeps J v = c.
 pub fn jacobian_dot_v(scene: &BodiesScene, s: &BodiesState) -> DVector<f64> {
     let rows = constraint_rows(scene);
     DVector::from_iterator(
@@ -92,6 +116,7 @@ pub fn jacobian_dot_v(scene: &BodiesScene, s: &BodiesState) -> DVector<f64> {
                 };
                 (centripetal(1) - centripetal(0))[axis]
             }
+            ConstraintRow::Steering(k) => -scene.steerings()[k].at(s.time).acceleration,
             ConstraintRow::Contact(_) => 0.0,
         }),
     )
@@ -181,13 +206,15 @@ pub struct Projection {
     pub moved: Vec<VelocityMove>,
 }
 
-/// The velocities projected onto J v = 0 in the kinetic metric, the nearest feasible ones in
-/// ‖·‖_M: v ← v − M⁻¹ Jᵀ (J M⁻¹ Jᵀ)⁻¹ J v. Positions are kept. A knife edge with a lateral
+/// The velocities projected onto J v = c in the kinetic metric (c = [`row_targets`]: 0 but
+/// for the steerings' δ̇), the nearest feasible ones in ‖·‖_M:
+/// v ← v − M⁻¹ Jᵀ (J M⁻¹ Jᵀ)⁻¹ (J v − c). Positions are kept. A knife edge with a lateral
 /// force limit is left out of J: a finite force gives no impulse, so its slip stays, and the
 /// blade skids on it ([`crate::bodies::start_modes`]).
 pub fn project_velocities(scene: &BodiesScene, s: &BodiesState) -> Result<Projection, RankLoss> {
     let (mut j, m) = (jacobian(scene, s), scene.mass_diagonal());
     let mut labels = constraint_rows(scene);
+    let mut targets = row_targets(scene, s);
     if scene.has_lateral_limits() {
         let edges = scene.knife_edges();
         let kept: Vec<usize> = (0..j.nrows())
@@ -195,11 +222,12 @@ pub fn project_velocities(scene: &BodiesScene, s: &BodiesState) -> Result<Projec
             .collect();
         labels = kept.iter().map(|&r| labels[r]).collect();
         j = j.select_rows(&kept);
+        targets = targets.select_rows(&kept);
     }
     let v = s.velocities(scene);
     let mut projected = v.clone();
     if j.nrows() > 0 {
-        let mu = factor_rows(labels, &j, &m)?.solve(&(&j * &v));
+        let mu = factor_rows(labels, &j, &m)?.solve(&(&j * &v - targets));
         let correction = j.transpose() * mu;
         projected -= correction.component_div(&m);
     }

@@ -72,10 +72,13 @@ pub fn rhs(scene: &BodiesScene, y: &DVector<f64>) -> Result<DVector<f64>, RankLo
     Ok(state_rate(y, &acc.dv))
 }
 
-/// (v, v̇) from y = (q, v) and the accelerations v̇.
+/// (v, v̇) from y = (q, v) and the accelerations v̇; and ṫ = 1 when y carries the time.
 pub(super) fn state_rate(y: &DVector<f64>, dv: &DVector<f64>) -> DVector<f64> {
     let n = dv.len();
-    let mut dy = DVector::zeros(2 * n);
+    let mut dy = DVector::zeros(y.len());
+    if y.len() > 2 * n {
+        dy[2 * n] = 1.0;
+    }
     dy.rows_mut(0, n).copy_from(&y.rows(n, n));
     dy.rows_mut(n, n).copy_from(dv);
     dy

@@ -4,6 +4,8 @@ use std::fmt;
 
 use nalgebra::Vector2;
 
+use super::schedule::STEER_START_GAP;
+
 /// The scenario table an entry of a [`BodiesError`] comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Table {
@@ -17,6 +19,8 @@ pub enum Table {
     Spring,
     /// `[[walls]]`.
     Walls,
+    /// `[[drive]]`.
+    Drive,
 }
 
 impl Table {
@@ -28,6 +32,7 @@ impl Table {
             Self::Revolute => "revolute",
             Self::Spring => "spring",
             Self::Walls => "walls",
+            Self::Drive => "drive",
         }
     }
 }
@@ -47,6 +52,8 @@ pub enum ConstraintRow {
     },
     /// An active contact, by its index in [`crate::bodies::contacts`] of the scene.
     Contact(usize),
+    /// The steering of this index: its revolute's relative rate ω₁ − ω₀ = δ̇(t).
+    Steering(usize),
 }
 
 impl fmt::Display for ConstraintRow {
@@ -57,6 +64,7 @@ impl fmt::Display for ConstraintRow {
                 write!(f, "revolute {revolute} ({})", ["x", "y"][*axis])
             }
             Self::Contact(k) => write!(f, "active contact {k}"),
+            Self::Steering(k) => write!(f, "steering {k}"),
         }
     }
 }
@@ -213,6 +221,33 @@ pub enum BodiesError {
     Gravity(Vector2<f64>),
     /// The constraint rows are dependent at t = 0.
     DependentRows(RankLoss),
+    /// A drive's or a steering's schedule (a steering's is its revolute's entry) that is
+    /// empty, not finite, or whose times do not start at 0 and increase; or a drive's point
+    /// not finite.
+    Schedule {
+        /// [`Table::Drive`] or [`Table::Revolute`].
+        table: Table,
+        /// Index of the entry.
+        entry: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Two steerings on one revolute, or one on a revolute that does not exist.
+    SteeringRevolute {
+        /// Index of the steering.
+        steering: usize,
+        /// The revolute it names.
+        revolute: usize,
+    },
+    /// A steered revolute whose bodies' relative angle at t = 0 is not its schedule's δ(0).
+    SteerStart {
+        /// Index of the revolute.
+        revolute: usize,
+        /// θ₁ − θ₀ at t = 0.
+        angle: f64,
+        /// δ(0).
+        wanted: f64,
+    },
 }
 
 impl BodiesError {
@@ -237,6 +272,9 @@ impl BodiesError {
                 Some((Table::Spring, spring))
             }
             Self::Wall { wall } => Some((Table::Walls, wall)),
+            Self::Schedule { table, entry, .. } => Some((table, entry)),
+            Self::SteerStart { revolute, .. } => Some((Table::Revolute, revolute)),
+            Self::SteeringRevolute { revolute, .. } => Some((Table::Revolute, revolute)),
             Self::Restitution(_) | Self::Gravity(_) | Self::DependentRows(_) => None,
         }
     }
@@ -338,6 +376,24 @@ impl BodiesError {
             Self::Restitution(e) => write!(f, "restitution must lie in [0, 1], got {e}"),
             Self::Gravity(g) => write!(f, "gravity must be finite, got [{}, {}]", g.x, g.y),
             Self::DependentRows(loss) => write!(f, "at t = 0, {loss}"),
+            Self::Schedule {
+                table,
+                entry,
+                reason,
+            } => write!(f, "{} {entry}: {reason}", table.name()),
+            Self::SteeringRevolute { steering, revolute } => write!(
+                f,
+                "steering {steering}: revolute {revolute} does not exist or is steered already"
+            ),
+            Self::SteerStart {
+                revolute,
+                angle,
+                wanted,
+            } => write!(
+                f,
+                "revolute {revolute}: its bodies' relative angle at t = 0 is {angle}, but its \
+                 steering schedule starts at {wanted} (at most {STEER_START_GAP:e} apart)"
+            ),
             _ => unreachable!("the table entries' refusals are written by Display"),
         }
     }

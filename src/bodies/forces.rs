@@ -43,8 +43,9 @@ pub fn spring_load(spring: &Spring, ends: [&BodyState; 2], side: usize) -> Load 
     }
 }
 
-/// Every body's load, by body index: m g at the centre of mass, and each spring's force at its
-/// anchor with its torque (R a) × f. Fixed bodies get loads too (they do not move).
+/// Every body's load, by body index: m g at the centre of mass, each drive's R f at its point
+/// with its torque τ + (R p) × (R f) at `s.time`, and each spring's force at its anchor with
+/// its torque (R a) × f. Fixed bodies get loads too (they do not move).
 pub fn loads(scene: &BodiesScene, s: &BodiesState) -> Vec<Load> {
     let mut out: Vec<Load> = (scene.bodies().iter())
         .map(|b| Load {
@@ -52,6 +53,11 @@ pub fn loads(scene: &BodiesScene, s: &BodiesState) -> Vec<Load> {
             torque: 0.0,
         })
         .collect();
+    for drive in scene.drives() {
+        let (force, torque) = drive.load_at(s.time, s.bodies[drive.body].angle);
+        out[drive.body].force += force;
+        out[drive.body].torque += torque;
+    }
     for spring in scene.springs() {
         let ends = spring.bodies.map(|i| &s.bodies[i]);
         for side in 0..2 {

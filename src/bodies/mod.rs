@@ -141,6 +141,7 @@ mod equations;
 mod error;
 mod forces;
 mod scene;
+mod schedule;
 mod skid;
 mod state;
 mod validate;
@@ -151,7 +152,7 @@ pub use active::{
 };
 pub use constraints::{
     Projection, RANK_TOLERANCE, VelocityMove, constraint_rows, factor, factor_rows, jacobian,
-    jacobian_dot_v, knife_edge_residuals, project_velocities, revolute_gaps,
+    jacobian_dot_v, knife_edge_residuals, project_velocities, revolute_gaps, row_targets,
 };
 pub use contacts::{
     Contact, NoImpact, contact_gap, contact_normal, contact_row, contacts, disk_gap, impact,
@@ -163,6 +164,7 @@ pub use forces::{
     spring_force_between, spring_load, total_energy,
 };
 pub use scene::{BodiesScene, BodiesSpec, Body, KnifeEdge, Revolute, Spring};
+pub use schedule::{Drive, STEER_START_GAP, SteerAngle, Steering, schedule_fault};
 pub use skid::{
     BladeMode, accelerations_skidding, friction_forces, friction_power, holding,
     normal_forces_skidding, rhs_skidding, settle_modes, start_modes,

@@ -3,6 +3,7 @@
 
 use nalgebra::Vector2;
 
+use super::schedule::{Drive, Steering};
 use super::wall::Wall;
 
 /// One rigid body as the scenario's `[[body]]` gives it: its parameters and its state at t = 0.
@@ -84,6 +85,10 @@ pub struct BodiesSpec {
     pub walls: Vec<Wall>,
     /// Newton's coefficient of restitution of every impact, in [0, 1].
     pub restitution: f64,
+    /// Forces and torques on bodies, from schedules.
+    pub drives: Vec<Drive>,
+    /// Revolutes whose relative angle follows a schedule.
+    pub steerings: Vec<Steering>,
 }
 
 /// A checked scene of planar bodies. Its dynamic bodies' degrees of freedom (x, y, θ each) are
@@ -136,6 +141,33 @@ impl BodiesScene {
     /// Newton's coefficient of restitution.
     pub fn restitution(&self) -> f64 {
         self.spec.restitution
+    }
+
+    /// The drives.
+    pub fn drives(&self) -> &[Drive] {
+        &self.spec.drives
+    }
+
+    /// The steered revolutes.
+    pub fn steerings(&self) -> &[Steering] {
+        &self.spec.steerings
+    }
+
+    /// True when the time drives something (a drive or a steering): the equations are then
+    /// not autonomous and the state carries the time.
+    pub fn is_timed(&self) -> bool {
+        !self.spec.drives.is_empty() || !self.spec.steerings.is_empty()
+    }
+
+    /// Every schedule row's time after 0, sorted, once each: where a drive's force has a kink
+    /// or a steering's δ̈ a jump, at which an integration of high order restarts.
+    pub fn schedule_kinks(&self) -> Vec<f64> {
+        let drives = self.drives().iter().flat_map(|d| d.schedule.iter().map(|r| r[0]));
+        let steers = (self.steerings().iter()).flat_map(|s| s.schedule.iter().map(|r| r[0]));
+        let mut times: Vec<f64> = drives.chain(steers).filter(|&t| t > 0.0).collect();
+        times.sort_by(f64::total_cmp);
+        times.dedup();
+        times
     }
 
     /// The index of the body named `name`.

@@ -45,6 +45,9 @@ impl BodyState {
 pub struct BodiesState {
     /// By body index.
     pub bodies: Vec<BodyState>,
+    /// The time, which the drives and the steerings of a timed scene
+    /// ([`BodiesScene::is_timed`]) read; 0 and unread in any other.
+    pub time: f64,
 }
 
 impl BodiesState {
@@ -70,10 +73,14 @@ impl BodiesState {
     }
 
     /// The state of the equations of motion: the dynamic bodies' (x, y, θ) in dof order, then
-    /// their (v_x, v_y, ω): 6 numbers a dynamic body.
+    /// their (v_x, v_y, ω): 6 numbers a dynamic body; and last the time in a timed scene
+    /// ([`BodiesScene::is_timed`]), so that an autonomous integrator carries it.
     pub fn to_vector(&self, scene: &BodiesScene) -> DVector<f64> {
         let n = scene.dof_count();
-        let mut y = DVector::zeros(2 * n);
+        let mut y = DVector::zeros(2 * n + usize::from(scene.is_timed()));
+        if scene.is_timed() {
+            y[2 * n] = self.time;
+        }
         for (k, &i) in scene.dynamic_bodies().iter().enumerate() {
             let b = &self.bodies[i];
             y.fixed_rows_mut::<3>(3 * k)
@@ -87,6 +94,7 @@ impl BodiesState {
     pub fn from_vector(scene: &BodiesScene, y: &DVector<f64>) -> Self {
         let n = scene.dof_count();
         let mut out = scene.initial_state();
+        out.time = y.get(2 * n).copied().unwrap_or(0.0);
         for (k, &i) in scene.dynamic_bodies().iter().enumerate() {
             out.bodies[i] = BodyState {
                 position: Vector2::new(y[3 * k], y[3 * k + 1]),
@@ -129,6 +137,7 @@ impl BodiesScene {
         });
         BodiesState {
             bodies: bodies.collect(),
+            time: 0.0,
         }
     }
 

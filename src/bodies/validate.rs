@@ -26,6 +26,7 @@ impl BodiesScene {
             check_spring(&spec.bodies, s, spring)?;
         }
         check_world(&mut spec)?;
+        super::schedule::check_schedules(&spec)?;
         let mut dofs = Vec::with_capacity(spec.bodies.len());
         let mut dynamic = Vec::new();
         for (i, body) in spec.bodies.iter().enumerate() {

@@ -253,8 +253,9 @@ impl Measure<'_> {
     /// The bodies: position error max |r − r_ref| over every centre of mass and knife-edge
     /// point ([`crate::bodies::tracked_points`]), the largest knife-edge residual of the blades
     /// that hold and the largest slip of those that skid (the sample's
-    /// [`Sample::skidding`]), the largest revolute gap; no reactions. With contacts, or blades
-    /// that may skid (whose friction takes energy), the energy drift is taken from the
+    /// [`Sample::skidding`]), the largest revolute gap; no reactions. With contacts, blades
+    /// that may skid (whose friction takes energy), or drives and steerings (which do work),
+    /// the energy drift is taken from the
     /// reference's energy at the same time, as the fork's with walls.
     fn bodies(&self, scene: &PlanarScene, s: &Sample, reference: Option<&Sample>) -> SampleMetrics {
         use crate::bodies::{
@@ -271,11 +272,15 @@ impl Measure<'_> {
         });
         let energy = scene.energy(st);
         let touching = contacts(sc);
-        // A skidding blade's friction takes energy as an impact does: drift from the reference.
-        let conserved = touching.is_empty() && !sc.has_lateral_limits();
+        // A skidding blade's friction takes energy as an impact does, and drives and steerings
+        // do work: drift from the reference.
+        let conserved = touching.is_empty() && !sc.has_lateral_limits() && !sc.is_timed();
         let energy_drift = match (conserved, at_reference) {
             (false, Some(r)) => {
-                (energy - scene.energy(r)).abs() / self.e0.abs().max(f64::MIN_POSITIVE)
+                let theirs = scene.energy(r);
+                // A driven scene may start at rest (E₀ = 0): its scale is the energy reached.
+                let reached = if sc.is_timed() { theirs.abs() } else { 0.0 };
+                (energy - theirs).abs() / self.e0.abs().max(reached).max(f64::MIN_POSITIVE)
             }
             (false, None) => 0.0,
             (true, _) => self.drift(energy),

@@ -133,7 +133,31 @@ impl KnownMethod {
                 Self::list_skids()
             ));
         }
+        if system.is_timed() && !self.handles_schedules() {
+            return Err(format!(
+                "`{}` cannot run a scene with a [[drive]] or a revolute's `steer` (its scheme \
+                 has no time-dependent forces or rows); the methods that can are: {}",
+                self.name,
+                Self::list_schedules()
+            ));
+        }
         Ok(())
+    }
+
+    /// True for the methods that take the bodies' drives and steerings: the reference, whose
+    /// equations carry the time, and the plugin's geometric step, whose force field and
+    /// steered revolutes are set before each step.
+    pub fn handles_schedules(&self) -> bool {
+        self.name == "chaplygin" || self.name.starts_with("rapier-geometric-")
+    }
+
+    /// The names of the methods that take drives and steerings, comma-separated.
+    fn list_schedules() -> String {
+        let names: Vec<&str> = (KNOWN_METHODS.iter())
+            .filter(|m| m.handles_schedules())
+            .map(|m| m.name)
+            .collect();
+        names.join(", ")
     }
 
     /// True for the methods whose blades skid past a knife edge's `max_lateral_force`: the

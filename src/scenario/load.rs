@@ -6,6 +6,7 @@ use std::path::Path;
 
 mod bodies;
 mod fork;
+mod schedules;
 mod sleigh;
 mod walls;
 

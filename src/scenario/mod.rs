@@ -284,6 +284,77 @@
 //! # }
 //! ```
 //!
+//! ### Drives and steering
+//!
+//! A `[[drive]]` pushes a body: `body` names it, `point` is where the force acts (body frame,
+//! from the centre of mass, as the other tables' points are; default `[0, 0]`), and
+//! `schedule` is a list of rows `[t, fx, fy, torque]`: the force in the body frame (it turns
+//! with the body) and a torque, linear in t between rows and held after the last. A
+//! `[[revolute]]` may give `steer = [[t, angle], ...]`: its relative angle θ₁ − θ₀ (the second
+//! body's angle minus the first's, radians) is then held at δ(t), a smooth step between rows
+//! (δ = δ₀ + (δ₁ − δ₀)(3s² − 2s³), s the fraction of the interval: zero rate at each row, so
+//! δ̇ never jumps), held after the last. The bodies' angles at t = 0 must satisfy the first row
+//! (to 1e-9 rad). In either schedule the times start at 0 and increase; every entry is finite.
+//! Only `chaplygin` and `rapier-geometric-*` take them; the other methods are refused. The
+//! drives and the steering do work, so the energy drift is taken from the reference's energy
+//! at the same time, relative to the larger of the start's and the reference's energy.
+//!
+//! ```
+//! # #[cfg(feature = "reference")] {
+//! # let text = r##"
+//! system = "bodies"
+//! description = "a car: a chassis on a rear blade, a steered front wheel on its own blade"
+//! duration = 2.0
+//! dt = 0.01
+//! sample_every = 0.1
+//!
+//! [[body]]
+//! name = "chassis"
+//! mass = 2.0
+//! inertia = 0.5
+//! position = [0.0, 0.0]
+//! angle = 0.0
+//! velocity = [1.0, 0.0]
+//! omega = 0.0
+//!
+//! [[body]]
+//! name = "wheel"
+//! mass = 0.1
+//! inertia = 0.01
+//! position = [0.5, 0.0]
+//! angle = 0.0                # the chassis's plus the steering's first angle
+//! velocity = [1.0, 0.0]
+//! omega = 0.0
+//!
+//! [[knife_edge]]
+//! body = "chassis"
+//! point = [-0.5, 0.0]
+//! blade = [1.0, 0.0]
+//!
+//! [[knife_edge]]
+//! body = "wheel"
+//! point = [0.0, 0.0]
+//! blade = [1.0, 0.0]
+//!
+//! [[revolute]]
+//! bodies = ["chassis", "wheel"]
+//! anchors = [[0.5, 0.0], [0.0, 0.0]]
+//! steer = [[0.0, 0.0], [1.0, 0.3]]     # [t, wheel angle − chassis angle]
+//!
+//! [[drive]]
+//! body = "chassis"
+//! point = [0.0, 0.0]         # optional, default [0, 0]
+//! schedule = [[0.0, 0.0, 0.0, 0.0], [1.0, 2.0, 0.0, 0.0]]  # [t, fx, fy, torque]
+//! # "##;
+//! # use nhfork::scenario::Scenario;
+//! # let scenario = Scenario::parse(text, "car.toml").unwrap();
+//! # let scene = &scenario.bodies().scene;
+//! # assert_eq!((scene.drives().len(), scene.steerings().len()), (1, 1));
+//! # assert_eq!(scene.steerings()[0].at(0.5).angle, 0.15);
+//! # assert_eq!(scenario.methods, ["chaplygin", "rapier-geometric-f64", "rapier-geometric-f32"]);
+//! # }
+//! ```
+//!
 //! # Tolerances
 //!
 //! Every tolerance in `comparisons/` is a measured figure times 3, rounded up, and never below

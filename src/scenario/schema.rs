@@ -37,6 +37,7 @@ pub struct RawScenario<I, F> {
     pub knife_edge: Option<At<Vec<At<RawKnifeEdge>>>>,
     pub revolute: Option<At<Vec<At<RawRevolute>>>>,
     pub spring: Option<At<Vec<At<RawBodySpring>>>>,
+    pub drive: Option<At<Vec<At<RawDrive>>>>,
     pub initial: I,
     pub forces: Option<F>,
     pub walls: Option<At<Vec<At<RawWall>>>>,
@@ -160,6 +161,16 @@ pub struct RawKnifeEdge {
 pub struct RawRevolute {
     pub bodies: At<[At<String>; 2]>,
     pub anchors: At<[[f64; 2]; 2]>,
+    pub steer: Option<At<Vec<At<[f64; 2]>>>>,
+}
+
+/// One of the bodies' `[[drive]]`: a force (body frame) and torque from a schedule.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawDrive {
+    pub body: At<String>,
+    pub point: Option<At<[f64; 2]>>,
+    pub schedule: At<Vec<At<[f64; 4]>>>,
 }
 
 /// One of the bodies' `[[spring]]`.

@@ -163,7 +163,9 @@ impl SystemScene {
             Self::Fork(f) => f.forces.is_inertial(),
             Self::Sleigh(s) => s.forces.is_inertial(),
             Self::Bodies(b) => {
-                b.scene.gravity() == nalgebra::Vector2::zeros() && b.scene.springs().is_empty()
+                b.scene.gravity() == nalgebra::Vector2::zeros()
+                    && b.scene.springs().is_empty()
+                    && b.scene.drives().is_empty()
             }
         }
     }
@@ -181,6 +183,14 @@ impl SystemScene {
     pub fn has_lateral_limits(&self) -> bool {
         match self {
             Self::Bodies(b) => b.scene.has_lateral_limits(),
+            _ => false,
+        }
+    }
+
+    /// True when the time drives the scene: the bodies' `[[drive]]` or a revolute's `steer`.
+    pub fn is_timed(&self) -> bool {
+        match self {
+            Self::Bodies(b) => b.scene.is_timed(),
             _ => false,
         }
     }

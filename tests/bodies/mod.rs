@@ -75,6 +75,7 @@ pub fn train() -> BodiesSpec {
         gravity: Vector2::new(0.1, -0.3),
         walls: vec![Wall::new(Vector2::new(0.0, -3.0), Vector2::new(0.0, 1.0)).unwrap()],
         restitution: 1.0,
+        ..Default::default()
     }
 }
 

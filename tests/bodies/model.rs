@@ -189,6 +189,7 @@ fn skidding_train(limit: f64) -> (BodiesScene, BodiesState, Vec<nhfork::bodies::
         gravity: base.gravity(),
         walls: base.walls().to_vec(),
         restitution: base.restitution(),
+        ..Default::default()
     })
     .unwrap();
     let start = project_velocities(&scene, &scene.initial_state())

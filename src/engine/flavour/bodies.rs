@@ -153,6 +153,10 @@ pub struct RapierBodies {
     angles: Vec<f64>,
     /// The bench's motor floor: the motors' frames are never re-aligned.
     motor_frames_held: bool,
+    /// Steps taken, for the state's time.
+    steps: u64,
+    /// The step, in f64.
+    dt: f64,
 }
 
 impl RapierBodies {
@@ -233,6 +237,8 @@ impl RapierBodies {
             joints_solve_contacts: false,
             angles: start.bodies.iter().map(|b| b.angle).collect(),
             motor_frames_held: false,
+            steps: 0,
+            dt,
         };
         world.add_colliders();
         world.align_motors();
@@ -447,6 +453,7 @@ impl RapierBodies {
         self.sets.quarantined()?;
         self.unwrap_angles();
         self.stepped = true;
+        self.steps += 1;
         Ok(())
     }
 
@@ -472,6 +479,7 @@ impl RapierBodies {
         });
         BodiesState {
             bodies: bodies.collect(),
+            time: self.steps as f64 * self.dt,
         }
     }
 

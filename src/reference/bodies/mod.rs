@@ -57,12 +57,21 @@
 //! ∫ Σ F |w| dt is accrued by Gauss–Legendre on each step's dense output
 //! ([`BodiesReference::friction_work`]), so that the energy's balance can be checked.
 //!
+//! # Drives and steerings
+//!
+//! A timed scene ([`BodiesScene::is_timed`]) carries its time last in the integrated vector
+//! (ṫ = 1, exact in every Runge–Kutta stage), so the stepper stays autonomous. Each step ends
+//! at the next schedule row ([`BodiesScene::schedule_kinks`]), where a drive's force has a
+//! kink and a steering's δ̈ a jump, and the integration restarts there, so that no step
+//! straddles one and DOP853 keeps its order.
+//!
 //! The equations keep the constraints only up to the integration's error: the reference
 //! corrects nothing and reports its own revolute drift, the largest anchor gap at any accepted
 //! step's end or sample so far ([`BodiesReference::max_revolute_gap`]). A rank loss of the
 //! constraint rows is a [`StopReason::LostRank`] naming the rows.
 
 mod impacts;
+mod kinks;
 pub mod mclachlan;
 mod method;
 mod resting;
@@ -105,6 +114,8 @@ pub struct BodiesReference {
     pending: Option<Stop>,
     max_revolute_gap: f64,
     max_contact_gap: f64,
+    /// The schedules' rows after t = 0 ([`BodiesScene::schedule_kinks`]).
+    kinks: Vec<f64>,
 }
 
 impl BodiesReference {
@@ -113,6 +124,7 @@ impl BodiesReference {
         let y0 = start.to_vector(&scene);
         let max_revolute_gap = revolute_gaps(&scene, start).into_iter().fold(0.0, f64::max);
         let contacts = contacts(&scene);
+        let kinks = scene.schedule_kinks();
         let mut system = BodiesSystem::new(scene);
         if system.scene().has_lateral_limits() {
             // A rank loss here is met again, and reported, by the first step.
@@ -135,6 +147,7 @@ impl BodiesReference {
             pending: None,
             max_revolute_gap,
             max_contact_gap: 0.0,
+            kinks,
         }
     }
 
@@ -220,8 +233,9 @@ impl BodiesReference {
     fn step(&mut self) -> Result<(), Stop> {
         // The last step was not cut by an event (which restarts): its work is whole.
         self.accrue_work(self.solver.t());
-        let h_max = self.h_max();
         let t = self.solver.t();
+        let kink = self.next_kink(t);
+        let h_max = kink.map_or(self.h_max(), |k| self.h_max().min(k - t));
         let stepped = self.solver.step(&self.system, h_max);
         if let Some(loss) = self.system.take_rank_loss().filter(|_| stepped.is_err()) {
             return Err(Stop {
@@ -234,7 +248,9 @@ impl BodiesReference {
         stepped.map_err(|e| integrator_stop(&e))?;
         let end = self.state_of(self.solver.y());
         self.note_gaps(&end);
-        self.find_event()
+        self.find_event()?;
+        self.note_kink(kink);
+        Ok(())
     }
 
     /// The state at `t` (never earlier than the last time asked for), or why the motion
@@ -258,7 +274,11 @@ impl BodiesReference {
         self.accrue_work(t);
         self.settle_blades(s);
         self.earlier_steps += self.solver.accepted();
-        let y = s.to_vector(self.scene());
+        let mut y = s.to_vector(self.scene());
+        if self.scene().is_timed() {
+            // The time rides last in y: the restart's, not the interpolant's round-off of it.
+            y[2 * self.scene().dof_count()] = t;
+        }
         self.solver = Dop853Stepper::new(&self.system, t, y, self.tolerance, self.tolerance);
     }
 }
@@ -293,6 +313,10 @@ impl BetweenImpacts for BodiesReference {
                 consistent_until,
             } => {
                 self.change_blade(knife_edge, consistent_until, at);
+                Ok(())
+            }
+            BodiesEvent::Kink => {
+                self.restart_at_kink(at);
                 Ok(())
             }
         }

@@ -25,6 +25,7 @@ struct Places {
     revolute: Vec<Range<usize>>,
     spring: Vec<Range<usize>>,
     walls: Vec<Range<usize>>,
+    drive: Vec<Range<usize>>,
 }
 
 fn entries<T>(list: &Option<At<Vec<At<T>>>>) -> &[At<T>] {
@@ -58,6 +59,12 @@ impl Checker<'_> {
             },
             walls: self.body_walls(raw)?,
             restitution: self.restitution(raw.contacts.as_ref())?,
+            drives: (entries(&raw.drive).iter().enumerate())
+                .map(|(k, d)| self.drive(d.get_ref(), k, &bodies))
+                .collect::<Result<_, _>>()?,
+            steerings: (entries(&raw.revolute).iter().enumerate())
+                .filter_map(|(k, r)| self.steering(r.get_ref(), k).transpose())
+                .collect::<Result<_, _>>()?,
             bodies,
         };
         let places = Places {
@@ -66,6 +73,7 @@ impl Checker<'_> {
             revolute: entries(&raw.revolute).iter().map(At::span).collect(),
             spring: entries(&raw.spring).iter().map(At::span).collect(),
             walls: entries(&raw.walls).iter().map(At::span).collect(),
+            drive: entries(&raw.drive).iter().map(At::span).collect(),
         };
         let scene = BodiesScene::new(spec).map_err(|e| self.scene_error(&e, raw, &places))?;
         let projection = project_velocities(&scene, &scene.initial_state())
@@ -140,7 +148,7 @@ impl Checker<'_> {
     }
 
     /// The index of the body a table names.
-    fn body_named(
+    pub(super) fn body_named(
         &self,
         name: &At<String>,
         field: &str,
@@ -301,6 +309,7 @@ impl Checker<'_> {
                 Table::Revolute => &places.revolute,
                 Table::Spring => &places.spring,
                 Table::Walls => &places.walls,
+                Table::Drive => &places.drive,
             };
             let span = list.get(k).cloned().unwrap_or(0..0);
             (format!("{}[{k}]", table.name()), span)
@@ -311,9 +320,17 @@ impl Checker<'_> {
                 .map(|r| (format!("revolute[{k}].anchors"), r.get_ref().anchors.span()))
                 .unwrap_or_else(|| entry(Table::Revolute, *k)),
             BodiesError::DiskInWall { wall, .. } => entry(Table::Walls, *wall),
+            BodiesError::SteerStart { revolute: k, .. } => (entries(&raw.revolute).get(*k))
+                .and_then(|r| r.get_ref().steer.as_ref())
+                .map(|s| (format!("revolute[{k}].steer"), s.span()))
+                .unwrap_or_else(|| entry(Table::Revolute, *k)),
             BodiesError::DependentRows(loss) => match loss.rows.first() {
                 Some(ConstraintRow::KnifeEdge(k)) => entry(Table::KnifeEdge, *k),
                 Some(ConstraintRow::Revolute { revolute, .. }) => entry(Table::Revolute, *revolute),
+                Some(ConstraintRow::Steering(k)) => {
+                    let revolute = spec_revolute(raw, *k);
+                    entry(Table::Revolute, revolute)
+                }
                 // The start's projection has no contact rows.
                 Some(ConstraintRow::Contact(_)) | None => self.system_place(raw),
             },
@@ -365,6 +382,14 @@ impl Checker<'_> {
             other => other.to_string(),
         }
     }
+}
+
+/// The revolute of the `k`-th steering: the `k`-th `[[revolute]]` with a `steer`.
+fn spec_revolute(raw: &Raw, k: usize) -> usize {
+    (entries(&raw.revolute).iter().enumerate())
+        .filter(|(_, r)| r.get_ref().steer.is_some())
+        .nth(k)
+        .map_or(0, |(j, _)| j)
 }
 
 /// `(x, y)`, each number as short as reads back the same.
