@@ -162,7 +162,10 @@ impl BodiesScene {
     /// Every schedule row's time after 0, sorted, once each: where a drive's force has a kink
     /// or a steering's δ̈ a jump, at which an integration of high order restarts.
     pub fn schedule_kinks(&self) -> Vec<f64> {
-        let drives = self.drives().iter().flat_map(|d| d.schedule.iter().map(|r| r[0]));
+        let drives = self
+            .drives()
+            .iter()
+            .flat_map(|d| d.schedule.iter().map(|r| r[0]));
         let steers = (self.steerings().iter()).flat_map(|s| s.schedule.iter().map(|r| r[0]));
         let mut times: Vec<f64> = drives.chain(steers).filter(|&t| t > 0.0).collect();
         times.sort_by(f64::total_cmp);

@@ -86,7 +86,11 @@ impl Steering {
     pub fn at(&self, t: f64) -> SteerAngle {
         let rows = &self.schedule;
         let Some(k) = interval(rows, t) else {
-            let row = if t < rows[0][0] { rows[0] } else { rows[rows.len() - 1] };
+            let row = if t < rows[0][0] {
+                rows[0]
+            } else {
+                rows[rows.len() - 1]
+            };
             return SteerAngle {
                 angle: row[1],
                 rate: 0.0,
@@ -114,11 +118,20 @@ pub fn schedule_fault<const N: usize>(rows: &[[f64; N]]) -> Option<String> {
         return Some(format!("schedule row {k} is not finite"));
     }
     if rows[0][0] != 0.0 {
-        return Some(format!("the schedule's first time must be 0, got {}", rows[0][0]));
+        return Some(format!(
+            "the schedule's first time must be 0, got {}",
+            rows[0][0]
+        ));
     }
     (1..rows.len())
         .find(|&k| rows[k][0] <= rows[k - 1][0])
-        .map(|k| format!("schedule row {k}'s time {} does not follow {}", rows[k][0], rows[k - 1][0]))
+        .map(|k| {
+            format!(
+                "schedule row {k}'s time {} does not follow {}",
+                rows[k][0],
+                rows[k - 1][0]
+            )
+        })
 }
 
 /// The drives' and the steerings' checks (before the scene's indices are built).
@@ -155,7 +168,9 @@ pub(super) fn check_schedules(spec: &BodiesSpec) -> Result<(), BodiesError> {
         if let Some(reason) = schedule_fault(&s.schedule) {
             return Err(fault(Table::Revolute, s.revolute, reason));
         }
-        let [a, b] = spec.revolutes[s.revolute].bodies.map(|i| spec.bodies[i].angle);
+        let [a, b] = spec.revolutes[s.revolute]
+            .bodies
+            .map(|i| spec.bodies[i].angle);
         let wanted = s.schedule[0][1];
         if ((b - a) - wanted).abs() > STEER_START_GAP || (b - a).is_nan() {
             return Err(BodiesError::SteerStart {

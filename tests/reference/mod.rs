@@ -1,5 +1,6 @@
 mod adaptive;
 mod bodies;
+pub mod bodies_drive;
 mod bodies_mclachlan;
 mod bodies_resting;
 pub mod bodies_skid;

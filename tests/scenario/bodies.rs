@@ -76,13 +76,13 @@ restitution = 0.5
 "#;
 
 /// `text` with its first `from` replaced by `to`.
-fn edit(text: &str, from: &str, to: &str) -> String {
+pub(super) fn edit(text: &str, from: &str, to: &str) -> String {
     assert!(text.contains(from), "no {from:?} in the text");
     text.replacen(from, to, 1)
 }
 
 /// The byte offset of the `n`-th (from 0) `needle` in `text`.
-fn nth(text: &str, needle: &str, n: usize) -> usize {
+pub(super) fn nth(text: &str, needle: &str, n: usize) -> usize {
     let found = text.match_indices(needle).nth(n);
     found
         .unwrap_or_else(|| panic!("no {needle:?} number {n}"))
@@ -90,7 +90,7 @@ fn nth(text: &str, needle: &str, n: usize) -> usize {
 }
 
 /// The byte offset of the value of the first line that starts `line` (a `key = value` line).
-fn value_of(text: &str, line: &str) -> usize {
+pub(super) fn value_of(text: &str, line: &str) -> usize {
     let at = nth(text, line, 0);
     at + text[at..].find("= ").expect("a `key = value` line") + 2
 }
@@ -103,7 +103,7 @@ fn place(text: &str, offset: usize) -> (usize, usize) {
 }
 
 /// Refused at the byte `offset` of `text`, naming the file and exactly `field`; the message.
-fn refused_at(text: &str, offset: usize, field: &str) -> String {
+pub(super) fn refused_at(text: &str, offset: usize, field: &str) -> String {
     let Err(e) = Scenario::parse(text, "bad.toml") else {
         panic!("accepted:\n{text}");
     };

@@ -1,5 +1,6 @@
 mod bodies;
 mod comparisons;
+mod drives;
 mod refused;
 mod sleigh;
 mod walls;

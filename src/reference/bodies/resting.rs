@@ -27,7 +27,8 @@ pub enum BodiesEvent {
         knife_edge: usize,
         /// The bracket's first end, where the mode still holds.
         consistent_until: f64,
-    },    /// A schedule's row, where the integration restarts (a drive's kink, a jump of δ̈).
+    },
+    /// A schedule's row, where the integration restarts (a drive's kink, a jump of δ̈).
     Kink,
 }
 

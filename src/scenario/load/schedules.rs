@@ -50,7 +50,10 @@ impl Checker<'_> {
         let field = |key: &str| format!("drive[{k}].{key}");
         let body = self.body_named(&d.body, &field("body"), bodies)?;
         if bodies[body].fixed {
-            let message = format!("`{}` is fixed: a drive needs a body that moves", bodies[body].name);
+            let message = format!(
+                "`{}` is fixed: a drive needs a body that moves",
+                bodies[body].name
+            );
             return Err(self.error(d.body.span(), &field("body"), message));
         }
         let point = match &d.point {
