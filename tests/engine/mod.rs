@@ -5,6 +5,7 @@ mod accuracy;
 mod allocations;
 mod bodies;
 mod contacts;
+mod drive;
 mod joint_set;
 mod joints;
 mod skid;

@@ -10,6 +10,12 @@
 //! group is a force field the geometric step evaluates at its stages; any other spring is a
 //! rapier user force, set at each step's start (first order).
 //!
+//! Each drive is the plugin's [`Drive`] on its body, set before each step from its schedule at
+//! the step's mid-time (a body in no joint group takes it as a rapier user force instead);
+//! each steered revolute is a rapier revolute with a position motor, its target δ(t₁) and
+//! target velocity δ̇(t₁) set before each step (t₁ the step's end), which the plugin holds as
+//! the rheonomic row angle = δ.
+//!
 //! A knife edge with a `max_lateral_force` is the plugin's limited blade
 //! ([`KnifeEdge::max_lateral_force`]); [`RapierBodies::skidding`] says which skid, so that the
 //! metrics count their slip as slip, not as a violation.
@@ -17,14 +23,14 @@
 use nalgebra::Vector2;
 
 use super::joints::{
-    Blade, BodyPoses, ContactField, ForceFieldInF64, Impact, Integrator, KnifeEdge,
-    NonholonomicError, NonholonomicJointHandle, NonholonomicJointSet, NonholonomicSolver,
-    RapierJoints,
+    Blade, BodyPoses, ContactField, Drive, Drives, ForceField, ForceFieldInF64, Impact, Integrator,
+    KnifeEdge, NonholonomicError, NonholonomicJointHandle, NonholonomicJointSet,
+    NonholonomicSolver, RapierJoints,
 };
 use super::rapier::math::Vector;
 use super::rapier::prelude::*;
 use super::world::Sets;
-use super::{real, wide};
+use super::{Real, real, wide};
 use crate::bodies::{BodiesScene, BodiesState, BodyState, spring_load};
 use crate::engine::{RapierSettings, Scheme};
 
@@ -32,6 +38,11 @@ use crate::engine::{RapierSettings, Scheme};
 mod method;
 #[cfg(feature = "reference")]
 pub use method::{BodiesStepError, RapierBodiesMethod};
+
+/// A steered revolute's motor stiffness: any positive value makes the plugin hold the angle
+/// exactly (it never enters the plugin's solve); rapier's own solve, under the schemes that
+/// leave the joint to it, pulls the angle to its target with it.
+const STEER_STIFFNESS: Real = 1e4;
 
 fn from64(v: Vector2<f64>) -> Vector {
     Vector::new(real(v.x), real(v.y))
@@ -52,6 +63,10 @@ struct SpringField {
     in_field: Vec<bool>,
     /// Every body at its start, for the fixed ones' poses (read at every stage: not rebuilt).
     start: Vec<BodyState>,
+    /// The scene's drives on bodies of the joints' groups, set before each step.
+    drives: Drives,
+    /// Per drive: true when the field applies it (its body is in a joint group).
+    drive_in_field: Vec<bool>,
 }
 
 impl SpringField {
@@ -73,7 +88,8 @@ impl SpringField {
 
 impl ForceFieldInF64 for SpringField {
     fn force_in_f64(&self, body: RigidBodyHandle, at: &BodyPoses) -> (Vector2<f64>, f64) {
-        let mut total = (Vector2::zeros(), 0.0);
+        let (f, t) = self.drives.force(body, at);
+        let mut total = (to64(f), wide(t));
         let index = body.into_raw_parts().0 as usize;
         let Some(Some((copy, i))) = self.body_of.get(index).copied() else {
             return total;
@@ -147,6 +163,8 @@ pub struct RapierBodies {
     field: SpringField,
     /// Under [`Scheme::Motor`]: each copy's knife edges' motors, by knife-edge index.
     motors: Vec<Vec<ImpulseJointHandle>>,
+    /// Each copy's steered revolutes, by steering index.
+    steered: Vec<Vec<ImpulseJointHandle>>,
     /// The joints solve the disks' contacts, found in the world at each step.
     joints_solve_contacts: bool,
     /// Each body's angle of the first copy, unwrapped from step to step.
@@ -192,8 +210,13 @@ impl RapierBodies {
         let mut motors = Vec::new();
         let ground =
             (scheme == Some(Scheme::Motor)).then(|| bodies.insert(RigidBodyBuilder::fixed()));
+        let mut steered = Vec::new();
         for copy in &handles {
-            Self::insert_revolutes(scene, copy, &mut sets.impulse_joints);
+            steered.push(Self::insert_revolutes(
+                scene,
+                copy,
+                &mut sets.impulse_joints,
+            ));
             match (scheme, ground) {
                 (Some(_), Some(g)) => motors.push(Self::insert_motors(scene, copy, g, &mut sets)),
                 (Some(_), None) => {
@@ -209,6 +232,9 @@ impl RapierBodies {
         let geometric = scheme == Some(Scheme::Geometric);
         let in_field = (scene.springs().iter())
             .map(|s| geometric && spring_in_field(scene, &labels, s.bodies))
+            .collect();
+        let drive_in_field = (scene.drives().iter())
+            .map(|d| geometric && labels[d.body].is_some())
             .collect();
         let mut body_of = vec![None; bodies.len() + 1];
         for (copy, hs) in handles.iter().enumerate() {
@@ -232,8 +258,11 @@ impl RapierBodies {
                 handles,
                 in_field,
                 start: scene.initial_state().bodies,
+                drives: Drives::new(),
+                drive_in_field,
             },
             motors,
+            steered,
             joints_solve_contacts: false,
             angles: start.bodies.iter().map(|b| b.angle).collect(),
             motor_frames_held: false,
@@ -289,12 +318,73 @@ impl RapierBodies {
             .collect()
     }
 
-    fn insert_revolutes(scene: &BodiesScene, copy: &[RigidBodyHandle], set: &mut ImpulseJointSet) {
-        for r in scene.revolutes() {
-            let joint = RevoluteJointBuilder::new()
+    /// The revolutes of `copy`, a steered one with its position motor at δ(0); the steered
+    /// ones' handles, by steering index.
+    fn insert_revolutes(
+        scene: &BodiesScene,
+        copy: &[RigidBodyHandle],
+        set: &mut ImpulseJointSet,
+    ) -> Vec<ImpulseJointHandle> {
+        let mut steered = vec![None; scene.steerings().len()];
+        for (j, r) in scene.revolutes().iter().enumerate() {
+            let mut joint = RevoluteJointBuilder::new()
                 .local_anchor1(from64(r.anchors[0]))
                 .local_anchor2(from64(r.anchors[1]));
-            set.insert(copy[r.bodies[0]], copy[r.bodies[1]], joint, true);
+            let steering = scene.steerings().iter().position(|s| s.revolute == j);
+            if let Some(k) = steering {
+                let delta = scene.steerings()[k].at(0.0).angle;
+                joint = joint.motor_position(real(delta), STEER_STIFFNESS, 0.0);
+            }
+            let h = set.insert(copy[r.bodies[0]], copy[r.bodies[1]], joint, true);
+            if let Some(k) = steering {
+                steered[k] = Some(h);
+            }
+        }
+        steered.into_iter().flatten().collect()
+    }
+
+    /// The drives and the steerings before a step from `t0`: each drive at the step's
+    /// mid-time (in the field, or as a rapier user force when its body is in no group), each
+    /// steering's target δ(t₁) and its rate δ̇(t₁) at the step's end t₁.
+    fn set_schedules(&mut self) {
+        let scene = &self.field.scene;
+        if !scene.is_timed() {
+            return;
+        }
+        let t0 = self.steps as f64 * self.dt;
+        let (mid, end) = (t0 + 0.5 * self.dt, (self.steps + 1) as f64 * self.dt);
+        for (copy, hs) in self.field.handles.iter().enumerate() {
+            for d in scene.drives() {
+                self.field.drives.set(hs[d.body], Drive::new());
+            }
+            for (d, &field) in scene.drives().iter().zip(&self.field.drive_in_field) {
+                let (f, torque) = d.at(mid);
+                // At the centre of mass (the body's origin here): the force, and its moment
+                // p × f about it (rotations keep cross products).
+                let torque = torque + d.point.perp(&f);
+                let h = hs[d.body];
+                if field {
+                    // Two drives on one body add (their sum is set from zero each step).
+                    let b = self.field.drives.get(h).copied().unwrap_or_default();
+                    let (f0, t0) = (to64(b.force), wide(b.torque));
+                    let drive = Drive::new().force(from64(f0 + f)).torque(real(t0 + torque));
+                    self.field.drives.set(h, drive);
+                } else {
+                    let b = &mut self.bodies[h];
+                    let world = crate::bodies::rotate(wide(b.rotation().angle()), f);
+                    b.add_force(from64(world), true);
+                    b.add_torque(real(torque), true);
+                }
+            }
+            for (k, &j) in self.steered[copy].iter().enumerate() {
+                let delta = scene.steerings()[k].at(end);
+                if let Some(joint) = self.sets.impulse_joints.get_mut(j, false) {
+                    let (angle, rate) = (real(delta.angle), real(delta.rate));
+                    joint
+                        .data
+                        .set_motor(JointAxis::AngX, angle, rate, STEER_STIFFNESS, 0.0);
+                }
+            }
         }
     }
 
@@ -381,10 +471,12 @@ impl RapierBodies {
         }
     }
 
-    /// The springs the field does not apply, as rapier user forces at the step's start.
+    /// The springs the field does not apply, as rapier user forces at the step's start (the
+    /// bodies' user forces cleared first, also for the drives the field does not apply).
     fn set_rapier_springs(&mut self) {
         let scene = &self.field.scene;
-        if self.field.in_field.iter().all(|&f| f) {
+        let drives_in_field = self.field.drive_in_field.iter().all(|&f| f);
+        if self.field.in_field.iter().all(|&f| f) && drives_in_field {
             return;
         }
         for copy in 0..self.field.handles.len() {
@@ -414,6 +506,7 @@ impl RapierBodies {
     pub fn step(&mut self) -> Result<(), NonholonomicError> {
         let gravity = from64(self.field.scene.gravity());
         self.set_rapier_springs();
+        self.set_schedules();
         match self.scheme {
             None => self.sets.step(&mut self.bodies, gravity),
             Some(Scheme::Motor) => {
