@@ -4,8 +4,6 @@ use std::fmt;
 
 use nalgebra::Vector2;
 
-use super::schedule::STEER_START_GAP;
-
 /// The scenario table an entry of a [`BodiesError`] comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Table {
@@ -247,6 +245,8 @@ pub enum BodiesError {
         angle: f64,
         /// δ(0).
         wanted: f64,
+        /// The largest difference allowed ([`super::STEER_START_GAP`]).
+        allowed: f64,
     },
 }
 
@@ -389,10 +389,11 @@ impl BodiesError {
                 revolute,
                 angle,
                 wanted,
+                allowed,
             } => write!(
                 f,
                 "revolute {revolute}: its bodies' relative angle at t = 0 is {angle}, but its \
-                 steering schedule starts at {wanted} (at most {STEER_START_GAP:e} apart)"
+                 steering schedule starts at {wanted} (at most {allowed:e} apart)"
             ),
             _ => unreachable!("the table entries' refusals are written by Display"),
         }

@@ -3,6 +3,7 @@
 use nalgebra::{DVector, Vector2};
 
 use super::scene::{BodiesScene, Spring};
+use super::schedule::Drive;
 use super::state::{BodiesState, BodyState, rotate};
 
 /// One body's applied load: the force at its centre of mass and the torque about it.
@@ -43,6 +44,18 @@ pub fn spring_load(spring: &Spring, ends: [&BodyState; 2], side: usize) -> Load 
     }
 }
 
+/// The drive's load at `s.time` on its body as `s` places it: the force R f at the point,
+/// and the torque τ + (R p) × (R f) about the centre of mass.
+pub fn drive_load(drive: &Drive, s: &BodiesState) -> Load {
+    let (f, torque) = drive.at(s.time);
+    let angle = s.bodies[drive.body].angle;
+    let (force, arm) = (rotate(angle, f), rotate(angle, drive.point));
+    Load {
+        force,
+        torque: torque + arm.perp(&force),
+    }
+}
+
 /// Every body's load, by body index: m g at the centre of mass, each drive's R f at its point
 /// with its torque τ + (R p) × (R f) at `s.time`, and each spring's force at its anchor with
 /// its torque (R a) × f. Fixed bodies get loads too (they do not move).
@@ -54,9 +67,9 @@ pub fn loads(scene: &BodiesScene, s: &BodiesState) -> Vec<Load> {
         })
         .collect();
     for drive in scene.drives() {
-        let (force, torque) = drive.load_at(s.time, s.bodies[drive.body].angle);
-        out[drive.body].force += force;
-        out[drive.body].torque += torque;
+        let load = drive_load(drive, s);
+        out[drive.body].force += load.force;
+        out[drive.body].torque += load.torque;
     }
     for spring in scene.springs() {
         let ends = spring.bodies.map(|i| &s.bodies[i]);

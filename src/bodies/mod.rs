@@ -160,15 +160,15 @@ pub use contacts::{
 pub use equations::{Accelerations, accelerations, rhs};
 pub use error::{BodiesError, ConstraintRow, RankLoss, Table};
 pub use forces::{
-    Load, applied_forces, kinetic_energy, loads, potential_energy, spring_force,
+    Load, applied_forces, drive_load, kinetic_energy, loads, potential_energy, spring_force,
     spring_force_between, spring_load, total_energy,
 };
 pub use scene::{BodiesScene, BodiesSpec, Body, KnifeEdge, Revolute, Spring};
-pub use schedule::{Drive, STEER_START_GAP, SteerAngle, Steering, schedule_fault};
+pub use schedule::{Drive, SteerAngle, Steering};
 pub use skid::{
     BladeMode, accelerations_skidding, friction_forces, friction_power, holding,
     normal_forces_skidding, rhs_skidding, settle_modes, start_modes,
 };
 pub use state::{BodiesState, BodyState, TrackedPoint, perp, rotate, tracked_points};
-pub use validate::REVOLUTE_START_GAP;
+pub use validate::{REVOLUTE_START_GAP, STEER_START_GAP, schedule_fault};
 pub use wall::Wall;

@@ -4,15 +4,6 @@
 
 use nalgebra::Vector2;
 
-use super::error::{BodiesError, Table};
-use super::scene::BodiesSpec;
-use super::state::rotate;
-
-/// The largest difference between a steered revolute's relative angle at t = 0 and its
-/// schedule's δ(0) that the scene accepts (radians): round-off of a typed angle, as
-/// [`super::REVOLUTE_START_GAP`] is of a typed position.
-pub const STEER_START_GAP: f64 = 1e-9;
-
 /// A force (body frame) and a torque on `body`, at its body point `point` (from the centre of
 /// mass, body frame), from `schedule`: rows `[t, fx, fy, torque]`, times increasing from 0,
 /// linear between rows, held after the last.
@@ -70,14 +61,6 @@ impl Drive {
         };
         (Vector2::new(row[1], row[2]), row[3])
     }
-
-    /// The force in the world (R f at the body angle `angle`) and the torque about the
-    /// centre of mass, the force's moment (R p) × (R f) included.
-    pub fn load_at(&self, t: f64, angle: f64) -> (Vector2<f64>, f64) {
-        let (f, torque) = self.at(t);
-        let (force, arm) = (rotate(angle, f), rotate(angle, self.point));
-        (force, torque + arm.perp(&force))
-    }
 }
 
 impl Steering {
@@ -106,79 +89,4 @@ impl Steering {
             acceleration: rise * (6.0 - 12.0 * s) / (span * span),
         }
     }
-}
-
-/// Why `rows` is not a schedule: empty, not finite, or its times not 0 first and then
-/// increasing.
-pub fn schedule_fault<const N: usize>(rows: &[[f64; N]]) -> Option<String> {
-    if rows.is_empty() {
-        return Some("the schedule has no rows".into());
-    }
-    if let Some(k) = rows.iter().position(|r| r.iter().any(|x| !x.is_finite())) {
-        return Some(format!("schedule row {k} is not finite"));
-    }
-    if rows[0][0] != 0.0 {
-        return Some(format!(
-            "the schedule's first time must be 0, got {}",
-            rows[0][0]
-        ));
-    }
-    (1..rows.len())
-        .find(|&k| rows[k][0] <= rows[k - 1][0])
-        .map(|k| {
-            format!(
-                "schedule row {k}'s time {} does not follow {}",
-                rows[k][0],
-                rows[k - 1][0]
-            )
-        })
-}
-
-/// The drives' and the steerings' checks (before the scene's indices are built).
-pub(super) fn check_schedules(spec: &BodiesSpec) -> Result<(), BodiesError> {
-    let fault = |table, entry, reason| BodiesError::Schedule {
-        table,
-        entry,
-        reason,
-    };
-    for (k, d) in spec.drives.iter().enumerate() {
-        if d.body >= spec.bodies.len() {
-            return Err(BodiesError::BodyIndex {
-                table: Table::Drive,
-                entry: k,
-                index: d.body,
-                bodies: spec.bodies.len(),
-            });
-        }
-        if !(d.point.x.is_finite() && d.point.y.is_finite()) {
-            return Err(fault(Table::Drive, k, "the point must be finite".into()));
-        }
-        if let Some(reason) = schedule_fault(&d.schedule) {
-            return Err(fault(Table::Drive, k, reason));
-        }
-    }
-    for (k, s) in spec.steerings.iter().enumerate() {
-        let twice = spec.steerings[..k].iter().any(|o| o.revolute == s.revolute);
-        if s.revolute >= spec.revolutes.len() || twice {
-            return Err(BodiesError::SteeringRevolute {
-                steering: k,
-                revolute: s.revolute,
-            });
-        }
-        if let Some(reason) = schedule_fault(&s.schedule) {
-            return Err(fault(Table::Revolute, s.revolute, reason));
-        }
-        let [a, b] = spec.revolutes[s.revolute]
-            .bodies
-            .map(|i| spec.bodies[i].angle);
-        let wanted = s.schedule[0][1];
-        if ((b - a) - wanted).abs() > STEER_START_GAP || (b - a).is_nan() {
-            return Err(BodiesError::SteerStart {
-                revolute: s.revolute,
-                angle: b - a,
-                wanted,
-            });
-        }
-    }
-    Ok(())
 }

@@ -11,6 +11,11 @@ use super::wall::Wall;
 /// The largest distance between a revolute's anchors at t = 0 that the scene accepts.
 pub const REVOLUTE_START_GAP: f64 = 1e-9;
 
+/// The largest difference between a steered revolute's relative angle at t = 0 and its
+/// schedule's δ(0) that the scene accepts (radians): round-off of a typed angle, as
+/// [`REVOLUTE_START_GAP`] is of a typed position.
+pub const STEER_START_GAP: f64 = 1e-9;
+
 impl BodiesScene {
     /// Checks `spec` (see [`BodiesError`] for every refusal) and normalises the blades. The
     /// initial velocities are not projected: [`super::project_velocities`] does that.
@@ -26,7 +31,7 @@ impl BodiesScene {
             check_spring(&spec.bodies, s, spring)?;
         }
         check_world(&mut spec)?;
-        super::schedule::check_schedules(&spec)?;
+        check_schedules(&spec)?;
         let mut dofs = Vec::with_capacity(spec.bodies.len());
         let mut dynamic = Vec::new();
         for (i, body) in spec.bodies.iter().enumerate() {
@@ -212,6 +217,82 @@ fn check_world(spec: &mut BodiesSpec) -> Result<(), BodiesError> {
     }
     for (w, wall) in spec.walls.iter_mut().enumerate() {
         *wall = Wall::new(wall.point, wall.normal).ok_or(BodiesError::Wall { wall: w })?;
+    }
+    Ok(())
+}
+
+/// Why `rows` is not a schedule: empty, not finite, or its times not 0 first and then
+/// increasing.
+pub fn schedule_fault<const N: usize>(rows: &[[f64; N]]) -> Option<String> {
+    if rows.is_empty() {
+        return Some("the schedule has no rows".into());
+    }
+    if let Some(k) = rows.iter().position(|r| r.iter().any(|x| !x.is_finite())) {
+        return Some(format!("schedule row {k} is not finite"));
+    }
+    if rows[0][0] != 0.0 {
+        return Some(format!(
+            "the schedule's first time must be 0, got {}",
+            rows[0][0]
+        ));
+    }
+    (1..rows.len())
+        .find(|&k| rows[k][0] <= rows[k - 1][0])
+        .map(|k| {
+            format!(
+                "schedule row {k}'s time {} does not follow {}",
+                rows[k][0],
+                rows[k - 1][0]
+            )
+        })
+}
+
+/// The drives' and the steerings' checks (before the scene's indices are built).
+fn check_schedules(spec: &BodiesSpec) -> Result<(), BodiesError> {
+    let fault = |table, entry, reason| BodiesError::Schedule {
+        table,
+        entry,
+        reason,
+    };
+    for (k, d) in spec.drives.iter().enumerate() {
+        if d.body >= spec.bodies.len() {
+            return Err(BodiesError::BodyIndex {
+                table: Table::Drive,
+                entry: k,
+                index: d.body,
+                bodies: spec.bodies.len(),
+            });
+        }
+        if !(d.point.x.is_finite() && d.point.y.is_finite()) {
+            return Err(fault(Table::Drive, k, "the point must be finite".into()));
+        }
+        if let Some(reason) = schedule_fault(&d.schedule) {
+            return Err(fault(Table::Drive, k, reason));
+        }
+    }
+    for (k, s) in spec.steerings.iter().enumerate() {
+        let twice = spec.steerings[..k].iter().any(|o| o.revolute == s.revolute);
+        if s.revolute >= spec.revolutes.len() || twice {
+            return Err(BodiesError::SteeringRevolute {
+                steering: k,
+                revolute: s.revolute,
+            });
+        }
+        if let Some(reason) = schedule_fault(&s.schedule) {
+            return Err(fault(Table::Revolute, s.revolute, reason));
+        }
+        let [a, b] = spec.revolutes[s.revolute]
+            .bodies
+            .map(|i| spec.bodies[i].angle);
+        let wanted = s.schedule[0][1];
+        if ((b - a) - wanted).abs() > STEER_START_GAP || (b - a).is_nan() {
+            return Err(BodiesError::SteerStart {
+                revolute: s.revolute,
+                angle: b - a,
+                wanted,
+                allowed: STEER_START_GAP,
+            });
+        }
     }
     Ok(())
 }

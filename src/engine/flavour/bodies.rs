@@ -70,6 +70,40 @@ struct SpringField {
 }
 
 impl SpringField {
+    /// The field of `scene`'s copies at `handles` (the geometric step's when `geometric`:
+    /// none of the springs or drives is in the field otherwise), `count` rapier bodies so far.
+    fn new(
+        scene: &BodiesScene,
+        handles: Vec<Vec<RigidBodyHandle>>,
+        geometric: bool,
+        count: usize,
+    ) -> Self {
+        let labels = groups(scene);
+        let in_field = (scene.springs().iter())
+            .map(|s| geometric && spring_in_field(scene, &labels, s.bodies))
+            .collect();
+        let drive_in_field = (scene.drives().iter())
+            .map(|d| geometric && labels[d.body].is_some())
+            .collect();
+        let mut body_of = vec![None; count + 1];
+        for (copy, hs) in handles.iter().enumerate() {
+            for (i, h) in hs.iter().enumerate() {
+                let index = h.into_raw_parts().0 as usize;
+                body_of.resize(body_of.len().max(index + 1), None);
+                body_of[index] = Some((copy, i));
+            }
+        }
+        Self {
+            scene: scene.clone(),
+            body_of,
+            handles,
+            in_field,
+            start: scene.initial_state().bodies,
+            drives: Drives::new(),
+            drive_in_field,
+        }
+    }
+
     /// Body `i` of `copy` at this stage: from the group's poses, or the scene for a fixed one.
     fn end(&self, copy: usize, i: usize, at: &BodyPoses) -> Option<BodyState> {
         let b = &self.scene.bodies()[i];
@@ -228,22 +262,8 @@ impl RapierBodies {
                 (None, _) => {}
             }
         }
-        let labels = groups(scene);
         let geometric = scheme == Some(Scheme::Geometric);
-        let in_field = (scene.springs().iter())
-            .map(|s| geometric && spring_in_field(scene, &labels, s.bodies))
-            .collect();
-        let drive_in_field = (scene.drives().iter())
-            .map(|d| geometric && labels[d.body].is_some())
-            .collect();
-        let mut body_of = vec![None; bodies.len() + 1];
-        for (copy, hs) in handles.iter().enumerate() {
-            for (i, h) in hs.iter().enumerate() {
-                let index = h.into_raw_parts().0 as usize;
-                body_of.resize(body_of.len().max(index + 1), None);
-                body_of[index] = Some((copy, i));
-            }
-        }
+        let field = SpringField::new(scene, handles, geometric, bodies.len());
         let mut world = Self {
             scheme,
             sets,
@@ -252,15 +272,7 @@ impl RapierBodies {
             knives,
             stepped: false,
             solver,
-            field: SpringField {
-                scene: scene.clone(),
-                body_of,
-                handles,
-                in_field,
-                start: scene.initial_state().bodies,
-                drives: Drives::new(),
-                drive_in_field,
-            },
+            field,
             motors,
             steered,
             joints_solve_contacts: false,
