@@ -125,6 +125,23 @@
 //! ([`start_modes`]). An impact's law still takes every row of J, skidding or not, as the
 //! plugin's impacts do: J u⁺ = J u⁻ keeps each slip.
 //!
+//! # Drives and steering
+//!
+//! A [`Drive`] on body i is a force f(t) in the body frame at its body point p, and a torque
+//! τ(t): the load R f at r + R p, with the torque τ + (R p) × (R f) about the centre of mass
+//! ([`drive_load`]), f and τ linear in t between the schedule's rows. A [`Steering`] holds a
+//! revolute's relative angle θ_j − θ_i at δ(t) (a smooth step between rows, C¹) by one more
+//! row, ω_j − ω_i = δ̇(t) ([`ConstraintRow::Steering`]): a constant J, so its J̇ v is 0 and
+//! the index-1 equations take J v̇ = δ̈(t) (the row's entry of [`jacobian_dot_v`] is −δ̈). The
+//! rows are then J v = c(t) ([`row_targets`]: δ̇ for a steering, 0 for the others), and the
+//! start's projection takes the nearest velocities with J v = c(0). The angle itself is held at
+//! velocity level only, as the revolutes' gaps are. The equations now read the time, which
+//! [`BodiesState::time`] carries (the last entry of [`BodiesState::to_vector`] in a timed
+//! scene, [`BodiesScene::is_timed`]). The drives and a moving steering do work, so the energy
+//! is not conserved: the metrics compare it with the reference's at the same time. The scene
+//! refuses a schedule that is empty, not finite, or whose times do not start at 0 and
+//! increase, and a steering the start does not satisfy to [`STEER_START_GAP`].
+//!
 //! # Where this departs from the shared notes
 //!
 //! The notes' formulas are the ones derived here. Two things they leave open are decided:

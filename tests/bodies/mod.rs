@@ -1,6 +1,7 @@
 //! The planar bodies' model: the scene's refusals, the rows and their derivative, the forces
 //! against the energy, the projection and the impact law.
 
+mod drive;
 mod errors;
 mod model;
 
