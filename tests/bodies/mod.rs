@@ -1,6 +1,7 @@
 //! The planar bodies' model: the scene's refusals, the rows and their derivative, the forces
 //! against the energy, the projection and the impact law.
 
+mod drive;
 mod errors;
 mod model;
 
@@ -76,6 +77,7 @@ pub fn train() -> BodiesSpec {
         walls: vec![Wall::new(Vector2::new(0.0, -3.0), Vector2::new(0.0, 1.0)).unwrap()],
         restitution: 1.0,
         friction: 0.0,
+        ..Default::default()
     }
 }
 

@@ -190,6 +190,7 @@ fn skidding_train(limit: f64) -> (BodiesScene, BodiesState, Vec<nhfork::bodies::
         walls: base.walls().to_vec(),
         restitution: base.restitution(),
         friction: base.friction(),
+        ..Default::default()
     })
     .unwrap();
     let start = project_velocities(&scene, &scene.initial_state())

@@ -1,5 +1,6 @@
 mod bodies;
 mod comparisons;
+mod drives;
 mod friction;
 mod refused;
 mod sleigh;
