@@ -89,7 +89,8 @@ impl Drives {
 
     fn find(&self, body: RigidBodyHandle) -> Result<usize, usize> {
         let key = body.into_raw_parts();
-        self.drives.binary_search_by_key(&key, |(h, _)| h.into_raw_parts())
+        self.drives
+            .binary_search_by_key(&key, |(h, _)| h.into_raw_parts())
     }
 
     /// Sets `body`'s drive (replacing the one it had).

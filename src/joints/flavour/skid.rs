@@ -5,9 +5,9 @@
 //! solve it is then no equation, its multiplier held at ±bound, and the step's end leaves its
 //! slip alone.
 
+use super::RANK_TOLERANCE;
 use super::group::{GroupFailure, GroupSolver, respond, target_minus};
 use super::snapshot::JointSlots;
-use super::RANK_TOLERANCE;
 use crate::joints::dense;
 
 /// Rounds of the active set (holding or sliding, per row) allowed per solve, beyond the
@@ -33,7 +33,10 @@ impl GroupSolver<'_> {
     fn bound(&self, i: usize, lambda: &[f64]) -> f64 {
         let (mu, normals) = self.s.frictions[i];
         if mu > 0.0 {
-            mu * lambda[i - normals..i].iter().map(|l| l.max(0.0)).sum::<f64>()
+            mu * lambda[i - normals..i]
+                .iter()
+                .map(|l| l.max(0.0))
+                .sum::<f64>()
         } else {
             self.s.limits[i]
         }
@@ -89,7 +92,11 @@ impl GroupSolver<'_> {
     /// Newton's solve of the step's equations with rows that may slide: after each solve, a
     /// holding row whose force passes its bound slides (λ = ±bound, the sign of the force it
     /// needed), and a sliding one whose bound's force would reverse its slip holds again.
-    pub(super) fn solve_with_slides(&mut self, joints: &[JointSlots], h: f64) -> Result<(), GroupFailure> {
+    pub(super) fn solve_with_slides(
+        &mut self,
+        joints: &[JointSlots],
+        h: f64,
+    ) -> Result<(), GroupFailure> {
         let m = joints.len();
         for _ in 0..m + EXTRA_ROUNDS {
             self.solve_mid_step(joints, h)?;
@@ -143,7 +150,11 @@ impl GroupSolver<'_> {
     /// times `h`, or μ times the normal's impulse): a row whose impulse would pass it slides
     /// at the bound, and the rest are solved again. Its λ (impulse / h) goes into `lambda`,
     /// for [`super::NonholonomicJoint::skids`].
-    pub(super) fn project_within_limits(&mut self, h: f64, lambda: &mut [f64]) -> Result<(), GroupFailure> {
+    pub(super) fn project_within_limits(
+        &mut self,
+        h: f64,
+        lambda: &mut [f64],
+    ) -> Result<(), GroupFailure> {
         let m = self.s.rows.len();
         self.s.u.copy_from_slice(self.vel);
         for _ in 0..m + EXTRA_ROUNDS {
@@ -164,7 +175,9 @@ impl GroupSolver<'_> {
                 if self.s.slides[i] == 0.0 && imp.abs() > bound {
                     self.s.slides[i] = imp.signum();
                     changed = true;
-                } else if self.s.slides[i] != 0.0 && (self.s.slides[i] * bound - self.s.col[i]).abs() > 1e-12 * bound {
+                } else if self.s.slides[i] != 0.0
+                    && (self.s.slides[i] * bound - self.s.col[i]).abs() > 1e-12 * bound
+                {
                     changed = true;
                 }
             }
@@ -173,7 +186,11 @@ impl GroupSolver<'_> {
             }
         }
         for i in (0..m).filter(|&i| self.bounded(i)) {
-            lambda[i] = if h > 0.0 && h.is_finite() { self.s.impulse[i] / h } else { 0.0 };
+            lambda[i] = if h > 0.0 && h.is_finite() {
+                self.s.impulse[i] / h
+            } else {
+                0.0
+            };
         }
         Ok(())
     }
@@ -182,7 +199,11 @@ impl GroupSolver<'_> {
     /// already (μ times the normals' impulses), a blade's limit is a force, times `h` (none
     /// over an unknown, infinite `h`, but a zero limit stays zero).
     fn impulse_bound(&self, i: usize, bound: f64, h: f64) -> f64 {
-        if self.s.frictions[i].0 > 0.0 || bound == 0.0 { bound } else { bound * h }
+        if self.s.frictions[i].0 > 0.0 || bound == 0.0 {
+            bound
+        } else {
+            bound * h
+        }
     }
 
     /// The velocities projected onto the rows with each sliding row's impulse given, in
@@ -197,7 +218,11 @@ impl GroupSolver<'_> {
         if self.diagonal {
             for i in 0..m {
                 let d = s.scales[i] * s.scales[i];
-                s.rhs[i] = if s.slides[i] != 0.0 { s.slips[i] } else { s.rhs[i] / d };
+                s.rhs[i] = if s.slides[i] != 0.0 {
+                    s.slips[i]
+                } else {
+                    s.rhs[i] / d
+                };
             }
         } else {
             s.g.copy_from_slice(&s.g0[..m * m]);
@@ -216,12 +241,13 @@ impl GroupSolver<'_> {
                 s.g[i * m + i] = 1.0;
                 s.rhs[i] = s.slips[i];
             }
-            let factor = dense::factor_spd(&mut s.g, &mut s.scales, m, RANK_TOLERANCE).map_err(
-                |dep| GroupFailure::Dependent {
-                    rows: vec![dep.row],
-                    pivot: dep.pivot,
-                },
-            )?;
+            let factor =
+                dense::factor_spd(&mut s.g, &mut s.scales, m, RANK_TOLERANCE).map_err(|dep| {
+                    GroupFailure::Dependent {
+                        rows: vec![dep.row],
+                        pivot: dep.pivot,
+                    }
+                })?;
             dense::solve_factored(&s.g, &s.scales, factor, &mut s.rhs, m);
         }
         respond(self.states, &s.rows, &s.rhs, self.vel);
