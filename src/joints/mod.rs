@@ -439,6 +439,17 @@
 //! [`NonholonomicError::ImpactsAccumulate`]: f64::NonholonomicError::ImpactsAccumulate
 //! [`NonholonomicError::FrictionUnsolved`]: f64::NonholonomicError::FrictionUnsolved
 //! [`Impact`]: f64::Impact
+//! [`KnifeEdge::max_lateral_force`]: method@f64::KnifeEdge::max_lateral_force
+//! [`NonholonomicJoint::skids`]: f64::NonholonomicJoint::skids
+//! [`NonholonomicJointSet::residual`]: f64::NonholonomicJointSet::residual
+//! [`NonholonomicJointSet::max_residual`]: f64::NonholonomicJointSet::max_residual
+//! [`NonholonomicError::BadLimit`]: f64::NonholonomicError::BadLimit
+//! [`Drives`]: f64::Drives
+//! [`Drive`]: f64::Drive
+//! [`NonholonomicSolver::step_world`]: f64::NonholonomicSolver::step_world
+//! [`NonholonomicError::MultibodyLink`]: f64::NonholonomicError::MultibodyLink
+//! [`NonholonomicSolver::check_multibody_joints`]: f64::NonholonomicSolver::check_multibody_joints
+//! [`NonholonomicSolver::step_pipeline`]: f64::NonholonomicSolver::step_pipeline
 
 #[cfg(any(feature = "f64", feature = "f32"))]
 mod dense;
