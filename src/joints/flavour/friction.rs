@@ -5,10 +5,9 @@
 //! never adds kinetic energy.
 
 use super::RANK_TOLERANCE;
-use super::contacts::ImpactInF64;
 use super::delassus::{Delassus, add};
 use super::group::{GroupFailure, GroupSolver, gram, respond};
-use super::impact::{ContactStage, ImpactLaw, energy_change};
+use super::impact::{ContactStage, ImpactLaw, TakenImpact, energy_change};
 use super::snapshot::{Row, Vel};
 use crate::joints::dense;
 
@@ -163,26 +162,13 @@ impl GroupSolver<'_> {
             if pn <= 0.0 {
                 continue;
             }
-            if let Some((new, h)) = &mut stage.resting
-                && self.comes_to_rest(c, -law.before[k], *h)
-                && let Some(held) = self.held_form(c)
-                && self.independent(&mut holding, *row)
-            {
-                new.push(held);
-            }
-            let (point, normal, _, _) = c.in_f64();
-            stage.impacts.push(ImpactInF64 {
-                body: c.body,
-                other: c.other,
-                time,
-                point,
-                normal,
-                impulse: pn,
-                tangent_impulse: pt,
+            let taken = TakenImpact {
+                impulse: [pn, pt],
+                closing: -law.before[k],
                 energy_change,
-                closing_speed: -law.before[k],
-                pair: c.pair,
-            });
+                time,
+            };
+            self.take_impact(c, *row, taken, stage, &mut holding);
         }
         self.s.rows[..nj].copy_from_slice(law.joint_rows);
         for (imp, l) in self.s.impulse.iter_mut().zip(&lambda) {

@@ -66,6 +66,16 @@ struct ImpactSolution {
     after: Vec<Vel>,
 }
 
+/// What one contact's impact took: its normal and tangential impulses, the speed it closed
+/// at, the group's kinetic energy change, and its time in the step.
+#[derive(Clone, Copy)]
+pub(super) struct TakenImpact {
+    pub impulse: [f64; 2],
+    pub closing: f64,
+    pub energy_change: f64,
+    pub time: f64,
+}
+
 /// A time-of-impact search over the rest of a step: its length, the gap tolerance, the
 /// smallest gap at the whole piece's end (below −touch), and the contacts left out.
 struct Search<'a> {
@@ -301,32 +311,51 @@ impl GroupSolver<'_> {
         let mut holding = self.holding_rows(law.joint_rows, stage);
         for (k, &i) in active.iter().enumerate() {
             let (c, row) = law.touching[i];
-            let (point, normal, _, _) = c.in_f64();
-            if let Some((new, h)) = &mut stage.resting
-                && lambda[nj + k] > 0.0
-                && self.comes_to_rest(&c, -law.before[i], *h)
-                && let Some(held) = self.held_form(&c)
-                && self.independent(&mut holding, row)
-            {
-                new.push(held);
-            }
-            stage.impacts.push(ImpactInF64 {
-                body: c.body,
-                other: c.other,
-                time,
-                point,
-                normal,
-                impulse: lambda[nj + k],
-                tangent_impulse: 0.0,
+            let taken = TakenImpact {
+                impulse: [lambda[nj + k], 0.0],
+                closing: -law.before[i],
                 energy_change,
-                closing_speed: -law.before[i],
-                pair: c.pair,
-            });
+                time,
+            };
+            self.take_impact(&c, row, taken, stage, &mut holding);
         }
         self.s.rows[..nj].copy_from_slice(&rows[..nj]);
         for (imp, l) in self.s.impulse.iter_mut().zip(&lambda[..nj]) {
             *imp += l;
         }
+    }
+
+    /// One contact's impact taken: held at rest from the next step if it pushed and comes to
+    /// rest (its row independent of `holding`, which it then joins), and reported.
+    pub(super) fn take_impact(
+        &self,
+        c: &ObstacleContact,
+        row: Row,
+        taken: TakenImpact,
+        stage: &mut ContactStage,
+        holding: &mut Vec<Row>,
+    ) {
+        if let Some((new, h)) = &mut stage.resting
+            && taken.impulse[0] > 0.0
+            && self.comes_to_rest(c, taken.closing, *h)
+            && let Some(held) = self.held_form(c)
+            && self.independent(holding, row)
+        {
+            new.push(held);
+        }
+        let (point, normal, _, _) = c.in_f64();
+        stage.impacts.push(ImpactInF64 {
+            body: c.body,
+            other: c.other,
+            time: taken.time,
+            point,
+            normal,
+            impulse: taken.impulse[0],
+            tangent_impulse: taken.impulse[1],
+            energy_change: taken.energy_change,
+            closing_speed: taken.closing,
+            pair: c.pair,
+        });
     }
 
     /// The rows a contact held now must be independent of: the joints' (held contacts' among
