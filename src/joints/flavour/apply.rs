@@ -3,10 +3,6 @@
 
 use nalgebra::Vector2;
 
-use super::rapier::math::Vector;
-use super::rapier::prelude::{
-    ImpulseJointSet, IntegrationParameters, RigidBody, RigidBodyHandle, RigidBodySet,
-};
 use super::contacts::ContactField;
 use super::error::NonholonomicError;
 use super::forces::{ForceField, ForceFieldInF64, Widened};
@@ -14,8 +10,12 @@ use super::group::{GroupFailure, GroupSolver, Scratch};
 use super::groups::{Groups, Member, RowOwner};
 use super::holonomic::locked_axes;
 use super::impact::{ContactStage, MAX_IMPACTS_PER_STEP};
-use super::resting::held_members;
 use super::joint::{JointImpulse, lateral_limit};
+use super::rapier::math::Vector;
+use super::rapier::prelude::{
+    ImpulseJointSet, IntegrationParameters, RigidBody, RigidBodyHandle, RigidBodySet,
+};
+use super::resting::held_members;
 use super::set::NonholonomicJointSet;
 use super::snapshot::{BodyState, JointSlots, Pose, RowKind, Vel, v64};
 use super::solver::{Integrator, NonholonomicSolver, Saved, StepStage};
@@ -474,7 +474,9 @@ impl NonholonomicSolver {
                     Some(JointSlots {
                         kind: RowKind::Locked(old),
                         ..
-                    }) if old.axis == axis.axis && self.groups.handles[i] == RowOwner::Rapier(h) => {
+                    }) if old.axis == axis.axis
+                        && self.groups.handles[i] == RowOwner::Rapier(h) =>
+                    {
                         *old = axis;
                     }
                     _ => return false,
@@ -539,7 +541,10 @@ impl NonholonomicSolver {
         members.extend(
             self.reach
                 .iter()
-                .filter(|pair| pair.iter().all(|b| bodies.get(*b).is_some_and(|b| b.is_enabled())))
+                .filter(|pair| {
+                    pair.iter()
+                        .all(|b| bodies.get(*b).is_some_and(|b| b.is_enabled()))
+                })
                 .map(|&pair| Member::Contact(pair)),
         );
         self.resting.retain(|c| c.locked_axis(bodies).is_some());
@@ -605,7 +610,12 @@ impl NonholonomicSolver {
     /// drift must not apply (set aside; [`Self::give_back_forces`] restores them); and into
     /// the joints, their impulses (after a projection or an end) or their multipliers (after
     /// a start).
-    fn write_back(&mut self, joints: &mut NonholonomicJointSet, bodies: &mut RigidBodySet, stage: Stage) {
+    fn write_back(
+        &mut self,
+        joints: &mut NonholonomicJointSet,
+        bodies: &mut RigidBodySet,
+        stage: Stage,
+    ) {
         if let Stage::Start(drift) = stage {
             let (StepStage::Idle(mut saved) | StepStage::Drifting(mut saved)) =
                 std::mem::take(&mut self.stage);
@@ -639,7 +649,13 @@ impl NonholonomicSolver {
                 set_velocity(rb, self.out[k], self.out[k].ang);
             }
         }
-        for ((owner, imp), &mu) in self.groups.handles.iter().zip(&self.impulses).zip(&self.mus) {
+        for ((owner, imp), &mu) in self
+            .groups
+            .handles
+            .iter()
+            .zip(&self.impulses)
+            .zip(&self.mus)
+        {
             if let RowOwner::Joint(h) = owner
                 && let Some(j) = joints.joints.get_mut(h.0)
             {
@@ -703,7 +719,8 @@ impl NonholonomicSolver {
 /// Moves a body's centre of mass and rotation to `pose` (its origin follows).
 fn set_pose(rb: &mut RigidBody, pose: &Pose, state: &BodyState) {
     let origin = pose.com - pose.rotate(state.local_com);
-    let rotation = super::rapier::math::Rotation::from_cos_sin_unchecked(real(pose.cos), real(pose.sin));
+    let rotation =
+        super::rapier::math::Rotation::from_cos_sin_unchecked(real(pose.cos), real(pose.sin));
     let position = super::rapier::math::Pose::from_parts(
         Vector::new(real(origin.x), real(origin.y)),
         rotation,
@@ -826,7 +843,8 @@ impl GroupPart<'_> {
             solver.add_impulses(self.impulses);
         }
         if scratch.settled {
-            self.poses.copy_from_slice(&scratch.poses[..self.poses.len()]);
+            self.poses
+                .copy_from_slice(&scratch.poses[..self.poses.len()]);
         }
         Ok(())
     }

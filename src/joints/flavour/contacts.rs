@@ -3,14 +3,14 @@
 
 use nalgebra::Vector2;
 
+use super::forces::BodyPoses;
 use super::rapier::math::{Pose, Vector};
+use super::rapier::parry::shape::Shape;
 use super::rapier::prelude::{
     CoefficientCombineRule, Collider, ColliderHandle, ColliderSet, RigidBodyHandle, SharedShape,
 };
-use super::{Real, real, wide};
-use super::forces::BodyPoses;
-use super::rapier::parry::shape::Shape;
 use super::touch::{ContactFace, Touch, touches};
+use super::{Real, real, wide};
 
 /// A contact of one of a group's bodies with an obstacle: a still collider, or another body
 /// of the same group (a knife-edge body, or a plain dynamic or kinematic body that joined the
@@ -94,7 +94,12 @@ impl Coefficients {
     fn combined(&self, other: &Self) -> (Real, Real) {
         let combine = CoefficientCombineRule::combine;
         let (a, b) = (self, other);
-        let e = combine(a.restitution, b.restitution, a.restitution_rule, b.restitution_rule);
+        let e = combine(
+            a.restitution,
+            b.restitution,
+            a.restitution_rule,
+            b.restitution_rule,
+        );
         let mu = combine(a.friction, b.friction, a.friction_rule, b.friction_rule);
         // `max` takes 0 over NaN.
         (e.clamp(0.0, 1.0), mu.max(0.0))
@@ -140,7 +145,14 @@ impl ObstacleContact {
                 face: t.face,
             })
         };
-        touches(&theirs.pose, theirs.shape, &mine.pose, mine.shape, prediction, &mut found);
+        touches(
+            &theirs.pose,
+            theirs.shape,
+            &mine.pose,
+            mine.shape,
+            prediction,
+            &mut found,
+        );
     }
 
     /// The point, normal, distance and restitution as the solver takes them, in f64.

@@ -1,7 +1,7 @@
 //! Why a solve could not be made.
 
-use super::rapier::prelude::{ImpulseJointHandle, RigidBodyHandle};
 use super::NonholonomicJointHandle;
+use super::rapier::prelude::{ImpulseJointHandle, RigidBodyHandle};
 
 /// Why [`NonholonomicSolver::project`](super::NonholonomicSolver::project) or
 /// [`NonholonomicSolver::step`](super::NonholonomicSolver::step) failed. The bodies keep
@@ -106,7 +106,11 @@ impl std::fmt::Display for NonholonomicError {
         let ids = |js: &[NonholonomicJointHandle], rapier: &[ImpulseJointHandle]| {
             js.iter()
                 .map(|j| j.to_string())
-                .chain(rapier.iter().map(|j| format!("rapier {:?}", j.into_raw_parts())))
+                .chain(
+                    rapier
+                        .iter()
+                        .map(|j| format!("rapier {:?}", j.into_raw_parts())),
+                )
                 .collect::<Vec<_>>()
                 .join(", ")
         };

@@ -45,7 +45,9 @@ impl<'a> BodyPoses<'a> {
     }
 
     /// [`Self::bodies`] as the solver holds them, in f64 whatever the flavour.
-    pub(crate) fn bodies_in_f64(&self) -> impl Iterator<Item = (RigidBodyHandle, Vector2<f64>)> + '_ {
+    pub(crate) fn bodies_in_f64(
+        &self,
+    ) -> impl Iterator<Item = (RigidBodyHandle, Vector2<f64>)> + '_ {
         self.states
             .iter()
             .zip(self.poses)

@@ -3,12 +3,12 @@
 
 use nalgebra::Vector2;
 
-use super::rapier::math::Vector;
-use super::rapier::prelude::RigidBodyHandle;
-use super::real;
 use super::RANK_TOLERANCE;
 use super::forces::{BodyPoses, ForceFieldInF64};
 use super::joint::JointImpulse;
+use super::rapier::math::Vector;
+use super::rapier::prelude::RigidBodyHandle;
+use super::real;
 use super::snapshot::{BodyState, JointSlots, Pose, Row, RowGradient, Vel};
 use crate::joints::dense;
 
@@ -284,7 +284,12 @@ impl<'a> GroupSolver<'a> {
     /// velocities onto the rows there.
     /// A blade's impulse is at most its limit times `h`; beyond it the blade skids, and its
     /// λ (impulse / h) goes into `lambda`.
-    pub fn project(&mut self, joints: &[JointSlots], h: f64, lambda: &mut [f64]) -> Result<(), GroupFailure> {
+    pub fn project(
+        &mut self,
+        joints: &[JointSlots],
+        h: f64,
+        lambda: &mut [f64],
+    ) -> Result<(), GroupFailure> {
         self.prepare(joints.len());
         self.settle_positions(joints)?;
         self.rows_and_factor(joints)?;
@@ -378,13 +383,21 @@ impl<'a> GroupSolver<'a> {
 
     /// Newton's method on λ for A(q₁) u = 0, u = v₀ + 2K(λ), the skidding rows' λ held at
     /// their limits; on success `mu` holds λ (for [`Self::accept`]).
-    pub(super) fn solve_mid_step(&mut self, joints: &[JointSlots], h: f64) -> Result<(), GroupFailure> {
+    pub(super) fn solve_mid_step(
+        &mut self,
+        joints: &[JointSlots],
+        h: f64,
+    ) -> Result<(), GroupFailure> {
         let m = joints.len();
         let mut residual = f64::INFINITY;
         let mut scale = 0.0f64;
         // A residual that moves the step's end by less than the round-off of the positions is
         // as small as it can be: bodies held still, where the terms' scale vanishes, end there.
-        let size = self.s.q0.iter().fold(1.0f64, |a, p| a.max(p.com.abs().max()));
+        let size = self
+            .s
+            .q0
+            .iter()
+            .fold(1.0f64, |a, p| a.max(p.com.abs().max()));
         let floor = f64::EPSILON * size / h;
         for iteration in 0..MAX_NEWTON {
             self.end_velocity(h);
@@ -393,7 +406,9 @@ impl<'a> GroupSolver<'a> {
                 *p = self.s.q0[i].drifted(drift, h);
             }
             for (i, joint) in joints.iter().enumerate() {
-                let (row, grad, value) = self.step_row(joint, h).ok_or(GroupFailure::Unsupported { row: i })?;
+                let (row, grad, value) = self
+                    .step_row(joint, h)
+                    .ok_or(GroupFailure::Unsupported { row: i })?;
                 self.s.rows[i] = row;
                 self.s.grads[i] = grad;
                 self.s.rhs[i] = -value;

@@ -4,13 +4,13 @@
 
 use std::ops::Range;
 
-use super::rapier::data::Arena;
-use super::rapier::prelude::{ImpulseJointHandle, RigidBodyHandle, RigidBodySet};
 use super::NonholonomicJointHandle;
 use super::contacts::ContactId;
 use super::error::NonholonomicError;
 use super::holonomic::{LockedAxes, LockedAxis};
 use super::joint::{NonholonomicJoint, lateral_limit};
+use super::rapier::data::Arena;
+use super::rapier::prelude::{ImpulseJointHandle, RigidBodyHandle, RigidBodySet};
 use super::snapshot::{JointSlots, RowKind};
 
 /// One group: its joints and its bodies, as ranges into [`Groups`]' lists.
@@ -88,9 +88,9 @@ impl Member<'_> {
     pub fn bodies(&self) -> [Option<RigidBodyHandle>; 2] {
         match self {
             Member::Joint(_, j) => j.kind.bodies(),
-            Member::Rapier { bodies, .. } | Member::Contact(bodies) | Member::Held { bodies, .. } => {
-                bodies.map(Some)
-            }
+            Member::Rapier { bodies, .. }
+            | Member::Contact(bodies)
+            | Member::Held { bodies, .. } => bodies.map(Some),
         }
     }
 
@@ -112,7 +112,9 @@ impl Member<'_> {
                 .collect(),
             Member::Contact(_) => Vec::new(),
             Member::Held { held, friction, .. } => {
-                let normals = held.iter().map(|(id, a)| (RowOwner::Contact(*id), RowKind::Locked(*a)));
+                let normals = held
+                    .iter()
+                    .map(|(id, a)| (RowOwner::Contact(*id), RowKind::Locked(*a)));
                 let tangent = friction.map(|t| (RowOwner::Friction(held[0].0), RowKind::Locked(t)));
                 normals.chain(tangent).collect()
             }

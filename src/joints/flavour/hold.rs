@@ -19,7 +19,11 @@ impl NonholonomicSolver {
     /// After a step: the held contacts whose point left its face or whose impulse over it
     /// pulled are released, and those its impacts left at rest are held from the next step on
     /// (which regroups).
-    pub(super) fn update_resting(&mut self, bodies: &RigidBodySet, field: Option<&dyn ContactField>) {
+    pub(super) fn update_resting(
+        &mut self,
+        bodies: &RigidBodySet,
+        field: Option<&dyn ContactField>,
+    ) {
         if let Some(field) = field {
             self.release_vanished(field);
         }
@@ -64,8 +68,13 @@ impl NonholonomicSolver {
         poses.clear();
         poses.extend(self.states.iter().map(|s| s.pose));
         found.clear();
-        field.contacts(&BodyPoses::new(&self.states, &poses), real(STILL_TOUCHING), &mut found);
-        self.resting.retain(|c| found.iter().any(|f| f.id() == c.id));
+        field.contacts(
+            &BodyPoses::new(&self.states, &poses),
+            real(STILL_TOUCHING),
+            &mut found,
+        );
+        self.resting
+            .retain(|c| found.iter().any(|f| f.id() == c.id));
         (self.scratch.probe, self.scratch.contacts) = (poses, found);
     }
 }

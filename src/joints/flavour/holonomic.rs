@@ -112,7 +112,8 @@ pub(super) fn locked_axes(joint: &GenericJoint) -> Result<LockedAxes, NotTaken> 
         (JointAxesMask::LIN_Y, Axis::LinY),
         (JointAxesMask::ANG_X, Axis::Ang),
     ];
-    let locked = joint.locked_axes | steered.map_or(JointAxesMask::empty(), |_| JointAxesMask::ANG_X);
+    let locked =
+        joint.locked_axes | steered.map_or(JointAxesMask::empty(), |_| JointAxesMask::ANG_X);
     let mut out = LockedAxes::default();
     for (_, axis) in axes.into_iter().filter(|(mask, _)| locked.contains(*mask)) {
         let (mut frames, mut rate) = ([r1, r2], 0.0);

@@ -4,16 +4,16 @@
 
 use nalgebra::Vector2;
 
-use super::rapier::math::Vector;
-use super::rapier::prelude::RigidBodyHandle;
-use super::{Real, real, wide};
 use super::RANK_TOLERANCE;
 use super::contacts::{ContactField, ContactId, ImpactInF64, ObstacleContact};
-use super::resting::HeldContact;
 use super::forces::{BodyPoses, ForceFieldInF64};
 use super::group::{GroupFailure, GroupSolver, gram, respond};
 use super::joint::JointImpulse;
+use super::rapier::math::Vector;
+use super::rapier::prelude::RigidBodyHandle;
+use super::resting::HeldContact;
 use super::snapshot::{BodyState, Entry, JointSlots, Pose, Row, Vel};
+use super::{Real, real, wide};
 use crate::joints::dense;
 
 /// Impacts allowed in one step of one group; more means they accumulate (a body coming to
@@ -44,7 +44,10 @@ impl ContactStage<'_> {
 
     /// The pairs held, and newly held.
     fn held_pairs(&self) -> impl Iterator<Item = ContactId> + '_ {
-        let new = self.resting.iter().flat_map(|(new, _)| new.iter().map(|c| c.id));
+        let new = self
+            .resting
+            .iter()
+            .flat_map(|(new, _)| new.iter().map(|c| c.id));
         self.held.iter().copied().chain(new)
     }
 }
@@ -101,7 +104,13 @@ fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
 /// ½ Δu (u⁺ + u⁻) / m⁻¹ (no cancellation of the two energies). An axis of inverse mass 0 (a
 /// fixed or kinematic body, a locked axis) takes no impulse and is left out.
 pub(super) fn energy_change(states: &[BodyState], before: &[Vel], after: &[Vel]) -> f64 {
-    let axis = |inv: f64, a: f64, b: f64| if inv > 0.0 { 0.5 * (b - a) * (b + a) / inv } else { 0.0 };
+    let axis = |inv: f64, a: f64, b: f64| {
+        if inv > 0.0 {
+            0.5 * (b - a) * (b + a) / inv
+        } else {
+            0.0
+        }
+    };
     let body = |(st, (u, v)): (&BodyState, (&Vel, &Vel))| {
         axis(st.inv_mass.x, u.lin.x, v.lin.x)
             + axis(st.inv_mass.y, u.lin.y, v.lin.y)
@@ -153,7 +162,11 @@ impl GroupSolver<'_> {
 
     /// A contact's row along `direction` (its normal, or its tangent), as [`Self::contact_row`]:
     /// the relative velocity of the two contact points along it.
-    pub(super) fn contact_row_along(&self, c: &ObstacleContact, normal: Vector2<f64>) -> Option<Row> {
+    pub(super) fn contact_row_along(
+        &self,
+        c: &ObstacleContact,
+        normal: Vector2<f64>,
+    ) -> Option<Row> {
         let slot = self.slot_of(c.body)?;
         let (point, _, _, _) = c.in_f64();
         let entry = |slot: usize, point: Vector2<f64>, sign: f64| Entry {
@@ -172,7 +185,12 @@ impl GroupSolver<'_> {
 
     /// The smallest gap at `probe` among the contacts not in `ignore` (infinite if none is
     /// within `prediction`).
-    fn penetration(&mut self, field: &dyn ContactField, prediction: f64, ignore: &[ContactId]) -> f64 {
+    fn penetration(
+        &mut self,
+        field: &dyn ContactField,
+        prediction: f64,
+        ignore: &[ContactId],
+    ) -> f64 {
         self.contacts_at(field, prediction);
         let gaps = self.s.contacts.iter().filter(|c| !ignore.contains(&c.id()));
         gaps.map(|c| wide(c.dist)).fold(f64::INFINITY, f64::min)
@@ -280,9 +298,8 @@ impl GroupSolver<'_> {
         respond(self.states, &rows, &rhs, &mut after);
         // A touching contact the impulses push in joins the solve (with nothing to restore:
         // its target is rest).
-        let pushed = (0..law.touching.len()).find(|i| {
-            !active.contains(i) && law.touching[*i].1.apply(&after) < -law.closing
-        });
+        let pushed = (0..law.touching.len())
+            .find(|i| !active.contains(i) && law.touching[*i].1.apply(&after) < -law.closing);
         if let Some(i) = pushed {
             active.push(i);
             return Ok(None);
@@ -365,7 +382,11 @@ impl GroupSolver<'_> {
         let Some((new, _)) = &stage.resting else {
             return rows;
         };
-        let held_now = self.s.contacts.iter().filter(|c| new.iter().any(|h| h.id == c.id()));
+        let held_now = self
+            .s
+            .contacts
+            .iter()
+            .filter(|c| new.iter().any(|h| h.id == c.id()));
         rows.extend(held_now.filter_map(|c| self.contact_row(c)));
         rows
     }
@@ -474,7 +495,11 @@ impl GroupSolver<'_> {
             let mut end_gap = self.penetration(stage.field, 0.0, &ignore);
             let mut until = rest;
             if end_gap >= -touch {
-                let crossing = Crossing { rest, touch, ignore: &ignore };
+                let crossing = Crossing {
+                    rest,
+                    touch,
+                    ignore: &ignore,
+                };
                 let Some((t, gap)) = self.crossed(joints, crossing, field, stage.field, lambda)?
                 else {
                     self.add_impulses(out);
@@ -529,7 +554,11 @@ impl GroupSolver<'_> {
         field: &dyn ContactField,
         lambda: &mut [f64],
     ) -> Result<Option<(f64, f64)>, GroupFailure> {
-        let Crossing { rest, touch, ignore } = crossing;
+        let Crossing {
+            rest,
+            touch,
+            ignore,
+        } = crossing;
         let (states, vel) = (self.states, &*self.vel);
         let motion = |b: RigidBodyHandle| {
             let v = vel[states.iter().position(|s| s.handle == b)?];

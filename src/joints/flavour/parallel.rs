@@ -15,7 +15,7 @@ impl NonholonomicSolver {
     /// with scratch buffers of its own that the solver keeps; the same arithmetic group by group,
     /// so the same result bit for bit. The first failure in the groups' order is the one
     /// reported.
-    pub(super)     fn solve_groups_in_parallel(
+    pub(super) fn solve_groups_in_parallel(
         &mut self,
         stage: Stage,
         h: f64,

@@ -50,7 +50,11 @@ fn candidate(
     bodies: &RigidBodySet,
     owned: &[ImpulseJointHandle],
 ) -> Option<Member<'static>> {
-    if !joint.data.is_enabled() && owned.binary_search_by_key(&key(handle), |h| key(*h)).is_err() {
+    if !joint.data.is_enabled()
+        && owned
+            .binary_search_by_key(&key(handle), |h| key(*h))
+            .is_err()
+    {
         return None;
     }
     let pair = [joint.body1(), joint.body2()];

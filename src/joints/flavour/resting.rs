@@ -29,12 +29,12 @@
 use nalgebra::Vector2;
 
 use super::contacts::{ContactId, ObstacleContact};
-use super::touch::ContactFace;
 use super::group::GroupSolver;
 use super::groups::Member;
 use super::holonomic::{Axis, LockedAxis};
 use super::rapier::prelude::{RigidBodyHandle, RigidBodySet};
 use super::snapshot::{Pose, v64};
+use super::touch::ContactFace;
 use super::wide;
 
 /// A contact held at rest: the point body's point X on the face body's line n · (X − P) = 0.
@@ -70,7 +70,10 @@ fn frame_of(pose: &Pose, local_com: Vector2<f64>) -> (Vector2<f64>, Pose) {
 
 /// A direction of the world in the frame of a body at `pose` (its rotation).
 fn rotate_back(v: Vector2<f64>, pose: &Pose) -> Vector2<f64> {
-    Vector2::new(pose.cos * v.x + pose.sin * v.y, -pose.sin * v.x + pose.cos * v.y)
+    Vector2::new(
+        pose.cos * v.x + pose.sin * v.y,
+        -pose.sin * v.x + pose.cos * v.y,
+    )
 }
 
 /// `world` in the frame of a body at `pose` (its rotation), from `origin`.
@@ -116,11 +119,24 @@ impl GroupSolver<'_> {
         let f = Vector2::new(wide(c.face_normal.x), wide(c.face_normal.y));
         let (bodies, anchor, normal, inner) = match face {
             ContactFace::Other => ([other, c.body], other_point + f * r, f, point + f * r),
-            ContactFace::Body => ([c.body, other], point - f * r_other, -f, other_point - f * r_other),
+            ContactFace::Body => (
+                [c.body, other],
+                point - f * r_other,
+                -f,
+                other_point - f * r_other,
+            ),
             ContactFace::Neither => ([other, c.body], other_point - f * r_other, f, point + f * r),
         };
-        let distance = if face == ContactFace::Neither { r + r_other } else { 0.0 };
-        let rounding = if face == ContactFace::Body { r_other } else { r };
+        let distance = if face == ContactFace::Neither {
+            r + r_other
+        } else {
+            0.0
+        };
+        let rounding = if face == ContactFace::Body {
+            r_other
+        } else {
+            r
+        };
         if face == ContactFace::Neither && distance <= 0.0 {
             // Two sharp corners: no direction to hold them along.
             return None;
@@ -180,7 +196,11 @@ pub(super) fn held_members(resting: &[HeldContact], bodies: &RigidBodySet) -> Ve
             continue;
         }
         let friction = c.tangent_axis(bodies);
-        let member = Member::Held { held: vec![(c.id, axis)], bodies: c.bodies, friction };
+        let member = Member::Held {
+            held: vec![(c.id, axis)],
+            bodies: c.bodies,
+            friction,
+        };
         out.push((c, member));
     }
     out.into_iter().map(|(_, m)| m).collect()
@@ -207,7 +227,11 @@ impl HeldContact {
             inner = to_local(inner, point_frame.com, &point_frame);
         }
         let normal = normal.normalize();
-        let axis = if self.distance > 0.0 { Axis::Distance } else { Axis::LinX };
+        let axis = if self.distance > 0.0 {
+            Axis::Distance
+        } else {
+            Axis::LinX
+        };
         Some(LockedAxis {
             axis,
             anchors: [anchor, inner],

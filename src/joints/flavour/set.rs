@@ -3,9 +3,9 @@
 
 use nalgebra::Vector2;
 
+use super::joint::{JointImpulse, JointKind, NonholonomicJoint};
 use super::rapier::data::{Arena, Index};
 use super::rapier::prelude::{RigidBodyHandle, RigidBodySet};
-use super::joint::{JointImpulse, JointKind, NonholonomicJoint};
 use super::snapshot::{BodyState, JointSlots, Pose, RowKind, Vel};
 use super::{Real, real};
 
@@ -130,7 +130,13 @@ impl NonholonomicJointSet {
     /// joint, so that a body removed from rapier's set takes its joints with it.
     pub(super) fn drop_joints_of_missing_bodies(&mut self, bodies: &RigidBodySet) -> usize {
         let missing: Vec<NonholonomicJointHandle> = (self.joints.iter())
-            .filter(|(_, j)| j.kind.bodies().into_iter().flatten().any(|b| !bodies.contains(b)))
+            .filter(|(_, j)| {
+                j.kind
+                    .bodies()
+                    .into_iter()
+                    .flatten()
+                    .any(|b| !bodies.contains(b))
+            })
             .map(|(i, _)| NonholonomicJointHandle(i))
             .collect();
         for h in &missing {
@@ -189,7 +195,11 @@ impl NonholonomicJointSet {
         self.residual_in_f64(bodies, handle).map(real)
     }
 
-    fn residual_in_f64(&self, bodies: &RigidBodySet, handle: NonholonomicJointHandle) -> Option<f64> {
+    fn residual_in_f64(
+        &self,
+        bodies: &RigidBodySet,
+        handle: NonholonomicJointHandle,
+    ) -> Option<f64> {
         let joint = self.get(handle)?;
         let mut states = [None, None];
         for (s, h) in states.iter_mut().zip(joint.kind.bodies()) {

@@ -32,7 +32,8 @@ impl GroupSolver<'_> {
         b.locked.clear();
         // A held contact's friction row has no position to settle.
         let positional = |i: usize| joints[i].locked().is_some() && joints[i].friction().is_none();
-        b.locked.extend((0..joints.len()).filter(|&i| positional(i)));
+        b.locked
+            .extend((0..joints.len()).filter(|&i| positional(i)));
         let result = if b.locked.is_empty() {
             Ok(())
         } else {
@@ -43,7 +44,11 @@ impl GroupSolver<'_> {
     }
 
     /// [`Self::settle_positions`]' Newton iterations, with its buffers `b`.
-    fn settle_with(&mut self, joints: &[JointSlots], b: &mut SettleScratch) -> Result<(), GroupFailure> {
+    fn settle_with(
+        &mut self,
+        joints: &[JointSlots],
+        b: &mut SettleScratch,
+    ) -> Result<(), GroupFailure> {
         let m = b.locked.len();
         b.rows.resize(m, Row::default());
         b.g.resize(m * m, 0.0);
@@ -70,12 +75,13 @@ impl GroupSolver<'_> {
                 b.rows[k] = joints[i].row(self.states, &self.s.poses, self.vel);
             }
             gram(self.states, &b.rows, &b.rows, &mut b.g);
-            let factor = dense::factor_spd(&mut b.g, &mut b.scales, m, RANK_TOLERANCE).map_err(
-                |d| GroupFailure::Dependent {
-                    rows: vec![b.locked[d.row]],
-                    pivot: d.pivot,
-                },
-            )?;
+            let factor =
+                dense::factor_spd(&mut b.g, &mut b.scales, m, RANK_TOLERANCE).map_err(|d| {
+                    GroupFailure::Dependent {
+                        rows: vec![b.locked[d.row]],
+                        pivot: d.pivot,
+                    }
+                })?;
             dense::solve_factored(&b.g, &b.scales, factor, &mut b.phi, m);
             b.moves.fill(Vel::default());
             respond(self.states, &b.rows, &b.phi, &mut b.moves);

@@ -3,10 +3,10 @@
 
 use nalgebra::Vector2;
 
-use super::rapier::prelude::{RigidBody, RigidBodyHandle};
-use super::wide;
 use super::holonomic::{Axis, LockedAxis};
 use super::joint::{Blade, JointKind};
+use super::rapier::prelude::{RigidBody, RigidBodyHandle};
+use super::wide;
 
 /// A velocity of one body: linear (of the centre of mass) and angular.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -314,7 +314,9 @@ impl JointSlots {
     #[inline]
     pub fn friction(&self) -> Option<(f64, usize)> {
         match &self.kind {
-            RowKind::Locked(axis) if axis.axis == Axis::Tangent => Some((axis.friction, axis.normals)),
+            RowKind::Locked(axis) if axis.axis == Axis::Tangent => {
+                Some((axis.friction, axis.normals))
+            }
             _ => None,
         }
     }
@@ -545,7 +547,11 @@ impl LockedAxis {
             return self.tangent_row(&g, poses, slots);
         }
         let e = self.direction(&g);
-        let turn = if self.axis == Axis::Distance { 0.0 } else { perp(e).dot(&g.d) };
+        let turn = if self.axis == Axis::Distance {
+            0.0
+        } else {
+            perp(e).dot(&g.d)
+        };
         Row {
             entries: [
                 entry(slots[0], -e, turn - cross(g.levers[0], e)),
@@ -554,4 +560,3 @@ impl LockedAxis {
         }
     }
 }
-

@@ -76,7 +76,15 @@ pub(super) fn touches(
     let pos12 = other_pose.inverse() * *pose;
     let many = !single
         && DefaultQueryDispatcher
-            .contact_manifold_convex_convex(&pos12, other, shape, None, None, prediction, &mut manifold)
+            .contact_manifold_convex_convex(
+                &pos12,
+                other,
+                shape,
+                None,
+                None,
+                prediction,
+                &mut manifold,
+            )
             .is_ok();
     if !many {
         // The obstacle first: parry 0.31 answers a half-space second with the wrong side (a
@@ -137,17 +145,22 @@ pub(super) fn touches(
 /// is its separating axis, which leans off the face's while the shapes overlap.
 fn face_normal(shape: &dyn Shape, approx: Vector) -> Vector {
     let nearest = |normals: &mut dyn Iterator<Item = Vector>| {
-        normals.max_by(|a, b| a.dot(approx).total_cmp(&b.dot(approx))).unwrap_or(approx)
+        normals
+            .max_by(|a, b| a.dot(approx).total_cmp(&b.dot(approx)))
+            .unwrap_or(approx)
     };
     if let Some(h) = shape.as_halfspace() {
         return h.normal;
     }
-    let cuboid = (shape.as_cuboid().copied()).or_else(|| shape.as_round_cuboid().map(|r| r.inner_shape));
+    let cuboid =
+        (shape.as_cuboid().copied()).or_else(|| shape.as_round_cuboid().map(|r| r.inner_shape));
     if cuboid.is_some() {
         let axes = [Vector::X, -Vector::X, Vector::Y, -Vector::Y];
         return nearest(&mut axes.into_iter());
     }
-    if let Some(p) = (shape.as_convex_polygon()).or_else(|| shape.as_round_convex_polygon().map(|r| &r.inner_shape)) {
+    if let Some(p) = (shape.as_convex_polygon())
+        .or_else(|| shape.as_round_convex_polygon().map(|r| &r.inner_shape))
+    {
         return nearest(&mut p.normals().iter().copied());
     }
     if let Some(c) = shape.as_capsule() {
@@ -168,7 +181,9 @@ fn feature_key(kind: u64, a: Vector, b: Vector) -> u64 {
     // FNV-1a over the rounded coordinates.
     [kind, round(a.x), round(a.y), round(b.x), round(b.y)]
         .iter()
-        .fold(0xcbf2_9ce4_8422_2325, |h, x| (h ^ x).wrapping_mul(0x0000_0100_0000_01b3))
+        .fold(0xcbf2_9ce4_8422_2325, |h, x| {
+            (h ^ x).wrapping_mul(0x0000_0100_0000_01b3)
+        })
 }
 
 /// Which side touches with a face, the other with a point, or both with points (a disk

@@ -5,9 +5,9 @@
 use super::forces::ForceField;
 use super::rapier::math::Vector;
 use super::rapier::prelude::{
-    BroadPhaseBvh, CCDSolver, ColliderHandle, ColliderSet, EventHandler, ImpulseJointSet, IntegrationParameters,
-    InteractionGroups, IslandManager, MultibodyJointSet, NarrowPhase, PhysicsHooks,
-    PhysicsPipeline, PhysicsWorld, RigidBodyHandle, RigidBodySet, SoftBodySet,
+    BroadPhaseBvh, CCDSolver, ColliderHandle, ColliderSet, EventHandler, ImpulseJointSet,
+    IntegrationParameters, InteractionGroups, IslandManager, MultibodyJointSet, NarrowPhase,
+    PhysicsHooks, PhysicsPipeline, PhysicsWorld, RigidBodyHandle, RigidBodySet, SoftBodySet,
 };
 use super::world_contacts::{WorldContacts, WorldParts};
 use super::{NonholonomicError, NonholonomicJointSet, NonholonomicSolver};
@@ -62,10 +62,22 @@ impl NonholonomicSolver {
     ) -> Result<(), NonholonomicError> {
         let w = world;
         self.step_pipeline(
-            &mut w.physics_pipeline, w.gravity, &w.integration_parameters, &mut w.islands,
-            &mut w.broad_phase, &mut w.narrow_phase, &mut w.bodies, &mut w.colliders,
-            &mut w.impulse_joints, &mut w.multibody_joints, &mut w.soft_bodies,
-            &mut w.ccd_solver, joints, field, &(), &(),
+            &mut w.physics_pipeline,
+            w.gravity,
+            &w.integration_parameters,
+            &mut w.islands,
+            &mut w.broad_phase,
+            &mut w.narrow_phase,
+            &mut w.bodies,
+            &mut w.colliders,
+            &mut w.impulse_joints,
+            &mut w.multibody_joints,
+            &mut w.soft_bodies,
+            &mut w.ccd_solver,
+            joints,
+            field,
+            &(),
+            &(),
         )
     }
 
@@ -147,11 +159,31 @@ impl NonholonomicSolver {
         let contacts = self.contacts_in_reach(joints, world, params, gravity);
         let rapier_step = |b: &mut RigidBodySet, ij: &mut ImpulseJointSet, g: Vector| {
             pipeline.step(
-                g, params, islands, broad_phase, narrow_phase, b, colliders, ij,
-                multibody_joints, soft_bodies, ccd_solver, hooks, events,
+                g,
+                params,
+                islands,
+                broad_phase,
+                narrow_phase,
+                b,
+                colliders,
+                ij,
+                multibody_joints,
+                soft_bodies,
+                ccd_solver,
+                hooks,
+                events,
             );
         };
-        self.step_with_contacts(joints, bodies, impulse_joints, params, gravity, field, &contacts, rapier_step)
+        self.step_with_contacts(
+            joints,
+            bodies,
+            impulse_joints,
+            params,
+            gravity,
+            field,
+            &contacts,
+            rapier_step,
+        )
     }
 
     /// The contacts in reach of the joints' bodies over a step of `params.dt`, the bodies that
@@ -221,7 +253,12 @@ impl NonholonomicSolver {
             .flat_map(|b| b.colliders().iter().copied())
             .collect();
         wanted.dedup();
-        let mut released: Vec<_> = self.held.keys().copied().filter(|h| !wanted.contains(h)).collect();
+        let mut released: Vec<_> = self
+            .held
+            .keys()
+            .copied()
+            .filter(|h| !wanted.contains(h))
+            .collect();
         released.sort_by_key(|h| h.into_raw_parts());
         for h in released {
             let groups = self.held.remove(&h);
@@ -272,7 +309,9 @@ fn give_mass_to<'h>(
 ) {
     for &body in handles {
         // `get_mut` marks the body changed for rapier: taken only when there is work.
-        let massless = bodies.get(body).is_some_and(|b| b.is_dynamic() && b.mass() == 0.0);
+        let massless = bodies
+            .get(body)
+            .is_some_and(|b| b.is_dynamic() && b.mass() == 0.0);
         if let Some(rb) = bodies.get_mut(body).filter(|_| massless) {
             rb.recompute_mass_properties_from_colliders(colliders);
         }

@@ -11,9 +11,9 @@ use super::rapier::math::{Pose, Vector};
 use super::rapier::parry::bounding_volume::BoundingVolume;
 use super::rapier::parry::query::{self, NonlinearRigidMotion};
 use super::rapier::prelude::{
-    ActiveHooks, BroadPhaseBvh, Collider, ColliderHandle, ColliderSet,
-    ImpulseJointSet, InteractionGroups, NarrowPhase, PairFilterContext, PhysicsHooks,
-    QueryFilter, RigidBodyHandle, RigidBodySet, SharedShape, ShapeType, SolverFlags,
+    ActiveHooks, BroadPhaseBvh, Collider, ColliderHandle, ColliderSet, ImpulseJointSet,
+    InteractionGroups, NarrowPhase, PairFilterContext, PhysicsHooks, QueryFilter, RigidBodyHandle,
+    RigidBodySet, ShapeType, SharedShape, SolverFlags,
 };
 use super::set::NonholonomicJointSet;
 
@@ -129,7 +129,12 @@ impl WorldContacts {
         let com = at.center_of_mass(body)?;
         let (linvel, angvel) = motion(body).unwrap_or((Vector::ZERO, 0.0));
         let local_center = pose.inverse_transform_point(com);
-        Some(NonlinearRigidMotion::new(pose, local_center, linvel, angvel))
+        Some(NonlinearRigidMotion::new(
+            pose,
+            local_center,
+            linvel,
+            angvel,
+        ))
     }
 
     fn pose_at(&self, side: &Side, at: &BodyPoses) -> Option<Pose> {
@@ -191,7 +196,11 @@ impl Finder<'_, '_> {
 
     /// Queues a dynamic body not yet met.
     fn visit(&mut self, body: RigidBodyHandle) {
-        let dynamic = self.world.bodies.get(body).is_some_and(|b| b.is_dynamic() && b.is_enabled());
+        let dynamic = self
+            .world
+            .bodies
+            .get(body)
+            .is_some_and(|b| b.is_dynamic() && b.is_enabled());
         if dynamic && self.seen.insert(body) {
             self.queue.push(body);
         }
@@ -210,7 +219,10 @@ impl Finder<'_, '_> {
             QueryFilter::default().exclude_sensors(),
         );
         for &ch in rb.colliders() {
-            let Some(co) = world.colliders.get(ch).filter(|c| c.is_enabled() && !c.is_sensor())
+            let Some(co) = world
+                .colliders
+                .get(ch)
+                .filter(|c| c.is_enabled() && !c.is_sensor())
             else {
                 continue;
             };
@@ -229,7 +241,13 @@ impl Finder<'_, '_> {
     /// Whether rapier would let the two colliders touch and respond: their collision and
     /// (the user's) solver groups, neither a half-space on a moving body, and the user's
     /// contact filter where either collider asks for it.
-    fn may_touch(&self, ch: ColliderHandle, co: &Collider, oh: ColliderHandle, other: &Collider) -> bool {
+    fn may_touch(
+        &self,
+        ch: ColliderHandle,
+        co: &Collider,
+        oh: ColliderHandle,
+        other: &Collider,
+    ) -> bool {
         co.collision_groups().test(other.collision_groups())
             && (self.groups)(ch, co).test((self.groups)(oh, other))
             && co.shape().shape_type() != ShapeType::HalfSpace
@@ -238,7 +256,13 @@ impl Finder<'_, '_> {
 
     /// The user's `filter_contact_pair`, as rapier's narrow phase calls it: a pair it drops, or
     /// whose contacts it keeps from the solver, has none for the joints either.
-    fn filter_lets_through(&self, ch: ColliderHandle, co: &Collider, oh: ColliderHandle, other: &Collider) -> bool {
+    fn filter_lets_through(
+        &self,
+        ch: ColliderHandle,
+        co: &Collider,
+        oh: ColliderHandle,
+        other: &Collider,
+    ) -> bool {
         let asks = |c: &Collider| c.active_hooks().contains(ActiveHooks::FILTER_CONTACT_PAIRS);
         if !asks(co) && !asks(other) {
             return true;
@@ -257,7 +281,14 @@ impl Finder<'_, '_> {
 
     /// The pair of `co` on `body` with `other`, once; a dynamic or kinematic body of `other`
     /// is in reach of `body` (a dynamic one is searched in turn).
-    fn pair(&mut self, body: RigidBodyHandle, ch: ColliderHandle, co: &Collider, oh: ColliderHandle, other: &Collider) {
+    fn pair(
+        &mut self,
+        body: RigidBodyHandle,
+        ch: ColliderHandle,
+        co: &Collider,
+        oh: ColliderHandle,
+        other: &Collider,
+    ) {
         let key = if ch.into_raw_parts() < oh.into_raw_parts() {
             (ch, oh)
         } else {
@@ -287,7 +318,12 @@ impl Finder<'_, '_> {
         }
     }
 
-    fn side(&mut self, handle: ColliderHandle, co: &Collider, body: Option<RigidBodyHandle>) -> usize {
+    fn side(
+        &mut self,
+        handle: ColliderHandle,
+        co: &Collider,
+        body: Option<RigidBodyHandle>,
+    ) -> usize {
         if let Some(&k) = self.side_of.get(&handle) {
             return k;
         }
@@ -342,8 +378,10 @@ impl ContactField for WorldContacts {
             if sa.body.is_none_or(|h| at.frame(h).is_none()) {
                 continue;
             }
-            let (Some(ma), Some(mb)) = (self.motion_of(sa, at, motion), self.motion_of(sb, at, motion))
-            else {
+            let (Some(ma), Some(mb)) = (
+                self.motion_of(sa, at, motion),
+                self.motion_of(sb, at, motion),
+            ) else {
                 continue;
             };
             let cast = query::cast_shapes_nonlinear(
