@@ -17,6 +17,8 @@ mod parallel;
 mod plain_bodies;
 mod prelude;
 #[cfg(feature = "f64")]
+mod pushing;
+#[cfg(feature = "f64")]
 mod resting;
 #[cfg(feature = "f64")]
 mod serde;

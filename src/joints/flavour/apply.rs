@@ -401,6 +401,7 @@ impl NonholonomicSolver {
                 field,
                 impacts: &mut self.impacts,
                 held: &self.resting_pairs,
+                held_faces: &self.resting,
                 resting: holds.then_some((&mut self.new_resting, solve.h)),
             });
             part.solve(&mut self.scratch, stage, solve.h, solve.field, contacts)

@@ -20,6 +20,11 @@ const MAX_NEWTON: usize = 12;
 /// body by about 1e-12 · h |v| per step.
 const NEWTON_TOLERANCE: f64 = 1e-12;
 
+/// A piece of the step at most this share of what is left of it (a trial of the time of
+/// impact's search) takes a locked axis' motion at first order: its Φ(q₁) − Φ(q₀), from
+/// positions rounded to their ulp, would carry a round-off of ε |q| / h into the equations.
+const LINEAR_PIECE: f64 = 1e-6;
+
 /// Why a group's solve failed, in the group's own indices; the set names the joints.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) enum GroupFailure {
@@ -75,9 +80,26 @@ pub(super) struct Scratch {
     /// impact split the step).
     pub(super) q0: Vec<Pose>,
     pub(super) v0: Vec<Vel>,
+    /// What is left of the step from `q0`: a piece shorter than it (a trial of the time of
+    /// impact's search) takes back only its share of the locked axes' error there (`phi0`),
+    /// so that a short trial does not demand the whole take-back (an impulse without bound
+    /// as the trial shrinks), and the trials' motions are one motion cut short.
+    pub(super) horizon: f64,
+    pub(super) phi0: Vec<f64>,
+    /// The share of `phi0` the current piece leaves at its end, 1 − length / horizon (0 for
+    /// a piece to the end of the step).
+    keep: f64,
+    /// The multipliers at the start of the current piece: each trial starts from them, not
+    /// from the last trial's (whose force, over a short trial, can be far larger).
+    pub(super) warm: Vec<f64>,
     /// Poses where contacts are looked for, and the contacts found there.
     pub(super) probe: Vec<Pose>,
     pub(super) contacts: Vec<super::contacts::ObstacleContact>,
+    /// The contacts that touch at the current piece's start without closing (within the
+    /// touch tolerance): the search for the next impact counts them only once they go in
+    /// beyond it, and then they are pressed (a box pushed by a robot, through another box);
+    /// one that opens never stops the search.
+    pub(super) grazing: Vec<super::contacts::ContactId>,
     /// The (bodies, rows) the buffers were last sized for.
     sized: (usize, usize),
 }
@@ -202,6 +224,7 @@ impl<'a> GroupSolver<'a> {
             &mut self.s.rates,
             &mut self.s.slides,
             &mut self.s.slips,
+            &mut self.s.phi0,
         ] {
             fit(v, m);
         }
@@ -342,6 +365,7 @@ impl<'a> GroupSolver<'a> {
         for ((q, v), st) in self.s.q0.iter_mut().zip(&mut self.s.v0).zip(self.states) {
             (*q, *v) = (st.pose, st.vel);
         }
+        self.s.horizon = h;
         self.piece(joints, h, field, lambda)
     }
 
@@ -365,6 +389,7 @@ impl<'a> GroupSolver<'a> {
             return Ok(());
         }
         self.half_kick(h, field);
+        self.share_of_take_back(joints, h);
         // The rows at q½, where the reactions act; their factor tests their rank.
         self.rows_and_factor(joints)?;
         std::mem::swap(&mut self.s.rows0, &mut self.s.rows);
@@ -379,6 +404,19 @@ impl<'a> GroupSolver<'a> {
         // The impulses lie along the rows at q½.
         std::mem::swap(&mut self.s.rows0, &mut self.s.rows);
         self.check_finite()
+    }
+
+    /// The locked axes' errors at the piece's start, and the share of them a piece of `h`
+    /// leaves at its end: the take-back spread evenly over what is left of the step (a
+    /// steered angle's error is to its value at the step's end, so it turns evenly too).
+    fn share_of_take_back(&mut self, joints: &[JointSlots], h: f64) {
+        self.s.keep = 0.0;
+        if self.s.horizon > h {
+            self.s.keep = 1.0 - h / self.s.horizon;
+            for (phi, j) in self.s.phi0.iter_mut().zip(joints) {
+                *phi = j.position_error(self.states, &self.s.q0).unwrap_or(0.0);
+            }
+        }
     }
 
     /// Newton's method on λ for A(q₁) u = 0, u = v₀ + 2K(λ), the skidding rows' λ held at
@@ -398,7 +436,7 @@ impl<'a> GroupSolver<'a> {
             .q0
             .iter()
             .fold(1.0f64, |a, p| a.max(p.com.abs().max()));
-        let floor = f64::EPSILON * size / h;
+        let floor = 16.0 * f64::EPSILON * size / h;
         for iteration in 0..MAX_NEWTON {
             self.end_velocity(h);
             for (i, p) in self.s.poses.iter_mut().enumerate() {
@@ -407,7 +445,7 @@ impl<'a> GroupSolver<'a> {
             }
             for (i, joint) in joints.iter().enumerate() {
                 let (row, grad, value) = self
-                    .step_row(joint, h)
+                    .step_row(i, joint, h)
                     .ok_or(GroupFailure::Unsupported { row: i })?;
                 self.s.rows[i] = row;
                 self.s.grads[i] = grad;
@@ -460,7 +498,7 @@ impl<'a> GroupSolver<'a> {
     /// h G(q₁) M⁻¹ A½ᵀ like a knife edge's (q₁ moves by h²/2 M⁻¹ A½ᵀ per unit of λ), with no
     /// turn of the row to add.
     #[inline]
-    fn step_row(&self, joint: &JointSlots, h: f64) -> Option<(Row, RowGradient, f64)> {
+    fn step_row(&self, i: usize, joint: &JointSlots, h: f64) -> Option<(Row, RowGradient, f64)> {
         if let Some((row, grad)) =
             joint.knife_row_and_gradient(self.states, &self.s.poses, &self.s.u)
         {
@@ -473,7 +511,18 @@ impl<'a> GroupSolver<'a> {
         }
         let phi = joint.position_error(self.states, &self.s.poses)?;
         let row = joint.row(self.states, &self.s.poses, &self.s.u);
-        Some((row, RowGradient::default(), 2.0 * phi / h))
+        if self.s.keep <= 0.0 {
+            return Some((row, RowGradient::default(), 2.0 * phi / h));
+        }
+        let taken_back = 2.0 * (1.0 - self.s.keep) * self.s.phi0[i] / h;
+        if h > LINEAR_PIECE * self.s.horizon {
+            let moved = 2.0 * (phi - self.s.phi0[i]) / h;
+            return Some((row, RowGradient::default(), moved + taken_back));
+        }
+        // A piece this short moves Φ by G(q½) (v₀ + u) h / 2 to round-off, which the
+        // difference of the two Φ, each rounded to the positions' ulp, would swamp.
+        let mean = self.s.rows0[i].apply(&self.s.v0) + self.s.rows0[i].apply(&self.s.u);
+        Some((row, RowGradient::default(), mean + taken_back))
     }
 
     /// u = v₀ + 2K(λ) = v₀ + h M⁻¹ (F(q½) + A(q½)ᵀ λ) into `u` (`kick` holds h/2 M⁻¹ F(q½)).

@@ -75,10 +75,12 @@ pub(super) enum Member<'a> {
     /// group).
     Contact([RigidBodyHandle; 2]),
     /// Contacts held at rest (the face's body, then the point's): a locked row each, and
-    /// their friction's row after them if they have friction (one for the points of a face,
-    /// whose slips are one row).
+    /// their friction's row after them if they have friction (one for the pair, whose points'
+    /// slips are one row once the normals hold it). A contact flagged `true` is on the other
+    /// body's face (a box tilted on a box, a corner of each on the other's face): its row
+    /// names the two bodies the other way round.
     Held {
-        held: Vec<(ContactId, LockedAxis)>,
+        held: Vec<(ContactId, LockedAxis, bool)>,
         bodies: [RigidBodyHandle; 2],
         friction: Option<LockedAxis>,
     },
@@ -102,20 +104,22 @@ impl Member<'_> {
         }
     }
 
-    /// Its rows, as (owner, kind).
-    fn rows(&self) -> Vec<(RowOwner, RowKind)> {
+    /// Its rows, as (owner, kind, whether the row names the member's bodies the other way
+    /// round).
+    fn rows(&self) -> Vec<(RowOwner, RowKind, bool)> {
         match self {
-            Member::Joint(h, j) => vec![(RowOwner::Joint(*h), RowKind::Joint(j.kind))],
+            Member::Joint(h, j) => vec![(RowOwner::Joint(*h), RowKind::Joint(j.kind), false)],
             Member::Rapier { handle, axes, .. } => axes
                 .iter()
-                .map(|a| (RowOwner::Rapier(*handle), RowKind::Locked(*a)))
+                .map(|a| (RowOwner::Rapier(*handle), RowKind::Locked(*a), false))
                 .collect(),
             Member::Contact(_) => Vec::new(),
             Member::Held { held, friction, .. } => {
                 let normals = held
                     .iter()
-                    .map(|(id, a)| (RowOwner::Contact(*id), RowKind::Locked(*a)));
-                let tangent = friction.map(|t| (RowOwner::Friction(held[0].0), RowKind::Locked(t)));
+                    .map(|(id, a, swap)| (RowOwner::Contact(*id), RowKind::Locked(*a), *swap));
+                let tangent =
+                    friction.map(|t| (RowOwner::Friction(held[0].0), RowKind::Locked(t), false));
                 normals.chain(tangent).collect()
             }
         }
@@ -204,8 +208,9 @@ impl Groups {
             for (slot, body) in slots.iter_mut().zip(m.bodies()) {
                 *slot = body.map(|h| self.slot_of(h, b0, bodies));
             }
-            for (owner, kind) in m.rows() {
+            for (owner, kind, swap) in m.rows() {
                 self.handles.push(owner);
+                let slots = if swap { [slots[1], slots[0]] } else { slots };
                 self.joints.push(JointSlots { kind, slots });
             }
         }

@@ -30,6 +30,8 @@ pub(super) struct ContactStage<'c> {
     pub impacts: &'c mut Vec<ImpactInF64>,
     /// The pairs held at rest (rows of the group): no impact, no search.
     pub held: &'c [ContactId],
+    /// The same contacts' held forms.
+    pub held_faces: &'c [HeldContact],
     /// Where contacts an impact leaves at rest go, if this stage holds them (the geometric
     /// step's), and the step's length.
     pub resting: Option<(&'c mut Vec<HeldContact>, f64)>,
@@ -40,6 +42,14 @@ impl ContactStage<'_> {
     fn holds(&self, id: ContactId) -> bool {
         self.held.contains(&id)
             || (self.resting.as_ref()).is_some_and(|(new, _)| new.iter().any(|c| c.id == id))
+    }
+
+    /// Whether the pair of `c` is held at two points already: in the plane two rows hold a
+    /// pair's approach and its rocking, and a third would be dependent on them.
+    fn holds_pair_fully(&self, c: &HeldContact) -> bool {
+        let new = self.resting.iter().flat_map(|(new, _)| new.iter());
+        let same_pair = |o: &&HeldContact| o.id.0 == c.id.0 && o.id != c.id;
+        self.held_faces.iter().chain(new).filter(same_pair).count() >= 2
     }
 
     /// The pairs held, and newly held.
@@ -184,16 +194,25 @@ impl GroupSolver<'_> {
     }
 
     /// The smallest gap at `probe` among the contacts not in `ignore` (infinite if none is
-    /// within `prediction`).
+    /// within `prediction`), a grazing contact's counted from `touch` inside.
     fn penetration(
         &mut self,
         field: &dyn ContactField,
-        prediction: f64,
+        (prediction, touch): (f64, f64),
         ignore: &[ContactId],
     ) -> f64 {
         self.contacts_at(field, prediction);
         let gaps = self.s.contacts.iter().filter(|c| !ignore.contains(&c.id()));
-        gaps.map(|c| wide(c.dist)).fold(f64::INFINITY, f64::min)
+        let grazing = &self.s.grazing;
+        gaps.map(|c| {
+            wide(c.dist)
+                + if grazing.contains(&c.id()) {
+                    touch
+                } else {
+                    0.0
+                }
+        })
+        .fold(f64::INFINITY, f64::min)
     }
 
     /// The impact law of ideal constraints at `probe` for the velocities `vel`: the joints'
@@ -352,11 +371,14 @@ impl GroupSolver<'_> {
         stage: &mut ContactStage,
         holding: &mut Vec<Row>,
     ) {
-        if let Some((new, h)) = &mut stage.resting
+        let step = stage.resting.as_ref().map(|(_, h)| *h);
+        if let Some(h) = step
             && taken.impulse[0] > 0.0
-            && self.comes_to_rest(c, taken.closing, *h)
+            && self.comes_to_rest(c, taken.closing, h)
             && let Some(held) = self.held_form(c)
+            && !stage.holds_pair_fully(&held)
             && self.independent(holding, row)
+            && let Some((new, _)) = &mut stage.resting
         {
             new.push(held);
         }
@@ -395,6 +417,28 @@ impl GroupSolver<'_> {
     /// rest): the touching contacts the forces push in are held at rest, as if an impact had
     /// left them closed.
     fn hold_pressed(&mut self, joints: &[JointSlots], touch: f64, stage: &mut ContactStage) {
+        self.hold_where(joints, stage, |solver, c| {
+            wide(c.dist) <= touch && solver.push_into(c).is_some_and(|push| push > 0.0)
+        });
+    }
+
+    /// The contacts that grazed at the piece's start and that its motion took in beyond the
+    /// touch tolerance: held at rest, whatever pressed them (the forces, or another body
+    /// through a joint or a held contact), before the impact law sees their slight closing.
+    fn hold_grazing(&mut self, joints: &[JointSlots], touch: f64, stage: &mut ContactStage) {
+        self.hold_where(joints, stage, |solver, c| {
+            wide(c.dist) < -touch && solver.s.grazing.contains(&c.id())
+        });
+    }
+
+    /// The contacts found at `probe` that `pressed` picks and that are not held yet, held at
+    /// rest where they can be (a face on a point, a row independent of those held).
+    fn hold_where(
+        &mut self,
+        joints: &[JointSlots],
+        stage: &mut ContactStage,
+        pressed: impl Fn(&Self, &ObstacleContact) -> bool,
+    ) {
         if stage.resting.is_none() {
             return;
         }
@@ -404,12 +448,12 @@ impl GroupSolver<'_> {
             .collect();
         let mut holding = self.holding_rows(&joint_rows, stage);
         let pressed: Vec<(ObstacleContact, Row)> = (self.s.contacts.iter())
-            .filter(|c| wide(c.dist) <= touch && !stage.holds(c.id()))
-            .filter(|c| self.push_into(c).is_some_and(|push| push > 0.0))
+            .filter(|c| !stage.holds(c.id()) && pressed(self, c))
             .filter_map(|c| Some((*c, self.contact_row(c)?)))
             .collect();
         for (c, row) in pressed {
             if let Some(held) = self.held_form(&c)
+                && !stage.holds_pair_fully(&held)
                 && self.independent(&mut holding, row)
                 && let Some((new, _)) = &mut stage.resting
             {
@@ -482,6 +526,9 @@ impl GroupSolver<'_> {
         let touch = self.touch_tolerance(h);
         loop {
             let rest = h - done;
+            self.s.horizon = rest;
+            self.s.warm.clear();
+            self.s.warm.extend_from_slice(lambda);
             let mut ignore = self.penetrating_apart(stage.field, touch);
             ignore.extend(stage.held_pairs());
             for (p, (q, v)) in self
@@ -492,7 +539,7 @@ impl GroupSolver<'_> {
             {
                 *p = q.drifted(*v, rest);
             }
-            let mut end_gap = self.penetration(stage.field, 0.0, &ignore);
+            let mut end_gap = self.penetration(stage.field, (0.0, touch), &ignore);
             let mut until = rest;
             if end_gap >= -touch {
                 let crossing = Crossing {
@@ -521,6 +568,7 @@ impl GroupSolver<'_> {
             }
             self.contacts_at(stage.field, touch);
             self.s.impulse.fill(0.0);
+            self.hold_grazing(joints, touch, &mut stage);
             if self.impact_law(joints, touch, done + tau, &mut stage)? {
                 self.add_impulses(out);
             } else {
@@ -534,6 +582,8 @@ impl GroupSolver<'_> {
             done += tau;
             self.s.q0.clone_from(&self.s.probe);
             self.s.v0.copy_from_slice(self.vel);
+            self.s.horizon = h - done;
+            lambda.copy_from_slice(&self.s.warm);
             self.piece(joints, h - done, field, lambda)?;
         }
         if pieces > 0 {
@@ -570,34 +620,43 @@ impl GroupSolver<'_> {
         };
         for k in (1..=8).rev() {
             let t = hit + (rest - hit) * 0.5f64.powi(k);
+            lambda.copy_from_slice(&self.s.warm);
             self.piece(joints, t, force, lambda)?;
             for i in 0..self.states.len() {
                 self.s.probe[i] = self.s.q0[i].drifted(self.vel[i], t);
             }
-            let gap = self.penetration(field, 0.0, ignore);
+            let gap = self.penetration(field, (0.0, touch), ignore);
             if gap < -touch {
                 return Ok(Some((t, gap)));
             }
         }
+        lambda.copy_from_slice(&self.s.warm);
         self.piece(joints, rest, force, lambda)?;
         Ok(None)
     }
 
     /// The contacts already penetrating beyond `touch` at the piece's start `q0` without
-    /// closing (left behind by a late step): they do not start a search.
+    /// closing (left behind by a late step): they do not start a search. Those within `touch`
+    /// that do not close go into `grazing`.
     fn penetrating_apart(&mut self, field: &dyn ContactField, touch: f64) -> Vec<ContactId> {
         self.s.probe.clone_from(&self.s.q0);
-        self.contacts_at(field, 0.0);
+        self.contacts_at(field, touch);
         let contacts = std::mem::take(&mut self.s.contacts);
-        let ignore = contacts
-            .iter()
-            .filter(|c| wide(c.dist) < -touch)
-            .filter(|c| {
-                self.contact_row(c)
-                    .is_none_or(|r| r.apply(&self.s.v0) >= 0.0)
-            })
+        let speed = self.s.v0.iter().fold(0.0f64, |a, v| a.max(v.lin.norm()));
+        let closing = 1e-12 * speed.max(f64::MIN_POSITIVE);
+        let opening = |c: &&ObstacleContact, limit: f64| {
+            self.contact_row(c)
+                .is_none_or(|r| r.apply(&self.s.v0) >= limit)
+        };
+        let ignore = (contacts.iter())
+            .filter(|c| wide(c.dist) < -touch && opening(c, 0.0))
             .map(|c| c.id())
             .collect();
+        let grazing: Vec<ContactId> = (contacts.iter())
+            .filter(|c| wide(c.dist).abs() <= touch && opening(c, -closing))
+            .map(|c| c.id())
+            .collect();
+        self.s.grazing = grazing;
         self.s.contacts = contacts;
         ignore
     }
@@ -624,11 +683,12 @@ impl GroupSolver<'_> {
         let speed = self.s.v0.iter().fold(0.0f64, |a, v| a.max(v.lin.norm()));
         let prediction = 4.0 * speed * rest + touch;
         let mut gap_at = |solver: &mut Self, t: f64| -> Result<f64, GroupFailure> {
+            lambda.copy_from_slice(&solver.s.warm);
             solver.piece(joints, t, force, lambda)?;
             for i in 0..solver.states.len() {
                 solver.s.probe[i] = solver.s.q0[i].drifted(solver.vel[i], t);
             }
-            Ok(solver.penetration(field, prediction, ignore) + touch)
+            Ok(solver.penetration(field, (prediction, touch), ignore) + touch)
         };
         let (mut lo, mut hi) = (0.0, rest);
         let (mut f_lo, mut f_hi) = (gap_at(self, lo)?, end_gap + touch);

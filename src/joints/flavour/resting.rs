@@ -169,27 +169,25 @@ impl GroupSolver<'_> {
 }
 
 /// The groups' members of the contacts held at rest: one per contact, or one for the points
-/// of a pair held on one face (a box lying on a floor), whose friction is one row bounded by
-/// μ times their normal forces together (their slips are the same row, which two rows would
-/// make dependent).
+/// of a pair held on faces (a box lying on a floor, or tilted on a box with a corner on each
+/// face), whose friction is one row bounded by μ times their normal forces together (their
+/// slips are the same row, which two rows would make dependent).
 pub(super) fn held_members(resting: &[HeldContact], bodies: &RigidBodySet) -> Vec<Member<'static>> {
     let mut out: Vec<(&HeldContact, Member<'static>)> = Vec::new();
     for c in resting {
         let Some(axis) = c.locked_axis(bodies) else {
             continue;
         };
-        let same_face = |o: &HeldContact| {
-            o.id.0 == c.id.0
-                && o.bodies == c.bodies
-                && o.distance == 0.0
-                && c.distance == 0.0
-                && o.in_world[0] == c.in_world[0]
-                && (o.normal - c.normal).norm() < 1e-9
+        let same_pair = |o: &HeldContact| {
+            let swapped = o.bodies == [c.bodies[1], c.bodies[0]];
+            (o.id.0 == c.id.0 && o.distance == 0.0 && c.distance == 0.0)
+                .then_some(swapped)
+                .filter(|&s| s || o.bodies == c.bodies)
         };
-        if let Some((_, Member::Held { held, friction, .. })) =
-            out.iter_mut().find(|(o, _)| same_face(o))
+        if let Some((swap, Member::Held { held, friction, .. })) =
+            (out.iter_mut()).find_map(|(o, m)| same_pair(o).map(|swap| (swap, m)))
         {
-            held.push((c.id, axis));
+            held.push((c.id, axis, swap));
             if let Some(t) = friction {
                 t.normals += 1;
             }
@@ -197,7 +195,7 @@ pub(super) fn held_members(resting: &[HeldContact], bodies: &RigidBodySet) -> Ve
         }
         let friction = c.tangent_axis(bodies);
         let member = Member::Held {
-            held: vec![(c.id, axis)],
+            held: vec![(c.id, axis, false)],
             bodies: c.bodies,
             friction,
         };
