@@ -57,6 +57,7 @@ pub mod resident;
 mod stats;
 pub mod text;
 mod world;
+pub mod yard;
 
 use std::time::{Duration, Instant};
 
@@ -648,6 +649,12 @@ pub fn probe_world(scenario: &Scenario, spec: resident::ProbeSpec) -> Result<u64
     resident::peak_resident_bytes().ok_or_else(|| "no /proc/self/status here".to_string())
 }
 
+/// The order in which round `round` measures `count` subjects: from subject `round % count`
+/// on, round the list, so that from round to round each subject takes every place in turn.
+pub(crate) fn rotated(count: usize, round: usize) -> impl Iterator<Item = usize> {
+    (0..count).map(move |k| (k + round) % count)
+}
+
 /// Per-round values of one subject with one count (`None`: not measured in that round).
 pub type Rounds = Vec<Option<f64>>;
 
@@ -844,8 +851,7 @@ impl Measured {
         let mut values: Vec<Rounds> = vec![Vec::with_capacity(rounds); count];
         let mut bytes: Vec<Rounds> = vec![Vec::with_capacity(rounds); count];
         for round in 0..rounds {
-            for k in 0..count {
-                let i = (k + round) % count;
+            for i in rotated(count, round) {
                 if self.failure[i].is_some() {
                     values[i].push(None);
                     bytes[i].push(None);

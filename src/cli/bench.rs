@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use super::{EXIT_INPUT, EXIT_PASS};
 use crate::bench::record::Provenance;
 use crate::bench::resident::{ResidentProbe, parse_probe};
+use crate::bench::yard::{self, YardConfig, run_yard};
 use crate::bench::{BenchConfig, csv, engine_methods, markdown, probe_world, run_bench, text};
 use crate::record::OutputFile;
 use crate::scenario::Scenario;
@@ -37,6 +38,8 @@ pub struct BenchArgs {
     /// Write the tables as markdown, with the machine, date, commit and crate versions.
     #[arg(long)]
     md: Option<PathBuf>,
+    #[arg(long, help = help_text::yard())]
+    yard: bool,
     /// The child's side of the resident-set measurement: build one world
     /// (SUBJECT:COUNT:WARMUP:STEPS), step it, print the peak resident bytes.
     #[arg(long, hide = true, value_name = "SPEC")]
@@ -92,6 +95,22 @@ mod help_text {
         )
     }
 
+    pub fn yard() -> String {
+        let c = crate::bench::yard::YardConfig::default();
+        format!(
+            "Instead, the game-sized yard: {} vehicles on knife edges and {} boxes in four \
+             walls, dt = 1/{:.0}, {} steps, in the plugin's geometric and projection steps, on \
+             rapier's knife-edge motors and with the knife edges removed; costs, ratios, \
+             residuals, joint gaps and penetration ({} rounds unless --samples; --quick: a tiny \
+             yard; --md writes the record)",
+            c.vehicles(),
+            c.boxes(),
+            1.0 / c.dt,
+            c.steps,
+            c.rounds,
+        )
+    }
+
     /// The subcommand's one line: the range of world sizes it measures by default.
     pub fn about() -> String {
         let smallest = DEFAULT_COUNTS.iter().min().unwrap_or(&1);
@@ -115,6 +134,9 @@ fn fail_input(message: &str) -> u8 {
 pub fn bench(args: &BenchArgs) -> u8 {
     if let Some(spec) = &args.probe_memory {
         return probe(args, spec);
+    }
+    if args.yard {
+        return yard(args);
     }
     let (scenario, config) = match plan(args) {
         Ok(p) => p,
@@ -220,4 +242,70 @@ fn plan(args: &BenchArgs) -> Result<(Scenario, BenchConfig), String> {
         scenario: args.file.clone(),
     });
     Ok((scenario, config))
+}
+
+/// `nhfork bench --yard [--quick] [--samples K] [--steps S] [--md PATH]`: the game-sized
+/// yard ([`crate::bench::yard`]), its record printed and, with `--md`, written.
+fn yard(args: &BenchArgs) -> u8 {
+    let config = match yard_plan(args) {
+        Ok(c) => c,
+        Err(e) => return fail_input(&e),
+    };
+    let md = match args.md.as_deref().map(OutputFile::reserve).transpose() {
+        Ok(m) => m,
+        Err(e) => return fail_input(&e),
+    };
+    let terminal = std::io::stderr().is_terminal();
+    let mut progress = |what: &str| {
+        if terminal {
+            eprint!("\r\x1b[2Kbench --yard: {what}");
+        }
+    };
+    let report = run_yard(&config, &mut progress);
+    if terminal {
+        eprint!("\r\x1b[2K");
+    }
+    match report {
+        Ok(r) => {
+            let provenance = Provenance::detect();
+            print!("{}", yard::markdown::render(&r, &provenance));
+            match md.map(|out| yard::markdown::write_markdown(out, &r, &provenance)) {
+                Some(Err(e)) => fail_input(&e),
+                _ => EXIT_PASS,
+            }
+        }
+        Err(e) => fail_input(&e),
+    }
+}
+
+/// The yard's configuration from the arguments; the options that measure forks are refused.
+fn yard_plan(args: &BenchArgs) -> Result<YardConfig, String> {
+    let refused = [
+        (args.file.is_some(), "a scenario file"),
+        (args.methods.is_some(), "--methods"),
+        (args.scale_samples.is_some(), "--scale-samples"),
+        (args.counts.is_some(), "--counts"),
+        (args.csv.is_some(), "--csv"),
+    ];
+    if let Some((_, what)) = refused.iter().find(|(given, _)| *given) {
+        return Err(format!(
+            "--yard measures its own world, in every variant: {what} does not apply to it"
+        ));
+    }
+    let mut config = if args.quick {
+        YardConfig::tiny()
+    } else {
+        YardConfig::default()
+    };
+    match args.samples {
+        Some(0) => return Err("--samples must be at least 1".to_string()),
+        Some(k) => config.rounds = k,
+        None => {}
+    }
+    match args.steps {
+        Some(0) => return Err("--steps must be at least 1".to_string()),
+        Some(s) => config.steps = s,
+        None => {}
+    }
+    Ok(config)
 }

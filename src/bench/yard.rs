@@ -1,0 +1,283 @@
+//! A game-sized world (`nhfork bench --yard`): a yard with four walls, 100 vehicles (the
+//! roller racer's tractor and trailer, with cuboid colliders and rapier's revolute between
+//! them) and 1,000 plain dynamic boxes, at dt = 1/60 for 10 s of play, in one `rapier2d-f64`
+//! world. The same world is stepped in four variants:
+//!
+//! - `rapier-geometric-f64`: the plugin's knife edges, one at each body's centre along its x
+//!   axis, stepped by [`NonholonomicSolver::step_pipeline`] with the geometric step (the
+//!   plugin finds the contacts of the knife edges' bodies and solves them with the joints);
+//! - `rapier-projection-f64`: the same with the projection integrator;
+//! - `rapier-motor-f64`: each knife edge as rapier's own velocity motor to the ground,
+//!   re-aligned every frame (the engine's motor scheme), rapier solving everything;
+//! - `bare-f64`: the knife edges removed: the same bodies, colliders, hitches and drive.
+//!
+//! Each tractor is driven, as a game would drive it each frame from its state: a cruise
+//! control's force along its heading (to 1.5 m/s) and a steering torque that swings with a
+//! period of 4 s, each vehicle at its own phase. The vehicles start in rows, each under a band
+//! of boxes in a grid, heading 20° into it, and spend the 10 s pushing boxes, each other and
+//! the walls. The boxes are damped (the ground's drag seen from above); the vehicles are not.
+//!
+//! # How it measures
+//!
+//! As [`super::run_bench`] does: every round steps each variant once, in an order rotating from
+//! round to round ([`super::rotated`]); each timed run builds its world afresh off the clock and
+//! times the whole 10 s, and the ratios are the medians of the per-round ratios, with their
+//! quartiles ([`super::ratio_stats`]). Before the rounds, an untimed pass steps each variant
+//! through the 10 s once and watches, after every step, the knife edges' residuals, the hitches'
+//! gaps and the deepest penetration of two colliders ([`Watch`]). A variant whose step fails
+//! is reported with the step, the time and the error, and is not timed.
+//!
+//! The goals: the knife-edge world (geometric) costs at most [`GOAL_VS_BARE`] × the world with
+//! the knife edges removed, and less than the world on rapier's motors.
+//!
+//! ```
+//! use nhfork::bench::yard::{Variant, YardConfig, run_yard};
+//!
+//! let config = YardConfig::tiny();
+//! let report = run_yard(&config, &mut |_| {}).unwrap();
+//! let geometric = report.row(Variant::Geometric).unwrap();
+//! assert!(geometric.failure.is_none(), "{:?}", geometric.failure);
+//! assert_eq!(geometric.watch.steps, config.steps);
+//! assert!(report.ratio(Variant::Geometric, Variant::Bare).unwrap().median.is_finite());
+//! ```
+//!
+//! [`NonholonomicSolver::step_pipeline`]: crate::joints::f64::NonholonomicSolver::step_pipeline
+
+pub mod layout;
+pub mod markdown;
+mod watch;
+mod world;
+
+use std::time::{Duration, Instant};
+
+use super::{Machine, Rounds, Stats, ratio_stats, rotated, stats};
+pub use layout::Layout;
+pub use watch::Watch;
+use world::YardWorld;
+
+/// The goal for the knife-edge world's cost over the bare world's.
+pub const GOAL_VS_BARE: f64 = 1.5;
+
+/// One variant of the yard.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variant {
+    /// The knife edges removed.
+    Bare,
+    /// The plugin's knife edges, geometric step.
+    Geometric,
+    /// The plugin's knife edges, projection integrator.
+    Projection,
+    /// Rapier's own velocity motors as the knife edges.
+    Motor,
+}
+
+impl Variant {
+    /// Every variant, in the report's order.
+    pub const ALL: [Variant; 4] = [Self::Bare, Self::Geometric, Self::Projection, Self::Motor];
+
+    /// The name in the report, the registry's name of the rapier method it steps.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Bare => "bare-f64",
+            Self::Geometric => "rapier-geometric-f64",
+            Self::Projection => "rapier-projection-f64",
+            Self::Motor => "rapier-motor-f64",
+        }
+    }
+
+    /// True for the plugin's variants.
+    pub fn has_plugin(self) -> bool {
+        matches!(self, Self::Geometric | Self::Projection)
+    }
+}
+
+/// The yard's size and how long it is measured.
+#[derive(Clone, Debug, PartialEq)]
+pub struct YardConfig {
+    /// Rows of vehicles, each with its band of boxes.
+    pub rows: usize,
+    /// Vehicles per row.
+    pub per_row: usize,
+    /// Steps of each run (the untimed pass's and every timed run's).
+    pub steps: usize,
+    /// Timed rounds.
+    pub rounds: usize,
+    /// The step.
+    pub dt: f64,
+}
+
+/// The default timed rounds.
+pub const DEFAULT_YARD_ROUNDS: usize = 3;
+
+impl Default for YardConfig {
+    /// The game-sized yard: 10 rows of 10 vehicles, 1,000 boxes, 600 steps of 1/60 s,
+    /// [`DEFAULT_YARD_ROUNDS`] rounds.
+    fn default() -> Self {
+        Self {
+            rows: 10,
+            per_row: 10,
+            steps: 600,
+            rounds: DEFAULT_YARD_ROUNDS,
+            dt: 1.0 / 60.0,
+        }
+    }
+}
+
+impl YardConfig {
+    /// A tiny yard for tests: 2 vehicles, 20 boxes, 2 rounds of 30 steps.
+    pub fn tiny() -> Self {
+        Self {
+            rows: 1,
+            per_row: 2,
+            steps: 30,
+            rounds: 2,
+            ..Self::default()
+        }
+    }
+
+    /// The vehicles in the yard.
+    pub fn vehicles(&self) -> usize {
+        self.rows * self.per_row
+    }
+
+    /// The boxes in the yard.
+    pub fn boxes(&self) -> usize {
+        self.vehicles() * layout::BOXES_PER_VEHICLE
+    }
+
+    /// Refuses a yard that cannot be measured.
+    fn check(&self) -> Result<(), String> {
+        if self.rows == 0 || self.per_row == 0 {
+            return Err("the yard needs at least one vehicle".to_string());
+        }
+        if self.steps == 0 || self.rounds == 0 {
+            return Err("rounds and steps must be at least 1".to_string());
+        }
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return Err(format!("dt must be positive and finite, not {}", self.dt));
+        }
+        Ok(())
+    }
+}
+
+/// A step that failed: which, when, and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Failure {
+    /// The step that failed, from 0.
+    pub step: usize,
+    /// The time at its start (s).
+    pub time: f64,
+    /// What failed.
+    pub error: String,
+}
+
+/// One variant's figures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VariantRow {
+    /// The variant.
+    pub variant: Variant,
+    /// Nanoseconds per step, one value per round (None where it was not timed).
+    pub rounds: Rounds,
+    /// The statistics of `rounds`.
+    pub ns_per_step: Option<Stats>,
+    /// The untimed pass's worst figures.
+    pub watch: Watch,
+    /// The first failed step, if one failed.
+    pub failure: Option<Failure>,
+}
+
+/// Everything one run of the yard measured.
+#[derive(Clone, Debug)]
+pub struct YardReport {
+    /// Where it ran.
+    pub machine: Machine,
+    /// What was asked.
+    pub config: YardConfig,
+    /// One row per variant, in [`Variant::ALL`]'s order.
+    pub rows: Vec<VariantRow>,
+    /// Wall time of the whole run.
+    pub wall: Duration,
+}
+
+impl YardReport {
+    /// The row of `variant`.
+    pub fn row(&self, variant: Variant) -> Option<&VariantRow> {
+        self.rows.iter().find(|r| r.variant == variant)
+    }
+
+    /// The median and quartiles over rounds of `a`'s time over `b`'s in the same round.
+    pub fn ratio(&self, a: Variant, b: Variant) -> Option<Stats> {
+        ratio_stats(&self.row(a)?.rounds, &self.row(b)?.rounds)
+    }
+}
+
+/// Runs the yard: the untimed pass, then the timed rounds. `progress` is told what runs.
+pub fn run_yard(
+    config: &YardConfig,
+    progress: &mut dyn FnMut(&str),
+) -> Result<YardReport, String> {
+    let started = Instant::now();
+    config.check()?;
+    let layout = Layout::new(config.rows, config.per_row);
+    let mut rows: Vec<VariantRow> = (Variant::ALL.iter())
+        .map(|&variant| {
+            progress(&format!("watching {}", variant.name()));
+            let (watch, failure) = watched(&layout, variant, config);
+            VariantRow {
+                variant,
+                rounds: Vec::with_capacity(config.rounds),
+                ns_per_step: None,
+                watch,
+                failure,
+            }
+        })
+        .collect();
+    for round in 0..config.rounds {
+        for i in rotated(rows.len(), round) {
+            let row = &mut rows[i];
+            let name = row.variant.name();
+            progress(&format!("round {}/{}: {name}", round + 1, config.rounds));
+            let value = match row.failure {
+                Some(_) => None,
+                None => timed(&layout, row.variant, config).ok(),
+            };
+            row.rounds.push(value);
+        }
+    }
+    for row in &mut rows {
+        row.ns_per_step = stats(&row.rounds);
+    }
+    Ok(YardReport {
+        machine: Machine::detect(),
+        config: config.clone(),
+        rows,
+        wall: started.elapsed(),
+    })
+}
+
+/// The untimed pass of one variant: its worst figures, and its first failure.
+fn watched(layout: &Layout, variant: Variant, config: &YardConfig) -> (Watch, Option<Failure>) {
+    let mut world = YardWorld::new(layout, variant, config.dt);
+    let mut watch = Watch::default();
+    for step in 0..config.steps {
+        let done = world.step().and_then(|()| watch.after_step(&world));
+        if let Err(error) = done {
+            let time = step as f64 * config.dt;
+            return (watch, Some(Failure { step, time, error }));
+        }
+    }
+    (watch, None)
+}
+
+/// One timed run of a variant: its world built off the clock, then every step on it; the
+/// nanoseconds per step.
+fn timed(layout: &Layout, variant: Variant, config: &YardConfig) -> Result<f64, String> {
+    let mut world = YardWorld::new(layout, variant, config.dt);
+    let start = Instant::now();
+    for _ in 0..config.steps {
+        world.step()?;
+    }
+    let elapsed = start.elapsed();
+    drop(world);
+    Ok(elapsed.as_nanos() as f64 / config.steps as f64)
+}

@@ -1,0 +1,149 @@
+//! The yard's record: the costs, the two ratios against their goals, and the untimed pass's
+//! residuals, gaps and penetration, as markdown (printed, and written by `--md`).
+
+use std::fmt::Write as _;
+
+use super::super::record::Provenance;
+use super::{GOAL_VS_BARE, Variant, YardReport};
+use crate::bench::Stats;
+use crate::record::OutputFile;
+
+/// A median with its quartiles.
+fn cell(s: Option<Stats>, digits: usize) -> String {
+    s.map_or("-".to_string(), |s| {
+        format!(
+            "{:.d$} [{:.d$}, {:.d$}]",
+            s.median,
+            s.q1,
+            s.q3,
+            d = digits
+        )
+    })
+}
+
+/// The record: where and when, the yard, the table of variants and the verdicts.
+pub fn render(report: &YardReport, provenance: &Provenance) -> String {
+    let mut out = String::new();
+    let c = &report.config;
+    let versions: Vec<String> = (provenance.versions.iter())
+        .map(|(c, v)| format!("{c} {v}"))
+        .collect();
+    let _ = writeln!(out, "# nhfork bench --yard, {}\n", provenance.date);
+    let _ = writeln!(
+        out,
+        "Machine: {} ({} threads; {}). Commit {}; {}.\n",
+        report.machine.cpu,
+        report.machine.threads,
+        super::super::threading(),
+        provenance.commit,
+        versions.join(", "),
+    );
+    let _ = writeln!(
+        out,
+        "A yard with four walls, {} vehicles (tractor and trailer on knife edges, rapier's \
+         revolute between them) and {} boxes, dt = {:.6}, {} steps ({:.2} s) per run; {} timed \
+         rounds, each variant once per round in a rotating order, every run the whole {:.2} s \
+         from a fresh world. Times are medians over rounds with the quartiles in brackets; \
+         ratios are medians of the per-round ratios. Wall time {:.1} s.\n",
+        c.vehicles(),
+        c.boxes(),
+        c.dt,
+        c.steps,
+        c.steps as f64 * c.dt,
+        c.rounds,
+        c.steps as f64 * c.dt,
+        report.wall.as_secs_f64(),
+    );
+    table(&mut out, report);
+    verdicts(&mut out, report);
+    failures(&mut out, report);
+    out
+}
+
+/// One row per variant: its cost, its ratio to the bare world, and the untimed pass's figures.
+fn table(out: &mut String, report: &YardReport) {
+    let _ = writeln!(
+        out,
+        "| variant | µs per step | × bare | max knife-edge residual (m/s) | max joint gap (m) | \
+         deepest penetration (m) | steps watched |"
+    );
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|");
+    for row in &report.rows {
+        let micro = row.ns_per_step.map(|s| Stats {
+            median: s.median / 1e3,
+            min: s.min / 1e3,
+            max: s.max / 1e3,
+            q1: s.q1 / 1e3,
+            q3: s.q3 / 1e3,
+            count: s.count,
+        });
+        let ratio = report.ratio(row.variant, Variant::Bare);
+        let w = &row.watch;
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {:.2e} | {:.2e} | {:.2e} | {} |",
+            row.variant.name(),
+            cell(micro, 0),
+            cell(ratio, 2),
+            w.max_residual,
+            w.max_joint_gap,
+            w.max_penetration,
+            w.steps,
+        );
+    }
+    out.push('\n');
+}
+
+/// The two goals of the knife-edge world, each ratio against its bound.
+fn verdicts(out: &mut String, report: &YardReport) {
+    let line = |ratio: Option<Stats>, bound: f64, what: &str| match ratio {
+        Some(r) => format!(
+            "- {what}: {} (goal < {bound}): {}.",
+            cell(Some(r), 3),
+            if r.median < bound { "met" } else { "not met" }
+        ),
+        None => format!("- {what}: not measured (see the failures)."),
+    };
+    let g = Variant::Geometric;
+    let bare = report.ratio(g, Variant::Bare);
+    let motor = report.ratio(g, Variant::Motor);
+    let _ = writeln!(
+        out,
+        "{}",
+        line(bare, GOAL_VS_BARE, "rapier-geometric-f64 / bare-f64")
+    );
+    let _ = writeln!(out, "{}", line(motor, 1.0, "rapier-geometric-f64 / rapier-motor-f64"));
+    let p = Variant::Projection;
+    let motor = report.ratio(p, Variant::Motor);
+    let _ = writeln!(
+        out,
+        "{}",
+        line(motor, 1.0, "rapier-projection-f64 / rapier-motor-f64")
+    );
+    out.push('\n');
+}
+
+/// Each variant whose step failed: the step, the time and the error.
+fn failures(out: &mut String, report: &YardReport) {
+    for row in &report.rows {
+        if let Some(f) = &row.failure {
+            let _ = writeln!(
+                out,
+                "- {} failed in step {} (t = {:.4} s): {}; not timed.",
+                row.variant.name(),
+                f.step,
+                f.time,
+                f.error
+            );
+        }
+    }
+}
+
+/// Writes the record to `out` (whole or absent).
+pub fn write_markdown(
+    out: OutputFile,
+    report: &YardReport,
+    provenance: &Provenance,
+) -> Result<(), String> {
+    out.write_text(&render(report, provenance))
+}
