@@ -24,8 +24,12 @@
 //! times the whole 10 s, and the ratios are the medians of the per-round ratios, with their
 //! quartiles ([`super::ratio_stats`]). Before the rounds, an untimed pass steps each variant
 //! through the 10 s once and watches, after every step, the knife edges' residuals, the hitches'
-//! gaps and the deepest penetration of two colliders ([`Watch`]). A variant whose step fails
-//! is reported with the step, the time and the error, and is not timed.
+//! gaps and the deepest penetration of two colliders ([`Watch`]).
+//!
+//! A variant whose step fails (the plugin returns an error) is reported with the step, the
+//! time and the error, and its world stops there. Then every variant is timed only over the
+//! steps all of them made ([`YardReport::timed_steps`]), so that the ratios still compare the
+//! same stretch of play; the record says so.
 //!
 //! The goals: the knife-edge world (geometric) costs at most [`GOAL_VS_BARE`] × the world with
 //! the knife edges removed, and less than the world on rapier's motors.
@@ -195,6 +199,10 @@ pub struct YardReport {
     pub config: YardConfig,
     /// One row per variant, in [`Variant::ALL`]'s order.
     pub rows: Vec<VariantRow>,
+    /// The steps of each timed run: the configuration's, or if a variant failed, the steps
+    /// every variant made before its failure (so that all are timed on the same stretch of
+    /// play).
+    pub timed_steps: usize,
     /// Wall time of the whole run.
     pub wall: Duration,
 }
@@ -232,14 +240,23 @@ pub fn run_yard(
             }
         })
         .collect();
+    let span = common_span(&rows, config.steps);
     for round in 0..config.rounds {
         for i in rotated(rows.len(), round) {
             let row = &mut rows[i];
             let name = row.variant.name();
             progress(&format!("round {}/{}: {name}", round + 1, config.rounds));
-            let value = match row.failure {
-                Some(_) => None,
-                None => timed(&layout, row.variant, config).ok(),
+            let made = row.failure.as_ref().map_or(config.steps, |f| f.step);
+            let value = if made == 0 || span == 0 {
+                None
+            } else {
+                match timed(&layout, row.variant, config.dt, span) {
+                    Ok(ns) => Some(ns),
+                    Err(failure) => {
+                        row.failure.get_or_insert(failure);
+                        None
+                    }
+                }
             };
             row.rounds.push(value);
         }
@@ -251,8 +268,19 @@ pub fn run_yard(
         machine: Machine::detect(),
         config: config.clone(),
         rows,
+        timed_steps: span,
         wall: started.elapsed(),
     })
+}
+
+/// The steps every variant makes before its first failure (a variant that fails on its very
+/// first step is left out: it cannot be timed at all).
+fn common_span(rows: &[VariantRow], steps: usize) -> usize {
+    (rows.iter())
+        .map(|r| r.failure.as_ref().map_or(steps, |f| f.step))
+        .filter(|&made| made > 0)
+        .min()
+        .unwrap_or(0)
 }
 
 /// The untimed pass of one variant: its worst figures, and its first failure.
@@ -269,15 +297,19 @@ fn watched(layout: &Layout, variant: Variant, config: &YardConfig) -> (Watch, Op
     (watch, None)
 }
 
-/// One timed run of a variant: its world built off the clock, then every step on it; the
-/// nanoseconds per step.
-fn timed(layout: &Layout, variant: Variant, config: &YardConfig) -> Result<f64, String> {
-    let mut world = YardWorld::new(layout, variant, config.dt);
+/// One timed run of a variant: its world built off the clock, then `steps` steps on it; the
+/// nanoseconds per step, or the step that failed.
+fn timed(layout: &Layout, variant: Variant, dt: f64, steps: usize) -> Result<f64, Failure> {
+    let mut world = YardWorld::new(layout, variant, dt);
     let start = Instant::now();
-    for _ in 0..config.steps {
-        world.step()?;
+    for step in 0..steps {
+        world.step().map_err(|error| Failure {
+            step,
+            time: step as f64 * dt,
+            error: format!("{error} (in a timed run)"),
+        })?;
     }
     let elapsed = start.elapsed();
     drop(world);
-    Ok(elapsed.as_nanos() as f64 / config.steps as f64)
+    Ok(elapsed.as_nanos() as f64 / steps as f64)
 }

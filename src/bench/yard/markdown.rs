@@ -41,17 +41,24 @@ pub fn render(report: &YardReport, provenance: &Provenance) -> String {
     let _ = writeln!(
         out,
         "A yard with four walls, {} vehicles (tractor and trailer on knife edges, rapier's \
-         revolute between them) and {} boxes, dt = {:.6}, {} steps ({:.2} s) per run; {} timed \
-         rounds, each variant once per round in a rotating order, every run the whole {:.2} s \
-         from a fresh world. Times are medians over rounds with the quartiles in brackets; \
-         ratios are medians of the per-round ratios. Wall time {:.1} s.\n",
+         revolute between them) and {} boxes, dt = {:.6}, {} steps ({:.2} s) watched per \
+         variant; {} timed rounds, each variant once per round in a rotating order, every run \
+         the first {} steps ({:.2} s) from a fresh world{}. Times are medians over rounds with \
+         the quartiles in brackets; ratios are medians of the per-round ratios. Wall time \
+         {:.1} s.\n",
         c.vehicles(),
         c.boxes(),
         c.dt,
         c.steps,
         c.steps as f64 * c.dt,
         c.rounds,
-        c.steps as f64 * c.dt,
+        report.timed_steps,
+        report.timed_steps as f64 * c.dt,
+        if report.timed_steps < c.steps {
+            ", the stretch every variant made before the first failure"
+        } else {
+            ""
+        },
         report.wall.as_secs_f64(),
     );
     table(&mut out, report);
@@ -129,7 +136,7 @@ fn failures(out: &mut String, report: &YardReport) {
         if let Some(f) = &row.failure {
             let _ = writeln!(
                 out,
-                "- {} failed in step {} (t = {:.4} s): {}; not timed.",
+                "- {} failed in step {} (t = {:.4} s): {}.",
                 row.variant.name(),
                 f.step,
                 f.time,
