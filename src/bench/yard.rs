@@ -111,7 +111,7 @@ pub struct YardConfig {
 }
 
 /// The default timed rounds.
-pub const DEFAULT_YARD_ROUNDS: usize = 3;
+pub const DEFAULT_YARD_ROUNDS: usize = 11;
 
 impl Default for YardConfig {
     /// The game-sized yard: 10 rows of 10 vehicles, 1,000 boxes, 600 steps of 1/60 s,
@@ -128,12 +128,13 @@ impl Default for YardConfig {
 }
 
 impl YardConfig {
-    /// A tiny yard for tests: 2 vehicles, 20 boxes, 2 rounds of 30 steps.
+    /// A tiny yard for tests: 2 vehicles, 20 boxes, 2 rounds of 150 steps (2.5 s: the first
+    /// tractor reaches a box at 2.4 s).
     pub fn tiny() -> Self {
         Self {
             rows: 1,
             per_row: 2,
-            steps: 30,
+            steps: 150,
             rounds: 2,
             ..Self::default()
         }
@@ -180,10 +181,18 @@ pub struct Failure {
 pub struct VariantRow {
     /// The variant.
     pub variant: Variant,
-    /// Nanoseconds per step, one value per round (None where it was not timed).
+    /// Nanoseconds per step over the common stretch ([`YardReport::timed_steps`]), one value
+    /// per round (None where it was not timed).
     pub rounds: Rounds,
     /// The statistics of `rounds`.
     pub ns_per_step: Option<Stats>,
+    /// Nanoseconds per step over the variant's own run (to its failure, or the whole run),
+    /// one value per round.
+    pub own_rounds: Rounds,
+    /// The statistics of `own_rounds`.
+    pub own_ns_per_step: Option<Stats>,
+    /// The steps of the variant's own run.
+    pub own_steps: usize,
     /// The untimed pass's worst figures.
     pub watch: Watch,
     /// The first failed step, if one failed.
@@ -199,9 +208,8 @@ pub struct YardReport {
     pub config: YardConfig,
     /// One row per variant, in [`Variant::ALL`]'s order.
     pub rows: Vec<VariantRow>,
-    /// The steps of each timed run: the configuration's, or if a variant failed, the steps
-    /// every variant made before its failure (so that all are timed on the same stretch of
-    /// play).
+    /// The common stretch: the steps every variant made before its failure (all of them if
+    /// none failed), over which every variant is timed and the ratios are taken.
     pub timed_steps: usize,
     /// Wall time of the whole run.
     pub wall: Duration,
@@ -213,9 +221,20 @@ impl YardReport {
         self.rows.iter().find(|r| r.variant == variant)
     }
 
-    /// The median and quartiles over rounds of `a`'s time over `b`'s in the same round.
+    /// Over the common stretch: the median and quartiles over rounds of `a`'s time over `b`'s
+    /// in the same round.
     pub fn ratio(&self, a: Variant, b: Variant) -> Option<Stats> {
         ratio_stats(&self.row(a)?.rounds, &self.row(b)?.rounds)
+    }
+
+    /// Over the whole run, for two variants that both made every step: as [`Self::ratio`].
+    pub fn whole_ratio(&self, a: Variant, b: Variant) -> Option<Stats> {
+        let (a, b) = (self.row(a)?, self.row(b)?);
+        let whole = |r: &VariantRow| r.failure.is_none() && r.own_steps == self.config.steps;
+        if !(whole(a) && whole(b)) {
+            return None;
+        }
+        ratio_stats(&a.own_rounds, &b.own_rounds)
     }
 }
 
@@ -235,34 +254,28 @@ pub fn run_yard(
                 variant,
                 rounds: Vec::with_capacity(config.rounds),
                 ns_per_step: None,
+                own_rounds: Vec::with_capacity(config.rounds),
+                own_ns_per_step: None,
+                own_steps: failure.as_ref().map_or(config.steps, |f| f.step),
                 watch,
                 failure,
             }
         })
         .collect();
-    let span = common_span(&rows, config.steps);
+    let span = common_span(&rows);
     for round in 0..config.rounds {
         for i in rotated(rows.len(), round) {
             let row = &mut rows[i];
             let name = row.variant.name();
             progress(&format!("round {}/{}: {name}", round + 1, config.rounds));
-            let made = row.failure.as_ref().map_or(config.steps, |f| f.step);
-            let value = if made == 0 || span == 0 {
-                None
-            } else {
-                match timed(&layout, row.variant, config.dt, span) {
-                    Ok(ns) => Some(ns),
-                    Err(failure) => {
-                        row.failure.get_or_insert(failure);
-                        None
-                    }
-                }
-            };
+            let (value, own) = time_row(row, &layout, config.dt, span);
             row.rounds.push(value);
+            row.own_rounds.push(own);
         }
     }
     for row in &mut rows {
         row.ns_per_step = stats(&row.rounds);
+        row.own_ns_per_step = stats(&row.own_rounds);
     }
     Ok(YardReport {
         machine: Machine::detect(),
@@ -275,12 +288,32 @@ pub fn run_yard(
 
 /// The steps every variant makes before its first failure (a variant that fails on its very
 /// first step is left out: it cannot be timed at all).
-fn common_span(rows: &[VariantRow], steps: usize) -> usize {
+fn common_span(rows: &[VariantRow]) -> usize {
     (rows.iter())
-        .map(|r| r.failure.as_ref().map_or(steps, |f| f.step))
+        .map(|r| r.own_steps)
         .filter(|&made| made > 0)
         .min()
         .unwrap_or(0)
+}
+
+/// One timed run of a row's variant: its ns per step over the common stretch and over its
+/// own run. A failure the untimed pass did not meet is kept in the row.
+fn time_row(
+    row: &mut VariantRow,
+    layout: &Layout,
+    dt: f64,
+    span: usize,
+) -> (Option<f64>, Option<f64>) {
+    if row.own_steps == 0 || span == 0 {
+        return (None, None);
+    }
+    match timed(layout, row.variant, dt, (span, row.own_steps)) {
+        Ok((common, own)) => (Some(common), Some(own)),
+        Err(failure) => {
+            row.failure.get_or_insert(failure);
+            (None, None)
+        }
+    }
 }
 
 /// The untimed pass of one variant: its worst figures, and its first failure.
@@ -297,19 +330,30 @@ fn watched(layout: &Layout, variant: Variant, config: &YardConfig) -> (Watch, Op
     (watch, None)
 }
 
-/// One timed run of a variant: its world built off the clock, then `steps` steps on it; the
-/// nanoseconds per step, or the step that failed.
-fn timed(layout: &Layout, variant: Variant, dt: f64, steps: usize) -> Result<f64, Failure> {
+/// One timed run of a variant: its world built off the clock, then `own` steps on it, the
+/// clock read after the first `span` too; the nanoseconds per step over each, or the step that
+/// failed.
+fn timed(
+    layout: &Layout,
+    variant: Variant,
+    dt: f64,
+    (span, own): (usize, usize),
+) -> Result<(f64, f64), Failure> {
     let mut world = YardWorld::new(layout, variant, dt);
+    let mut at_span = Duration::ZERO;
     let start = Instant::now();
-    for step in 0..steps {
+    for step in 0..own {
         world.step().map_err(|error| Failure {
             step,
             time: step as f64 * dt,
             error: format!("{error} (in a timed run)"),
         })?;
+        if step + 1 == span {
+            at_span = start.elapsed();
+        }
     }
     let elapsed = start.elapsed();
     drop(world);
-    Ok(elapsed.as_nanos() as f64 / steps as f64)
+    let per_step = |d: Duration, n: usize| d.as_nanos() as f64 / n as f64;
+    Ok((per_step(at_span, span), per_step(elapsed, own)))
 }

@@ -67,31 +67,42 @@ pub fn render(report: &YardReport, provenance: &Provenance) -> String {
     out
 }
 
-/// One row per variant: its cost, its ratio to the bare world, and the untimed pass's figures.
+/// Nanoseconds as microseconds.
+fn micro(s: Option<Stats>) -> Option<Stats> {
+    s.map(|s| Stats {
+        median: s.median / 1e3,
+        min: s.min / 1e3,
+        max: s.max / 1e3,
+        q1: s.q1 / 1e3,
+        q3: s.q3 / 1e3,
+        ..s
+    })
+}
+
+/// One row per variant: its cost and ratio to the bare world over the common stretch and over
+/// its own run, and the untimed pass's figures.
 fn table(out: &mut String, report: &YardReport) {
     let _ = writeln!(
         out,
-        "| variant | µs per step | × bare | max knife-edge residual (m/s) | max joint gap (m) | \
-         deepest penetration (m) | steps watched |"
+        "| variant | µs per step, {} steps | × bare | µs per step, own run | × bare, own run | \
+         max knife-edge residual (m/s) | max joint gap (m) | deepest penetration (m) | steps \
+         watched |",
+        report.timed_steps
     );
-    let _ = writeln!(out, "|---|---|---|---|---|---|---|");
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|");
     for row in &report.rows {
-        let micro = row.ns_per_step.map(|s| Stats {
-            median: s.median / 1e3,
-            min: s.min / 1e3,
-            max: s.max / 1e3,
-            q1: s.q1 / 1e3,
-            q3: s.q3 / 1e3,
-            count: s.count,
-        });
         let ratio = report.ratio(row.variant, Variant::Bare);
+        let whole = report.whole_ratio(row.variant, Variant::Bare);
         let w = &row.watch;
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {:.2e} | {:.2e} | {:.2e} | {} |",
+            "| {} | {} | {} | {} ({} steps) | {} | {:.2e} | {:.2e} | {:.2e} | {} |",
             row.variant.name(),
-            cell(micro, 0),
+            cell(micro(row.ns_per_step), 0),
             cell(ratio, 2),
+            cell(micro(row.own_ns_per_step), 0),
+            row.own_steps,
+            cell(whole, 2),
             w.max_residual,
             w.max_joint_gap,
             w.max_penetration,
@@ -101,32 +112,31 @@ fn table(out: &mut String, report: &YardReport) {
     out.push('\n');
 }
 
-/// The two goals of the knife-edge world, each ratio against its bound.
+/// The two goals of the knife-edge world, and the projection's against the motors: each
+/// ratio over the common stretch, and whether its median meets the goal.
 fn verdicts(out: &mut String, report: &YardReport) {
-    let line = |ratio: Option<Stats>, bound: f64, what: &str| match ratio {
-        Some(r) => format!(
-            "- {what}: {} (goal < {bound}): {}.",
-            cell(Some(r), 3),
-            if r.median < bound { "met" } else { "not met" }
-        ),
-        None => format!("- {what}: not measured (see the failures)."),
-    };
-    let g = Variant::Geometric;
-    let bare = report.ratio(g, Variant::Bare);
-    let motor = report.ratio(g, Variant::Motor);
-    let _ = writeln!(
-        out,
-        "{}",
-        line(bare, GOAL_VS_BARE, "rapier-geometric-f64 / bare-f64")
-    );
-    let _ = writeln!(out, "{}", line(motor, 1.0, "rapier-geometric-f64 / rapier-motor-f64"));
-    let p = Variant::Projection;
-    let motor = report.ratio(p, Variant::Motor);
-    let _ = writeln!(
-        out,
-        "{}",
-        line(motor, 1.0, "rapier-projection-f64 / rapier-motor-f64")
-    );
+    let (g, p) = (Variant::Geometric, Variant::Projection);
+    let lines = [
+        (g, Variant::Bare, "≤", GOAL_VS_BARE),
+        (g, Variant::Motor, "<", 1.0),
+        (p, Variant::Motor, "<", 1.0),
+    ];
+    for (a, b, rel, bound) in lines {
+        let what = format!("{} / {}", a.name(), b.name());
+        let line = match report.ratio(a, b) {
+            Some(r) => {
+                let met = if rel == "≤" {
+                    r.median <= bound
+                } else {
+                    r.median < bound
+                };
+                let verdict = if met { "met" } else { "not met" };
+                format!("- {what}: {} (goal {rel} {bound}): {verdict}.", cell(Some(r), 3))
+            }
+            None => format!("- {what}: not measured (see the failures)."),
+        };
+        let _ = writeln!(out, "{line}");
+    }
     out.push('\n');
 }
 

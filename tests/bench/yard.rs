@@ -1,0 +1,125 @@
+//! `nhfork bench --yard` and [`nhfork::bench::yard`]: the yard runs, and its report's figures
+//! are finite and computed from the worlds; never its timings.
+
+use nhfork::bench::yard::{Layout, Variant, YardConfig, YardReport, layout, run_yard};
+
+use super::{nhfork, text};
+
+fn tiny_report(steps: usize) -> YardReport {
+    let config = YardConfig {
+        steps,
+        ..YardConfig::tiny()
+    };
+    run_yard(&config, &mut |_| {}).unwrap()
+}
+
+#[test]
+fn the_layout_places_every_body_apart_and_inside_the_walls() {
+    // Fails if two bodies start overlapping or outside the yard.
+    let l = Layout::new(3, 4);
+    assert_eq!((l.vehicles.len(), l.boxes.len()), (12, 120));
+    let half = layout::BOX_HALF;
+    for (i, a) in l.boxes.iter().enumerate() {
+        for b in &l.boxes[i + 1..] {
+            assert!((a[0] - b[0]).abs().max((a[1] - b[1]).abs()) > 2.0 * half);
+        }
+        for v in &l.vehicles {
+            for p in [v.tractor.position, v.trailer.position] {
+                let reach = layout::vehicle::TRACTOR_HALF[0] + half;
+                assert!((a[0] - p[0]).hypot(a[1] - p[1]) > reach, "{a:?} {p:?}");
+            }
+        }
+    }
+    let [bottom, top, left, right] = l.walls;
+    let inside = |p: [f64; 2]| {
+        p[0] > left.center[0] + left.half[0] + 0.5
+            && p[0] < right.center[0] - right.half[0] - 0.5
+            && p[1] > bottom.center[1] + bottom.half[1] + 0.5
+            && p[1] < top.center[1] - top.half[1] - 0.5
+    };
+    assert!(l.boxes.iter().all(|b| inside(*b)));
+    assert!(l.vehicles.iter().all(|v| inside(v.trailer.position)));
+}
+
+#[test]
+fn the_tiny_yard_runs_every_variant_and_watches_real_figures() {
+    let r = tiny_report(150);
+    let names: Vec<&str> = r.rows.iter().map(|row| row.variant.name()).collect();
+    let all: Vec<&str> = Variant::ALL.iter().map(|v| v.name()).collect();
+    assert_eq!(names, all);
+    assert_eq!(r.timed_steps, 150);
+    for row in &r.rows {
+        let name = row.variant.name();
+        assert!(row.failure.is_none(), "{name}: {:?}", row.failure);
+        assert_eq!(row.watch.steps, 150, "{name}");
+        assert_eq!(row.rounds.len(), r.config.rounds, "{name}");
+        assert!(row.rounds.iter().all(|v| v.is_some_and(|x| x > 0.0)), "{name}");
+        let w = row.watch;
+        let figures = [w.max_residual, w.max_joint_gap, w.max_penetration];
+        assert!(figures.iter().all(|x| x.is_finite() && *x >= 0.0), "{name}: {w:?}");
+        let ratio = r.ratio(row.variant, Variant::Bare).unwrap();
+        assert!(ratio.median.is_finite() && ratio.median > 0.0, "{name}");
+    }
+    let watch = |v| r.row(v).unwrap().watch;
+    // The residual is read from the bodies, not imposed: with the knife edges removed the
+    // steering turns the bodies and they slide sideways (measured 0.69 m/s), on the plugin's
+    // they do not (measured 2.2e-16 m/s; the hitch's gap 5.4e-15 m).
+    assert!(watch(Variant::Bare).max_residual > 0.1);
+    assert!(watch(Variant::Geometric).max_residual < 1e-12);
+    assert!(watch(Variant::Geometric).max_joint_gap < 1e-12);
+    // The penetration is measured too: the first tractor meets a box at 2.4 s; the projection
+    // meets it after rapier's step, inside it (measured 1.6e-2 m), the geometric step at its
+    // time (measured 7.7e-6 m).
+    assert!(watch(Variant::Projection).max_penetration > 1e-3);
+    assert!(watch(Variant::Geometric).max_penetration < 1e-4);
+}
+
+#[test]
+fn a_failed_step_is_reported_and_every_variant_is_timed_over_the_common_stretch() {
+    // Over 5 s of the tiny yard; when this was written the geometric step failed in step 155
+    // (its contact rows dependent), which this exercises; it holds whatever fails.
+    let r = tiny_report(300);
+    let made: Vec<usize> = r.rows.iter().map(|row| row.own_steps).collect();
+    assert_eq!(r.timed_steps, *made.iter().min().unwrap());
+    for row in &r.rows {
+        match &row.failure {
+            Some(f) => {
+                assert_eq!((row.own_steps, row.watch.steps), (f.step, f.step));
+                assert!((f.time - f.step as f64 * r.config.dt).abs() < 1e-12);
+                assert!(!f.error.is_empty());
+                assert!(r.whole_ratio(row.variant, Variant::Bare).is_none());
+            }
+            None => assert_eq!(row.own_steps, 300),
+        }
+        assert!(r.ratio(row.variant, Variant::Bare).is_some());
+    }
+}
+
+#[test]
+fn bench_yard_prints_its_record_and_writes_it_whole() {
+    let dir = std::env::temp_dir().join(format!("nhfork-bench-yard-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let md = dir.join("yard.md");
+    let o = nhfork(&["bench", "--yard", "--quick", "--md", md.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    let written = std::fs::read_to_string(&md).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    let printed = String::from_utf8_lossy(&o.stdout);
+    for v in Variant::ALL {
+        assert!(written.contains(&format!("| {} |", v.name())), "{written}");
+    }
+    assert!(written.contains("Commit ") && written.contains("Machine: "));
+    assert!(written.contains("2 vehicles") && written.contains("20 boxes"));
+    assert_eq!(printed, written);
+}
+
+#[test]
+fn bench_yard_refuses_the_options_of_the_forks_bench() {
+    for extra in [&["--counts", "1"][..], &["--methods", "rapier-motor-f64"], &["--samples", "0"]] {
+        let mut args = vec!["bench", "--yard", "--quick"];
+        args.extend_from_slice(extra);
+        let o = nhfork(&args);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", text(&o));
+        assert!(text(&o).contains("error: "), "{}", text(&o));
+    }
+}
