@@ -101,7 +101,7 @@
 //! | 9 | [`sweep`] | work against precision, with fitted orders (`nhfork sweep`) | layers 1–8 |
 //! | 9 | [`stability`] | every fixed-step method at every dt, each run classified (`nhfork stability`) | layers 1–8 |
 //! | 9 | [`claims`] | each claim of the paper measured, with its verdict (`nhfork claims`) | layers 1–8 |
-//! | 9 | [`bench`](mod@bench) | the cost per step of each rapier method against a bare rapier step (`nhfork bench`) | layers 1–8 |
+//! | 9 | [`bench`](mod@bench) | the cost per step of each rapier method against a bare rapier step (`nhfork bench`), and a game-sized world of vehicles and boxes (`nhfork bench --yard`) | layers 1–8 |
 //! | 10 | [`chart`] | the sweep's charts as SVG | layers 1–9 |
 //! | 11 | [`cli`] | the command line | layers 1–10 |
 //!

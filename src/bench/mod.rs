@@ -29,6 +29,14 @@
 //!   configuration says how to start one;
 //! - with the `parallel` feature, each row's one-thread time over its all-threads time.
 //!
+//! # The yard
+//!
+//! [`yard`] (`nhfork bench --yard`) measures one game-sized world instead of many copies of a
+//! scenario: 100 vehicles on knife edges and 1,000 boxes in four walls at dt = 1/60 for 10 s,
+//! with the plugin's knife edges, with rapier's knife-edge motors and with the knife edges
+//! removed, timed in the same rotating rounds and reported with the same statistics, beside
+//! the knife edges' residuals, the hitches' gaps and the deepest penetration over the run.
+//!
 //! A world can stop being valid during a long batch (the Chetayev scheme loses rank as
 //! v1 → 0; masses that meet make the blades undefined). When a step fails, the clock stops,
 //! the world is rebuilt from the scenario, and timing goes on; the report counts the rebuilds.

@@ -239,10 +239,7 @@ impl YardReport {
 }
 
 /// Runs the yard: the untimed pass, then the timed rounds. `progress` is told what runs.
-pub fn run_yard(
-    config: &YardConfig,
-    progress: &mut dyn FnMut(&str),
-) -> Result<YardReport, String> {
+pub fn run_yard(config: &YardConfig, progress: &mut dyn FnMut(&str)) -> Result<YardReport, String> {
     let started = Instant::now();
     config.check()?;
     let layout = Layout::new(config.rows, config.per_row);

@@ -117,7 +117,7 @@ mod help_text {
         let largest = DEFAULT_COUNTS.iter().max().unwrap_or(&1);
         format!(
             "Time each rapier method's step against a bare rapier step, with {smallest} to \
-             {largest} forks"
+             {largest} forks; --yard: a game-sized world"
         )
     }
 }

@@ -53,10 +53,16 @@ fn the_tiny_yard_runs_every_variant_and_watches_real_figures() {
         assert!(row.failure.is_none(), "{name}: {:?}", row.failure);
         assert_eq!(row.watch.steps, 150, "{name}");
         assert_eq!(row.rounds.len(), r.config.rounds, "{name}");
-        assert!(row.rounds.iter().all(|v| v.is_some_and(|x| x > 0.0)), "{name}");
+        assert!(
+            row.rounds.iter().all(|v| v.is_some_and(|x| x > 0.0)),
+            "{name}"
+        );
         let w = row.watch;
         let figures = [w.max_residual, w.max_joint_gap, w.max_penetration];
-        assert!(figures.iter().all(|x| x.is_finite() && *x >= 0.0), "{name}: {w:?}");
+        assert!(
+            figures.iter().all(|x| x.is_finite() && *x >= 0.0),
+            "{name}: {w:?}"
+        );
         let ratio = r.ratio(row.variant, Variant::Bare).unwrap();
         assert!(ratio.median.is_finite() && ratio.median > 0.0, "{name}");
     }
@@ -115,7 +121,11 @@ fn bench_yard_prints_its_record_and_writes_it_whole() {
 
 #[test]
 fn bench_yard_refuses_the_options_of_the_forks_bench() {
-    for extra in [&["--counts", "1"][..], &["--methods", "rapier-motor-f64"], &["--samples", "0"]] {
+    for extra in [
+        &["--counts", "1"][..],
+        &["--methods", "rapier-motor-f64"],
+        &["--samples", "0"],
+    ] {
         let mut args = vec!["bench", "--yard", "--quick"];
         args.extend_from_slice(extra);
         let o = nhfork(&args);

@@ -87,6 +87,24 @@ fn bench_help_shows_the_benchs_own_defaults() {
 }
 
 #[test]
+fn bench_help_gives_the_yards_own_size_steps_and_rounds() {
+    let text = help(&["bench"]);
+    let c = nhfork::bench::yard::YardConfig::default();
+    let size = format!(
+        "{} vehicles on knife edges and {} boxes",
+        c.vehicles(),
+        c.boxes()
+    );
+    let run = format!("dt = 1/{:.0}, {} steps", 1.0 / c.dt, c.steps);
+    let rounds = format!("({} rounds unless --samples", c.rounds);
+    for shown in [size, run, rounds] {
+        assert!(text.contains(&shown), "{shown}: {text}");
+    }
+    // The size the issue asks for.
+    assert_eq!((c.vehicles(), c.boxes(), c.steps), (100, 1000, 600));
+}
+
+#[test]
 fn the_command_list_gives_the_benchs_default_world_sizes() {
     let text = help(&[]);
     let (smallest, largest) = (DEFAULT_COUNTS[0], DEFAULT_COUNTS[DEFAULT_COUNTS.len() - 1]);

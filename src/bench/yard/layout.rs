@@ -105,7 +105,10 @@ fn vehicle_at(at: [f64; 2], angle: f64) -> VehicleStart {
     let (s, c) = angle.sin_cos();
     let behind = [at[0] - vehicle::LENGTH * c, at[1] - vehicle::LENGTH * s];
     VehicleStart {
-        tractor: Place { position: at, angle },
+        tractor: Place {
+            position: at,
+            angle,
+        },
         trailer: Place {
             position: behind,
             angle,

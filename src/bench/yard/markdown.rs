@@ -11,13 +11,7 @@ use crate::record::OutputFile;
 /// A median with its quartiles.
 fn cell(s: Option<Stats>, digits: usize) -> String {
     s.map_or("-".to_string(), |s| {
-        format!(
-            "{:.d$} [{:.d$}, {:.d$}]",
-            s.median,
-            s.q1,
-            s.q3,
-            d = digits
-        )
+        format!("{:.d$} [{:.d$}, {:.d$}]", s.median, s.q1, s.q3, d = digits)
     })
 }
 
@@ -131,7 +125,10 @@ fn verdicts(out: &mut String, report: &YardReport) {
                     r.median < bound
                 };
                 let verdict = if met { "met" } else { "not met" };
-                format!("- {what}: {} (goal {rel} {bound}): {verdict}.", cell(Some(r), 3))
+                format!(
+                    "- {what}: {} (goal {rel} {bound}): {verdict}.",
+                    cell(Some(r), 3)
+                )
             }
             None => format!("- {what}: not measured (see the failures)."),
         };
