@@ -211,8 +211,17 @@ pub struct YardReport {
     /// The common stretch: the steps every variant made before its failure (all of them if
     /// none failed), over which every variant is timed and the ratios are taken.
     pub timed_steps: usize,
+    /// The machine's one-minute load average as the run began (from /proc/loadavg; None where
+    /// unreadable): above 1, something else was running.
+    pub load: Option<f64>,
     /// Wall time of the whole run.
     pub wall: Duration,
+}
+
+/// The one-minute load average, from /proc/loadavg.
+fn load_average() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/loadavg").ok()?;
+    text.split_whitespace().next()?.parse().ok()
 }
 
 impl YardReport {
@@ -242,6 +251,7 @@ impl YardReport {
 pub fn run_yard(config: &YardConfig, progress: &mut dyn FnMut(&str)) -> Result<YardReport, String> {
     let started = Instant::now();
     config.check()?;
+    let load = load_average();
     let layout = Layout::new(config.rows, config.per_row);
     let mut rows: Vec<VariantRow> = (Variant::ALL.iter())
         .map(|&variant| {
@@ -279,6 +289,7 @@ pub fn run_yard(config: &YardConfig, progress: &mut dyn FnMut(&str)) -> Result<Y
         config: config.clone(),
         rows,
         timed_steps: span,
+        load,
         wall: started.elapsed(),
     })
 }
@@ -311,6 +322,17 @@ fn time_row(
             (None, None)
         }
     }
+}
+
+/// The untimed pass of one variant alone, as [`run_yard`] makes it first: its worst figures,
+/// and its first failure. Deterministic: the same build gives the same figures bit for bit.
+pub fn watch_variant(
+    config: &YardConfig,
+    variant: Variant,
+) -> Result<(Watch, Option<Failure>), String> {
+    config.check()?;
+    let layout = Layout::new(config.rows, config.per_row);
+    Ok(watched(&layout, variant, config))
 }
 
 /// The untimed pass of one variant: its worst figures, and its first failure.

@@ -678,4 +678,5 @@ fn a_bad_memory_probe_is_refused_with_its_reason() {
     let bytes: u64 = String::from_utf8_lossy(&o.stdout).trim().parse().unwrap();
     assert!(bytes > 0);
 }
+mod results;
 mod yard;

@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use super::super::record::Provenance;
-use super::{GOAL_VS_BARE, Variant, YardReport};
+use super::{Failure, GOAL_VS_BARE, Variant, Watch, YardReport};
 use crate::bench::Stats;
 use crate::record::OutputFile;
 
@@ -23,9 +23,16 @@ pub fn render(report: &YardReport, provenance: &Provenance) -> String {
         .map(|(c, v)| format!("{c} {v}"))
         .collect();
     let _ = writeln!(out, "# nhfork bench --yard, {}\n", provenance.date);
+    let load = match report.load {
+        Some(l) if l >= 1.0 => {
+            format!("; load average {l:.2} at the start: the machine was shared")
+        }
+        Some(l) => format!("; load average {l:.2} at the start"),
+        None => String::new(),
+    };
     let _ = writeln!(
         out,
-        "Machine: {} ({} threads; {}). Commit {}; {}.\n",
+        "Machine: {} ({} threads; {}{load}). Commit {}; {}.\n",
         report.machine.cpu,
         report.machine.threads,
         super::super::threading(),
@@ -87,23 +94,40 @@ fn table(out: &mut String, report: &YardReport) {
     for row in &report.rows {
         let ratio = report.ratio(row.variant, Variant::Bare);
         let whole = report.whole_ratio(row.variant, Variant::Bare);
-        let w = &row.watch;
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} ({} steps) | {} | {:.2e} | {:.2e} | {:.2e} | {} |",
+            "| {} | {} | {} | {} ({} steps) | {} | {} |",
             row.variant.name(),
             cell(micro(row.ns_per_step), 0),
             cell(ratio, 2),
             cell(micro(row.own_ns_per_step), 0),
             row.own_steps,
             cell(whole, 2),
-            w.max_residual,
-            w.max_joint_gap,
-            w.max_penetration,
-            w.steps,
+            watch_cells(&row.watch).join(" | "),
         );
     }
     out.push('\n');
+}
+
+/// The untimed pass's cells of a row: the residual, the gap, the penetration and the steps.
+pub fn watch_cells(w: &Watch) -> [String; 4] {
+    [
+        format!("{:.2e}", w.max_residual),
+        format!("{:.2e}", w.max_joint_gap),
+        format!("{:.2e}", w.max_penetration),
+        w.steps.to_string(),
+    ]
+}
+
+/// The record's line for a variant whose step failed.
+pub fn failure_line(variant: Variant, f: &Failure) -> String {
+    format!(
+        "- {} failed in step {} (t = {:.4} s): {}.",
+        variant.name(),
+        f.step,
+        f.time,
+        f.error
+    )
 }
 
 /// The two goals of the knife-edge world, and the projection's against the motors: each
@@ -141,14 +165,7 @@ fn verdicts(out: &mut String, report: &YardReport) {
 fn failures(out: &mut String, report: &YardReport) {
     for row in &report.rows {
         if let Some(f) = &row.failure {
-            let _ = writeln!(
-                out,
-                "- {} failed in step {} (t = {:.4} s): {}.",
-                row.variant.name(),
-                f.step,
-                f.time,
-                f.error
-            );
+            let _ = writeln!(out, "{}", failure_line(row.variant, f));
         }
     }
 }
