@@ -1,12 +1,16 @@
 //! A game-sized world (`nhfork bench --yard`): a yard with four walls, 100 vehicles (the
 //! roller racer's tractor and trailer, with cuboid colliders and rapier's revolute between
 //! them) and 1,000 plain dynamic boxes, at dt = 1/60 for 10 s of play, in one `rapier2d-f64`
-//! world. The same world is stepped in four variants:
+//! world. The same world is stepped in five variants:
 //!
 //! - `rapier-geometric-f64`: the plugin's knife edges, one at each body's centre along its x
 //!   axis, stepped by [`NonholonomicSolver::step_pipeline`] with the geometric step (the
 //!   plugin finds the contacts of the knife edges' bodies and solves them with the joints);
 //! - `rapier-projection-f64`: the same with the projection integrator;
+//! - `rapier-geometric-f64, rapier's contacts`: the geometric step by
+//!   [`NonholonomicSolver::step`], which leaves every contact to rapier's solver and carries
+//!   its impulses through the step's end projection (what the plugin costs without its impact
+//!   law);
 //! - `rapier-motor-f64`: each knife edge as rapier's own velocity motor to the ground,
 //!   re-aligned every frame (the engine's motor scheme), rapier solving everything;
 //! - `bare-f64`: the knife edges removed: the same bodies, colliders, hitches and drive.
@@ -46,6 +50,7 @@
 //! ```
 //!
 //! [`NonholonomicSolver::step_pipeline`]: crate::joints::f64::NonholonomicSolver::step_pipeline
+//! [`NonholonomicSolver::step`]: crate::joints::f64::NonholonomicSolver::step
 
 pub mod layout;
 pub mod markdown;
@@ -71,13 +76,23 @@ pub enum Variant {
     Geometric,
     /// The plugin's knife edges, projection integrator.
     Projection,
+    /// The plugin's knife edges, geometric step, with every contact left to rapier
+    /// ([`NonholonomicSolver::step`]: rapier's contact impulses carried through the step's end
+    /// projection, not the plugin's impact law).
+    GeometricRapierContacts,
     /// Rapier's own velocity motors as the knife edges.
     Motor,
 }
 
 impl Variant {
     /// Every variant, in the report's order.
-    pub const ALL: [Variant; 4] = [Self::Bare, Self::Geometric, Self::Projection, Self::Motor];
+    pub const ALL: [Variant; 5] = [
+        Self::Bare,
+        Self::Geometric,
+        Self::Projection,
+        Self::GeometricRapierContacts,
+        Self::Motor,
+    ];
 
     /// The name in the report, the registry's name of the rapier method it steps.
     pub fn name(self) -> &'static str {
@@ -85,13 +100,17 @@ impl Variant {
             Self::Bare => "bare-f64",
             Self::Geometric => "rapier-geometric-f64",
             Self::Projection => "rapier-projection-f64",
+            Self::GeometricRapierContacts => "rapier-geometric-f64, rapier's contacts",
             Self::Motor => "rapier-motor-f64",
         }
     }
 
     /// True for the plugin's variants.
     pub fn has_plugin(self) -> bool {
-        matches!(self, Self::Geometric | Self::Projection)
+        matches!(
+            self,
+            Self::Geometric | Self::Projection | Self::GeometricRapierContacts
+        )
     }
 }
 

@@ -130,33 +130,40 @@ pub fn failure_line(variant: Variant, f: &Failure) -> String {
     )
 }
 
-/// The two goals of the knife-edge world, and the projection's against the motors: each
-/// ratio over the common stretch, and whether its median meets the goal.
+/// The two goals of the knife-edge world, for each of the plugin's variants: each ratio over
+/// the common stretch and over the whole run (where both made every step), and whether its
+/// median meets the goal.
 fn verdicts(out: &mut String, report: &YardReport) {
-    let (g, p) = (Variant::Geometric, Variant::Projection);
-    let lines = [
-        (g, Variant::Bare, "≤", GOAL_VS_BARE),
-        (g, Variant::Motor, "<", 1.0),
-        (p, Variant::Motor, "<", 1.0),
+    let plugin = Variant::ALL.into_iter().filter(|v| v.has_plugin());
+    let goals = [
+        (Variant::Bare, "≤", GOAL_VS_BARE),
+        (Variant::Motor, "<", 1.0),
     ];
-    for (a, b, rel, bound) in lines {
-        let what = format!("{} / {}", a.name(), b.name());
-        let line = match report.ratio(a, b) {
-            Some(r) => {
-                let met = if rel == "≤" {
-                    r.median <= bound
-                } else {
-                    r.median < bound
-                };
-                let verdict = if met { "met" } else { "not met" };
-                format!(
-                    "- {what}: {} (goal {rel} {bound}): {verdict}.",
-                    cell(Some(r), 3)
-                )
-            }
-            None => format!("- {what}: not measured (see the failures)."),
-        };
-        let _ = writeln!(out, "{line}");
+    for a in plugin {
+        for (b, rel, bound) in goals {
+            let judged = |r: Option<Stats>| match r {
+                Some(r) => {
+                    let met = if rel == "≤" {
+                        r.median <= bound
+                    } else {
+                        r.median < bound
+                    };
+                    let verdict = if met { "met" } else { "not met" };
+                    format!("{} ({verdict})", cell(Some(r), 3))
+                }
+                None => "not measured".to_string(),
+            };
+            let _ = writeln!(
+                out,
+                "- {} / {} (goal {rel} {bound}): {} over the {} common steps; {} over the \
+                 whole run.",
+                a.name(),
+                b.name(),
+                judged(report.ratio(a, b)),
+                report.timed_steps,
+                judged(report.whole_ratio(a, b)),
+            );
+        }
     }
     out.push('\n');
 }

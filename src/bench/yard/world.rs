@@ -68,7 +68,7 @@ impl YardWorld {
         let mut joints = NonholonomicJointSet::new();
         let mut motors = Vec::new();
         match variant {
-            Variant::Geometric | Variant::Projection => {
+            Variant::Geometric | Variant::Projection | Variant::GeometricRapierContacts => {
                 for &h in &knives {
                     joints.insert(KnifeEdge::new(h, Blade::Fixed(Vector::X)));
                 }
@@ -111,6 +111,7 @@ impl YardWorld {
                 self.sets.step(&mut self.bodies, Vector::ZERO);
             }
             Variant::Geometric | Variant::Projection => self.plugin_step()?,
+            Variant::GeometricRapierContacts => self.plugin_step_rapier_contacts()?,
         }
         self.sets.quarantined().map_err(|e| e.to_string())?;
         self.steps += 1;
@@ -138,6 +139,18 @@ impl YardWorld {
             &(),
             &(),
         );
+        result.map_err(|e| e.to_string())
+    }
+
+    /// The plugin's step around rapier's, every contact left to rapier.
+    fn plugin_step_rapier_contacts(&mut self) -> Result<(), String> {
+        let params = self.sets.params;
+        let (solver, joints, bodies) = (&mut self.solver, &mut self.joints, &mut self.bodies);
+        let drives = &self.drives;
+        let result = self.sets.with_impulse_joints(|pipeline, ij| {
+            let drift = |b: &mut RigidBodySet, ij: &mut ImpulseJointSet, g| pipeline(b, ij, g);
+            solver.step(joints, bodies, ij, &params, Vector::ZERO, drives, drift)
+        });
         result.map_err(|e| e.to_string())
     }
 
