@@ -99,8 +99,9 @@ mod help_text {
         let c = crate::bench::yard::YardConfig::default();
         format!(
             "Instead, the game-sized yard: {} vehicles on knife edges and {} boxes in four \
-             walls, dt = 1/{:.0}, {} steps, in the plugin's geometric and projection steps, on \
-             rapier's knife-edge motors and with the knife edges removed; costs, ratios, \
+             walls, dt = 1/{:.0}, {} steps, in the plugin's geometric and projection steps (and \
+             the geometric with rapier's contacts), on rapier's knife-edge motors and with the \
+             knife edges removed; costs, ratios, \
              residuals, joint gaps and penetration ({} rounds unless --samples; --quick: a tiny \
              yard; --md writes the record)",
             c.vehicles(),
