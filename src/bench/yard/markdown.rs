@@ -63,6 +63,14 @@ pub fn render(report: &YardReport, provenance: &Provenance) -> String {
         report.wall.as_secs_f64(),
     );
     table(&mut out, report);
+    let _ = writeln!(
+        out,
+        "The untimed pass, after every step of its run: the residual is |n · v| at each knife \
+         edge's point, read from the bodies (for bare-f64, how fast its bodies slide sideways; \
+         for the motors, how far rapier's solve leaves them from holding); the joint gap is \
+         the distance between a hitch's anchors; the penetration is parry's depth of each pair \
+         of colliders that rapier's narrow phase holds in contact, at the step's end.\n"
+    );
     verdicts(&mut out, report);
     failures(&mut out, report);
     out
