@@ -29,6 +29,14 @@
 //!   configuration says how to start one;
 //! - with the `parallel` feature, each row's one-thread time over its all-threads time.
 //!
+//! # The yard
+//!
+//! [`yard`] (`nhfork bench --yard`) measures one game-sized world instead of many copies of a
+//! scenario: 100 vehicles on knife edges and 1,000 boxes in four walls at dt = 1/60 for 10 s,
+//! with the plugin's knife edges, with rapier's knife-edge motors and with the knife edges
+//! removed, timed in the same rotating rounds and reported with the same statistics, beside
+//! the knife edges' residuals, the hitches' gaps and the deepest penetration over the run.
+//!
 //! A world can stop being valid during a long batch (the Chetayev scheme loses rank as
 //! v1 → 0; masses that meet make the blades undefined). When a step fails, the clock stops,
 //! the world is rebuilt from the scenario, and timing goes on; the report counts the rebuilds.
@@ -57,6 +65,7 @@ pub mod resident;
 mod stats;
 pub mod text;
 mod world;
+pub mod yard;
 
 use std::time::{Duration, Instant};
 
@@ -648,6 +657,12 @@ pub fn probe_world(scenario: &Scenario, spec: resident::ProbeSpec) -> Result<u64
     resident::peak_resident_bytes().ok_or_else(|| "no /proc/self/status here".to_string())
 }
 
+/// The order in which round `round` measures `count` subjects: from subject `round % count`
+/// on, round the list, so that from round to round each subject takes every place in turn.
+pub(crate) fn rotated(count: usize, round: usize) -> impl Iterator<Item = usize> {
+    (0..count).map(move |k| (k + round) % count)
+}
+
 /// Per-round values of one subject with one count (`None`: not measured in that round).
 pub type Rounds = Vec<Option<f64>>;
 
@@ -844,8 +859,7 @@ impl Measured {
         let mut values: Vec<Rounds> = vec![Vec::with_capacity(rounds); count];
         let mut bytes: Vec<Rounds> = vec![Vec::with_capacity(rounds); count];
         for round in 0..rounds {
-            for k in 0..count {
-                let i = (k + round) % count;
+            for i in rotated(count, round) {
                 if self.failure[i].is_some() {
                     values[i].push(None);
                     bytes[i].push(None);
