@@ -16,7 +16,7 @@ use super::state::BodiesState;
 pub fn contact_row_dot_v(scene: &BodiesScene, s: &BodiesState, c: Contact) -> f64 {
     match c {
         Contact::Wall { .. } => 0.0,
-        Contact::Disks { bodies: [i, j] } => {
+        Contact::Pair { bodies: [i, j] } => {
             let velocity =
                 |k: usize| (scene.dof(k)).map_or(Vector2::zeros(), |_| s.bodies[k].velocity);
             let dv = velocity(j) - velocity(i);

@@ -1,14 +1,16 @@
-//! The disks' contacts: walls and other disks, their gaps by parry, their rows
-//! G, and the impact law of ideal constraints through every knife edge and joint.
+//! The bodies' contacts: walls and other bodies' colliders (disks, or boxes), their gaps by
+//! parry, and for disks their rows G and the impact law of ideal constraints through every
+//! knife edge and joint (the reference solvers model disks alone; a scene with a box is
+//! refused by them).
 
 use nalgebra::{DMatrix, DVector, Vector2};
 use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::query::contact::contact_ball_ball;
-use parry2d_f64::shape::Ball;
+use parry2d_f64::shape::{Ball, Cuboid, HalfSpace, Shape};
 
 use super::constraints::{constraint_rows, factor_rows, jacobian};
 use super::error::{ConstraintRow, RankLoss};
-use super::scene::BodiesScene;
+use super::scene::{BodiesScene, Body};
 use super::state::BodiesState;
 
 /// The signed gap between two disks (parry's ball–ball contact): positive while apart.
@@ -22,58 +24,100 @@ pub fn disk_gap(c0: Vector2<f64>, r0: f64, c1: Vector2<f64>, r1: f64) -> f64 {
 /// A pair that may touch.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Contact {
-    /// The disk of `body` and wall `wall`.
+    /// The collider of `body` and wall `wall`.
     Wall {
         /// Index of the body.
         body: usize,
         /// Index of the wall.
         wall: usize,
     },
-    /// The disks of two bodies (the first index the smaller), at least one of them dynamic.
-    Disks {
+    /// The colliders of two bodies (the first index the smaller), at least one of them
+    /// dynamic.
+    Pair {
         /// The two bodies.
         bodies: [usize; 2],
     },
 }
 
-/// Every pair that may touch: each dynamic disk with each wall, then each pair of disks with
-/// a dynamic one among them.
+/// Every pair that may touch: each dynamic body's collider with each wall, then each pair of
+/// colliders with a dynamic one among them.
 pub fn contacts(scene: &BodiesScene) -> Vec<Contact> {
     let b = scene.bodies();
-    let disks: Vec<usize> = (0..b.len()).filter(|&i| b[i].radius.is_some()).collect();
+    let solid: Vec<usize> = (0..b.len()).filter(|&i| shape(&b[i]).is_some()).collect();
     let mut out = Vec::new();
-    for &body in disks.iter().filter(|&&i| !b[i].fixed) {
+    for &body in solid.iter().filter(|&&i| !b[i].fixed) {
         out.extend((0..scene.walls().len()).map(|wall| Contact::Wall { body, wall }));
     }
-    for (k, &i) in disks.iter().enumerate() {
-        for &j in &disks[k + 1..] {
+    for (k, &i) in solid.iter().enumerate() {
+        for &j in &solid[k + 1..] {
             if !(b[i].fixed && b[j].fixed) {
-                out.push(Contact::Disks { bodies: [i, j] });
+                out.push(Contact::Pair { bodies: [i, j] });
             }
         }
     }
     out
 }
 
+/// A body's collider as parry's shape: its disk or its box.
+pub fn shape(b: &Body) -> Option<Box<dyn Shape>> {
+    match (b.radius, b.half_extents) {
+        (Some(r), _) => Some(Box::new(Ball::new(r))),
+        (None, Some(e)) => Some(Box::new(Cuboid::new(Vector::new(e.x, e.y)))),
+        (None, None) => None,
+    }
+}
+
 fn radius(scene: &BodiesScene, i: usize) -> f64 {
     scene.bodies()[i]
         .radius
-        .expect("a contact's body has a disk")
+        .expect("a disks' contact's body has a disk")
 }
 
-/// The contact's signed gap at `s`.
+/// The contact's signed gap at `s`: for disks exactly as the reference's impact law takes
+/// it, for a box by parry's contact query between the shapes where the bodies are.
 pub fn contact_gap(scene: &BodiesScene, s: &BodiesState, c: Contact) -> f64 {
+    let b = scene.bodies();
     match c {
-        Contact::Wall { body, wall } => {
+        Contact::Wall { body, wall } if b[body].radius.is_some() => {
             scene.walls()[wall].gap(s.bodies[body].position, radius(scene, body))
         }
-        Contact::Disks { bodies: [i, j] } => disk_gap(
-            s.bodies[i].position,
-            radius(scene, i),
-            s.bodies[j].position,
-            radius(scene, j),
-        ),
+        Contact::Pair { bodies: [i, j] } if b[i].radius.is_some() && b[j].radius.is_some() => {
+            disk_gap(
+                s.bodies[i].position,
+                radius(scene, i),
+                s.bodies[j].position,
+                radius(scene, j),
+            )
+        }
+        Contact::Wall { body, wall } => {
+            let w = &scene.walls()[wall];
+            let plane = HalfSpace::new(Vector::new(w.normal.x, w.normal.y));
+            let at = Pose::from_translation(Vector::new(w.point.x, w.point.y));
+            shapes_gap((&at, &plane), body_shape(scene, s, body))
+        }
+        Contact::Pair { bodies: [i, j] } => {
+            let (pi, si) = body_shape(scene, s, i);
+            shapes_gap((&pi, si.as_ref()), body_shape(scene, s, j))
+        }
     }
+}
+
+/// A body's pose at `s` and its collider.
+fn body_shape(scene: &BodiesScene, s: &BodiesState, i: usize) -> (Pose, Box<dyn Shape>) {
+    let p = &s.bodies[i];
+    let pose = Pose::new(Vector::new(p.position.x, p.position.y), p.angle);
+    (
+        pose,
+        shape(&scene.bodies()[i]).expect("a contact's body has a collider"),
+    )
+}
+
+/// The signed gap between two placed shapes (positive apart; infinite if parry finds none).
+fn shapes_gap((p1, s1): (&Pose, &dyn Shape), (p2, s2): (Pose, Box<dyn Shape>)) -> f64 {
+    parry2d_f64::query::contact(p1, s1, &p2, s2.as_ref(), f64::MAX)
+        .ok()
+        .flatten()
+        .map_or(f64::INFINITY, |c| c.dist)
 }
 
 /// The contact's normal: the wall's, or the unit vector from the first disk's centre to the
@@ -81,7 +125,7 @@ pub fn contact_gap(scene: &BodiesScene, s: &BodiesState, c: Contact) -> f64 {
 pub fn contact_normal(scene: &BodiesScene, s: &BodiesState, c: Contact) -> Vector2<f64> {
     match c {
         Contact::Wall { wall, .. } => scene.walls()[wall].normal,
-        Contact::Disks { bodies: [i, j] } => {
+        Contact::Pair { bodies: [i, j] } => {
             (s.bodies[j].position - s.bodies[i].position).normalize()
         }
     }
@@ -95,7 +139,7 @@ pub fn contact_row(scene: &BodiesScene, s: &BodiesState, c: Contact) -> DVector<
     let mut g = DVector::zeros(scene.dof_count());
     let sides: Vec<(usize, f64)> = match c {
         Contact::Wall { body, .. } => vec![(body, 1.0)],
-        Contact::Disks { bodies: [i, j] } => vec![(i, -1.0), (j, 1.0)],
+        Contact::Pair { bodies: [i, j] } => vec![(i, -1.0), (j, 1.0)],
     };
     for (i, sign) in sides {
         if let Some(o) = scene.dof(i) {

@@ -197,8 +197,8 @@ pub enum BodiesError {
         /// Index of the wall.
         wall: usize,
     },
-    /// A disk that starts inside (or touching) a wall.
-    DiskInWall {
+    /// A body's collider (disk or box) that starts inside (or touching) a wall.
+    ColliderInWall {
         /// Index of the body.
         body: usize,
         /// Index of the wall.
@@ -206,8 +206,8 @@ pub enum BodiesError {
         /// The signed gap (≤ 0).
         gap: f64,
     },
-    /// Two disks that start overlapping (or touching).
-    DisksOverlap {
+    /// Two bodies' colliders that start overlapping (or touching).
+    CollidersOverlap {
         /// The two bodies.
         bodies: [usize; 2],
         /// The signed gap (≤ 0).
@@ -261,8 +261,8 @@ impl BodiesError {
             | Self::NonFinite { body, .. }
             | Self::Radius { body, .. }
             | Self::DuplicateName { body, .. }
-            | Self::DiskInWall { body, .. } => Some((Table::Body, body)),
-            Self::DisksOverlap { bodies, .. } => Some((Table::Body, bodies[1])),
+            | Self::ColliderInWall { body, .. } => Some((Table::Body, body)),
+            Self::CollidersOverlap { bodies, .. } => Some((Table::Body, bodies[1])),
             Self::BodyIndex { table, entry, .. } | Self::Anchor { table, entry } => {
                 Some((table, entry))
             }
@@ -369,13 +369,13 @@ impl BodiesError {
                 f,
                 "walls {wall}: the point must be finite and the normal finite and non-zero"
             ),
-            Self::DiskInWall { body, wall, gap } => write!(
+            Self::ColliderInWall { body, wall, gap } => write!(
                 f,
-                "body {body}: its disk starts inside wall {wall} (gap {gap:e})"
+                "body {body}: its collider starts inside wall {wall} (gap {gap:e})"
             ),
-            Self::DisksOverlap { bodies, gap } => write!(
+            Self::CollidersOverlap { bodies, gap } => write!(
                 f,
-                "bodies {} and {}: their disks start overlapping (gap {gap:e})",
+                "bodies {} and {}: their colliders start overlapping (gap {gap:e})",
                 bodies[0], bodies[1]
             ),
             Self::Restitution(e) => write!(f, "restitution must lie in [0, 1], got {e}"),

@@ -146,7 +146,7 @@
 //!
 //! The notes' formulas are the ones derived here. Two things they leave open are decided:
 //! springs whose anchors coincide exert no force (d/|d| has no direction there), and disks
-//! that start overlapping are refused ([`BodiesError::DisksOverlap`]), as a disk starting in a
+//! that start overlapping are refused ([`BodiesError::CollidersOverlap`]), as a disk starting in a
 //! wall is, since the reference detects a contact by its gap turning negative. The notes'
 //! sliding contact is the section above; when it starts and ends is the reference's
 //! ([`crate::reference::bodies`]).

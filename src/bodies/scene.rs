@@ -25,6 +25,9 @@ pub struct Body {
     pub omega: f64,
     /// A disk collider centred on the centre of mass, of this radius.
     pub radius: Option<f64>,
+    /// A box collider centred on the centre of mass, its sides along the body's axes, of these
+    /// half-extents (a body has a disk or a box, or neither).
+    pub half_extents: Option<Vector2<f64>>,
     /// A fixed body: an infinite mass that keeps its pose.
     pub fixed: bool,
 }

@@ -3,7 +3,7 @@
 use nalgebra::Vector2;
 
 use super::constraints::{factor, jacobian, revolute_gaps};
-use super::contacts::disk_gap;
+use super::contacts::{Contact, contact_gap, contacts, disk_gap};
 use super::error::{BodiesError, Table};
 use super::scene::{BodiesScene, BodiesSpec, Body, KnifeEdge, Spring};
 use super::wall::Wall;
@@ -65,12 +65,13 @@ impl BodiesScene {
                 });
             }
         }
+        self.check_boxes_clear(&start)?;
         for (i, b) in self.bodies().iter().enumerate() {
             let Some(r) = b.radius else { continue };
             for (w, wall) in self.walls().iter().enumerate() {
                 let gap = wall.gap(b.position, r);
                 if gap <= 0.0 {
-                    return Err(BodiesError::DiskInWall {
+                    return Err(BodiesError::ColliderInWall {
                         body: i,
                         wall: w,
                         gap,
@@ -81,11 +82,31 @@ impl BodiesScene {
                 let Some(r2) = other.radius else { continue };
                 let gap = disk_gap(b.position, r, other.position, r2);
                 if gap <= 0.0 {
-                    return Err(BodiesError::DisksOverlap {
+                    return Err(BodiesError::CollidersOverlap {
                         bodies: [i, j],
                         gap,
                     });
                 }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl BodiesScene {
+    /// Every contact with a box clear at t = 0 (the disks' own are checked beside it).
+    fn check_boxes_clear(&self, start: &super::state::BodiesState) -> Result<(), BodiesError> {
+        let boxed = |i: usize| self.bodies()[i].half_extents.is_some();
+        for c in contacts(self) {
+            let gap = contact_gap(self, start, c);
+            match c {
+                Contact::Wall { body, wall } if boxed(body) && gap <= 0.0 => {
+                    return Err(BodiesError::ColliderInWall { body, wall, gap });
+                }
+                Contact::Pair { bodies } if bodies.into_iter().any(boxed) && gap <= 0.0 => {
+                    return Err(BodiesError::CollidersOverlap { bodies, gap });
+                }
+                _ => {}
             }
         }
         Ok(())

@@ -176,7 +176,7 @@ fn notes_of(run: &ScenarioRun, r: &crate::run::MethodRun, m: &Metrics) -> Vec<St
     }
     if let Some(depth) = m.max_penetration.filter(|d| *d > 0.0) {
         notes.push(format!(
-            "  {}: a disk went {} m into a wall (deepest over the samples)",
+            "  {}: a collider went {} m into a wall or another (deepest over the samples)",
             r.method.name,
             sci(depth)
         ));

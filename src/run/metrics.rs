@@ -78,7 +78,8 @@ pub struct Metrics {
     pub max_energy_drift: f64,
     /// Drift of the fork's first integrals; None for the sleigh.
     pub drifts: Option<Drifts>,
-    /// With walls: the deepest penetration of a disk into a wall over the samples.
+    /// With walls or colliders: the deepest penetration of a collider into a wall or another
+    /// over the samples.
     pub max_penetration: Option<f64>,
     /// The bodies' largest revolute gap over the samples (None for the fork and the sleigh).
     pub max_joint_gap: Option<f64>,

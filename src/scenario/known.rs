@@ -133,6 +133,14 @@ impl KnownMethod {
                 Self::list_skids()
             ));
         }
+        if system.has_boxes() && !self.takes_friction() {
+            return Err(format!(
+                "`{}` models disks alone and cannot run a scene with a box (`half_extents`): \
+                 list rapier methods alone ({}), and name one of them as `reference`",
+                self.name,
+                Self::list_friction()
+            ));
+        }
         let mu = system.friction();
         if mu > 0.0 && !self.takes_friction() {
             return Err(format!(

@@ -265,7 +265,9 @@ impl Checker<'_> {
         let methods = self.methods(raw.methods.as_ref(), &system)?;
         let reference = match &raw.reference {
             Some(name) => self.applicable(name, "reference", &system)?.name,
-            None if system.friction() > 0.0 => return Err(self.no_frictional_reference(&raw)),
+            None if system.friction() > 0.0 || system.has_boxes() => {
+                return Err(self.no_frictional_reference(&raw));
+            }
             None => default_reference(&system),
         };
         let tolerances = self.tolerances(&raw, &methods, reference, duration)?;
@@ -300,8 +302,8 @@ impl Checker<'_> {
         self.error(
             span,
             "contacts.friction",
-            "the reference solvers are frictionless: a scene with friction needs `reference` to \
-             name one of its rapier methods",
+            "the reference solvers are frictionless and model disks alone: a scene with \
+             friction or a box needs `reference` to name one of its rapier methods",
         )
     }
 

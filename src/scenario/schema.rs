@@ -143,6 +143,7 @@ pub struct RawBody {
     pub velocity: At<[f64; 2]>,
     pub omega: At<f64>,
     pub radius: Option<At<f64>>,
+    pub half_extents: Option<At<[f64; 2]>>,
     pub fixed: Option<At<bool>>,
 }
 

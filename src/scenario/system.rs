@@ -197,6 +197,15 @@ impl SystemScene {
         }
     }
 
+    /// True when a body's collider is a box (`half_extents`), which the reference solvers do
+    /// not model.
+    pub fn has_boxes(&self) -> bool {
+        match self {
+            Self::Bodies(b) => b.scene.bodies().iter().any(|b| b.half_extents.is_some()),
+            _ => false,
+        }
+    }
+
     /// True when the time drives the scene: the bodies' `[[drive]]` or a revolute's `steer`.
     pub fn is_timed(&self) -> bool {
         match self {

@@ -102,7 +102,7 @@ fn a_disk_that_starts_inside_a_wall_is_refused() {
     // The wall is y = −3; a disk of radius 3.5 at the origin reaches y = −3.5.
     spec.bodies[0].radius = Some(3.5);
     let e = refused(spec);
-    let BodiesError::DiskInWall {
+    let BodiesError::ColliderInWall {
         body: 0,
         wall: 0,
         gap,
@@ -120,7 +120,7 @@ fn disks_that_start_overlapping_are_refused() {
     spec.bodies[1].radius = Some(0.5);
     let e = refused(spec);
     assert!(
-        matches!(e, BodiesError::DisksOverlap { bodies: [0, 1], .. }),
+        matches!(e, BodiesError::CollidersOverlap { bodies: [0, 1], .. }),
         "{e:?}"
     );
 }

@@ -19,6 +19,7 @@ pub fn body(name: &str, mass: f64, inertia: f64, position: [f64; 2], angle: f64)
         velocity: Vector2::zeros(),
         omega: 0.0,
         radius: None,
+        half_extents: None,
         fixed: false,
     }
 }

@@ -126,7 +126,7 @@ fn touched_wall(walls: &[Wall], s: &BodiesState, body: usize) -> usize {
 /// The model's pair of an impact between `body` and `other` (None: a wall).
 fn pair_of(scene: &BodiesScene, s: &BodiesState, body: usize, other: Option<usize>) -> Contact {
     match other {
-        Some(o) => Contact::Disks {
+        Some(o) => Contact::Pair {
             bodies: [body.min(o), body.max(o)],
         },
         None => Contact::Wall {
@@ -265,9 +265,7 @@ fn kinds(s: &Scenario, run: &Run) -> [usize; 4] {
     for h in &run.hits {
         let k = match h.contact {
             Contact::Wall { .. } => 0,
-            Contact::Disks { bodies: [a, b] } => {
-                3 - usize::from(sleigh(a)) - usize::from(sleigh(b))
-            }
+            Contact::Pair { bodies: [a, b] } => 3 - usize::from(sleigh(a)) - usize::from(sleigh(b)),
         };
         out[k] += 1;
     }

@@ -268,7 +268,7 @@ fn disks_colliding_at_e_1_keep_the_energy_and_the_blades() {
     let impacts = reference.impacts();
     let disks = impacts
         .iter()
-        .filter(|i| matches!(i.contact, Contact::Disks { .. }))
+        .filter(|i| matches!(i.contact, Contact::Pair { .. }))
         .count();
     let law = impacts
         .iter()

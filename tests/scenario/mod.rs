@@ -1,4 +1,5 @@
 mod bodies;
+mod boxes;
 mod comparisons;
 mod drives;
 mod friction;

@@ -290,7 +290,9 @@ impl RapierBodies {
     /// meet.
     fn spacing(scene: &BodiesScene, start: &BodiesState) -> f64 {
         let reach = (scene.bodies().iter().zip(&start.bodies))
-            .map(|(b, s)| s.position.norm() + b.radius.unwrap_or(0.0))
+            .map(|(b, s)| {
+                s.position.norm() + b.radius.or(b.half_extents.map(|e| e.norm())).unwrap_or(0.0)
+            })
             .fold(0.0, f64::max);
         4.0 * (reach + 1.0)
     }
@@ -445,9 +447,13 @@ impl RapierBodies {
         let mut movers = false;
         for copy in &self.field.handles {
             for (i, b) in scene.bodies().iter().enumerate() {
-                let Some(radius) = b.radius else { continue };
-                let ball = collider(ColliderBuilder::ball(real(radius)));
-                (self.sets.colliders).insert_with_parent(ball, copy[i], &mut self.bodies);
+                let shape = match (b.radius, b.half_extents) {
+                    (Some(r), _) => ColliderBuilder::ball(real(r)),
+                    (None, Some(e)) => ColliderBuilder::cuboid(real(e.x), real(e.y)),
+                    (None, None) => continue,
+                };
+                let solid = collider(shape);
+                (self.sets.colliders).insert_with_parent(solid, copy[i], &mut self.bodies);
                 movers |= !b.fixed;
             }
         }

@@ -399,6 +399,7 @@ impl NonholonomicSolver {
             let holds = matches!(stage, Stage::Start(_) | Stage::End);
             let contacts = solve.contacts.map(|field| ContactStage {
                 field,
+                forces: solve.field,
                 impacts: &mut self.impacts,
                 held: &self.resting_pairs,
                 held_faces: &self.resting,

@@ -100,6 +100,9 @@ pub(super) struct Scratch {
     /// beyond it, and then they are pressed (a box pushed by a robot, through another box);
     /// one that opens never stops the search.
     pub(super) grazing: Vec<super::contacts::ContactId>,
+    /// The contacts held at the current piece's start, and whether each holds a point (a
+    /// disk's): another feature of such a pair does not stop the search (`impact.rs`).
+    pub(super) covering: Vec<(super::contacts::ContactId, bool)>,
     /// The (bodies, rows) the buffers were last sized for.
     sized: (usize, usize),
 }

@@ -13,6 +13,7 @@ use super::rapier::math::Vector;
 use super::rapier::prelude::RigidBodyHandle;
 use super::resting::HeldContact;
 use super::snapshot::{BodyState, Entry, JointSlots, Pose, Row, Vel};
+use super::touch::ContactFace;
 use super::{Real, real, wide};
 use crate::joints::dense;
 
@@ -27,6 +28,9 @@ const TOI_ITERATIONS: usize = 100;
 /// go.
 pub(super) struct ContactStage<'c> {
     pub field: &'c dyn ContactField,
+    /// The forces of the step (beside rapier's own on the bodies): with the rows, what
+    /// presses a contact.
+    pub forces: &'c dyn ForceFieldInF64,
     pub impacts: &'c mut Vec<ImpactInF64>,
     /// The pairs held at rest (rows of the group): no impact, no search.
     pub held: &'c [ContactId],
@@ -50,6 +54,17 @@ impl ContactStage<'_> {
         let new = self.resting.iter().flat_map(|(new, _)| new.iter());
         let same_pair = |o: &&HeldContact| o.id.0 == c.id.0 && o.id != c.id;
         self.held_faces.iter().chain(new).filter(same_pair).count() >= 2
+    }
+
+    /// Whether `c` is the point of a pair already held there by another of its features: a
+    /// disk held on a box's corner that reaches its face (or on its face that reaches the
+    /// corner) touches it at one point, which the held row holds until it vanishes from the
+    /// contacts at the step's end and the new feature is met afresh.
+    fn covers(&self, c: &ObstacleContact) -> bool {
+        let new = self.resting.iter().flat_map(|(new, _)| new.iter());
+        let point = c.face == Some(ContactFace::Neither);
+        (self.held_faces.iter().chain(new))
+            .any(|o| o.id.0 == c.pair && o.id != c.id() && (o.distance > 0.0 || point))
     }
 
     /// The pairs held, and newly held.
@@ -165,7 +180,7 @@ impl GroupSolver<'_> {
     /// A contact's row at `probe`: the normal for the body's velocity, lever × normal for its
     /// spin; and the opposite for the other body's, if it is one of the group's (equal and
     /// opposite impulses, so that the pair's momentum along the normal is kept).
-    fn contact_row(&self, c: &ObstacleContact) -> Option<Row> {
+    pub(super) fn contact_row(&self, c: &ObstacleContact) -> Option<Row> {
         let (_, normal, _, _) = c.in_f64();
         self.contact_row_along(c, normal)
     }
@@ -202,7 +217,12 @@ impl GroupSolver<'_> {
         ignore: &[ContactId],
     ) -> f64 {
         self.contacts_at(field, prediction);
-        let gaps = self.s.contacts.iter().filter(|c| !ignore.contains(&c.id()));
+        let covered = |c: &ObstacleContact| {
+            let point = c.face == Some(ContactFace::Neither);
+            (self.s.covering.iter())
+                .any(|&(id, held_point)| id.0 == c.pair && id != c.id() && (held_point || point))
+        };
+        let gaps = (self.s.contacts.iter()).filter(|c| !ignore.contains(&c.id()) && !covered(c));
         let grazing = &self.s.grazing;
         gaps.map(|c| {
             wide(c.dist)
@@ -235,7 +255,7 @@ impl GroupSolver<'_> {
             .s
             .contacts
             .iter()
-            .filter(|c| wide(c.dist) <= touch && !stage.holds(c.id()))
+            .filter(|c| wide(c.dist) <= touch && !stage.holds(c.id()) && !stage.covers(c))
             .filter_map(|c| Some((*c, self.contact_row(c)?)))
             .collect();
         let before: Vec<f64> = touching.iter().map(|(_, r)| r.apply(self.vel)).collect();
@@ -374,7 +394,7 @@ impl GroupSolver<'_> {
         let step = stage.resting.as_ref().map(|(_, h)| *h);
         if let Some(h) = step
             && taken.impulse[0] > 0.0
-            && self.comes_to_rest(c, taken.closing, h)
+            && self.comes_to_rest(c, taken.closing, h, (holding, stage.forces))
             && let Some(held) = self.held_form(c)
             && !stage.holds_pair_fully(&held)
             && self.independent(holding, row)
@@ -417,8 +437,9 @@ impl GroupSolver<'_> {
     /// rest): the touching contacts the forces push in are held at rest, as if an impact had
     /// left them closed.
     fn hold_pressed(&mut self, joints: &[JointSlots], touch: f64, stage: &mut ContactStage) {
-        self.hold_where(joints, stage, |solver, c| {
-            wide(c.dist) <= touch && solver.push_into(c).is_some_and(|push| push > 0.0)
+        let forces = stage.forces;
+        self.hold_where(joints, stage, |solver, c, rows| {
+            wide(c.dist) <= touch && solver.pressing(c, rows, forces).is_some_and(|p| p > 0.0)
         });
     }
 
@@ -426,7 +447,7 @@ impl GroupSolver<'_> {
     /// touch tolerance: held at rest, whatever pressed them (the forces, or another body
     /// through a joint or a held contact), before the impact law sees their slight closing.
     fn hold_grazing(&mut self, joints: &[JointSlots], touch: f64, stage: &mut ContactStage) {
-        self.hold_where(joints, stage, |solver, c| {
+        self.hold_where(joints, stage, |solver, c, _| {
             wide(c.dist) < -touch && solver.s.grazing.contains(&c.id())
         });
     }
@@ -437,7 +458,7 @@ impl GroupSolver<'_> {
         &mut self,
         joints: &[JointSlots],
         stage: &mut ContactStage,
-        pressed: impl Fn(&Self, &ObstacleContact) -> bool,
+        pressed: impl Fn(&Self, &ObstacleContact, &[Row]) -> bool,
     ) {
         if stage.resting.is_none() {
             return;
@@ -448,7 +469,7 @@ impl GroupSolver<'_> {
             .collect();
         let mut holding = self.holding_rows(&joint_rows, stage);
         let pressed: Vec<(ObstacleContact, Row)> = (self.s.contacts.iter())
-            .filter(|c| !stage.holds(c.id()) && pressed(self, c))
+            .filter(|c| !stage.holds(c.id()) && !stage.covers(c) && pressed(self, c, &holding))
             .filter_map(|c| Some((*c, self.contact_row(c)?)))
             .collect();
         for (c, row) in pressed {
@@ -531,6 +552,11 @@ impl GroupSolver<'_> {
             self.s.warm.extend_from_slice(lambda);
             let mut ignore = self.penetrating_apart(stage.field, touch);
             ignore.extend(stage.held_pairs());
+            self.s.covering.clear();
+            let covering = (stage.held_faces.iter())
+                .chain(stage.resting.iter().flat_map(|(new, _)| new.iter()))
+                .map(|o| (o.id, o.distance > 0.0));
+            self.s.covering.extend(covering);
             for (p, (q, v)) in self
                 .s
                 .probe

@@ -29,13 +29,15 @@
 use nalgebra::Vector2;
 
 use super::contacts::{ContactId, ObstacleContact};
-use super::group::GroupSolver;
+use super::forces::{BodyPoses, ForceFieldInF64};
+use super::group::{GroupSolver, gram, respond};
 use super::groups::Member;
 use super::holonomic::{Axis, LockedAxis};
 use super::rapier::prelude::{RigidBodyHandle, RigidBodySet};
-use super::snapshot::{Pose, v64};
+use super::snapshot::{Pose, Row, Vel, v64};
 use super::touch::ContactFace;
 use super::wide;
+use crate::joints::dense;
 
 /// A contact held at rest: the point body's point X on the face body's line n · (X − P) = 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -94,19 +96,49 @@ fn frame_in(bodies: &RigidBodySet, body: RigidBodyHandle) -> Option<Pose> {
 
 impl GroupSolver<'_> {
     /// Whether a contact that an impact just resolved (closing at `closing`, in a step of `h`)
-    /// comes to rest: it stays closed (e = 0), or its bounce would land within the step.
-    pub(super) fn comes_to_rest(&self, c: &ObstacleContact, closing: f64, h: f64) -> bool {
+    /// comes to rest: it stays closed (e = 0), or its bounce would land within the step,
+    /// pressed as it is by the forces through the group's `rows`.
+    pub(super) fn comes_to_rest(
+        &self,
+        c: &ObstacleContact,
+        closing: f64,
+        h: f64,
+        (rows, forces): (&[Row], &dyn ForceFieldInF64),
+    ) -> bool {
         let (_, _, _, e) = c.in_f64();
-        let push = self.push_into(c).unwrap_or(0.0);
+        let push = self.pressing(c, rows, forces).unwrap_or(0.0);
         e == 0.0 || (push > 0.0 && 2.0 * e * closing < push * h)
     }
 
-    /// How fast the forces on the contact's body accelerate it into the obstacle, along the
-    /// normal (negative away from it).
-    pub(super) fn push_into(&self, c: &ObstacleContact) -> Option<f64> {
-        let st = self.states.iter().find(|s| s.handle == c.body)?;
-        let (_, n, _, _) = c.in_f64();
-        Some(-(st.inv_mass.component_mul(&st.force)).dot(&n))
+    /// How fast the forces press the contact closed, along its normal (negative: they open
+    /// it), through the group's `rows` held as they are: the pair's relative normal
+    /// acceleration a = M⁻¹(F + Aᵀλ) with A a = 0, at the bodies' poses `probe` (the rows'
+    /// terms in the velocities left out: the test is of a contact at rest). A box pushed by a
+    /// robot through another box is pressed by the robot's drive this way.
+    pub(super) fn pressing(
+        &self,
+        c: &ObstacleContact,
+        rows: &[Row],
+        forces: &dyn ForceFieldInF64,
+    ) -> Option<f64> {
+        let row = self.contact_row(c)?;
+        let at = BodyPoses::new(self.states, &self.s.probe);
+        let mut accel: Vec<Vel> = (self.states.iter())
+            .map(|st| {
+                let (f, t) = forces.force_in_f64(st.handle, &at);
+                st.respond(st.force + f, st.torque + t)
+            })
+            .collect();
+        let m = rows.len();
+        if m > 0 {
+            let mut g = vec![0.0; m * m];
+            gram(self.states, rows, rows, &mut g);
+            let mut lambda: Vec<f64> = rows.iter().map(|r| -r.apply(&accel)).collect();
+            if dense::solve_general(&mut g, &mut lambda, m).is_some() {
+                respond(self.states, rows, &lambda, &mut accel);
+            }
+        }
+        Some(-row.apply(&accel))
     }
 
     /// The contact's held form where the bodies are now (`probe`), if it can be held: a face

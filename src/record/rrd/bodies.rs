@@ -91,7 +91,8 @@ impl Shape {
 struct Shapes(Vec<Shape>);
 
 impl Shapes {
-    /// The shapes of a scene's bodies: disks as they are; boxes round each body's blade
+    /// The shapes of a scene's bodies: disks and box colliders as they are; boxes round each
+    /// other body's blade
     /// points and anchors (symmetric about the centre of mass), padded, then widened to
     /// [`MIN_ASPECT`] and raised to [`MIN_SIZE`] of the largest.
     fn of(scene: &BodiesScene) -> Self {
@@ -103,11 +104,12 @@ impl Shapes {
             .collect();
         let largest = shapes.iter().map(|s| s.half().max()).fold(0.0, f64::max);
         let floor = Vector2::repeat(MIN_SIZE * largest);
+        // A box collider is drawn as it is.
+        let collider = |i: usize| scene.bodies()[i].half_extents.map(Shape::Box);
         Self(
-            shapes
-                .into_iter()
-                .map(|s| match s {
-                    Shape::Box(h) => Shape::Box(h.sup(&floor)),
+            (shapes.into_iter().enumerate())
+                .map(|(i, s)| match s {
+                    Shape::Box(h) => collider(i).unwrap_or(Shape::Box(h.sup(&floor))),
                     disk => disk,
                 })
                 .collect(),

@@ -122,8 +122,36 @@ impl Checker<'_> {
             radius: (b.radius.as_ref())
                 .map(|r| self.positive(r, &field("radius")))
                 .transpose()?,
+            half_extents: self.half_extents(b, &field("half_extents"))?,
             fixed,
         })
+    }
+
+    /// A body's box: two positive half-extents, and no disk beside it.
+    fn half_extents(
+        &self,
+        b: &RawBody,
+        field: &str,
+    ) -> Result<Option<Vector2<f64>>, ScenarioError> {
+        let Some(e) = b.half_extents.as_ref() else {
+            return Ok(None);
+        };
+        if b.radius.is_some() {
+            return Err(self.error(
+                e.span(),
+                field,
+                "a body has a disk (`radius`) or a box (`half_extents`), not both",
+            ));
+        }
+        let [x, y] = *e.get_ref();
+        if !(x.is_finite() && y.is_finite() && x > 0.0 && y > 0.0) {
+            return Err(self.error(
+                e.span(),
+                field,
+                &format!("a box's half-extents must be finite and positive, got [{x}, {y}]"),
+            ));
+        }
+        Ok(Some(Vector2::new(x, y)))
     }
 
     /// Each body's name unique and not blank.
@@ -320,7 +348,7 @@ impl Checker<'_> {
                 .get(*k)
                 .map(|r| (format!("revolute[{k}].anchors"), r.get_ref().anchors.span()))
                 .unwrap_or_else(|| entry(Table::Revolute, *k)),
-            BodiesError::DiskInWall { wall, .. } => entry(Table::Walls, *wall),
+            BodiesError::ColliderInWall { wall, .. } => entry(Table::Walls, *wall),
             BodiesError::SteerStart { revolute: k, .. } => (entries(&raw.revolute).get(*k))
                 .and_then(|r| r.get_ref().steer.as_ref())
                 .map(|s| (format!("revolute[{k}].steer"), s.span()))
@@ -355,18 +383,20 @@ impl Checker<'_> {
         let body = |i: usize| entries(&raw.body).get(i).map(At::get_ref);
         let name = |i: usize| body(i).map_or(format!("{i}"), |b| format!("`{}`", b.name.get_ref()));
         match e {
-            BodiesError::DiskInWall { body: i, wall, gap } => format!(
-                "the disk of body {} (radius {} at {}) starts {:.3e} inside walls[{wall}]: \
-                 every disk must start clear of every wall",
+            BodiesError::ColliderInWall { body: i, wall, gap } => format!(
+                "the {} of body {} (at {}) starts {:.3e} inside walls[{wall}]: every collider \
+                 must start clear of every wall",
+                body(*i).map_or("collider", |b| if b.half_extents.is_some() {
+                    "box"
+                } else {
+                    "disk"
+                }),
                 name(*i),
-                body(*i)
-                    .and_then(|b| b.radius.as_ref())
-                    .map_or(0.0, |r| *r.get_ref()),
                 body(*i).map_or("?".into(), |b| point(Vector2::from(*b.position.get_ref()))),
                 -gap
             ),
-            BodiesError::DisksOverlap { bodies, gap } => format!(
-                "the disks of bodies {} and {} start overlapping by {:.3e}",
+            BodiesError::CollidersOverlap { bodies, gap } => format!(
+                "the colliders of bodies {} and {} start overlapping by {:.3e}",
                 name(bodies[0]),
                 name(bodies[1]),
                 -gap
