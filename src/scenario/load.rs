@@ -24,9 +24,24 @@ use super::{
 /// Reads and validates a scenario file.
 pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path)
+    let bytes = std::fs::read(path)
         .map_err(|e| ScenarioError::file(&origin, format!("cannot read the file: {e}")))?;
-    parse(&text, &origin)
+    let text = std::str::from_utf8(&bytes).map_err(|e| not_utf8(&origin, &bytes, &e))?;
+    parse(text, &origin)
+}
+
+/// The refusal of a file that is not UTF-8, at its first byte that is not.
+fn not_utf8(origin: &str, bytes: &[u8], e: &std::str::Utf8Error) -> ScenarioError {
+    let good = e.valid_up_to();
+    let valid = std::str::from_utf8(&bytes[..good]).unwrap_or_default();
+    let byte = bytes.get(good).copied().unwrap_or_default();
+    ScenarioError::at(
+        origin,
+        valid,
+        Some(good..good),
+        None,
+        format!("the file is not UTF-8 text: byte 0x{byte:02x} here begins no character"),
+    )
 }
 
 /// Validates scenario text: the `system` key first, then the whole file as that system's.
@@ -57,6 +72,9 @@ fn field_at(text: &str, offset: usize) -> Option<String> {
     let offset = offset.min(text.len());
     let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
     let line_end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);
+    if header(&text[line_start..line_end]).is_some() {
+        return header_key(&text[line_start..line_end], offset - line_start);
+    }
     let line = text[line_start..line_end].trim();
     let (key, _) = line.split_once('=')?;
     let key = key.trim().trim_matches('"');
@@ -72,6 +90,48 @@ fn field_at(text: &str, offset: usize) -> Option<String> {
         Some(t) if !t.is_empty() => format!("{t}.{key}"),
         _ => key.to_string(),
     })
+}
+
+/// The dotted key of a `[table]` header up to the key at byte `offset` of the line: `bodies.x`
+/// for the `x` of `[bodies.x]`, which toml places an unknown key of a header at.
+fn header_key(line: &str, offset: usize) -> Option<String> {
+    let end = line[offset..]
+        .find(['.', ']'])
+        .map_or(line.len(), |i| offset + i);
+    let path: Vec<&str> = line[..end]
+        .trim_start()
+        .trim_start_matches('[')
+        .split('.')
+        .map(|k| k.trim().trim_matches(['"', '\'']))
+        .collect();
+    (!path.iter().any(|k| k.is_empty())).then(|| path.join("."))
+}
+
+/// The key toml's "missing field `key`" names.
+fn missing_key(message: &str) -> Option<&str> {
+    message
+        .strip_prefix("missing field `")?
+        .split_once('`')
+        .map(|(key, _)| key)
+}
+
+/// The dotted path of the key `key` missing from the table toml places at `span`: a
+/// `[table]` header, an inline table on a `key = value` line, or (an empty span) the top level.
+fn missing_field(text: &str, span: Range<usize>, key: &str) -> String {
+    if span.is_empty() {
+        return key.to_string();
+    }
+    let offset = span.start.min(text.len());
+    let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);
+    let table = match header(&text[line_start..line_end]) {
+        Some(h) => Some(table_path(h, &text[..line_end])),
+        None => field_at(text, offset),
+    };
+    match table {
+        Some(t) if !t.is_empty() => format!("{t}.{key}"),
+        _ => key.to_string(),
+    }
 }
 
 /// The header of a `[table]` or `[[array]]` line, without its comment.
@@ -166,8 +226,11 @@ impl Checker<'_> {
     fn toml<T: DeserializeOwned>(&self, kind: Option<SystemKind>) -> Result<T, ScenarioError> {
         toml::from_str(self.text).map_err(|e| {
             let span = e.span();
-            let field = span.clone().and_then(|s| field_at(self.text, s.start));
             let mut message = e.message().trim().to_string();
+            let field = span.clone().and_then(|s| match missing_key(&message) {
+                Some(key) => Some(missing_field(self.text, s, key)),
+                None => field_at(self.text, s.start),
+            });
             if let (Some(kind), Some(field)) = (kind, &field)
                 && message.starts_with("unknown field")
                 && let Some(owner) = other_system_of(kind, field)

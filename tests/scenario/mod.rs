@@ -2,6 +2,7 @@ mod bodies;
 mod comparisons;
 mod drives;
 mod friction;
+mod fuzz;
 mod refused;
 mod sleigh;
 mod walls;

@@ -256,3 +256,52 @@ fn impossible_rapier_settings() {
         None
     );
 }
+
+#[test]
+fn a_missing_key_is_named_with_its_table() {
+    // Found by tests/scenario/fuzz.rs: the message named `xi` but not its table, and the
+    // refusal had no field.
+    let t = GOOD.replace("xi = 1.0\n", "");
+    let e = refused(&t);
+    assert_eq!(e.field.as_deref(), Some("initial.xi"), "{e}");
+    assert_eq!(e.position, Some((line_of(&t, "[initial]"), 1)), "{e}");
+    let t = format!("{GOOD}\n[forces]\nspring = {{ stiffness = 1.0 }}\n");
+    let e = refused(&t);
+    assert_eq!(e.field.as_deref(), Some("forces.spring.rest_length"), "{e}");
+    assert_eq!(e.position.map(|p| p.0), Some(line_of(&t, "spring")), "{e}");
+    // At the top level, whatever the first line holds.
+    let t = GOOD.replace("duration = 1.0\n", "");
+    let e = refused(&t);
+    assert_eq!(e.field.as_deref(), Some("duration"), "{e}");
+}
+
+#[test]
+fn an_unknown_key_in_a_header_is_named() {
+    // Found by tests/scenario/fuzz.rs: `[olerances.chaplygin]` was refused at its place but
+    // with no field.
+    let t = format!("{GOOD}\n[olerances.chaplygin]\nmax_position_error = 1e-9\n");
+    let msg = refused_at(&t, line_of(&t, "[olerances"), "field `olerances`");
+    assert!(msg.contains("unknown field"), "{msg}");
+    let t = format!("{GOOD}\n[bodies.m3]\nx = 1.0\n");
+    refused_at(&t, line_of(&t, "[bodies.m3]"), "field `bodies.m3`");
+}
+
+#[test]
+fn a_file_that_is_not_utf8_is_refused_at_its_first_bad_byte() {
+    // Found by tests/scenario/fuzz.rs: such a file was refused as unreadable, with no place.
+    let dir = crate::common::fresh_dir("not-utf8");
+    let path = dir.join("bad.toml");
+    let mut bytes = GOOD.as_bytes().to_vec();
+    let at = GOOD.find("m2").unwrap() + 1;
+    bytes[at] = 0xff;
+    std::fs::write(&path, &bytes).unwrap();
+    let e = Scenario::from_file(&path).unwrap_err();
+    assert_eq!(e.position, Some((line_of(GOOD, "m2"), 2)), "{e}");
+    let shown = e.to_string();
+    assert!(
+        shown.starts_with(&format!("{}:{}:2: ", path.display(), line_of(GOOD, "m2")))
+            && shown.contains("not UTF-8")
+            && shown.contains("0xff"),
+        "{shown}"
+    );
+}
