@@ -1,6 +1,7 @@
 //! The binary as a user runs it: exit statuses, outputs, refusals.
 
 mod help;
+mod kill;
 mod sleigh;
 mod walls;
 
