@@ -81,6 +81,9 @@ fn field_at(text: &str, offset: usize) -> Option<String> {
     if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
         return None;
     }
+    // A dotted key may space its dots: `a . b` is `a.b`.
+    let key: Vec<&str> = key.split('.').map(|k| k.trim().trim_matches('"')).collect();
+    let key = key.join(".");
     let before = &text[..line_start];
     let table = before
         .lines()
@@ -163,6 +166,20 @@ fn table_path(header_line: &str, before: &str) -> String {
     }
 }
 
+/// The largest magnitude of a number of a scenario. An energy is a sum over the bodies of
+/// products of three inputs (m v², k d², m g y), so 1e50 keeps it finite with a margin of 1e150
+/// (f64 overflows at 1.8e308); beyond, a file loaded and ran with an infinite energy.
+pub(super) const MAX_MAGNITUDE: f64 = 1e50;
+
+/// The refusal of a finite number beyond [`MAX_MAGNITUDE`].
+pub(super) const TOO_LARGE: &str = "must be at most 1e50 in magnitude (so that the energies stay \
+                                    finite)";
+
+/// Finite and at most [`MAX_MAGNITUDE`] in magnitude.
+pub(super) fn in_range(x: f64) -> bool {
+    x.is_finite() && x.abs() <= MAX_MAGNITUDE
+}
+
 /// `whole / part` as an integer, if it is one to within rounding of the decimal inputs.
 pub(super) fn whole_multiple(whole: f64, part: f64) -> Option<usize> {
     let ratio = whole / part;
@@ -188,10 +205,12 @@ impl Checker<'_> {
 
     fn finite(&self, v: &At<f64>, field: &str) -> Result<f64, ScenarioError> {
         let x = *v.get_ref();
-        if x.is_finite() {
-            Ok(x)
-        } else {
+        if !x.is_finite() {
             Err(self.error(v.span(), field, format!("must be a finite number, got {x}")))
+        } else if !in_range(x) {
+            Err(self.error(v.span(), field, format!("{TOO_LARGE}, got {x}")))
+        } else {
+            Ok(x)
         }
     }
 
@@ -309,10 +328,12 @@ impl Checker<'_> {
     /// Two finite numbers.
     fn pair(&self, v: &At<[f64; 2]>, field: &str) -> Result<nalgebra::Vector2<f64>, ScenarioError> {
         let [x, y] = *v.get_ref();
-        if x.is_finite() && y.is_finite() {
-            Ok(nalgebra::Vector2::new(x, y))
-        } else {
+        if !(x.is_finite() && y.is_finite()) {
             Err(self.error(v.span(), field, "must hold two finite numbers"))
+        } else if !(in_range(x) && in_range(y)) {
+            Err(self.error(v.span(), field, format!("{TOO_LARGE}, got [{x}, {y}]")))
+        } else {
+            Ok(nalgebra::Vector2::new(x, y))
         }
     }
 

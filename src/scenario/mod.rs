@@ -5,7 +5,8 @@
 //!
 //! The files are TOML (`comparisons/*.toml`, one scene each). Unknown keys, wrong types and
 //! impossible values are refused with the file, line, column and field, and so are the keys of
-//! the other systems. Each example below is a complete file, loaded by [`Scenario::parse`] as a
+//! the other systems. Every number must be finite and at most 1e50 in magnitude, so that the
+//! energies stay finite. Each example below is a complete file, loaded by [`Scenario::parse`] as a
 //! doc test, so it cannot go stale.
 //!
 //! ## A fork

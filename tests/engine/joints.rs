@@ -146,11 +146,13 @@ fn a_body_rapier_quarantines_is_reported_as_diverged() {
     // Masses of 1e-300 on a spring of 1e308: the first step's velocities overflow inside
     // rapier, which rolls the bodies back, zeroes their velocities and disables them. That
     // state is finite, so only the quarantine report can tell; the method must stop on it.
-    let s = crate::common::scenario(&crate::common::text(
+    // A file may hold no number beyond 1e50, so the stiffness is set after loading.
+    let mut s = crate::common::scenario(&crate::common::text(
         [1.0, 0.0, 0.0, 1.0, 0.0, 0.0],
         "duration = 0.1\ndt = 0.01\nsample_every = 0.01\nmethods = [\"rapier-projection-f64\", \"rapier-motor-f64\"]\nreference = \"rapier-projection-f64\"\n[bodies]\nm1 = 1e-300\nm2 = 1e-300",
-        "[forces]\nspring = { stiffness = 1e308, rest_length = 0.0 }",
+        "[forces]\nspring = { stiffness = 1.0, rest_length = 0.0 }",
     ));
+    s.fork_mut().forces.spring.as_mut().unwrap().stiffness = 1e308;
     for name in ["rapier-projection-f64", "rapier-motor-f64"] {
         let run = run_method(&s, nhfork::methods::MethodName::find(name).unwrap());
         let stop = run.stop.expect("the overflow stops the method");

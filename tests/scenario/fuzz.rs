@@ -9,7 +9,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use nhfork::scenario::{Scenario, ScenarioError};
+use nhfork::scenario::{Scenario, ScenarioError, SystemScene};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestError, TestRng, TestRunner};
 
@@ -116,7 +116,34 @@ fn check_refusal(text: &str, e: &ScenarioError) -> Result<(), String> {
         None if e.field.is_none() || e.position.is_none() => Err(format!(
             "a refusal of valid TOML must name the field and its place: {shown}"
         )),
-        None => Ok(()),
+        None => field_on_its_line(text, e),
+    }
+}
+
+/// A refusal placed on a `key = value` line names a field of that key (a value of an inline
+/// table or an array names the key the line starts with, and more). A missing key is on no
+/// line: toml places it at its table, and a key missing from the top level at 1:1.
+fn field_on_its_line(text: &str, e: &ScenarioError) -> Result<(), String> {
+    let (Some(field), Some((line, _))) = (&e.field, e.position) else {
+        return Ok(());
+    };
+    if e.message.starts_with("missing field") {
+        return Ok(());
+    }
+    let line_text = text.split('\n').nth(line - 1).unwrap_or_default().trim();
+    let Some((key, _)) = line_text.split_once('=') else {
+        return Ok(());
+    };
+    let key = key.trim();
+    if line_text.starts_with(['[', '#']) || key.contains(['"', '\'']) {
+        return Ok(());
+    }
+    let first = key.split('.').next().unwrap_or_default().trim();
+    match field.split(['.', '[']).any(|segment| segment == first) {
+        true => Ok(()),
+        false => Err(format!(
+            "the field is not the key `{key}` of line {line}: {e}"
+        )),
     }
 }
 
@@ -134,6 +161,14 @@ fn check_loaded(s: &Scenario) -> Result<(), String> {
             s.sample_intervals(),
             s.steps_per_sample()
         ));
+    }
+    let energy = match &s.system {
+        SystemScene::Fork(f) => f.energy(&f.initial_state()),
+        SystemScene::Sleigh(f) => f.energy(&f.initial_state()),
+        SystemScene::Bodies(f) => f.energy(&f.initial_state()),
+    };
+    if !energy.is_finite() {
+        return Err(format!("loaded with an initial energy of {energy}"));
     }
     Ok(())
 }
@@ -222,9 +257,10 @@ fn no_mutation_of_a_comparison_file_panics_the_parser_or_goes_unplaced() {
             failure(&files, &e)
         );
     }
-    // Every outcome is met, so that no check above is vacuous. Measured over three runs of
-    // 10,000 cases: 1572-1636 loaded, 4326-4381 not TOML, 2966-3016 refused as TOML, 1031-1112
-    // not UTF-8; each must be at least 1% of the cases (a margin of 10x on the least).
+    // Every outcome is met, so that no check above is vacuous. Measured over seven runs of
+    // 10,000 cases (2.0-5.0 s each): 1521-1601 loaded, 4310-4375 not TOML, 2962-3029 refused
+    // as TOML, 1043-1134 not UTF-8; each must be at least 1% of the cases (a margin of 10x on
+    // the least).
     for (n, what) in [
         (loaded, "loaded"),
         (syntax, "not TOML"),

@@ -305,3 +305,36 @@ fn a_file_that_is_not_utf8_is_refused_at_its_first_bad_byte() {
         "{shown}"
     );
 }
+
+#[test]
+fn a_number_too_large_for_its_energy_to_be_finite() {
+    // Found by tests/scenario/fuzz.rs: xi_dot = 1e200 loaded, with an initial energy of inf,
+    // and ran to a table of infinite errors. 1e50 is the largest magnitude.
+    for (key, line, field) in [
+        ("xi_dot", "xi_dot = 1e200", "initial.xi_dot"),
+        ("m1", "m1 = 1e51", "bodies.m1"),
+        ("x1", "x1 = -1e300", "initial.x1"),
+    ] {
+        let t = with(key, line);
+        let msg = refused_at(&t, line_of(&t, key), field);
+        assert!(msg.contains("at most 1e50 in magnitude"), "{msg}");
+    }
+    let t = format!("{GOOD}\n[forces]\ngravity = [0.0, -1e60]\n");
+    let t = t.replace("\"closed-form\", ", "");
+    refused_at(&t, line_of(&t, "gravity"), "forces.gravity");
+    // At the bound it loads.
+    Scenario::parse(&with("xi_dot", "xi_dot = 1e50"), "ok.toml").unwrap();
+}
+
+#[test]
+fn a_dotted_key_with_spaced_dots_is_named_without_the_spaces() {
+    // Found by tests/scenario/fuzz.rs: `0	.max_constraint_violation` was named with its tab.
+    let t = format!("{GOOD}\n[tolerances.chaplygin]\nbogus . max_energy_drift = 1.0\n");
+    let e = refused(&t);
+    assert_eq!(
+        e.field.as_deref(),
+        Some("tolerances.chaplygin.bogus.max_energy_drift"),
+        "{e}"
+    );
+    assert_eq!(e.position.map(|p| p.0), Some(line_of(&t, "bogus")), "{e}");
+}

@@ -248,13 +248,15 @@ impl Checker<'_> {
             ));
         }
         let [p, q] = *anchors.get_ref();
-        let finite = p.iter().chain(&q).all(|x| x.is_finite());
-        if !finite {
-            return Err(self.error(
-                anchors.span(),
-                &format!("{field}.anchors"),
-                "must hold two points of two finite numbers",
-            ));
+        let why = if !p.iter().chain(&q).all(|x| x.is_finite()) {
+            Some("must hold two points of two finite numbers")
+        } else if !p.iter().chain(&q).all(|&x| super::in_range(x)) {
+            Some(super::TOO_LARGE)
+        } else {
+            None
+        };
+        if let Some(why) = why {
+            return Err(self.error(anchors.span(), &format!("{field}.anchors"), why));
         }
         Ok(([i, j], [Vector2::from(p), Vector2::from(q)]))
     }

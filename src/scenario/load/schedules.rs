@@ -24,6 +24,9 @@ impl Checker<'_> {
             if r.iter().any(|x| !x.is_finite()) {
                 return Err(self.error(row.span(), &place, "every entry must be finite"));
             }
+            if r.iter().any(|&x| !super::in_range(x)) {
+                return Err(self.error(row.span(), &place, super::TOO_LARGE));
+            }
             if k == 0 && r[0] != 0.0 {
                 let message = format!("the first row's time must be 0, got {}", r[0]);
                 return Err(self.error(row.span(), &place, message));
