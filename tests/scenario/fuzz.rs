@@ -11,6 +11,7 @@ use std::time::Instant;
 
 use nhfork::scenario::{Scenario, ScenarioError, SystemScene};
 use proptest::prelude::*;
+use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestError, TestRng, TestRunner};
 
 mod mutate;
@@ -184,12 +185,15 @@ enum Outcome {
     NotUtf8,
 }
 
-/// Parses `bytes` (through a file when they are not UTF-8) and judges the outcome.
-fn judge(bytes: &[u8], scratch: &Path) -> Result<Outcome, String> {
+/// The parser under test.
+type Parser = fn(&str, &str) -> Result<Scenario, ScenarioError>;
+
+/// Parses `bytes` with `parse` (through a file when they are not UTF-8) and judges the outcome.
+fn judge(bytes: &[u8], scratch: &Path, parse: Parser) -> Result<Outcome, String> {
     let Ok(text) = std::str::from_utf8(bytes) else {
         return judge_not_utf8(bytes, scratch).map(|()| Outcome::NotUtf8);
     };
-    match catch_unwind(AssertUnwindSafe(|| Scenario::parse(text, ORIGIN))) {
+    match catch_unwind(AssertUnwindSafe(|| parse(text, ORIGIN))) {
         Err(panic) => Err(format!("the parser panicked: {}", panic_text(&panic))),
         Ok(Ok(s)) => check_loaded(&s).map(|()| Outcome::Loaded),
         Ok(Err(e)) => check_refusal(text, &e).map(|()| match syntax_error_at(text) {
@@ -240,7 +244,7 @@ fn no_mutation_of_a_comparison_file_panics_the_parser_or_goes_unplaced() {
     let counts = std::cell::RefCell::new([0usize; 4]);
     let start = Instant::now();
     let result = runner(seed, cases).run(&case(files.len()), |(file, changes)| {
-        let outcome = judge(&apply(&files[file].1, &changes), &scratch);
+        let outcome = judge(&apply(&files[file].1, &changes), &scratch, Scenario::parse);
         let outcome = outcome.map_err(TestCaseError::fail)?;
         counts.borrow_mut()[outcome as usize] += 1;
         Ok(())
@@ -281,4 +285,34 @@ fn failure(files: &[(String, Vec<u8>)], e: &TestError<(usize, Vec<Mutation>)>) -
         ),
         TestError::Abort(why) => format!("aborted: {why}"),
     }
+}
+
+#[test]
+fn a_panic_in_the_parser_is_a_failing_case() {
+    let scratch = crate::common::fresh_dir("fuzz-panic").join("not-utf8.toml");
+    let panics: Parser = |_, _| panic!("deliberate");
+    let e = judge(b"dt = 1.0", &scratch, panics).unwrap_err();
+    assert_eq!(e, "the parser panicked: deliberate");
+    assert!(matches!(
+        judge(b"dt = 1.0", &scratch, Scenario::parse),
+        Ok(Outcome::Invalid)
+    ));
+}
+
+#[test]
+fn a_seed_replays_its_cases() {
+    let files = originals();
+    let draw = |seed: u64| -> Vec<String> {
+        let mut runner = runner(seed, 1);
+        (0..100)
+            .map(|_| {
+                format!(
+                    "{:?}",
+                    case(files.len()).new_tree(&mut runner).unwrap().current()
+                )
+            })
+            .collect()
+    };
+    assert_eq!(draw(7), draw(7));
+    assert_ne!(draw(7), draw(8));
 }
