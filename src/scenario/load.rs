@@ -24,9 +24,24 @@ use super::{
 /// Reads and validates a scenario file.
 pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path)
+    let bytes = std::fs::read(path)
         .map_err(|e| ScenarioError::file(&origin, format!("cannot read the file: {e}")))?;
-    parse(&text, &origin)
+    let text = std::str::from_utf8(&bytes).map_err(|e| not_utf8(&origin, &bytes, &e))?;
+    parse(text, &origin)
+}
+
+/// The refusal of a file that is not UTF-8, at its first byte that is not.
+fn not_utf8(origin: &str, bytes: &[u8], e: &std::str::Utf8Error) -> ScenarioError {
+    let good = e.valid_up_to();
+    let valid = std::str::from_utf8(&bytes[..good]).unwrap_or_default();
+    let byte = bytes.get(good).copied().unwrap_or_default();
+    ScenarioError::at(
+        origin,
+        valid,
+        Some(good..good),
+        None,
+        format!("the file is not UTF-8 text: byte 0x{byte:02x} here begins no character"),
+    )
 }
 
 /// Validates scenario text: the `system` key first, then the whole file as that system's.
@@ -57,12 +72,18 @@ fn field_at(text: &str, offset: usize) -> Option<String> {
     let offset = offset.min(text.len());
     let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
     let line_end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);
+    if header(&text[line_start..line_end]).is_some() {
+        return header_key(&text[line_start..line_end], offset - line_start);
+    }
     let line = text[line_start..line_end].trim();
     let (key, _) = line.split_once('=')?;
     let key = key.trim().trim_matches('"');
     if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
         return None;
     }
+    // A dotted key may space its dots: `a . b` is `a.b`.
+    let key: Vec<&str> = key.split('.').map(|k| k.trim().trim_matches('"')).collect();
+    let key = key.join(".");
     let before = &text[..line_start];
     let table = before
         .lines()
@@ -72,6 +93,48 @@ fn field_at(text: &str, offset: usize) -> Option<String> {
         Some(t) if !t.is_empty() => format!("{t}.{key}"),
         _ => key.to_string(),
     })
+}
+
+/// The dotted key of a `[table]` header up to the key at byte `offset` of the line: `bodies.x`
+/// for the `x` of `[bodies.x]`, which toml places an unknown key of a header at.
+fn header_key(line: &str, offset: usize) -> Option<String> {
+    let end = line[offset..]
+        .find(['.', ']'])
+        .map_or(line.len(), |i| offset + i);
+    let path: Vec<&str> = line[..end]
+        .trim_start()
+        .trim_start_matches('[')
+        .split('.')
+        .map(|k| k.trim().trim_matches(['"', '\'']))
+        .collect();
+    (!path.iter().any(|k| k.is_empty())).then(|| path.join("."))
+}
+
+/// The key toml's "missing field `key`" names.
+fn missing_key(message: &str) -> Option<&str> {
+    message
+        .strip_prefix("missing field `")?
+        .split_once('`')
+        .map(|(key, _)| key)
+}
+
+/// The dotted path of the key `key` missing from the table toml places at `span`: a
+/// `[table]` header, an inline table on a `key = value` line, or (an empty span) the top level.
+fn missing_field(text: &str, span: Range<usize>, key: &str) -> String {
+    if span.is_empty() {
+        return key.to_string();
+    }
+    let offset = span.start.min(text.len());
+    let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);
+    let table = match header(&text[line_start..line_end]) {
+        Some(h) => Some(table_path(h, &text[..line_end])),
+        None => field_at(text, offset),
+    };
+    match table {
+        Some(t) if !t.is_empty() => format!("{t}.{key}"),
+        _ => key.to_string(),
+    }
 }
 
 /// The header of a `[table]` or `[[array]]` line, without its comment.
@@ -103,6 +166,20 @@ fn table_path(header_line: &str, before: &str) -> String {
     }
 }
 
+/// The largest magnitude of a number of a scenario. An energy is a sum over the bodies of
+/// products of three inputs (m v², k d², m g y), so 1e50 keeps it finite with a margin of 1e150
+/// (f64 overflows at 1.8e308); beyond, a file loaded and ran with an infinite energy.
+pub(super) const MAX_MAGNITUDE: f64 = 1e50;
+
+/// The refusal of a finite number beyond [`MAX_MAGNITUDE`].
+pub(super) const TOO_LARGE: &str = "must be at most 1e50 in magnitude (so that the energies stay \
+                                    finite)";
+
+/// Finite and at most [`MAX_MAGNITUDE`] in magnitude.
+pub(super) fn in_range(x: f64) -> bool {
+    x.is_finite() && x.abs() <= MAX_MAGNITUDE
+}
+
 /// `whole / part` as an integer, if it is one to within rounding of the decimal inputs.
 pub(super) fn whole_multiple(whole: f64, part: f64) -> Option<usize> {
     let ratio = whole / part;
@@ -128,10 +205,12 @@ impl Checker<'_> {
 
     fn finite(&self, v: &At<f64>, field: &str) -> Result<f64, ScenarioError> {
         let x = *v.get_ref();
-        if x.is_finite() {
-            Ok(x)
-        } else {
+        if !x.is_finite() {
             Err(self.error(v.span(), field, format!("must be a finite number, got {x}")))
+        } else if !in_range(x) {
+            Err(self.error(v.span(), field, format!("{TOO_LARGE}, got {x}")))
+        } else {
+            Ok(x)
         }
     }
 
@@ -166,8 +245,11 @@ impl Checker<'_> {
     fn toml<T: DeserializeOwned>(&self, kind: Option<SystemKind>) -> Result<T, ScenarioError> {
         toml::from_str(self.text).map_err(|e| {
             let span = e.span();
-            let field = span.clone().and_then(|s| field_at(self.text, s.start));
             let mut message = e.message().trim().to_string();
+            let field = span.clone().and_then(|s| match missing_key(&message) {
+                Some(key) => Some(missing_field(self.text, s, key)),
+                None => field_at(self.text, s.start),
+            });
             if let (Some(kind), Some(field)) = (kind, &field)
                 && message.starts_with("unknown field")
                 && let Some(owner) = other_system_of(kind, field)
@@ -246,10 +328,12 @@ impl Checker<'_> {
     /// Two finite numbers.
     fn pair(&self, v: &At<[f64; 2]>, field: &str) -> Result<nalgebra::Vector2<f64>, ScenarioError> {
         let [x, y] = *v.get_ref();
-        if x.is_finite() && y.is_finite() {
-            Ok(nalgebra::Vector2::new(x, y))
-        } else {
+        if !(x.is_finite() && y.is_finite()) {
             Err(self.error(v.span(), field, "must hold two finite numbers"))
+        } else if !(in_range(x) && in_range(y)) {
+            Err(self.error(v.span(), field, format!("{TOO_LARGE}, got [{x}, {y}]")))
+        } else {
+            Ok(nalgebra::Vector2::new(x, y))
         }
     }
 

@@ -3,6 +3,7 @@ mod boxes;
 mod comparisons;
 mod drives;
 mod friction;
+mod fuzz;
 mod refused;
 mod sleigh;
 mod walls;
