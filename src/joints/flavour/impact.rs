@@ -17,6 +17,12 @@ use super::touch::ContactFace;
 use super::{Real, real, wide};
 use crate::joints::dense;
 
+/// Contacts this many touch tolerances apart or closer at an impact are met in it together
+/// (a box squeezed between a pusher and a wall, whose two impacts would otherwise follow each
+/// other by a billionth of the step, on and on): about 1e-6 of the step at the fastest body's
+/// speed.
+const SIMULTANEOUS: f64 = 1e4;
+
 /// Impacts allowed in one step of one group; more means they accumulate (a body coming to
 /// rest on an obstacle), which an impact law does not describe.
 pub const MAX_IMPACTS_PER_STEP: usize = 16;
@@ -255,7 +261,8 @@ impl GroupSolver<'_> {
             .s
             .contacts
             .iter()
-            .filter(|c| wide(c.dist) <= touch && !stage.holds(c.id()) && !stage.covers(c))
+            .filter(|c| wide(c.dist) <= SIMULTANEOUS * touch)
+            .filter(|c| !stage.holds(c.id()) && !stage.covers(c))
             .filter_map(|c| Some((*c, self.contact_row(c)?)))
             .collect();
         let before: Vec<f64> = touching.iter().map(|(_, r)| r.apply(self.vel)).collect();
@@ -547,16 +554,7 @@ impl GroupSolver<'_> {
         let touch = self.touch_tolerance(h);
         loop {
             let rest = h - done;
-            self.s.horizon = rest;
-            self.s.warm.clear();
-            self.s.warm.extend_from_slice(lambda);
-            let mut ignore = self.penetrating_apart(stage.field, touch);
-            ignore.extend(stage.held_pairs());
-            self.s.covering.clear();
-            let covering = (stage.held_faces.iter())
-                .chain(stage.resting.iter().flat_map(|(new, _)| new.iter()))
-                .map(|o| (o.id, o.distance > 0.0));
-            self.s.covering.extend(covering);
+            let ignore = self.begin_piece(rest, touch, &stage, lambda);
             for (p, (q, v)) in self
                 .s
                 .probe
@@ -592,7 +590,7 @@ impl GroupSolver<'_> {
                 self.s.probe[i] = self.s.q0[i].drifted(self.vel[i], tau);
                 self.vel[i] = self.vel[i].plus(self.kick[i]);
             }
-            self.contacts_at(stage.field, touch);
+            self.contacts_at(stage.field, SIMULTANEOUS * touch);
             self.s.impulse.fill(0.0);
             self.hold_grazing(joints, touch, &mut stage);
             if self.impact_law(joints, touch, done + tau, &mut stage)? {
@@ -616,6 +614,29 @@ impl GroupSolver<'_> {
             self.drift_over_pieces(h, h - done);
         }
         self.check_finite()
+    }
+
+    /// A piece of `rest` from `q0` begins: its trials' horizon and warm start, the contacts
+    /// held at its start, and those its search passes by (returned: the held ones, and those
+    /// already in without closing).
+    fn begin_piece(
+        &mut self,
+        rest: f64,
+        touch: f64,
+        stage: &ContactStage,
+        lambda: &[f64],
+    ) -> Vec<ContactId> {
+        self.s.horizon = rest;
+        self.s.warm.clear();
+        self.s.warm.extend_from_slice(lambda);
+        let mut ignore = self.penetrating_apart(stage.field, touch);
+        ignore.extend(stage.held_pairs());
+        self.s.covering.clear();
+        let covering = (stage.held_faces.iter())
+            .chain(stage.resting.iter().flat_map(|(new, _)| new.iter()))
+            .map(|o| (o.id, o.distance > 0.0));
+        self.s.covering.extend(covering);
+        ignore
     }
 
     /// A body crossed within the piece though its end is clear: where parry's cast of the

@@ -148,7 +148,7 @@ impl Checker<'_> {
             return Err(self.error(
                 e.span(),
                 field,
-                &format!("a box's half-extents must be finite and positive, got [{x}, {y}]"),
+                format!("a box's half-extents must be finite and positive, got [{x}, {y}]"),
             ));
         }
         Ok(Some(Vector2::new(x, y)))
@@ -386,14 +386,15 @@ impl Checker<'_> {
         let name = |i: usize| body(i).map_or(format!("{i}"), |b| format!("`{}`", b.name.get_ref()));
         match e {
             BodiesError::ColliderInWall { body: i, wall, gap } => format!(
-                "the {} of body {} (at {}) starts {:.3e} inside walls[{wall}]: every collider \
-                 must start clear of every wall",
-                body(*i).map_or("collider", |b| if b.half_extents.is_some() {
+                "the {} of body {} ({} at {}) starts {:.3e} inside walls[{wall}]: every \
+                 collider must start clear of every wall",
+                if body(*i).is_some_and(|b| b.half_extents.is_some()) {
                     "box"
                 } else {
                     "disk"
-                }),
+                },
                 name(*i),
+                collider_size(body(*i)),
                 body(*i).map_or("?".into(), |b| point(Vector2::from(*b.position.get_ref()))),
                 -gap
             ),
@@ -450,4 +451,17 @@ fn anchors_at_start(raw: &Raw, k: usize) -> String {
         format!("`{name}`'s at {world}")
     };
     format!("{}, {}", at(0), at(1))
+}
+
+/// A body's collider's size as the file gives it: `radius 0.2`, or `half-extents [0.2, 0.1]`.
+fn collider_size(body: Option<&RawBody>) -> String {
+    let half = body
+        .and_then(|b| b.half_extents.as_ref())
+        .map(|e| *e.get_ref());
+    let radius = body.and_then(|b| b.radius.as_ref()).map(|r| *r.get_ref());
+    match (radius, half) {
+        (Some(r), _) => format!("radius {r}"),
+        (None, Some([x, y])) => format!("half-extents [{x}, {y}]"),
+        (None, None) => "no collider".into(),
+    }
 }
