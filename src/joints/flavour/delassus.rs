@@ -17,6 +17,11 @@ const MAX_SWEEPS: usize = 1_000;
 /// at which a phase has converged: round-off.
 const SWEEP_TOLERANCE: f64 = 64.0 * f64::EPSILON;
 
+/// A last sweep's relative change of the contact velocities at which sweeps that ran out are
+/// taken as settled: Gauss–Seidel converges linearly, and on a nearly singular set of contacts
+/// (a box squeezed between two others) it can stall a little above the round-off.
+const STALLED_SETTLES: f64 = 1e-10;
+
 /// The touching contacts' Delassus system through the joints. Contact k has the normal row
 /// 2k and the tangential row 2k + 1 (t = perp(n)); with W = M⁻¹ − M⁻¹Aᵀ(AM⁻¹Aᵀ)⁻¹AM⁻¹,
 /// D = G W Gᵀ, and the contacts' velocities are v = v⁰ + D P for impulses P, v⁰ = G u⁰ with
@@ -229,6 +234,11 @@ impl Delassus {
             }
             (change, last) = (moved / floor * SWEEP_TOLERANCE, moved);
             start.copy_from_slice(v);
+        }
+        if change <= STALLED_SETTLES {
+            // Linear convergence stalled this close: the velocities are the law's to far
+            // below anything a step's motion shows.
+            return Ok(());
         }
         Err(Some(change))
     }

@@ -17,11 +17,11 @@ use super::touch::ContactFace;
 use super::{Real, real, wide};
 use crate::joints::dense;
 
-/// Contacts this many touch tolerances apart or closer at an impact are met in it together
-/// (a box squeezed between a pusher and a wall, whose two impacts would otherwise follow each
-/// other by a billionth of the step, on and on): about 1e-6 of the step at the fastest body's
-/// speed.
-const SIMULTANEOUS: f64 = 1e4;
+/// Contacts that would close within this share of the step at the fastest body's speed (or
+/// within the touch tolerance) at an impact are met in it together: a box squeezed between a
+/// pusher and a wall, whose two impacts would otherwise follow each other by a billionth of
+/// the step, on and on.
+const SIMULTANEOUS: f64 = 1e-6;
 
 /// Impacts allowed in one step of one group; more means they accumulate (a body coming to
 /// rest on an obstacle), which an impact law does not describe.
@@ -251,7 +251,7 @@ impl GroupSolver<'_> {
     fn impact_law(
         &mut self,
         joints: &[JointSlots],
-        touch: f64,
+        (touch, near): (f64, f64),
         time: f64,
         stage: &mut ContactStage,
     ) -> Result<bool, GroupFailure> {
@@ -261,7 +261,7 @@ impl GroupSolver<'_> {
             .s
             .contacts
             .iter()
-            .filter(|c| wide(c.dist) <= SIMULTANEOUS * touch)
+            .filter(|c| wide(c.dist) <= touch.max(near))
             .filter(|c| !stage.holds(c.id()) && !stage.covers(c))
             .filter_map(|c| Some((*c, self.contact_row(c)?)))
             .collect();
@@ -529,7 +529,7 @@ impl GroupSolver<'_> {
         let touch = self.touch_tolerance(0.0);
         self.contacts_at(stage.field, touch);
         let mut stage = stage;
-        self.impact_law(joints, touch, time, &mut stage)?;
+        self.impact_law(joints, (touch, touch), time, &mut stage)?;
         self.check_finite()
     }
 
@@ -552,6 +552,8 @@ impl GroupSolver<'_> {
         self.start(joints, h, field, lambda)?;
         let (mut done, mut pieces) = (0.0, 0);
         let touch = self.touch_tolerance(h);
+        let speed = self.s.v0.iter().fold(0.0f64, |a, v| a.max(v.lin.norm()));
+        let near = touch.max(SIMULTANEOUS * speed * h);
         loop {
             let rest = h - done;
             let ignore = self.begin_piece(rest, touch, &stage, lambda);
@@ -590,10 +592,10 @@ impl GroupSolver<'_> {
                 self.s.probe[i] = self.s.q0[i].drifted(self.vel[i], tau);
                 self.vel[i] = self.vel[i].plus(self.kick[i]);
             }
-            self.contacts_at(stage.field, SIMULTANEOUS * touch);
+            self.contacts_at(stage.field, near);
             self.s.impulse.fill(0.0);
             self.hold_grazing(joints, touch, &mut stage);
-            if self.impact_law(joints, touch, done + tau, &mut stage)? {
+            if self.impact_law(joints, (touch, near), done + tau, &mut stage)? {
                 self.add_impulses(out);
             } else {
                 self.hold_pressed(joints, touch, &mut stage);
