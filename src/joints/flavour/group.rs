@@ -22,8 +22,11 @@ const NEWTON_TOLERANCE: f64 = 1e-12;
 
 /// A piece of the step at most this share of what is left of it (a trial of the time of
 /// impact's search) takes a locked axis' motion at first order: its Φ(q₁) − Φ(q₀), from
-/// positions rounded to their ulp, would carry a round-off of ε |q| / h into the equations.
-const LINEAR_PIECE: f64 = 1e-6;
+/// positions rounded to their ulp, would carry a round-off of ε |q| / h into the equations,
+/// which at small steps passes Newton's tolerance and sets a skidding row's slip flickering
+/// (at dt = 1/3840, a trial of 5e-10 s); the first order's own error there, O(h²) in the
+/// equations, moves a trial's end by O(h³).
+const LINEAR_PIECE: f64 = 1e-3;
 
 /// Why a group's solve failed, in the group's own indices; the set names the joints.
 #[derive(Clone, Debug, PartialEq)]
@@ -101,7 +104,8 @@ pub(super) struct Scratch {
     /// one that opens never stops the search.
     pub(super) grazing: Vec<super::contacts::ContactId>,
     /// The contacts held at the current piece's start, and whether each holds a point (a
-    /// disk's): another feature of such a pair does not stop the search (`impact.rs`).
+    /// disk's), with a disk's contacts already in without closing: another feature of such a
+    /// pair does not stop the search (`impact.rs`).
     pub(super) covering: Vec<(super::contacts::ContactId, bool)>,
     /// The (bodies, rows) the buffers were last sized for.
     sized: (usize, usize),

@@ -631,9 +631,9 @@ impl GroupSolver<'_> {
         self.s.horizon = rest;
         self.s.warm.clear();
         self.s.warm.extend_from_slice(lambda);
+        self.s.covering.clear();
         let mut ignore = self.penetrating_apart(stage.field, touch);
         ignore.extend(stage.held_pairs());
-        self.s.covering.clear();
         let covering = (stage.held_faces.iter())
             .chain(stage.resting.iter().flat_map(|(new, _)| new.iter()))
             .map(|o| (o.id, o.distance > 0.0));
@@ -685,8 +685,9 @@ impl GroupSolver<'_> {
     }
 
     /// The contacts already penetrating beyond `touch` at the piece's start `q0` without
-    /// closing (left behind by a late step): they do not start a search. Those within `touch`
-    /// that do not close go into `grazing`.
+    /// closing (left behind by a late step): they do not start a search, nor does another
+    /// feature of the pair of such a disk. Those within `touch` that do not close go into
+    /// `grazing`.
     fn penetrating_apart(&mut self, field: &dyn ContactField, touch: f64) -> Vec<ContactId> {
         self.s.probe.clone_from(&self.s.q0);
         self.contacts_at(field, touch);
@@ -697,7 +698,7 @@ impl GroupSolver<'_> {
             self.contact_row(c)
                 .is_none_or(|r| r.apply(&self.s.v0) >= limit)
         };
-        let ignore = (contacts.iter())
+        let ignore: Vec<ContactId> = (contacts.iter())
             .filter(|c| wide(c.dist) < -touch && opening(c, 0.0))
             .map(|c| c.id())
             .collect();
@@ -706,6 +707,11 @@ impl GroupSolver<'_> {
             .map(|c| c.id())
             .collect();
         self.s.grazing = grazing;
+        // A disk's pair touches at one point, whichever feature parry names it by next.
+        let round = (contacts.iter())
+            .filter(|c| ignore.contains(&c.id()) && (c.rounding > 0.0 || c.other_rounding > 0.0))
+            .map(|c| (c.id(), true));
+        self.s.covering.extend(round);
         self.s.contacts = contacts;
         ignore
     }
