@@ -207,12 +207,26 @@
 //!   closed (e = 0, or bounces that would land within a step), or that the forces press
 //!   closed from rest, is held as a holonomic row of its group at the step's order, and let
 //!   go when its impulse would pull or its point leaves the face it is held on (a box sliding
-//!   off a table's end). A pair touches at up to two points, parry's contact manifold (a box
-//!   lying on a floor, at both corners), each held where one side touches with a face and
-//!   the other with a point fixed in its body, or both with points, one rounded (a disk on
-//!   a disk, held by their distance) ([`ContactFace`]): the rows are exact. A contact whose
-//!   row the others already hold (a box's side flat on a wall, along its knife edge) is left
-//!   to them.
+//!   off a table's end). What presses a contact is the pair's relative acceleration under the
+//!   forces (rapier's, and the field's: a drive) through the group's rows as they hold: a
+//!   robot pushes a row of boxes, each box pressed through the one behind it
+//!   (`tests/plugin/pushing.rs`). A pair touches at up to two points, parry's contact
+//!   manifold (a box lying on a floor, at both corners; a box tilted on a box, a corner of
+//!   each on the other's face), each held where one side touches with a face and the other
+//!   with a point fixed in its body, or both with points, one rounded (a disk on a disk, held
+//!   by their distance) ([`ContactFace`]): the rows are exact. A contact whose row the others
+//!   already hold (a box's side flat on a wall, along its knife edge), or a third of a pair
+//!   held at two, is left to them; a disk held on a box's corner that reaches its face (or
+//!   the other way) is the same point, held as it is until the step ends. Within a step:
+//!   - contacts that would close within 1e-6 of the step of each other meet in one impact
+//!     (a box squeezed between a pusher and a wall);
+//!   - a contact that touches without closing at a piece's start stops the search for the
+//!     next impact only once the motion takes it in beyond the touch tolerance, and is then
+//!     held (pressed by whatever presses it); one that opens never stops it;
+//!   - the search's trials take back only their share of a locked axis' error at their start
+//!     (the rest of the step takes the rest), each from the multipliers of the piece's start,
+//!     and a trial shorter than 1e-3 of what is left of the step takes the rows' motion at
+//!     first order, where the difference of two Φ would be round-off.
 //! - Friction at a held contact (the pair's μ, combined as rapier combines it): a velocity
 //!   row of the slip of the two bodies' material points at the contact, after its normal
 //!   row, bounded by μ times the normal force (one row for the points of a face, bounded by

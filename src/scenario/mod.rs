@@ -91,7 +91,7 @@
 //! `friction` gives every collider Coulomb's coefficient μ (finite, ≥ 0; rapier combines two
 //! equal ones to the same). The rapier methods take it: `rapier-motor-*` in rapier's own
 //! contact solve, the others in the plugin's impact law with friction (Poisson's restitution,
-//! each phase a Coulomb problem; contacts held at rest slide without friction). The reference
+//! each phase a Coulomb problem; contacts held at rest stick and slide by Coulomb). The reference
 //! solvers' impact laws are frictionless, so a file with `friction` > 0 that lists one of
 //! them in `methods` or as `reference` is refused; it must name a rapier method as
 //! `reference`, and its default `methods` are the rapier methods alone.
@@ -169,6 +169,8 @@
 //! velocity = [0.0, 0.0]      # of the centre of mass
 //! omega = 0.0
 //! radius = 0.1               # optional: a disk about the centre of mass, which collides
+//! # half_extents = [0.2, 0.1]  # optional instead: a box about it, its sides along the body's
+//! #                            # axes (rapier methods only: the reference solvers model disks)
 //! fixed = true               # optional, default false: the body keeps its pose
 //!
 //! [[body]]
@@ -208,12 +210,12 @@
 //! [forces]
 //! gravity = [0.0, -1.0]
 //!
-//! [[walls]]                  # as the fork's; no disk may start inside or touching one
+//! [[walls]]                  # as the fork's; no collider may start inside or touching one
 //! point = [0.0, -1.0]
 //! normal = [0.0, 1.0]
 //!
 //! [contacts]
-//! restitution = 0.5          # for the walls and between disks; default 1.0
+//! restitution = 0.5          # for the walls and between colliders; default 1.0
 //! friction = 0.0             # Coulomb's μ ≥ 0, likewise; default 0.0 (see the fork's)
 //!
 //! [tolerances.rapier-geometric-f64]
@@ -249,7 +251,9 @@
 //! ½ Δvᵀ M Δv (Gauss; [`crate::bodies::project_velocities`]), and the run says how far each
 //! body's velocity moved wherever that is more than 1e-12 ([`PlanarScene::moves`]). With contacts (a moving disk and
 //! a wall, or two disks), `mclachlan-perlmutter` is refused; the plugin's methods solve every
-//! contact, the disks of two moving bodies too.
+//! contact, the disks of two moving bodies too. A box (`half_extents`) is the rapier methods'
+//! alone: the reference solvers' contacts are disks', so a file with a box must list rapier
+//! methods and name one as `reference` (`comparisons/robot.toml`).
 //!
 //! ### Blades that skid
 //!
