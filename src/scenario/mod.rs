@@ -169,8 +169,8 @@
 //! velocity = [0.0, 0.0]      # of the centre of mass
 //! omega = 0.0
 //! radius = 0.1               # optional: a disk about the centre of mass, which collides
-//! # half_extents = [0.2, 0.1]  # optional instead: a box about it, its sides along the body's
-//! #                            # axes (rapier methods only: the reference solvers model disks)
+//! ## half_extents = [0.2, 0.1] # optional instead: a box about it, its sides along the body's
+//! ##                           # axes (rapier methods only: the reference solvers model disks)
 //! fixed = true               # optional, default false: the body keeps its pose
 //!
 //! [[body]]
