@@ -456,3 +456,54 @@ fn a_pair_the_users_contact_filter_drops_is_no_contact_for_the_joints_either() {
         }
     }
 }
+
+/// A tractor and a trailer whose boxes overlap at the hitch, rapier's revolute between them
+/// with contacts turned off (`contacts_enabled(false)`), as a game builds a hitch: the joints
+/// find no contact between them either, so the pair is not pushed apart or held against the
+/// hitch (which lost rank before: a contact row beside the revolute's), and the hitch stays
+/// closed as it turns.
+#[test]
+fn a_hitch_with_contacts_off_keeps_its_bodies_from_touching() {
+    let mut world = top_down(1.0 / 60.0);
+    let speed = Vector::new(1.0, 0.0);
+    let tractor = body(
+        &mut world,
+        Vector::ZERO,
+        speed,
+        ColliderBuilder::cuboid(0.4, 0.2),
+    );
+    let trailer = body(
+        &mut world,
+        Vector::new(-0.75, 0.0),
+        speed,
+        ColliderBuilder::cuboid(0.4, 0.2),
+    );
+    world.bodies[tractor].set_angvel(0.5, true);
+    let hitch = RevoluteJointBuilder::new()
+        .local_anchor1(Vector::new(-0.35, 0.0))
+        .local_anchor2(Vector::new(0.4, 0.0))
+        .contacts_enabled(false);
+    world.impulse_joints.insert(tractor, trailer, hitch, true);
+    let mut joints = NonholonomicJointSet::new();
+    for b in [tractor, trailer] {
+        joints.insert(KnifeEdge::new(b, Blade::Fixed(Vector::X)));
+    }
+    let mut solver = NonholonomicSolver::new();
+    let mut worst = 0.0f64;
+    for step in 0..240 {
+        solver
+            .step_world(&mut joints, &mut world, &())
+            .unwrap_or_else(|e| panic!("step {step}: {e}"));
+        assert_eq!(
+            solver.impacts().len(),
+            0,
+            "step {step}: an impact at the hitch"
+        );
+        let at = |b: RigidBodyHandle, p: Vector| world.bodies[b].position() * p;
+        let gap =
+            (at(tractor, Vector::new(-0.35, 0.0)) - at(trailer, Vector::new(0.4, 0.0))).length();
+        worst = worst.max(gap);
+    }
+    // Measured: 2.8e-16 m.
+    assert!(worst < 1e-12, "the hitch opened by {worst:e}");
+}

@@ -239,8 +239,9 @@ impl Finder<'_, '_> {
     }
 
     /// Whether rapier would let the two colliders touch and respond: their collision and
-    /// (the user's) solver groups, neither a half-space on a moving body, and the user's
-    /// contact filter where either collider asks for it.
+    /// (the user's) solver groups, neither a half-space on a moving body, no joint between
+    /// their bodies that turns contacts off, and the user's contact filter where either
+    /// collider asks for it.
     fn may_touch(
         &self,
         ch: ColliderHandle,
@@ -251,7 +252,17 @@ impl Finder<'_, '_> {
         co.collision_groups().test(other.collision_groups())
             && (self.groups)(ch, co).test((self.groups)(oh, other))
             && co.shape().shape_type() != ShapeType::HalfSpace
+            && !self.joined_without_contacts(co, other)
             && self.filter_lets_through(ch, co, oh, other)
+    }
+
+    /// Whether one of rapier's impulse joints between the two colliders' bodies turns their
+    /// contacts off (`contacts_enabled(false)`, a hitch), as rapier's narrow phase reads it.
+    fn joined_without_contacts(&self, co: &Collider, other: &Collider) -> bool {
+        let (Some(a), Some(b)) = (co.parent(), other.parent()) else {
+            return false;
+        };
+        (self.world.impulse_joints.joints_between(a, b)).any(|(_, j)| !j.data.contacts_enabled)
     }
 
     /// The user's `filter_contact_pair`, as rapier's narrow phase calls it: a pair it drops, or
