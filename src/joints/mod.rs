@@ -498,6 +498,8 @@ macro_rules! flavour {
             mod parallel;
             mod rapier_joints;
             mod resting;
+            #[cfg(feature = "serde")]
+            mod resume;
             mod set;
             mod settle;
             mod skid;
@@ -526,6 +528,10 @@ macro_rules! flavour {
                 Blade, JointImpulse, JointKind, KnifeEdge, NonholonomicJoint, Orthogonality,
             };
             pub use rapier_joints::RapierJoints;
+            #[cfg(feature = "serde")]
+            pub use resume::{
+                ResumedWorld, SNAPSHOT_FORMAT, SavedWorld, SnapshotFormatError, SolverState, WorldSnapshot,
+            };
             pub use set::{NonholonomicJointHandle, NonholonomicJointSet};
             pub use settle::POSITION_TOLERANCE;
             pub use solver::{Integrator, NonholonomicSolver, RANK_TOLERANCE};

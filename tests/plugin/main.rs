@@ -18,6 +18,8 @@ mod plain_bodies;
 mod prelude;
 #[cfg(feature = "f64")]
 mod resting;
+#[cfg(feature = "serde")]
+mod resume;
 #[cfg(feature = "f64")]
 mod serde;
 #[cfg(feature = "f64")]

@@ -11,6 +11,7 @@ use super::wide;
 
 /// How a rapier joint's frames lock its bodies: which axis of the first body's joint frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(super) enum Axis {
     /// The second frame's origin along the first frame's x axis.
     #[default]
@@ -32,6 +33,7 @@ pub(super) enum Axis {
 /// One locked axis of a rapier joint, in f64: the joint's frames in their bodies, each from
 /// its body's origin as rapier keeps them.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(super) struct LockedAxis {
     pub axis: Axis,
     /// The frames' origins in their bodies' frames.

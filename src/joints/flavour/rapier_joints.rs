@@ -28,6 +28,7 @@ pub enum RapierJoints {
 /// The rapier joints in a solver's groups, whether it took them out of rapier's solve, and
 /// how rapier's set looked then.
 #[derive(Clone, Debug, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(super) struct Taken {
     /// The joints in the groups, sorted.
     held: Vec<ImpulseJointHandle>,

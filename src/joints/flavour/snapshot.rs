@@ -10,6 +10,7 @@ use super::wide;
 
 /// A velocity of one body: linear (of the centre of mass) and angular.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(super) struct Vel {
     pub lin: Vector2<f64>,
     pub ang: f64,
@@ -252,6 +253,7 @@ fn knife_row(slot: usize, n: Vector2<f64>, lever: Vector2<f64>) -> Row {
 
 /// What a row constrains: one of the set's joints, or one locked axis of a rapier joint.
 #[derive(Clone, Copy, Debug)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(super) enum RowKind {
     Joint(JointKind),
     Locked(LockedAxis),
@@ -259,6 +261,7 @@ pub(super) enum RowKind {
 
 /// One row of a group, and which slots its bodies take in the group.
 #[derive(Clone, Copy, Debug)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(super) struct JointSlots {
     pub kind: RowKind,
     pub slots: [Option<usize>; 2],

@@ -98,6 +98,7 @@ impl Default for StepStage {
 /// One grouped body's velocity as the last geometric end wrote it, and the one the next
 /// start drifts with instead (`carry.rs`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(super) struct Carried {
     /// As rapier holds it.
     pub written: Vel,

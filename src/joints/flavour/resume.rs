@@ -1,0 +1,414 @@
+//! Saving a world mid-run and resuming it bit for bit (feature `serde`): rapier's world, the
+//! joint set and what the solver carries from one step to the next, under a format tag that
+//! a snapshot of another layout or precision fails to match.
+//!
+//! The solver keeps between steps its groups (with the rapier joints it holds out of rapier's
+//! solve), the warm starts of the rows that are not the set's joints (rapier's locked axes and
+//! the contacts held at rest), the contacts held at rest, the drift velocities a geometric
+//! end hands the next start (`carry.rs`), and the solver groups of the colliders it holds.
+//! The rest is rebuilt by every step before it is read: the bodies as loaded, the kicks, the
+//! impulses, the pairs in reach, the scratch buffers, and the impacts of the last step (so a
+//! resumed solver reports none until it steps).
+
+use std::ops::Range;
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+use super::contacts::ContactId;
+use super::groups::{Group, Groups, RowOwner};
+use super::rapier::prelude::{
+    ColliderHandle, ImpulseJointHandle, InteractionGroups, PhysicsWorld, RigidBodyHandle,
+};
+use super::rapier_joints::{RapierJoints, Taken};
+use super::resting::HeldContact;
+use super::snapshot::JointSlots;
+use super::solver::{Carried, Integrator, NonholonomicSolver};
+use super::{NonholonomicJointHandle, NonholonomicJointSet, Real};
+
+/// The layout of [`SolverState`] and [`WorldSnapshot`]: raised whenever either changes, so
+/// that an older snapshot is refused rather than misread.
+pub const SNAPSHOT_FORMAT: u32 = 1;
+
+/// The tag a snapshot of this build and flavour carries: its format and its precision.
+fn format_tag() -> String {
+    let bits = 8 * size_of::<Real>();
+    format!("nhfork snapshot format {SNAPSHOT_FORMAT}, f{bits}")
+}
+
+/// Why a snapshot was refused: it carries another format's tag (an older layout, or the
+/// other precision's flavour).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SnapshotFormatError {
+    /// The tag the snapshot carries.
+    pub found: String,
+    /// The tag this build and flavour write and read.
+    pub expected: String,
+}
+
+impl std::fmt::Display for SnapshotFormatError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the snapshot says `{}`, but this build reads `{}` only: resume it with the build \
+             that saved it",
+            self.found, self.expected
+        )
+    }
+}
+
+impl std::error::Error for SnapshotFormatError {}
+
+/// The format tag, first in a snapshot: read before the rest, so that another layout is
+/// refused by its tag rather than by whatever field it fails on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+struct Format;
+
+impl Serialize for Format {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&format_tag())
+    }
+}
+
+impl<'de> Deserialize<'de> for Format {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let found = String::deserialize(d)?;
+        let expected = format_tag();
+        if found == expected {
+            Ok(Format)
+        } else {
+            let error = SnapshotFormatError { found, expected };
+            Err(serde::de::Error::custom(error))
+        }
+    }
+}
+
+/// One group, as [`Group`].
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GroupState {
+    joints: Range<usize>,
+    bodies: Range<usize>,
+    diagonal: bool,
+}
+
+/// A row's owner, as [`RowOwner`].
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+enum RowOwnerState {
+    Joint(NonholonomicJointHandle),
+    Rapier(ImpulseJointHandle),
+    Contact(ContactId),
+    Friction(ContactId),
+}
+
+/// The groups, as [`Groups`] without the set they were built for (a read-back set is
+/// another set: [`SolverState::resume`] binds them to it).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GroupsState {
+    /// Built for the saved set as it was saved (else the next step regroups).
+    current: bool,
+    /// The saved set is the one they were last built for (its warm starts are this solver's).
+    of_the_set: bool,
+    list: Vec<GroupState>,
+    handles: Vec<RowOwnerState>,
+    joints: Vec<JointSlots>,
+    bodies: Vec<RigidBodyHandle>,
+    dynamic: Vec<bool>,
+    any_locked: bool,
+    reach: Vec<[RigidBodyHandle; 2]>,
+    held: Vec<ContactId>,
+}
+
+/// A contact held at rest, as [`HeldContact`] (its vectors as `[x, y]`).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HeldState {
+    id: ContactId,
+    bodies: [RigidBodyHandle; 2],
+    anchor: [f64; 2],
+    normal: [f64; 2],
+    inner: [f64; 2],
+    in_world: [bool; 2],
+    distance: f64,
+    rounding: f64,
+    friction: f64,
+}
+
+/// What a [`NonholonomicSolver`] carries from one step to the next, for a snapshot: made by
+/// [`NonholonomicSolver::save`] with the joint set it steps, and given back by
+/// [`SolverState::resume`] with that set read back. [`WorldSnapshot`] bundles it with the
+/// set and rapier's world.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverState {
+    integrator: Integrator,
+    rapier_joints: RapierJoints,
+    every_contact: bool,
+    /// With the `parallel` feature, the fewest groups solved on rayon's pool (kept in every
+    /// build, so that the layout does not depend on the features).
+    parallel_from: Option<usize>,
+    taken: Taken,
+    groups: GroupsState,
+    active: Vec<bool>,
+    /// The rows' warm starts (the set's joints keep their own too).
+    mus: Vec<f64>,
+    carried: Vec<Option<Carried>>,
+    /// The colliders held out of rapier's solver with their own groups, sorted by handle.
+    held: Vec<(ColliderHandle, InteractionGroups)>,
+    resting: Vec<HeldState>,
+    resting_pairs: Vec<ContactId>,
+    new_resting: Vec<HeldState>,
+    newly_held: bool,
+}
+
+impl From<RowOwner> for RowOwnerState {
+    fn from(owner: RowOwner) -> Self {
+        match owner {
+            RowOwner::Joint(h) => Self::Joint(h),
+            RowOwner::Rapier(h) => Self::Rapier(h),
+            RowOwner::Contact(id) => Self::Contact(id),
+            RowOwner::Friction(id) => Self::Friction(id),
+        }
+    }
+}
+
+impl From<RowOwnerState> for RowOwner {
+    fn from(owner: RowOwnerState) -> Self {
+        match owner {
+            RowOwnerState::Joint(h) => Self::Joint(h),
+            RowOwnerState::Rapier(h) => Self::Rapier(h),
+            RowOwnerState::Contact(id) => Self::Contact(id),
+            RowOwnerState::Friction(id) => Self::Friction(id),
+        }
+    }
+}
+
+impl From<&HeldContact> for HeldState {
+    fn from(c: &HeldContact) -> Self {
+        Self {
+            id: c.id,
+            bodies: c.bodies,
+            anchor: c.anchor.into(),
+            normal: c.normal.into(),
+            inner: c.inner.into(),
+            in_world: c.in_world,
+            distance: c.distance,
+            rounding: c.rounding,
+            friction: c.friction,
+        }
+    }
+}
+
+impl From<&HeldState> for HeldContact {
+    fn from(c: &HeldState) -> Self {
+        Self {
+            id: c.id,
+            bodies: c.bodies,
+            anchor: c.anchor.into(),
+            normal: c.normal.into(),
+            inner: c.inner.into(),
+            in_world: c.in_world,
+            distance: c.distance,
+            rounding: c.rounding,
+            friction: c.friction,
+        }
+    }
+}
+
+impl GroupsState {
+    /// `groups` as a snapshot of them with `joints`, the set they step.
+    fn of(groups: &Groups, joints: &NonholonomicJointSet) -> Self {
+        let revision = joints.revision();
+        let list = groups.list.iter().map(|g| GroupState {
+            joints: g.joints.clone(),
+            bodies: g.bodies.clone(),
+            diagonal: g.diagonal,
+        });
+        Self {
+            current: groups.built_for == Some(revision),
+            of_the_set: groups.set == Some(revision.0),
+            list: list.collect(),
+            handles: groups.handles.iter().map(|&o| o.into()).collect(),
+            joints: groups.joints.clone(),
+            bodies: groups.bodies.clone(),
+            dynamic: groups.dynamic.clone(),
+            any_locked: groups.any_locked,
+            reach: groups.reach.clone(),
+            held: groups.held.clone(),
+        }
+    }
+
+    /// The groups again, bound to `joints` (the saved set read back).
+    fn into_groups(self, joints: &NonholonomicJointSet) -> Groups {
+        let revision = joints.revision();
+        let list = self.list.into_iter().map(|g| Group {
+            joints: g.joints,
+            bodies: g.bodies,
+            diagonal: g.diagonal,
+        });
+        Groups {
+            built_for: self.current.then_some(revision),
+            set: self.of_the_set.then_some(revision.0),
+            list: list.collect(),
+            handles: self.handles.into_iter().map(RowOwner::from).collect(),
+            joints: self.joints,
+            bodies: self.bodies,
+            dynamic: self.dynamic,
+            any_locked: self.any_locked,
+            reach: self.reach,
+            held: self.held,
+        }
+    }
+}
+
+impl NonholonomicSolver {
+    /// What the solver carries to its next step of `joints`, for a snapshot (see
+    /// [`WorldSnapshot`], which saves it with the set and rapier's world).
+    pub fn save(&self, joints: &NonholonomicJointSet) -> SolverState {
+        let mut held: Vec<_> = self.held.iter().map(|(&h, &g)| (h, g)).collect();
+        held.sort_by_key(|(h, _)| h.into_raw_parts());
+        #[cfg(feature = "parallel")]
+        let parallel_from = self.parallel_from;
+        #[cfg(not(feature = "parallel"))]
+        let parallel_from = None;
+        SolverState {
+            integrator: self.integrator(),
+            rapier_joints: self.rapier_joints(),
+            every_contact: self.every_contact,
+            parallel_from,
+            taken: self.taken.clone(),
+            groups: GroupsState::of(&self.groups, joints),
+            active: self.active.clone(),
+            mus: self.mus.clone(),
+            carried: self.carried.clone(),
+            held,
+            resting: self.resting.iter().map(HeldState::from).collect(),
+            resting_pairs: self.resting_pairs.clone(),
+            new_resting: self.new_resting.iter().map(HeldState::from).collect(),
+            newly_held: self.newly_held,
+        }
+    }
+}
+
+impl SolverState {
+    /// The solver again, to step `joints`: the set saved with this state, read back (a set
+    /// read back is another set to the solver; this binds its groups to it). Given another
+    /// set, the solver regroups at its first step, as it would for any set it meets.
+    pub fn resume(self, joints: &NonholonomicJointSet) -> NonholonomicSolver {
+        let mut solver = NonholonomicSolver::with_integrator(self.integrator);
+        solver.set_rapier_joints(self.rapier_joints);
+        solver.set_every_contact(self.every_contact);
+        #[cfg(feature = "parallel")]
+        {
+            solver.parallel_from = self.parallel_from;
+        }
+        solver.taken = self.taken;
+        solver.groups = self.groups.into_groups(joints);
+        solver.active = self.active;
+        solver.mus = self.mus;
+        solver.carried = self.carried;
+        solver.held = self.held.into_iter().collect();
+        solver.resting = self.resting.iter().map(HeldContact::from).collect();
+        solver.resting_pairs = self.resting_pairs;
+        solver.new_resting = self.new_resting.iter().map(HeldContact::from).collect();
+        solver.newly_held = self.newly_held;
+        solver
+    }
+}
+
+/// A world to save mid-run, borrowed: rapier's [`PhysicsWorld`] (its sets, broad and narrow
+/// phases and islands, as rapier serializes them: its pipeline and CCD solver are workspace),
+/// the joint set, and the solver's [`SolverState`], after the [`SNAPSHOT_FORMAT`] tag.
+/// Serialize it with any serde format; read it back as a [`SavedWorld`].
+///
+/// ```
+/// use nhfork::joints::f64::prelude::*;
+/// use nhfork::joints::f64::{SavedWorld, WorldSnapshot};
+///
+/// let mut world = PhysicsWorld { gravity: Vector::ZERO, ..Default::default() };
+/// let sleigh = world.bodies.insert(
+///     RigidBodyBuilder::dynamic()
+///         .additional_mass_properties(MassProperties::new(Vector::ZERO, 1.0, 0.2))
+///         .linvel(Vector::new(1.0, 0.25)),
+/// );
+/// let mut joints = NonholonomicJointSet::new();
+/// joints.insert(KnifeEdge::new(sleigh, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.5, 0.0)));
+/// let mut solver = NonholonomicSolver::new();
+/// for _ in 0..30 {
+///     solver.step_world(&mut joints, &mut world, &())?;
+/// }
+/// let saved = serde_json::to_string(&WorldSnapshot::new(&world, &joints, &solver)).unwrap();
+/// let read: SavedWorld = serde_json::from_str(&saved).unwrap();
+/// let mut resumed = read.resume();
+/// for _ in 0..30 {
+///     solver.step_world(&mut joints, &mut world, &())?;
+///     resumed.solver.step_world(&mut resumed.joints, &mut resumed.world, &())?;
+/// }
+/// // The resumed world went on as the original, bit for bit.
+/// let (a, b) = (&world.bodies[sleigh], &resumed.world.bodies[sleigh]);
+/// assert_eq!((a.translation(), a.linvel()), (b.translation(), b.linvel()));
+///
+/// // Another format's snapshot is refused by its tag.
+/// let older = saved.replace("snapshot format", "snapshot format 0 of");
+/// let refused = serde_json::from_str::<SavedWorld>(&older).unwrap_err();
+/// assert!(refused.to_string().contains("this build reads"));
+/// # Ok::<(), NonholonomicError>(())
+/// ```
+#[derive(Serialize)]
+pub struct WorldSnapshot<'a> {
+    format: Format,
+    world: &'a PhysicsWorld,
+    joints: &'a NonholonomicJointSet,
+    solver: SolverState,
+}
+
+impl<'a> WorldSnapshot<'a> {
+    /// `world`, `joints` and `solver` between two steps, to serialize.
+    pub fn new(
+        world: &'a PhysicsWorld,
+        joints: &'a NonholonomicJointSet,
+        solver: &NonholonomicSolver,
+    ) -> Self {
+        Self {
+            format: Format,
+            world,
+            joints,
+            solver: solver.save(joints),
+        }
+    }
+}
+
+/// A [`WorldSnapshot`] read back: deserializing it refuses a snapshot of another format or
+/// precision ([`SnapshotFormatError`], in the format's error), or with a field missing or
+/// one it does not know.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SavedWorld {
+    #[serde(rename = "format")]
+    _format: Format,
+    world: PhysicsWorld,
+    joints: NonholonomicJointSet,
+    solver: SolverState,
+}
+
+/// A world resumed from a [`SavedWorld`]: step it as the one saved.
+pub struct ResumedWorld {
+    /// Rapier's world, with a fresh pipeline and CCD solver.
+    pub world: PhysicsWorld,
+    /// The joint set.
+    pub joints: NonholonomicJointSet,
+    /// The solver, bound to `joints`.
+    pub solver: NonholonomicSolver,
+}
+
+impl SavedWorld {
+    /// The world, the set and the solver, to step on from where they were saved.
+    pub fn resume(self) -> ResumedWorld {
+        let solver = self.solver.resume(&self.joints);
+        ResumedWorld {
+            world: self.world,
+            joints: self.joints,
+            solver,
+        }
+    }
+}
