@@ -530,7 +530,7 @@ macro_rules! flavour {
             pub use rapier_joints::RapierJoints;
             #[cfg(feature = "serde")]
             pub use resume::{
-                ResumedWorld, SNAPSHOT_FORMAT, SavedWorld, SnapshotFormatError, SolverState, WorldSnapshot,
+                ResumedWorld, SNAPSHOT_FORMAT, SavedWorld, SnapshotError, SolverState, WorldSnapshot,
             };
             pub use set::{NonholonomicJointHandle, NonholonomicJointSet};
             pub use settle::POSITION_TOLERANCE;

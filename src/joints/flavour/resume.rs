@@ -35,28 +35,35 @@ fn format_tag() -> String {
     format!("nhfork snapshot format {SNAPSHOT_FORMAT}, f{bits}")
 }
 
-/// Why a snapshot was refused: it carries another format's tag (an older layout, or the
-/// other precision's flavour).
+/// Why a snapshot was refused.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct SnapshotFormatError {
-    /// The tag the snapshot carries.
-    pub found: String,
-    /// The tag this build and flavour write and read.
-    pub expected: String,
+pub enum SnapshotError {
+    /// It carries another format's tag: an older layout, or the other precision's flavour
+    /// (raised while it is deserialized, in the format's own error).
+    Format {
+        /// The tag the snapshot carries.
+        found: String,
+        /// The tag this build and flavour write and read.
+        expected: String,
+    },
+    /// Its solver's state does not hold together (edited, or damaged): what is wrong.
+    Inconsistent(&'static str),
 }
 
-impl std::fmt::Display for SnapshotFormatError {
+impl std::fmt::Display for SnapshotError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "the snapshot says `{}`, but this build reads `{}` only: resume it with the build \
-             that saved it",
-            self.found, self.expected
-        )
+        match self {
+            Self::Format { found, expected } => write!(
+                f,
+                "the snapshot says `{found}`, but this build reads `{expected}` only: resume it \
+                 with the build that saved it"
+            ),
+            Self::Inconsistent(what) => write!(f, "the snapshot's solver state is damaged: {what}"),
+        }
     }
 }
 
-impl std::error::Error for SnapshotFormatError {}
+impl std::error::Error for SnapshotError {}
 
 /// The format tag, first in a snapshot: read before the rest, so that another layout is
 /// refused by its tag rather than by whatever field it fails on.
@@ -76,7 +83,7 @@ impl<'de> Deserialize<'de> for Format {
         if found == expected {
             Ok(Format)
         } else {
-            let error = SnapshotFormatError { found, expected };
+            let error = SnapshotError::Format { found, expected };
             Err(serde::de::Error::custom(error))
         }
     }
@@ -149,7 +156,6 @@ pub struct SolverState {
     parallel_from: Option<usize>,
     taken: Taken,
     groups: GroupsState,
-    active: Vec<bool>,
     /// The rows' warm starts (the set's joints keep their own too).
     mus: Vec<f64>,
     carried: Vec<Option<Carried>>,
@@ -238,6 +244,32 @@ impl GroupsState {
         }
     }
 
+    /// An error if the lists do not fit together (the solver would index out of them), with
+    /// `mus` warm starts and `carried` drift velocities beside them.
+    fn check(&self, mus: usize, carried: usize) -> Result<(), SnapshotError> {
+        let fail = |what| Err(SnapshotError::Inconsistent(what));
+        if self.handles.len() != self.joints.len() || mus != self.joints.len() {
+            return fail("the groups' rows, their owners and their warm starts differ in number");
+        }
+        if self.dynamic.len() != self.bodies.len() || ![0, self.bodies.len()].contains(&carried) {
+            return fail("the groups' bodies and what is kept for each differ in number");
+        }
+        for g in &self.list {
+            let (rows, bodies) = (&g.joints, &g.bodies);
+            if rows.start > rows.end || rows.end > self.joints.len() {
+                return fail("a group's rows lie outside the groups' rows");
+            }
+            if bodies.start > bodies.end || bodies.end > self.bodies.len() {
+                return fail("a group's bodies lie outside the groups' bodies");
+            }
+            let slots = self.joints[rows.clone()].iter().flat_map(|j| j.slots);
+            if slots.flatten().any(|k| k >= bodies.len()) {
+                return fail("a row names a body outside its group");
+            }
+        }
+        Ok(())
+    }
+
     /// The groups again, bound to `joints` (the saved set read back).
     fn into_groups(self, joints: &NonholonomicJointSet) -> Groups {
         let revision = joints.revision();
@@ -278,7 +310,6 @@ impl NonholonomicSolver {
             parallel_from,
             taken: self.taken.clone(),
             groups: GroupsState::of(&self.groups, joints),
-            active: self.active.clone(),
             mus: self.mus.clone(),
             carried: self.carried.clone(),
             held,
@@ -293,8 +324,13 @@ impl NonholonomicSolver {
 impl SolverState {
     /// The solver again, to step `joints`: the set saved with this state, read back (a set
     /// read back is another set to the solver; this binds its groups to it). Given another
-    /// set, the solver regroups at its first step, as it would for any set it meets.
-    pub fn resume(self, joints: &NonholonomicJointSet) -> NonholonomicSolver {
+    /// set, the solver regroups at its first step, as it would for any set it meets. A state
+    /// whose lists do not fit together is refused ([`SnapshotError::Inconsistent`]).
+    pub fn resume(
+        self,
+        joints: &NonholonomicJointSet,
+    ) -> Result<NonholonomicSolver, SnapshotError> {
+        (self.groups).check(self.mus.len(), self.carried.len())?;
         let mut solver = NonholonomicSolver::with_integrator(self.integrator);
         solver.set_rapier_joints(self.rapier_joints);
         solver.set_every_contact(self.every_contact);
@@ -304,7 +340,8 @@ impl SolverState {
         }
         solver.taken = self.taken;
         solver.groups = self.groups.into_groups(joints);
-        solver.active = self.active;
+        // Set by every step before it is read; sized here as a regroup sizes it.
+        solver.active = vec![false; solver.groups.list.len()];
         solver.mus = self.mus;
         solver.carried = self.carried;
         solver.held = self.held.into_iter().collect();
@@ -312,7 +349,7 @@ impl SolverState {
         solver.resting_pairs = self.resting_pairs;
         solver.new_resting = self.new_resting.iter().map(HeldContact::from).collect();
         solver.newly_held = self.newly_held;
-        solver
+        Ok(solver)
     }
 }
 
@@ -339,7 +376,7 @@ impl SolverState {
 /// }
 /// let saved = serde_json::to_string(&WorldSnapshot::new(&world, &joints, &solver)).unwrap();
 /// let read: SavedWorld = serde_json::from_str(&saved).unwrap();
-/// let mut resumed = read.resume();
+/// let mut resumed = read.resume().unwrap();
 /// for _ in 0..30 {
 ///     solver.step_world(&mut joints, &mut world, &())?;
 ///     resumed.solver.step_world(&mut resumed.joints, &mut resumed.world, &())?;
@@ -379,7 +416,7 @@ impl<'a> WorldSnapshot<'a> {
 }
 
 /// A [`WorldSnapshot`] read back: deserializing it refuses a snapshot of another format or
-/// precision ([`SnapshotFormatError`], in the format's error), or with a field missing or
+/// precision ([`SnapshotError::Format`], in the format's own error), or with a field missing or
 /// one it does not know.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -402,13 +439,14 @@ pub struct ResumedWorld {
 }
 
 impl SavedWorld {
-    /// The world, the set and the solver, to step on from where they were saved.
-    pub fn resume(self) -> ResumedWorld {
-        let solver = self.solver.resume(&self.joints);
-        ResumedWorld {
+    /// The world, the set and the solver, to step on from where they were saved; an error if
+    /// the solver's state does not hold together ([`SnapshotError::Inconsistent`]).
+    pub fn resume(self) -> Result<ResumedWorld, SnapshotError> {
+        let solver = self.solver.resume(&self.joints)?;
+        Ok(ResumedWorld {
             world: self.world,
             joints: self.joints,
             solver,
-        }
+        })
     }
 }
