@@ -281,6 +281,56 @@
 //! assert!((v.x + 1.0).abs() < 1e-9 && v.y.abs() < 1e-9, "{v:?}");
 //! ```
 //!
+//! # Saving and resuming a world
+//!
+//! With the `serde` feature, [`WorldSnapshot`] saves a world between two steps: rapier's
+//! `PhysicsWorld` as rapier serializes it (its sets, islands, broad and narrow phases; its
+//! pipeline and CCD solver are workspace), the joint set, and the solver's [`SolverState`]:
+//! its groups and the rapier joints it holds out of rapier's solve, the warm starts of rapier's
+//! locked axes and of the contacts held at rest, those contacts, the drift velocities the
+//! geometric step hands on, and the colliders it holds out of rapier's solver with their own
+//! groups. Read back as a [`SavedWorld`] and resumed, the world steps on as the one saved, bit
+//! for bit (the impacts of the last step are not kept: the resumed solver reports none until
+//! it steps). Without the solver's state it would not: each of those parts moves the next
+//! step. A world stepped with its pipeline apart saves the same parts:
+//! [`NonholonomicSolver::save`] and [`SolverState::resume`] with the set.
+//!
+//! A snapshot opens with a tag of its layout ([`SNAPSHOT_FORMAT`]) and precision, read first:
+//! another is refused ([`SnapshotError::Format`]), as is a field missing or unknown, or a
+//! solver state whose parts do not fit together ([`SnapshotError::Inconsistent`]). Any serde
+//! format serves; two things to know of JSON: `serde_json` reads every float back as written
+//! only with its `float_roundtrip` feature, and it writes an infinity as `null`, which it then
+//! fails to read: rapier keeps an infinite extent for the pairs of a half-space, so a world
+//! with one needs a binary format.
+//!
+//! ```
+//! use nhfork::joints::f64::prelude::*;
+//! use nhfork::joints::f64::SolverState;
+//!
+//! let mut world = PhysicsWorld { gravity: Vector::ZERO, ..Default::default() };
+//! let (sleigh, _) = world.insert(
+//!     RigidBodyBuilder::dynamic().linvel(Vector::new(1.0, 0.5)).angvel(0.3),
+//!     ColliderBuilder::cuboid(0.4, 0.2),
+//! );
+//! let mut joints = NonholonomicJointSet::new();
+//! joints.insert(KnifeEdge::new(sleigh, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.3, 0.0)));
+//! let mut solver = NonholonomicSolver::new();
+//! for _ in 0..30 {
+//!     solver.step_world(&mut joints, &mut world, &())?;
+//! }
+//! // The parts one by one (`WorldSnapshot` bundles them behind the format's tag).
+//! let saved = serde_json::to_string(&(&world, &joints, solver.save(&joints))).unwrap();
+//! let (mut world2, mut joints2, state): (PhysicsWorld, NonholonomicJointSet, SolverState) =
+//!     serde_json::from_str(&saved).unwrap();
+//! let mut solver2 = state.resume(&joints2).unwrap();
+//! for _ in 0..30 {
+//!     solver.step_world(&mut joints, &mut world, &())?;
+//!     solver2.step_world(&mut joints2, &mut world2, &())?;
+//! }
+//! assert_eq!(world.bodies[sleigh].position(), world2.bodies[sleigh].position());
+//! # Ok::<(), NonholonomicError>(())
+//! ```
+//!
 //! # Example: a Chaplygin sleigh
 //!
 //! A body with a knife edge 0.5 behind its centre of mass, blade along its x axis, pushed
@@ -450,6 +500,14 @@
 //! [`NonholonomicError::MultibodyLink`]: f64::NonholonomicError::MultibodyLink
 //! [`NonholonomicSolver::check_multibody_joints`]: f64::NonholonomicSolver::check_multibody_joints
 //! [`NonholonomicSolver::step_pipeline`]: f64::NonholonomicSolver::step_pipeline
+//! [`WorldSnapshot`]: f64::WorldSnapshot
+//! [`SavedWorld`]: f64::SavedWorld
+//! [`SolverState`]: f64::SolverState
+//! [`SolverState::resume`]: f64::SolverState::resume
+//! [`NonholonomicSolver::save`]: f64::NonholonomicSolver::save
+//! [`SNAPSHOT_FORMAT`]: f64::SNAPSHOT_FORMAT
+//! [`SnapshotError::Format`]: f64::SnapshotError::Format
+//! [`SnapshotError::Inconsistent`]: f64::SnapshotError::Inconsistent
 
 #[cfg(any(feature = "f64", feature = "f32"))]
 mod dense;

@@ -360,7 +360,7 @@ impl SolverState {
 ///
 /// ```
 /// use nhfork::joints::f64::prelude::*;
-/// use nhfork::joints::f64::{SavedWorld, WorldSnapshot};
+/// use nhfork::joints::f64::{SNAPSHOT_FORMAT, SavedWorld, WorldSnapshot};
 ///
 /// let mut world = PhysicsWorld { gravity: Vector::ZERO, ..Default::default() };
 /// let sleigh = world.bodies.insert(
@@ -386,9 +386,9 @@ impl SolverState {
 /// assert_eq!((a.translation(), a.linvel()), (b.translation(), b.linvel()));
 ///
 /// // Another format's snapshot is refused by its tag.
-/// let older = saved.replace("snapshot format", "snapshot format 0 of");
-/// let refused = serde_json::from_str::<SavedWorld>(&older).unwrap_err();
-/// assert!(refused.to_string().contains("this build reads"));
+/// let older = saved.replacen(&format!("format {SNAPSHOT_FORMAT},"), "format 0,", 1);
+/// let refused = serde_json::from_str::<SavedWorld>(&older).err().unwrap();
+/// assert!(refused.to_string().contains("this build reads"), "{refused}");
 /// # Ok::<(), NonholonomicError>(())
 /// ```
 #[derive(Serialize)]
