@@ -14,7 +14,7 @@ macro_rules! resume_tests {
         mod $flavour {
             use $rapier::na::Unit;
             use nhfork::joints::$flavour::prelude::*;
-            use nhfork::joints::$flavour::{SNAPSHOT_FORMAT, SavedWorld, WorldSnapshot};
+            use nhfork::joints::$flavour::{SNAPSHOT_FORMAT, SavedWorld, SolverState, WorldSnapshot};
 
             /// Steps before the snapshot and after it.
             const BEFORE: usize = $before;
@@ -351,6 +351,40 @@ macro_rules! resume_tests {
                         resumed_differs(&snapshot, &states, |v| v["solver"][part] = fresh.clone());
                     assert_eq!(differs, Some(0), "{part}");
                 }
+            }
+
+            #[test]
+            fn a_set_changed_before_it_is_resumed_steps_as_if_changed_after_the_snapshot() {
+                let integrator = Integrator::Geometric;
+                let (mut world, mut joints, mut solver) = scene(integrator);
+                for s in 0..BEFORE {
+                    step(&mut world, &mut joints, &mut solver, s);
+                }
+                let saved = serde_json::to_value(solver.save(&joints)).unwrap();
+                let world_saved = serde_json::to_string(&world).unwrap();
+                let set_saved = serde_json::to_string(&joints).unwrap();
+                // The trailer's blade moved 0.1 forward after the snapshot, in the run and in
+                // the set read back before it is resumed: the solver must regroup with it.
+                let shift = |joints: &mut NonholonomicJointSet| {
+                    let trailer = joints.iter().nth(1).unwrap().0;
+                    let JointKind::KnifeEdge(blade) = &mut joints.get_mut(trailer).unwrap().kind
+                    else {
+                        unreachable!("the trailer's joint is a knife edge");
+                    };
+                    blade.local_point = Vector::new(0.1, 0.0);
+                };
+                shift(&mut joints);
+                let states = run_on(&mut world, &mut joints, &mut solver, BEFORE);
+                let mut world: PhysicsWorld = serde_json::from_str(&world_saved).unwrap();
+                let mut joints: NonholonomicJointSet = serde_json::from_str(&set_saved).unwrap();
+                shift(&mut joints);
+                let state: SolverState = serde_json::from_value(saved).unwrap();
+                let mut solver = state.resume(&joints).unwrap();
+                let resumed = run_on(&mut world, &mut joints, &mut solver, BEFORE);
+                assert_eq!(first_difference(&states, &resumed), None);
+                // The premise: the moved blade changes the run.
+                let (_, unchanged) = uninterrupted(integrator);
+                assert_eq!(first_difference(&states, &unchanged), Some(0));
             }
 
             #[test]

@@ -23,7 +23,7 @@ use super::rapier_joints::{RapierJoints, Taken};
 use super::resting::HeldContact;
 use super::snapshot::JointSlots;
 use super::solver::{Carried, Integrator, NonholonomicSolver};
-use super::{NonholonomicJointHandle, NonholonomicJointSet, Real};
+use super::{JointKind, NonholonomicJointHandle, NonholonomicJointSet, Real};
 
 /// The layout of [`SolverState`] and [`WorldSnapshot`]: raised whenever either changes, so
 /// that an older snapshot is refused rather than misread.
@@ -116,6 +116,9 @@ struct GroupsState {
     current: bool,
     /// The saved set is the one they were last built for (its warm starts are this solver's).
     of_the_set: bool,
+    /// The saved set's joints (handle, kind, enabled): bound to a set whose joints differ,
+    /// the groups are rebuilt at its first step, as for a set changed after the snapshot.
+    set_joints: Vec<(NonholonomicJointHandle, JointKind, bool)>,
     list: Vec<GroupState>,
     handles: Vec<RowOwnerState>,
     joints: Vec<JointSlots>,
@@ -221,6 +224,11 @@ impl From<&HeldState> for HeldContact {
     }
 }
 
+/// What of a joint set its groups depend on.
+fn fingerprint(joints: &NonholonomicJointSet) -> Vec<(NonholonomicJointHandle, JointKind, bool)> {
+    joints.iter().map(|(h, j)| (h, j.kind, j.enabled)).collect()
+}
+
 impl GroupsState {
     /// `groups` as a snapshot of them with `joints`, the set they step.
     fn of(groups: &Groups, joints: &NonholonomicJointSet) -> Self {
@@ -233,6 +241,7 @@ impl GroupsState {
         Self {
             current: groups.built_for == Some(revision),
             of_the_set: groups.set == Some(revision.0),
+            set_joints: fingerprint(joints),
             list: list.collect(),
             handles: groups.handles.iter().map(|&o| o.into()).collect(),
             joints: groups.joints.clone(),
@@ -279,7 +288,7 @@ impl GroupsState {
             diagonal: g.diagonal,
         });
         Groups {
-            built_for: self.current.then_some(revision),
+            built_for: (self.current && self.set_joints == fingerprint(joints)).then_some(revision),
             set: self.of_the_set.then_some(revision.0),
             list: list.collect(),
             handles: self.handles.into_iter().map(RowOwner::from).collect(),
@@ -323,8 +332,9 @@ impl NonholonomicSolver {
 
 impl SolverState {
     /// The solver again, to step `joints`: the set saved with this state, read back (a set
-    /// read back is another set to the solver; this binds its groups to it). Given another
-    /// set, the solver regroups at its first step, as it would for any set it meets. A state
+    /// read back is another set to the solver; this binds its groups to it). Given the set
+    /// with its joints changed, the solver regroups at its first step, as it would had they
+    /// been changed after the snapshot. A state
     /// whose lists do not fit together is refused ([`SnapshotError::Inconsistent`]).
     pub fn resume(
         self,
