@@ -291,9 +291,10 @@
 //! geometric step hands on, and the colliders it holds out of rapier's solver with their own
 //! groups. Read back as a [`SavedWorld`] and resumed, the world steps on as the one saved, bit
 //! for bit (the impacts of the last step are not kept: the resumed solver reports none until
-//! it steps). Without the solver's state it would not: each of those parts moves the next
-//! step. A world stepped with its pipeline apart saves the same parts:
-//! [`NonholonomicSolver::save`] and [`SolverState::resume`] with the set.
+//! it steps). Without the solver's state it would not: each of those parts moves the steps
+//! that follow (`tests/plugin/resume.rs` measures it). With rapier's pipeline apart, save its
+//! parts and the set, and the solver's state with [`NonholonomicSolver::save`]; resume it with
+//! [`SolverState::resume`], given the set read back.
 //!
 //! A snapshot opens with a tag of its layout ([`SNAPSHOT_FORMAT`]) and precision, read first:
 //! another is refused ([`SnapshotError::Format`]), as is a field missing or unknown, or a

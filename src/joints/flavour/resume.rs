@@ -166,6 +166,8 @@ pub struct SolverState {
     held: Vec<(ColliderHandle, InteractionGroups)>,
     resting: Vec<HeldState>,
     resting_pairs: Vec<ContactId>,
+    /// Empty between two steps that succeeded (the end holds them); kept for a snapshot
+    /// taken after one that failed.
     new_resting: Vec<HeldState>,
     newly_held: bool,
 }
@@ -379,7 +381,8 @@ impl SolverState {
 ///         .linvel(Vector::new(1.0, 0.25)),
 /// );
 /// let mut joints = NonholonomicJointSet::new();
-/// joints.insert(KnifeEdge::new(sleigh, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.5, 0.0)));
+/// let blade = KnifeEdge::new(sleigh, Blade::Fixed(Vector::X)).local_point(Vector::new(-0.5, 0.0));
+/// joints.insert(blade);
 /// let mut solver = NonholonomicSolver::new();
 /// for _ in 0..30 {
 ///     solver.step_world(&mut joints, &mut world, &())?;
