@@ -20,6 +20,8 @@ mod prelude;
 mod pushing;
 #[cfg(feature = "f64")]
 mod resting;
+#[cfg(feature = "serde")]
+mod resume;
 #[cfg(feature = "f64")]
 mod serde;
 #[cfg(feature = "f64")]
