@@ -319,6 +319,8 @@
 //! with one needs a binary format.
 //!
 //! ```
+//! # #[cfg(feature = "serde")]
+//! # fn main() -> Result<(), nhfork::joints::f64::NonholonomicError> {
 //! use nhfork::joints::f64::prelude::*;
 //! use nhfork::joints::f64::SolverState;
 //!
@@ -343,7 +345,10 @@
 //!     solver2.step_world(&mut joints2, &mut world2, &())?;
 //! }
 //! assert_eq!(world.bodies[sleigh].position(), world2.bodies[sleigh].position());
-//! # Ok::<(), NonholonomicError>(())
+//! # Ok(())
+//! # }
+//! # #[cfg(not(feature = "serde"))]
+//! # fn main() {}
 //! ```
 //!
 //! # Example: a Chaplygin sleigh
