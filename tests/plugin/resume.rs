@@ -462,9 +462,7 @@ macro_rules! resume_tests {
 #[cfg(feature = "f64")]
 resume_tests!(f64, rapier2d_f64, before: 300, after: 1000);
 #[cfg(feature = "f32")]
-// In f32 the geometric step fails at step 1253 (the tractor's impacts accumulate on the puck):
-// 900 steps after the snapshot.
-resume_tests!(f32, rapier2d, before: 300, after: 900);
+resume_tests!(f32, rapier2d, before: 300, after: 1000);
 
 /// A snapshot of one flavour is refused by the other's (rapier's numbers would be read in
 /// the other precision).
