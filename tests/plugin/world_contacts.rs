@@ -504,6 +504,6 @@ fn a_hitch_with_contacts_off_keeps_its_bodies_from_touching() {
             (at(tractor, Vector::new(-0.35, 0.0)) - at(trailer, Vector::new(0.4, 0.0))).length();
         worst = worst.max(gap);
     }
-    // Measured: 2.8e-16 m.
+    // Measured: 9.5e-16 m.
     assert!(worst < 1e-12, "the hitch opened by {worst:e}");
 }
