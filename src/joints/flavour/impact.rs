@@ -68,9 +68,8 @@ impl ContactStage<'_> {
     /// contacts at the step's end and the new feature is met afresh.
     fn covers(&self, c: &ObstacleContact) -> bool {
         let new = self.resting.iter().flat_map(|(new, _)| new.iter());
-        let point = c.face == Some(ContactFace::Neither);
-        (self.held_faces.iter().chain(new))
-            .any(|o| o.id.0 == c.pair && o.id != c.id() && (o.distance > 0.0 || point))
+        let held = (self.held_faces.iter().chain(new)).map(|o| (o.id, o.distance > 0.0));
+        covered_by(held, c)
     }
 
     /// The pairs held, and newly held.
@@ -223,11 +222,7 @@ impl GroupSolver<'_> {
         ignore: &[ContactId],
     ) -> f64 {
         self.contacts_at(field, prediction);
-        let covered = |c: &ObstacleContact| {
-            let point = c.face == Some(ContactFace::Neither);
-            (self.s.covering.iter())
-                .any(|&(id, held_point)| id.0 == c.pair && id != c.id() && (held_point || point))
-        };
+        let covered = |c: &ObstacleContact| covered_by(self.s.covering.iter().copied(), c);
         let gaps = (self.s.contacts.iter()).filter(|c| !ignore.contains(&c.id()) && !covered(c));
         let grazing = &self.s.grazing;
         gaps.map(|c| {
@@ -694,6 +689,8 @@ impl GroupSolver<'_> {
         let contacts = std::mem::take(&mut self.s.contacts);
         let speed = self.s.v0.iter().fold(0.0f64, |a, v| a.max(v.lin.norm()));
         let closing = 1e-12 * speed.max(f64::MIN_POSITIVE);
+        // The scratch's own buffer, taken out while `opening` reads the solver.
+        let mut grazing = std::mem::take(&mut self.s.grazing);
         let opening = |c: &&ObstacleContact, limit: f64| {
             self.contact_row(c)
                 .is_none_or(|r| r.apply(&self.s.v0) >= limit)
@@ -702,10 +699,12 @@ impl GroupSolver<'_> {
             .filter(|c| wide(c.dist) < -touch && opening(c, 0.0))
             .map(|c| c.id())
             .collect();
-        let grazing: Vec<ContactId> = (contacts.iter())
-            .filter(|c| wide(c.dist).abs() <= touch && opening(c, -closing))
-            .map(|c| c.id())
-            .collect();
+        grazing.clear();
+        grazing.extend(
+            (contacts.iter())
+                .filter(|c| wide(c.dist).abs() <= touch && opening(c, -closing))
+                .map(|c| c.id()),
+        );
         self.s.grazing = grazing;
         // A disk's pair touches at one point, whichever feature parry names it by next.
         let round = (contacts.iter())
@@ -796,4 +795,12 @@ impl GroupSolver<'_> {
             self.vel[i] = drift;
         }
     }
+}
+
+/// Whether `c` is the point of a pair held there by another of its features: `held` gives the
+/// held contacts (or those passed by) and whether each holds a point (a disk's); a contact on
+/// no face (a rounded point on a point) is covered by any of its pair's.
+fn covered_by(mut held: impl Iterator<Item = (ContactId, bool)>, c: &ObstacleContact) -> bool {
+    let point = c.face == Some(ContactFace::Neither);
+    held.any(|(id, held_point)| id.0 == c.pair && id != c.id() && (held_point || point))
 }
