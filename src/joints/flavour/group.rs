@@ -103,12 +103,25 @@ pub(super) struct Scratch {
     /// beyond it, and then they are pressed (a box pushed by a robot, through another box);
     /// one that opens never stops the search.
     pub(super) grazing: Vec<super::contacts::ContactId>,
+    /// The grazing contacts this step's motion took in that could not be held: the rest of
+    /// the step's searches pass them by (`impact.rs`).
+    pub(super) passed: Vec<super::contacts::ContactId>,
     /// The contacts held at the current piece's start, and whether each holds a point (a
     /// disk's), with a disk's contacts already in without closing: another feature of such a
     /// pair does not stop the search (`impact.rs`).
     pub(super) covering: Vec<(super::contacts::ContactId, bool)>,
+    /// The last slide set Newton solved, with its λ and slips (`skid.rs`).
+    pub(super) solved: SolvedSlides,
     /// The (bodies, rows) the buffers were last sized for.
     sized: (usize, usize),
+}
+
+/// A solved slide set of the step's equations: per row, whether it slides, its λ and slip.
+#[derive(Clone, Debug, Default)]
+pub(super) struct SolvedSlides {
+    pub slides: Vec<f64>,
+    pub mu: Vec<f64>,
+    pub slips: Vec<f64>,
 }
 
 /// The buffers of the projection of poses onto rapier's joints: the locked rows' indices,

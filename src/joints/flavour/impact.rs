@@ -454,6 +454,19 @@ impl GroupSolver<'_> {
         });
     }
 
+    /// The grazing contacts the motion took in that neither close nor could be held (their
+    /// row a combination of the held ones, which then move them): the rest of the step's
+    /// searches pass them by, or each would stop where it starts, on and on.
+    fn pass_unheld_grazing(&mut self, touch: f64, stage: &ContactStage) {
+        let s = &mut *self.s;
+        for c in &s.contacts {
+            let unheld = wide(c.dist) < -touch && s.grazing.contains(&c.id());
+            if unheld && !stage.holds(c.id()) && !s.passed.contains(&c.id()) {
+                s.passed.push(c.id());
+            }
+        }
+    }
+
     /// The contacts found at `probe` that `pressed` picks and that are not held yet, held at
     /// rest where they can be (a face on a point, a row independent of those held).
     fn hold_where(
@@ -545,6 +558,7 @@ impl GroupSolver<'_> {
         out: &mut [JointImpulse],
     ) -> Result<(), GroupFailure> {
         self.start(joints, h, field, lambda)?;
+        self.s.passed.clear();
         let (mut done, mut pieces) = (0.0, 0);
         let touch = self.touch_tolerance(h);
         let speed = self.s.v0.iter().fold(0.0f64, |a, v| a.max(v.lin.norm()));
@@ -594,6 +608,7 @@ impl GroupSolver<'_> {
                 self.add_impulses(out);
             } else {
                 self.hold_pressed(joints, touch, &mut stage);
+                self.pass_unheld_grazing(touch, &stage);
             }
             pieces += 1;
             if pieces >= MAX_IMPACTS_PER_STEP {
@@ -629,6 +644,7 @@ impl GroupSolver<'_> {
         self.s.covering.clear();
         let mut ignore = self.penetrating_apart(stage.field, touch);
         ignore.extend(stage.held_pairs());
+        ignore.extend_from_slice(&self.s.passed);
         let covering = (stage.held_faces.iter())
             .chain(stage.resting.iter().flat_map(|(new, _)| new.iter()))
             .map(|o| (o.id, o.distance > 0.0));
@@ -699,11 +715,16 @@ impl GroupSolver<'_> {
             .filter(|c| wide(c.dist) < -touch && opening(c, 0.0))
             .map(|c| c.id())
             .collect();
+        // A contact the impact law sees as not closing and not left out: a touch, or one in
+        // already but for its round-off's speed into it (a box the held rows pressed into a
+        // wall, at 1e-323 m/s): the search stops where the motion takes it in, and there it
+        // is held, or passed by if it cannot be (`pass_unheld_grazing`).
         grazing.clear();
         grazing.extend(
             (contacts.iter())
-                .filter(|c| wide(c.dist).abs() <= touch && opening(c, -closing))
-                .map(|c| c.id()),
+                .filter(|c| wide(c.dist) <= touch && opening(c, -closing))
+                .map(|c| c.id())
+                .filter(|id| !ignore.contains(id)),
         );
         self.s.grazing = grazing;
         // A disk's pair touches at one point, whichever feature parry names it by next.
