@@ -1,7 +1,9 @@
 //! `nhfork bench --yard` and [`nhfork::bench::yard`]: the yard runs, and its report's figures
 //! are finite and computed from the worlds; never its timings.
 
-use nhfork::bench::yard::{Layout, Variant, YardConfig, YardReport, layout, run_yard};
+use nhfork::bench::yard::{
+    Layout, Variant, YardConfig, YardReport, layout, run_yard, watch_variant,
+};
 
 use super::{nhfork, text};
 
@@ -78,6 +80,46 @@ fn the_tiny_yard_runs_every_variant_and_watches_real_figures() {
     // time (measured 7.7e-6 m).
     assert!(watch(Variant::Projection).max_penetration > 1e-3);
     assert!(watch(Variant::Geometric).max_penetration < 1e-4);
+}
+
+/// The geometric variant's untimed pass over `steps` of a yard of `rows` × `per_row`
+/// vehicles: it makes every step, its knife edges and hitches hold to round-off, and its
+/// deepest penetration stays below `penetration`.
+fn geometric_runs(rows: usize, per_row: usize, steps: usize, penetration: f64) {
+    let config = YardConfig {
+        rows,
+        per_row,
+        steps,
+        ..YardConfig::default()
+    };
+    let (w, failure) = watch_variant(&config, Variant::Geometric).unwrap();
+    assert!(failure.is_none(), "{rows} × {per_row}: {failure:?}");
+    assert_eq!(w.steps, steps);
+    assert!(w.max_residual < 1e-15, "{rows} × {per_row}: {w:?}");
+    assert!(w.max_joint_gap < 1e-13, "{rows} × {per_row}: {w:?}");
+    assert!(w.max_penetration < penetration, "{rows} × {per_row}: {w:?}");
+}
+
+#[test]
+fn the_geometric_step_runs_the_small_yards_that_it_failed_in() {
+    // One row of 4 vehicles failed in step 324: Newton found no λ for the slide set the
+    // active set tried next (a box jammed between a tractor and others, its held contacts
+    // pulling), and now the set last solved stands. Two rows of 2 failed in step 543: a box
+    // the held rows pressed into a wall, already in by 5.7e-6 m at a speed of 1e-323 m/s,
+    // stopped each piece's search where it began (16 pieces), and now is passed by.
+    // Measured: residuals 3.3e-16 m/s, gaps 2.9e-14 and 1.9e-14 m, penetrations 1.02e-2
+    // and 1.27e-2 m; the bounds are 3×, 3× and about 1.6× those.
+    geometric_runs(1, 4, 600, 0.02);
+    geometric_runs(2, 2, 600, 0.02);
+}
+
+#[test]
+fn the_geometric_step_makes_the_full_yards_step_that_failed() {
+    // The full yard failed in step 160: the warm start slid its friction rows with no force
+    // yet (at +μN, the sign of 0), and Newton diverged there; now it starts again from rest,
+    // every row holding. (It fails in step 162 next.) Measured over 162 steps: residual
+    // 3.3e-16 m/s, gap 4.0e-14 m, penetration 1.9e-3 m; the bounds 3×, 2.5× and 2×.
+    geometric_runs(10, 10, 162, 4e-3);
 }
 
 #[test]

@@ -98,9 +98,31 @@ impl GroupSolver<'_> {
         h: f64,
     ) -> Result<(), GroupFailure> {
         let m = joints.len();
+        let mut solved = false;
         for _ in 0..m + EXTRA_ROUNDS {
-            self.solve_mid_step(joints, h)?;
+            match self.solve_mid_step(joints, h) {
+                Ok(()) => {}
+                // No λ for this slide set (a light box jammed between two vehicles on their
+                // knife edges, its held contacts pulling: Coulomb's law has no solution near):
+                // the last set solved stands for this step, its rows that would slide held.
+                // If none was (the warm start's set, or its λ, a bad start after an impact),
+                // Newton starts again from rest, every row holding.
+                Err(GroupFailure::NotConverged { .. }) if solved => {
+                    self.restore_solved();
+                    return Ok(());
+                }
+                Err(GroupFailure::NotConverged { .. })
+                    if self.s.slides.iter().any(|&s| s != 0.0) =>
+                {
+                    self.s.slides.fill(0.0);
+                    self.s.mu.fill(0.0);
+                    continue;
+                }
+                Err(e) => return Err(e),
+            }
             self.snap_sliding();
+            self.keep_solved();
+            solved = true;
             if !self.flip_slides() {
                 return Ok(());
             }
@@ -108,6 +130,22 @@ impl GroupSolver<'_> {
         Err(GroupFailure::NotConverged {
             residual: self.s.slips.iter().fold(0.0f64, |a, s| a.max(s.abs())),
         })
+    }
+
+    /// The slide set just solved, its λ and slips, kept for [`Self::restore_solved`].
+    fn keep_solved(&mut self) {
+        let s = &mut *self.s;
+        s.solved.slides.clone_from(&s.slides);
+        s.solved.mu.clone_from(&s.mu);
+        s.solved.slips.clone_from(&s.slips);
+    }
+
+    /// The slide set last solved, its λ and slips, back in the scratch.
+    fn restore_solved(&mut self) {
+        let s = &mut *self.s;
+        s.slides.copy_from_slice(&s.solved.slides);
+        s.mu.copy_from_slice(&s.solved.mu);
+        s.slips.copy_from_slice(&s.solved.slips);
     }
 
     /// One round of the active set on the solved λ; true if a row changed.
