@@ -584,6 +584,7 @@ macro_rules! flavour {
             mod snapshot;
             mod world;
             mod touch;
+            mod transaction;
             mod world_contacts;
             mod solver;
 

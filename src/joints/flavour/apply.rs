@@ -173,8 +173,15 @@ impl NonholonomicSolver {
     /// [`Integrator::Projection`], rapier applies them, `field` is a kick before the step, and
     /// the velocities are projected after it.
     ///
-    /// On an error before rapier's step, nothing has moved; after it, the bodies have moved
-    /// and keep rapier's velocities.
+    /// A step either succeeds or fails with the world as it found it: every body of `bodies`
+    /// is saved before the step (its pose, kinematic target, velocity, user force and torque,
+    /// gravity scale, and whether it is enabled and sleeps) and the joints' warm starts, and
+    /// all of it is put back on an error, before or after rapier's step (rapier's other state,
+    /// its contacts and islands, is its own: it moves the colliders back to their bodies in
+    /// the next step). A body whose pose, velocity, user force, gravity scale or mass is NaN
+    /// or infinite is refused before anything moves ([`NonholonomicError::NonFinite`], the
+    /// same body under either integrator), and a body that rapier quarantined in its step
+    /// (its state went non-finite there) fails the step ([`NonholonomicError::Quarantined`]).
     // Rapier's own `PhysicsPipeline::step` takes its sets one by one too.
     #[allow(clippy::too_many_arguments)]
     pub fn step(
@@ -227,6 +234,25 @@ impl NonholonomicSolver {
         rapier_step: impl FnOnce(&mut RigidBodySet, &mut ImpulseJointSet, Vector),
     ) -> Result<(), NonholonomicError> {
         self.impacts.clear();
+        self.transaction.begin(bodies, joints)?;
+        let stepped = self.step_stages(joints, bodies, impulse_joints, step, rapier_step);
+        if stepped.is_err() {
+            self.give_back_forces(bodies);
+            self.transaction.roll_back(bodies, joints);
+        }
+        stepped
+    }
+
+    /// The stages of [`Self::step_in_f64`], in the integrator's order; rapier's quarantine of
+    /// a body in its step fails the step.
+    fn step_stages(
+        &mut self,
+        joints: &mut NonholonomicJointSet,
+        bodies: &mut RigidBodySet,
+        impulse_joints: &mut ImpulseJointSet,
+        step: StepInputs,
+        rapier_step: impl FnOnce(&mut RigidBodySet, &mut ImpulseJointSet, Vector),
+    ) -> Result<(), NonholonomicError> {
         let StepInputs {
             solve,
             drift,
@@ -239,6 +265,7 @@ impl NonholonomicSolver {
                 let owned = Rapier::Owned(&mut *impulse_joints);
                 self.kick_field(joints, bodies, owned, solve.h, solve.field)?;
                 rapier_step(bodies, impulse_joints, gravity);
+                self.transaction.quarantined(bodies)?;
                 self.projection(joints, bodies, Rapier::Owned(impulse_joints), solve)
             }
             Integrator::Geometric => {
@@ -251,6 +278,7 @@ impl NonholonomicSolver {
                 self.solve_all(Stage::Start(drift), solve)?;
                 self.write_back(joints, bodies, Stage::Start(drift));
                 rapier_step(bodies, impulse_joints, gravity);
+                self.transaction.quarantined(bodies)?;
                 let end = self.end_step(joints, bodies, Rapier::Owned(impulse_joints), solve);
                 // Whatever the end met, the forces go back to the bodies they were taken from.
                 self.give_back_forces(bodies);
@@ -414,7 +442,7 @@ impl NonholonomicSolver {
     /// Loads every grouped body into `states` and `out` (its velocity), regrouping first if
     /// the set changed or is another, rapier's joints came or went or changed, or a body
     /// changed type or was disabled. Before a regroup, the forces a geometric start set aside
-    /// go back to its groups' bodies; a body that rapier's step disabled then is a quarantine.
+    /// go back to its groups' bodies.
     fn gather(
         &mut self,
         joints: &mut NonholonomicJointSet,
@@ -431,16 +459,8 @@ impl NonholonomicSolver {
         let loaded = if current && self.load(bodies, gravity) {
             Loaded::AsGrouped
         } else {
-            if self.give_back_forces(bodies) {
-                let disabled = self
-                    .groups
-                    .bodies
-                    .iter()
-                    .find(|h| bodies.get(**h).is_some_and(|b| !b.is_enabled()));
-                if let Some(&body) = disabled {
-                    return Err(NonholonomicError::Quarantined { body });
-                }
-            }
+            // A body that rapier's step disabled was its quarantine, already reported.
+            self.give_back_forces(bodies);
             self.regroup(joints, bodies, rapier)?;
             self.load(bodies, gravity);
             Loaded::Regrouped

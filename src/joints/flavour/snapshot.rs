@@ -290,6 +290,11 @@ fn knife_geometry(
         (Blade::AlongLineTo(_), Some(o)) | (Blade::AcrossLineTo(_), Some(o)) => {
             let d = o.com - pose.com;
             let len = d.norm();
+            if len == 0.0 {
+                // Coincident centres (a line from a body to itself) give the blade no
+                // direction: a zero row, whose lost rank the solve reports.
+                return (Vector2::zeros(), lever, None);
+            }
             let e = d / len;
             let n = if matches!(blade, Blade::AlongLineTo(_)) {
                 perp(e)

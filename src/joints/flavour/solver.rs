@@ -12,6 +12,7 @@ use super::rapier::prelude::{ColliderHandle, InteractionGroups, RigidBody, Rigid
 use super::rapier_joints::{RapierJoints, Taken};
 use super::resting::HeldContact;
 use super::snapshot::{BodyState, Pose, Vel};
+use super::transaction::Transaction;
 
 /// How [`NonholonomicSolver::step`] advances the bodies.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -160,6 +161,8 @@ pub struct NonholonomicSolver {
     /// Per group: false when all its bodies sleep (it is left alone).
     pub(super) active: Vec<bool>,
     pub(super) stage: StepStage,
+    /// The world as it was before the step under way, put back if the step fails.
+    pub(super) transaction: Transaction,
     /// With the `parallel` feature: the fewest groups solved on rayon's pool (None: the
     /// default, [`Self::DEFAULT_PARALLEL_FROM`]).
     #[cfg(feature = "parallel")]

@@ -1,0 +1,153 @@
+//! A step as a transaction: every body's state (and every joint's warm start) saved before the
+//! step, each input checked finite, and all of it put back if the step fails, so that a failed
+//! step leaves the world as it found it. Rapier's own quarantine (a body it disables when its
+//! state went non-finite inside its step) is a failure too.
+
+use super::NonholonomicError;
+use super::joint::JointImpulse;
+use super::rapier::data::Index;
+use super::rapier::math::{Pose, Real, Vector};
+use super::rapier::prelude::{
+    RigidBody, RigidBodyAdditionalMassProps, RigidBodyHandle, RigidBodySet,
+};
+use super::set::NonholonomicJointSet;
+
+/// What a step may change of one body, as it was before the step.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct BodyRecord {
+    handle: RigidBodyHandle,
+    position: Pose,
+    /// A kinematic body's target (its position for the others).
+    next_position: Pose,
+    linvel: Vector,
+    angvel: Real,
+    force: Vector,
+    torque: Real,
+    gravity_scale: Real,
+    enabled: bool,
+    sleeping: bool,
+}
+
+/// The bodies and joints as they were before the step under way (buffers kept from step to
+/// step: a step allocates nothing once they have grown).
+#[derive(Clone, Debug, Default)]
+pub(super) struct Transaction {
+    bodies: Vec<BodyRecord>,
+    joints: Vec<(Index, JointImpulse, f64)>,
+}
+
+impl Transaction {
+    /// Saves every body of `bodies` and every joint's impulse and multiplier; a body whose pose,
+    /// velocity, user force, gravity scale or mass is NaN or infinite is refused, before
+    /// rapier's step would hide it (rapier disables such a body and zeroes it).
+    pub fn begin(
+        &mut self,
+        bodies: &RigidBodySet,
+        joints: &NonholonomicJointSet,
+    ) -> Result<(), NonholonomicError> {
+        self.bodies.clear();
+        for (handle, rb) in bodies.iter() {
+            if rb.is_enabled() && !finite_inputs(rb) {
+                return Err(NonholonomicError::NonFinite { body: handle });
+            }
+            self.bodies.push(BodyRecord::of(handle, rb));
+        }
+        self.joints.clear();
+        let saved = (joints.joints.iter()).map(|(i, j)| (i, j.impulse, j.multiplier));
+        self.joints.extend(saved);
+        Ok(())
+    }
+
+    /// The first body that rapier's step disabled: rapier's quarantine of a state that went
+    /// non-finite inside its step (it rolled the body back, zeroed it and disabled it).
+    pub fn quarantined(&self, bodies: &RigidBodySet) -> Result<(), NonholonomicError> {
+        let disabled =
+            |r: &&BodyRecord| r.enabled && bodies.get(r.handle).is_some_and(|b| !b.is_enabled());
+        match self.bodies.iter().find(disabled) {
+            Some(r) => Err(NonholonomicError::Quarantined { body: r.handle }),
+            None => Ok(()),
+        }
+    }
+
+    /// Puts every saved body and joint back as it was before the step.
+    pub fn roll_back(&self, bodies: &mut RigidBodySet, joints: &mut NonholonomicJointSet) {
+        for r in &self.bodies {
+            if let Some(rb) = bodies.get_mut(r.handle) {
+                r.restore(rb);
+            }
+        }
+        for &(i, impulse, multiplier) in &self.joints {
+            if let Some(j) = joints.joints.get_mut(i) {
+                j.impulse = impulse;
+                j.multiplier = multiplier;
+            }
+        }
+    }
+}
+
+impl BodyRecord {
+    fn of(handle: RigidBodyHandle, rb: &RigidBody) -> Self {
+        Self {
+            handle,
+            position: *rb.position(),
+            next_position: *rb.next_position(),
+            linvel: rb.linvel(),
+            angvel: rb.angvel(),
+            force: rb.user_force(),
+            torque: rb.user_torque(),
+            gravity_scale: rb.gravity_scale(),
+            enabled: rb.is_enabled(),
+            sleeping: rb.is_sleeping(),
+        }
+    }
+
+    /// Writes the record back through rapier's setters (which mark the body changed, so that
+    /// rapier moves its colliders with it in the next step).
+    fn restore(&self, rb: &mut RigidBody) {
+        rb.set_enabled(self.enabled);
+        rb.set_position(self.position, false);
+        if self.next_position != self.position {
+            rb.set_next_kinematic_position(self.next_position);
+        }
+        if self.sleeping && !rb.is_sleeping() {
+            rb.sleep();
+        } else if !self.sleeping && rb.is_sleeping() {
+            rb.wake_up(true);
+        }
+        rb.set_linvel(self.linvel, false);
+        rb.set_angvel(self.angvel, false);
+        rb.reset_forces(false);
+        rb.reset_torques(false);
+        rb.add_force(self.force, false);
+        rb.add_torque(self.torque, false);
+        rb.set_gravity_scale(self.gravity_scale, false);
+    }
+}
+
+/// Whether everything rapier's step reads of the body is finite: its pose and target, its
+/// velocity, its user force and torque, its gravity scale, and its mass as computed and as
+/// given (an additional mass takes effect only inside rapier's step).
+fn finite_inputs(rb: &RigidBody) -> bool {
+    let mp = rb.mass_properties();
+    let given = match mp.additional_local_mprops.as_deref() {
+        None => true,
+        Some(RigidBodyAdditionalMassProps::Mass(m)) => m.is_finite(),
+        Some(RigidBodyAdditionalMassProps::MassProps(p)) => {
+            p.local_com.is_finite() && p.inv_mass.is_finite() && p.inv_principal_inertia.is_finite()
+        }
+    };
+    let local = &mp.local_mprops;
+    rb.position().is_finite()
+        && rb.next_position().is_finite()
+        && rb.linvel().is_finite()
+        && rb.angvel().is_finite()
+        && rb.user_force().is_finite()
+        && rb.user_torque().is_finite()
+        && rb.gravity_scale().is_finite()
+        && mp.effective_inv_mass.is_finite()
+        && mp.effective_world_inv_inertia.is_finite()
+        && local.local_com.is_finite()
+        && local.inv_mass.is_finite()
+        && local.inv_principal_inertia.is_finite()
+        && given
+}
