@@ -19,6 +19,8 @@ mod prelude;
 #[cfg(feature = "f64")]
 mod pushing;
 #[cfg(feature = "f64")]
+mod random_worlds;
+#[cfg(feature = "f64")]
 mod resting;
 #[cfg(feature = "serde")]
 mod resume;

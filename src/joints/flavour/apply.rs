@@ -233,8 +233,21 @@ impl NonholonomicSolver {
         step: StepInputs,
         rapier_step: impl FnOnce(&mut RigidBodySet, &mut ImpulseJointSet, Vector),
     ) -> Result<(), NonholonomicError> {
-        self.impacts.clear();
         self.transaction.begin(bodies, joints)?;
+        self.step_begun(joints, bodies, impulse_joints, step, rapier_step)
+    }
+
+    /// [`Self::step_in_f64`] once the transaction has begun (the world saved and its inputs
+    /// checked): the stages, and the world put back if one fails.
+    pub(super) fn step_begun(
+        &mut self,
+        joints: &mut NonholonomicJointSet,
+        bodies: &mut RigidBodySet,
+        impulse_joints: &mut ImpulseJointSet,
+        step: StepInputs,
+        rapier_step: impl FnOnce(&mut RigidBodySet, &mut ImpulseJointSet, Vector),
+    ) -> Result<(), NonholonomicError> {
+        self.impacts.clear();
         let stepped = self.step_stages(joints, bodies, impulse_joints, step, rapier_step);
         if stepped.is_err() {
             self.give_back_forces(bodies);

@@ -2,7 +2,8 @@
 //! its pipeline and sets apart), with every contact in reach of the joints' bodies solved with
 //! the joints, and rapier's multibodies checked first.
 
-use super::forces::ForceField;
+use super::apply::StepInputs;
+use super::forces::{ForceField, Widened};
 use super::rapier::math::Vector;
 use super::rapier::prelude::{
     BroadPhaseBvh, CCDSolver, ColliderHandle, ColliderSet, EventHandler, ImpulseJointSet,
@@ -148,6 +149,8 @@ impl NonholonomicSolver {
         events: &dyn EventHandler,
     ) -> Result<(), NonholonomicError> {
         self.check_multibody_joints(joints, multibody_joints)?;
+        // Before the search for contacts, which reads the bodies' velocities.
+        self.transaction.begin(bodies, joints)?;
         let world = WorldMut {
             bodies,
             colliders,
@@ -174,16 +177,9 @@ impl NonholonomicSolver {
                 events,
             );
         };
-        self.step_with_contacts(
-            joints,
-            bodies,
-            impulse_joints,
-            params,
-            gravity,
-            field,
-            &contacts,
-            rapier_step,
-        )
+        let field = Widened(field);
+        let step = StepInputs::new(params, gravity, &field, Some(&contacts));
+        self.step_begun(joints, bodies, impulse_joints, step, rapier_step)
     }
 
     /// The contacts in reach of the joints' bodies over a step of `params.dt`, the bodies that

@@ -1,0 +1,171 @@
+//! The plugin under random worlds: 1–30 bodies of the three kinds (masses from 1e-3 to 1e3),
+//! knife edges, rapier's revolute and fixed joints, disks, cuboids and half-spaces, gravity,
+//! user forces and a spring `ForceField`, dt from 1e-5 to 0.1, and mid-run removals of bodies,
+//! joints and colliders and a NaN or an infinity written into a velocity, a force or a mass.
+//! Each world runs 200 steps of `step_world` under each integrator, and every step
+//!
+//! - does not panic;
+//! - succeeds, leaving every enabled body finite, every knife edge of a dynamic body within
+//!   1e-9 of its body's speed scale, and every rapier joint the solver takes closed to 1e-8 m
+//!   (1e-8 rad for a fixed joint's angle); or fails with an error that names a body or joint
+//!   of the world, and leaves every body as it was before the step;
+//! - fails, if a NaN or an infinity was written into a body before it, with
+//!   `NonFinite` of that body, whichever the integrator.
+//!
+//! A run ends at its first failed step (the world is as before it: the next step would meet
+//! the same). The speed scale of a body is the largest over the step (before and after) of
+//! |v| + |ω| · extent over the bodies the joints link it to (a solve mixes their velocities),
+//! extent the farthest of a body's knife points, joint anchors and collider from its centre of
+//! mass, plus a floor: 1 mm/s, and 1e-6 m / h for the velocity that a position's round-off
+//! of 1e-15 m makes over a step of h (the steps close positions). Rapier's joints that the solver does not take are soft,
+//! rapier's own: their gaps are not checked.
+//!
+//! The seed is new on every run and printed on failure; `NHFORK_WORLDS_SEED=<seed>` replays a
+//! run, and `NHFORK_WORLDS_CASES=<n>` runs more (or fewer) than the 2,000 worlds.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::time::Instant;
+
+use nhfork::joints::f64::prelude::*;
+use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestError, TestRng, TestRunner};
+
+mod events;
+mod spec;
+mod state;
+
+use spec::{Built, STEPS, WorldSpec};
+use state::{Outcome, Tally, WorldState};
+
+/// Worlds per run: the issue asks for at least 2,000.
+const CASES: u32 = 2_000;
+
+fn seed() -> u64 {
+    match std::env::var("NHFORK_WORLDS_SEED") {
+        Ok(s) => s.trim().parse().expect("NHFORK_WORLDS_SEED must be a u64"),
+        Err(_) => std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .unwrap()
+            .as_nanos() as u64,
+    }
+}
+
+fn cases() -> u32 {
+    std::env::var("NHFORK_WORLDS_CASES").map_or(CASES, |s| s.trim().parse().unwrap())
+}
+
+/// A runner whose ChaCha generator is seeded from `seed` alone (the seed replays a failure).
+fn runner(seed: u64, cases: u32) -> TestRunner {
+    let mut bytes = [0u8; 32];
+    for (k, chunk) in bytes.chunks_mut(8).enumerate() {
+        chunk.copy_from_slice(
+            &(seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)).to_le_bytes(),
+        );
+    }
+    let config = Config {
+        cases,
+        failure_persistence: None,
+        // A world's shrinking replays it: a few hundred replays are enough to read it.
+        max_shrink_iters: 400,
+        ..Config::default()
+    };
+    TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &bytes))
+}
+
+/// The field: a spring pulling each dynamic body to the origin, `stiffness` per unit mass.
+fn spring(built: &Built, stiffness: f64) -> impl ForceField + use<> {
+    let masses = built.masses.clone();
+    move |body: RigidBodyHandle, at: &BodyPoses| {
+        let m = masses.get(&body).copied().unwrap_or(0.0);
+        let x = at.center_of_mass(body).unwrap_or(Vector::ZERO);
+        (-x * (stiffness * m), 0.0)
+    }
+}
+
+/// One run of `spec` under `integrator`: how it ended.
+fn run(spec: &WorldSpec, integrator: Integrator, tally: &mut Tally) -> Result<(), String> {
+    let mut built = spec.build();
+    let field = spring(&built, spec.stiffness);
+    let mut solver = NonholonomicSolver::with_integrator(integrator);
+    tally.runs += 1;
+    for step in 0..STEPS {
+        let injected = spec
+            .events
+            .iter()
+            .filter(|(at, _)| *at == step)
+            .filter_map(|&(_, e)| events::apply(&mut built, e))
+            .next();
+        let before = WorldState::of(&built);
+        let stepped = catch_unwind(AssertUnwindSafe(|| {
+            solver.step_world(&mut built.joints, &mut built.world, &field)
+        }))
+        .map_err(|p| format!("step {step} panicked: {}", panic_text(&p)))?;
+        let after = WorldState::of(&built);
+        let outcome = match stepped {
+            Ok(()) => {
+                if let Some(body) = injected {
+                    return Err(format!("step {step}: a non-finite input of {body:?} passed"));
+                }
+                state::check_success(&built, &before, &after, tally)
+                    .map_err(|e| format!("step {step} ({integrator:?}): {e}"))?;
+                Outcome::Stepped
+            }
+            Err(e) => {
+                state::check_failure(&built, &e, &before, &after)
+                    .map_err(|why| format!("step {step} ({integrator:?}) failed with {e:?}: {why}"))?;
+                if let Some(body) = injected
+                    && e != (NonholonomicError::NonFinite { body })
+                {
+                    return Err(format!(
+                        "step {step} ({integrator:?}): {body:?} was made non-finite, and the step reported {e:?}"
+                    ));
+                }
+                Outcome::Failed(e)
+            }
+        };
+        let failed = matches!(outcome, Outcome::Failed(_));
+        tally.count(outcome);
+        if failed {
+            break;
+        }
+    }
+    Ok(())
+}
+
+fn panic_text(panic: &Box<dyn std::any::Any + Send>) -> String {
+    panic
+        .downcast_ref::<String>()
+        .cloned()
+        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_else(|| "(not a string)".to_string())
+}
+
+#[test]
+fn every_step_of_a_random_world_succeeds_held_or_fails_named_and_undone() {
+    let (seed, cases) = (seed(), cases());
+    let tally = std::cell::RefCell::new(Tally::default());
+    let start = Instant::now();
+    let survey = std::env::var("NHFORK_WORLDS_SURVEY").is_ok();
+    let result = runner(seed, cases).run(&spec::world(), |spec| {
+        for integrator in [Integrator::Projection, Integrator::Geometric] {
+            let ran = run(&spec, integrator, &mut tally.borrow_mut());
+            match ran {
+                Err(why) if survey => eprintln!("SURVEY {why}"),
+                other => other.map_err(TestCaseError::fail)?,
+            }
+        }
+        Ok(())
+    });
+    let tally = tally.into_inner();
+    eprintln!(
+        "random worlds: {cases} worlds in {:.2?} (seed {seed}): {tally}",
+        start.elapsed()
+    );
+    if let Err(e) = result {
+        let why = match e {
+            TestError::Fail(why, spec) => format!("{why}\n{spec:?}"),
+            TestError::Abort(why) => format!("aborted: {why}"),
+        };
+        panic!("seed {seed} (replay with NHFORK_WORLDS_SEED={seed}): {why}");
+    }
+    tally.assert_not_vacuous(cases);
+}

@@ -1,0 +1,360 @@
+//! A random world as data (what proptest draws, shrinks and prints), and the rapier world and
+//! joint set it builds.
+
+use std::collections::HashMap;
+
+use nhfork::joints::f64::prelude::*;
+use proptest::prelude::*;
+use proptest::sample::Index;
+use rapier2d_f64::na::Unit;
+
+/// The steps each integrator runs.
+pub const STEPS: usize = 200;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Kind {
+    Dynamic,
+    Kinematic,
+    Fixed,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub enum Shape {
+    None,
+    Disk(f64),
+    Cuboid(f64, f64),
+}
+
+#[derive(Clone, Debug)]
+pub struct BodySpec {
+    pub kind: Kind,
+    pub mass: f64,
+    /// The radius of gyration: the inertia is mass × radius².
+    pub gyration: f64,
+    /// Offset from the body's grid cell, and its angle.
+    pub jitter: [f64; 2],
+    pub angle: f64,
+    pub vel: [f64; 3],
+    /// User force and torque, per unit mass (and unit inertia).
+    pub force: [f64; 3],
+    pub shape: Shape,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub enum BladeSpec {
+    Fixed(f64),
+    AlongLineTo(Index),
+    AcrossLineTo(Index),
+}
+
+#[derive(Clone, Debug)]
+pub struct KnifeSpec {
+    pub body: Index,
+    pub blade: BladeSpec,
+    pub point: [f64; 2],
+}
+
+#[derive(Clone, Debug)]
+pub struct JointSpec {
+    pub bodies: [Index; 2],
+    pub revolute: bool,
+    /// Where the shared anchor lies between the two centres (0: on the first).
+    pub at: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Target {
+    LinVel,
+    AngVel,
+    Force,
+    Torque,
+    Mass,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub enum Event {
+    RemoveBody(Index),
+    RemoveKnife(Index),
+    RemoveJoint(Index),
+    RemoveCollider(Index),
+    /// NaN, +∞ or −∞ (0, 1, 2) into a body's velocity, force or mass.
+    Inject(Index, Target, u8),
+}
+
+#[derive(Clone, Debug)]
+pub struct WorldSpec {
+    pub bodies: Vec<BodySpec>,
+    pub knives: Vec<KnifeSpec>,
+    pub joints: Vec<JointSpec>,
+    /// Half-spaces below the bodies: their normals' tilt from +y.
+    pub floors: Vec<f64>,
+    pub gravity: [f64; 2],
+    /// A spring to the origin, per unit mass (zero: no field).
+    pub stiffness: f64,
+    pub dt: f64,
+    /// At most one event per step: (step, event).
+    pub events: Vec<(usize, Event)>,
+}
+
+/// 10^e for e uniform in `lo..hi`.
+fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    (lo..hi).prop_map(|e| 10f64.powf(e))
+}
+
+fn body() -> impl Strategy<Value = BodySpec> {
+    let kind = prop_oneof![8 => Just(Kind::Dynamic), 1 => Just(Kind::Kinematic), 1 => Just(Kind::Fixed)];
+    let shape = prop_oneof![
+        1 => Just(Shape::None),
+        2 => (0.05..0.6f64).prop_map(Shape::Disk),
+        2 => (0.05..0.6f64, 0.05..0.6f64).prop_map(|(a, b)| Shape::Cuboid(a, b)),
+    ];
+    let pushed = prop_oneof![Just([0.0; 3]), [-5.0..5.0f64, -5.0..5.0f64, -5.0..5.0f64]];
+    (
+        kind,
+        log_uniform(-3.0, 3.0),
+        0.1..1.0f64,
+        [-0.4..0.4f64, -0.4..0.4f64],
+        -3.2..3.2f64,
+        [-5.0..5.0f64, -5.0..5.0f64, -5.0..5.0f64],
+        pushed,
+        shape,
+    )
+        .prop_map(|(kind, mass, gyration, jitter, angle, vel, force, shape)| BodySpec {
+            kind,
+            mass,
+            gyration,
+            jitter,
+            angle,
+            vel,
+            force,
+            shape,
+        })
+}
+
+fn knife() -> impl Strategy<Value = KnifeSpec> {
+    let blade = prop_oneof![
+        6 => (-3.2..3.2f64).prop_map(BladeSpec::Fixed),
+        1 => any::<Index>().prop_map(BladeSpec::AlongLineTo),
+        1 => any::<Index>().prop_map(BladeSpec::AcrossLineTo),
+    ];
+    (any::<Index>(), blade, [-0.5..0.5f64, -0.5..0.5f64])
+        .prop_map(|(body, blade, point)| KnifeSpec { body, blade, point })
+}
+
+fn joint() -> impl Strategy<Value = JointSpec> {
+    ([any::<Index>(), any::<Index>()], any::<bool>(), 0.0..1.0f64)
+        .prop_map(|(bodies, revolute, at)| JointSpec { bodies, revolute, at })
+}
+
+fn event() -> impl Strategy<Value = Event> {
+    let target = prop_oneof![
+        Just(Target::LinVel),
+        Just(Target::AngVel),
+        Just(Target::Force),
+        Just(Target::Torque),
+        Just(Target::Mass),
+    ];
+    prop_oneof![
+        1 => any::<Index>().prop_map(Event::RemoveBody),
+        1 => any::<Index>().prop_map(Event::RemoveKnife),
+        1 => any::<Index>().prop_map(Event::RemoveJoint),
+        1 => any::<Index>().prop_map(Event::RemoveCollider),
+        3 => (any::<Index>(), target, 0u8..3).prop_map(|(b, t, v)| Event::Inject(b, t, v)),
+    ]
+}
+
+/// A world: 1 to 30 bodies, most of them few (the time budget is in the worlds' count).
+pub fn world() -> impl Strategy<Value = WorldSpec> {
+    let count = prop_oneof![6 => 1usize..=3, 3 => 4usize..=8, 1 => 9usize..=30];
+    let gravity = prop_oneof![Just([0.0, 0.0]), [-3.0..3.0f64, -10.0..0.0f64]];
+    let stiffness = prop_oneof![Just(0.0), 0.0..4.0f64];
+    count.prop_flat_map(move |n| {
+        (
+            prop::collection::vec(body(), n),
+            prop::collection::vec(knife(), 0..=n + 1),
+            prop::collection::vec(joint(), 0..=n / 2 + 1),
+            prop::collection::vec(-0.5..0.5f64, 0..=2),
+            gravity.clone(),
+            stiffness.clone(),
+            log_uniform(-5.0, -1.0),
+            prop::collection::btree_map(0..STEPS, event(), 0..=4),
+        )
+            .prop_map(|(bodies, knives, joints, floors, gravity, stiffness, dt, events)| WorldSpec {
+                bodies,
+                knives,
+                joints,
+                floors,
+                gravity,
+                stiffness,
+                dt,
+                events: events.into_iter().collect(),
+            })
+    })
+}
+
+/// A spec's world as rapier and the joints hold it, with the handles in the spec's order.
+pub struct Built {
+    pub world: PhysicsWorld,
+    pub joints: NonholonomicJointSet,
+    pub bodies: Vec<RigidBodyHandle>,
+    pub knives: Vec<NonholonomicJointHandle>,
+    pub rapier_joints: Vec<ImpulseJointHandle>,
+    pub colliders: Vec<ColliderHandle>,
+    /// Per body: the farthest of its knife points, joint anchors and collider from its centre
+    /// of mass.
+    pub extent: HashMap<RigidBodyHandle, f64>,
+    /// Per dynamic body: its mass, for the field's spring.
+    pub masses: HashMap<RigidBodyHandle, f64>,
+}
+
+/// Where body `i` of `n` sits: a grid 2.5 m apart, so that shapes start apart.
+fn cell(i: usize, n: usize) -> [f64; 2] {
+    let side = (n as f64).sqrt().ceil() as usize;
+    [2.5 * (i % side) as f64, 2.5 * (i / side) as f64]
+}
+
+impl WorldSpec {
+    pub fn build(&self) -> Built {
+        let mut world = PhysicsWorld {
+            gravity: Vector::new(self.gravity[0], self.gravity[1]),
+            integration_parameters: IntegrationParameters {
+                dt: self.dt,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let n = self.bodies.len();
+        let mut built = Built {
+            world: PhysicsWorld::default(),
+            joints: NonholonomicJointSet::new(),
+            bodies: Vec::new(),
+            knives: Vec::new(),
+            rapier_joints: Vec::new(),
+            colliders: Vec::new(),
+            extent: HashMap::new(),
+            masses: HashMap::new(),
+        };
+        for (i, b) in self.bodies.iter().enumerate() {
+            let (h, c) = insert_body(&mut world, b, cell(i, n));
+            built.bodies.push(h);
+            built.colliders.extend(c);
+            let reach = match b.shape {
+                Shape::None => 0.0,
+                Shape::Disk(r) => r,
+                Shape::Cuboid(a, c) => a.hypot(c),
+            };
+            built.extent.insert(h, reach);
+            if b.kind == Kind::Dynamic {
+                built.masses.insert(h, b.mass);
+            }
+        }
+        self.insert_floors(&mut world, &mut built);
+        self.insert_knives(&mut built);
+        self.insert_joints(&mut world, &mut built);
+        built.world = world;
+        built
+    }
+
+    fn insert_floors(&self, world: &mut PhysicsWorld, built: &mut Built) {
+        for &tilt in &self.floors {
+            let ground = world
+                .bodies
+                .insert(RigidBodyBuilder::fixed().translation(Vector::new(0.0, -2.0)));
+            let normal = Unit::new_unchecked(Vector::new(tilt.sin(), tilt.cos()));
+            let c = world.colliders.insert_with_parent(
+                ColliderBuilder::halfspace(normal).density(0.0),
+                ground,
+                &mut world.bodies,
+            );
+            built.colliders.push(c);
+        }
+    }
+
+    fn insert_knives(&self, built: &mut Built) {
+        let n = built.bodies.len();
+        for k in &self.knives {
+            let body = built.bodies[k.body.index(n)];
+            let blade = match k.blade {
+                BladeSpec::Fixed(a) => Blade::Fixed(Vector::new(a.cos(), a.sin())),
+                BladeSpec::AlongLineTo(o) => Blade::AlongLineTo(built.bodies[o.index(n)]),
+                BladeSpec::AcrossLineTo(o) => Blade::AcrossLineTo(built.bodies[o.index(n)]),
+            };
+            let point = Vector::new(k.point[0], k.point[1]);
+            let h = built.joints.insert(KnifeEdge::new(body, blade).local_point(point));
+            built.knives.push(h);
+            let e = built.extent.entry(body).or_default();
+            *e = e.max(point.length());
+        }
+    }
+
+    /// Rapier's revolute and fixed joints, each anchor where both bodies' frames meet.
+    fn insert_joints(&self, world: &mut PhysicsWorld, built: &mut Built) {
+        let n = built.bodies.len();
+        for j in &self.joints {
+            let [a, b] = j.bodies.map(|i| built.bodies[i.index(n)]);
+            if a == b {
+                continue;
+            }
+            let (pa, pb) = (*world.bodies[a].position(), *world.bodies[b].position());
+            let anchor = pa.translation + (pb.translation - pa.translation) * j.at;
+            let frame = |p: Pose| p.inverse() * Pose::from_translation(anchor);
+            let data: GenericJoint = if j.revolute {
+                RevoluteJointBuilder::new()
+                    .local_anchor1(frame(pa).translation)
+                    .local_anchor2(frame(pb).translation)
+                    .build()
+                    .into()
+            } else {
+                FixedJointBuilder::new()
+                    .local_frame1(frame(pa))
+                    .local_frame2(frame(pb))
+                    .build()
+                    .into()
+            };
+            for (h, p) in [(a, pa), (b, pb)] {
+                let e = built.extent.entry(h).or_default();
+                *e = e.max((anchor - p.translation).length());
+            }
+            built
+                .rapier_joints
+                .push(world.impulse_joints.insert(a, b, data, true));
+        }
+    }
+}
+
+fn insert_body(
+    world: &mut PhysicsWorld,
+    b: &BodySpec,
+    cell: [f64; 2],
+) -> (RigidBodyHandle, Option<ColliderHandle>) {
+    let builder = match b.kind {
+        Kind::Dynamic => RigidBodyBuilder::dynamic(),
+        Kind::Kinematic => RigidBodyBuilder::kinematic_velocity_based(),
+        Kind::Fixed => RigidBodyBuilder::fixed(),
+    };
+    let inertia = b.mass * b.gyration * b.gyration;
+    let builder = builder
+        .translation(Vector::new(cell[0] + b.jitter[0], cell[1] + b.jitter[1]))
+        .rotation(b.angle)
+        .linvel(Vector::new(b.vel[0], b.vel[1]))
+        .angvel(b.vel[2])
+        .additional_mass_properties(MassProperties::new(Vector::ZERO, b.mass, inertia));
+    let h = world.bodies.insert(builder);
+    let shape = match b.shape {
+        Shape::None => None,
+        Shape::Disk(r) => Some(ColliderBuilder::ball(r)),
+        Shape::Cuboid(x, y) => Some(ColliderBuilder::cuboid(x, y)),
+    };
+    let c = shape.map(|s| {
+        world
+            .colliders
+            .insert_with_parent(s.density(0.0), h, &mut world.bodies)
+    });
+    let rb = &mut world.bodies[h];
+    rb.recompute_mass_properties_from_colliders(&world.colliders);
+    if b.kind == Kind::Dynamic {
+        rb.add_force(Vector::new(b.force[0], b.force[1]) * b.mass, false);
+        rb.add_torque(b.force[2] * inertia, false);
+    }
+    (h, c)
+}
