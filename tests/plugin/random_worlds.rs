@@ -100,6 +100,11 @@ fn run(spec: &WorldSpec, integrator: Integrator, tally: &mut Tally) -> Result<()
         }))
         .map_err(|p| format!("step {step} panicked: {}", panic_text(&p)))?;
         let after = WorldState::of(&built);
+        if std::env::var("NHFORK_WORLDS_TRACE").is_ok() {
+            let residuals: Vec<_> = built.joints.iter().map(|(h, _)| built.joints.residual(&built.world.bodies, h)).collect();
+            eprintln!("{integrator:?} {step}: {stepped:?} impacts {} residuals {residuals:?}", solver.impacts().len());
+            for (h, b) in &after.0 { eprintln!("  {h:?} {:?}", &b.values[..11]); }
+        }
         let outcome = match stepped {
             Ok(()) => {
                 if let Some(body) = injected {
@@ -144,12 +149,19 @@ fn every_step_of_a_random_world_succeeds_held_or_fails_named_and_undone() {
     let (seed, cases) = (seed(), cases());
     let tally = std::cell::RefCell::new(Tally::default());
     let start = Instant::now();
+    // A survey reports every failing world (its number and spec) and goes on.
     let survey = std::env::var("NHFORK_WORLDS_SURVEY").is_ok();
+    let case = std::cell::Cell::new(0usize);
+    let only: Option<usize> = std::env::var("NHFORK_WORLDS_ONLY").ok().map(|s| s.parse().unwrap());
     let result = runner(seed, cases).run(&spec::world(), |spec| {
+        case.set(case.get() + 1);
+        if only.is_some_and(|k| k != case.get()) {
+            return Ok(());
+        }
         for integrator in [Integrator::Projection, Integrator::Geometric] {
             let ran = run(&spec, integrator, &mut tally.borrow_mut());
             match ran {
-                Err(why) if survey => eprintln!("SURVEY {why}"),
+                Err(why) if survey => eprintln!("SURVEY {} {why}\nSPEC {spec:?}", case.get()),
                 other => other.map_err(TestCaseError::fail)?,
             }
         }

@@ -731,6 +731,11 @@ impl NonholonomicSolver {
         self.gather(joints, bodies, rapier, Vector2::zeros())?;
         for group in &self.groups.list {
             let flat = group.bodies.clone();
+            // A group whose bodies all sleep is left alone, as its projection is (and as rapier
+            // applies no force to a sleeping body): a kick would leave it off its joints.
+            if flat.clone().all(|k| !self.groups.dynamic[k] || self.sleeping[k]) {
+                continue;
+            }
             GroupSolver::new(
                 &mut self.scratch,
                 &self.states[flat.clone()],
