@@ -39,6 +39,8 @@ pub(super) struct Drift {
     h: f64,
     substeps: usize,
     gravity: bool,
+    /// Rapier's cap on a body's speed (`max_linear_velocity`).
+    max_speed: f64,
 }
 
 /// Rapier's impulse joints as a stage is given them.
@@ -289,6 +291,7 @@ impl NonholonomicSolver {
                 }
                 self.load_multipliers(joints);
                 self.solve_all(Stage::Start(drift), solve)?;
+                self.check_drift(bodies, drift)?;
                 self.write_back(joints, bodies, Stage::Start(drift));
                 rapier_step(bodies, impulse_joints, gravity);
                 self.transaction.quarantined(bodies)?;
@@ -377,6 +380,7 @@ impl<'f> StepInputs<'f> {
             h,
             substeps: params.num_solver_iterations,
             gravity: g != Vector2::zeros(),
+            max_speed: wide(params.max_linear_velocity()),
         };
         let solve = Solve {
             h,
@@ -701,6 +705,27 @@ impl NonholonomicSolver {
                 }
             }
         }
+    }
+
+    /// Refuses a drift that rapier would not make as told: a body of the active groups faster
+    /// than rapier's cap on speed, or turning by more than its cap on a step's turn (π/4,
+    /// unless the body allows fast rotation) or than [`rapier_spin`] corrects (1 rad a
+    /// substep). Rapier would leave it short of the start's prediction, its joints open.
+    fn check_drift(&self, bodies: &RigidBodySet, drift: Drift) -> Result<(), NonholonomicError> {
+        for (k, h) in self.active_dynamic_bodies() {
+            let Some(rb) = bodies.get(h) else { continue };
+            let v = self.out[k];
+            let substeps = drift.substeps + rb.additional_solver_iterations();
+            let turn = v.ang * drift.h;
+            // Rapier caps the spin it is given: the corrected one.
+            let told = rapier_spin(v.ang, drift.h, substeps) * drift.h;
+            let capped = !rb.is_fast_rotation_allowed() && told.abs() > std::f64::consts::FRAC_PI_4;
+            let speed = v.lin.norm();
+            if speed > drift.max_speed || capped || turn.abs() >= substeps.max(1) as f64 {
+                return Err(NonholonomicError::TooFast { body: h, speed, turn });
+            }
+        }
+        Ok(())
     }
 
     /// Gives the forces that a geometric start set aside back to its groups' bodies; true if

@@ -81,6 +81,19 @@ pub enum NonholonomicError {
         /// its terms (infinite where a contact could neither stick nor slip).
         residual: f64,
     },
+    /// The geometric step's drift would move this body faster than rapier's drift moves a
+    /// body as told: rapier 0.36 caps a body's speed (at `max_linear_velocity`, 400 m/s by
+    /// default) and its turn in a step (at π/4, unless the body allows fast rotation), and the
+    /// step corrects its turn only up to 1 rad a substep. Rapier would leave the body short of
+    /// the step's prediction and its joints open. Take a smaller step.
+    TooFast {
+        /// The body.
+        body: RigidBodyHandle,
+        /// The drift's speed of its centre of mass (m/s).
+        speed: f64,
+        /// The drift's turn over the step (rad).
+        turn: f64,
+    },
     /// The joint has no geometric step: an [`Orthogonality`](super::Orthogonality) row depends
     /// on velocities, not on positions. Use the projection integrator for it.
     Unsupported {
@@ -164,6 +177,12 @@ impl std::fmt::Display for NonholonomicError {
                 f,
                 "the impact law with friction found no impulses at an impact of body {:?} \
                  (its contact velocities still moved by {residual:.2e} of their terms in the last sweep)",
+                body.into_raw_parts()
+            ),
+            Self::TooFast { body, speed, turn } => write!(
+                f,
+                "body {:?} would drift at {speed:.2e} m/s and turn by {turn:.2e} rad in the step, \
+                 faster than rapier's drift moves a body as told: take a smaller step",
                 body.into_raw_parts()
             ),
             Self::Unsupported { joint } => write!(

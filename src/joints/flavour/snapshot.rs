@@ -135,9 +135,11 @@ impl BodyState {
                 cos: wide(rot.cos()),
                 sin: wide(rot.sin()),
             },
-            vel: Vel {
-                lin: v64(rb.linvel()),
-                ang: wide(rb.angvel()),
+            // Rapier never moves a fixed body, whatever velocity it was given.
+            vel: if rb.is_fixed() {
+                Vel::default()
+            } else {
+                v64_of(rb)
             },
             inv_mass,
             inv_inertia,

@@ -333,11 +333,14 @@ fn insert_body(
         Kind::Fixed => RigidBodyBuilder::fixed(),
     };
     let inertia = b.mass * b.gyration * b.gyration;
+    // Rapier turns a kinematic body by its own linearised rotation, which the step does not
+    // predict (left undone: see the module's guide).
+    let spin = if b.kind == Kind::Kinematic { 0.0 } else { b.vel[2] };
     let builder = builder
         .translation(Vector::new(cell[0] + b.jitter[0], cell[1] + b.jitter[1]))
         .rotation(b.angle)
         .linvel(Vector::new(b.vel[0], b.vel[1]))
-        .angvel(b.vel[2])
+        .angvel(spin)
         .additional_mass_properties(MassProperties::new(Vector::ZERO, b.mass, inertia));
     let h = world.bodies.insert(builder);
     let shape = match b.shape {

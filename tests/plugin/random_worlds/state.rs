@@ -222,7 +222,8 @@ fn names(e: &NonholonomicError) -> Vec<Named> {
         | E::NonFinite { body }
         | E::Quarantined { body }
         | E::ImpactsAccumulate { body, .. }
-        | E::FrictionUnsolved { body, .. } => vec![Named::Body(*body)],
+        | E::FrictionUnsolved { body, .. }
+        | E::TooFast { body, .. } => vec![Named::Body(*body)],
     }
 }
 
@@ -274,6 +275,7 @@ fn variant(e: &NonholonomicError) -> &'static str {
         E::FrictionUnsolved { .. } => "FrictionUnsolved",
         E::Unsupported { .. } => "Unsupported",
         E::MultibodyLink { .. } => "MultibodyLink",
+        E::TooFast { .. } => "TooFast",
     }
 }
 
