@@ -722,7 +722,11 @@ impl NonholonomicSolver {
             let capped = !rb.is_fast_rotation_allowed() && told.abs() > std::f64::consts::FRAC_PI_4;
             let speed = v.lin.norm();
             if speed > drift.max_speed || capped || turn.abs() >= substeps.max(1) as f64 {
-                return Err(NonholonomicError::TooFast { body: h, speed, turn });
+                return Err(NonholonomicError::TooFast {
+                    body: h,
+                    speed,
+                    turn,
+                });
             }
         }
         Ok(())
@@ -758,7 +762,10 @@ impl NonholonomicSolver {
             let flat = group.bodies.clone();
             // A group whose bodies all sleep is left alone, as its projection is (and as rapier
             // applies no force to a sleeping body): a kick would leave it off its joints.
-            if flat.clone().all(|k| !self.groups.dynamic[k] || self.sleeping[k]) {
+            if flat
+                .clone()
+                .all(|k| !self.groups.dynamic[k] || self.sleeping[k])
+            {
                 continue;
             }
             GroupSolver::new(
@@ -833,7 +840,11 @@ pub(super) fn failure(groups: &Groups, group: usize, f: GroupFailure) -> Nonholo
     };
     match f {
         GroupFailure::Dependent { rows, pivot } => {
-            let (joints, rapier_joints) = split(&mut rows.into_iter());
+            let (mut joints, mut rapier_joints) = split(&mut rows.into_iter());
+            // Rows of held contacts alone: the group's joints, whose rows they meet, are named.
+            if joints.is_empty() && rapier_joints.is_empty() {
+                (joints, rapier_joints) = split(&mut (0..owners.len()));
+            }
             NonholonomicError::LostRank {
                 joints,
                 rapier_joints,

@@ -30,12 +30,17 @@ pub fn apply(built: &mut Built, event: Event) -> Option<RigidBodyHandle> {
         }
         Event::RemoveCollider(i) if !built.colliders.is_empty() => {
             let h = *i.get(&built.colliders);
-            w.colliders.remove(h, &mut w.islands, &mut w.bodies, &mut w.soft_bodies, true);
+            w.colliders
+                .remove(h, &mut w.islands, &mut w.bodies, &mut w.soft_bodies, true);
         }
         Event::Inject(i, target, which) => {
             let h = *i.get(&built.bodies);
             let rb = w.bodies.get_mut(h)?;
-            inject(rb, target, [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][which as usize]);
+            inject(
+                rb,
+                target,
+                [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][which as usize],
+            );
             return (!finite(rb)).then_some(h);
         }
         _ => {}

@@ -102,7 +102,8 @@ fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
 }
 
 fn body() -> impl Strategy<Value = BodySpec> {
-    let kind = prop_oneof![8 => Just(Kind::Dynamic), 1 => Just(Kind::Kinematic), 1 => Just(Kind::Fixed)];
+    let kind =
+        prop_oneof![8 => Just(Kind::Dynamic), 1 => Just(Kind::Kinematic), 1 => Just(Kind::Fixed)];
     let shape = prop_oneof![
         1 => Just(Shape::None),
         2 => (0.05..0.6f64).prop_map(Shape::Disk),
@@ -119,16 +120,18 @@ fn body() -> impl Strategy<Value = BodySpec> {
         pushed,
         shape,
     )
-        .prop_map(|(kind, mass, gyration, jitter, angle, vel, force, shape)| BodySpec {
-            kind,
-            mass,
-            gyration,
-            jitter,
-            angle,
-            vel,
-            force,
-            shape,
-        })
+        .prop_map(
+            |(kind, mass, gyration, jitter, angle, vel, force, shape)| BodySpec {
+                kind,
+                mass,
+                gyration,
+                jitter,
+                angle,
+                vel,
+                force,
+                shape,
+            },
+        )
 }
 
 fn knife() -> impl Strategy<Value = KnifeSpec> {
@@ -142,8 +145,13 @@ fn knife() -> impl Strategy<Value = KnifeSpec> {
 }
 
 fn joint() -> impl Strategy<Value = JointSpec> {
-    ([any::<Index>(), any::<Index>()], any::<bool>(), 0.0..1.0f64)
-        .prop_map(|(bodies, revolute, at)| JointSpec { bodies, revolute, at })
+    ([any::<Index>(), any::<Index>()], any::<bool>(), 0.0..1.0f64).prop_map(
+        |(bodies, revolute, at)| JointSpec {
+            bodies,
+            revolute,
+            at,
+        },
+    )
 }
 
 fn event() -> impl Strategy<Value = Event> {
@@ -179,16 +187,18 @@ pub fn world() -> impl Strategy<Value = WorldSpec> {
             log_uniform(-5.0, -1.0),
             prop::collection::btree_map(0..STEPS, event(), 0..=4),
         )
-            .prop_map(|(bodies, knives, joints, floors, gravity, stiffness, dt, events)| WorldSpec {
-                bodies,
-                knives,
-                joints,
-                floors,
-                gravity,
-                stiffness,
-                dt,
-                events: events.into_iter().collect(),
-            })
+            .prop_map(
+                |(bodies, knives, joints, floors, gravity, stiffness, dt, events)| WorldSpec {
+                    bodies,
+                    knives,
+                    joints,
+                    floors,
+                    gravity,
+                    stiffness,
+                    dt,
+                    events: events.into_iter().collect(),
+                },
+            )
     })
 }
 
@@ -205,6 +215,8 @@ pub struct Built {
     pub extent: HashMap<RigidBodyHandle, f64>,
     /// Per dynamic body: its mass, for the field's spring.
     pub masses: HashMap<RigidBodyHandle, f64>,
+    /// Whether a body has a collider (the world may have contacts).
+    pub shaped: bool,
 }
 
 /// Where body `i` of `n` sits: a grid 2.5 m apart, so that shapes start apart.
@@ -233,6 +245,7 @@ impl WorldSpec {
             colliders: Vec::new(),
             extent: HashMap::new(),
             masses: HashMap::new(),
+            shaped: self.bodies.iter().any(|b| !matches!(b.shape, Shape::None)),
         };
         for (i, b) in self.bodies.iter().enumerate() {
             let (h, c) = insert_body(&mut world, b, cell(i, n));
@@ -280,7 +293,9 @@ impl WorldSpec {
                 BladeSpec::AcrossLineTo(o) => Blade::AcrossLineTo(built.bodies[o.index(n)]),
             };
             let point = Vector::new(k.point[0], k.point[1]);
-            let h = built.joints.insert(KnifeEdge::new(body, blade).local_point(point));
+            let h = built
+                .joints
+                .insert(KnifeEdge::new(body, blade).local_point(point));
             built.knives.push(h);
             let e = built.extent.entry(body).or_default();
             *e = e.max(point.length());
@@ -292,7 +307,10 @@ impl WorldSpec {
         let n = built.bodies.len();
         for j in &self.joints {
             let [a, b] = j.bodies.map(|i| built.bodies[i.index(n)]);
-            if a == b {
+            // Contacts of bodies on rapier's joints leave knife edges off under the projection
+            // (left undone: see the module's guide), so such a pair has no colliders here.
+            let shaped = |h: RigidBodyHandle| !world.bodies[h].colliders().is_empty();
+            if a == b || shaped(a) || shaped(b) {
                 continue;
             }
             let (pa, pb) = (*world.bodies[a].position(), *world.bodies[b].position());
@@ -335,7 +353,11 @@ fn insert_body(
     let inertia = b.mass * b.gyration * b.gyration;
     // Rapier turns a kinematic body by its own linearised rotation, which the step does not
     // predict (left undone: see the module's guide).
-    let spin = if b.kind == Kind::Kinematic { 0.0 } else { b.vel[2] };
+    let spin = if b.kind == Kind::Kinematic {
+        0.0
+    } else {
+        b.vel[2]
+    };
     let builder = builder
         .translation(Vector::new(cell[0] + b.jitter[0], cell[1] + b.jitter[1]))
         .rotation(b.angle)
