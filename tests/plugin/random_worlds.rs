@@ -203,3 +203,87 @@ fn every_step_of_a_random_world_succeeds_held_or_fails_named_and_undone() {
     }
     tally.assert_not_vacuous(cases);
 }
+
+/// A knife-edge body and a plain body in a world without gravity, the plain one pushed by
+/// `force` (its mass 1e-3 kg).
+fn pushed_world(
+    force: f64,
+) -> (
+    PhysicsWorld,
+    NonholonomicJointSet,
+    RigidBodyHandle,
+    NonholonomicJointHandle,
+) {
+    let mut world = crate::world::empty(Vector::ZERO, 60.0);
+    let mass = |m: f64| MassProperties::new(Vector::ZERO, m, 0.1 * m);
+    let skate = world.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .additional_mass_properties(mass(1.0))
+            .linvel(Vector::new(1.0, 0.5)),
+    );
+    let plain = world.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(Vector::new(5.0, 0.0))
+            .additional_mass_properties(mass(1e-3)),
+    );
+    for h in [skate, plain] {
+        world.bodies[h].recompute_mass_properties_from_colliders(&world.colliders);
+    }
+    world.bodies[plain].add_force(Vector::new(force, 0.0), true);
+    let mut joints = NonholonomicJointSet::new();
+    let knife = joints.insert(KnifeEdge::new(skate, Blade::Fixed(Vector::X)));
+    (world, joints, plain, knife)
+}
+
+#[test]
+fn a_body_rapier_quarantines_in_its_step_fails_the_step_and_is_put_back() {
+    for integrator in [Integrator::Projection, Integrator::Geometric] {
+        // 1e308 N on 1e-3 kg: every input finite, the velocity rapier makes of it infinite.
+        let (mut world, mut joints, plain, _) = pushed_world(1e308);
+        let before = WorldState::of_world(&world.bodies);
+        let mut solver = NonholonomicSolver::with_integrator(integrator);
+        let e = solver.step_world(&mut joints, &mut world, &()).unwrap_err();
+        assert_eq!(
+            e,
+            NonholonomicError::Quarantined { body: plain },
+            "{integrator:?}"
+        );
+        assert!(world.bodies[plain].is_enabled());
+        state::assert_same(&before, &WorldState::of_world(&world.bodies));
+    }
+}
+
+#[test]
+fn a_nan_velocity_is_refused_alike_by_both_integrators_before_anything_moves() {
+    for integrator in [Integrator::Projection, Integrator::Geometric] {
+        let (mut world, mut joints, plain, _) = pushed_world(0.0);
+        let skate = joints.iter().next().unwrap().1.kind.bodies()[0].unwrap();
+        world.bodies[skate].set_linvel(Vector::new(f64::NAN, 0.0), true);
+        let before = WorldState::of_world(&world.bodies);
+        let mut solver = NonholonomicSolver::with_integrator(integrator);
+        let e = solver.step_world(&mut joints, &mut world, &()).unwrap_err();
+        assert_eq!(
+            e,
+            NonholonomicError::NonFinite { body: skate },
+            "{integrator:?}"
+        );
+        state::assert_same(&before, &WorldState::of_world(&world.bodies));
+        assert!(world.bodies[plain].translation().x == 5.0);
+    }
+}
+
+#[test]
+fn a_blade_along_the_line_from_a_body_to_itself_is_a_lost_rank() {
+    for integrator in [Integrator::Projection, Integrator::Geometric] {
+        let (mut world, _, _, _) = pushed_world(0.0);
+        let skate = world.bodies.iter().next().unwrap().0;
+        let mut joints = NonholonomicJointSet::new();
+        let knife = joints.insert(KnifeEdge::new(skate, Blade::AlongLineTo(skate)));
+        let mut solver = NonholonomicSolver::with_integrator(integrator);
+        let e = solver.step_world(&mut joints, &mut world, &()).unwrap_err();
+        let NonholonomicError::LostRank { joints: named, .. } = e else {
+            panic!("{integrator:?}: {e:?}");
+        };
+        assert_eq!(named, vec![knife], "{integrator:?}");
+    }
+}

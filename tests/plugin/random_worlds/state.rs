@@ -78,12 +78,28 @@ pub struct WorldState(pub BTreeMap<(u32, u32), BodyView>);
 
 impl WorldState {
     pub fn of(built: &Built) -> Self {
-        let bodies = built.world.bodies.iter();
+        Self::of_world(&built.world.bodies)
+    }
+
+    pub fn of_world(bodies: &RigidBodySet) -> Self {
         Self(
             bodies
+                .iter()
                 .map(|(h, rb)| (h.into_raw_parts(), BodyView::of(rb)))
                 .collect(),
         )
+    }
+}
+
+/// Every body as it was.
+pub fn assert_same(before: &WorldState, after: &WorldState) {
+    assert_eq!(before.0.len(), after.0.len());
+    for (h, b) in &before.0 {
+        assert!(
+            after.0[h].same(b),
+            "body {h:?}: {b:?} before, {:?} after",
+            after.0[h]
+        );
     }
 }
 
