@@ -712,6 +712,10 @@ impl NonholonomicSolver {
     /// unless the body allows fast rotation) or than [`rapier_spin`] corrects (1 rad a
     /// substep). Rapier would leave it short of the start's prediction, its joints open.
     fn check_drift(&self, bodies: &RigidBodySet, drift: Drift) -> Result<(), NonholonomicError> {
+        // Knife edges alone are velocities, which the end restores: only positions open.
+        if !self.groups.any_locked {
+            return Ok(());
+        }
         for (k, h) in self.active_dynamic_bodies() {
             let Some(rb) = bodies.get(h) else { continue };
             let v = self.out[k];
