@@ -179,12 +179,7 @@ impl std::fmt::Display for NonholonomicError {
                  (its contact velocities still moved by {residual:.2e} of their terms in the last sweep)",
                 body.into_raw_parts()
             ),
-            Self::TooFast { body, speed, turn } => write!(
-                f,
-                "body {:?} would drift at {speed:.2e} m/s and turn by {turn:.2e} rad in the step, \
-                 faster than rapier's drift moves a body as told: take a smaller step",
-                body.into_raw_parts()
-            ),
+            Self::TooFast { body, speed, turn } => too_fast(f, *body, *speed, *turn),
             Self::Unsupported { joint } => write!(
                 f,
                 "joint {joint} (v1 · v2 = 0) has no geometric step; use the projection integrator"
@@ -197,6 +192,21 @@ impl std::fmt::Display for NonholonomicError {
             ),
         }
     }
+}
+
+/// [`NonholonomicError::TooFast`]'s message.
+fn too_fast(
+    f: &mut std::fmt::Formatter<'_>,
+    body: RigidBodyHandle,
+    speed: f64,
+    turn: f64,
+) -> std::fmt::Result {
+    write!(
+        f,
+        "body {:?} would drift at {speed:.2e} m/s and turn by {turn:.2e} rad in the step, \
+         faster than rapier's drift moves a body as told: take a smaller step",
+        body.into_raw_parts()
+    )
 }
 
 impl std::error::Error for NonholonomicError {}
