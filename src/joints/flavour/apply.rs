@@ -39,6 +39,8 @@ pub(super) struct Drift {
     h: f64,
     substeps: usize,
     gravity: bool,
+    /// Rapier's cap on a body's speed (`max_linear_velocity`).
+    max_speed: f64,
 }
 
 /// Rapier's impulse joints as a stage is given them.
@@ -173,8 +175,15 @@ impl NonholonomicSolver {
     /// [`Integrator::Projection`], rapier applies them, `field` is a kick before the step, and
     /// the velocities are projected after it.
     ///
-    /// On an error before rapier's step, nothing has moved; after it, the bodies have moved
-    /// and keep rapier's velocities.
+    /// A step either succeeds or fails with the world as it found it: every body of `bodies`
+    /// is saved before the step (its pose, kinematic target, velocity, user force and torque,
+    /// gravity scale, and whether it is enabled and sleeps) and the joints' warm starts, and
+    /// all of it is put back on an error, before or after rapier's step (rapier's other state,
+    /// its contacts and islands, is its own: it moves the colliders back to their bodies in
+    /// the next step). A body whose pose, velocity, user force, gravity scale or mass is NaN
+    /// or infinite is refused before anything moves ([`NonholonomicError::NonFinite`], the
+    /// same body under either integrator), and a body that rapier quarantined in its step
+    /// (its state went non-finite there) fails the step ([`NonholonomicError::Quarantined`]).
     // Rapier's own `PhysicsPipeline::step` takes its sets one by one too.
     #[allow(clippy::too_many_arguments)]
     pub fn step(
@@ -226,7 +235,39 @@ impl NonholonomicSolver {
         step: StepInputs,
         rapier_step: impl FnOnce(&mut RigidBodySet, &mut ImpulseJointSet, Vector),
     ) -> Result<(), NonholonomicError> {
+        self.transaction.begin(bodies, joints)?;
+        self.step_begun(joints, bodies, impulse_joints, step, rapier_step)
+    }
+
+    /// [`Self::step_in_f64`] once the transaction has begun (the world saved and its inputs
+    /// checked): the stages, and the world put back if one fails.
+    pub(super) fn step_begun(
+        &mut self,
+        joints: &mut NonholonomicJointSet,
+        bodies: &mut RigidBodySet,
+        impulse_joints: &mut ImpulseJointSet,
+        step: StepInputs,
+        rapier_step: impl FnOnce(&mut RigidBodySet, &mut ImpulseJointSet, Vector),
+    ) -> Result<(), NonholonomicError> {
         self.impacts.clear();
+        let stepped = self.step_stages(joints, bodies, impulse_joints, step, rapier_step);
+        if stepped.is_err() {
+            self.give_back_forces(bodies);
+            self.transaction.roll_back(bodies, joints);
+        }
+        stepped
+    }
+
+    /// The stages of [`Self::step_in_f64`], in the integrator's order; rapier's quarantine of
+    /// a body in its step fails the step.
+    fn step_stages(
+        &mut self,
+        joints: &mut NonholonomicJointSet,
+        bodies: &mut RigidBodySet,
+        impulse_joints: &mut ImpulseJointSet,
+        step: StepInputs,
+        rapier_step: impl FnOnce(&mut RigidBodySet, &mut ImpulseJointSet, Vector),
+    ) -> Result<(), NonholonomicError> {
         let StepInputs {
             solve,
             drift,
@@ -239,6 +280,7 @@ impl NonholonomicSolver {
                 let owned = Rapier::Owned(&mut *impulse_joints);
                 self.kick_field(joints, bodies, owned, solve.h, solve.field)?;
                 rapier_step(bodies, impulse_joints, gravity);
+                self.transaction.quarantined(bodies)?;
                 self.projection(joints, bodies, Rapier::Owned(impulse_joints), solve)
             }
             Integrator::Geometric => {
@@ -249,8 +291,10 @@ impl NonholonomicSolver {
                 }
                 self.load_multipliers(joints);
                 self.solve_all(Stage::Start(drift), solve)?;
+                self.check_drift(bodies, drift)?;
                 self.write_back(joints, bodies, Stage::Start(drift));
                 rapier_step(bodies, impulse_joints, gravity);
+                self.transaction.quarantined(bodies)?;
                 let end = self.end_step(joints, bodies, Rapier::Owned(impulse_joints), solve);
                 // Whatever the end met, the forces go back to the bodies they were taken from.
                 self.give_back_forces(bodies);
@@ -336,6 +380,7 @@ impl<'f> StepInputs<'f> {
             h,
             substeps: params.num_solver_iterations,
             gravity: g != Vector2::zeros(),
+            max_speed: wide(params.max_linear_velocity()),
         };
         let solve = Solve {
             h,
@@ -414,7 +459,7 @@ impl NonholonomicSolver {
     /// Loads every grouped body into `states` and `out` (its velocity), regrouping first if
     /// the set changed or is another, rapier's joints came or went or changed, or a body
     /// changed type or was disabled. Before a regroup, the forces a geometric start set aside
-    /// go back to its groups' bodies; a body that rapier's step disabled then is a quarantine.
+    /// go back to its groups' bodies.
     fn gather(
         &mut self,
         joints: &mut NonholonomicJointSet,
@@ -431,16 +476,8 @@ impl NonholonomicSolver {
         let loaded = if current && self.load(bodies, gravity) {
             Loaded::AsGrouped
         } else {
-            if self.give_back_forces(bodies) {
-                let disabled = self
-                    .groups
-                    .bodies
-                    .iter()
-                    .find(|h| bodies.get(**h).is_some_and(|b| !b.is_enabled()));
-                if let Some(&body) = disabled {
-                    return Err(NonholonomicError::Quarantined { body });
-                }
-            }
+            // A body that rapier's step disabled was its quarantine, already reported.
+            self.give_back_forces(bodies);
             self.regroup(joints, bodies, rapier)?;
             self.load(bodies, gravity);
             Loaded::Regrouped
@@ -670,6 +707,35 @@ impl NonholonomicSolver {
         }
     }
 
+    /// Refuses a drift that rapier would not make as told: a body of the active groups faster
+    /// than rapier's cap on speed, or turning by more than its cap on a step's turn (π/4,
+    /// unless the body allows fast rotation) or than [`rapier_spin`] corrects (1 rad a
+    /// substep). Rapier would leave it short of the start's prediction, its joints open.
+    fn check_drift(&self, bodies: &RigidBodySet, drift: Drift) -> Result<(), NonholonomicError> {
+        // Knife edges alone are velocities, which the end restores: only positions open.
+        if !self.groups.any_locked {
+            return Ok(());
+        }
+        for (k, h) in self.active_dynamic_bodies() {
+            let Some(rb) = bodies.get(h) else { continue };
+            let v = self.out[k];
+            let substeps = drift.substeps + rb.additional_solver_iterations();
+            let turn = v.ang * drift.h;
+            // Rapier caps the spin it is given: the corrected one.
+            let told = rapier_spin(v.ang, drift.h, substeps) * drift.h;
+            let capped = !rb.is_fast_rotation_allowed() && told.abs() > std::f64::consts::FRAC_PI_4;
+            let speed = v.lin.norm();
+            if speed > drift.max_speed || capped || turn.abs() >= substeps.max(1) as f64 {
+                return Err(NonholonomicError::TooFast {
+                    body: h,
+                    speed,
+                    turn,
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Gives the forces that a geometric start set aside back to its groups' bodies; true if
     /// there were any (the solver was inside a step's drift).
     fn give_back_forces(&mut self, bodies: &mut RigidBodySet) -> bool {
@@ -698,6 +764,14 @@ impl NonholonomicSolver {
         self.gather(joints, bodies, rapier, Vector2::zeros())?;
         for group in &self.groups.list {
             let flat = group.bodies.clone();
+            // A group whose bodies all sleep is left alone, as its projection is (and as rapier
+            // applies no force to a sleeping body): a kick would leave it off its joints.
+            if flat
+                .clone()
+                .all(|k| !self.groups.dynamic[k] || self.sleeping[k])
+            {
+                continue;
+            }
             GroupSolver::new(
                 &mut self.scratch,
                 &self.states[flat.clone()],
@@ -770,7 +844,11 @@ pub(super) fn failure(groups: &Groups, group: usize, f: GroupFailure) -> Nonholo
     };
     match f {
         GroupFailure::Dependent { rows, pivot } => {
-            let (joints, rapier_joints) = split(&mut rows.into_iter());
+            let (mut joints, mut rapier_joints) = split(&mut rows.into_iter());
+            // Rows of held contacts alone: the group's joints, whose rows they meet, are named.
+            if joints.is_empty() && rapier_joints.is_empty() {
+                (joints, rapier_joints) = split(&mut (0..owners.len()));
+            }
             NonholonomicError::LostRank {
                 joints,
                 rapier_joints,

@@ -135,9 +135,11 @@ impl BodyState {
                 cos: wide(rot.cos()),
                 sin: wide(rot.sin()),
             },
-            vel: Vel {
-                lin: v64(rb.linvel()),
-                ang: wide(rb.angvel()),
+            // Rapier never moves a fixed body, whatever velocity it was given.
+            vel: if rb.is_fixed() {
+                Vel::default()
+            } else {
+                v64_of(rb)
             },
             inv_mass,
             inv_inertia,
@@ -290,6 +292,11 @@ fn knife_geometry(
         (Blade::AlongLineTo(_), Some(o)) | (Blade::AcrossLineTo(_), Some(o)) => {
             let d = o.com - pose.com;
             let len = d.norm();
+            if len == 0.0 {
+                // Coincident centres (a line from a body to itself) give the blade no
+                // direction: a zero row, whose lost rank the solve reports.
+                return (Vector2::zeros(), lever, None);
+            }
             let e = d / len;
             let n = if matches!(blade, Blade::AlongLineTo(_)) {
                 perp(e)
