@@ -8,9 +8,11 @@ use crate::record::OutputFile;
 /// The CSV's columns. Bare rows are `bare-f64` and `bare-f32`, their ratios 1.
 /// `bytes_per_fork` is the world's peak resident set per fork over the bare world's of the
 /// same size (a bare row's: over the process without a world), measured in a child process
-/// ([`super::resident`]); empty where it was not measured.
-pub const CSV_HEADER: &str =
-    "method,n_forks,ns_per_fork_step,ratio_to_bare,ratio_q1,ratio_q3,bytes_per_fork";
+/// ([`super::resident`]); empty where it was not measured. `work_over_floor` is a plugin
+/// method's (method − floor) / bare, the median over rounds ([`super::Scaling::work_over_floor`]);
+/// empty for the other rows.
+pub const CSV_HEADER: &str = "method,n_forks,ns_per_fork_step,ratio_to_bare,ratio_q1,ratio_q3,\
+                              bytes_per_fork,work_over_floor";
 
 /// A row's ratio to the bare world at one world size: its own, or exactly 1 for a bare row.
 pub(super) fn ratio_of(row: &Row, ratio: Option<Stats>) -> Option<(f64, f64, f64)> {
@@ -31,7 +33,7 @@ pub fn render(report: &BenchReport) -> String {
             let field = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
             let _ = writeln!(
                 out,
-                "{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{}",
                 row.name,
                 s.count,
                 field(ns),
@@ -39,6 +41,7 @@ pub fn render(report: &BenchReport) -> String {
                 field(ratio.map(|r| r.1)),
                 field(ratio.map(|r| r.2)),
                 field(s.resident_per_fork),
+                field(s.work_over_floor.map(|w| w.median)),
             );
         }
     }

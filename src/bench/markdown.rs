@@ -43,6 +43,8 @@ pub fn render(report: &BenchReport, provenance: &Provenance) -> String {
     };
     table(&mut out, "× bare", &counts, report, ratio);
     out.push('\n');
+    work_over_floor(&mut out, &counts, report);
+    out.push('\n');
     table(&mut out, "ns per fork-step", &counts, report, ns);
     let heap = |_: &Row, s: &super::Scaling| {
         s.bytes_per_fork
@@ -89,6 +91,41 @@ fn speedup(out: &mut String, report: &BenchReport) {
         (row.name.clone(), cells.collect())
     });
     write_table(out, &title, &heads, rows);
+}
+
+/// The plugin's rows' work over the floor, (method − floor) / bare per round, and each row's
+/// largest median from [`super::FLAT_FROM`] forks up against its goal.
+fn work_over_floor(out: &mut String, counts: &[usize], report: &BenchReport) {
+    let plugin = |r: &&Row| r.scaling.iter().any(|s| s.work_over_floor.is_some());
+    let rows: Vec<&Row> = report.rows.iter().filter(plugin).collect();
+    let heads: Vec<String> = counts.iter().map(|n| format!("N = {n}")).collect();
+    let cells = rows.iter().map(|row| {
+        let cell =
+            |s: &super::Scaling| ratio_cell(s.work_over_floor.map(|w| (w.median, w.q1, w.q3)));
+        (row.name.clone(), row.scaling.iter().map(cell).collect())
+    });
+    write_table(out, "work over the floor, in bare steps", &heads, cells);
+    let _ = writeln!(
+        out,
+        "\n| work over the floor from N = {} | largest median | goal | verdict |\n|---|---|---|---|",
+        super::FLAT_FROM
+    );
+    for row in rows {
+        let Some(goal) = row.scheme.and_then(super::work_over_floor_goal) else {
+            continue;
+        };
+        let from = row.scaling.iter().filter(|s| s.count >= super::FLAT_FROM);
+        let largest = from
+            .map(|s| s.work_over_floor.map(|w| (w.median, s.count)))
+            .collect::<Option<Vec<_>>>()
+            .and_then(|v| v.into_iter().max_by(|a, b| a.0.total_cmp(&b.0)));
+        let (cell, verdict) = match largest {
+            Some((w, n)) if w <= goal => (format!("{w:.2} at N = {n}"), "met"),
+            Some((w, n)) => (format!("{w:.2} at N = {n}"), "not met"),
+            None => ("-".to_string(), "not measured from N = 100 at every size"),
+        };
+        let _ = writeln!(out, "| {} | {cell} | ≤ {goal} | {verdict} |", row.name);
+    }
 }
 
 /// Each row's spread of per-fork cost from [`super::FLAT_FROM`] forks up, with its verdict.
@@ -171,8 +208,8 @@ pub fn ratio_table_from_csv(text: &str) -> Result<String, String> {
     let mut rows: Vec<(String, Vec<String>)> = Vec::new();
     for (k, line) in lines.enumerate() {
         let fields: Vec<&str> = line.split(',').collect();
-        let [method, n, _, median, q1, q3, _] = fields[..] else {
-            return Err(format!("line {}: not 7 fields: {line}", k + 2));
+        let [method, n, _, median, q1, q3, _, _] = fields[..] else {
+            return Err(format!("line {}: not 8 fields: {line}", k + 2));
         };
         let number = |s: &str| {
             s.parse::<f64>()

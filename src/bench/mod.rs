@@ -245,6 +245,10 @@ pub struct Scaling {
     pub ns_per_fork_step: Option<Stats>,
     /// Per-round ratio to the bare world of the same precision (`None` for a bare row).
     pub ratio: Option<Stats>,
+    /// A plugin method's work over the floor, per round: (method − floor) / bare, the
+    /// floor and the bare world of the same precision (`None` for the bare, floor and motor
+    /// rows, which write no velocity through the plugin).
+    pub work_over_floor: Option<Stats>,
     /// The world's live heap bytes per fork after its warm-up, over the rounds (`None` when
     /// the program's allocator is not [`memory::CountingAllocator`]).
     pub bytes_per_fork: Option<Stats>,
@@ -340,6 +344,17 @@ pub fn threading() -> &'static str {
 
 /// The smallest world from which per-fork cost is held to be flat.
 pub const FLAT_FROM: usize = 100;
+
+/// The goal for a plugin scheme's work over the floor, in bare steps, at every N from
+/// [`FLAT_FROM`] up: a third of what it was (issue 21). None for the motors.
+pub fn work_over_floor_goal(scheme: Scheme) -> Option<f64> {
+    match scheme {
+        Scheme::Projection => Some(0.25),
+        Scheme::Geometric => Some(0.7),
+        Scheme::Chetayev => Some(0.4),
+        Scheme::Motor => None,
+    }
+}
 
 /// How far per-fork cost may spread over world sizes and still be flat: the largest over the
 /// smallest median.
@@ -679,6 +694,14 @@ pub fn stats(values: &Rounds) -> Option<Stats> {
     Stats::of(&values.iter().flatten().copied().collect::<Vec<_>>())
 }
 
+/// Per round, (method − floor) / bare where all three were measured, and its statistics:
+/// what a plugin does above what rapier charges it, in bare steps.
+pub fn work_over_floor_of(method: &Rounds, floor: &Rounds, bare: &Rounds) -> Option<Stats> {
+    let per_round = (method.iter().zip(floor).zip(bare))
+        .filter_map(|((m, f), b)| Some(((*m)? - (*f)?) / (*b)?));
+    Stats::of(&per_round.collect::<Vec<_>>())
+}
+
 /// The report's ratio of a to b: the statistics of the per-round ratios (not the ratio of
 /// the medians).
 pub fn ratio_stats(a: &Rounds, b: &Rounds) -> Option<Stats> {
@@ -925,6 +948,26 @@ impl Measured {
         ratio_stats(&v[i], &v[bare])
     }
 
+    /// Subject `i`'s work over the floor of its precision at size index `size`, in bare
+    /// steps of the same round; `None` unless it is a plugin method.
+    fn work_over_floor(&self, size: usize, i: usize) -> Option<Stats> {
+        let s = &self.subjects[i];
+        if s.method.is_none() || matches!(s.scheme, None | Some(Scheme::Motor)) {
+            return None;
+        }
+        let find = |floor: bool| {
+            (self.subjects.iter()).position(|b| {
+                b.flavour == s.flavour
+                    && b.method.is_none()
+                    && b.floor == floor
+                    && b.scheme.is_none()
+            })
+        };
+        let (bare, floor) = (find(false)?, find(true)?);
+        let v = &self.values[size];
+        work_over_floor_of(&v[i], &v[floor], &v[bare])
+    }
+
     /// The report's rows, one per subject.
     fn rows(
         &self,
@@ -942,6 +985,7 @@ impl Measured {
                     steps: config.steps_for(n),
                     ns_per_fork_step: stats(&self.values[at(n)][i]),
                     ratio: self.ratio_to_bare(at(n), i),
+                    work_over_floor: self.work_over_floor(at(n), i),
                     bytes_per_fork: stats(&self.bytes[at(n)][i]),
                     resident_per_fork: resident[at(n)][i],
                 })

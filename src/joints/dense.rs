@@ -57,6 +57,7 @@ pub fn factor_spd(
 }
 
 /// Solves `g x = b` in place (`b` becomes x) with what [`factor_spd`] left.
+#[inline]
 pub fn solve_factored(factor: &[f64], scales: &[f64], kind: Factor, b: &mut [f64], n: usize) {
     for i in 0..n {
         b[i] /= scales[i];

@@ -295,6 +295,16 @@
 //! assert!((v.x + 1.0).abs() < 1e-9 && v.y.abs() < 1e-9, "{v:?}");
 //! ```
 //!
+//! # What a step costs
+//!
+//! A step gathers the joints' bodies from rapier's set, solves each group of joints that
+//! share bodies on its own, and writes the velocities back through `RigidBodySet::get_mut`,
+//! which rapier handles as a user change of each body in its next step (about 1.3 bare
+//! steps for any plugin that sets velocities: the `floor` of `nhfork bench`). The commonest
+//! groups, one or two bodies held by one or two knife edges without a force limit (or
+//! Chetayev's rule, in the projection) and no rapier joint or contact, take a fast path on
+//! fixed-size arrays with the general path's arithmetic, to the same bits.
+//!
 //! # Saving and resuming a world
 //!
 //! With the `serde` feature, [`WorldSnapshot`] saves a world between two steps: rapier's
@@ -574,6 +584,7 @@ macro_rules! flavour {
             mod joint;
             #[cfg(feature = "parallel")]
             mod parallel;
+            mod plain;
             mod rapier_joints;
             mod resting;
             #[cfg(feature = "serde")]

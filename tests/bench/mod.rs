@@ -440,7 +440,7 @@ fn the_record_csv_has_a_row_per_method_and_count_with_the_reports_own_numbers() 
             .iter()
             .flat_map(|r| r.scaling.iter().map(move |s| (r, s))),
     ) {
-        assert_eq!(fields.len(), 7, "{fields:?}");
+        assert_eq!(fields.len(), 8, "{fields:?}");
         assert_eq!(
             (fields[0], fields[1]),
             (row.name.as_str(), &*s.count.to_string())
@@ -455,6 +455,74 @@ fn the_record_csv_has_a_row_per_method_and_count_with_the_reports_own_numbers() 
         }
         // This test binary has its own allocator, so the heap is not counted here.
         assert_eq!(fields[6], "", "{fields:?}");
+        let plugin = matches!(
+            row.scheme,
+            Some(Scheme::Projection | Scheme::Geometric | Scheme::Chetayev)
+        );
+        if plugin && !row.floor {
+            let w = s.work_over_floor.unwrap().median;
+            assert!(w.is_finite(), "{fields:?}");
+            assert_eq!(number(7), w, "{fields:?}");
+        } else {
+            assert_eq!(fields[7], "", "{fields:?}");
+        }
+    }
+}
+
+#[test]
+fn the_work_over_the_floor_is_per_round_method_less_floor_over_bare() {
+    // Fails if the work is taken as a ratio (method / floor), against another precision's
+    // floor or bare world, or from the medians instead of per round: with per-round times
+    // bare (1, 2, 1), floor (1.5, 3, 1.5), method (2, 5, 1.75), the per-round work is
+    // (0.5, 1, 0.25), median 0.5; the medians' (2 − 1.5) / 1 would also give 0.5, so the
+    // method's second round is what tells: (5 − 3) / 2 = 1, not (5 − 1.5) / 1.
+    use nhfork::bench::work_over_floor_of;
+    let (bare, floor, method) = (
+        vec![Some(1.0), Some(2.0), Some(1.0)],
+        vec![Some(1.5), Some(3.0), Some(1.5)],
+        vec![Some(2.0), Some(5.0), Some(1.75)],
+    );
+    let w = work_over_floor_of(&method, &floor, &bare).unwrap();
+    assert_eq!(w.median, 0.5);
+    assert_eq!((w.min, w.max), (0.25, 1.0));
+    // A round any of the three missed is left out.
+    let missed = vec![Some(2.0), None, Some(1.75)];
+    assert_eq!(work_over_floor_of(&missed, &floor, &bare).unwrap().count, 2);
+}
+
+#[test]
+fn the_record_judges_each_plugin_rows_work_over_the_floor_against_its_goal() {
+    // Fails if the table is missing, a motor or bare row is judged, or a verdict is not
+    // computed from the row's own largest median.
+    use nhfork::bench::markdown::render;
+    use nhfork::bench::record::Provenance;
+    let report = run_bench(
+        &Scenario::embedded_default(),
+        &BenchConfig {
+            counts: vec![100],
+            ..tiny()
+        },
+        &mut |_| {},
+    )
+    .unwrap();
+    let md = render(&report, &Provenance::detect());
+    assert!(
+        md.contains("| work over the floor, in bare steps | N = 100 |"),
+        "{md}"
+    );
+    for row in &report.rows {
+        let judged = md
+            .lines()
+            .find(|l| l.starts_with(&format!("| {} | ", row.name)) && l.contains("≤ "));
+        let Some(goal) = row.scheme.and_then(nhfork::bench::work_over_floor_goal) else {
+            assert!(judged.is_none(), "{}", row.name);
+            continue;
+        };
+        let w = row.scaling[0].work_over_floor.unwrap().median;
+        let verdict = if w <= goal { "| met |" } else { "| not met |" };
+        let line = judged.unwrap_or_else(|| panic!("no verdict for {}", row.name));
+        assert!(line.ends_with(verdict), "{line}");
+        assert!(line.contains(&format!("{w:.2} at N = 100")), "{line}");
     }
 }
 
@@ -550,6 +618,7 @@ fn synthetic_row(bare: bool, values: &[(usize, f64)]) -> nhfork::bench::Row {
                 steps: 20,
                 ns_per_fork_step: one(if bare { v } else { 100.0 }),
                 ratio: if bare { None } else { one(v) },
+                work_over_floor: None,
                 bytes_per_fork: None,
                 resident_per_fork: None,
             })
@@ -618,8 +687,8 @@ fn the_readme_table_is_made_from_the_csv_rows() {
     use nhfork::bench::csv::CSV_HEADER;
     use nhfork::bench::markdown::ratio_table_from_csv;
     let text = format!(
-        "{CSV_HEADER}\nbare-f64,1,100,1,1,1,\nbare-f64,10,50,1,1,1,5\n\
-         rapier-motor-f64,1,200,2.004,1.5,2.5,7\nrapier-motor-f64,10,400,8,7.25,9.375,\n"
+        "{CSV_HEADER}\nbare-f64,1,100,1,1,1,,\nbare-f64,10,50,1,1,1,5,\n\
+         rapier-motor-f64,1,200,2.004,1.5,2.5,7,\nrapier-motor-f64,10,400,8,7.25,9.375,,\n"
     );
     assert_eq!(
         ratio_table_from_csv(&text).unwrap(),
@@ -627,7 +696,7 @@ fn the_readme_table_is_made_from_the_csv_rows() {
          | bare-f64 | 1.00 [1.00, 1.00] | 1.00 [1.00, 1.00] |\n\
          | rapier-motor-f64 | 2.00 [1.50, 2.50] | 8.00 [7.25, 9.38] |\n"
     );
-    let bad = format!("{CSV_HEADER}\nbare-f64,1,100,one,1,1,\n");
+    let bad = format!("{CSV_HEADER}\nbare-f64,1,100,one,1,1,,\n");
     assert!(
         ratio_table_from_csv(&bad)
             .unwrap_err()

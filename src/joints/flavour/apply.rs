@@ -11,6 +11,7 @@ use super::groups::{Groups, Member, RowOwner};
 use super::holonomic::locked_axes;
 use super::impact::{ContactStage, MAX_IMPACTS_PER_STEP};
 use super::joint::{JointImpulse, lateral_limit};
+use super::plain;
 use super::rapier::math::Vector;
 use super::rapier::prelude::{
     ImpulseJointSet, IntegrationParameters, RigidBody, RigidBodyHandle, RigidBodySet,
@@ -395,6 +396,7 @@ impl NonholonomicSolver {
                 impulses: &mut self.impulses[group.joints.clone()],
                 poses: &mut self.poses[group.bodies.clone()],
                 diagonal: group.diagonal,
+                plain: group.plain,
             };
             let holds = matches!(stage, Stage::Start(_) | Stage::End);
             let contacts = solve.contacts.map(|field| ContactStage {
@@ -677,7 +679,9 @@ impl NonholonomicSolver {
             return false;
         };
         for (k, h) in self.active_dynamic_bodies() {
-            if let Some(rb) = bodies.get_mut(h) {
+            if saved[k].holds_any()
+                && let Some(rb) = bodies.get_mut(h)
+            {
                 saved[k].restore(rb);
             }
         }
@@ -814,9 +818,50 @@ pub(super) struct GroupPart<'a> {
     /// The poses after the stage (moved onto rapier's joints by a projection).
     pub poses: &'a mut [Pose],
     pub diagonal: bool,
+    /// The group takes the fast path where it has one (see [`super::plain`]).
+    pub plain: bool,
 }
 
 impl GroupPart<'_> {
+    /// The fast path's solve of `stage`, where it has one for the group's rows.
+    #[inline]
+    fn solve_plain(
+        &mut self,
+        stage: Stage,
+        h: f64,
+        field: &dyn ForceFieldInF64,
+    ) -> Option<Result<(), GroupFailure>> {
+        let (joints, states, diagonal) = (self.joints, self.states, self.diagonal);
+        match stage {
+            Stage::Project => Some(plain::project(
+                joints,
+                states,
+                self.out,
+                self.impulses,
+                diagonal,
+            )),
+            Stage::End => plain::end(
+                joints,
+                states,
+                self.out,
+                self.kicks,
+                self.impulses,
+                diagonal,
+            ),
+            Stage::Start(_) => {
+                let group = plain::Plain {
+                    joints,
+                    states,
+                    vel: self.out,
+                    kick: self.kicks,
+                    impulses: self.impulses,
+                    diagonal,
+                };
+                plain::start(group, h, field, self.mus)
+            }
+        }
+    }
+
     /// The group's solve of `stage`, into its parts of the buffers.
     pub fn solve(
         &mut self,
@@ -827,6 +872,12 @@ impl GroupPart<'_> {
         contacts: Option<ContactStage>,
     ) -> Result<(), GroupFailure> {
         scratch.settled = false;
+        if self.plain
+            && contacts.is_none()
+            && let Some(done) = self.solve_plain(stage, h, field)
+        {
+            return done;
+        }
         let mut solver =
             GroupSolver::new(scratch, self.states, self.out, self.kicks, self.diagonal);
         let (joints, mus) = (self.joints, &mut *self.mus);

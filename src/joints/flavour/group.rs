@@ -13,12 +13,12 @@ use super::snapshot::{BodyState, JointSlots, Pose, Row, RowGradient, Vel};
 use crate::joints::dense;
 
 /// Newton iterations allowed for the step's equations (1–2 are used).
-const MAX_NEWTON: usize = 12;
+pub(super) const MAX_NEWTON: usize = 12;
 
 /// Residual of the step's equations, relative to the size of their terms, at which Newton
 /// stops. It only sets the drift (the end of the step projects exactly), so 1e-12 moves a
 /// body by about 1e-12 · h |v| per step.
-const NEWTON_TOLERANCE: f64 = 1e-12;
+pub(super) const NEWTON_TOLERANCE: f64 = 1e-12;
 
 /// A piece of the step at most this share of what is left of it (a trial of the time of
 /// impact's search) takes a locked axis' motion at first order: its Φ(q₁) − Φ(q₀), from
@@ -172,6 +172,7 @@ pub(super) fn target_minus(rate: f64, value: f64) -> f64 {
 }
 
 /// vel += M⁻¹ Jᵀ λ.
+#[inline]
 pub(super) fn respond(states: &[BodyState], rows: &[Row], lambda: &[f64], vel: &mut [Vel]) {
     for (r, &l) in rows.iter().zip(lambda) {
         r.each(|e| {
@@ -179,6 +180,58 @@ pub(super) fn respond(states: &[BodyState], rows: &[Row], lambda: &[f64], vel: &
             vel[e.slot] = vel[e.slot].plus(d);
         });
     }
+}
+
+/// Row `i`'s entry of J M⁻¹ Jᵀ on the diagonal, refused if it is not finite or not positive.
+#[inline(always)]
+pub(super) fn diagonal_entry(
+    states: &[BodyState],
+    row: &Row,
+    i: usize,
+) -> Result<f64, GroupFailure> {
+    let mut d = 0.0;
+    row.each(|e| {
+        let st = &states[e.slot];
+        d += e.lin.dot(&st.inv_mass.component_mul(&e.lin)) + st.inv_inertia * e.ang * e.ang;
+    });
+    if !d.is_finite() {
+        let slot = row.entries[0].map_or(0, |e| e.slot);
+        return Err(GroupFailure::NonFinite { slot });
+    }
+    if d <= 0.0 {
+        return Err(GroupFailure::Dependent {
+            rows: vec![i],
+            pivot: 0.0,
+        });
+    }
+    Ok(d)
+}
+
+/// Factors the Gram matrix `g` of `rows` (m × m, from [`gram`]) in place, refusing a
+/// non-finite entry and dependent rows (named with the rows they combine).
+pub(super) fn factor_gram(
+    rows: &[Row],
+    g: &mut [f64],
+    scales: &mut [f64],
+) -> Result<dense::Factor, GroupFailure> {
+    let m = rows.len();
+    if let Some(i) = g.iter().position(|x| !x.is_finite()) {
+        let slot = rows[i / m.max(1)].entries[0].map_or(0, |e| e.slot);
+        return Err(GroupFailure::NonFinite { slot });
+    }
+    dense::factor_spd(g, scales, m, RANK_TOLERANCE).map_err(|dep| {
+        let mut coef = vec![0.0; m];
+        dense::dependency(g, dep, m, &mut coef);
+        let big = coef.iter().fold(0.0f64, |a, c| a.max(c.abs()));
+        let mut rows: Vec<usize> = (0..dep.row)
+            .filter(|&i| coef[i].abs() > 1e-6 * big)
+            .collect();
+        rows.push(dep.row);
+        GroupFailure::Dependent {
+            rows,
+            pivot: dep.pivot,
+        }
+    })
 }
 
 impl<'a> GroupSolver<'a> {
@@ -248,46 +301,15 @@ impl<'a> GroupSolver<'a> {
             return self.diagonal_factor(m);
         }
         gram(self.states, &self.s.rows, &self.s.rows, &mut self.s.g);
-        if let Some(i) = self.s.g.iter().position(|x| !x.is_finite()) {
-            let slot = self.s.rows[i / m.max(1)].entries[0].map_or(0, |e| e.slot);
-            return Err(GroupFailure::NonFinite { slot });
-        }
         self.s.g0.copy_from_slice(&self.s.g);
-        self.s.factor = dense::factor_spd(&mut self.s.g, &mut self.s.scales, m, RANK_TOLERANCE)
-            .map_err(|dep| {
-                let mut coef = vec![0.0; m];
-                dense::dependency(&self.s.g, dep, m, &mut coef);
-                let big = coef.iter().fold(0.0f64, |a, c| a.max(c.abs()));
-                let mut rows: Vec<usize> = (0..dep.row)
-                    .filter(|&i| coef[i].abs() > 1e-6 * big)
-                    .collect();
-                rows.push(dep.row);
-                GroupFailure::Dependent {
-                    rows,
-                    pivot: dep.pivot,
-                }
-            })?;
+        self.s.factor = factor_gram(&self.s.rows, &mut self.s.g, &mut self.s.scales)?;
         Ok(())
     }
 
     /// J M⁻¹ Jᵀ's diagonal, all there is of it for rows on bodies of their own.
     fn diagonal_factor(&mut self, m: usize) -> Result<(), GroupFailure> {
         for (i, row) in self.s.rows.iter().enumerate() {
-            let mut d = 0.0;
-            row.each(|e| {
-                let st = &self.states[e.slot];
-                d += e.lin.dot(&st.inv_mass.component_mul(&e.lin)) + st.inv_inertia * e.ang * e.ang;
-            });
-            if !d.is_finite() {
-                let slot = row.entries[0].map_or(0, |e| e.slot);
-                return Err(GroupFailure::NonFinite { slot });
-            }
-            if d <= 0.0 {
-                return Err(GroupFailure::Dependent {
-                    rows: vec![i],
-                    pivot: 0.0,
-                });
-            }
+            let d = diagonal_entry(self.states, row, i)?;
             self.s.g0[i * m + i] = d;
             self.s.scales[i] = d.sqrt();
         }

@@ -9,6 +9,7 @@ use super::contacts::ContactId;
 use super::error::NonholonomicError;
 use super::holonomic::{LockedAxes, LockedAxis};
 use super::joint::{NonholonomicJoint, lateral_limit};
+use super::plain::is_plain;
 use super::rapier::data::Arena;
 use super::rapier::prelude::{ImpulseJointHandle, RigidBodyHandle, RigidBodySet};
 use super::snapshot::{JointSlots, RowKind};
@@ -21,6 +22,8 @@ pub(super) struct Group {
     /// Every row is a knife edge on a body of its own: J M⁻¹ Jᵀ is diagonal, and the rows
     /// are independent.
     pub diagonal: bool,
+    /// One or two bodies and rows of the set's own joints (see [`super::plain`]).
+    pub plain: bool,
 }
 
 /// The groups of a joint set.
@@ -226,6 +229,7 @@ impl Groups {
             joints: j0..self.joints.len(),
             bodies: b0..self.bodies.len(),
             diagonal,
+            plain: is_plain(rows, self.bodies.len() - b0),
         });
     }
 

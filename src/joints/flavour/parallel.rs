@@ -44,6 +44,7 @@ impl NonholonomicSolver {
                     impulses,
                     poses,
                     diagonal: g.diagonal,
+                    plain: g.plain,
                 };
                 (gi, part)
             })

@@ -16,6 +16,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::contacts::ContactId;
 use super::groups::{Group, Groups, RowOwner};
+use super::plain::is_plain;
 use super::rapier::prelude::{
     ColliderHandle, ImpulseJointHandle, InteractionGroups, PhysicsWorld, RigidBodyHandle,
 };
@@ -285,6 +286,7 @@ impl GroupsState {
     fn into_groups(self, joints: &NonholonomicJointSet) -> Groups {
         let revision = joints.revision();
         let list = self.list.into_iter().map(|g| Group {
+            plain: is_plain(&self.joints[g.joints.clone()], g.bodies.len()),
             joints: g.joints,
             bodies: g.bodies,
             diagonal: g.diagonal,

@@ -362,7 +362,7 @@ impl JointSlots {
     /// The row at the poses `poses` (indexed by slot), for velocities `vel` where the row
     /// depends on them (the orthogonality row). A joint without its slots (which the groups
     /// never build) gets an empty row, which the solve reports as dependent.
-    #[inline]
+    #[inline(always)]
     pub fn row(&self, states: &[BodyState], poses: &[Pose], vel: &[Vel]) -> Row {
         match (&self.kind, self.slots) {
             (RowKind::Joint(JointKind::KnifeEdge(_)), _) => self
@@ -397,7 +397,7 @@ impl JointSlots {
     }
 
     /// A knife edge's body slot, normal, lever arm and line (see [`knife_geometry`]).
-    #[inline]
+    #[inline(always)]
     fn knife(&self, states: &[BodyState], poses: &[Pose]) -> Option<(usize, KnifeGeometry)> {
         let RowKind::Joint(JointKind::KnifeEdge(k)) = &self.kind else {
             return None;

@@ -64,6 +64,12 @@ impl Saved {
         saved
     }
 
+    /// Whether anything was set aside: a body without it is not touched again (`get_mut`
+    /// costs rapier a changed body's update).
+    pub fn holds_any(&self) -> bool {
+        self.gravity_scale.is_some() || self.forces.is_some()
+    }
+
     /// Gives back what was set aside (as it was, whatever the body holds now).
     pub fn restore(&self, rb: &mut RigidBody) {
         if let Some(scale) = self.gravity_scale {
