@@ -586,7 +586,7 @@ fn bench_writes_its_record_whole() {
             .lines()
             .find(|l| l.starts_with(&format!("{name},1000,")))
             .unwrap();
-        line.rsplit(',').next().unwrap().parse().unwrap()
+        line.split(',').nth(6).unwrap().parse().unwrap()
     };
     assert!(bytes("bare-f64") > 0.0 && bytes("rapier-geometric-f64") > 0.0);
     assert!(md_text.contains("| peak resident bytes per fork, over bare |"));
