@@ -13,6 +13,7 @@ mod friction;
 mod hitch;
 #[cfg(all(feature = "f64", feature = "parallel"))]
 mod parallel;
+mod plain;
 #[cfg(feature = "f64")]
 mod plain_bodies;
 mod prelude;

@@ -399,7 +399,12 @@ impl NonholonomicSolver {
                 plain: group.plain,
             };
             let holds = matches!(stage, Stage::Start(_) | Stage::End);
-            let contacts = solve.contacts.map(|field| ContactStage {
+            // A plain group none of whose bodies may touch anything steps as without contacts.
+            let bodies = &self.groups.bodies[group.bodies.clone()];
+            let touching = |field: &&dyn ContactField| {
+                !group.plain || bodies.iter().any(|&b| field.may_touch(b))
+            };
+            let contacts = solve.contacts.filter(touching).map(|field| ContactStage {
                 field,
                 forces: solve.field,
                 impacts: &mut self.impacts,

@@ -248,6 +248,13 @@ pub trait ContactField {
         let _ = out;
     }
 
+    /// Whether `body` may touch anything in the coming step (true by default, false for
+    /// `()`): a group none of whose bodies may is solved as without contacts.
+    fn may_touch(&self, body: RigidBodyHandle) -> bool {
+        let _ = body;
+        true
+    }
+
     /// The earliest time in (0, `duration`) at which two shapes of the bodies of `at` touch,
     /// each body moving rigidly from there with the velocity `motion` gives it (its centre of
     /// mass at the linear velocity, turning about it at the angular one); None if none does.
@@ -267,6 +274,10 @@ pub trait ContactField {
 /// No contacts.
 impl ContactField for () {
     fn contacts(&self, _: &BodyPoses, _: Real, _: &mut Vec<ObstacleContact>) {}
+
+    fn may_touch(&self, _: RigidBodyHandle) -> bool {
+        false
+    }
 }
 
 #[derive(Clone)]

@@ -62,6 +62,8 @@ pub(crate) struct WorldContacts {
     reach: Vec<[RigidBodyHandle; 2]>,
     /// The bodies whose contacts the joints solve this step (rapier must not).
     moving: Vec<RigidBodyHandle>,
+    /// The bodies of the pairs' sides, sorted (see [`ContactField::may_touch`]).
+    touching: Vec<RigidBodyHandle>,
 }
 
 /// How far a step of `h` may take any point of a collider of a body moving at `speed` and
@@ -107,7 +109,18 @@ impl WorldContacts {
         while let Some(body) = found.queue.pop() {
             found.search(body);
         }
-        found.contacts
+        let mut contacts = found.contacts;
+        contacts.index_touching();
+        contacts
+    }
+
+    /// Sorts the bodies of the pairs' sides into `touching`.
+    fn index_touching(&mut self) {
+        let sides = self.pairs.iter().flatten().map(|&k| &self.sides[k]);
+        let bodies = sides.flat_map(|s| [s.body, s.owner]).flatten();
+        self.touching = bodies.collect();
+        self.touching.sort_by_key(|h| h.into_raw_parts());
+        self.touching.dedup();
     }
 
     /// The bodies whose contacts the joints solve this step.
@@ -356,6 +369,13 @@ impl Finder<'_, '_> {
 }
 
 impl ContactField for WorldContacts {
+    fn may_touch(&self, body: RigidBodyHandle) -> bool {
+        let key = body.into_raw_parts();
+        (self.touching)
+            .binary_search_by_key(&key, |h| h.into_raw_parts())
+            .is_ok()
+    }
+
     fn contacts(&self, at: &BodyPoses, prediction: Real, out: &mut Vec<ObstacleContact>) {
         for &[a, b] in &self.pairs {
             let (sa, sb) = (&self.sides[a], &self.sides[b]);
