@@ -5,6 +5,11 @@ use std::fmt::Write as _;
 use super::{BenchReport, Row, Stats};
 use crate::record::OutputFile;
 
+/// The columns of a record from before `work_over_floor` (issue 21), which the README's
+/// table still renders.
+pub const CSV_HEADER_BEFORE_WORK: &str =
+    "method,n_forks,ns_per_fork_step,ratio_to_bare,ratio_q1,ratio_q3,bytes_per_fork";
+
 /// The CSV's columns. Bare rows are `bare-f64` and `bare-f32`, their ratios 1.
 /// `bytes_per_fork` is the world's peak resident set per fork over the bare world's of the
 /// same size (a bare row's: over the process without a world), measured in a child process

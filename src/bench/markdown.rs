@@ -2,7 +2,7 @@
 
 use std::fmt::Write as _;
 
-use super::csv::{CSV_HEADER, ratio_of};
+use super::csv::{CSV_HEADER, CSV_HEADER_BEFORE_WORK, ratio_of};
 use super::record::Provenance;
 use super::{BenchReport, Row};
 use crate::record::OutputFile;
@@ -201,16 +201,22 @@ fn ratio_cell(ratio: Option<(f64, f64, f64)>) -> String {
 /// table, made from the committed file. An error names the line that does not parse.
 pub fn ratio_table_from_csv(text: &str) -> Result<String, String> {
     let mut lines = text.lines();
-    if lines.next() != Some(CSV_HEADER) {
+    let header = lines.next();
+    if header != Some(CSV_HEADER) && header != Some(CSV_HEADER_BEFORE_WORK) {
         return Err(format!("line 1: not the header `{CSV_HEADER}`"));
     }
     let mut counts: Vec<String> = Vec::new();
     let mut rows: Vec<(String, Vec<String>)> = Vec::new();
     for (k, line) in lines.enumerate() {
         let fields: Vec<&str> = line.split(',').collect();
-        let [method, n, _, median, q1, q3, _, _] = fields[..] else {
-            return Err(format!("line {}: not 8 fields: {line}", k + 2));
+        let width = if header == Some(CSV_HEADER) { 8 } else { 7 };
+        let ([method, n, _, median, q1, q3, _] | [method, n, _, median, q1, q3, _, _]) = fields[..]
+        else {
+            return Err(format!("line {}: not {width} fields: {line}", k + 2));
         };
+        if fields.len() != width {
+            return Err(format!("line {}: not {width} fields: {line}", k + 2));
+        }
         let number = |s: &str| {
             s.parse::<f64>()
                 .map_err(|e| format!("line {}: `{s}`: {e}", k + 2))

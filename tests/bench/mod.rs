@@ -703,6 +703,20 @@ fn the_readme_table_is_made_from_the_csv_rows() {
             .starts_with("line 2")
     );
     assert!(ratio_table_from_csv("method,n\n").is_err());
+    // A record from before the work column still renders, with its own width only.
+    use nhfork::bench::csv::CSV_HEADER_BEFORE_WORK as OLD;
+    let old = format!("{OLD}\nbare-f64,1,100,1,1,1,\n");
+    assert!(
+        ratio_table_from_csv(&old)
+            .unwrap()
+            .contains("| bare-f64 | 1.00")
+    );
+    let mixed = format!("{OLD}\nbare-f64,1,100,1,1,1,,\n");
+    assert!(
+        ratio_table_from_csv(&mixed)
+            .unwrap_err()
+            .contains("not 7 fields")
+    );
 }
 
 #[test]
