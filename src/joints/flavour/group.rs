@@ -247,6 +247,43 @@ pub(super) fn factor_gram(
     })
 }
 
+/// ∂/∂λ of A(q₁) u into `jac` (row-major, m × m): h A₁ M⁻¹ A½ᵀ, plus the rows' turn with
+/// q₁, which moves by h²/2 M⁻¹ A½ᵀ per unit of λ; `mid` holds the rows at q½, `rows` and
+/// `grads` those at q₁ and their gradients.
+#[inline]
+pub(super) fn newton_jacobian(
+    states: &[BodyState],
+    mid: &[Row],
+    rows: &[Row],
+    grads: &[RowGradient],
+    h: f64,
+    jac: &mut [f64],
+) {
+    let m = rows.len();
+    for j in 0..m {
+        // Row j's response M⁻¹ A½ⱼᵀ, on its one or two bodies.
+        let mut response = [(0, Vel::default()); 2];
+        let mut bodies = 0;
+        mid[j].each(|e| {
+            response[bodies] = (e.slot, states[e.slot].respond(e.lin, e.ang));
+            bodies += 1;
+        });
+        for i in 0..m {
+            let (row, grad) = (&rows[i], &grads[i]);
+            let (mut value, mut turn) = (0.0, 0.0);
+            for &(slot, d) in &response[..bodies] {
+                row.each(|e| {
+                    if e.slot == slot {
+                        value += e.lin.dot(&d.lin) + e.ang * d.ang;
+                    }
+                });
+                turn += grad.apply_slot(slot, d);
+            }
+            jac[i * m + j] = h * value + 0.5 * h * h * turn;
+        }
+    }
+}
+
 impl<'a> GroupSolver<'a> {
     /// The solve of one group: its bodies `states`, their velocities `vel` (the bodies' own
     /// on entry) and the step's half kick `kick`, with the set's scratch buffers.
@@ -595,32 +632,10 @@ impl<'a> GroupSolver<'a> {
         }
     }
 
-    /// ∂/∂λ of A(q₁) u into `jac`: h A₁ M⁻¹ A½ᵀ, plus the rows' turn with q₁, which moves by
-    /// h²/2 M⁻¹ A½ᵀ per unit of λ.
+    /// [`newton_jacobian`] of the scratch's rows into `jac`.
     fn jacobian(&mut self, h: f64) {
-        let m = self.s.rows.len();
-        for j in 0..m {
-            // Row j's response M⁻¹ A½ⱼᵀ, on its one or two bodies.
-            let mut response = [(0, Vel::default()); 2];
-            let mut bodies = 0;
-            self.s.rows0[j].each(|e| {
-                response[bodies] = (e.slot, self.states[e.slot].respond(e.lin, e.ang));
-                bodies += 1;
-            });
-            for i in 0..m {
-                let (row, grad) = (&self.s.rows[i], &self.s.grads[i]);
-                let (mut value, mut turn) = (0.0, 0.0);
-                for &(slot, d) in &response[..bodies] {
-                    row.each(|e| {
-                        if e.slot == slot {
-                            value += e.lin.dot(&d.lin) + e.ang * d.ang;
-                        }
-                    });
-                    turn += grad.apply_slot(slot, d);
-                }
-                self.s.jac[i * m + j] = h * value + 0.5 * h * h * turn;
-            }
-        }
+        let s = &mut *self.s;
+        newton_jacobian(self.states, &s.rows0, &s.rows, &s.grads, h, &mut s.jac);
     }
 
     /// End of the geometric step, where rapier's drift took the bodies: the start's half kick

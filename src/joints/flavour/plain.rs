@@ -10,7 +10,8 @@
 
 use super::forces::{BodyPoses, ForceFieldInF64};
 use super::group::{
-    GroupFailure, MAX_NEWTON, NEWTON_TOLERANCE, diagonal_entry, factor_gram, gram, respond,
+    GroupFailure, MAX_NEWTON, NEWTON_TOLERANCE, diagonal_entry, factor_gram, gram, newton_jacobian,
+    respond,
 };
 use super::joint::{JointImpulse, JointKind, lateral_limit};
 use super::snapshot::{BodyState, JointSlots, Pose, Row, RowGradient, RowKind, Vel};
@@ -288,7 +289,15 @@ impl Plain<'_> {
             if residual <= tolerance {
                 return Ok(());
             }
-            self.jacobian(mid, &mut n, h, m);
+            let (rows, grads) = (&n.rows[..m], &n.grads[..m]);
+            newton_jacobian(
+                self.states,
+                &mid.rows[..m],
+                rows,
+                grads,
+                h,
+                &mut n.jac[..m * m],
+            );
             if dense::solve_general(&mut n.jac[..m * m], &mut n.rhs[..m], m).is_none() {
                 break;
             }
@@ -318,31 +327,5 @@ impl Plain<'_> {
             *c = h * l;
         }
         respond(self.states, &mid.rows[..mu.len()], &col[..mu.len()], u);
-    }
-
-    /// `GroupSolver::jacobian`: h A₁ M⁻¹ A½ᵀ plus the rows' turn with q₁.
-    #[inline]
-    fn jacobian(&self, mid: &Factored, n: &mut Newton, h: f64, m: usize) {
-        for j in 0..m {
-            let mut response = [(0, Vel::default()); 2];
-            let mut bodies = 0;
-            mid.rows[j].each(|e| {
-                response[bodies] = (e.slot, self.states[e.slot].respond(e.lin, e.ang));
-                bodies += 1;
-            });
-            for i in 0..m {
-                let (row, grad) = (&n.rows[i], &n.grads[i]);
-                let (mut value, mut turn) = (0.0, 0.0);
-                for &(slot, d) in &response[..bodies] {
-                    row.each(|e| {
-                        if e.slot == slot {
-                            value += e.lin.dot(&d.lin) + e.ang * d.ang;
-                        }
-                    });
-                    turn += grad.apply_slot(slot, d);
-                }
-                n.jac[i * m + j] = h * value + 0.5 * h * h * turn;
-            }
-        }
     }
 }
