@@ -284,6 +284,21 @@ pub(super) fn newton_jacobian(
     }
 }
 
+/// Adds Newton's update `delta` to `mu`; true if it has converged: the update's own effect
+/// on the rows, h G½ δλ (G's diagonal from `g0`, m × m), is below √tolerance of the terms'
+/// `scale`. Newton converges quadratically, so the residual after it is below the tolerance
+/// and needs no second evaluation.
+#[inline]
+pub(super) fn newton_update(mu: &mut [f64], delta: &[f64], g0: &[f64], h: f64, scale: f64) -> bool {
+    let m = mu.len();
+    let mut change = 0.0f64;
+    for (i, (l, d)) in mu.iter_mut().zip(delta).enumerate() {
+        *l += d;
+        change = change.max((h * g0[i * m + i] * d).abs());
+    }
+    change <= NEWTON_TOLERANCE.sqrt() * scale.max(f64::MIN_POSITIVE)
+}
+
 impl<'a> GroupSolver<'a> {
     /// The solve of one group: its bodies `states`, their velocities `vel` (the bodies' own
     /// on entry) and the step's half kick `kick`, with the set's scratch buffers.
@@ -553,15 +568,7 @@ impl<'a> GroupSolver<'a> {
             if dense::solve_general(&mut self.s.jac, &mut self.s.rhs, m).is_none() {
                 break;
             }
-            // The update's own effect on the rows, h G½ δλ. Newton converges quadratically: once
-            // it is below √tolerance of the terms, the residual after it is below the
-            // tolerance, and needs no second evaluation.
-            let mut change = 0.0f64;
-            for (i, (l, d)) in self.s.mu.iter_mut().zip(&self.s.rhs).enumerate() {
-                *l += d;
-                change = change.max((h * self.s.g0[i * m + i] * d).abs());
-            }
-            if change <= NEWTON_TOLERANCE.sqrt() * scale.max(f64::MIN_POSITIVE) {
+            if newton_update(&mut self.s.mu, &self.s.rhs, &self.s.g0, h, scale) {
                 return Ok(());
             }
         }

@@ -11,7 +11,7 @@
 use super::forces::{BodyPoses, ForceFieldInF64};
 use super::group::{
     GroupFailure, MAX_NEWTON, NEWTON_TOLERANCE, diagonal_entry, factor_gram, gram, newton_jacobian,
-    respond,
+    newton_update, respond,
 };
 use super::joint::{JointImpulse, JointKind, lateral_limit};
 use super::snapshot::{BodyState, JointSlots, Pose, Row, RowGradient, RowKind, Vel};
@@ -301,12 +301,7 @@ impl Plain<'_> {
             if dense::solve_general(&mut n.jac[..m * m], &mut n.rhs[..m], m).is_none() {
                 break;
             }
-            let mut change = 0.0f64;
-            for (i, (l, d)) in mu.iter_mut().zip(&n.rhs).enumerate() {
-                *l += d;
-                change = change.max((h * mid.g0[i * m + i] * d).abs());
-            }
-            if change <= NEWTON_TOLERANCE.sqrt() * scale.max(f64::MIN_POSITIVE) {
+            if newton_update(mu, &n.rhs[..m], &mid.g0[..m * m], h, scale) {
                 return Ok(());
             }
         }
