@@ -576,6 +576,7 @@ macro_rules! flavour {
             mod error;
             mod forces;
             mod friction;
+            mod fused;
             mod group;
             mod groups;
             mod hold;

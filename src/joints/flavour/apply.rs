@@ -78,8 +78,8 @@ enum Loaded {
 /// What a stage solves with: the step, gravity, the forces and the contacts.
 #[derive(Clone, Copy)]
 pub(super) struct Solve<'f> {
-    h: f64,
-    gravity: Vector2<f64>,
+    pub h: f64,
+    pub gravity: Vector2<f64>,
     pub field: &'f dyn ForceFieldInF64,
     pub contacts: Option<&'f dyn ContactField>,
 }
@@ -285,13 +285,21 @@ impl NonholonomicSolver {
                 self.projection(joints, bodies, Rapier::Owned(impulse_joints), solve)
             }
             Integrator::Geometric => {
-                let owned = Rapier::Owned(&mut *impulse_joints);
-                match self.gather(joints, bodies, owned, solve.gravity)? {
-                    Loaded::AsGrouped => self.use_drift_velocities(),
-                    Loaded::Regrouped => self.carried.clear(),
-                }
+                let start = Stage::Start(drift);
                 self.load_multipliers(joints);
-                self.solve_all(Stage::Start(drift), solve)?;
+                let mut owned = Rapier::Owned(&mut *impulse_joints);
+                match self.solve_fused(joints, bodies, &mut owned, start, solve) {
+                    Some(solved) => solved?,
+                    None => {
+                        match self.gather(joints, bodies, owned, solve.gravity)? {
+                            Loaded::AsGrouped => self.use_drift_velocities(),
+                            Loaded::Regrouped => self.carried.clear(),
+                        }
+                        // Again: a fused pass that met stale groups may have moved some.
+                        self.load_multipliers(joints);
+                        self.solve_all(start, solve)?;
+                    }
+                }
                 self.check_drift(bodies, drift)?;
                 self.write_back(joints, bodies, Stage::Start(drift));
                 rapier_step(bodies, impulse_joints, gravity);
@@ -325,8 +333,14 @@ impl NonholonomicSolver {
         rapier: Rapier,
         solve: Solve,
     ) -> Result<(), NonholonomicError> {
-        self.gather(joints, bodies, rapier, solve.gravity)?;
-        self.solve_all(Stage::Project, solve)?;
+        let mut rapier = rapier;
+        match self.solve_fused(joints, bodies, &mut rapier, Stage::Project, solve) {
+            Some(solved) => solved?,
+            None => {
+                self.gather(joints, bodies, rapier, solve.gravity)?;
+                self.solve_all(Stage::Project, solve)?;
+            }
+        }
         self.write_back(joints, bodies, Stage::Project);
         Ok(())
     }
@@ -342,11 +356,18 @@ impl NonholonomicSolver {
         rapier: Rapier,
         solve: Solve,
     ) -> Result<(), NonholonomicError> {
-        let stage = match self.gather(joints, bodies, rapier, solve.gravity)? {
-            Loaded::AsGrouped => Stage::End,
-            Loaded::Regrouped => Stage::Project,
+        let mut rapier = rapier;
+        let stage = match self.solve_fused(joints, bodies, &mut rapier, Stage::End, solve) {
+            Some(solved) => solved.map(|()| Stage::End)?,
+            None => {
+                let stage = match self.gather(joints, bodies, rapier, solve.gravity)? {
+                    Loaded::AsGrouped => Stage::End,
+                    Loaded::Regrouped => Stage::Project,
+                };
+                self.solve_all(stage, solve)?;
+                stage
+            }
         };
-        self.solve_all(stage, solve)?;
         self.write_back(joints, bodies, stage);
         let carry = !self.newly_held && (solve.contacts.is_none() || self.impacts.is_empty());
         if stage == Stage::End && carry {
@@ -408,12 +429,7 @@ impl NonholonomicSolver {
                 }
             }
         } else {
-            let nb = self.groups.bodies.len();
-            self.kicks.clear();
-            self.kicks.resize(nb, Vel::default());
-            self.impulses.clear();
-            self.impulses
-                .resize(self.groups.joints.len(), JointImpulse::default());
+            self.begin_stage(stage);
             for (gi, group) in self.groups.list.iter().enumerate() {
                 let sleeping = |k: usize| !self.groups.dynamic[k] || self.sleeping[k];
                 self.active[gi] = !group.bodies.clone().all(sleeping);
@@ -474,27 +490,38 @@ impl NonholonomicSolver {
         mut rapier: Rapier,
         gravity: Vector2<f64>,
     ) -> Result<Loaded, NonholonomicError> {
-        let current = self.groups.built_for == Some(joints.revision())
-            && self.groups.reach == self.reach
-            && self.groups.held == self.resting_pairs
-            && self.taken.owning() == rapier.owns()
-            && self.taken.unchanged(rapier.set(), bodies)
-            && self.refresh_rapier_rows(rapier.set());
-        let loaded = if current && self.load(bodies, gravity) {
-            Loaded::AsGrouped
-        } else {
-            // A body that rapier's step disabled was its quarantine, already reported.
-            self.give_back_forces(bodies);
-            self.regroup(joints, bodies, rapier)?;
-            self.load(bodies, gravity);
-            Loaded::Regrouped
-        };
+        let loaded =
+            if self.groups_current(joints, bodies, &mut rapier) && self.load(bodies, gravity) {
+                Loaded::AsGrouped
+            } else {
+                // A body that rapier's step disabled was its quarantine, already reported.
+                self.give_back_forces(bodies);
+                self.regroup(joints, bodies, rapier)?;
+                self.load(bodies, gravity);
+                Loaded::Regrouped
+            };
         if let Some(k) = self.states.iter().position(BodyState::massless) {
             return Err(NonholonomicError::NoMass {
                 body: self.groups.bodies[k],
             });
         }
         Ok(loaded)
+    }
+
+    /// Whether the groups are those of `joints` as they are, with the contacts in reach and
+    /// held, and rapier's joints as the groups took them (their frames read again).
+    pub(super) fn groups_current(
+        &mut self,
+        joints: &NonholonomicJointSet,
+        bodies: &RigidBodySet,
+        rapier: &mut Rapier,
+    ) -> bool {
+        self.groups.built_for == Some(joints.revision())
+            && self.groups.reach == self.reach
+            && self.groups.held == self.resting_pairs
+            && self.taken.owning() == rapier.owns()
+            && self.taken.unchanged(rapier.set(), bodies)
+            && self.refresh_rapier_rows(rapier.set())
     }
 
     /// Reads the frames of the rapier joints in the groups again (a user may move a joint's
@@ -908,7 +935,7 @@ pub(super) struct GroupPart<'a> {
 impl GroupPart<'_> {
     /// The fast path's solve of `stage`, where it has one for the group's rows.
     #[inline]
-    fn solve_plain(
+    pub(super) fn solve_plain(
         &mut self,
         stage: Stage,
         h: f64,

@@ -30,7 +30,7 @@ pub(super) fn is_plain(rows: &[JointSlots], bodies: usize) -> bool {
 }
 
 /// Whether a plain group's rows are all knife edges (the geometric step's rows).
-fn knife_edges_only(joints: &[JointSlots]) -> bool {
+pub(super) fn knife_edges_only(joints: &[JointSlots]) -> bool {
     let knife = |j: &JointSlots| matches!(j.kind, RowKind::Joint(JointKind::KnifeEdge(_)));
     joints.iter().all(knife)
 }
@@ -111,6 +111,9 @@ pub(super) fn project(
     impulses: &mut [JointImpulse],
     diagonal: bool,
 ) -> Result<(), GroupFailure> {
+    if diagonal && knife_edges_only(joints) {
+        return project_diagonal(joints, states, vel, impulses);
+    }
     let m = joints.len();
     let poses = poses_of(states);
     let f = Factored::at(joints, states, &poses[..states.len()], vel, diagonal)?;
@@ -121,6 +124,32 @@ pub(super) fn project(
     let impulse = lambda.map(|l| 0.0 + l);
     add_impulses(&f.rows[..m], &impulse[..m], impulses);
     Ok(())
+}
+
+/// [`project`] for knife edges each on a body of its own (J M⁻¹ Jᵀ diagonal: a fork, a
+/// sleigh): row by row, each alone on its body, in [`project`]'s arithmetic (the same bits)
+/// without its buffers.
+#[inline]
+fn project_diagonal(
+    joints: &[JointSlots],
+    states: &[BodyState],
+    vel: &mut [Vel],
+    impulses: &mut [JointImpulse],
+) -> Result<(), GroupFailure> {
+    let poses = poses_of(states);
+    let poses = &poses[..states.len()];
+    for (i, (joint, imp)) in joints.iter().zip(impulses.iter_mut()).enumerate() {
+        let row = joint.row(states, poses, vel);
+        let scale = diagonal_entry(states, &row, i)?.sqrt();
+        let Some(e) = row.entries[0] else {
+            continue;
+        };
+        // λ = −J v / (J M⁻¹ Jᵀ), divided by √d twice as `dense::solve_factored` divides.
+        let lambda = -row.apply(vel) / scale / scale;
+        vel[e.slot] = vel[e.slot].plus(states[e.slot].respond(e.lin * lambda, e.ang * lambda));
+        add_impulses(&[row], &[0.0 + lambda], std::slice::from_mut(imp));
+    }
+    check_finite(vel)
 }
 
 /// The geometric step's end for a plain group of knife edges (`GroupSolver::end`): the half

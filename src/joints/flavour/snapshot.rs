@@ -82,7 +82,7 @@ impl Pose {
 
 /// One body of a group: its pose, velocity and inverse mass, in f64. A fixed or kinematic body
 /// has zero inverse mass: it moves as it is told and takes no impulse.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub(super) struct BodyState {
     pub handle: RigidBodyHandle,
     pub pose: Pose,
