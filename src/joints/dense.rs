@@ -35,6 +35,22 @@ pub fn factor_spd(
     n: usize,
     tolerance: f64,
 ) -> Result<Factor, Dependent> {
+    // The commonest sizes with their loops unrolled (the same arithmetic, the same bits).
+    match n {
+        1 => factor_spd_of(g, scales, 1, tolerance),
+        2 => factor_spd_of(g, scales, 2, tolerance),
+        _ => factor_spd_of(g, scales, n, tolerance),
+    }
+}
+
+#[inline(always)]
+fn factor_spd_of(
+    g: &mut [f64],
+    scales: &mut [f64],
+    n: usize,
+    tolerance: f64,
+) -> Result<Factor, Dependent> {
+    let (g, scales) = (&mut g[..n * n], &mut scales[..n]);
     let mut diagonal = true;
     for i in 0..n {
         let d = g[i * n + i];
@@ -59,6 +75,16 @@ pub fn factor_spd(
 /// Solves `g x = b` in place (`b` becomes x) with what [`factor_spd`] left.
 #[inline]
 pub fn solve_factored(factor: &[f64], scales: &[f64], kind: Factor, b: &mut [f64], n: usize) {
+    match n {
+        1 => solve_factored_of(factor, scales, kind, b, 1),
+        2 => solve_factored_of(factor, scales, kind, b, 2),
+        _ => solve_factored_of(factor, scales, kind, b, n),
+    }
+}
+
+#[inline(always)]
+fn solve_factored_of(factor: &[f64], scales: &[f64], kind: Factor, b: &mut [f64], n: usize) {
+    let (scales, b) = (&scales[..n], &mut b[..n]);
     for i in 0..n {
         b[i] /= scales[i];
     }
@@ -86,6 +112,7 @@ pub fn dependency(factor: &[f64], dep: Dependent, n: usize, out: &mut [f64]) {
 
 /// Lower Cholesky factor of an SPD matrix in place (row-major, lower triangle); a pivot at
 /// most `tolerance` is a dependent row.
+#[inline(always)]
 fn cholesky_in_place(g: &mut [f64], n: usize, tolerance: f64) -> Result<(), Dependent> {
     for j in 0..n {
         let mut d = g[j * n + j];
@@ -109,6 +136,7 @@ fn cholesky_in_place(g: &mut [f64], n: usize, tolerance: f64) -> Result<(), Depe
 }
 
 /// Solves L Lᵀ x = b in place with the lower factor L.
+#[inline(always)]
 fn forward_back(l: &[f64], b: &mut [f64], n: usize) {
     for i in 0..n {
         let mut s = b[i];

@@ -243,7 +243,24 @@ impl Plain<'_> {
         field: &dyn ForceFieldInF64,
         lambda: &mut [f64],
     ) -> Result<(), GroupFailure> {
-        let (m, k) = (self.joints.len(), self.states.len());
+        // A fork's and a sleigh's sizes with their loops unrolled (the same arithmetic).
+        match (self.joints.len(), self.states.len()) {
+            (2, 2) => self.start_sized(h, field, lambda, 2, 2),
+            (1, 1) => self.start_sized(h, field, lambda, 1, 1),
+            (m, k) => self.start_sized(h, field, lambda, m, k),
+        }
+    }
+
+    /// [`Self::start`] for `m` rows on `k` bodies.
+    #[inline(always)]
+    fn start_sized(
+        self,
+        h: f64,
+        field: &dyn ForceFieldInF64,
+        lambda: &mut [f64],
+        m: usize,
+        k: usize,
+    ) -> Result<(), GroupFailure> {
         let mut half = [Pose::default(); MAX_PLAIN];
         for (i, st) in self.states.iter().enumerate() {
             half[i] = st.pose.drifted(st.vel, 0.5 * h);
@@ -267,7 +284,7 @@ impl Plain<'_> {
         )?;
         let mut mu = [0.0; MAX_PLAIN];
         mu[..m].copy_from_slice(lambda);
-        self.newton(&mid, h, &mut mu[..m])?;
+        self.newton(&mid, h, &mut mu[..m], k)?;
         // Accept: K += h/2 M⁻¹ A½ᵀ λ, v = v₀ + K, impulses h λ along the rows at q½.
         let (mut col, mut impulse) = ([0.0; MAX_PLAIN], [0.0; MAX_PLAIN]);
         for i in 0..m {
@@ -285,8 +302,9 @@ impl Plain<'_> {
     }
 
     /// `GroupSolver::solve_mid_step` for a plain group, with the rows at q½ in `mid`.
-    fn newton(&self, mid: &Factored, h: f64, mu: &mut [f64]) -> Result<(), GroupFailure> {
-        let (m, k) = (mu.len(), self.states.len());
+    #[inline(always)]
+    fn newton(&self, mid: &Factored, h: f64, mu: &mut [f64], k: usize) -> Result<(), GroupFailure> {
+        let (m, states, joints) = (mu.len(), &self.states[..k], &self.joints[..mu.len()]);
         let mut n = Newton::default();
         let (mut residual, mut scale) = (f64::INFINITY, 0.0f64);
         let size = self
@@ -296,13 +314,13 @@ impl Plain<'_> {
         let floor = 16.0 * f64::EPSILON * size / h;
         for iteration in 0..MAX_NEWTON {
             self.end_velocity(mid, h, mu, &mut n.u[..k]);
-            for (i, st) in self.states.iter().enumerate() {
+            for (i, st) in states.iter().enumerate() {
                 let drift = st.vel.plus(n.u[i]).scaled(0.5);
                 n.poses[i] = st.pose.drifted(drift, h);
             }
-            for (i, joint) in self.joints.iter().enumerate() {
+            for (i, joint) in joints.iter().enumerate() {
                 let (row, grad) = joint
-                    .knife_row_and_gradient(self.states, &n.poses[..k], &n.u[..k])
+                    .knife_row_and_gradient(states, &n.poses[..k], &n.u[..k])
                     .ok_or(GroupFailure::Unsupported { row: i })?;
                 (n.rows[i], n.grads[i]) = (row, grad);
                 n.rhs[i] = -row.apply(&n.u[..k]);
@@ -319,14 +337,7 @@ impl Plain<'_> {
                 return Ok(());
             }
             let (rows, grads) = (&n.rows[..m], &n.grads[..m]);
-            newton_jacobian(
-                self.states,
-                &mid.rows[..m],
-                rows,
-                grads,
-                h,
-                &mut n.jac[..m * m],
-            );
+            newton_jacobian(states, &mid.rows[..m], rows, grads, h, &mut n.jac[..m * m]);
             if dense::solve_general(&mut n.jac[..m * m], &mut n.rhs[..m], m).is_none() {
                 break;
             }
