@@ -46,7 +46,7 @@ struct Factored {
 }
 
 impl Factored {
-    #[inline]
+    #[inline(always)]
     fn at(
         joints: &[JointSlots],
         states: &[BodyState],
@@ -81,7 +81,7 @@ impl Factored {
     }
 
     /// `vel` projected M-orthogonally onto the rows (J v = 0); the multipliers into `lambda`.
-    #[inline]
+    #[inline(always)]
     fn project(&self, states: &[BodyState], vel: &mut [Vel], lambda: &mut [f64]) {
         let (m, rows) = (lambda.len(), &self.rows[..lambda.len()]);
         for (l, r) in lambda.iter_mut().zip(rows) {
@@ -114,6 +114,28 @@ pub(super) fn project(
     if diagonal && knife_edges_only(joints) {
         return project_diagonal(joints, states, vel, impulses);
     }
+    // Two rows on two bodies (Chetayev's fork) with the loops unrolled: the same arithmetic.
+    match (joints.len(), states.len()) {
+        (2, 2) => project_on_gram(
+            &joints[..2],
+            &states[..2],
+            &mut vel[..2],
+            impulses,
+            diagonal,
+        ),
+        _ => project_on_gram(joints, states, vel, impulses, diagonal),
+    }
+}
+
+/// [`project`] through the rows' Gram matrix J M⁻¹ Jᵀ, factored.
+#[inline(always)]
+fn project_on_gram(
+    joints: &[JointSlots],
+    states: &[BodyState],
+    vel: &mut [Vel],
+    impulses: &mut [JointImpulse],
+    diagonal: bool,
+) -> Result<(), GroupFailure> {
     let m = joints.len();
     let poses = poses_of(states);
     let f = Factored::at(joints, states, &poses[..states.len()], vel, diagonal)?;
