@@ -114,12 +114,27 @@ fn the_geometric_step_runs_the_small_yards_that_it_failed_in() {
 }
 
 #[test]
-fn the_geometric_step_makes_the_full_yards_step_that_failed() {
+fn the_geometric_step_makes_the_full_yards_steps_that_failed() {
     // The full yard failed in step 160: the warm start slid its friction rows with no force
     // yet (at +μN, the sign of 0), and Newton diverged there; now it starts again from rest,
-    // every row holding. (It fails in step 162 next.) Measured over 162 steps: residual
-    // 3.3e-16 m/s, gap 4.0e-14 m, penetration 1.9e-3 m; the bounds 3×, 2.5× and 2×.
-    geometric_runs(10, 10, 162, 4e-3);
+    // every row holding. It failed in step 162 next: a tractor's side lay flat on a wall, held
+    // at one corner; its other corner (its row the held corner's and the knife edge's) went
+    // in by 1.5e-13 m, and the frictional law, once the velocities were on the joints, gave
+    // it no impulse, 16 times over; now a law that gives none is a touch, and the corner is
+    // passed by. (It fails in step 168 next.) Measured over 163 steps: residual 3.3e-16 m/s,
+    // gap 4.0e-14 m, penetration 1.9e-3 m; the bounds 3×, 2.5× and 2×.
+    geometric_runs(10, 10, 163, 4e-3);
+}
+
+#[test]
+fn the_geometric_step_passes_a_second_corner_the_held_rows_hold() {
+    // One row of 9 vehicles failed in step 216 (16 impacts in one step): a box held at one
+    // corner on a box held on a wall, pushed by a tractor; its second corner, its row a
+    // combination of the held rows, touched at each piece's end, took no impulse, and could
+    // not be held. Now a pressed corner the held rows hold is passed by for the rest of the
+    // step. Measured over 600 steps: residual 3.3e-16 m/s, gap 3.9e-14 m, penetration
+    // 1.43e-2 m (the bound 1.4×).
+    geometric_runs(1, 9, 600, 0.02);
 }
 
 #[test]

@@ -436,22 +436,30 @@ impl GroupSolver<'_> {
     }
 
     /// At a touch where nothing closes (a body placed on a floor, or pressed onto it from
-    /// rest): the touching contacts the forces push in are held at rest, as if an impact had
-    /// left them closed.
-    fn hold_pressed(&mut self, joints: &[JointSlots], touch: f64, stage: &mut ContactStage) {
+    /// rest): the touching contacts the forces push in are held at rest (if `hold`), as if an
+    /// impact had left them closed; those whose row the held ones already hold are passed by.
+    fn hold_pressed(
+        &mut self,
+        joints: &[JointSlots],
+        touch: f64,
+        stage: &mut ContactStage,
+        hold: bool,
+    ) {
         let forces = stage.forces;
-        self.hold_where(joints, stage, |solver, c, rows| {
+        let pressed = |solver: &Self, c: &ObstacleContact, rows: &[Row]| {
             wide(c.dist) <= touch && solver.pressing(c, rows, forces).is_some_and(|p| p > 0.0)
-        });
+        };
+        self.hold_where(joints, stage, pressed, (hold, true));
     }
 
     /// The contacts that grazed at the piece's start and that its motion took in beyond the
     /// touch tolerance: held at rest, whatever pressed them (the forces, or another body
     /// through a joint or a held contact), before the impact law sees their slight closing.
     fn hold_grazing(&mut self, joints: &[JointSlots], touch: f64, stage: &mut ContactStage) {
-        self.hold_where(joints, stage, |solver, c, _| {
+        let grazed_in = |solver: &Self, c: &ObstacleContact, _: &[Row]| {
             wide(c.dist) < -touch && solver.s.grazing.contains(&c.id())
-        });
+        };
+        self.hold_where(joints, stage, grazed_in, (true, false));
     }
 
     /// The grazing contacts the motion took in that neither close nor could be held (their
@@ -468,12 +476,14 @@ impl GroupSolver<'_> {
     }
 
     /// The contacts found at `probe` that `pressed` picks and that are not held yet, held at
-    /// rest where they can be (a face on a point, a row independent of those held).
+    /// rest where they can be (a face on a point, a row independent of those held) if
+    /// `hold`; with `pass_dependent`, those whose row the held ones hold are passed by.
     fn hold_where(
         &mut self,
         joints: &[JointSlots],
         stage: &mut ContactStage,
         pressed: impl Fn(&Self, &ObstacleContact, &[Row]) -> bool,
+        (hold, pass_dependent): (bool, bool),
     ) {
         if stage.resting.is_none() {
             return;
@@ -488,11 +498,22 @@ impl GroupSolver<'_> {
             .filter_map(|c| Some((*c, self.contact_row(c)?)))
             .collect();
         for (c, row) in pressed {
-            if let Some(held) = self.held_form(&c)
-                && !stage.holds_pair_fully(&held)
-                && self.independent(&mut holding, row)
-                && let Some((new, _)) = &mut stage.resting
-            {
+            let Some(held) = self.held_form(&c) else {
+                continue;
+            };
+            if stage.holds_pair_fully(&held) {
+                continue;
+            }
+            if !self.independent(&mut holding, row) {
+                // The held rows already hold it (a box's second corner on a box held at its
+                // first, through a knife edge): closed by them, its gap moves by round-off,
+                // and each of the step's searches would stop on it.
+                if pass_dependent && !self.s.passed.contains(&c.id()) {
+                    self.s.passed.push(c.id());
+                }
+                continue;
+            }
+            if hold && let Some((new, _)) = &mut stage.resting {
                 new.push(held);
             }
         }
@@ -601,15 +622,7 @@ impl GroupSolver<'_> {
                 self.s.probe[i] = self.s.q0[i].drifted(self.vel[i], tau);
                 self.vel[i] = self.vel[i].plus(self.kick[i]);
             }
-            self.contacts_at(stage.field, near);
-            self.s.impulse.fill(0.0);
-            self.hold_grazing(joints, touch, &mut stage);
-            if self.impact_law(joints, (touch, near), done + tau, &mut stage)? {
-                self.add_impulses(out);
-            } else {
-                self.hold_pressed(joints, touch, &mut stage);
-                self.pass_unheld_grazing(touch, &stage);
-            }
+            self.meet(joints, (touch, near), done + tau, &mut stage, out)?;
             pieces += 1;
             if pieces >= MAX_IMPACTS_PER_STEP {
                 let body = stage.impacts.last().map(|i| i.body);
@@ -626,6 +639,36 @@ impl GroupSolver<'_> {
             self.drift_over_pieces(h, h - done);
         }
         self.check_finite()
+    }
+
+    /// Where a piece stops (`probe`, at `time` in the step): the impact law, its impulses
+    /// added to `out`; or, where no contact took an impulse (nothing closed, or nothing did
+    /// once the law's projection put the velocities on the joints), a touch, held where
+    /// pressed.
+    fn meet(
+        &mut self,
+        joints: &[JointSlots],
+        (touch, near): (f64, f64),
+        time: f64,
+        stage: &mut ContactStage,
+        out: &mut [JointImpulse],
+    ) -> Result<(), GroupFailure> {
+        self.contacts_at(stage.field, near);
+        self.s.impulse.fill(0.0);
+        self.hold_grazing(joints, touch, stage);
+        let impacts = stage.impacts.len();
+        let hit = self.impact_law(joints, (touch, near), time, stage)?;
+        if hit {
+            self.add_impulses(out);
+        }
+        if stage.impacts.len() == impacts {
+            // Where the law ran, its projection stopped the contacts: the pressed ones are
+            // not held anew there (held, the 2 × 2 yard's lost rank in step 235), only passed
+            // by if the held rows hold them.
+            self.hold_pressed(joints, touch, stage, !hit);
+            self.pass_unheld_grazing(touch, stage);
+        }
+        Ok(())
     }
 
     /// A piece of `rest` from `q0` begins: its trials' horizon and warm start, the contacts
