@@ -10,7 +10,8 @@
 //! - `rapier-geometric-f64, rapier's contacts`: the geometric step by
 //!   [`NonholonomicSolver::step`], which leaves every contact to rapier's solver and carries
 //!   its impulses through the step's end projection (what the plugin costs without its impact
-//!   law);
+//!   law); the hitches are left to rapier too ([`RapierJoints::None`]), whose contact solve
+//!   must share each push between tractor and trailer;
 //! - `rapier-motor-f64`: each knife edge as rapier's own velocity motor to the ground,
 //!   re-aligned every frame (the engine's motor scheme), rapier solving everything;
 //! - `bare-f64`: the knife edges removed: the same bodies, colliders, hitches and drive.
@@ -51,6 +52,7 @@
 //!
 //! [`NonholonomicSolver::step_pipeline`]: crate::joints::f64::NonholonomicSolver::step_pipeline
 //! [`NonholonomicSolver::step`]: crate::joints::f64::NonholonomicSolver::step
+//! [`RapierJoints::None`]: crate::joints::f64::RapierJoints::None
 
 pub mod layout;
 pub mod markdown;
@@ -76,9 +78,9 @@ pub enum Variant {
     Geometric,
     /// The plugin's knife edges, projection integrator.
     Projection,
-    /// The plugin's knife edges, geometric step, with every contact left to rapier
-    /// ([`NonholonomicSolver::step`]: rapier's contact impulses carried through the step's end
-    /// projection, not the plugin's impact law).
+    /// The plugin's knife edges, geometric step, with every contact and the hitches left to
+    /// rapier ([`NonholonomicSolver::step`]: rapier's contact impulses carried through the
+    /// step's end projection, not the plugin's impact law).
     GeometricRapierContacts,
     /// Rapier's own velocity motors as the knife edges.
     Motor,

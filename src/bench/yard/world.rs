@@ -86,6 +86,12 @@ impl YardWorld {
             Variant::Projection => Integrator::Projection,
             _ => Integrator::Geometric,
         };
+        let mut solver = NonholonomicSolver::with_integrator(integrator);
+        if variant == Variant::GeometricRapierContacts {
+            // Rapier's contact solve must see the hitches: taken out of it, it pushed tractor
+            // and trailer apart alone, and the hitches opened to 2.7e-2 m.
+            solver.set_rapier_joints(RapierJoints::None);
+        }
         Self {
             variant,
             sets,
@@ -93,7 +99,7 @@ impl YardWorld {
             vehicles,
             knives,
             joints,
-            solver: NonholonomicSolver::with_integrator(integrator),
+            solver,
             drives: Drives::new(),
             motors,
             steps: 0,
