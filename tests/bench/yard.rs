@@ -190,3 +190,17 @@ fn bench_yard_refuses_the_options_of_the_forks_bench() {
         assert!(text(&o).contains("error: "), "{}", text(&o));
     }
 }
+
+#[test]
+fn rapiers_contacts_keep_the_hitches_as_rapier_does() {
+    // With the hitches in the plugin's solve, rapier's contact solve pushed tractor and
+    // trailer apart alone and the hitches opened to 2.7e-2 m; left to rapier, they open as
+    // in the bare world. Measured over the full yard's 600 steps: gap 3.06e-3 m (bare's
+    // 3.04e-3), residual 4.2e-16 m/s; the bounds about 1.6× and 2.4×.
+    let config = YardConfig::default();
+    let (w, failure) = watch_variant(&config, Variant::GeometricRapierContacts).unwrap();
+    assert!(failure.is_none(), "{failure:?}");
+    assert_eq!(w.steps, config.steps);
+    assert!(w.max_joint_gap < 5e-3, "{w:?}");
+    assert!(w.max_residual < 1e-15, "{w:?}");
+}
