@@ -204,3 +204,19 @@ fn rapiers_contacts_keep_the_hitches_as_rapier_does() {
     assert!(w.max_joint_gap < 5e-3, "{w:?}");
     assert!(w.max_residual < 1e-15, "{w:?}");
 }
+
+#[test]
+fn the_projection_makes_the_full_yards_step_whose_friction_sweeps_ran_out() {
+    // The full yard's projection failed in step 342: seven contacts of packed boxes, whose
+    // Gauss–Seidel sweeps still moved by 2.1e-8 after 1,000 (too many contacts to try every
+    // mode). Now the modes the sweeps ended in are solved exactly and mended (a sticking
+    // contact outside its cone set slipping), the answer checked against Coulomb's law. (It
+    // fails in step 366 next.)
+    let config = YardConfig {
+        steps: 343,
+        ..YardConfig::default()
+    };
+    let (w, failure) = watch_variant(&config, Variant::Projection).unwrap();
+    assert!(failure.is_none(), "{failure:?}");
+    assert_eq!(w.steps, config.steps);
+}

@@ -1,7 +1,8 @@
 //! The compression phase's fallback where its Gauss–Seidel sweeps do not settle (a disk
 //! wedged in a corner by friction above 1 at both walls, where the problem has several
 //! solutions and the sweeps wander between them; a box's nearly dependent corners on two
-//! posts): every contact's mode tried, each a linear system, the least normal impulse kept.
+//! posts): every contact's mode tried, each a linear system, the least normal impulse kept;
+//! beyond a few contacts, the modes the sweeps ended in, solved exactly and mended.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -44,33 +45,85 @@ impl Delassus {
         }
         let v = self.velocity(total);
         let mut best: Option<(f64, Vec<f64>)> = None;
+        let mut modes = vec![Mode::Apart; free.len()];
         for code in 0..1usize << (2 * free.len()) {
-            let Some(mut p) = self.solve_modes(&free, code, &v) else {
+            for (i, mode) in modes.iter_mut().enumerate() {
+                *mode = Mode::of(code, i);
+            }
+            let Some(mut p) = self.solve_modes(&free, &modes, &v) else {
                 continue;
             };
-            self.share_alike(&free, code, &mut p);
+            self.share_alike(&free, &modes, &mut p);
             let normal: f64 = free.iter().map(|&k| p[2 * k]).sum();
             if best.as_ref().is_none_or(|(b, _)| normal < *b) && self.obeys_coulomb(total, &p) {
                 best = Some((normal, p));
             }
         }
-        // Onto the cone exactly, off which the least squares leave round-off.
-        let mut p = best?.1;
+        Some(self.onto_cones(best?.1))
+    }
+
+    /// Phase 1 after `total` where the sweeps ran out at the impulses `swept` (Gauss–Seidel
+    /// converges linearly, slowly on many contacts between packed boxes): the modes they
+    /// ended in (apart without a normal impulse, else sticking, or slipping at the cone's
+    /// edge) solved exactly, and where that breaks Coulomb's law, the contact furthest
+    /// outside its cone set slipping the way its impulse pushes, one that pulls apart, until
+    /// the law holds. None if it never does.
+    pub(super) fn polished_compression(&self, total: &[f64], swept: &[f64]) -> Option<Vec<f64>> {
+        let free: Vec<usize> = (0..self.n).filter(|&k| !self.held(2 * k)).collect();
+        let mut modes: Vec<Mode> = (free.iter())
+            .map(|&k| {
+                let (pn, pt) = (swept[2 * k], swept[2 * k + 1]);
+                if pn <= 0.0 {
+                    Mode::Apart
+                } else if pt != 0.0 && pt.abs() >= self.mu[k] * pn * (1.0 - 1e-9) {
+                    Mode::Slip(-pt.signum())
+                } else {
+                    Mode::Stick
+                }
+            })
+            .collect();
+        let v = self.velocity(total);
+        for _ in 0..=2 * free.len() {
+            let mut p = self.solve_modes(&free, &modes, &v)?;
+            self.share_alike(&free, &modes, &mut p);
+            if self.obeys_coulomb(total, &p) {
+                return Some(self.onto_cones(p));
+            }
+            let outside = |(i, &k): (usize, &usize)| {
+                let excess = p[2 * k + 1].abs() - self.mu[k] * p[2 * k];
+                (i, excess)
+            };
+            let (i, excess) = (free.iter().enumerate())
+                .filter(|(i, _)| !matches!(modes[*i], Mode::Apart))
+                .map(outside)
+                .max_by(|a, b| a.1.total_cmp(&b.1))?;
+            let (pn, pt) = (p[2 * free[i]], p[2 * free[i] + 1]);
+            modes[i] = match modes[i] {
+                _ if pn < 0.0 => Mode::Apart,
+                Mode::Stick if excess > 0.0 => Mode::Slip(-pt.signum()),
+                _ => return None,
+            };
+        }
+        None
+    }
+
+    /// Onto the cones exactly, off which the least squares leave round-off.
+    fn onto_cones(&self, mut p: Vec<f64>) -> Vec<f64> {
         for k in 0..self.n {
             p[2 * k] = p[2 * k].max(0.0);
             let cone = self.mu[k] * p[2 * k];
             p[2 * k + 1] = p[2 * k + 1].clamp(-cone, cone);
         }
-        Some(p)
+        p
     }
 
     /// The tangential impulses of sticking contacts whose tangential rows are alike (a face's
     /// two corners on a floor) shared in proportion to their normal impulses: their sum, all
     /// the motion sees, is what the least squares fixed; its split is free, and this one lies
     /// in every cone if their sum lies in their sum's.
-    fn share_alike(&self, free: &[usize], code: usize, p: &mut [f64]) {
+    fn share_alike(&self, free: &[usize], modes: &[Mode], p: &mut [f64]) {
         let sticks: Vec<usize> = (free.iter().enumerate())
-            .filter(|(i, _)| matches!(Mode::of(code, *i), Mode::Stick))
+            .filter(|(i, _)| matches!(modes[*i], Mode::Stick))
             .map(|(_, &k)| k)
             .collect();
         let mut done = vec![false; sticks.len()];
@@ -103,10 +156,10 @@ impl Delassus {
         (a - b).abs() <= 1e-9 * a && (c - b).abs() <= 1e-9 * c
     }
 
-    /// The impulses of the modes `code` gives the contacts `free` at the velocities `v`: the
+    /// The impulses of the contacts `free` in `modes` at the velocities `v`: the
     /// least-squares solution of their equations, None if it leaves them unmet beyond
     /// round-off (the modes are inconsistent).
-    fn solve_modes(&self, free: &[usize], code: usize, v: &[f64]) -> Option<Vec<f64>> {
+    fn solve_modes(&self, free: &[usize], modes: &[Mode], v: &[f64]) -> Option<Vec<f64>> {
         let m = 2 * free.len();
         let (mut a, mut b) = (DMatrix::<f64>::zeros(m, m), DVector::<f64>::zeros(m));
         for (i, &k) in free.iter().enumerate() {
@@ -117,7 +170,7 @@ impl Delassus {
                     a[(r, 2 * j + 1)] = self.at(row, 2 * l + 1);
                 }
             };
-            match Mode::of(code, i) {
+            match modes[i] {
                 Mode::Apart => (a[(rn, rn)], a[(rt, rt)]) = (1.0, 1.0),
                 Mode::Stick => {
                     velocity_row(&mut a, rn, 2 * k);

@@ -155,7 +155,9 @@ impl Delassus {
         });
         match swept {
             Ok(()) => Ok(p),
-            Err(unsolved) => self.enumerated_compression(total).ok_or(unsolved),
+            Err(unsolved) => (self.enumerated_compression(total))
+                .or_else(|| self.polished_compression(total, &p))
+                .ok_or(unsolved),
         }
     }
 
