@@ -114,12 +114,27 @@ fn the_geometric_step_runs_the_small_yards_that_it_failed_in() {
 }
 
 #[test]
-fn the_geometric_step_makes_the_full_yards_step_that_failed() {
+fn the_geometric_step_makes_the_full_yards_steps_that_failed() {
     // The full yard failed in step 160: the warm start slid its friction rows with no force
     // yet (at +μN, the sign of 0), and Newton diverged there; now it starts again from rest,
-    // every row holding. (It fails in step 162 next.) Measured over 162 steps: residual
-    // 3.3e-16 m/s, gap 4.0e-14 m, penetration 1.9e-3 m; the bounds 3×, 2.5× and 2×.
-    geometric_runs(10, 10, 162, 4e-3);
+    // every row holding. It failed in step 162 next: a tractor's side lay flat on a wall, held
+    // at one corner; its other corner (its row the held corner's and the knife edge's) went
+    // in by 1.5e-13 m, and the frictional law, once the velocities were on the joints, gave
+    // it no impulse, 16 times over; now a law that gives none is a touch, and the corner is
+    // passed by. (It fails in step 168 next.) Measured over 163 steps: residual 3.3e-16 m/s,
+    // gap 4.0e-14 m, penetration 1.9e-3 m; the bounds 3×, 2.5× and 2×.
+    geometric_runs(10, 10, 163, 4e-3);
+}
+
+#[test]
+fn the_geometric_step_passes_a_second_corner_the_held_rows_hold() {
+    // One row of 9 vehicles failed in step 216 (16 impacts in one step): a box held at one
+    // corner on a box held on a wall, pushed by a tractor; its second corner, its row a
+    // combination of the held rows, touched at each piece's end, took no impulse, and could
+    // not be held. Now a pressed corner the held rows hold is passed by for the rest of the
+    // step. Measured over 600 steps: residual 3.3e-16 m/s, gap 3.9e-14 m, penetration
+    // 1.43e-2 m (the bound 1.4×).
+    geometric_runs(1, 9, 600, 0.02);
 }
 
 #[test]
@@ -174,4 +189,34 @@ fn bench_yard_refuses_the_options_of_the_forks_bench() {
         assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", text(&o));
         assert!(text(&o).contains("error: "), "{}", text(&o));
     }
+}
+
+#[test]
+fn rapiers_contacts_keep_the_hitches_as_rapier_does() {
+    // With the hitches in the plugin's solve, rapier's contact solve pushed tractor and
+    // trailer apart alone and the hitches opened to 2.7e-2 m; left to rapier, they open as
+    // in the bare world. Measured over the full yard's 600 steps: gap 3.06e-3 m (bare's
+    // 3.04e-3), residual 4.2e-16 m/s; the bounds about 1.6× and 2.4×.
+    let config = YardConfig::default();
+    let (w, failure) = watch_variant(&config, Variant::GeometricRapierContacts).unwrap();
+    assert!(failure.is_none(), "{failure:?}");
+    assert_eq!(w.steps, config.steps);
+    assert!(w.max_joint_gap < 5e-3, "{w:?}");
+    assert!(w.max_residual < 1e-15, "{w:?}");
+}
+
+#[test]
+fn the_projection_makes_the_full_yards_step_whose_friction_sweeps_ran_out() {
+    // The full yard's projection failed in step 342: seven contacts of packed boxes, whose
+    // Gauss–Seidel sweeps still moved by 2.1e-8 after 1,000 (too many contacts to try every
+    // mode). Now the modes the sweeps ended in are solved exactly and mended (a sticking
+    // contact outside its cone set slipping), the answer checked against Coulomb's law. (It
+    // fails in step 366 next.)
+    let config = YardConfig {
+        steps: 343,
+        ..YardConfig::default()
+    };
+    let (w, failure) = watch_variant(&config, Variant::Projection).unwrap();
+    assert!(failure.is_none(), "{failure:?}");
+    assert_eq!(w.steps, config.steps);
 }
