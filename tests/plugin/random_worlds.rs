@@ -87,10 +87,17 @@ fn runner(seed: u64, cases: u32) -> TestRunner {
     TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &bytes))
 }
 
-/// The field: a spring pulling each dynamic body to the origin, `stiffness` per unit mass.
+/// The field: a spring pulling each dynamic body to the origin, `stiffness` per unit mass,
+/// and a NaN or an infinity for the body an event gave one to.
 fn spring(built: &Built, stiffness: f64) -> impl ForceField + use<> {
     let masses = built.masses.clone();
+    let poisoned = built.field_nan.clone();
     move |body: RigidBodyHandle, at: &BodyPoses| {
+        if let Some((b, x)) = *poisoned.lock().unwrap()
+            && b == body
+        {
+            return (Vector::new(x, 0.0), 0.0);
+        }
         let m = masses.get(&body).copied().unwrap_or(0.0);
         let x = at.center_of_mass(body).unwrap_or(Vector::ZERO);
         (-x * (stiffness * m), 0.0)
@@ -172,17 +179,16 @@ fn panic_text(panic: &Box<dyn std::any::Any + Send>) -> String {
         .unwrap_or_else(|| "(not a string)".to_string())
 }
 
-#[test]
-fn every_step_of_a_random_world_succeeds_held_or_fails_named_and_undone() {
-    let (seed, cases) = (seed(), cases());
+/// Runs `cases` worlds drawn from `seed` (only the `only`-th, if given): the first failure's
+/// message and spec, or every failing world's listed if `survey`; and the tally.
+fn run_worlds(
+    seed: u64,
+    cases: u32,
+    only: Option<usize>,
+    survey: bool,
+) -> (Result<(), String>, Tally) {
     let tally = std::cell::RefCell::new(Tally::default());
-    let start = Instant::now();
-    // A survey reports every failing world (its number and spec) and goes on.
-    let survey = std::env::var("NHFORK_WORLDS_SURVEY").is_ok();
     let case = std::cell::Cell::new(0usize);
-    let only: Option<usize> = std::env::var("NHFORK_WORLDS_ONLY")
-        .ok()
-        .map(|s| s.parse().unwrap());
     let result = runner(seed, cases).run(&spec::world(), |spec| {
         case.set(case.get() + 1);
         if only.is_some_and(|k| k != case.get()) {
@@ -197,19 +203,126 @@ fn every_step_of_a_random_world_succeeds_held_or_fails_named_and_undone() {
         }
         Ok(())
     });
-    let tally = tally.into_inner();
+    let result = result.map_err(|e| match e {
+        TestError::Fail(why, spec) => format!("{why}\n{spec:?}"),
+        TestError::Abort(why) => format!("aborted: {why}"),
+    });
+    (result, tally.into_inner())
+}
+
+#[test]
+fn every_step_of_a_random_world_succeeds_held_or_fails_named_and_undone() {
+    let (seed, cases) = (seed(), cases());
+    let start = Instant::now();
+    // A survey reports every failing world (its number and spec) and goes on.
+    let survey = std::env::var("NHFORK_WORLDS_SURVEY").is_ok();
+    let only: Option<usize> = std::env::var("NHFORK_WORLDS_ONLY")
+        .ok()
+        .map(|s| s.parse().unwrap());
+    let (result, tally) = run_worlds(seed, cases, only, survey);
     eprintln!(
         "random worlds: {cases} worlds in {:.2?} (seed {seed}): {tally}",
         start.elapsed()
     );
-    if let Err(e) = result {
-        let why = match e {
-            TestError::Fail(why, spec) => format!("{why}\n{spec:?}"),
-            TestError::Abort(why) => format!("aborted: {why}"),
-        };
+    if let Err(why) = result {
         panic!("seed {seed} (replay with NHFORK_WORLDS_SEED={seed}): {why}");
     }
     tally.assert_not_vacuous(cases);
+}
+
+/// Issue 22's near-rest fault, world 1,876 of seed 1798120442790342250 as the generator drew
+/// it before the field's NaN was an event: a 0.015 kg body welded by rapier's fixed joints to
+/// 28 and 952 kg ones, three knife edges locking the three, and user forces. The geometric
+/// end's projection, its impulses ~6e3 against velocities of 1e-9 m/s, left its round-off on
+/// a knife edge: 2.3e-10 m/s at step 1, against a bound of 2.0e-11 m/s (1e-9 of the speed
+/// scale and its floor). A second solve of what it leaves holds it.
+#[test]
+fn a_welded_group_of_unequal_masses_near_rest_holds_its_knife_edges() {
+    use spec::{BladeSpec, BodySpec, Event, JointSpec, Kind, KnifeSpec, Pick, Shape, Target};
+    let body = |mass, gyration, jitter, angle, vel, force| BodySpec {
+        kind: Kind::Dynamic,
+        mass,
+        gyration,
+        jitter,
+        angle,
+        vel,
+        force,
+        shape: Shape::None,
+    };
+    let knife = |body, blade, point| KnifeSpec {
+        body: Pick::At(body),
+        blade,
+        point,
+    };
+    let weld = |a, b, at| JointSpec {
+        bodies: [Pick::At(a), Pick::At(b)],
+        revolute: false,
+        at,
+    };
+    let spec = WorldSpec {
+        bodies: vec![
+            body(
+                0.01460957819361772,
+                0.7535830445634343,
+                [0.09114742837795191, 0.1386605119124137],
+                1.4184948870449403,
+                [0.2623607079607892, 1.1350437205870683, -4.395417181368957],
+                [-4.199975982156131, -0.8599117916438423, 1.1704817114510664],
+            ),
+            body(
+                951.9494878040638,
+                0.24201120701176665,
+                [0.06536228059823156, -0.3071552166703587],
+                -2.1369829499034485,
+                [-1.4672986062295883, -3.667108375832609, -0.7894538203724243],
+                [-0.33974190788674136, -1.7539366333317237, 1.372391410013346],
+            ),
+            body(
+                28.436785845171393,
+                0.7839355366116734,
+                [-0.19258271608927066, -0.08990356888178337],
+                2.957749400603628,
+                [4.99384642086771, -3.316123709143623, -1.8564876308968166],
+                [-4.921250341992854, 3.0752652871378254, 1.850576353592673],
+            ),
+        ],
+        knives: vec![
+            knife(
+                0,
+                BladeSpec::Fixed(3.014135732786589),
+                [0.3553415045453202, 0.2125762744639461],
+            ),
+            knife(
+                2,
+                BladeSpec::AlongLineTo(Pick::At(0)),
+                [0.10468643390861772, -0.19785368945683732],
+            ),
+            knife(
+                2,
+                BladeSpec::Fixed(-0.3405479869849722),
+                [-0.11117108102384994, 0.41538838264017336],
+            ),
+        ],
+        joints: vec![
+            weld(2, 0, 0.1789765963650387),
+            weld(1, 2, 0.33753783597354514),
+        ],
+        floors: vec![],
+        gravity: [0.0, 0.0],
+        stiffness: 0.0,
+        dt: 0.0005281007665591588,
+        events: vec![(67, Event::Inject(Pick::At(1), Target::Torque, 2))],
+    };
+    let mut tally = Tally::default();
+    for integrator in [Integrator::Projection, Integrator::Geometric] {
+        run(&spec, integrator, &mut tally).unwrap();
+    }
+    // Both runs end at step 67, refusing the infinite torque.
+    assert_eq!(
+        (tally.steps, tally.failures.get("NonFinite")),
+        (136, Some(&2)),
+        "{tally}"
+    );
 }
 
 /// A knife-edge body and a plain body in a world without gravity, the plain one pushed by
@@ -293,5 +406,49 @@ fn a_blade_along_the_line_from_a_body_to_itself_is_a_lost_rank() {
             panic!("{integrator:?}: {e:?}");
         };
         assert_eq!(named, vec![knife], "{integrator:?}");
+    }
+}
+
+/// Two knife-edge bodies, the first's blade along the line to the second: one group.
+fn linked_pair() -> (PhysicsWorld, NonholonomicJointSet, [RigidBodyHandle; 2]) {
+    let mut world = crate::world::empty(Vector::ZERO, 60.0);
+    let mass = MassProperties::new(Vector::ZERO, 1.0, 0.1);
+    let lead = world.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .additional_mass_properties(mass)
+            .linvel(Vector::new(1.0, 0.5)),
+    );
+    let trailer = world.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(Vector::new(2.0, 0.0))
+            .additional_mass_properties(mass),
+    );
+    let mut joints = NonholonomicJointSet::new();
+    joints.insert(KnifeEdge::new(lead, Blade::AlongLineTo(trailer)));
+    joints.insert(KnifeEdge::new(trailer, Blade::Fixed(Vector::X)));
+    (world, joints, [lead, trailer])
+}
+
+#[test]
+fn a_nan_force_of_the_field_is_named_on_its_body_by_both_integrators() {
+    for integrator in [Integrator::Projection, Integrator::Geometric] {
+        // The NaN is the second body's: before, the geometric step named the group's first.
+        let (mut world, mut joints, [_, trailer]) = linked_pair();
+        let field = move |b: RigidBodyHandle, _: &BodyPoses| {
+            let f = if b == trailer { f64::NAN } else { 0.0 };
+            (Vector::new(f, 0.0), 0.0)
+        };
+        let mut solver = NonholonomicSolver::with_integrator(integrator);
+        solver.step_world(&mut joints, &mut world, &()).unwrap();
+        let before = WorldState::of_world(&world.bodies);
+        let e = solver
+            .step_world(&mut joints, &mut world, &field)
+            .unwrap_err();
+        assert_eq!(
+            e,
+            NonholonomicError::NonFinite { body: trailer },
+            "{integrator:?}"
+        );
+        state::assert_same(&before, &WorldState::of_world(&world.bodies));
     }
 }

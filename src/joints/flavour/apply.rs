@@ -197,7 +197,7 @@ impl NonholonomicSolver {
         field: &dyn ForceField,
         rapier_step: impl FnOnce(&mut RigidBodySet, &mut ImpulseJointSet, Vector),
     ) -> Result<(), NonholonomicError> {
-        let field = Widened(field);
+        let field = Widened::new(field);
         let step = StepInputs::new(params, gravity, &field, None);
         self.step_in_f64(joints, bodies, impulse_joints, step, rapier_step)
     }
@@ -221,7 +221,7 @@ impl NonholonomicSolver {
         contacts: &dyn ContactField,
         rapier_step: impl FnOnce(&mut RigidBodySet, &mut ImpulseJointSet, Vector),
     ) -> Result<(), NonholonomicError> {
-        let field = Widened(field);
+        let field = Widened::new(field);
         let step = StepInputs::new(params, gravity, &field, Some(contacts));
         self.step_in_f64(joints, bodies, impulse_joints, step, rapier_step)
     }
@@ -251,7 +251,12 @@ impl NonholonomicSolver {
         rapier_step: impl FnOnce(&mut RigidBodySet, &mut ImpulseJointSet, Vector),
     ) -> Result<(), NonholonomicError> {
         self.impacts.clear();
-        let stepped = self.step_stages(joints, bodies, impulse_joints, step, rapier_step);
+        let field = step.solve.field;
+        let mut stepped = self.step_stages(joints, bodies, impulse_joints, step, rapier_step);
+        // A field's NaN is named on the body it was given to, whatever it reached first.
+        if let Some(body) = field.non_finite() {
+            stepped = Err(NonholonomicError::NonFinite { body });
+        }
         if stepped.is_err() {
             self.give_back_forces(bodies);
             self.transaction.roll_back(bodies, joints);
@@ -853,6 +858,15 @@ pub(super) fn failure(groups: &Groups, group: usize, f: GroupFailure) -> Nonholo
     };
     match f {
         GroupFailure::Dependent { rows, pivot } => {
+            // The dependent row's bodies first (it is the last of `rows`), dynamic ones only.
+            let mut bodies = Vec::new();
+            let slots = rows.iter().rev().flat_map(|&r| groups.joints[g.joints.start + r].slots);
+            for slot in slots.flatten() {
+                let b = body(slot);
+                if groups.dynamic[g.bodies.start + slot] && !bodies.contains(&b) {
+                    bodies.push(b);
+                }
+            }
             let (mut joints, mut rapier_joints) = split(&mut rows.into_iter());
             // Rows of held contacts alone: the group's joints, whose rows they meet, are named.
             if joints.is_empty() && rapier_joints.is_empty() {
@@ -861,6 +875,7 @@ pub(super) fn failure(groups: &Groups, group: usize, f: GroupFailure) -> Nonholo
             NonholonomicError::LostRank {
                 joints,
                 rapier_joints,
+                bodies,
                 pivot,
             }
         }

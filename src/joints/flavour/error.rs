@@ -15,6 +15,9 @@ pub enum NonholonomicError {
         joints: Vec<NonholonomicJointHandle>,
         /// The rapier joints among them (a row per locked axis).
         rapier_joints: Vec<ImpulseJointHandle>,
+        /// The dynamic bodies of the dependent rows, the one found dependent first (a group
+        /// of held contacts alone has no joint to name: its bodies are named).
+        bodies: Vec<RigidBodyHandle>,
         /// The dependent row's pivot in the unit-diagonal J M⁻¹ Jᵀ: the squared sine of its
         /// angle to the span of the others (at most [`RANK_TOLERANCE`](super::RANK_TOLERANCE)).
         pivot: f64,
@@ -131,7 +134,18 @@ impl std::fmt::Display for NonholonomicError {
             Self::LostRank {
                 joints,
                 rapier_joints,
+                bodies,
                 pivot,
+            } if joints.is_empty() && rapier_joints.is_empty() => write!(
+                f,
+                "the rows of the held contacts of bodies {:?} are dependent (pivot {pivot:.2e} in the unit-diagonal J M⁻¹ Jᵀ)",
+                bodies.iter().map(|b| b.into_raw_parts()).collect::<Vec<_>>()
+            ),
+            Self::LostRank {
+                joints,
+                rapier_joints,
+                pivot,
+                ..
             } => write!(
                 f,
                 "the rows of joints {} are dependent (pivot {pivot:.2e} in the unit-diagonal J M⁻¹ Jᵀ)",

@@ -1,6 +1,8 @@
 //! Forces that depend on where the bodies are, evaluated by the geometric step at its own
 //! stages (the predicted mid-step, and halfway through the step).
 
+use std::sync::Mutex;
+
 use nalgebra::Vector2;
 
 use super::rapier::math::{Pose, Rotation, Vector};
@@ -112,6 +114,13 @@ where
 pub(crate) trait ForceFieldInF64: Sync {
     /// As [`ForceField::force`], in f64.
     fn force_in_f64(&self, body: RigidBodyHandle, at: &BodyPoses) -> (Vector2<f64>, f64);
+
+    /// The body (the least handle) to which the field gave a NaN or infinite force or torque
+    /// so far: the step fails with it named (the NaN would show wherever it reached first,
+    /// a different body under each integrator). The crate's own fields give none.
+    fn non_finite(&self) -> Option<RigidBodyHandle> {
+        None
+    }
 }
 
 /// No forces.
@@ -121,12 +130,38 @@ impl ForceFieldInF64 for () {
     }
 }
 
-/// A user's [`ForceField`] as the solver evaluates it.
-pub(super) struct Widened<'f>(pub &'f dyn ForceField);
+/// A user's [`ForceField`] as the solver evaluates it, with the body of the first non-finite
+/// force it gave.
+pub(super) struct Widened<'f> {
+    field: &'f dyn ForceField,
+    /// The least body (by handle) whose force or torque came back NaN or infinite; a lock
+    /// because the groups may be solved on several threads (taken only for such a force).
+    non_finite: Mutex<Option<RigidBodyHandle>>,
+}
+
+impl<'f> Widened<'f> {
+    pub fn new(field: &'f dyn ForceField) -> Self {
+        Self {
+            field,
+            non_finite: Mutex::new(None),
+        }
+    }
+}
 
 impl ForceFieldInF64 for Widened<'_> {
     fn force_in_f64(&self, body: RigidBodyHandle, at: &BodyPoses) -> (Vector2<f64>, f64) {
-        let (force, torque) = self.0.force(body, at);
-        (v64(force), wide(torque))
+        let (force, torque) = self.field.force(body, at);
+        let (force, torque) = (v64(force), wide(torque));
+        if !(force.x.is_finite() && force.y.is_finite() && torque.is_finite()) {
+            let mut least = self.non_finite.lock().unwrap_or_else(|e| e.into_inner());
+            if least.is_none_or(|b| body.into_raw_parts() < b.into_raw_parts()) {
+                *least = Some(body);
+            }
+        }
+        (force, torque)
+    }
+
+    fn non_finite(&self) -> Option<RigidBodyHandle> {
+        *self.non_finite.lock().unwrap_or_else(|e| e.into_inner())
     }
 }

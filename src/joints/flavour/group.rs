@@ -20,6 +20,10 @@ pub(super) const MAX_NEWTON: usize = 12;
 /// body by about 1e-12 · h |v| per step.
 pub(super) const NEWTON_TOLERANCE: f64 = 1e-12;
 
+/// Units of round-off of a row's terms that a projection's residual may keep before a second
+/// solve takes it off (see [`GroupSolver::project_onto_rows`]).
+const REFINE_ULPS: f64 = 64.0;
+
 /// A piece of the step at most this share of what is left of it (a trial of the time of
 /// impact's search) takes a locked axis' motion at first order: its Φ(q₁) − Φ(q₀), from
 /// positions rounded to their ulp, would carry a round-off of ε |q| / h into the equations,
@@ -383,17 +387,32 @@ impl<'a> GroupSolver<'a> {
     }
 
     /// Projects `vel` M-orthogonally onto the factored rows (G v = each row's rate); the
-    /// multipliers are added to `impulse`.
+    /// multipliers are added to `impulse`. A second solve takes off what the first left
+    /// beyond the round-off of the velocities it leaves: in a nearly locked group of very
+    /// unequal masses the first's impulses are large and the velocities small, and its
+    /// round-off, ε |G| |λ|, was a tenth of them (2.3e-10 m/s at 2.2e-9 m/s: a 0.015 kg body
+    /// welded to 28 and 952 kg ones, three knife edges on the three).
     pub(super) fn project_onto_rows(&mut self) {
         let m = self.s.rows.len();
-        let v: &mut [Vel] = self.vel;
-        for (i, r) in self.s.rows.iter().enumerate() {
-            self.s.rhs[i] = target_minus(self.s.rates[i], r.apply(v));
-        }
-        dense::solve_factored(&self.s.g, &self.s.scales, self.s.factor, &mut self.s.rhs, m);
-        respond(self.states, &self.s.rows, &self.s.rhs, v);
-        for (imp, l) in self.s.impulse.iter_mut().zip(&self.s.rhs) {
-            *imp += l;
+        for pass in 0..2 {
+            let v: &mut [Vel] = self.vel;
+            let mut off = false;
+            for (i, r) in self.s.rows.iter().enumerate() {
+                let rate = self.s.rates[i];
+                self.s.rhs[i] = target_minus(rate, r.apply(v));
+                off = off
+                    || pass > 0
+                        && self.s.rhs[i].abs()
+                            > REFINE_ULPS * f64::EPSILON * (r.magnitude(v) + rate.abs());
+            }
+            if pass > 0 && !off {
+                return;
+            }
+            dense::solve_factored(&self.s.g, &self.s.scales, self.s.factor, &mut self.s.rhs, m);
+            respond(self.states, &self.s.rows, &self.s.rhs, v);
+            for (imp, l) in self.s.impulse.iter_mut().zip(&self.s.rhs) {
+                *imp += l;
+            }
         }
     }
 

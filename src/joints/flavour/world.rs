@@ -177,7 +177,7 @@ impl NonholonomicSolver {
                 events,
             );
         };
-        let field = Widened(field);
+        let field = Widened::new(field);
         let step = StepInputs::new(params, gravity, &field, Some(&contacts));
         self.step_begun(joints, bodies, impulse_joints, step, rapier_step)
     }

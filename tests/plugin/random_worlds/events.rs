@@ -33,6 +33,12 @@ pub fn apply(built: &mut Built, event: Event) -> Option<RigidBodyHandle> {
             w.colliders
                 .remove(h, &mut w.islands, &mut w.bodies, &mut w.soft_bodies, true);
         }
+        Event::Inject(i, Target::Field, which) => {
+            let h = *i.get(&built.bodies);
+            let x = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][which as usize];
+            *built.field_nan.lock().unwrap() = Some((h, x));
+            return field_sees(built, h).then_some(h);
+        }
         Event::Inject(i, target, which) => {
             let h = *i.get(&built.bodies);
             let rb = w.bodies.get_mut(h)?;
@@ -48,6 +54,20 @@ pub fn apply(built: &mut Built, event: Event) -> Option<RigidBodyHandle> {
     None
 }
 
+/// Whether the next step evaluates the field on `body`: an awake dynamic body with a knife
+/// edge whose bodies are all there (the field sees the bodies of the joints' groups).
+fn field_sees(built: &Built, body: RigidBodyHandle) -> bool {
+    let bodies = &built.world.bodies;
+    let awake = bodies
+        .get(body)
+        .is_some_and(|b| b.is_dynamic() && b.is_enabled() && !b.is_sleeping());
+    let grouped = built.joints.iter().any(|(_, j)| {
+        let ends = j.kind.bodies();
+        j.enabled && ends[0] == Some(body) && ends.iter().flatten().all(|b| bodies.contains(*b))
+    });
+    awake && grouped
+}
+
 fn inject(rb: &mut RigidBody, target: Target, x: f64) {
     match target {
         Target::LinVel => rb.set_linvel(Vector::new(x, 0.0), true),
@@ -55,6 +75,7 @@ fn inject(rb: &mut RigidBody, target: Target, x: f64) {
         Target::Force => rb.add_force(Vector::new(0.0, x), true),
         Target::Torque => rb.add_torque(x, true),
         Target::Mass => rb.set_additional_mass(x, true),
+        Target::Field => unreachable!("the field's value is the test's, not the body's"),
     }
 }
 

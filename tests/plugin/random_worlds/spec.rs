@@ -2,6 +2,7 @@
 //! joint set it builds.
 
 use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 use nhfork::joints::f64::prelude::*;
 use proptest::prelude::*;
@@ -43,20 +44,20 @@ pub struct BodySpec {
 #[derive(Clone, Copy, Debug)]
 pub enum BladeSpec {
     Fixed(f64),
-    AlongLineTo(Index),
-    AcrossLineTo(Index),
+    AlongLineTo(Pick),
+    AcrossLineTo(Pick),
 }
 
 #[derive(Clone, Debug)]
 pub struct KnifeSpec {
-    pub body: Index,
+    pub body: Pick,
     pub blade: BladeSpec,
     pub point: [f64; 2],
 }
 
 #[derive(Clone, Debug)]
 pub struct JointSpec {
-    pub bodies: [Index; 2],
+    pub bodies: [Pick; 2],
     pub revolute: bool,
     /// Where the shared anchor lies between the two centres (0: on the first).
     pub at: f64,
@@ -69,16 +70,18 @@ pub enum Target {
     Force,
     Torque,
     Mass,
+    /// What the `ForceField` returns for the body, from then on.
+    Field,
 }
 
 #[derive(Clone, Copy, Debug)]
 pub enum Event {
-    RemoveBody(Index),
-    RemoveKnife(Index),
-    RemoveJoint(Index),
-    RemoveCollider(Index),
+    RemoveBody(Pick),
+    RemoveKnife(Pick),
+    RemoveJoint(Pick),
+    RemoveCollider(Pick),
     /// NaN, +∞ or −∞ (0, 1, 2) into a body's velocity, force or mass.
-    Inject(Index, Target, u8),
+    Inject(Pick, Target, u8),
 }
 
 #[derive(Clone, Debug)]
@@ -94,6 +97,32 @@ pub struct WorldSpec {
     pub dt: f64,
     /// At most one event per step: (step, event).
     pub events: Vec<(usize, Event)>,
+}
+
+/// An element of a list: drawn (proptest's `Index`, which has no constructor), or at a fixed
+/// place (a world written out by hand, replaying a drawn one).
+#[derive(Clone, Copy, Debug)]
+pub enum Pick {
+    Drawn(Index),
+    At(usize),
+}
+
+impl Pick {
+    /// Its place in a list of `n` (n > 0).
+    pub fn index(&self, n: usize) -> usize {
+        match self {
+            Pick::Drawn(i) => i.index(n),
+            Pick::At(k) => k % n,
+        }
+    }
+
+    pub fn get<'a, T>(&self, list: &'a [T]) -> &'a T {
+        &list[self.index(list.len())]
+    }
+}
+
+fn pick() -> impl Strategy<Value = Pick> {
+    any::<Index>().prop_map(Pick::Drawn)
 }
 
 /// 10^e for e uniform in `lo..hi`.
@@ -137,21 +166,22 @@ fn body() -> impl Strategy<Value = BodySpec> {
 fn knife() -> impl Strategy<Value = KnifeSpec> {
     let blade = prop_oneof![
         6 => (-3.2..3.2f64).prop_map(BladeSpec::Fixed),
-        1 => any::<Index>().prop_map(BladeSpec::AlongLineTo),
-        1 => any::<Index>().prop_map(BladeSpec::AcrossLineTo),
+        1 => pick().prop_map(BladeSpec::AlongLineTo),
+        1 => pick().prop_map(BladeSpec::AcrossLineTo),
     ];
-    (any::<Index>(), blade, [-0.5..0.5f64, -0.5..0.5f64])
-        .prop_map(|(body, blade, point)| KnifeSpec { body, blade, point })
+    (pick(), blade, [-0.5..0.5f64, -0.5..0.5f64]).prop_map(|(body, blade, point)| KnifeSpec {
+        body,
+        blade,
+        point,
+    })
 }
 
 fn joint() -> impl Strategy<Value = JointSpec> {
-    ([any::<Index>(), any::<Index>()], any::<bool>(), 0.0..1.0f64).prop_map(
-        |(bodies, revolute, at)| JointSpec {
-            bodies,
-            revolute,
-            at,
-        },
-    )
+    ([pick(), pick()], any::<bool>(), 0.0..1.0f64).prop_map(|(bodies, revolute, at)| JointSpec {
+        bodies,
+        revolute,
+        at,
+    })
 }
 
 fn event() -> impl Strategy<Value = Event> {
@@ -161,13 +191,14 @@ fn event() -> impl Strategy<Value = Event> {
         Just(Target::Force),
         Just(Target::Torque),
         Just(Target::Mass),
+        Just(Target::Field),
     ];
     prop_oneof![
-        1 => any::<Index>().prop_map(Event::RemoveBody),
-        1 => any::<Index>().prop_map(Event::RemoveKnife),
-        1 => any::<Index>().prop_map(Event::RemoveJoint),
-        1 => any::<Index>().prop_map(Event::RemoveCollider),
-        3 => (any::<Index>(), target, 0u8..3).prop_map(|(b, t, v)| Event::Inject(b, t, v)),
+        1 => pick().prop_map(Event::RemoveBody),
+        1 => pick().prop_map(Event::RemoveKnife),
+        1 => pick().prop_map(Event::RemoveJoint),
+        1 => pick().prop_map(Event::RemoveCollider),
+        3 => (pick(), target, 0u8..3).prop_map(|(b, t, v)| Event::Inject(b, t, v)),
     ]
 }
 
@@ -217,6 +248,8 @@ pub struct Built {
     pub masses: HashMap<RigidBodyHandle, f64>,
     /// Whether a body has a collider (the world may have contacts).
     pub shaped: bool,
+    /// The body the field gives a non-finite force to, and that force's value.
+    pub field_nan: Arc<Mutex<Option<(RigidBodyHandle, f64)>>>,
 }
 
 /// Where body `i` of `n` sits: a grid 2.5 m apart, so that shapes start apart.
@@ -246,6 +279,7 @@ impl WorldSpec {
             extent: HashMap::new(),
             masses: HashMap::new(),
             shaped: self.bodies.iter().any(|b| !matches!(b.shape, Shape::None)),
+            field_nan: Arc::default(),
         };
         for (i, b) in self.bodies.iter().enumerate() {
             let (h, c) = insert_body(&mut world, b, cell(i, n));

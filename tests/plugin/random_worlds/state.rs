@@ -243,11 +243,13 @@ pub fn check_failure(
 ) -> Result<(), String> {
     let shown = e.to_string();
     let named = names(e);
-    // Known fault, left undone: a lost rank among held contacts alone names nothing (a
-    // `LostRank` carries no bodies).
-    let contacts_alone = matches!(e, NonholonomicError::LostRank { .. });
-    if named.is_empty() && !contacts_alone {
+    if named.is_empty() {
         return Err("it names no body or joint".into());
+    }
+    if let NonholonomicError::LostRank { bodies, .. } = e
+        && bodies.is_empty()
+    {
+        return Err("a lost rank names no body".into());
     }
     for name in &named {
         let known = match name {
@@ -292,9 +294,17 @@ fn names(e: &NonholonomicError) -> Vec<Named> {
         E::LostRank {
             joints,
             rapier_joints,
+            bodies,
             ..
+        } => {
+            let ours = joints.iter().map(|j| Named::Joint(*j));
+            let rapier = rapier_joints.iter().map(|j| Named::Rapier(*j));
+            // The bodies after the joints: with no joint to name, they are what it names.
+            ours.chain(rapier)
+                .chain(bodies.iter().map(|b| Named::Body(*b)))
+                .collect()
         }
-        | E::NotConverged {
+        E::NotConverged {
             joints,
             rapier_joints,
             ..
