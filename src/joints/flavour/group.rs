@@ -22,7 +22,7 @@ pub(super) const NEWTON_TOLERANCE: f64 = 1e-12;
 
 /// Units of round-off of a row's terms that a projection's residual may keep before a second
 /// solve takes it off (see [`GroupSolver::project_onto_rows`]).
-const REFINE_ULPS: f64 = 64.0;
+pub(super) const REFINE_ULPS: f64 = 64.0;
 
 /// A piece of the step at most this share of what is left of it (a trial of the time of
 /// impact's search) takes a locked axis' motion at first order: its Φ(q₁) − Φ(q₀), from

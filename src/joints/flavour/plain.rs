@@ -10,7 +10,7 @@
 
 use super::forces::{BodyPoses, ForceFieldInF64};
 use super::group::{
-    GroupFailure, MAX_NEWTON, NEWTON_TOLERANCE, diagonal_entry, factor_gram, gram, newton_jacobian,
+    GroupFailure, MAX_NEWTON, NEWTON_TOLERANCE, REFINE_ULPS, diagonal_entry, factor_gram, gram, newton_jacobian,
     newton_update, respond,
 };
 use super::joint::{JointImpulse, JointKind, lateral_limit};
@@ -89,6 +89,19 @@ impl Factored {
         }
         dense::solve_factored(&self.g, &self.scales, self.factor, lambda, m);
         respond(states, rows, lambda, vel);
+        // The general path's second solve of what the first left (`project_onto_rows`).
+        let (mut again, mut off) = ([0.0; MAX_PLAIN], false);
+        for (a, r) in again.iter_mut().zip(rows) {
+            *a = -r.apply(vel);
+            off = off || a.abs() > REFINE_ULPS * f64::EPSILON * (r.magnitude(vel) + 0.0);
+        }
+        if off {
+            dense::solve_factored(&self.g, &self.scales, self.factor, &mut again[..m], m);
+            respond(states, rows, &again[..m], vel);
+            for (l, a) in lambda.iter_mut().zip(&again) {
+                *l += a;
+            }
+        }
     }
 }
 
