@@ -119,38 +119,24 @@ pub enum NonholonomicError {
 
 impl std::fmt::Display for NonholonomicError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let ids = |js: &[NonholonomicJointHandle], rapier: &[ImpulseJointHandle]| {
-            js.iter()
-                .map(|j| j.to_string())
-                .chain(
-                    rapier
-                        .iter()
-                        .map(|j| format!("rapier {:?}", j.into_raw_parts())),
-                )
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
         match self {
             Self::LostRank {
                 joints,
                 rapier_joints,
                 bodies,
                 pivot,
-            } if joints.is_empty() && rapier_joints.is_empty() => write!(
-                f,
-                "the rows of the held contacts of bodies {:?} are dependent (pivot {pivot:.2e} in the unit-diagonal J M⁻¹ Jᵀ)",
-                bodies.iter().map(|b| b.into_raw_parts()).collect::<Vec<_>>()
-            ),
-            Self::LostRank {
-                joints,
-                rapier_joints,
-                pivot,
-                ..
-            } => write!(
-                f,
-                "the rows of joints {} are dependent (pivot {pivot:.2e} in the unit-diagonal J M⁻¹ Jᵀ)",
-                ids(joints, rapier_joints)
-            ),
+            } => {
+                let named = if joints.is_empty() && rapier_joints.is_empty() {
+                    let raw: Vec<_> = bodies.iter().map(|b| b.into_raw_parts()).collect();
+                    format!("the held contacts of bodies {raw:?}")
+                } else {
+                    format!("joints {}", ids(joints, rapier_joints))
+                };
+                write!(
+                    f,
+                    "the rows of {named} are dependent (pivot {pivot:.2e} in the unit-diagonal J M⁻¹ Jᵀ)"
+                )
+            }
             Self::MissingBody { joint, body } => write!(
                 f,
                 "joint {joint} names body {:?}, which is not in the rigid-body set",
@@ -206,6 +192,19 @@ impl std::fmt::Display for NonholonomicError {
             ),
         }
     }
+}
+
+/// Joints as a message names them: the set's, then rapier's.
+fn ids(js: &[NonholonomicJointHandle], rapier: &[ImpulseJointHandle]) -> String {
+    js.iter()
+        .map(|j| j.to_string())
+        .chain(
+            rapier
+                .iter()
+                .map(|j| format!("rapier {:?}", j.into_raw_parts())),
+        )
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// [`NonholonomicError::TooFast`]'s message.

@@ -9,7 +9,8 @@ use super::joint::JointImpulse;
 use super::rapier::math::Vector;
 use super::rapier::prelude::RigidBodyHandle;
 use super::real;
-use super::snapshot::{BodyState, JointSlots, Pose, Row, RowGradient, Vel};
+use super::joint::JointKind;
+use super::snapshot::{BodyState, JointSlots, Pose, Row, RowGradient, RowKind, Vel};
 use crate::joints::dense;
 
 /// Newton iterations allowed for the step's equations (1–2 are used).
@@ -20,9 +21,12 @@ pub(super) const MAX_NEWTON: usize = 12;
 /// body by about 1e-12 · h |v| per step.
 pub(super) const NEWTON_TOLERANCE: f64 = 1e-12;
 
-/// Units of round-off of a row's terms that a projection's residual may keep before a second
-/// solve takes it off (see [`GroupSolver::project_onto_rows`]).
-pub(super) const REFINE_ULPS: f64 = 64.0;
+/// The share of a row's terms (Σ |J| |v|, and its rate) that a projection's residual may keep
+/// before a second solve takes it off (see [`GroupSolver::project_onto_rows`]): the bound the
+/// joints are held to. Below it the first solve stands, as it did before the second was
+/// added (a threshold at the round-off, 64 ε, moved the committed scenes, and a second
+/// solve of a Chetayev row, which depends on the velocity it projects, is not its own).
+pub(super) const REFINE_SHARE: f64 = 1e-9;
 
 /// A piece of the step at most this share of what is left of it (a trial of the time of
 /// impact's search) takes a locked axis' motion at first order: its Φ(q₁) − Φ(q₀), from
@@ -288,6 +292,12 @@ pub(super) fn newton_jacobian(
     }
 }
 
+/// Whether no row depends on the velocities (a Chetayev orthogonality's does).
+pub(super) fn velocity_free(joints: &[JointSlots]) -> bool {
+    let chetayev = |j: &JointSlots| matches!(j.kind, RowKind::Joint(JointKind::Orthogonality(_)));
+    !joints.iter().any(chetayev)
+}
+
 /// Adds Newton's update `delta` to `mu`; true if it has converged: the update's own effect
 /// on the rows, h G½ δλ (G's diagonal from `g0`, m × m), is below √tolerance of the terms'
 /// `scale`. Newton converges quadratically, so the residual after it is below the tolerance
@@ -388,13 +398,15 @@ impl<'a> GroupSolver<'a> {
 
     /// Projects `vel` M-orthogonally onto the factored rows (G v = each row's rate); the
     /// multipliers are added to `impulse`. A second solve takes off what the first left
-    /// beyond the round-off of the velocities it leaves: in a nearly locked group of very
+    /// beyond [`REFINE_SHARE`] of the velocities it leaves: in a nearly locked group of very
     /// unequal masses the first's impulses are large and the velocities small, and its
     /// round-off, ε |G| |λ|, was a tenth of them (2.3e-10 m/s at 2.2e-9 m/s: a 0.015 kg body
     /// welded to 28 and 952 kg ones, three knife edges on the three).
-    pub(super) fn project_onto_rows(&mut self) {
+    /// Not `again` for rows that depend on the velocities (Chetayev's): their row at the new
+    /// velocities is another row.
+    pub(super) fn project_onto_rows(&mut self, again: bool) {
         let m = self.s.rows.len();
-        for pass in 0..2 {
+        for pass in 0..1 + usize::from(again) {
             let v: &mut [Vel] = self.vel;
             let mut off = false;
             for (i, r) in self.s.rows.iter().enumerate() {
@@ -403,7 +415,7 @@ impl<'a> GroupSolver<'a> {
                 off = off
                     || pass > 0
                         && self.s.rhs[i].abs()
-                            > REFINE_ULPS * f64::EPSILON * (r.magnitude(v) + rate.abs());
+                            > REFINE_SHARE * (r.magnitude(v) + rate.abs());
             }
             if pass > 0 && !off {
                 return;
@@ -434,7 +446,7 @@ impl<'a> GroupSolver<'a> {
             let h = if h > 0.0 { h } else { f64::INFINITY };
             self.project_within_limits(h, lambda)?;
         } else {
-            self.project_onto_rows();
+            self.project_onto_rows(velocity_free(joints));
         }
         self.check_finite()
     }
@@ -682,7 +694,7 @@ impl<'a> GroupSolver<'a> {
             self.s.slips.fill(0.0);
             self.project_with_fixed_rows()?;
         } else {
-            self.project_onto_rows();
+            self.project_onto_rows(true);
         }
         self.drift_on_knife_edges(joints);
         self.check_finite()

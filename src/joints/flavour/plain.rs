@@ -10,8 +10,8 @@
 
 use super::forces::{BodyPoses, ForceFieldInF64};
 use super::group::{
-    GroupFailure, MAX_NEWTON, NEWTON_TOLERANCE, REFINE_ULPS, diagonal_entry, factor_gram, gram, newton_jacobian,
-    newton_update, respond,
+    GroupFailure, MAX_NEWTON, NEWTON_TOLERANCE, REFINE_SHARE, diagonal_entry, factor_gram, gram, newton_jacobian,
+    newton_update, respond, velocity_free,
 };
 use super::joint::{JointImpulse, JointKind, lateral_limit};
 use super::snapshot::{BodyState, JointSlots, Pose, Row, RowGradient, RowKind, Vel};
@@ -82,7 +82,7 @@ impl Factored {
 
     /// `vel` projected M-orthogonally onto the rows (J v = 0); the multipliers into `lambda`.
     #[inline]
-    fn project(&self, states: &[BodyState], vel: &mut [Vel], lambda: &mut [f64]) {
+    fn project(&self, states: &[BodyState], vel: &mut [Vel], lambda: &mut [f64], again: bool) {
         let (m, rows) = (lambda.len(), &self.rows[..lambda.len()]);
         for (l, r) in lambda.iter_mut().zip(rows) {
             *l = -r.apply(vel);
@@ -90,15 +90,15 @@ impl Factored {
         dense::solve_factored(&self.g, &self.scales, self.factor, lambda, m);
         respond(states, rows, lambda, vel);
         // The general path's second solve of what the first left (`project_onto_rows`).
-        let (mut again, mut off) = ([0.0; MAX_PLAIN], false);
-        for (a, r) in again.iter_mut().zip(rows) {
+        let (mut left, mut off) = ([0.0; MAX_PLAIN], false);
+        for (a, r) in left.iter_mut().zip(rows) {
             *a = -r.apply(vel);
-            off = off || a.abs() > REFINE_ULPS * f64::EPSILON * (r.magnitude(vel) + 0.0);
+            off = off || a.abs() > REFINE_SHARE * (r.magnitude(vel) + 0.0);
         }
-        if off {
-            dense::solve_factored(&self.g, &self.scales, self.factor, &mut again[..m], m);
-            respond(states, rows, &again[..m], vel);
-            for (l, a) in lambda.iter_mut().zip(&again) {
+        if off && again {
+            dense::solve_factored(&self.g, &self.scales, self.factor, &mut left[..m], m);
+            respond(states, rows, &left[..m], vel);
+            for (l, a) in lambda.iter_mut().zip(&left) {
                 *l += a;
             }
         }
@@ -128,7 +128,7 @@ pub(super) fn project(
     let poses = poses_of(states);
     let f = Factored::at(joints, states, &poses[..states.len()], vel, diagonal)?;
     let mut lambda = [0.0; MAX_PLAIN];
-    f.project(states, vel, &mut lambda[..m]);
+    f.project(states, vel, &mut lambda[..m], velocity_free(joints));
     check_finite(vel)?;
     // The general path sums the multipliers into zeros: 0 + λ (a negative zero turns positive).
     let impulse = lambda.map(|l| 0.0 + l);
