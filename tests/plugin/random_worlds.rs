@@ -9,8 +9,9 @@
 //!   1e-9 of its body's speed scale, and every rapier joint the solver takes closed to 1e-8 m
 //!   (1e-8 rad for a fixed joint's angle); or fails with an error that names a body or joint
 //!   of the world, and leaves every body as it was before the step;
-//! - fails, if a NaN or an infinity was written into a body before it, with
-//!   `NonFinite` of that body, whichever the integrator.
+//! - fails, if a NaN or an infinity was written into a body before it, or given to it by the
+//!   field, with `NonFinite` of that body, whichever the integrator; a `LostRank` names its
+//!   bodies.
 //!
 //! A run ends at its first failed step (the world is as before it: the next step would meet
 //! the same). The speed scale of a body is the largest over the step (before and after) of
@@ -19,8 +20,9 @@
 //! mass, plus a floor: 1 mm/s, and 1e-5 m / h for the velocity that a position's round-off
 //! of 1e-14 m makes over a step of h (the steps close positions).
 //!
-//! Known faults, left undone (issue 22): in a world with contacts a step may leave a knife
-//! edge off (there its residuals are counted, not held); rapier's joints are not put between
+//! Known faults, left undone (issue 22): the projection's impacts may leave a knife edge off
+//! (after them its residuals are measured and counted, not held;
+//! `NHFORK_WORLDS_HOLD_CONTACTS=1` holds them too, and fails); rapier's joints are not put between
 //! bodies with colliders (their contacts left knife edges off under the projection); and
 //! kinematic bodies do not spin (rapier turns them by its linearised rotation, which the
 //! geometric step does not predict, and rapier's joints to them open). `NHFORK_WORLDS_SURVEY=1`
@@ -47,10 +49,9 @@ use state::{Outcome, Tally, WorldState};
 /// Worlds per run: the issue asks for at least 2,000.
 const CASES: u32 = 2_000;
 
-/// The seed: `NHFORK_WORLDS_SEED=<u64>`, or `=new` for one from the clock; 1 by default. Not
-/// new on every run: a new seed fails about one run in six on a knife edge near rest that
-/// keeps 2.3e-11 m/s against a bound of 1.1e-12 (seed 1798120442790342250, step 2 of its
-/// geometric run), an open fault that CI would meet at random.
+/// The seed: `NHFORK_WORLDS_SEED=<u64>`, or `=new` for one from the clock; 1 by default, so
+/// that a CI run repeats the last (new seeds are for surveys: 23 of them passed after the
+/// near-rest fault of seed 1798120442790342250 was fixed, see below).
 fn seed() -> u64 {
     match std::env::var("NHFORK_WORLDS_SEED").as_deref() {
         Ok("new") => std::time::SystemTime::now()
@@ -144,7 +145,9 @@ fn run(spec: &WorldSpec, integrator: Integrator, tally: &mut Tally) -> Result<()
                         "step {step}: a non-finite input of {body:?} passed"
                     ));
                 }
-                state::check_success(&built, &before, &after, solver.impacts().len(), tally)
+                let projection = integrator == Integrator::Projection;
+                let impacts = solver.impacts().len();
+                state::check_success(&built, &before, &after, impacts, projection, tally)
                     .map_err(|e| format!("step {step} ({integrator:?}): {e}"))?;
                 Outcome::Stepped
             }
@@ -152,8 +155,13 @@ fn run(spec: &WorldSpec, integrator: Integrator, tally: &mut Tally) -> Result<()
                 state::check_failure(&built, &e, &before, &after).map_err(|why| {
                     format!("step {step} ({integrator:?}) failed with {e:?}: {why}")
                 })?;
+                // A field's NaN shows only where the field is evaluated: a group solved before
+                // its body's may fail first, of its own fault.
+                let field_first =
+                    field_event(spec, step) && !matches!(e, NonholonomicError::NonFinite { .. });
                 if let Some(body) = injected
                     && e != (NonholonomicError::NonFinite { body })
+                    && !field_first
                 {
                     return Err(format!(
                         "step {step} ({integrator:?}): {body:?} was made non-finite, and the step reported {e:?}"
@@ -169,6 +177,13 @@ fn run(spec: &WorldSpec, integrator: Integrator, tally: &mut Tally) -> Result<()
         }
     }
     Ok(())
+}
+
+/// Whether the event at `step` gives the field a NaN or an infinity.
+fn field_event(spec: &WorldSpec, step: usize) -> bool {
+    use spec::{Event, Target};
+    (spec.events.iter())
+        .any(|(at, e)| *at == step && matches!(e, Event::Inject(_, Target::Field, _)))
 }
 
 fn panic_text(panic: &Box<dyn std::any::Any + Send>) -> String {

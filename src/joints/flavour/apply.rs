@@ -881,9 +881,11 @@ pub(super) fn failure(groups: &Groups, group: usize, f: GroupFailure) -> Nonholo
         }
         GroupFailure::NotConverged { residual } => {
             let (joints, rapier_joints) = split(&mut (0..owners.len()));
+            let slots = g.bodies.clone().filter(|&k| groups.dynamic[k]);
             NonholonomicError::NotConverged {
                 joints,
                 rapier_joints,
+                bodies: slots.map(|k| groups.bodies[k]).collect(),
                 residual,
             }
         }

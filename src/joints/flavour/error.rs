@@ -62,6 +62,9 @@ pub enum NonholonomicError {
         joints: Vec<NonholonomicJointHandle>,
         /// The rapier joints of the group.
         rapier_joints: Vec<ImpulseJointHandle>,
+        /// The dynamic bodies of the group (a group of held contacts alone has no joint to
+        /// name: its bodies are named).
+        bodies: Vec<RigidBodyHandle>,
         /// The largest residual left, in the rows' units (m/s for a knife edge).
         residual: f64,
     },
@@ -125,18 +128,11 @@ impl std::fmt::Display for NonholonomicError {
                 rapier_joints,
                 bodies,
                 pivot,
-            } => {
-                let named = if joints.is_empty() && rapier_joints.is_empty() {
-                    let raw: Vec<_> = bodies.iter().map(|b| b.into_raw_parts()).collect();
-                    format!("the held contacts of bodies {raw:?}")
-                } else {
-                    format!("joints {}", ids(joints, rapier_joints))
-                };
-                write!(
-                    f,
-                    "the rows of {named} are dependent (pivot {pivot:.2e} in the unit-diagonal J M⁻¹ Jᵀ)"
-                )
-            }
+            } => write!(
+                f,
+                "the rows of {} are dependent (pivot {pivot:.2e} in the unit-diagonal J M⁻¹ Jᵀ)",
+                named(joints, rapier_joints, bodies)
+            ),
             Self::MissingBody { joint, body } => write!(
                 f,
                 "joint {joint} names body {:?}, which is not in the rigid-body set",
@@ -162,11 +158,12 @@ impl std::fmt::Display for NonholonomicError {
             Self::NotConverged {
                 joints,
                 rapier_joints,
+                bodies,
                 residual,
             } => write!(
                 f,
-                "the mid-step equations of joints {} did not converge (residual {residual:.2e})",
-                ids(joints, rapier_joints)
+                "the mid-step equations of {} did not converge (residual {residual:.2e})",
+                named(joints, rapier_joints, bodies)
             ),
             Self::ImpactsAccumulate { body, impacts } => write!(
                 f,
@@ -205,6 +202,20 @@ fn ids(js: &[NonholonomicJointHandle], rapier: &[ImpulseJointHandle]) -> String 
         )
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// "joints …", or with none, "the held contacts of bodies …".
+fn named(
+    js: &[NonholonomicJointHandle],
+    rapier: &[ImpulseJointHandle],
+    bodies: &[RigidBodyHandle],
+) -> String {
+    if js.is_empty() && rapier.is_empty() {
+        let raw: Vec<_> = bodies.iter().map(|b| b.into_raw_parts()).collect();
+        format!("the held contacts of bodies {raw:?}")
+    } else {
+        format!("joints {}", ids(js, rapier))
+    }
 }
 
 /// [`NonholonomicError::TooFast`]'s message.

@@ -246,8 +246,6 @@ pub struct Built {
     pub extent: HashMap<RigidBodyHandle, f64>,
     /// Per dynamic body: its mass, for the field's spring.
     pub masses: HashMap<RigidBodyHandle, f64>,
-    /// Whether a body has a collider (the world may have contacts).
-    pub shaped: bool,
     /// The body the field gives a non-finite force to, and that force's value.
     pub field_nan: Arc<Mutex<Option<(RigidBodyHandle, f64)>>>,
 }
@@ -278,7 +276,6 @@ impl WorldSpec {
             colliders: Vec::new(),
             extent: HashMap::new(),
             masses: HashMap::new(),
-            shaped: self.bodies.iter().any(|b| !matches!(b.shape, Shape::None)),
             field_nan: Arc::default(),
         };
         for (i, b) in self.bodies.iter().enumerate() {

@@ -103,13 +103,14 @@ pub fn assert_same(before: &WorldState, after: &WorldState) {
     }
 }
 
-/// A step that succeeded: every enabled body finite, every knife edge of a dynamic body held,
-/// every rapier joint the solver takes closed.
+/// A step that succeeded: every enabled body finite, every knife edge of a dynamic body held
+/// (but after the projection's impacts), every rapier joint the solver takes closed.
 pub fn check_success(
     built: &Built,
     before: &WorldState,
     after: &WorldState,
     impacts: usize,
+    projection: bool,
     tally: &mut Tally,
 ) -> Result<(), String> {
     if let Some((h, _)) =
@@ -119,23 +120,17 @@ pub fn check_success(
     }
     let bodies = &built.world.bodies;
     let linked = links(built);
-    // Known fault, left undone: in a world with contacts a step may leave a knife edge off,
-    // with or without an impact (7.1e-2 m/s at a speed scale of 7.6 m/s, 2.0e-1 at 2.7e-1,
-    // in one world of 2,000 each): there the residuals are counted, not held.
     if impacts > 0 {
         tally.impact_steps += 1;
     }
-    let knives = if built.shaped {
-        let held = built
-            .joints
-            .iter()
-            .filter_map(|(k, _)| built.joints.residual(bodies, k));
-        tally.unheld = held.fold(tally.unheld, |a, r| a.max(r.abs()));
-        None
-    } else {
-        Some(built.joints.iter().filter(|(_, j)| j.enabled))
-    };
-    for (k, joint) in knives.into_iter().flatten() {
+    // Known fault, left undone (issue 22): the projection's impacts (at the end of its step)
+    // may leave a knife edge off: 1.1 m/s at a speed scale of 181 m/s in world 360 of seed 1,
+    // the blade across the line to a body that hit. There the residuals are counted, not
+    // held, unless `NHFORK_WORLDS_HOLD_CONTACTS` is set. Everywhere else, with contacts or
+    // not, they are held.
+    let unheld = projection && impacts > 0;
+    let hold_contacts = std::env::var("NHFORK_WORLDS_HOLD_CONTACTS").is_ok();
+    for (k, joint) in built.joints.iter().filter(|(_, j)| j.enabled) {
         let body = joint.kind.bodies()[0].expect("a knife edge has a body");
         if !bodies.get(body).is_some_and(|b| b.is_dynamic()) {
             continue;
@@ -148,10 +143,14 @@ pub fn check_success(
             .abs();
         let relative =
             r / (speed + SPEED_FLOOR + LENGTH_FLOOR / built.world.integration_parameters.dt);
-        tally.residual = tally.residual.max(relative);
-        if relative > RESIDUAL {
+        if unheld {
+            tally.unheld = tally.unheld.max(relative);
+        } else {
+            tally.residual = tally.residual.max(relative);
+        }
+        if relative > RESIDUAL && (!unheld || hold_contacts) {
             return Err(format!(
-                "knife edge {k} left {r:.3e} m/s at a speed scale of {speed:.3e} m/s"
+                "knife edge {k} left {r:.3e} m/s at a speed scale of {speed:.3e} m/s ({impacts} impacts)"
             ));
         }
     }
@@ -246,10 +245,11 @@ pub fn check_failure(
     if named.is_empty() {
         return Err("it names no body or joint".into());
     }
-    if let NonholonomicError::LostRank { bodies, .. } = e
+    if let NonholonomicError::LostRank { bodies, .. }
+    | NonholonomicError::NotConverged { bodies, .. } = e
         && bodies.is_empty()
     {
-        return Err("a lost rank names no body".into());
+        return Err("a lost rank or a Newton that did not converge names no body".into());
     }
     for name in &named {
         let known = match name {
@@ -296,21 +296,18 @@ fn names(e: &NonholonomicError) -> Vec<Named> {
             rapier_joints,
             bodies,
             ..
+        }
+        | E::NotConverged {
+            joints,
+            rapier_joints,
+            bodies,
+            ..
         } => {
             let ours = joints.iter().map(|j| Named::Joint(*j));
             let rapier = rapier_joints.iter().map(|j| Named::Rapier(*j));
             // The bodies after the joints: with no joint to name, they are what it names.
             ours.chain(rapier)
                 .chain(bodies.iter().map(|b| Named::Body(*b)))
-                .collect()
-        }
-        E::NotConverged {
-            joints,
-            rapier_joints,
-            ..
-        } => {
-            let ours = joints.iter().map(|j| Named::Joint(*j));
-            ours.chain(rapier_joints.iter().map(|j| Named::Rapier(*j)))
                 .collect()
         }
         E::MissingBody { joint, body } | E::MultibodyLink { joint, body } => {
@@ -342,7 +339,8 @@ pub struct Tally {
     pub gap: f64,
     /// Steps with an impact.
     pub impact_steps: usize,
-    /// The largest knife-edge residual (m/s) of the worlds with contacts, not held.
+    /// The largest knife-edge residual of the projection's steps with impacts, relative to its
+    /// bound's scale as `residual`, not held.
     pub unheld: f64,
 }
 
@@ -393,7 +391,7 @@ impl fmt::Display for Tally {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
         write!(
             f,
-            "{} runs, {} steps ({} with impacts); failed steps {:?}; largest residual {:.2e} of the speed scale, largest gap {:.2e}; with contacts, largest residual {:.2e} m/s (not held)",
+            "{} runs, {} steps ({} with impacts); failed steps {:?}; largest residual {:.2e} of the speed scale, largest gap {:.2e}; after the projection's impacts, largest residual {:.2e} of the speed scale (not held)",
             self.runs,
             self.steps,
             self.impact_steps,
