@@ -50,8 +50,10 @@ use state::{Outcome, Tally, WorldState};
 const CASES: u32 = 2_000;
 
 /// The seed: `NHFORK_WORLDS_SEED=<u64>`, or `=new` for one from the clock; 1 by default, so
-/// that a CI run repeats the last (new seeds are for surveys: 23 of them passed after the
-/// near-rest fault of seed 1798120442790342250 was fixed, see below).
+/// that a CI run repeats the last. New seeds are for surveys: of 20, 17 passed; 2 met a knife
+/// edge near rest among held contacts (3.4e-10 m/s at a speed scale of 3.5e-10, seed
+/// 1798126516146826953) and 1 a fixed joint opened by 2.2e-3 rad at dt = 0.1, no contacts
+/// (seed 1798126558235196638), open faults of issue 22.
 fn seed() -> u64 {
     match std::env::var("NHFORK_WORLDS_SEED").as_deref() {
         Ok("new") => std::time::SystemTime::now()
