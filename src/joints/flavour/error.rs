@@ -15,6 +15,9 @@ pub enum NonholonomicError {
         joints: Vec<NonholonomicJointHandle>,
         /// The rapier joints among them (a row per locked axis).
         rapier_joints: Vec<ImpulseJointHandle>,
+        /// The dynamic bodies of the dependent rows, the one found dependent first (a group
+        /// of held contacts alone has no joint to name: its bodies are named).
+        bodies: Vec<RigidBodyHandle>,
         /// The dependent row's pivot in the unit-diagonal J M⁻¹ Jᵀ: the squared sine of its
         /// angle to the span of the others (at most [`RANK_TOLERANCE`](super::RANK_TOLERANCE)).
         pivot: f64,
@@ -59,6 +62,9 @@ pub enum NonholonomicError {
         joints: Vec<NonholonomicJointHandle>,
         /// The rapier joints of the group.
         rapier_joints: Vec<ImpulseJointHandle>,
+        /// The dynamic bodies of the group (a group of held contacts alone has no joint to
+        /// name: its bodies are named).
+        bodies: Vec<RigidBodyHandle>,
         /// The largest residual left, in the rows' units (m/s for a knife edge).
         residual: f64,
     },
@@ -116,26 +122,16 @@ pub enum NonholonomicError {
 
 impl std::fmt::Display for NonholonomicError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let ids = |js: &[NonholonomicJointHandle], rapier: &[ImpulseJointHandle]| {
-            js.iter()
-                .map(|j| j.to_string())
-                .chain(
-                    rapier
-                        .iter()
-                        .map(|j| format!("rapier {:?}", j.into_raw_parts())),
-                )
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
         match self {
             Self::LostRank {
                 joints,
                 rapier_joints,
+                bodies,
                 pivot,
             } => write!(
                 f,
-                "the rows of joints {} are dependent (pivot {pivot:.2e} in the unit-diagonal J M⁻¹ Jᵀ)",
-                ids(joints, rapier_joints)
+                "the rows of {} are dependent (pivot {pivot:.2e} in the unit-diagonal J M⁻¹ Jᵀ)",
+                named(joints, rapier_joints, bodies)
             ),
             Self::MissingBody { joint, body } => write!(
                 f,
@@ -162,11 +158,12 @@ impl std::fmt::Display for NonholonomicError {
             Self::NotConverged {
                 joints,
                 rapier_joints,
+                bodies,
                 residual,
             } => write!(
                 f,
-                "the mid-step equations of joints {} did not converge (residual {residual:.2e})",
-                ids(joints, rapier_joints)
+                "the mid-step equations of {} did not converge (residual {residual:.2e})",
+                named(joints, rapier_joints, bodies)
             ),
             Self::ImpactsAccumulate { body, impacts } => write!(
                 f,
@@ -191,6 +188,33 @@ impl std::fmt::Display for NonholonomicError {
                 body.into_raw_parts()
             ),
         }
+    }
+}
+
+/// Joints as a message names them: the set's, then rapier's.
+fn ids(js: &[NonholonomicJointHandle], rapier: &[ImpulseJointHandle]) -> String {
+    js.iter()
+        .map(|j| j.to_string())
+        .chain(
+            rapier
+                .iter()
+                .map(|j| format!("rapier {:?}", j.into_raw_parts())),
+        )
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// "joints …", or with none, "the held contacts of bodies …".
+fn named(
+    js: &[NonholonomicJointHandle],
+    rapier: &[ImpulseJointHandle],
+    bodies: &[RigidBodyHandle],
+) -> String {
+    if js.is_empty() && rapier.is_empty() {
+        let raw: Vec<_> = bodies.iter().map(|b| b.into_raw_parts()).collect();
+        format!("the held contacts of bodies {raw:?}")
+    } else {
+        format!("joints {}", ids(js, rapier))
     }
 }
 

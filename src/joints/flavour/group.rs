@@ -6,10 +6,11 @@ use nalgebra::Vector2;
 use super::RANK_TOLERANCE;
 use super::forces::{BodyPoses, ForceFieldInF64};
 use super::joint::JointImpulse;
+use super::joint::JointKind;
 use super::rapier::math::Vector;
 use super::rapier::prelude::RigidBodyHandle;
 use super::real;
-use super::snapshot::{BodyState, JointSlots, Pose, Row, RowGradient, Vel};
+use super::snapshot::{BodyState, JointSlots, Pose, Row, RowGradient, RowKind, Vel};
 use crate::joints::dense;
 
 /// Newton iterations allowed for the step's equations (1–2 are used).
@@ -19,6 +20,13 @@ pub(super) const MAX_NEWTON: usize = 12;
 /// stops. It only sets the drift (the end of the step projects exactly), so 1e-12 moves a
 /// body by about 1e-12 · h |v| per step.
 pub(super) const NEWTON_TOLERANCE: f64 = 1e-12;
+
+/// The share of a row's terms (Σ |J| |v|, and its rate) that a projection's residual may keep
+/// before a second solve takes it off (see [`GroupSolver::project_onto_rows`]): the bound the
+/// joints are held to. Below it the first solve stands, as it did before the second was
+/// added (a threshold at the round-off, 64 ε, moved the committed scenes, and a second
+/// solve of a Chetayev row, which depends on the velocity it projects, is not its own).
+pub(super) const REFINE_SHARE: f64 = 1e-9;
 
 /// A piece of the step at most this share of what is left of it (a trial of the time of
 /// impact's search) takes a locked axis' motion at first order: its Φ(q₁) − Φ(q₀), from
@@ -284,6 +292,12 @@ pub(super) fn newton_jacobian(
     }
 }
 
+/// Whether no row depends on the velocities (a Chetayev orthogonality's does).
+pub(super) fn velocity_free(joints: &[JointSlots]) -> bool {
+    let chetayev = |j: &JointSlots| matches!(j.kind, RowKind::Joint(JointKind::Orthogonality(_)));
+    !joints.iter().any(chetayev)
+}
+
 /// Adds Newton's update `delta` to `mu`; true if it has converged: the update's own effect
 /// on the rows, h G½ δλ (G's diagonal from `g0`, m × m), is below √tolerance of the terms'
 /// `scale`. Newton converges quadratically, so the residual after it is below the tolerance
@@ -383,17 +397,33 @@ impl<'a> GroupSolver<'a> {
     }
 
     /// Projects `vel` M-orthogonally onto the factored rows (G v = each row's rate); the
-    /// multipliers are added to `impulse`.
-    pub(super) fn project_onto_rows(&mut self) {
+    /// multipliers are added to `impulse`. A second solve takes off what the first left
+    /// beyond [`REFINE_SHARE`] of the velocities it leaves: in a nearly locked group of very
+    /// unequal masses the first's impulses are large and the velocities small, and its
+    /// round-off, ε |G| |λ|, was a tenth of them (2.3e-10 m/s at 2.2e-9 m/s: a 0.015 kg body
+    /// welded to 28 and 952 kg ones, three knife edges on the three).
+    /// Not `again` for rows that depend on the velocities (Chetayev's): their row at the new
+    /// velocities is another row.
+    pub(super) fn project_onto_rows(&mut self, again: bool) {
         let m = self.s.rows.len();
-        let v: &mut [Vel] = self.vel;
-        for (i, r) in self.s.rows.iter().enumerate() {
-            self.s.rhs[i] = target_minus(self.s.rates[i], r.apply(v));
-        }
-        dense::solve_factored(&self.s.g, &self.s.scales, self.s.factor, &mut self.s.rhs, m);
-        respond(self.states, &self.s.rows, &self.s.rhs, v);
-        for (imp, l) in self.s.impulse.iter_mut().zip(&self.s.rhs) {
-            *imp += l;
+        for pass in 0..1 + usize::from(again) {
+            let v: &mut [Vel] = self.vel;
+            let mut off = false;
+            for (i, r) in self.s.rows.iter().enumerate() {
+                let rate = self.s.rates[i];
+                self.s.rhs[i] = target_minus(rate, r.apply(v));
+                off = off
+                    || pass > 0
+                        && self.s.rhs[i].abs() > REFINE_SHARE * (r.magnitude(v) + rate.abs());
+            }
+            if pass > 0 && !off {
+                return;
+            }
+            dense::solve_factored(&self.s.g, &self.s.scales, self.s.factor, &mut self.s.rhs, m);
+            respond(self.states, &self.s.rows, &self.s.rhs, v);
+            for (imp, l) in self.s.impulse.iter_mut().zip(&self.s.rhs) {
+                *imp += l;
+            }
         }
     }
 
@@ -415,7 +445,7 @@ impl<'a> GroupSolver<'a> {
             let h = if h > 0.0 { h } else { f64::INFINITY };
             self.project_within_limits(h, lambda)?;
         } else {
-            self.project_onto_rows();
+            self.project_onto_rows(velocity_free(joints));
         }
         self.check_finite()
     }
@@ -663,7 +693,7 @@ impl<'a> GroupSolver<'a> {
             self.s.slips.fill(0.0);
             self.project_with_fixed_rows()?;
         } else {
-            self.project_onto_rows();
+            self.project_onto_rows(true);
         }
         self.drift_on_knife_edges(joints);
         self.check_finite()

@@ -10,8 +10,8 @@
 
 use super::forces::{BodyPoses, ForceFieldInF64};
 use super::group::{
-    GroupFailure, MAX_NEWTON, NEWTON_TOLERANCE, diagonal_entry, factor_gram, gram, newton_jacobian,
-    newton_update, respond,
+    GroupFailure, MAX_NEWTON, NEWTON_TOLERANCE, REFINE_SHARE, diagonal_entry, factor_gram, gram,
+    newton_jacobian, newton_update, respond, velocity_free,
 };
 use super::joint::{JointImpulse, JointKind, lateral_limit};
 use super::snapshot::{BodyState, JointSlots, Pose, Row, RowGradient, RowKind, Vel};
@@ -82,13 +82,45 @@ impl Factored {
 
     /// `vel` projected M-orthogonally onto the rows (J v = 0); the multipliers into `lambda`.
     #[inline(always)]
-    fn project(&self, states: &[BodyState], vel: &mut [Vel], lambda: &mut [f64]) {
+    fn project(&self, states: &[BodyState], vel: &mut [Vel], lambda: &mut [f64], again: bool) {
         let (m, rows) = (lambda.len(), &self.rows[..lambda.len()]);
         for (l, r) in lambda.iter_mut().zip(rows) {
             *l = -r.apply(vel);
         }
         dense::solve_factored(&self.g, &self.scales, self.factor, lambda, m);
         respond(states, rows, lambda, vel);
+        if again {
+            let solve = |b: &mut [f64]| {
+                dense::solve_factored(&self.g, &self.scales, self.factor, b, m);
+            };
+            solve_again(states, rows, vel, lambda, solve);
+        }
+    }
+}
+
+/// The general path's second solve of what the first left (`project_onto_rows`): if a row
+/// keeps more than [`REFINE_SHARE`] of its terms, the residuals solved by `solve` are taken
+/// off too, their multipliers added to `lambda`.
+#[inline(always)]
+fn solve_again(
+    states: &[BodyState],
+    rows: &[Row],
+    vel: &mut [Vel],
+    lambda: &mut [f64],
+    solve: impl Fn(&mut [f64]),
+) {
+    let m = rows.len();
+    let (mut left, mut off) = ([0.0; MAX_PLAIN], false);
+    for (a, r) in left.iter_mut().zip(rows) {
+        *a = -r.apply(vel);
+        off = off || a.abs() > REFINE_SHARE * (r.magnitude(vel) + 0.0);
+    }
+    if off {
+        solve(&mut left[..m]);
+        respond(states, rows, &left[..m], vel);
+        for (l, a) in lambda.iter_mut().zip(&left) {
+            *l += a;
+        }
     }
 }
 
@@ -140,7 +172,7 @@ fn project_on_gram(
     let poses = poses_of(states);
     let f = Factored::at(joints, states, &poses[..states.len()], vel, diagonal)?;
     let mut lambda = [0.0; MAX_PLAIN];
-    f.project(states, vel, &mut lambda[..m]);
+    f.project(states, vel, &mut lambda[..m], velocity_free(joints));
     check_finite(vel)?;
     // The general path sums the multipliers into zeros: 0 + λ (a negative zero turns positive).
     let impulse = lambda.map(|l| 0.0 + l);
@@ -149,8 +181,8 @@ fn project_on_gram(
 }
 
 /// [`project`] for knife edges each on a body of its own (J M⁻¹ Jᵀ diagonal: a fork, a
-/// sleigh): row by row, each alone on its body, in [`project`]'s arithmetic (the same bits)
-/// without its buffers.
+/// sleigh): row by row, in [`project`]'s arithmetic (the same bits) without the Gram
+/// matrix's buffers.
 #[inline]
 fn project_diagonal(
     joints: &[JointSlots],
@@ -158,20 +190,28 @@ fn project_diagonal(
     vel: &mut [Vel],
     impulses: &mut [JointImpulse],
 ) -> Result<(), GroupFailure> {
+    let m = joints.len();
     let poses = poses_of(states);
     let poses = &poses[..states.len()];
-    for (i, (joint, imp)) in joints.iter().zip(impulses.iter_mut()).enumerate() {
-        let row = joint.row(states, poses, vel);
-        let scale = diagonal_entry(states, &row, i)?.sqrt();
-        let Some(e) = row.entries[0] else {
-            continue;
-        };
+    let (mut rows, mut scales) = ([Row::default(); MAX_PLAIN], [0.0; MAX_PLAIN]);
+    let mut lambda = [0.0; MAX_PLAIN];
+    for (i, joint) in joints.iter().enumerate() {
+        rows[i] = joint.row(states, poses, vel);
+        scales[i] = diagonal_entry(states, &rows[i], i)?.sqrt();
         // λ = −J v / (J M⁻¹ Jᵀ), divided by √d twice as `dense::solve_factored` divides.
-        let lambda = -row.apply(vel) / scale / scale;
-        vel[e.slot] = vel[e.slot].plus(states[e.slot].respond(e.lin * lambda, e.ang * lambda));
-        add_impulses(&[row], &[0.0 + lambda], std::slice::from_mut(imp));
+        lambda[i] = -rows[i].apply(vel) / scales[i] / scales[i];
     }
-    check_finite(vel)
+    let rows = &rows[..m];
+    respond(states, rows, &lambda[..m], vel);
+    let solve = |b: &mut [f64]| {
+        for (x, s) in b.iter_mut().zip(&scales) {
+            *x = *x / s / s;
+        }
+    };
+    solve_again(states, rows, vel, &mut lambda[..m], solve);
+    check_finite(vel)?;
+    add_impulses(rows, &lambda.map(|l| 0.0 + l)[..m], impulses);
+    Ok(())
 }
 
 /// The geometric step's end for a plain group of knife edges (`GroupSolver::end`): the half
