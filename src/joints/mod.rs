@@ -303,7 +303,10 @@
 //! steps for any plugin that sets velocities: the `floor` of `nhfork bench`). The commonest
 //! groups, one or two bodies held by one or two knife edges without a force limit (or
 //! Chetayev's rule, in the projection) and no rapier joint or contact, take a fast path on
-//! fixed-size arrays with the general path's arithmetic, to the same bits.
+//! fixed-size arrays with the general path's arithmetic, to the same bits. When every group
+//! is such a group and none of their bodies is in a contact's reach, a stage skips the
+//! gather too: each group's bodies are read from rapier's set and solved at once. One rapier
+//! joint or contact in reach anywhere sends every group down the general path.
 //!
 //! # Saving and resuming a world
 //!
