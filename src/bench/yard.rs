@@ -79,7 +79,7 @@ pub enum Variant {
     /// The plugin's knife edges, projection integrator.
     Projection,
     /// The plugin's knife edges, geometric step, with every contact and the hitches left to
-    /// rapier ([`NonholonomicSolver::step`]: rapier's contact impulses carried through the
+    /// rapier (`NonholonomicSolver::step`: rapier's contact impulses carried through the
     /// step's end projection, not the plugin's impact law).
     GeometricRapierContacts,
     /// Rapier's own velocity motors as the knife edges.
