@@ -131,6 +131,41 @@ macro_rules! plain_tests {
                 assert!(worst < 1e-14, "{worst:e}");
             }
 
+            /// A sleigh sliding almost straight across its blade, 1e-9 of its speed along
+            /// it, the blade at its centre of mass: the projection takes nearly all its
+            /// velocity, and its first solve's round-off, ε |v| ≈ 4e-16 m/s, is 4e-7 of the
+            /// 1e-9 m/s left, beyond the second solve's share (1e-9; issue 22's near-rest
+            /// fix), which the fast path must then make too. The residual after one step, as
+            /// a share of the speed left.
+            fn across_share() -> f64 {
+                let mut world = PhysicsWorld::default();
+                world.gravity = Vector::ZERO;
+                world.integration_parameters.dt = 1.0 / 60.0;
+                let (along, across) = (Vector::new(0.8, 0.6), Vector::new(-0.6, 0.8));
+                let v = across * 1.7 + along * 1e-9;
+                let sleigh = body(&mut world, Vector::ZERO, v, 0.0);
+                let blade = KnifeEdge::new(sleigh, Blade::Fixed(along));
+                let mut joints = NonholonomicJointSet::new();
+                let h = joints.insert(blade.local_point(Vector::new(0.05, -0.02)));
+                let mut solver = NonholonomicSolver::with_integrator(Integrator::Projection);
+                solver.step_world(&mut joints, &mut world, &()).unwrap();
+                let speed = f64::from(world.bodies[sleigh].linvel().length());
+                let r = f64::from(joints.residual(&world.bodies, h).unwrap());
+                r.abs() / speed
+            }
+
+            #[test]
+            fn a_sleigh_across_its_blade_is_solved_twice_on_the_fast_path() {
+                // f64: measured 1.0e-16 with the second solve, 3.1e-7 without it (the fast
+                // path's second solve removed by hand); bound 1e-12. f32: rapier stores the
+                // velocity in f32, whose rounding (measured 4.4e-8) hides the solve's: the
+                // bound, 1e-6, holds only the solve's gross failures there.
+                let share = across_share();
+                eprintln!("across the blade: residual {share:.2e} of the speed left");
+                let bound = if size_of::<Real>() == 8 { 1e-12 } else { 1e-6 };
+                assert!(share < bound, "{share:e}");
+            }
+
             #[test]
             fn the_worlds_move_and_their_blades_hold() {
                 // Not a world at rest (where any two paths agree): every body moves and turns,

@@ -127,7 +127,9 @@ pub struct NonholonomicSolver {
     pub(super) groups: Groups,
     pub(super) scratch: Scratch,
     /// Per grouped body, group by group: the body as loaded for the current stage, and
-    /// whether it sleeps.
+    /// whether it sleeps. A stage by the fused pass (`fused.rs`) reads the bodies onto the
+    /// stack and leaves these (and `poses`) as the last gather left them: read them only
+    /// after a gather.
     pub(super) states: Vec<BodyState>,
     pub(super) sleeping: Vec<bool>,
     /// Per grouped body: the new velocity, written once every group has succeeded.
