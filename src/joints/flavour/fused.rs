@@ -12,7 +12,7 @@ use super::contacts::ContactField;
 use super::error::NonholonomicError;
 use super::groups::{Group, Groups};
 use super::joint::JointImpulse;
-use super::plain::{MAX_PLAIN, knife_edges_only};
+use super::plain::{self, MAX_PLAIN, knife_edges_only};
 use super::rapier::prelude::{RigidBodyHandle, RigidBodySet};
 use super::set::NonholonomicJointSet;
 use super::snapshot::{BodyState, Vel};
@@ -69,18 +69,31 @@ impl NonholonomicSolver {
                     v.ang -= saved[group.bodies.start + slot].spin;
                 }
             }
-            let mut part = GroupPart {
-                joints: &self.groups.joints[group.joints.clone()],
-                states,
-                out,
-                kicks: &mut self.kicks[group.bodies.clone()],
-                mus: &mut self.mus[group.joints.clone()],
-                impulses: &mut self.impulses[group.joints.clone()],
-                poses: &mut [],
-                diagonal: group.diagonal,
-                plain: true,
+            let (joints, kicks) = (
+                &self.groups.joints[group.joints.clone()],
+                group.bodies.clone(),
+            );
+            let impulses = &mut self.impulses[group.joints.clone()];
+            let solved = if group.diagonal && !matches!(stage, Stage::Start(_)) {
+                // Knife edges each on a body of their own: straight to their projection.
+                if stage == Stage::End {
+                    plain::kick_again(out, &mut self.kicks[kicks]);
+                }
+                plain::project_diagonal(joints, states, out, impulses)
+            } else {
+                let mut part = GroupPart {
+                    joints,
+                    states,
+                    out,
+                    kicks: &mut self.kicks[kicks],
+                    mus: &mut self.mus[group.joints.clone()],
+                    impulses,
+                    poses: &mut [],
+                    diagonal: group.diagonal,
+                    plain: true,
+                };
+                part.solve_plain(stage, solve.h, solve.field)?
             };
-            let solved = part.solve_plain(stage, solve.h, solve.field)?;
             if let Err(f) = solved {
                 return Some(Err(failure(&self.groups, gi, f)));
             }

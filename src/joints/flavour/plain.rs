@@ -182,36 +182,114 @@ fn project_on_gram(
 
 /// [`project`] for knife edges each on a body of its own (J M⁻¹ Jᵀ diagonal: a fork, a
 /// sleigh): row by row, in [`project`]'s arithmetic (the same bits) without the Gram
-/// matrix's buffers.
+/// matrix's buffers. The rows are independent, so each is solved where it is made.
 #[inline]
-fn project_diagonal(
+pub(super) fn project_diagonal(
     joints: &[JointSlots],
     states: &[BodyState],
     vel: &mut [Vel],
     impulses: &mut [JointImpulse],
 ) -> Result<(), GroupFailure> {
     let m = joints.len();
-    let poses = poses_of(states);
-    let poses = &poses[..states.len()];
-    let (mut rows, mut scales) = ([Row::default(); MAX_PLAIN], [0.0; MAX_PLAIN]);
-    let mut lambda = [0.0; MAX_PLAIN];
+    let (mut knives, mut lambda) = ([Knife::default(); MAX_PLAIN], [0.0; MAX_PLAIN]);
     for (i, joint) in joints.iter().enumerate() {
-        rows[i] = joint.row(states, poses, vel);
-        scales[i] = diagonal_entry(states, &rows[i], i)?.sqrt();
-        // λ = −J v / (J M⁻¹ Jᵀ), divided by √d twice as `dense::solve_factored` divides.
-        lambda[i] = -rows[i].apply(vel) / scales[i] / scales[i];
+        let k = Knife::at(joint, states, i)?;
+        lambda[i] = k.solve(-k.apply(vel));
+        k.respond(states, lambda[i], vel);
+        knives[i] = k;
     }
-    let rows = &rows[..m];
-    respond(states, rows, &lambda[..m], vel);
-    let solve = |b: &mut [f64]| {
-        for (x, s) in b.iter_mut().zip(&scales) {
-            *x = *x / s / s;
+    let knives = &knives[..m];
+    // The second solve of what the first left (`solve_again`), for the whole group at once.
+    let (mut left, mut off) = ([0.0; MAX_PLAIN], false);
+    for (a, k) in left.iter_mut().zip(knives) {
+        *a = -k.apply(vel);
+        off = off || a.abs() > REFINE_SHARE * (k.magnitude(vel) + 0.0);
+    }
+    if off {
+        for ((k, a), l) in knives.iter().zip(&left).zip(&mut lambda) {
+            let a = k.solve(*a);
+            k.respond(states, a, vel);
+            *l += a;
         }
-    };
-    solve_again(states, rows, vel, &mut lambda[..m], solve);
+    }
     check_finite(vel)?;
-    add_impulses(rows, &lambda.map(|l| 0.0 + l)[..m], impulses);
+    for ((k, imp), &l) in knives.iter().zip(impulses.iter_mut()).zip(&lambda) {
+        k.add_impulse(0.0 + l, imp);
+    }
     Ok(())
+}
+
+/// A knife edge of a diagonal group at the bodies' poses: its body's slot, its row (normal
+/// n, spin entry a) and √(J M⁻¹ Jᵀ), each as the general path's [`Row`] computes them.
+#[derive(Clone, Copy, Default)]
+struct Knife {
+    slot: usize,
+    n: nalgebra::Vector2<f64>,
+    a: f64,
+    scale: f64,
+}
+
+impl Knife {
+    /// Row `i`, refused as [`diagonal_entry`] refuses it.
+    #[inline(always)]
+    fn at(joint: &JointSlots, states: &[BodyState], i: usize) -> Result<Self, GroupFailure> {
+        let dependent = || GroupFailure::Dependent {
+            rows: vec![i],
+            pivot: 0.0,
+        };
+        let (slot, n, a) = joint.knife_here(states).ok_or_else(dependent)?;
+        let st = &states[slot];
+        let d = 0.0 + (n.dot(&st.inv_mass.component_mul(&n)) + st.inv_inertia * a * a);
+        if !d.is_finite() {
+            return Err(GroupFailure::NonFinite { slot });
+        }
+        if d <= 0.0 {
+            return Err(dependent());
+        }
+        Ok(Self {
+            slot,
+            n,
+            a,
+            scale: d.sqrt(),
+        })
+    }
+
+    /// J v ([`Row::apply`]).
+    #[inline(always)]
+    fn apply(&self, vel: &[Vel]) -> f64 {
+        let v = &vel[self.slot];
+        0.0 + (self.n.dot(&v.lin) + self.a * v.ang)
+    }
+
+    /// Σ |J| |v| ([`Row::magnitude`]).
+    #[inline(always)]
+    fn magnitude(&self, vel: &[Vel]) -> f64 {
+        let v = &vel[self.slot];
+        0.0 + (self.n.norm() * v.lin.norm() + (self.a * v.ang).abs())
+    }
+
+    /// b / (J M⁻¹ Jᵀ), divided by √d twice as `dense::solve_factored` divides.
+    #[inline(always)]
+    fn solve(&self, b: f64) -> f64 {
+        b / self.scale / self.scale
+    }
+
+    /// M⁻¹ Jᵀ λ added to the body's velocity ([`respond`]).
+    #[inline(always)]
+    fn respond(&self, states: &[BodyState], lambda: f64, vel: &mut [Vel]) {
+        let d = states[self.slot].respond(self.n * lambda, self.a * lambda);
+        vel[self.slot] = vel[self.slot].plus(d);
+    }
+
+    /// The impulse λ along the row added to the joint's ([`add_impulses`]).
+    #[inline(always)]
+    fn add_impulse(&self, lambda: f64, imp: &mut JointImpulse) {
+        use super::rapier::math::Vector;
+        use super::real;
+        let d = self.n * lambda;
+        imp.linear1 += Vector::new(real(d.x), real(d.y));
+        imp.angular1 += real(self.a * lambda);
+    }
 }
 
 /// The geometric step's end for a plain group of knife edges (`GroupSolver::end`): the half
@@ -228,11 +306,18 @@ pub(super) fn end(
     if !knife_edges_only(joints) {
         return None;
     }
+    kick_again(vel, kick);
+    Some(project(joints, states, vel, impulses, diagonal))
+}
+
+/// The end's half kick: `kick` added to `vel` again, and `kick` then keeps the velocities
+/// before the end's projection.
+#[inline(always)]
+pub(super) fn kick_again(vel: &mut [Vel], kick: &mut [Vel]) {
     for (v, k) in vel.iter_mut().zip(kick.iter_mut()) {
         *v = v.plus(*k);
         *k = *v;
     }
-    Some(project(joints, states, vel, impulses, diagonal))
 }
 
 /// Adds impulses λ along `rows` to `out`, as `GroupSolver::add_impulses` does.

@@ -417,6 +417,20 @@ impl JointSlots {
         ))
     }
 
+    /// A knife edge's body slot and its row at the bodies' own poses: the normal n and the
+    /// spin entry lever × n, as [`Self::row`] makes them.
+    #[inline(always)]
+    pub fn knife_here(&self, states: &[BodyState]) -> Option<(usize, Vector2<f64>, f64)> {
+        let RowKind::Joint(JointKind::KnifeEdge(k)) = &self.kind else {
+            return None;
+        };
+        let b = self.slots[0]?;
+        let other = self.slots[1].map(|o| &states[o].pose);
+        let body = &states[b];
+        let (n, lever, _) = knife_geometry(v64(k.local_point), &k.blade, body, &body.pose, other);
+        Some((b, n, lever.x * n.y - lever.y * n.x))
+    }
+
     /// A knife edge's row at `poses` and the gradient of its value at the velocity `vel`
     /// with respect to the poses; None for a row without a geometric derivative.
     pub fn knife_row_and_gradient(
