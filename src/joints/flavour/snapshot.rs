@@ -196,6 +196,7 @@ impl Row {
     }
 
     /// Σ |J| |v|: the size of J v's terms, against which its round-off is judged.
+    #[inline]
     pub fn magnitude(&self, vel: &[Vel]) -> f64 {
         let mut s = 0.0;
         self.each(|e| {
@@ -225,6 +226,7 @@ pub(super) struct RowGradient {
 
 impl RowGradient {
     /// The change of the row's value when body `slot` moves by `d` (δx = d.lin, δθ = d.ang).
+    #[inline]
     pub fn apply_slot(&self, slot: usize, d: Vel) -> f64 {
         let mut s = 0.0;
         if slot == self.slot {
@@ -433,6 +435,7 @@ impl JointSlots {
 
     /// A knife edge's row at `poses` and the gradient of its value at the velocity `vel`
     /// with respect to the poses; None for a row without a geometric derivative.
+    #[inline]
     pub fn knife_row_and_gradient(
         &self,
         states: &[BodyState],
