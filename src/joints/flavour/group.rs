@@ -257,9 +257,10 @@ pub(super) fn factor_gram(
 
 /// ∂/∂λ of A(q₁) u into `jac` (row-major, m × m): h A₁ M⁻¹ A½ᵀ, plus the rows' turn with
 /// q₁, which moves by h²/2 M⁻¹ A½ᵀ per unit of λ; `mid` holds the rows at q½, `rows` and
-/// `grads` those at q₁ and their gradients.
-#[inline]
-pub(super) fn newton_jacobian(
+/// `grads` those at q₁ and their gradients. `DIAGONAL` where each row of `mid` is a knife
+/// edge on a body of its own (one entry each: the loops over a row's bodies drop out).
+#[inline(always)]
+pub(super) fn newton_jacobian<const DIAGONAL: bool>(
     states: &[BodyState],
     mid: &[Row],
     rows: &[Row],
@@ -272,10 +273,17 @@ pub(super) fn newton_jacobian(
         // Row j's response M⁻¹ A½ⱼᵀ, on its one or two bodies.
         let mut response = [(0, Vel::default()); 2];
         let mut bodies = 0;
-        mid[j].each(|e| {
-            response[bodies] = (e.slot, states[e.slot].respond(e.lin, e.ang));
-            bodies += 1;
-        });
+        if DIAGONAL {
+            if let Some(e) = &mid[j].entries[0] {
+                response[0] = (e.slot, states[e.slot].respond(e.lin, e.ang));
+                bodies = 1;
+            }
+        } else {
+            mid[j].each(|e| {
+                response[bodies] = (e.slot, states[e.slot].respond(e.lin, e.ang));
+                bodies += 1;
+            });
+        }
         for i in 0..m {
             let (row, grad) = (&rows[i], &grads[i]);
             let (mut value, mut turn) = (0.0, 0.0);
@@ -672,7 +680,7 @@ impl<'a> GroupSolver<'a> {
     /// [`newton_jacobian`] of the scratch's rows into `jac`.
     fn jacobian(&mut self, h: f64) {
         let s = &mut *self.s;
-        newton_jacobian(self.states, &s.rows0, &s.rows, &s.grads, h, &mut s.jac);
+        newton_jacobian::<false>(self.states, &s.rows0, &s.rows, &s.grads, h, &mut s.jac);
     }
 
     /// End of the geometric step, where rapier's drift took the bodies: the start's half kick

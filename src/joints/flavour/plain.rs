@@ -361,35 +361,6 @@ pub(super) fn start(
     Some(group.start(h, field, lambda))
 }
 
-/// [`newton_jacobian`] for knife edges each on a body of their own, in its arithmetic (the
-/// same bits): row j's response M⁻¹ A½ⱼᵀ is on row j's body alone.
-#[inline(always)]
-fn knife_jacobian(
-    states: &[BodyState],
-    mid: &[Row],
-    rows: &[Row],
-    grads: &[RowGradient],
-    h: f64,
-    jac: &mut [f64],
-) {
-    let m = rows.len();
-    for (j, mid) in mid.iter().enumerate() {
-        let response = mid.entries[0].map(|e| (e.slot, states[e.slot].respond(e.lin, e.ang)));
-        for (i, (row, grad)) in rows.iter().zip(grads).enumerate() {
-            let (mut value, mut turn) = (0.0, 0.0);
-            if let Some((slot, d)) = response {
-                row.each(|e| {
-                    if e.slot == slot {
-                        value += e.lin.dot(&d.lin) + e.ang * d.ang;
-                    }
-                });
-                turn += grad.apply_slot(slot, d);
-            }
-            jac[i * m + j] = h * value + 0.5 * h * h * turn;
-        }
-    }
-}
-
 /// A plain group's parts, for its geometric start.
 pub(super) struct Plain<'a> {
     pub joints: &'a [JointSlots],
@@ -515,9 +486,9 @@ impl Plain<'_> {
             let (rows, grads) = (&n.rows[..m], &n.grads[..m]);
             let jac = &mut n.jac[..m * m];
             if self.diagonal {
-                knife_jacobian(states, &mid.rows[..m], rows, grads, h, jac);
+                newton_jacobian::<true>(states, &mid.rows[..m], rows, grads, h, jac);
             } else {
-                newton_jacobian(states, &mid.rows[..m], rows, grads, h, jac);
+                newton_jacobian::<false>(states, &mid.rows[..m], rows, grads, h, jac);
             }
             if dense::solve_general(&mut n.jac[..m * m], &mut n.rhs[..m], m).is_none() {
                 break;
