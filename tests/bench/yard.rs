@@ -86,6 +86,16 @@ fn the_tiny_yard_runs_every_variant_and_watches_real_figures() {
 /// vehicles: it makes every step, its knife edges and hitches hold to round-off, and its
 /// deepest penetration stays below `penetration`.
 fn geometric_runs(rows: usize, per_row: usize, steps: usize, penetration: f64) {
+    geometric_runs_within(rows, per_row, steps, (1e-15, penetration));
+}
+
+/// [`geometric_runs`] with the knife edges' residual bounded by `residual` (m/s).
+fn geometric_runs_within(
+    rows: usize,
+    per_row: usize,
+    steps: usize,
+    (residual, penetration): (f64, f64),
+) {
     let config = YardConfig {
         rows,
         per_row,
@@ -95,7 +105,7 @@ fn geometric_runs(rows: usize, per_row: usize, steps: usize, penetration: f64) {
     let (w, failure) = watch_variant(&config, Variant::Geometric).unwrap();
     assert!(failure.is_none(), "{rows} × {per_row}: {failure:?}");
     assert_eq!(w.steps, steps);
-    assert!(w.max_residual < 1e-15, "{rows} × {per_row}: {w:?}");
+    assert!(w.max_residual < residual, "{rows} × {per_row}: {w:?}");
     assert!(w.max_joint_gap < 1e-13, "{rows} × {per_row}: {w:?}");
     assert!(w.max_penetration < penetration, "{rows} × {per_row}: {w:?}");
 }
@@ -121,9 +131,35 @@ fn the_geometric_step_makes_the_full_yards_steps_that_failed() {
     // at one corner; its other corner (its row the held corner's and the knife edge's) went
     // in by 1.5e-13 m, and the frictional law, once the velocities were on the joints, gave
     // it no impulse, 16 times over; now a law that gives none is a touch, and the corner is
-    // passed by. (It fails in step 168 next.) Measured over 163 steps: residual 3.3e-16 m/s,
+    // passed by. (It failed in step 168 next: see below.) Measured over 163 steps: residual 3.3e-16 m/s,
     // gap 4.0e-14 m, penetration 1.9e-3 m; the bounds 3×, 2.5× and 2×.
     geometric_runs(10, 10, 163, 4e-3);
+}
+
+#[test]
+fn a_contact_held_where_the_held_rows_fix_its_slip_is_held_without_friction() {
+    // Two rows of 3 vehicles failed in step 553, one row of 8 in step 588: a box jammed by a
+    // tractor (on its knife edge, held on a wall with friction) against the wall, both its
+    // contacts held with friction: 4 rows on the box's 3 freedoms, dependent at the next
+    // step. Now a contact whose friction row the held rows already fix is held without it.
+    // Measured: residuals 3.3e-16 and 1.03e-15 m/s (a speed of 1.5 m/s's round-off), gaps
+    // 2.1e-14 and 2.9e-14 m, penetrations 9.1e-3 and 3.8e-2 m (the 1 × 8's over its last
+    // 12 steps, two boxes rapier's contacts press); the bounds about 3×, 3× and 1.3–2.2×.
+    // (The 2 × 3 yard fails in step 562 next: 16 impacts in one step.)
+    geometric_runs(2, 3, 562, 0.02);
+    geometric_runs_within(1, 8, 600, (3e-15, 0.05));
+}
+
+#[test]
+fn the_end_leaves_out_a_held_row_that_turned_dependent() {
+    // The full yard failed in step 173: a box held on a tractor's side at two points (the
+    // tractor's face on the box's corner and the box's face on the tractor's corner), which
+    // slid into line along a normal over the step, dependent with the pair's friction row at
+    // the end. The end projects onto J v = 0, the same set without the dependent held row,
+    // and now leaves it out, its impulse 0. Measured over 247 steps (it fails in step 247
+    // next: 16 impacts in one step): residual 4.4e-16 m/s, gap 4.0e-14 m, penetration
+    // 6.6e-3 m; the bounds about 3.4×, 2.5× and 1.5×.
+    geometric_runs_within(10, 10, 247, (1.5e-15, 1e-2));
 }
 
 #[test]

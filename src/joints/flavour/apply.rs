@@ -477,6 +477,7 @@ impl NonholonomicSolver {
                 held: &self.resting_pairs,
                 held_faces: &self.resting,
                 resting: holds.then_some((&mut self.new_resting, solve.h)),
+                owners: &self.groups.handles[group.joints.clone()],
             });
             part.solve(&mut self.scratch, stage, solve.h, solve.field, contacts)
                 .map_err(|f| failure(&self.groups, gi, f))?;

@@ -706,7 +706,7 @@ impl<'a> GroupSolver<'a> {
     /// does a group with a steered angle: its target may jump between frames, and the jump's
     /// velocity, carried, would go on (a car's energy grew 5 % in 3 s after a 0.35 rad turn
     /// of the wheel); projected, the order stays second (`tests/plugin/steering.rs`).
-    fn drift_on_knife_edges(&mut self, joints: &[JointSlots]) {
+    pub(super) fn drift_on_knife_edges(&mut self, joints: &[JointSlots]) {
         let m = joints.len();
         if (0..m).all(|i| joints[i].locked().is_none()) {
             return;

@@ -8,6 +8,7 @@ use super::RANK_TOLERANCE;
 use super::contacts::{ContactField, ContactId, ImpactInF64, ObstacleContact};
 use super::forces::{BodyPoses, ForceFieldInF64};
 use super::group::{GroupFailure, GroupSolver, gram, respond};
+use super::groups::RowOwner;
 use super::joint::JointImpulse;
 use super::rapier::math::Vector;
 use super::rapier::prelude::RigidBodyHandle;
@@ -45,6 +46,9 @@ pub(super) struct ContactStage<'c> {
     /// Where contacts an impact leaves at rest go, if this stage holds them (the geometric
     /// step's), and the step's length.
     pub resting: Option<(&'c mut Vec<HeldContact>, f64)>,
+    /// Who owns each of the group's rows: a held contact's row may be left out of a
+    /// projection where it turned dependent ([`GroupSolver::project_with_contacts`]).
+    pub owners: &'c [RowOwner],
 }
 
 impl ContactStage<'_> {
@@ -397,9 +401,9 @@ impl GroupSolver<'_> {
         if let Some(h) = step
             && taken.impulse[0] > 0.0
             && self.comes_to_rest(c, taken.closing, h, (holding, stage.forces))
-            && let Some(held) = self.held_form(c)
+            && let Some(mut held) = self.held_form(c)
             && !stage.holds_pair_fully(&held)
-            && self.independent(holding, row)
+            && self.holdable(holding, (c, row), &mut held, stage)
             && let Some((new, _)) = &mut stage.resting
         {
             new.push(held);
@@ -426,13 +430,50 @@ impl GroupSolver<'_> {
         let Some((new, _)) = &stage.resting else {
             return rows;
         };
-        let held_now = self
-            .s
-            .contacts
-            .iter()
-            .filter(|c| new.iter().any(|h| h.id == c.id()));
-        rows.extend(held_now.filter_map(|c| self.contact_row(c)));
+        for (k, h) in new.iter().enumerate() {
+            let Some(c) = self.s.contacts.iter().find(|c| c.id() == h.id) else {
+                continue;
+            };
+            rows.extend(self.contact_row(c));
+            let earlier = stage.held_faces.iter().chain(&new[..k]);
+            if adds_friction_row(h, earlier) {
+                rows.extend(self.tangent_row(c));
+            }
+        }
         rows
+    }
+
+    /// A contact's tangential row (along perp(n)): the slip its held friction row holds.
+    fn tangent_row(&self, c: &ObstacleContact) -> Option<Row> {
+        let (_, n, _, _) = c.in_f64();
+        self.contact_row_along(c, Vector2::new(-n.y, n.x))
+    }
+
+    /// Whether contact `c` (with its normal row), to be held as `held`, can be: its normal
+    /// row independent of `holding`, which it then joins. So must its friction row be, if
+    /// holding it adds one: where the held rows already fix its slip (a box jammed by a
+    /// tractor against a wall, the tractor's and the wall's contacts held with friction, the
+    /// tractor on its knife edge), it is held without friction, the others holding its slip,
+    /// or the group's rows would lose rank (the 2 × 3 yard's step 553).
+    pub(super) fn holdable(
+        &self,
+        holding: &mut Vec<Row>,
+        (c, row): (&ObstacleContact, Row),
+        held: &mut HeldContact,
+        stage: &ContactStage,
+    ) -> bool {
+        if !self.independent(holding, row) {
+            return false;
+        }
+        let new = stage.resting.iter().flat_map(|(new, _)| new.iter());
+        if adds_friction_row(held, stage.held_faces.iter().chain(new))
+            && self
+                .tangent_row(c)
+                .is_none_or(|t| !self.independent(holding, t))
+        {
+            held.friction = 0.0;
+        }
+        true
     }
 
     /// At a touch where nothing closes (a body placed on a floor, or pressed onto it from
@@ -498,13 +539,13 @@ impl GroupSolver<'_> {
             .filter_map(|c| Some((*c, self.contact_row(c)?)))
             .collect();
         for (c, row) in pressed {
-            let Some(held) = self.held_form(&c) else {
+            let Some(mut held) = self.held_form(&c) else {
                 continue;
             };
             if stage.holds_pair_fully(&held) {
                 continue;
             }
-            if !self.independent(&mut holding, row) {
+            if !self.holdable(&mut holding, (&c, row), &mut held, stage) {
                 // The held rows already hold it (a box's second corner on a box held at its
                 // first, through a knife edge): closed by them, its gap moves by round-off,
                 // and each of the step's searches would stop on it.
@@ -547,7 +588,7 @@ impl GroupSolver<'_> {
     ) -> Result<(), GroupFailure> {
         // The velocities onto the joints first: the impact law acts on a motion they allow.
         if kick {
-            self.end(joints, lambda)?;
+            self.end_with_held_contacts(joints, stage.owners, lambda)?;
         } else {
             self.project(joints, time, lambda)?;
         }
@@ -559,6 +600,76 @@ impl GroupSolver<'_> {
         self.contacts_at(stage.field, touch);
         let mut stage = stage;
         self.impact_law(joints, (touch, touch), time, &mut stage)?;
+        self.check_finite()
+    }
+
+    /// The geometric step's end ([`Self::end`]) where held contacts' rows may have turned
+    /// dependent over the step (two held points of a pair that slid together, a box's corner
+    /// onto a tractor's: the full yard's step 173): the end projects the velocities onto
+    /// J v = 0, the same set whichever dependent rows are left out, so such a row is, its
+    /// impulse 0 (it then does not pull, and stays held). A dependent row of a joint's is a
+    /// lost rank still.
+    fn end_with_held_contacts(
+        &mut self,
+        joints: &[JointSlots],
+        owners: &[RowOwner],
+        lambda: &[f64],
+    ) -> Result<(), GroupFailure> {
+        // The end's input kept in buffers the stage overwrites after it.
+        self.prepare(joints.len());
+        self.s.u.copy_from_slice(self.vel);
+        self.s.v0.copy_from_slice(self.kick);
+        let failure = match self.end(joints, lambda) {
+            Err(f @ GroupFailure::Dependent { .. }) => f,
+            other => return other,
+        };
+        let held = |r: usize| matches!(owners[r], RowOwner::Contact(_) | RowOwner::Friction(_));
+        let GroupFailure::Dependent { rows, .. } = &failure else {
+            unreachable!("matched above")
+        };
+        let Some(&first) = rows.last().filter(|&&r| held(r)) else {
+            return Err(failure);
+        };
+        self.vel.copy_from_slice(&self.s.u);
+        self.kick.copy_from_slice(&self.s.v0);
+        self.end_leaving_out(joints, lambda, first, held)
+    }
+
+    /// [`Self::end`] with held row `first` left out, and each further dependent held row the
+    /// factor meets: their impulses fixed at 0, as a sliding row's is fixed at its bound.
+    fn end_leaving_out(
+        &mut self,
+        joints: &[JointSlots],
+        lambda: &[f64],
+        first: usize,
+        held: impl Fn(usize) -> bool,
+    ) -> Result<(), GroupFailure> {
+        for (v, k) in self.vel.iter_mut().zip(self.kick.iter_mut()) {
+            *v = v.plus(*k);
+            *k = *v;
+        }
+        // The rows and their Gram matrix are in the buffers whether or not they factor.
+        match self.rows_and_factor(joints) {
+            Ok(()) | Err(GroupFailure::Dependent { .. }) => {}
+            Err(f) => return Err(f),
+        }
+        self.slides_of(joints, lambda);
+        self.s.slips.fill(0.0);
+        self.s.slides[first] = 1.0;
+        loop {
+            match self.project_with_fixed_rows() {
+                Ok(()) => break,
+                Err(GroupFailure::Dependent { rows, pivot }) => {
+                    let row = rows.last().copied().filter(|&r| held(r));
+                    match row.filter(|&r| self.s.slides[r] == 0.0) {
+                        Some(r) => self.s.slides[r] = 1.0,
+                        None => return Err(GroupFailure::Dependent { rows, pivot }),
+                    }
+                }
+                Err(f) => return Err(f),
+            }
+        }
+        self.drift_on_knife_edges(joints);
         self.check_finite()
     }
 
@@ -859,6 +970,18 @@ impl GroupSolver<'_> {
             self.vel[i] = drift;
         }
     }
+}
+
+/// Whether holding `c` adds a friction row to its group: it has friction, and no point of its
+/// pair held on a face before it (`earlier`) has the pair's friction row already (see
+/// [`super::resting::held_members`]).
+fn adds_friction_row<'h>(
+    c: &HeldContact,
+    mut earlier: impl Iterator<Item = &'h HeldContact>,
+) -> bool {
+    c.friction > 0.0
+        && !earlier
+            .any(|o| o.id.0 == c.id.0 && o.id != c.id && o.distance == 0.0 && c.distance == 0.0)
 }
 
 /// Whether `c` is the point of a pair held there by another of its features: `held` gives the
