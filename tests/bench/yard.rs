@@ -156,10 +156,21 @@ fn the_end_leaves_out_a_held_row_that_turned_dependent() {
     // tractor's face on the box's corner and the box's face on the tractor's corner), which
     // slid into line along a normal over the step, dependent with the pair's friction row at
     // the end. The end projects onto J v = 0, the same set without the dependent held row,
-    // and now leaves it out, its impulse 0. Measured over 247 steps (it fails in step 247
-    // next: 16 impacts in one step): residual 4.4e-16 m/s, gap 4.0e-14 m, penetration
+    // and now leaves it out, its impulse 0. Measured over 247 steps (it failed in step 247
+    // next: 16 impacts in one step, see below): residual 4.4e-16 m/s, gap 4.0e-14 m, penetration
     // 6.6e-3 m; the bounds about 3.4×, 2.5× and 1.5×.
     geometric_runs_within(10, 10, 247, (1.5e-15, 1e-2));
+}
+
+#[test]
+fn a_contact_come_to_rest_that_the_held_rows_hold_is_passed_by() {
+    // The full yard failed in step 247: a box's impact on a tractor left it at rest, its row
+    // a combination of the held rows, so not held; the search stopped on it again at once,
+    // 16 times, each impact closing 1e-14 times slower (the last one's round-off). Now it is
+    // passed by for the rest of the step. Measured over 310 steps (it fails in step 310
+    // next: the mid-step equations of a vehicle's group do not converge): residual 4.4e-16
+    // m/s, gap 4.0e-14 m, penetration 9.7e-3 m; the bounds about 3.4×, 2.5× and 1.5×.
+    geometric_runs_within(10, 10, 310, (1.5e-15, 1.5e-2));
 }
 
 #[test]

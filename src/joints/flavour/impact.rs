@@ -388,9 +388,13 @@ impl GroupSolver<'_> {
     }
 
     /// One contact's impact taken: held at rest from the next step if it pushed and comes to
-    /// rest (its row independent of `holding`, which it then joins), and reported.
+    /// rest (its row independent of `holding`, which it then joins), and reported. One that
+    /// comes to rest but whose row the held rows already hold is passed by for the rest of
+    /// the step: they keep it closed, and each search would stop on it where it starts, its
+    /// closing speed the last impact's round-off (the full yard's step 247: a box on a
+    /// tractor, 16 impacts at one instant, each closing 1e-14 times slower).
     pub(super) fn take_impact(
-        &self,
+        &mut self,
         c: &ObstacleContact,
         row: Row,
         taken: TakenImpact,
@@ -403,10 +407,14 @@ impl GroupSolver<'_> {
             && self.comes_to_rest(c, taken.closing, h, (holding, stage.forces))
             && let Some(mut held) = self.held_form(c)
             && !stage.holds_pair_fully(&held)
-            && self.holdable(holding, (c, row), &mut held, stage)
-            && let Some((new, _)) = &mut stage.resting
         {
-            new.push(held);
+            if self.holdable(holding, (c, row), &mut held, stage) {
+                if let Some((new, _)) = &mut stage.resting {
+                    new.push(held);
+                }
+            } else if !self.s.passed.contains(&c.id()) {
+                self.s.passed.push(c.id());
+            }
         }
         let (point, normal, _, _) = c.in_f64();
         stage.impacts.push(ImpactInF64 {
