@@ -167,10 +167,23 @@ fn a_contact_come_to_rest_that_the_held_rows_hold_is_passed_by() {
     // The full yard failed in step 247: a box's impact on a tractor left it at rest, its row
     // a combination of the held rows, so not held; the search stopped on it again at once,
     // 16 times, each impact closing 1e-14 times slower (the last one's round-off). Now it is
-    // passed by for the rest of the step. Measured over 310 steps (it fails in step 310
-    // next: the mid-step equations of a vehicle's group do not converge): residual 4.4e-16
+    // passed by for the rest of the step. Measured over 310 steps (it failed in step 310
+    // next: the mid-step equations of a vehicle's group did not converge): residual 4.4e-16
     // m/s, gap 4.0e-14 m, penetration 9.7e-3 m; the bounds about 3.4×, 2.5× and 1.5×.
     geometric_runs_within(10, 10, 310, (1.5e-15, 1.5e-2));
+}
+
+#[test]
+fn a_slide_set_that_cycles_leaves_the_last_set_solved() {
+    // One row of 6 vehicles failed in step 431, the full yard in step 310: the mid-step
+    // equations' active set cycled between every row holding (a held friction row's force
+    // past its cone, the rows near dependent, λ near 1e6) and that row sliding (its slip
+    // turning against its force). Now the last set solved stands, as where Newton finds no
+    // λ. Measured: the 1 × 6 over 600 steps residual 3.3e-16 m/s, gap 2.9e-14 m, penetration
+    // 6.4e-3 m; the full yard over 317 steps (it fails in step 317 next: 16 impacts in one
+    // step) 4.4e-16 m/s, 4.0e-14 m, 1.21e-2 m; the bounds about 3×, 3.4× and 1.6–3×.
+    geometric_runs(1, 6, 600, 0.02);
+    geometric_runs_within(10, 10, 317, (1.5e-15, 2e-2));
 }
 
 #[test]

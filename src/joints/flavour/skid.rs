@@ -127,9 +127,11 @@ impl GroupSolver<'_> {
                 return Ok(());
             }
         }
-        Err(GroupFailure::NotConverged {
-            residual: self.s.slips.iter().fold(0.0f64, |a, s| a.max(s.abs())),
-        })
+        // The active set cycles (a box jammed between two vehicles: holding, a friction row's
+        // force passes its cone; sliding, its slip turns against its force): as where Newton
+        // finds no λ, the last set solved stands, its rows that would slide held.
+        self.restore_solved();
+        Ok(())
     }
 
     /// The slide set just solved, its λ and slips, kept for [`Self::restore_solved`].
