@@ -590,12 +590,14 @@ macro_rules! flavour {
             mod parallel;
             mod plain;
             mod rapier_joints;
+            mod refine;
             mod resting;
             #[cfg(feature = "serde")]
             mod resume;
             mod set;
             mod settle;
             mod skid;
+            mod sleep;
             mod snapshot;
             mod world;
             mod touch;

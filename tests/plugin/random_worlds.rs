@@ -137,7 +137,7 @@ fn run(spec: &WorldSpec, integrator: Integrator, tally: &mut Tally) -> Result<()
                 solver.impacts().len()
             );
             for (h, b) in &after.0 {
-                eprintln!("  {h:?} {:?}", &b.values[..11]);
+                eprintln!("  {h:?} {:?} asleep {}", &b.values[..11], b.sleeping);
             }
         }
         let outcome = match stepped {
@@ -468,4 +468,131 @@ fn a_nan_force_of_the_field_is_named_on_its_body_by_both_integrators() {
         );
         state::assert_same(&before, &WorldState::of_world(&world.bodies));
     }
+}
+
+/// Issue 22's open weld, seed 1798126558235196638 shrunk: a body held still by two knife
+/// edges at its centre, welded to one 5.6 m away that swings about it, dt = 0.1. The still
+/// body turning at under 0.5 rad/s (rapier's threshold for a body without colliders), rapier
+/// put it to sleep after 0.5 s, alone in its island (a joint the solver takes is disabled in
+/// rapier's set), and left it where it was in its drift: the weld opened by 2.15e-3 rad at
+/// step 5. The end now solves such a group as the projection does (`sleep.rs`): the weld's
+/// largest gap over both runs is 9.3e-13.
+#[test]
+fn a_welded_pair_turning_on_a_pinned_body_at_a_long_step_stays_welded() {
+    use spec::{BladeSpec, BodySpec, JointSpec, Kind, KnifeSpec, Pick, Shape};
+    let body = |vel, force| BodySpec {
+        kind: Kind::Dynamic,
+        mass: 1.0,
+        gyration: 0.1,
+        jitter: [0.0; 2],
+        angle: 0.0,
+        vel,
+        force,
+        shape: Shape::None,
+    };
+    let still = || body([0.0; 3], [0.0; 3]);
+    let knife = |blade| KnifeSpec {
+        body: Pick::At(2),
+        blade: BladeSpec::Fixed(blade),
+        point: [0.0; 2],
+    };
+    let spec = WorldSpec {
+        bodies: vec![
+            still(),
+            still(),
+            still(),
+            body(
+                [0.0, -1.9166698652919207, 0.0],
+                [0.0, 3.639123855320473, 0.0],
+            ),
+            still(),
+            still(),
+            still(),
+        ],
+        knives: vec![knife(2.260307105270126), knife(0.0)],
+        joints: vec![JointSpec {
+            bodies: [Pick::At(2), Pick::At(3)],
+            revolute: false,
+            at: 0.0,
+        }],
+        floors: vec![],
+        gravity: [0.0, 0.0],
+        stiffness: 0.0,
+        dt: 0.1,
+        events: vec![],
+    };
+    let mut tally = Tally::default();
+    for integrator in [Integrator::Projection, Integrator::Geometric] {
+        run(&spec, integrator, &mut tally).unwrap();
+    }
+    assert_eq!(tally.steps, 400, "{tally}");
+}
+
+/// Issue 22's near-rest fault among held contacts, world 1,213 of seed 1798126516146826953
+/// (its rapier joint, between two bodies with colliders, left out as the generator then left
+/// it): a 0.0088 kg disk on a knife edge, at rest on a slope, beside a 906 kg box that lands
+/// on the floor at step 68. At step 69 the geometric end, its friction row sliding (a path
+/// without the plain projection's second solve), left the box's round-off on the light
+/// disk's blade: 7.8e-12 m/s at a speed scale of 8.0e-12, against a bound of 1.9e-12. The
+/// second solve after the projection with contacts (`refine.rs`) holds it.
+#[test]
+fn a_light_skate_at_rest_beside_a_heavy_box_on_the_floor_holds_its_blade() {
+    use spec::{BladeSpec, BodySpec, Event, Kind, KnifeSpec, Pick, Shape};
+    let body = |mass, gyration, jitter, angle, vel, force, shape| BodySpec {
+        kind: Kind::Dynamic,
+        mass,
+        gyration,
+        jitter,
+        angle,
+        vel,
+        force,
+        shape,
+    };
+    let spec = WorldSpec {
+        bodies: vec![
+            body(
+                0.1154499583282281,
+                0.15462930002856098,
+                [-0.26756997386661896, 0.14550614523477498],
+                1.775861405674733,
+                [4.027013033968601, 3.0162193714680297, -0.02134275124814117],
+                [0.0; 3],
+                Shape::Disk(0.5263545296185215),
+            ),
+            body(
+                0.008773673563366002,
+                0.10854620127834497,
+                [0.12085484382558465, -0.33355718061719203],
+                -2.191035125045138,
+                [-3.9221401826845934, 4.569652573969761, 3.345537928356316],
+                [4.055429773004686, -2.4232438516367045, 3.6406178174559614],
+                Shape::Disk(0.25184055244723613),
+            ),
+            body(
+                905.7140064195253,
+                0.5757906362960898,
+                [-0.1581332859384972, 0.3639879463739971],
+                0.05220855808000965,
+                [3.6729301069024447, -1.8907639828309686, -1.9158697712372752],
+                [0.0; 3],
+                Shape::Cuboid(0.5553677042354159, 0.49712030682902164),
+            ),
+        ],
+        knives: vec![KnifeSpec {
+            body: Pick::At(1),
+            blade: BladeSpec::Fixed(0.5746790475171417),
+            point: [0.3141540600177472, 0.28906953794106915],
+        }],
+        joints: vec![],
+        floors: vec![0.056790551019034276, -0.32074766939001886],
+        gravity: [-0.42371636802083634, -6.201978686547164],
+        stiffness: 0.10624136678033624,
+        dt: 0.010620077757483488,
+        events: vec![(161, Event::RemoveBody(Pick::At(2)))],
+    };
+    let mut tally = Tally::default();
+    for integrator in [Integrator::Projection, Integrator::Geometric] {
+        run(&spec, integrator, &mut tally).unwrap();
+    }
+    assert!(tally.steps > 200, "{tally}");
 }

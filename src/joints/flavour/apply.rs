@@ -307,6 +307,7 @@ impl NonholonomicSolver {
                 }
                 self.check_drift(bodies, drift)?;
                 self.write_back(joints, bodies, Stage::Start(drift));
+                self.note_sleep_before_drift(bodies);
                 rapier_step(bodies, impulse_joints, gravity);
                 self.transaction.quarantined(bodies)?;
                 let end = self.end_step(joints, bodies, Rapier::Owned(impulse_joints), solve);
@@ -433,6 +434,7 @@ impl NonholonomicSolver {
                     v.ang -= saved.spin;
                 }
             }
+            self.find_sleep_changes();
         } else {
             self.begin_stage(stage);
             for (gi, group) in self.groups.list.iter().enumerate() {
@@ -445,7 +447,9 @@ impl NonholonomicSolver {
             let parallel_from = self
                 .parallel_from
                 .unwrap_or(NonholonomicSolver::DEFAULT_PARALLEL_FROM);
-            if solve.contacts.is_none() && self.groups.list.len() >= parallel_from {
+            // The pool solves every group at one stage: not when one ends as the projection does.
+            let one_stage = !self.sleep.any_changed();
+            if solve.contacts.is_none() && one_stage && self.groups.list.len() >= parallel_from {
                 return self.solve_groups_in_parallel(stage, solve.h, solve.field);
             }
         }
@@ -463,6 +467,11 @@ impl NonholonomicSolver {
                 poses: &mut self.poses[group.bodies.clone()],
                 diagonal: group.diagonal,
                 plain: group.plain,
+            };
+            // A group whose sleep the drift changed ends as the projection ends (`sleep.rs`).
+            let stage = match stage {
+                Stage::End if self.sleep.changed(gi) => Stage::Project,
+                _ => stage,
             };
             let holds = matches!(stage, Stage::Start(_) | Stage::End);
             // A plain group none of whose bodies may touch anything steps as without contacts.

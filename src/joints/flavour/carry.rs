@@ -21,16 +21,18 @@ use super::solver::{Carried, NonholonomicSolver};
 
 impl NonholonomicSolver {
     /// After a geometric end (no contacts): for each dynamic body of an active group with a
-    /// locked axis, the velocity rapier now holds and the unprojected one (in `kicks`).
+    /// locked axis (but one whose sleep the drift changed), the velocity rapier now holds and the unprojected one (in `kicks`).
     pub(super) fn keep_drift_velocities(&mut self, bodies: &RigidBodySet) {
         self.carried.clear();
         if !self.groups.any_locked || size_of::<Real>() < size_of::<f64>() {
             return;
         }
         self.carried.resize(self.groups.bodies.len(), None);
-        for (g, &active) in self.groups.list.iter().zip(&self.active) {
+        for (gi, (g, &active)) in self.groups.list.iter().zip(&self.active).enumerate() {
             let joints = &self.groups.joints[g.joints.clone()];
-            if !active || !joints.iter().any(|j| j.locked().is_some()) {
+            // A group that ended as the projection ends has no unprojected velocity.
+            let projected = self.sleep.changed(gi);
+            if !active || projected || !joints.iter().any(|j| j.locked().is_some()) {
                 continue;
             }
             for k in g.bodies.clone().filter(|&k| self.groups.dynamic[k]) {

@@ -558,7 +558,10 @@ impl GroupSolver<'_> {
         let touch = self.touch_tolerance(0.0);
         self.contacts_at(stage.field, touch);
         let mut stage = stage;
-        self.impact_law(joints, (touch, touch), time, &mut stage)?;
+        if !self.impact_law(joints, (touch, touch), time, &mut stage)? {
+            // No impact: what the first solves left on the rows is taken off (`refine.rs`).
+            self.solve_holding_rows_again(joints);
+        }
         self.check_finite()
     }
 

@@ -168,6 +168,8 @@ pub struct NonholonomicSolver {
     pub(super) every_contact: bool,
     /// Per group: false when all its bodies sleep (it is left alone).
     pub(super) active: Vec<bool>,
+    /// Which groups' sleep rapier's drift changed (`sleep.rs`).
+    pub(super) sleep: super::sleep::SleepWatch,
     pub(super) stage: StepStage,
     /// The world as it was before the step under way, put back if the step fails.
     pub(super) transaction: Transaction,

@@ -1,0 +1,61 @@
+//! A group's bodies sleep and wake as one, as rapier's islands do. Rapier links no island
+//! through a knife edge, nor through a joint the solver takes (disabled in rapier's set), so
+//! its drift may put one body of a moving group to sleep (rapier then leaves it where it
+//! was, and the group's rapier joints open: a weld by 2.2e-3 rad in one step of 0.1 s), or
+//! wake a group the start left alone (a contact of an awake body), which no stage then
+//! solves. Such a group ends as the projection ends a step: its poses onto rapier's joints
+//! and its velocities onto the rows where the drift left it (first order, for that step).
+
+use super::rapier::prelude::RigidBodySet;
+use super::solver::NonholonomicSolver;
+
+/// Per grouped body, whether it slept when rapier's drift began; per group, whether the
+/// drift changed its sleep.
+#[derive(Clone, Debug, Default)]
+pub(super) struct SleepWatch {
+    asleep_at_drift: Vec<bool>,
+    changed: Vec<bool>,
+}
+
+impl SleepWatch {
+    /// Whether rapier's last drift changed group `gi`'s sleep (see the module's guide).
+    pub fn changed(&self, gi: usize) -> bool {
+        self.changed.get(gi).copied().unwrap_or(false)
+    }
+
+    /// Whether it changed any group's.
+    #[cfg(feature = "parallel")]
+    pub fn any_changed(&self) -> bool {
+        self.changed.contains(&true)
+    }
+}
+
+impl NonholonomicSolver {
+    /// Before rapier's drift: which grouped bodies sleep.
+    pub(super) fn note_sleep_before_drift(&mut self, bodies: &RigidBodySet) {
+        let watch = &mut self.sleep;
+        watch.asleep_at_drift.clear();
+        let asleep = |h| bodies.get(h).is_some_and(|b| b.is_sleeping());
+        (watch.asleep_at_drift).extend(self.groups.bodies.iter().map(|&h| asleep(h)));
+        watch.changed.clear();
+    }
+
+    /// At the geometric end, after its gather: the groups whose sleep rapier's drift changed
+    /// (a dynamic body of an active group fell asleep, or one of a group left alone woke),
+    /// each made active, to end as the projection ends.
+    pub(super) fn find_sleep_changes(&mut self) {
+        let watch = &mut self.sleep;
+        watch.changed.clear();
+        for (gi, group) in self.groups.list.iter().enumerate() {
+            let was = |k: usize| watch.asleep_at_drift.get(k).copied().unwrap_or(false);
+            let mut dynamic = group.bodies.clone().filter(|&k| self.groups.dynamic[k]);
+            let changed = if self.active[gi] {
+                dynamic.any(|k| self.sleeping[k] && !was(k))
+            } else {
+                dynamic.any(|k| !self.sleeping[k])
+            };
+            self.active[gi] |= changed;
+            watch.changed.push(changed);
+        }
+    }
+}
