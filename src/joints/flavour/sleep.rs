@@ -1,21 +1,15 @@
 //! A group's bodies sleep and wake as one, as rapier's islands do. Rapier links no island
 //! through a knife edge, nor through a joint the solver takes (disabled in rapier's set), so
 //! its drift may put one body of a moving group to sleep (rapier then leaves it where it
-//! was, and the group's rapier joints open: a weld by 2.2e-3 rad in one step of 0.1 s), or
-//! wake a group the start left alone (a contact of an awake body), which no stage then
-//! solves. Such a group ends as the projection ends a step: its poses onto rapier's joints
-//! and its velocities onto the rows where the drift left it (first order, for that step).
+//! was, and the group's rapier joints open: a weld by 2.2e-3 rad in one step of 0.1 s; knife
+//! edges alone hold velocities, which the end sets wherever the bodies are). Such a group
+//! ends as the projection ends a step: its poses onto rapier's joints and its velocities
+//! onto the rows where the drift left it (first order, for that step). Left alone: a group
+//! the start left asleep that rapier wakes in its drift (a contact of an awake body) is not
+//! solved until the next step.
 
 use super::rapier::prelude::RigidBodySet;
-use super::solver::NonholonomicSolver;
-
-/// Per grouped body, whether it slept when rapier's drift began; per group, whether the
-/// drift changed its sleep.
-#[derive(Clone, Debug, Default)]
-pub(super) struct SleepWatch {
-    asleep_at_drift: Vec<bool>,
-    changed: Vec<bool>,
-}
+use super::solver::{NonholonomicSolver, SleepWatch};
 
 impl SleepWatch {
     /// Whether rapier's last drift changed group `gi`'s sleep (see the module's guide).
@@ -40,22 +34,21 @@ impl NonholonomicSolver {
         watch.changed.clear();
     }
 
-    /// At the geometric end, after its gather: the groups whose sleep rapier's drift changed
-    /// (a dynamic body of an active group fell asleep, or one of a group left alone woke),
-    /// each made active, to end as the projection ends.
+    /// At the geometric end, after its gather: the active groups in which rapier's drift put
+    /// a body of a rapier joint to sleep, to end as the projection ends.
     pub(super) fn find_sleep_changes(&mut self) {
         let watch = &mut self.sleep;
         watch.changed.clear();
         for (gi, group) in self.groups.list.iter().enumerate() {
             let was = |k: usize| watch.asleep_at_drift.get(k).copied().unwrap_or(false);
-            let mut dynamic = group.bodies.clone().filter(|&k| self.groups.dynamic[k]);
-            let changed = if self.active[gi] {
-                dynamic.any(|k| self.sleeping[k] && !was(k))
-            } else {
-                dynamic.any(|k| !self.sleeping[k])
+            let fell_asleep = |slot: usize| {
+                let k = group.bodies.start + slot;
+                self.groups.dynamic[k] && self.sleeping[k] && !was(k)
             };
-            self.active[gi] |= changed;
-            watch.changed.push(changed);
+            let joints = &self.groups.joints[group.joints.clone()];
+            let opened = (joints.iter().filter_map(|j| j.locked()))
+                .any(|(_, slots)| slots.into_iter().any(fell_asleep));
+            watch.changed.push(self.active[gi] && opened);
         }
     }
 }

@@ -113,6 +113,14 @@ pub(super) struct Carried {
     pub drift: Vel,
 }
 
+/// Per grouped body, whether it slept when rapier's drift began; per group, whether the
+/// drift changed its sleep (`sleep.rs`).
+#[derive(Clone, Debug, Default)]
+pub(super) struct SleepWatch {
+    pub asleep_at_drift: Vec<bool>,
+    pub changed: Vec<bool>,
+}
+
 /// Applies a [`NonholonomicJointSet`](super::NonholonomicJointSet) to rapier's bodies, as
 /// rapier's own solver applies its `ImpulseJointSet`: its [`Integrator`], the joints' groups
 /// (rebuilt when the set changes), its scratch buffers, and the impacts of its last step. One
@@ -169,7 +177,7 @@ pub struct NonholonomicSolver {
     /// Per group: false when all its bodies sleep (it is left alone).
     pub(super) active: Vec<bool>,
     /// Which groups' sleep rapier's drift changed (`sleep.rs`).
-    pub(super) sleep: super::sleep::SleepWatch,
+    pub(super) sleep: SleepWatch,
     pub(super) stage: StepStage,
     /// The world as it was before the step under way, put back if the step fails.
     pub(super) transaction: Transaction,
