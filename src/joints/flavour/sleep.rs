@@ -4,9 +4,11 @@
 //! was, and the group's rapier joints open: a weld by 2.2e-3 rad in one step of 0.1 s; knife
 //! edges alone hold velocities, which the end sets wherever the bodies are). Such a group
 //! ends as the projection ends a step: its poses onto rapier's joints and its velocities
-//! onto the rows where the drift left it (first order, for that step). Left alone: a group
-//! the start left asleep that rapier wakes in its drift (a contact of an awake body) is not
-//! solved until the next step.
+//! onto the rows where the drift left it (first order, for that step). A group the start
+//! left asleep that rapier wakes in its drift (a contact of an awake body) is ended too, its
+//! kick zero: unsolved, a knife edge kept all of rapier's 0.15 m/s across it. (Ended as the
+//! projection ends, the yard's 1 × 9 lost rank in step 520.) Its rapier joints, which the
+//! drift moved open, are not closed until its next step.
 
 use super::rapier::prelude::RigidBodySet;
 use super::solver::{NonholonomicSolver, SleepWatch};
@@ -35,7 +37,8 @@ impl NonholonomicSolver {
     }
 
     /// At the geometric end, after its gather: the active groups in which rapier's drift put
-    /// a body of a rapier joint to sleep, to end as the projection ends.
+    /// a body of a rapier joint to sleep, to end as the projection ends; and the groups it
+    /// woke, made active.
     pub(super) fn find_sleep_changes(&mut self) {
         let watch = &mut self.sleep;
         watch.changed.clear();
@@ -49,6 +52,13 @@ impl NonholonomicSolver {
             let opened = (joints.iter().filter_map(|j| j.locked()))
                 .any(|(_, slots)| slots.into_iter().any(fell_asleep));
             watch.changed.push(self.active[gi] && opened);
+            // A group the start left asleep and the drift woke is solved by the end too (its
+            // kick is zero: the end projects rapier's velocities).
+            let woke = group
+                .bodies
+                .clone()
+                .any(|k| self.groups.dynamic[k] && !self.sleeping[k]);
+            self.active[gi] |= woke;
         }
     }
 }
