@@ -23,9 +23,12 @@
 //! Known faults, left undone (issue 22): the projection's impacts may leave a knife edge off
 //! (after them its residuals are measured and counted, not held;
 //! `NHFORK_WORLDS_HOLD_CONTACTS=1` holds them too, and fails); rapier's joints are not put between
-//! bodies with colliders (their contacts left knife edges off under the projection); and
-//! kinematic bodies do not spin (rapier turns them by its linearised rotation, which the
-//! geometric step does not predict, and rapier's joints to them open). `NHFORK_WORLDS_SURVEY=1`
+//! bodies with colliders (`NHFORK_WORLDS_SHAPED_JOINTS=1` puts them there: 12 of seed 1's
+//! 4,000 runs fail, 9 of them a rapier joint opened by up to 0.15 m at the geometric step's
+//! first step); and kinematic bodies do not spin (`NHFORK_WORLDS_SPIN_KINEMATIC=1` spins the
+//! velocity-based ones: seed 1 passes, and 4 runs in 6 new seeds fail, 3 of them a rapier
+//! joint opened at step 0 by 1.3e-8 to 2.9e-4 m; position-based kinematic bodies are not
+//! generated). `NHFORK_WORLDS_SURVEY=1`
 //! lists every failing world instead of stopping at the first, and `NHFORK_WORLDS_ONLY=<k>`
 //! runs only the k-th (`NHFORK_WORLDS_TRACE=1` prints its steps). Rapier's joints that the solver does not take are soft,
 //! rapier's own: their gaps are not checked.
@@ -50,10 +53,10 @@ use state::{Outcome, Tally, WorldState};
 const CASES: u32 = 2_000;
 
 /// The seed: `NHFORK_WORLDS_SEED=<u64>`, or `=new` for one from the clock; 1 by default, so
-/// that a CI run repeats the last. New seeds are for surveys: of 20, 17 passed; 2 met a knife
-/// edge near rest among held contacts (3.4e-10 m/s at a speed scale of 3.5e-10, seed
-/// 1798126516146826953) and 1 a fixed joint opened by 2.2e-3 rad at dt = 0.1, no contacts
-/// (seed 1798126558235196638), open faults of issue 22.
+/// that a CI run repeats the last. New seeds are for surveys: of 20 before the fixes of
+/// `sleep.rs` and `refine.rs`, 17 passed; of 20 after them, 19 did. The one that failed
+/// (seed 1798135421579858127) left a knife edge 3.3e-2 m/s off at a speed scale of 51 m/s in
+/// the projection's first step, in a world with a kinematic body: its cause is not found.
 fn seed() -> u64 {
     match std::env::var("NHFORK_WORLDS_SEED").as_deref() {
         Ok("new") => std::time::SystemTime::now()

@@ -339,9 +339,11 @@ impl WorldSpec {
         for j in &self.joints {
             let [a, b] = j.bodies.map(|i| built.bodies[i.index(n)]);
             // Contacts of bodies on rapier's joints leave knife edges off under the projection
-            // (left undone: see the module's guide), so such a pair has no colliders here.
+            // (left undone: see the module's guide), so such a pair has no colliders here, but
+            // for a survey (`NHFORK_WORLDS_SHAPED_JOINTS`).
             let shaped = |h: RigidBodyHandle| !world.bodies[h].colliders().is_empty();
-            if a == b || shaped(a) || shaped(b) {
+            let survey = std::env::var("NHFORK_WORLDS_SHAPED_JOINTS").is_ok();
+            if a == b || (!survey && (shaped(a) || shaped(b))) {
                 continue;
             }
             let (pa, pb) = (*world.bodies[a].position(), *world.bodies[b].position());
@@ -383,12 +385,14 @@ fn insert_body(
     };
     let inertia = b.mass * b.gyration * b.gyration;
     // Rapier turns a kinematic body by its own linearised rotation, which the step does not
-    // predict (left undone: see the module's guide).
-    let spin = if b.kind == Kind::Kinematic {
-        0.0
-    } else {
-        b.vel[2]
-    };
+    // predict (left undone: see the module's guide); spun only for a survey
+    // (`NHFORK_WORLDS_SPIN_KINEMATIC`).
+    let spin =
+        if b.kind == Kind::Kinematic && std::env::var("NHFORK_WORLDS_SPIN_KINEMATIC").is_err() {
+            0.0
+        } else {
+            b.vel[2]
+        };
     let builder = builder
         .translation(Vector::new(cell[0] + b.jitter[0], cell[1] + b.jitter[1]))
         .rotation(b.angle)
