@@ -30,6 +30,8 @@ mod serde;
 #[cfg(feature = "f64")]
 mod skid;
 #[cfg(feature = "f64")]
+mod sleep;
+#[cfg(feature = "f64")]
 mod sleigh;
 #[cfg(feature = "f64")]
 mod sliding;

@@ -54,8 +54,11 @@ impl NonholonomicSolver {
                 Err(Unread::Stale) => return None,
                 Err(Unread::NoMass(body)) => return Some(Err(NonholonomicError::NoMass { body })),
             };
-            // The end solves the groups the start did.
-            if stage != Stage::End {
+            // The end solves the groups the start did, and those rapier's drift woke (their
+            // kick zero), as `find_sleep_changes` has the general path do.
+            if stage == Stage::End {
+                self.active[gi] |= awake;
+            } else {
                 self.active[gi] = awake;
             }
             if !self.active[gi] {
