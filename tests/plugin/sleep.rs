@@ -25,53 +25,6 @@ fn world() -> (PhysicsWorld, NonholonomicJointSet, [RigidBodyHandle; 2]) {
     (world, joints, [skate, ball])
 }
 
-/// One step of the plugin's closure form, rapier solving the contacts in its drift.
-fn step(
-    solver: &mut NonholonomicSolver,
-    joints: &mut NonholonomicJointSet,
-    world: &mut PhysicsWorld,
-) -> Result<(), NonholonomicError> {
-    let params = world.integration_parameters;
-    let PhysicsWorld {
-        physics_pipeline,
-        islands,
-        broad_phase,
-        narrow_phase,
-        bodies,
-        colliders,
-        impulse_joints,
-        multibody_joints,
-        soft_bodies,
-        ccd_solver,
-        ..
-    } = world;
-    solver.step(
-        joints,
-        bodies,
-        impulse_joints,
-        &params,
-        Vector::ZERO,
-        &(),
-        |bodies, impulse_joints, g| {
-            physics_pipeline.step(
-                g,
-                &params,
-                islands,
-                broad_phase,
-                narrow_phase,
-                bodies,
-                colliders,
-                impulse_joints,
-                multibody_joints,
-                soft_bodies,
-                ccd_solver,
-                &(),
-                &(),
-            )
-        },
-    )
-}
-
 /// The largest speed across the skate's blade after any of 40 steps, and whether the ball
 /// was stopped (so that the skate was struck).
 fn strike(integrator: Integrator) -> (f64, bool) {
@@ -80,7 +33,7 @@ fn strike(integrator: Integrator) -> (f64, bool) {
     solver.set_integrator(integrator);
     let mut across = 0.0f64;
     for _ in 0..40 {
-        step(&mut solver, &mut joints, &mut world).unwrap();
+        super::world::step_by_closure(&mut solver, &mut joints, &mut world).unwrap();
         let rb = &world.bodies[skate];
         let normal: Vector = *rb.rotation() * Vector::Y;
         across = across.max(normal.dot(rb.linvel()).abs());

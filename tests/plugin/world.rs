@@ -15,6 +15,56 @@ pub fn empty(gravity: Vector, rate: f64) -> PhysicsWorld {
     }
 }
 
+/// One step of the plugin's closure form, [`NonholonomicSolver::step`], under the world's
+/// gravity: rapier's pipeline steps inside it, solving the contacts itself.
+pub fn step_by_closure(
+    solver: &mut NonholonomicSolver,
+    joints: &mut NonholonomicJointSet,
+    world: &mut PhysicsWorld,
+) -> Result<(), NonholonomicError> {
+    let params = world.integration_parameters;
+    let PhysicsWorld {
+        gravity,
+        physics_pipeline,
+        islands,
+        broad_phase,
+        narrow_phase,
+        bodies,
+        colliders,
+        impulse_joints,
+        multibody_joints,
+        soft_bodies,
+        ccd_solver,
+        ..
+    } = world;
+    let rapier_step = |bodies: &mut RigidBodySet, ij: &mut ImpulseJointSet, g| {
+        physics_pipeline.step(
+            g,
+            &params,
+            islands,
+            broad_phase,
+            narrow_phase,
+            bodies,
+            colliders,
+            ij,
+            multibody_joints,
+            soft_bodies,
+            ccd_solver,
+            &(),
+            &(),
+        )
+    };
+    solver.step(
+        joints,
+        bodies,
+        impulse_joints,
+        &params,
+        *gravity,
+        &(),
+        rapier_step,
+    )
+}
+
 /// A sleigh in a world of its own, gravity along −y, hitched to a trailer by rapier's revolute.
 fn world() -> (PhysicsWorld, NonholonomicJointSet, [RigidBodyHandle; 2]) {
     let mut world = PhysicsWorld {
@@ -55,48 +105,7 @@ fn one_call_steps_as_the_closure_form_does() {
     let (mut solver_a, mut solver_b) = (NonholonomicSolver::new(), NonholonomicSolver::new());
     for _ in 0..120 {
         solver_a.step_world(&mut joints_a, &mut a, &()).unwrap();
-        let params = b.integration_parameters;
-        let PhysicsWorld {
-            physics_pipeline: p,
-            islands,
-            broad_phase,
-            narrow_phase,
-            bodies,
-            colliders,
-            impulse_joints,
-            multibody_joints,
-            soft_bodies,
-            ccd_solver,
-            ..
-        } = &mut b;
-        let g = Vector::new(0.0, -1.0);
-        solver_b
-            .step(
-                &mut joints_b,
-                bodies,
-                impulse_joints,
-                &params,
-                g,
-                &(),
-                |b, ij, g| {
-                    p.step(
-                        g,
-                        &params,
-                        islands,
-                        broad_phase,
-                        narrow_phase,
-                        b,
-                        colliders,
-                        ij,
-                        multibody_joints,
-                        soft_bodies,
-                        ccd_solver,
-                        &(),
-                        &(),
-                    );
-                },
-            )
-            .unwrap();
+        step_by_closure(&mut solver_b, &mut joints_b, &mut b).unwrap();
     }
     for h in bodies {
         assert_eq!(a.bodies[h].translation(), b.bodies[h].translation());
