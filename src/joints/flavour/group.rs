@@ -64,7 +64,7 @@ pub(super) struct Scratch {
     /// Whether the last projection moved the poses onto rapier's joints.
     pub(super) settled: bool,
     /// The buffers of that projection (see [`super::settle`]).
-    pub(super) settle: SettleScratch,
+    pub(super) subset: SubsetScratch,
     pub(super) u: Vec<Vel>,
     pub(super) rows: Vec<Row>,
     rows0: Vec<Row>,
@@ -132,11 +132,13 @@ pub(super) struct SolvedSlides {
     pub slips: Vec<f64>,
 }
 
-/// The buffers of the projection of poses onto rapier's joints: the locked rows' indices,
-/// their rows, G M⁻¹ Gᵀ and its scales, −Φ (then ν), and the moves M⁻¹Gᵀν.
+/// The buffers of a solve of some of a group's rows apart from the rest: the projection of
+/// poses onto rapier's joints (`settle.rs`: the locked rows, −Φ then ν, the moves M⁻¹Gᵀν)
+/// and the holding rows' second solve (`refine.rs`: what they left, then its multipliers).
+/// The rows' indices, their rows, G M⁻¹ Gᵀ and its scales.
 #[derive(Clone, Debug, Default)]
-pub(super) struct SettleScratch {
-    pub locked: Vec<usize>,
+pub(super) struct SubsetScratch {
+    pub picked: Vec<usize>,
     pub rows: Vec<Row>,
     pub g: Vec<f64>,
     pub scales: Vec<f64>,

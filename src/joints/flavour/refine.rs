@@ -6,8 +6,10 @@
 //! held on the floor kept 7.8e-12 m/s on its blade at a speed scale of 8e-12 m/s.
 
 use super::RANK_TOLERANCE;
-use super::group::{GroupSolver, REFINE_SHARE, gram, respond, target_minus, velocity_free};
-use super::snapshot::JointSlots;
+use super::group::{
+    GroupSolver, REFINE_SHARE, SubsetScratch, gram, respond, target_minus, velocity_free,
+};
+use super::snapshot::{JointSlots, Row};
 use crate::joints::dense;
 
 impl GroupSolver<'_> {
@@ -18,31 +20,41 @@ impl GroupSolver<'_> {
         if !velocity_free(joints) {
             return;
         }
-        let holding: Vec<usize> = (0..joints.len())
-            .filter(|&i| self.s.slides.get(i).is_none_or(|s| *s == 0.0))
-            .collect();
-        let rows: Vec<_> = (holding.iter())
-            .map(|&i| joints[i].row(self.states, &self.s.poses, self.vel))
-            .collect();
-        let mut left: Vec<f64> = (holding.iter().zip(&rows))
-            .map(|(&i, r)| target_minus(joints[i].rate(), r.apply(self.vel)))
-            .collect();
-        let off = (holding.iter().zip(&rows).zip(&left)).any(|((&i, r), a)| {
+        let mut b = std::mem::take(&mut self.s.subset);
+        self.solve_again_with(joints, &mut b);
+        self.s.subset = b;
+    }
+
+    /// [`Self::solve_holding_rows_again`] with its buffers `b` (what the rows left in `phi`).
+    fn solve_again_with(&mut self, joints: &[JointSlots], b: &mut SubsetScratch) {
+        let slides = &self.s.slides;
+        b.picked.clear();
+        (b.picked).extend((0..joints.len()).filter(|&i| slides.get(i).is_none_or(|s| *s == 0.0)));
+        b.rows.clear();
+        let row = |i: usize| joints[i].row(self.states, &self.s.poses, self.vel);
+        b.rows.extend(b.picked.iter().map(|&i| row(i)));
+        b.phi.clear();
+        let left = |(&i, r): (&usize, &Row)| target_minus(joints[i].rate(), r.apply(self.vel));
+        b.phi.extend(b.picked.iter().zip(&b.rows).map(left));
+        let off = (b.picked.iter().zip(&b.rows).zip(&b.phi)).any(|((&i, r), a)| {
             a.abs() > REFINE_SHARE * (r.magnitude(self.vel) + joints[i].rate().abs())
         });
         if !off {
             return;
         }
-        let n = rows.len();
-        let (mut g, mut scales) = (vec![0.0; n * n], vec![0.0; n]);
-        gram(self.states, &rows, &rows, &mut g);
+        let n = b.rows.len();
+        b.g.clear();
+        b.g.resize(n * n, 0.0);
+        b.scales.clear();
+        b.scales.resize(n, 0.0);
+        gram(self.states, &b.rows, &b.rows, &mut b.g);
         // The first solves factored these rows (or more): a failure here is round-off's.
-        let Ok(factor) = dense::factor_spd(&mut g, &mut scales, n, RANK_TOLERANCE) else {
+        let Ok(factor) = dense::factor_spd(&mut b.g, &mut b.scales, n, RANK_TOLERANCE) else {
             return;
         };
-        dense::solve_factored(&g, &scales, factor, &mut left, n);
-        respond(self.states, &rows, &left, self.vel);
-        for (&i, l) in holding.iter().zip(&left) {
+        dense::solve_factored(&b.g, &b.scales, factor, &mut b.phi, n);
+        respond(self.states, &b.rows, &b.phi, self.vel);
+        for (&i, l) in b.picked.iter().zip(&b.phi) {
             if let Some(imp) = self.s.impulse.get_mut(i) {
                 *imp += l;
             }

@@ -3,7 +3,7 @@
 //! Φ(q₁) = 0 in its own equations).
 
 use super::RANK_TOLERANCE;
-use super::group::{GroupFailure, GroupSolver, SettleScratch, gram, respond};
+use super::group::{GroupFailure, GroupSolver, SubsetScratch, gram, respond};
 use super::snapshot::{JointSlots, Row, Vel};
 use crate::joints::dense;
 
@@ -28,18 +28,18 @@ impl GroupSolver<'_> {
             // Knife edges on bodies of their own: no rapier joint among them.
             return Ok(());
         }
-        let mut b = std::mem::take(&mut self.s.settle);
-        b.locked.clear();
+        let mut b = std::mem::take(&mut self.s.subset);
+        b.picked.clear();
         // A held contact's friction row has no position to settle.
         let positional = |i: usize| joints[i].locked().is_some() && joints[i].friction().is_none();
-        b.locked
+        b.picked
             .extend((0..joints.len()).filter(|&i| positional(i)));
-        let result = if b.locked.is_empty() {
+        let result = if b.picked.is_empty() {
             Ok(())
         } else {
             self.settle_with(joints, &mut b)
         };
-        self.s.settle = b;
+        self.s.subset = b;
         result
     }
 
@@ -47,9 +47,9 @@ impl GroupSolver<'_> {
     fn settle_with(
         &mut self,
         joints: &[JointSlots],
-        b: &mut SettleScratch,
+        b: &mut SubsetScratch,
     ) -> Result<(), GroupFailure> {
-        let m = b.locked.len();
+        let m = b.picked.len();
         b.rows.resize(m, Row::default());
         b.g.resize(m * m, 0.0);
         b.scales.resize(m, 0.0);
@@ -59,7 +59,7 @@ impl GroupSolver<'_> {
         let tolerance = POSITION_TOLERANCE.max(ROUND_OFF_ULPS * f64::EPSILON * reach);
         let mut largest = f64::INFINITY;
         for _ in 0..MAX_ITERATIONS {
-            for (k, &i) in b.locked.iter().enumerate() {
+            for (k, &i) in b.picked.iter().enumerate() {
                 b.phi[k] = -joints[i]
                     .position_error(self.states, &self.s.poses)
                     .unwrap_or(0.0);
@@ -71,14 +71,14 @@ impl GroupSolver<'_> {
             if largest <= tolerance {
                 return Ok(());
             }
-            for (k, &i) in b.locked.iter().enumerate() {
+            for (k, &i) in b.picked.iter().enumerate() {
                 b.rows[k] = joints[i].row(self.states, &self.s.poses, self.vel);
             }
             gram(self.states, &b.rows, &b.rows, &mut b.g);
             let factor =
                 dense::factor_spd(&mut b.g, &mut b.scales, m, RANK_TOLERANCE).map_err(|d| {
                     GroupFailure::Dependent {
-                        rows: vec![b.locked[d.row]],
+                        rows: vec![b.picked[d.row]],
                         pivot: d.pivot,
                     }
                 })?;
