@@ -143,7 +143,8 @@ pub(super) fn project(
     impulses: &mut [JointImpulse],
     diagonal: bool,
 ) -> Result<(), GroupFailure> {
-    if diagonal && knife_edges_only(joints) {
+    // A diagonal group's rows are knife edges, each on a body of its own (`Group::diagonal`).
+    if diagonal {
         return project_diagonal(joints, states, vel, impulses);
     }
     // Two rows on two bodies (Chetayev's fork) with the loops unrolled: the same arithmetic.
