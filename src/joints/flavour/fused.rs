@@ -49,7 +49,9 @@ impl NonholonomicSolver {
         };
         let mut states = [BodyState::default(); MAX_PLAIN];
         for (gi, group) in self.groups.list.iter().enumerate() {
-            let awake = match read_group(&self.groups, group, bodies, solve.gravity, &mut states) {
+            // Only the start kicks: the projection and the end read no force.
+            let gravity = matches!(stage, Stage::Start(_)).then_some(solve.gravity);
+            let awake = match read_group(&self.groups, group, bodies, gravity, &mut states) {
                 Ok(awake) => awake,
                 Err(Unread::Stale) => return None,
                 Err(Unread::NoMass(body)) => return Some(Err(NonholonomicError::NoMass { body })),
@@ -149,14 +151,15 @@ impl NonholonomicSolver {
     }
 }
 
-/// A plain group's bodies read from rapier's set under `gravity` into `states`, checked as
-/// [`NonholonomicSolver::load`] checks them; whether one is dynamic and awake.
+/// A plain group's bodies read from rapier's set under `gravity` into `states` (without their
+/// forces where None), checked as [`NonholonomicSolver::load`] checks them; whether one is
+/// dynamic and awake.
 #[inline(always)]
 fn read_group(
     groups: &Groups,
     group: &Group,
     bodies: &RigidBodySet,
-    gravity: Vector2<f64>,
+    gravity: Option<Vector2<f64>>,
     states: &mut [BodyState; MAX_PLAIN],
 ) -> Result<bool, Unread> {
     let mut awake = false;
@@ -166,7 +169,10 @@ fn read_group(
         if rb.is_dynamic() != dynamic || !rb.is_enabled() {
             return Err(Unread::Stale);
         }
-        *st = BodyState::of(h, rb, gravity);
+        *st = match gravity {
+            Some(g) => BodyState::of(h, rb, g),
+            None => BodyState::without_forces(h, rb),
+        };
         if st.massless() {
             return Err(Unread::NoMass(h));
         }

@@ -115,6 +115,18 @@ impl BodyState {
     /// The body now, under `gravity`.
     #[inline]
     pub fn of(handle: RigidBodyHandle, rb: &RigidBody, gravity: Vector2<f64>) -> Self {
+        Self::read(handle, rb, Some(gravity))
+    }
+
+    /// The body now, its force and torque left zero: for a stage that applies no force (a
+    /// projection), which then reads none of the body's force fields.
+    #[inline]
+    pub fn without_forces(handle: RigidBodyHandle, rb: &RigidBody) -> Self {
+        Self::read(handle, rb, None)
+    }
+
+    #[inline(always)]
+    fn read(handle: RigidBodyHandle, rb: &RigidBody, gravity: Option<Vector2<f64>>) -> Self {
         let rot = rb.rotation();
         let mp = rb.mass_properties();
         let dynamic = rb.is_dynamic();
@@ -145,12 +157,16 @@ impl BodyState {
             inv_inertia,
             local_com: v64(mp.local_mprops.local_com),
             dynamic,
-            force: if dynamic {
-                gravity * (wide(rb.mass()) * wide(rb.gravity_scale())) + v64(rb.user_force())
-            } else {
-                Vector2::zeros()
+            force: match gravity {
+                Some(g) if dynamic => {
+                    g * (wide(rb.mass()) * wide(rb.gravity_scale())) + v64(rb.user_force())
+                }
+                _ => Vector2::zeros(),
             },
-            torque: if dynamic { wide(rb.user_torque()) } else { 0.0 },
+            torque: match gravity {
+                Some(_) if dynamic => wide(rb.user_torque()),
+                _ => 0.0,
+            },
         }
     }
 
@@ -163,6 +179,7 @@ impl BodyState {
     }
 
     /// True when the body has no mass at all although it is dynamic.
+    #[inline]
     pub fn massless(&self) -> bool {
         self.dynamic && self.inv_mass == Vector2::zeros() && self.inv_inertia == 0.0
     }
