@@ -35,10 +35,13 @@ pub fn factor_spd(
     n: usize,
     tolerance: f64,
 ) -> Result<Factor, Dependent> {
-    // The commonest sizes with their loops unrolled (the same arithmetic, the same bits).
+    // The commonest sizes with their loops unrolled (the same arithmetic, the same bits): a
+    // fork's two rows, a vehicle's knife edges with a hitch's two or three axes.
     match n {
         1 => factor_spd_of(g, scales, 1, tolerance),
         2 => factor_spd_of(g, scales, 2, tolerance),
+        3 => factor_spd_of(g, scales, 3, tolerance),
+        4 => factor_spd_of(g, scales, 4, tolerance),
         _ => factor_spd_of(g, scales, n, tolerance),
     }
 }
@@ -78,6 +81,8 @@ pub fn solve_factored(factor: &[f64], scales: &[f64], kind: Factor, b: &mut [f64
     match n {
         1 => solve_factored_of(factor, scales, kind, b, 1),
         2 => solve_factored_of(factor, scales, kind, b, 2),
+        3 => solve_factored_of(factor, scales, kind, b, 3),
+        4 => solve_factored_of(factor, scales, kind, b, 4),
         _ => solve_factored_of(factor, scales, kind, b, n),
     }
 }
