@@ -20,9 +20,7 @@
 //! mass, plus a floor: 1 mm/s, and 1e-5 m / h for the velocity that a position's round-off
 //! of 1e-14 m makes over a step of h (the steps close positions).
 //!
-//! Known faults, left undone (issue 22): the projection's impacts may leave a knife edge off
-//! (after them its residuals are measured and counted, not held;
-//! `NHFORK_WORLDS_HOLD_CONTACTS=1` holds them too, and fails); rapier's joints are not put between
+//! Known faults, left undone (issue 22): rapier's joints are not put between
 //! bodies with colliders (`NHFORK_WORLDS_SHAPED_JOINTS=1` puts them there: 12 of seed 1's
 //! 4,000 runs fail, 9 of them a rapier joint opened by up to 0.15 m at the geometric step's
 //! first step); and kinematic bodies do not spin (`NHFORK_WORLDS_SPIN_KINEMATIC=1` spins the
@@ -150,9 +148,8 @@ fn run(spec: &WorldSpec, integrator: Integrator, tally: &mut Tally) -> Result<()
                         "step {step}: a non-finite input of {body:?} passed"
                     ));
                 }
-                let projection = integrator == Integrator::Projection;
                 let impacts = solver.impacts().len();
-                state::check_success(&built, &before, &after, impacts, projection, tally)
+                state::check_success(&built, &before, &after, impacts, tally)
                     .map_err(|e| format!("step {step} ({integrator:?}): {e}"))?;
                 Outcome::Stepped
             }

@@ -600,8 +600,16 @@ impl GroupSolver<'_> {
         } else {
             self.project(joints, time, lambda)?;
         }
+        // Where the projection settled the poses onto rapier's joints, the impact law acts
+        // there: the rows at the bodies' unsettled poses would leave the knife edges off
+        // where the step puts the bodies (issue 22, finding D).
         for i in 0..self.states.len() {
-            (self.s.q0[i], self.s.v0[i]) = (self.states[i].pose, self.vel[i]);
+            let pose = if self.s.settled {
+                self.s.poses[i]
+            } else {
+                self.states[i].pose
+            };
+            (self.s.q0[i], self.s.v0[i]) = (pose, self.vel[i]);
         }
         self.s.probe.clone_from(&self.s.q0);
         let touch = self.touch_tolerance(0.0);

@@ -104,13 +104,12 @@ pub fn assert_same(before: &WorldState, after: &WorldState) {
 }
 
 /// A step that succeeded: every enabled body finite, every knife edge of a dynamic body held
-/// (but after the projection's impacts), every rapier joint the solver takes closed.
+/// (after impacts too), every rapier joint the solver takes closed.
 pub fn check_success(
     built: &Built,
     before: &WorldState,
     after: &WorldState,
     impacts: usize,
-    projection: bool,
     tally: &mut Tally,
 ) -> Result<(), String> {
     if let Some((h, _)) =
@@ -123,13 +122,6 @@ pub fn check_success(
     if impacts > 0 {
         tally.impact_steps += 1;
     }
-    // Known fault, left undone (issue 22): the projection's impacts (at the end of its step)
-    // may leave a knife edge off: 1.1 m/s at a speed scale of 181 m/s in world 360 of seed 1,
-    // the blade across the line to a body that hit. There the residuals are counted, not
-    // held, unless `NHFORK_WORLDS_HOLD_CONTACTS` is set. Everywhere else, with contacts or
-    // not, they are held.
-    let unheld = projection && impacts > 0;
-    let hold_contacts = std::env::var("NHFORK_WORLDS_HOLD_CONTACTS").is_ok();
     for (k, joint) in built.joints.iter().filter(|(_, j)| j.enabled) {
         let body = joint.kind.bodies()[0].expect("a knife edge has a body");
         if !bodies.get(body).is_some_and(|b| b.is_dynamic()) {
@@ -143,12 +135,8 @@ pub fn check_success(
             .abs();
         let relative =
             r / (speed + SPEED_FLOOR + LENGTH_FLOOR / built.world.integration_parameters.dt);
-        if unheld {
-            tally.unheld = tally.unheld.max(relative);
-        } else {
-            tally.residual = tally.residual.max(relative);
-        }
-        if relative > RESIDUAL && (!unheld || hold_contacts) {
+        tally.residual = tally.residual.max(relative);
+        if relative > RESIDUAL {
             return Err(format!(
                 "knife edge {k} left {r:.3e} m/s at a speed scale of {speed:.3e} m/s ({impacts} impacts)"
             ));
@@ -339,9 +327,6 @@ pub struct Tally {
     pub gap: f64,
     /// Steps with an impact.
     pub impact_steps: usize,
-    /// The largest knife-edge residual of the projection's steps with impacts, relative to its
-    /// bound's scale as `residual`, not held.
-    pub unheld: f64,
 }
 
 impl Tally {
@@ -391,14 +376,8 @@ impl fmt::Display for Tally {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
         write!(
             f,
-            "{} runs, {} steps ({} with impacts); failed steps {:?}; largest residual {:.2e} of the speed scale, largest gap {:.2e}; after the projection's impacts, largest residual {:.2e} of the speed scale (not held)",
-            self.runs,
-            self.steps,
-            self.impact_steps,
-            self.failures,
-            self.residual,
-            self.gap,
-            self.unheld
+            "{} runs, {} steps ({} with impacts); failed steps {:?}; largest residual {:.2e} of the speed scale, largest gap {:.2e}",
+            self.runs, self.steps, self.impact_steps, self.failures, self.residual, self.gap
         )
     }
 }
