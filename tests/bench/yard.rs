@@ -273,7 +273,8 @@ fn the_projection_makes_the_full_yards_step_whose_friction_sweeps_ran_out() {
     // Gauss–Seidel sweeps still moved by 2.1e-8 after 1,000 (too many contacts to try every
     // mode). Now the modes the sweeps ended in are solved exactly and mended (a sticking
     // contact outside its cone set slipping), the answer checked against Coulomb's law. (It
-    // fails in step 366 next.)
+    // failed in step 366 next; since the impact law acts at the poses the projection settled
+    // onto the hitches (issue 22's finding D), in step 345, the same body's friction.)
     let config = YardConfig {
         steps: 343,
         ..YardConfig::default()
