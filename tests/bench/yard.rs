@@ -273,8 +273,7 @@ fn the_projection_makes_the_full_yards_step_whose_friction_sweeps_ran_out() {
     // Gauss–Seidel sweeps still moved by 2.1e-8 after 1,000 (too many contacts to try every
     // mode). Now the modes the sweeps ended in are solved exactly and mended (a sticking
     // contact outside its cone set slipping), the answer checked against Coulomb's law. (It
-    // failed in step 366 next; since the impact law acts at the poses the projection settled
-    // onto the hitches (issue 22's finding D), in step 345, the same body's friction.)
+    // fails in step 366 next; for a while it failed in step 345 first: see below.)
     let config = YardConfig {
         steps: 343,
         ..YardConfig::default()
@@ -282,4 +281,24 @@ fn the_projection_makes_the_full_yards_step_whose_friction_sweeps_ran_out() {
     let (w, failure) = watch_variant(&config, Variant::Projection).unwrap();
     assert!(failure.is_none(), "{failure:?}");
     assert_eq!(w.steps, config.steps);
+}
+
+#[test]
+fn a_sticking_contact_outside_its_cone_slips_though_its_normal_impulse_pulls() {
+    // The full yard's projection failed in step 345 (once its impacts acted at the settled
+    // poses, issue 22's finding D): two corners of a box on one face, their tangential rows
+    // alike to 8e-4, stuck with tangential impulses of ±15.1 against normal impulses of
+    // 0.024 and −0.007; the mending set the pulling one apart, and it closed at 3.1e-2 m/s.
+    // Now a sticking contact outside its cone slips first, and the law holds. (It fails in
+    // step 366 next, the same body's friction.)
+    let config = YardConfig {
+        steps: 346,
+        ..YardConfig::default()
+    };
+    let (w, failure) = watch_variant(&config, Variant::Projection).unwrap();
+    assert!(failure.is_none(), "{failure:?}");
+    assert_eq!(w.steps, config.steps);
+    // Measured: 3.3e-16 m/s, 8.8e-13 m; bounds about 3× and 11×, the other yard tests'.
+    assert!(w.max_residual < 1e-15, "{w:?}");
+    assert!(w.max_joint_gap < 1e-11, "{w:?}");
 }

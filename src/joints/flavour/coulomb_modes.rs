@@ -98,9 +98,14 @@ impl Delassus {
                 .map(outside)
                 .max_by(|a, b| a.1.total_cmp(&b.1))?;
             let (pn, pt) = (p[2 * free[i]], p[2 * free[i] + 1]);
+            // A sticking contact outside its cone slips even where its normal impulse came
+            // out negative: beside a nearly alike tangential row (two corners on one face,
+            // alike to 8e-4 in the full yard's projection, step 345) the stick's tangential
+            // impulses are large, opposed and ill-determined (15.1 against normals of 0.02),
+            // and so is the normal that pulls; set apart, it closed at 3.1e-2 m/s.
             modes[i] = match modes[i] {
-                _ if pn < 0.0 => Mode::Apart,
                 Mode::Stick if excess > 0.0 => Mode::Slip(-pt.signum()),
+                _ if pn < 0.0 => Mode::Apart,
                 _ => return None,
             };
         }
