@@ -22,6 +22,8 @@ mod pushing;
 #[cfg(feature = "f64")]
 mod random_worlds;
 #[cfg(feature = "f64")]
+mod refine;
+#[cfg(feature = "f64")]
 mod resting;
 #[cfg(feature = "serde")]
 mod resume;

@@ -20,6 +20,8 @@ pub enum NonholonomicError {
         bodies: Vec<RigidBodyHandle>,
         /// The dependent row's pivot in the unit-diagonal J M⁻¹ Jᵀ: the squared sine of its
         /// angle to the span of the others (at most [`RANK_TOLERANCE`](super::RANK_TOLERANCE)).
+        /// Where the rank test passed but the projection's second solve could not hold the
+        /// rows (masses far apart can hide a dependency from it), the factor's smallest pivot.
         pivot: f64,
     },
     /// A joint names a body that is not in the rigid-body set. The solver's steps and

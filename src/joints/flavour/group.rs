@@ -74,7 +74,7 @@ pub(super) struct Scratch {
     pub(super) jac: Vec<f64>,
     pub(super) rhs: Vec<f64>,
     pub(super) scales: Vec<f64>,
-    factor: dense::Factor,
+    pub(super) factor: dense::Factor,
     pub(super) mu: Vec<f64>,
     pub(super) col: Vec<f64>,
     /// Per row: its lateral force limit (infinite for none), whether it skids in the current
@@ -414,8 +414,9 @@ impl<'a> GroupSolver<'a> {
     /// welded to 28 and 952 kg ones, three knife edges on the three).
     /// Not `again` for rows that depend on the velocities (Chetayev's): their row at the new
     /// velocities is another row.
-    pub(super) fn project_onto_rows(&mut self, again: bool) {
+    pub(super) fn project_onto_rows(&mut self, again: bool) -> Result<(), GroupFailure> {
         let m = self.s.rows.len();
+        let mut first_left = 0.0f64;
         for pass in 0..1 + usize::from(again) {
             let v: &mut [Vel] = self.vel;
             let mut off = false;
@@ -427,7 +428,10 @@ impl<'a> GroupSolver<'a> {
                         && self.s.rhs[i].abs() > REFINE_SHARE * (r.magnitude(v) + rate.abs());
             }
             if pass > 0 && !off {
-                return;
+                return Ok(());
+            }
+            if pass > 0 {
+                first_left = self.s.rhs[..m].iter().fold(0.0, |a, r| a.max(r.abs()));
             }
             dense::solve_factored(&self.s.g, &self.s.scales, self.s.factor, &mut self.s.rhs, m);
             respond(self.states, &self.s.rows, &self.s.rhs, v);
@@ -435,6 +439,11 @@ impl<'a> GroupSolver<'a> {
                 *imp += l;
             }
         }
+        if again {
+            // The second solve ran: it must have held the rows (`refine.rs`).
+            return self.check_second_solve(first_left);
+        }
+        Ok(())
     }
 
     /// The projection: the poses onto rapier's joints, if the group has any, and the
@@ -455,7 +464,7 @@ impl<'a> GroupSolver<'a> {
             let h = if h > 0.0 { h } else { f64::INFINITY };
             self.project_within_limits(h, lambda)?;
         } else {
-            self.project_onto_rows(velocity_free(joints));
+            self.project_onto_rows(velocity_free(joints))?;
         }
         self.check_finite()
     }
@@ -703,7 +712,7 @@ impl<'a> GroupSolver<'a> {
             self.s.slips.fill(0.0);
             self.project_with_fixed_rows()?;
         } else {
-            self.project_onto_rows(true);
+            self.project_onto_rows(true)?;
         }
         self.drift_on_knife_edges(joints);
         self.check_finite()

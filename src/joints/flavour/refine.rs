@@ -4,10 +4,14 @@
 //! that has no second solve of its own, and a light body beside a heavy one in a group keeps
 //! the round-off of the heavy one's impulses: a 0.0088 kg skate at rest beside a 906 kg box
 //! held on the floor kept 7.8e-12 m/s on its blade at a speed scale of 8e-12 m/s.
+//!
+//! A second solve that does not hold the rows fails the group: its rows are dependent to
+//! working precision ([`GroupSolver::check_second_solve`]).
 
 use super::RANK_TOLERANCE;
 use super::group::{
-    GroupSolver, REFINE_SHARE, SubsetScratch, gram, respond, target_minus, velocity_free,
+    GroupFailure, GroupSolver, REFINE_SHARE, SubsetScratch, gram, respond, target_minus,
+    velocity_free,
 };
 use super::snapshot::{JointSlots, Row};
 use crate::joints::dense;
@@ -59,5 +63,40 @@ impl GroupSolver<'_> {
                 *imp += l;
             }
         }
+    }
+
+    /// After the plain projection's second solve (`GroupSolver::project_onto_rows`, which
+    /// left `first_left`, the largest residual of its first solve, to it): rows that it left
+    /// off by more than [`REFINE_SHARE`] of the group's largest terms, where it did not even
+    /// halve the largest residual, are dependent to working precision, and the step fails
+    /// with them. Rows of very unequal masses hide a dependency from the rank test: two
+    /// bodies welded to a kinematic one (fully driven by it), a knife edge on one of them,
+    /// and light bodies hinged on, gave a smallest pivot of 9.3e-7 where it is 0, and the
+    /// solves left the knife edge 3.3e-2 m/s off at 51 m/s (issue 22, seed
+    /// 1798135421579858127). Refinement shrinks the residual while ε κ < 1/2; here it grew.
+    pub(super) fn check_second_solve(&self, first_left: f64) -> Result<(), GroupFailure> {
+        let v: &[_] = self.vel;
+        let left = |i: usize, r: &Row| target_minus(self.s.rates[i], r.apply(v)).abs();
+        let (mut worst, mut terms) = (0.0f64, 0.0f64);
+        for (i, r) in self.s.rows.iter().enumerate() {
+            worst = worst.max(left(i, r));
+            terms = terms.max(r.magnitude(v) + self.s.rates[i].abs());
+        }
+        if worst <= REFINE_SHARE * terms || worst < 0.5 * first_left {
+            return Ok(());
+        }
+        let rows = (self.s.rows.iter().enumerate())
+            .filter(|&(i, r)| left(i, r) > REFINE_SHARE * terms)
+            .map(|(i, _)| i)
+            .collect();
+        // The factor's smallest pivot (its diagonal holds their roots).
+        let m = self.s.rows.len();
+        let pivot = match self.s.factor {
+            dense::Factor::Diagonal => 1.0,
+            dense::Factor::Cholesky => {
+                (0..m).fold(1.0f64, |a, i| a.min(self.s.g[i * m + i].powi(2)))
+            }
+        };
+        Err(GroupFailure::Dependent { rows, pivot })
     }
 }
