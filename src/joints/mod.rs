@@ -586,6 +586,7 @@ macro_rules! flavour {
             mod holonomic;
             mod impact;
             mod joint;
+            mod kinematic;
             #[cfg(feature = "parallel")]
             mod parallel;
             mod plain;

@@ -11,6 +11,8 @@ mod fork;
 mod friction;
 #[cfg(feature = "f64")]
 mod hitch;
+#[cfg(feature = "f64")]
+mod kinematic;
 #[cfg(all(feature = "f64", feature = "parallel"))]
 mod parallel;
 mod plain;

@@ -20,15 +20,16 @@
 //! mass, plus a floor: 1 mm/s, and 1e-5 m / h for the velocity that a position's round-off
 //! of 1e-14 m makes over a step of h (the steps close positions).
 //!
+//! Kinematic bodies spin: velocity-based ones move with their velocity, position-based ones
+//! are given, before each step, the next position their velocity makes.
+//!
 //! Known faults, left undone (issue 22): the projection's impacts may leave a knife edge off
 //! (after them its residuals are measured and counted, not held;
-//! `NHFORK_WORLDS_HOLD_CONTACTS=1` holds them too, and fails); rapier's joints are not put between
-//! bodies with colliders (`NHFORK_WORLDS_SHAPED_JOINTS=1` puts them there: 12 of seed 1's
-//! 4,000 runs fail, 9 of them a rapier joint opened by up to 0.15 m at the geometric step's
-//! first step); and kinematic bodies do not spin (`NHFORK_WORLDS_SPIN_KINEMATIC=1` spins the
-//! velocity-based ones: seed 1 passes, and 4 runs in 6 new seeds fail, 3 of them a rapier
-//! joint opened at step 0 by 1.3e-8 to 2.9e-4 m; position-based kinematic bodies are not
-//! generated). `NHFORK_WORLDS_SURVEY=1`
+//! `NHFORK_WORLDS_HOLD_CONTACTS=1` holds them too, and fails); and rapier's joints are not put
+//! between bodies with colliders (`NHFORK_WORLDS_SHAPED_JOINTS=1` puts them there: 18 of seed
+//! 1's 4,000 runs fail, 12 of them a rapier joint opened by up to 0.18 m at the geometric
+//! step's first step, 6 a knife edge left off by the projection, by up to 4.2e-2 m/s at a
+//! speed scale of 76 m/s; the cause is not found). `NHFORK_WORLDS_SURVEY=1`
 //! lists every failing world instead of stopping at the first, and `NHFORK_WORLDS_ONLY=<k>`
 //! runs only the k-th (`NHFORK_WORLDS_TRACE=1` prints its steps). Rapier's joints that the solver does not take are soft,
 //! rapier's own: their gaps are not checked.
@@ -55,8 +56,9 @@ const CASES: u32 = 2_000;
 /// The seed: `NHFORK_WORLDS_SEED=<u64>`, or `=new` for one from the clock; 1 by default, so
 /// that a CI run repeats the last. New seeds are for surveys: of 20 before the fixes of
 /// `sleep.rs` and `refine.rs`, 17 passed; of 20 after them, 19 did. The one that failed
-/// (seed 1798135421579858127) left a knife edge 3.3e-2 m/s off at a speed scale of 51 m/s in
-/// the projection's first step, in a world with a kinematic body: its cause is not found.
+/// (seed 1798135421579858127, a knife edge left 3.3e-2 m/s off by the projection: a
+/// dependency that masses 2e4 apart hid from the rank test) now fails its step with
+/// `LostRank` (`tests/plugin/refine.rs`).
 fn seed() -> u64 {
     match std::env::var("NHFORK_WORLDS_SEED").as_deref() {
         Ok("new") => std::time::SystemTime::now()
@@ -123,6 +125,7 @@ fn run(spec: &WorldSpec, integrator: Integrator, tally: &mut Tally) -> Result<()
             .filter(|(at, _)| *at == step)
             .filter_map(|&(_, e)| events::apply(&mut built, e))
             .next();
+        built.drive();
         let before = WorldState::of(&built);
         let stepped = catch_unwind(AssertUnwindSafe(|| {
             solver.step_world(&mut built.joints, &mut built.world, &field)

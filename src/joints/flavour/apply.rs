@@ -37,8 +37,8 @@ pub(super) enum Stage {
 /// acts (and so must be set aside).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Drift {
-    h: f64,
-    substeps: usize,
+    pub(super) h: f64,
+    pub(super) substeps: usize,
     gravity: bool,
     /// Rapier's cap on a body's speed (`max_linear_velocity`).
     max_speed: f64,
@@ -300,6 +300,7 @@ impl NonholonomicSolver {
                             Loaded::AsGrouped => self.use_drift_velocities(),
                             Loaded::Regrouped => self.carried.clear(),
                         }
+                        self.predict_kinematic_drift(bodies, &drift);
                         // Again: a fused pass that met stale groups may have moved some.
                         self.load_multipliers(joints);
                         self.solve_all(start, solve)?;

@@ -8,7 +8,7 @@ use super::joint::JointImpulse;
 use super::rapier::data::Index;
 use super::rapier::math::{Pose, Real, Vector};
 use super::rapier::prelude::{
-    RigidBody, RigidBodyAdditionalMassProps, RigidBodyHandle, RigidBodySet,
+    RigidBody, RigidBodyAdditionalMassProps, RigidBodyHandle, RigidBodySet, RigidBodyType,
 };
 use super::set::NonholonomicJointSet;
 
@@ -114,13 +114,29 @@ impl BodyRecord {
         } else if !self.sleeping && rb.is_sleeping() {
             rb.wake_up(true);
         }
-        rb.set_linvel(self.linvel, false);
-        rb.set_angvel(self.angvel, false);
+        set_velocity(rb, self.linvel, self.angvel);
         rb.reset_forces(false);
         rb.reset_torques(false);
         rb.add_force(self.force, false);
         rb.add_torque(self.torque, false);
         rb.set_gravity_scale(self.gravity_scale, false);
+    }
+}
+
+/// Rapier's velocity setters ignore a position-based kinematic body (its step derives the
+/// velocity from the target): a changed one is set as a velocity-based body's, its type then
+/// put back.
+fn set_velocity(rb: &mut RigidBody, linvel: Vector, angvel: Real) {
+    let kind = rb.body_type();
+    let derived = kind == RigidBodyType::KinematicPositionBased
+        && (rb.linvel() != linvel || rb.angvel() != angvel);
+    if derived {
+        rb.set_body_type(RigidBodyType::KinematicVelocityBased, false);
+    }
+    rb.set_linvel(linvel, false);
+    rb.set_angvel(angvel, false);
+    if derived {
+        rb.set_body_type(kind, false);
     }
 }
 

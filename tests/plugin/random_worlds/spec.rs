@@ -15,7 +15,10 @@ pub const STEPS: usize = 200;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Kind {
     Dynamic,
+    /// Velocity-based: it moves and turns with its velocity.
     Kinematic,
+    /// Position-based: each step the run sets its next position, its velocity's move.
+    KinematicPosition,
     Fixed,
 }
 
@@ -131,8 +134,12 @@ fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
 }
 
 fn body() -> impl Strategy<Value = BodySpec> {
-    let kind =
-        prop_oneof![8 => Just(Kind::Dynamic), 1 => Just(Kind::Kinematic), 1 => Just(Kind::Fixed)];
+    let kind = prop_oneof![
+        16 => Just(Kind::Dynamic),
+        1 => Just(Kind::Kinematic),
+        1 => Just(Kind::KinematicPosition),
+        2 => Just(Kind::Fixed),
+    ];
     let shape = prop_oneof![
         1 => Just(Shape::None),
         2 => (0.05..0.6f64).prop_map(Shape::Disk),
@@ -248,6 +255,8 @@ pub struct Built {
     pub masses: HashMap<RigidBodyHandle, f64>,
     /// The body the field gives a non-finite force to, and that force's value.
     pub field_nan: Arc<Mutex<Option<(RigidBodyHandle, f64)>>>,
+    /// The position-based kinematic bodies, with the velocity each step moves them by.
+    pub driven: Vec<(RigidBodyHandle, [f64; 3])>,
 }
 
 /// Where body `i` of `n` sits: a grid 2.5 m apart, so that shapes start apart.
@@ -277,6 +286,7 @@ impl WorldSpec {
             extent: HashMap::new(),
             masses: HashMap::new(),
             field_nan: Arc::default(),
+            driven: Vec::new(),
         };
         for (i, b) in self.bodies.iter().enumerate() {
             let (h, c) = insert_body(&mut world, b, cell(i, n));
@@ -290,6 +300,9 @@ impl WorldSpec {
             built.extent.insert(h, reach);
             if b.kind == Kind::Dynamic {
                 built.masses.insert(h, b.mass);
+            }
+            if b.kind == Kind::KinematicPosition {
+                built.driven.push((h, b.vel));
             }
         }
         self.insert_floors(&mut world, &mut built);
@@ -381,23 +394,15 @@ fn insert_body(
     let builder = match b.kind {
         Kind::Dynamic => RigidBodyBuilder::dynamic(),
         Kind::Kinematic => RigidBodyBuilder::kinematic_velocity_based(),
+        Kind::KinematicPosition => RigidBodyBuilder::kinematic_position_based(),
         Kind::Fixed => RigidBodyBuilder::fixed(),
     };
     let inertia = b.mass * b.gyration * b.gyration;
-    // Rapier turns a kinematic body by its own linearised rotation, which the step does not
-    // predict (left undone: see the module's guide); spun only for a survey
-    // (`NHFORK_WORLDS_SPIN_KINEMATIC`).
-    let spin =
-        if b.kind == Kind::Kinematic && std::env::var("NHFORK_WORLDS_SPIN_KINEMATIC").is_err() {
-            0.0
-        } else {
-            b.vel[2]
-        };
     let builder = builder
         .translation(Vector::new(cell[0] + b.jitter[0], cell[1] + b.jitter[1]))
         .rotation(b.angle)
         .linvel(Vector::new(b.vel[0], b.vel[1]))
-        .angvel(spin)
+        .angvel(b.vel[2])
         .additional_mass_properties(MassProperties::new(Vector::ZERO, b.mass, inertia));
     let h = world.bodies.insert(builder);
     let shape = match b.shape {
@@ -417,4 +422,22 @@ fn insert_body(
         rb.add_torque(b.force[2] * inertia, false);
     }
     (h, c)
+}
+
+impl Built {
+    /// Sets each position-based kinematic body's next position: its velocity's move over the
+    /// step (a turn of ω h about its centre, which is its origin).
+    pub fn drive(&mut self) {
+        let h = self.world.integration_parameters.dt;
+        for &(body, [vx, vy, w]) in &self.driven {
+            let Some(rb) = self.world.bodies.get_mut(body) else {
+                continue;
+            };
+            let p = *rb.position();
+            let angle = p.rotation.sin().atan2(p.rotation.cos()) + w * h;
+            let turned = Rotation::from_cos_sin_unchecked(angle.cos(), angle.sin());
+            let moved = p.translation + Vector::new(vx, vy) * h;
+            rb.set_next_kinematic_position(Pose::from_parts(moved, turned));
+        }
+    }
 }
