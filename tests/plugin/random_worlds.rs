@@ -35,7 +35,7 @@
 //! rapier's own: their gaps are not checked.
 //!
 //! The seed is 1 unless set (see `seed`) and printed on failure; `NHFORK_WORLDS_SEED=<seed>` replays a
-//! run, and `NHFORK_WORLDS_CASES=<n>` runs more (or fewer) than the 2,000 worlds.
+//! run, and `NHFORK_WORLDS_CASES=<n>` runs more (or fewer) than the 10,000 worlds.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::Instant;
@@ -50,15 +50,23 @@ mod state;
 use spec::{Built, STEPS, WorldSpec};
 use state::{Outcome, Tally, WorldState};
 
-/// Worlds per run: the issue asks for at least 2,000.
-const CASES: u32 = 2_000;
+/// Worlds per run: the issue asks for at least 2,000; 10,000 of seed 1 take 22 s on the
+/// 2-core machine (12,000 took 27 s), within the 40 s the binary's test may take.
+const CASES: u32 = 10_000;
 
 /// The seed: `NHFORK_WORLDS_SEED=<u64>`, or `=new` for one from the clock; 1 by default, so
 /// that a CI run repeats the last. New seeds are for surveys: of 20 before the fixes of
 /// `sleep.rs` and `refine.rs`, 17 passed; of 20 after them, 19 did. The one that failed
 /// (seed 1798135421579858127, a knife edge left 3.3e-2 m/s off by the projection: a
 /// dependency that masses 2e4 apart hid from the rank test) now fails its step with
-/// `LostRank` (`tests/plugin/refine.rs`).
+/// `LostRank` (`tests/plugin/refine.rs`). Of 20 new seeds after that and the kinematic
+/// bodies' fix (`tests/plugin/kinematic.rs`), spinning kinematic bodies of both kinds, 17
+/// passed; left open: the projection left a knife edge 0.49 m/s off at a speed scale of
+/// 0.57 m/s (seed 1798145672859563675, world 1,079, step 141) and 9.0e-2 at 0.12 m/s (seed
+/// 1798145741989325012, world 956, step 69), both worlds of three dynamic bodies with
+/// shapes, two floors and a blade across the line to another body, no impact in the step;
+/// and the geometric step opened a rapier joint by 4.2e-8 m at step 0 (seed
+/// 1798145722678880395, world 1,517, 20 bodies, one of them a position-based kinematic one).
 fn seed() -> u64 {
     match std::env::var("NHFORK_WORLDS_SEED").as_deref() {
         Ok("new") => std::time::SystemTime::now()
