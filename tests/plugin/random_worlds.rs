@@ -29,7 +29,9 @@
 //! between bodies with colliders (`NHFORK_WORLDS_SHAPED_JOINTS=1` puts them there: 18 of seed
 //! 1's 4,000 runs fail, 12 of them a rapier joint opened by up to 0.18 m at the geometric
 //! step's first step, 6 a knife edge left off by the projection, by up to 4.2e-2 m/s at a
-//! speed scale of 76 m/s; the cause is not found). `NHFORK_WORLDS_SURVEY=1`
+//! speed scale of 76 m/s; with the pair's contacts turned off, `contacts_enabled(false)`,
+//! 16 fail, the 12 openings among them: the pair's contacts are not their cause, which is
+//! not found). `NHFORK_WORLDS_SURVEY=1`
 //! lists every failing world instead of stopping at the first, and `NHFORK_WORLDS_ONLY=<k>`
 //! runs only the k-th (`NHFORK_WORLDS_TRACE=1` prints its steps). Rapier's joints that the solver does not take are soft,
 //! rapier's own: their gaps are not checked.
