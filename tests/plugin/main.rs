@@ -13,6 +13,8 @@ mod friction;
 mod hitch;
 #[cfg(feature = "f64")]
 mod impact;
+#[cfg(feature = "f64")]
+mod kinematic;
 #[cfg(all(feature = "f64", feature = "parallel"))]
 mod parallel;
 mod plain;
@@ -23,6 +25,8 @@ mod prelude;
 mod pushing;
 #[cfg(feature = "f64")]
 mod random_worlds;
+#[cfg(feature = "f64")]
+mod refine;
 #[cfg(feature = "f64")]
 mod resting;
 #[cfg(feature = "serde")]

@@ -20,19 +20,21 @@
 //! mass, plus a floor: 1 mm/s, and 1e-5 m / h for the velocity that a position's round-off
 //! of 1e-14 m makes over a step of h (the steps close positions).
 //!
-//! Known faults, left undone (issue 22): rapier's joints are not put between
-//! bodies with colliders (`NHFORK_WORLDS_SHAPED_JOINTS=1` puts them there: 12 of seed 1's
-//! 4,000 runs fail, 9 of them a rapier joint opened by up to 0.15 m at the geometric step's
-//! first step); and kinematic bodies do not spin (`NHFORK_WORLDS_SPIN_KINEMATIC=1` spins the
-//! velocity-based ones: seed 1 passes, and 4 runs in 6 new seeds fail, 3 of them a rapier
-//! joint opened at step 0 by 1.3e-8 to 2.9e-4 m; position-based kinematic bodies are not
-//! generated). `NHFORK_WORLDS_SURVEY=1`
+//! Kinematic bodies spin: velocity-based ones move with their velocity, position-based ones
+//! are given, before each step, the next position their velocity makes.
+//!
+//! Known faults, left undone (issue 22): rapier's joints are not put between bodies with
+//! colliders (`NHFORK_WORLDS_SHAPED_JOINTS=1` puts them there: 12 of seed 1's 4,000 runs
+//! fail, every one a rapier joint opened by the geometric step's first step, by 1.5e-8 to
+//! 0.18 m; with the pair's contacts turned off, `contacts_enabled(false)`, most still fail:
+//! the pair's contacts are not their cause, which is not found); and new seeds still find
+//! faults (see `seed`). `NHFORK_WORLDS_SURVEY=1`
 //! lists every failing world instead of stopping at the first, and `NHFORK_WORLDS_ONLY=<k>`
 //! runs only the k-th (`NHFORK_WORLDS_TRACE=1` prints its steps). Rapier's joints that the solver does not take are soft,
 //! rapier's own: their gaps are not checked.
 //!
 //! The seed is 1 unless set (see `seed`) and printed on failure; `NHFORK_WORLDS_SEED=<seed>` replays a
-//! run, and `NHFORK_WORLDS_CASES=<n>` runs more (or fewer) than the 2,000 worlds.
+//! run, and `NHFORK_WORLDS_CASES=<n>` runs more (or fewer) than the 10,000 worlds.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::Instant;
@@ -47,14 +49,23 @@ mod state;
 use spec::{Built, STEPS, WorldSpec};
 use state::{Outcome, Tally, WorldState};
 
-/// Worlds per run: the issue asks for at least 2,000.
-const CASES: u32 = 2_000;
+/// Worlds per run: the issue asks for at least 2,000; 10,000 of seed 1 take 22 s on the
+/// 2-core machine (12,000 took 27 s), within the 40 s the binary's test may take.
+const CASES: u32 = 10_000;
 
 /// The seed: `NHFORK_WORLDS_SEED=<u64>`, or `=new` for one from the clock; 1 by default, so
 /// that a CI run repeats the last. New seeds are for surveys: of 20 before the fixes of
 /// `sleep.rs` and `refine.rs`, 17 passed; of 20 after them, 19 did. The one that failed
-/// (seed 1798135421579858127) left a knife edge 3.3e-2 m/s off at a speed scale of 51 m/s in
-/// the projection's first step, in a world with a kinematic body: its cause is not found.
+/// (seed 1798135421579858127, a knife edge left 3.3e-2 m/s off by the projection: a
+/// dependency that masses 2e4 apart hid from the rank test) now fails its step with
+/// `LostRank` (`tests/plugin/refine.rs`). Of 20 new seeds after that and the kinematic
+/// bodies' fix (`tests/plugin/kinematic.rs`), spinning kinematic bodies of both kinds, 17
+/// passed; left open: the projection left a knife edge 0.49 m/s off at a speed scale of
+/// 0.57 m/s (seed 1798145672859563675, world 1,079, step 141) and 9.0e-2 at 0.12 m/s (seed
+/// 1798145741989325012, world 956, step 69), both worlds of three dynamic bodies with
+/// shapes, two floors and a blade across the line to another body, no impact in the step;
+/// and the geometric step opened a rapier joint by 4.2e-8 m at step 0 (seed
+/// 1798145722678880395, world 1,517, 20 bodies, one of them a position-based kinematic one).
 fn seed() -> u64 {
     match std::env::var("NHFORK_WORLDS_SEED").as_deref() {
         Ok("new") => std::time::SystemTime::now()
@@ -121,6 +132,7 @@ fn run(spec: &WorldSpec, integrator: Integrator, tally: &mut Tally) -> Result<()
             .filter(|(at, _)| *at == step)
             .filter_map(|&(_, e)| events::apply(&mut built, e))
             .next();
+        built.drive();
         let before = WorldState::of(&built);
         let stepped = catch_unwind(AssertUnwindSafe(|| {
             solver.step_world(&mut built.joints, &mut built.world, &field)
