@@ -43,7 +43,7 @@ use nhfork::joints::f64::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestError, TestRng, TestRunner};
 
 mod events;
-mod spec;
+pub(crate) mod spec;
 mod state;
 
 use spec::{Built, STEPS, WorldSpec};

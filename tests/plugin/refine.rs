@@ -3,6 +3,8 @@
 
 use nhfork::joints::f64::prelude::*;
 
+use crate::random_worlds::spec::insert_rapier_joint;
+
 /// A body of `mass` (radius of gyration `gyration`) at `at`, turned by `angle`, moving at
 /// `vel` (linear, then angular).
 fn body(mass: f64, gyration: f64, at: [f64; 3], vel: [f64; 3]) -> RigidBodyBuilder {
@@ -18,25 +20,9 @@ fn body(mass: f64, gyration: f64, at: [f64; 3], vel: [f64; 3]) -> RigidBodyBuild
         ))
 }
 
-/// Rapier's joint between `a` and `b`, its anchor `at` of the way from `a`'s origin to `b`'s.
-fn joint(world: &mut PhysicsWorld, [a, b]: [RigidBodyHandle; 2], at: f64, revolute: bool) {
-    let (pa, pb) = (*world.bodies[a].position(), *world.bodies[b].position());
-    let anchor = pa.translation + (pb.translation - pa.translation) * at;
-    let frame = |p: Pose| p.inverse() * Pose::from_translation(anchor);
-    let data: GenericJoint = if revolute {
-        RevoluteJointBuilder::new()
-            .local_anchor1(frame(pa).translation)
-            .local_anchor2(frame(pb).translation)
-            .build()
-            .into()
-    } else {
-        FixedJointBuilder::new()
-            .local_frame1(frame(pa))
-            .local_frame2(frame(pb))
-            .build()
-            .into()
-    };
-    world.impulse_joints.insert(a, b, data, true);
+/// Rapier's joint between `a` and `b`, as the random worlds make it.
+fn joint(world: &mut PhysicsWorld, bodies: [RigidBodyHandle; 2], at: f64, revolute: bool) {
+    insert_rapier_joint(world, bodies, at, revolute);
 }
 
 /// Issue 22's world A (seed 1798135421579858127, world 1,424 of 2,000, shrunk): a 31.7 kg body

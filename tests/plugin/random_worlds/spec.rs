@@ -351,39 +351,50 @@ impl WorldSpec {
         let n = built.bodies.len();
         for j in &self.joints {
             let [a, b] = j.bodies.map(|i| built.bodies[i.index(n)]);
-            // Contacts of bodies on rapier's joints leave knife edges off under the projection
-            // (left undone: see the module's guide), so such a pair has no colliders here, but
-            // for a survey (`NHFORK_WORLDS_SHAPED_JOINTS`).
+            // Rapier's joints between bodies with colliders may open in the geometric step's
+            // first step (left undone: see the module's guide), so such a pair has no
+            // colliders here, but for a survey (`NHFORK_WORLDS_SHAPED_JOINTS`).
             let shaped = |h: RigidBodyHandle| !world.bodies[h].colliders().is_empty();
             let survey = std::env::var("NHFORK_WORLDS_SHAPED_JOINTS").is_ok();
             if a == b || (!survey && (shaped(a) || shaped(b))) {
                 continue;
             }
             let (pa, pb) = (*world.bodies[a].position(), *world.bodies[b].position());
-            let anchor = pa.translation + (pb.translation - pa.translation) * j.at;
-            let frame = |p: Pose| p.inverse() * Pose::from_translation(anchor);
-            let data: GenericJoint = if j.revolute {
-                RevoluteJointBuilder::new()
-                    .local_anchor1(frame(pa).translation)
-                    .local_anchor2(frame(pb).translation)
-                    .build()
-                    .into()
-            } else {
-                FixedJointBuilder::new()
-                    .local_frame1(frame(pa))
-                    .local_frame2(frame(pb))
-                    .build()
-                    .into()
-            };
+            let (handle, anchor) = insert_rapier_joint(world, [a, b], j.at, j.revolute);
             for (h, p) in [(a, pa), (b, pb)] {
                 let e = built.extent.entry(h).or_default();
                 *e = e.max((anchor - p.translation).length());
             }
-            built
-                .rapier_joints
-                .push(world.impulse_joints.insert(a, b, data, true));
+            built.rapier_joints.push(handle);
         }
     }
+}
+
+/// Rapier's revolute or fixed joint between `a` and `b` as they stand, its anchor `at` of the
+/// way from `a`'s origin to `b`'s, where both bodies' frames meet: its handle and the anchor.
+pub(crate) fn insert_rapier_joint(
+    world: &mut PhysicsWorld,
+    [a, b]: [RigidBodyHandle; 2],
+    at: f64,
+    revolute: bool,
+) -> (ImpulseJointHandle, Vector) {
+    let (pa, pb) = (*world.bodies[a].position(), *world.bodies[b].position());
+    let anchor = pa.translation + (pb.translation - pa.translation) * at;
+    let frame = |p: Pose| p.inverse() * Pose::from_translation(anchor);
+    let data: GenericJoint = if revolute {
+        RevoluteJointBuilder::new()
+            .local_anchor1(frame(pa).translation)
+            .local_anchor2(frame(pb).translation)
+            .build()
+            .into()
+    } else {
+        FixedJointBuilder::new()
+            .local_frame1(frame(pa))
+            .local_frame2(frame(pb))
+            .build()
+            .into()
+    };
+    (world.impulse_joints.insert(a, b, data, true), anchor)
 }
 
 fn insert_body(
