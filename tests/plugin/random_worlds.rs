@@ -267,16 +267,9 @@ fn every_step_of_a_random_world_succeeds_held_or_fails_named_and_undone() {
 /// scale and its floor). A second solve of what it leaves holds it.
 #[test]
 fn a_welded_group_of_unequal_masses_near_rest_holds_its_knife_edges() {
-    use spec::{BladeSpec, BodySpec, Event, JointSpec, Kind, KnifeSpec, Pick, Shape, Target};
-    let body = |mass, gyration, jitter, angle, vel, force| BodySpec {
-        kind: Kind::Dynamic,
-        mass,
-        gyration,
-        jitter,
-        angle,
-        vel,
-        force,
-        shape: Shape::None,
+    use spec::{BladeSpec, BodySpec, Event, JointSpec, KnifeSpec, Pick, Shape, Target};
+    let body = |mass, gyration, jitter, angle, vel, force| {
+        BodySpec::dynamic(mass, gyration, jitter, angle, vel, force, Shape::None)
     };
     let knife = |body, blade, point| KnifeSpec {
         body: Pick::At(body),
@@ -549,17 +542,8 @@ fn a_welded_pair_turning_on_a_pinned_body_at_a_long_step_stays_welded() {
 /// second solve after the projection with contacts (`refine.rs`) holds it.
 #[test]
 fn a_light_skate_at_rest_beside_a_heavy_box_on_the_floor_holds_its_blade() {
-    use spec::{BladeSpec, BodySpec, Event, Kind, KnifeSpec, Pick, Shape};
-    let body = |mass, gyration, jitter, angle, vel, force, shape| BodySpec {
-        kind: Kind::Dynamic,
-        mass,
-        gyration,
-        jitter,
-        angle,
-        vel,
-        force,
-        shape,
-    };
+    use spec::{BladeSpec, BodySpec, Event, KnifeSpec, Pick, Shape};
+    let body = BodySpec::dynamic;
     let spec = WorldSpec {
         bodies: vec![
             body(

@@ -44,6 +44,31 @@ pub struct BodySpec {
     pub shape: Shape,
 }
 
+impl BodySpec {
+    /// A dynamic body (the generator's, before it draws the kind; the shrunk worlds' of the
+    /// regression tests).
+    pub fn dynamic(
+        mass: f64,
+        gyration: f64,
+        jitter: [f64; 2],
+        angle: f64,
+        vel: [f64; 3],
+        force: [f64; 3],
+        shape: Shape,
+    ) -> Self {
+        Self {
+            kind: Kind::Dynamic,
+            mass,
+            gyration,
+            jitter,
+            angle,
+            vel,
+            force,
+            shape,
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug)]
 pub enum BladeSpec {
     Fixed(f64),
@@ -159,13 +184,7 @@ fn body() -> impl Strategy<Value = BodySpec> {
         .prop_map(
             |(kind, mass, gyration, jitter, angle, vel, force, shape)| BodySpec {
                 kind,
-                mass,
-                gyration,
-                jitter,
-                angle,
-                vel,
-                force,
-                shape,
+                ..BodySpec::dynamic(mass, gyration, jitter, angle, vel, force, shape)
             },
         )
 }
