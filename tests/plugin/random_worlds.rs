@@ -25,10 +25,11 @@
 //!
 //! Known faults, left undone (issue 22): rapier's joints are not put between bodies with
 //! colliders (`NHFORK_WORLDS_SHAPED_JOINTS=1` puts them there: 12 of seed 1's 4,000 runs
-//! fail, every one a rapier joint opened by the geometric step's first step, by 1.5e-8 to
-//! 0.18 m; with the pair's contacts turned off, `contacts_enabled(false)`, most still fail:
-//! the pair's contacts are not their cause, which is not found); and new seeds still find
-//! faults (see `seed`). `NHFORK_WORLDS_SURVEY=1`
+//! failed, every one a rapier joint opened by the geometric step's first step, by 1.5e-8 to
+//! 0.18 m, because rapier's broad phase held no collider before rapier's first step (now
+//! filled, `tests/plugin/world_contacts.rs`); one still fails, world 1,732, a revolute opened
+//! by 1.5e-8 m in the first step, against the bound of 1e-8); and new seeds still find faults
+//! (see `seed`). `NHFORK_WORLDS_SURVEY=1`
 //! lists every failing world instead of stopping at the first, and `NHFORK_WORLDS_ONLY=<k>`
 //! runs only the k-th (`NHFORK_WORLDS_TRACE=1` prints its steps). Rapier's joints that the solver does not take are soft,
 //! rapier's own: their gaps are not checked.

@@ -81,7 +81,11 @@ fn a_box_sliding_on_a_floor_slows_at_mu_g_until_it_stops() {
     // the landing step went in (1.3 mm) by a normal force, which friction follows.
     assert!(worst < 1e-12, "{worst:e}");
     assert!(v1 < v0, "{v1}");
-    assert_eq!(world.bodies[b].linvel().x, 0.0, "it stopped");
+    // Stopped: since the first step's search sees the floor (the broad phase filled before
+    // it), the stopped box's velocity is no longer exactly 0 but round-off of its support,
+    // measured within ±5e-60 m/s over the steps after it stops; before, it was 0.0.
+    let v = world.bodies[b].linvel().x;
+    assert!(v.abs() < 1e-50, "it stopped: {v:e}");
 }
 
 /// On an incline of 20° a box held by μ = 0.5 > tan 20° = 0.364 stays put; with μ = 0.2 it

@@ -507,3 +507,54 @@ fn a_hitch_with_contacts_off_keeps_its_bodies_from_touching() {
     // Measured: 9.5e-16 m.
     assert!(worst < 1e-12, "the hitch opened by {worst:e}");
 }
+
+/// The distance between the two ends of a rapier joint's anchor, `a1` on `b1` and `a2` on
+/// `b2` (their local points).
+fn hitch_gap(world: &PhysicsWorld, [b1, b2]: [RigidBodyHandle; 2], [a1, a2]: [Vector; 2]) -> f64 {
+    let p1 = world.bodies[b1].position() * a1;
+    let p2 = world.bodies[b2].position() * a2;
+    (p1 - p2).length()
+}
+
+/// A sleigh towing a trailer on a revolute meets a wall in the world's first step: rapier's
+/// broad phase holds no collider before rapier has stepped, so the joints' search must put
+/// them in, or it finds no contact and rapier's own solver pushes the sleigh back in the
+/// drift, opening the hitch (issue 22: 12 of 4,000 random worlds, up to 0.18 m; here 6.7e-3
+/// m, with no impact met, without the fix). Measured with it: 3.3e-16 m over the first five
+/// steps, and two impacts in the first.
+#[test]
+fn a_hitch_meeting_a_wall_in_the_worlds_first_step_stays_closed() {
+    let mut world = top_down(1.0 / 60.0);
+    let mut joints = NonholonomicJointSet::new();
+    let s = sleigh(&mut world, &mut joints, Vector::ZERO, Vector::new(1.0, 0.0));
+    let trailer = body(
+        &mut world,
+        Vector::new(-0.9, 0.0),
+        Vector::new(1.0, 0.0),
+        ColliderBuilder::cuboid(0.3, 0.2).density(1.0 / 0.24),
+    );
+    let anchors = [Vector::new(-0.5, 0.0), Vector::new(0.4, 0.0)];
+    let hitch = RevoluteJointBuilder::new()
+        .local_anchor1(anchors[0])
+        .local_anchor2(anchors[1]);
+    world.impulse_joints.insert(s, trailer, hitch, true);
+    world.insert(
+        RigidBodyBuilder::fixed().translation(Vector::new(0.91, 0.0)),
+        ColliderBuilder::cuboid(0.5, 1.0)
+            .restitution(1.0)
+            .friction(0.0),
+    );
+    let mut solver = NonholonomicSolver::new();
+    let (mut worst, mut first_impacts) = (0.0f64, 0);
+    for n in 0..5 {
+        solver
+            .step_world(&mut joints, &mut world, &())
+            .unwrap_or_else(|e| panic!("step {n}: {e}"));
+        if n == 0 {
+            first_impacts = solver.impacts().len();
+        }
+        worst = worst.max(hitch_gap(&world, [s, trailer], anchors));
+    }
+    assert!(worst < 1e-12, "the hitch opened by {worst:e} m");
+    assert!(first_impacts > 0, "the first step meets the wall");
+}

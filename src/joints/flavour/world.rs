@@ -151,15 +151,30 @@ impl NonholonomicSolver {
         self.check_multibody_joints(joints, multibody_joints)?;
         // Before the search for contacts, which reads the bodies' velocities.
         self.transaction.begin(bodies, joints)?;
-        let world = WorldMut {
-            bodies,
-            colliders,
+        let mut world = WorldMut {
+            bodies: &mut *bodies,
+            colliders: &mut *colliders,
             impulse_joints,
             broad_phase,
             narrow_phase,
             hooks,
         };
-        let contacts = self.contacts_in_reach(joints, world, params, gravity);
+        let mut contacts = self.contacts_in_reach(joints, world, params, gravity);
+        if contacts.missed_unstepped_colliders() {
+            // Rapier's broad phase has not seen every collider: put them all in, and search again.
+            for (h, co) in colliders.iter().filter(|(_, co)| co.is_enabled()) {
+                broad_phase.set_aabb(params, h, co.compute_aabb());
+            }
+            world = WorldMut {
+                bodies: &mut *bodies,
+                colliders: &mut *colliders,
+                impulse_joints,
+                broad_phase,
+                narrow_phase,
+                hooks,
+            };
+            contacts = self.contacts_in_reach(joints, world, params, gravity);
+        }
         let rapier_step = |b: &mut RigidBodySet, ij: &mut ImpulseJointSet, g: Vector| {
             pipeline.step(
                 g,

@@ -64,6 +64,10 @@ pub(crate) struct WorldContacts {
     moving: Vec<RigidBodyHandle>,
     /// The bodies of the pairs' sides, sorted (see [`ContactField::may_touch`]).
     touching: Vec<RigidBodyHandle>,
+    /// A searched collider was not in rapier's broad phase, which rapier fills only inside
+    /// its step: the search missed what rapier has not yet stepped (a world's first step, a
+    /// collider added since).
+    unseen: bool,
 }
 
 /// How far a step of `h` may take any point of a collider of a body moving at `speed` and
@@ -121,6 +125,11 @@ impl WorldContacts {
         self.touching = bodies.collect();
         self.touching.sort_by_key(|h| h.into_raw_parts());
         self.touching.dedup();
+    }
+
+    /// Whether a searched collider was not in rapier's broad phase (see `unseen`).
+    pub(super) fn missed_unstepped_colliders(&self) -> bool {
+        self.unseen
     }
 
     /// The bodies whose contacts the joints solve this step.
@@ -243,11 +252,14 @@ impl Finder<'_, '_> {
                 + co.shape().compute_local_bounding_sphere().radius;
             let reach = reach_of(speed, spin, radius, self.gravity, self.h) + self.margin;
             let aabb = co.compute_aabb().loosened(reach);
+            let mut seen = false;
             for (oh, other) in pipeline.intersect_aabb_conservative(aabb) {
+                seen |= oh == ch;
                 if other.parent() != Some(body) && self.may_touch(ch, co, oh, other) {
                     self.pair(body, ch, co, oh, other);
                 }
             }
+            self.contacts.unseen |= !seen;
         }
     }
 
