@@ -11,3 +11,4 @@ mod joints;
 pub mod skid;
 mod sleigh;
 mod walls;
+mod world;

@@ -213,7 +213,7 @@ impl Sets {
             bodies,
             colliders: &mut self.colliders,
             impulse_joints: &self.impulse_joints,
-            broad_phase: &self.broad_phase,
+            broad_phase: &mut self.broad_phase,
             narrow_phase: &self.narrow_phase,
             hooks: &(),
         };

@@ -6,7 +6,7 @@ use super::apply::StepInputs;
 use super::forces::{ForceField, Widened};
 use super::rapier::math::Vector;
 use super::rapier::prelude::{
-    BroadPhaseBvh, CCDSolver, ColliderHandle, ColliderSet, EventHandler, ImpulseJointSet,
+    BroadPhaseBvh, CCDSolver, Collider, ColliderHandle, ColliderSet, EventHandler, ImpulseJointSet,
     IntegrationParameters, InteractionGroups, IslandManager, MultibodyJointSet, NarrowPhase,
     PhysicsHooks, PhysicsPipeline, PhysicsWorld, RigidBodyHandle, RigidBodySet, SoftBodySet,
 };
@@ -19,7 +19,8 @@ pub(crate) struct WorldMut<'a> {
     pub bodies: &'a mut RigidBodySet,
     pub colliders: &'a mut ColliderSet,
     pub impulse_joints: &'a ImpulseJointSet,
-    pub broad_phase: &'a BroadPhaseBvh,
+    /// Filled with every collider when rapier has not stepped them in yet.
+    pub broad_phase: &'a mut BroadPhaseBvh,
     pub narrow_phase: &'a NarrowPhase,
     /// The user's hooks: a pair they filter out is not a contact.
     pub hooks: &'a dyn PhysicsHooks,
@@ -151,30 +152,15 @@ impl NonholonomicSolver {
         self.check_multibody_joints(joints, multibody_joints)?;
         // Before the search for contacts, which reads the bodies' velocities.
         self.transaction.begin(bodies, joints)?;
-        let mut world = WorldMut {
+        let world = WorldMut {
             bodies: &mut *bodies,
             colliders: &mut *colliders,
             impulse_joints,
-            broad_phase,
+            broad_phase: &mut *broad_phase,
             narrow_phase,
             hooks,
         };
-        let mut contacts = self.contacts_in_reach(joints, world, params, gravity);
-        if contacts.missed_unstepped_colliders() {
-            // Rapier's broad phase has not seen every collider: put them all in, and search again.
-            for (h, co) in colliders.iter().filter(|(_, co)| co.is_enabled()) {
-                broad_phase.set_aabb(params, h, co.compute_aabb());
-            }
-            world = WorldMut {
-                bodies: &mut *bodies,
-                colliders: &mut *colliders,
-                impulse_joints,
-                broad_phase,
-                narrow_phase,
-                hooks,
-            };
-            contacts = self.contacts_in_reach(joints, world, params, gravity);
-        }
+        let contacts = self.contacts_in_reach(joints, world, params, gravity);
         let rapier_step = |b: &mut RigidBodySet, ij: &mut ImpulseJointSet, g: Vector| {
             pipeline.step(
                 g,
@@ -216,24 +202,36 @@ impl NonholonomicSolver {
             hooks,
         } = world;
         give_mass(joints, bodies, colliders);
-        let parts = WorldParts {
-            bodies,
-            colliders,
-            impulse_joints,
-            broad_phase,
-            narrow_phase,
-            hooks,
-        };
         let held = &self.held;
-        let contacts = WorldContacts::new(
-            joints,
-            parts,
-            params.dt,
-            gravity,
-            params.prediction_distance(),
-            self.every_contact,
-            &|h, c| held.get(&h).copied().unwrap_or(c.solver_groups()),
-        );
+        let every_contact = self.every_contact;
+        let search = |bodies: &RigidBodySet, colliders: &ColliderSet, broad_phase: &BroadPhaseBvh| {
+            let parts = WorldParts {
+                bodies,
+                colliders,
+                impulse_joints,
+                broad_phase,
+                narrow_phase,
+                hooks,
+            };
+            WorldContacts::new(
+                joints,
+                parts,
+                params.dt,
+                gravity,
+                params.prediction_distance(),
+                every_contact,
+                &|h, c: &Collider| held.get(&h).copied().unwrap_or(c.solver_groups()),
+            )
+        };
+        let mut contacts = search(bodies, colliders, broad_phase);
+        if contacts.missed_unstepped_colliders() {
+            // Rapier fills its broad phase only in its step (a world's first, or a collider
+            // added since): put every collider in, and search again.
+            for (h, co) in colliders.iter().filter(|(_, co)| co.is_enabled()) {
+                broad_phase.set_aabb(params, h, co.compute_aabb());
+            }
+            contacts = search(bodies, colliders, broad_phase);
+        }
         give_mass_to(contacts.moving_bodies(), bodies, colliders);
         self.hold_colliders(contacts.moving_bodies(), bodies, colliders);
         contacts
