@@ -516,6 +516,58 @@ fn hitch_gap(world: &PhysicsWorld, [b1, b2]: [RigidBodyHandle; 2], [a1, a2]: [Ve
     (p1 - p2).length()
 }
 
+/// A sleigh at the origin moving at 1 m/s along x, towing a trailer on a revolute; the
+/// hitch's anchors on the two bodies.
+fn towing_sleigh(
+    world: &mut PhysicsWorld,
+    joints: &mut NonholonomicJointSet,
+) -> ([RigidBodyHandle; 2], [Vector; 2]) {
+    let s = sleigh(world, joints, Vector::ZERO, Vector::new(1.0, 0.0));
+    let trailer = body(
+        world,
+        Vector::new(-0.9, 0.0),
+        Vector::new(1.0, 0.0),
+        ColliderBuilder::cuboid(0.3, 0.2).density(1.0 / 0.24),
+    );
+    let anchors = [Vector::new(-0.5, 0.0), Vector::new(0.4, 0.0)];
+    let hitch = RevoluteJointBuilder::new()
+        .local_anchor1(anchors[0])
+        .local_anchor2(anchors[1]);
+    world.impulse_joints.insert(s, trailer, hitch, true);
+    ([s, trailer], anchors)
+}
+
+/// A fixed wall whose face is at `x`, elastic and without friction.
+fn wall_at(world: &mut PhysicsWorld, x: f64) {
+    world.insert(
+        RigidBodyBuilder::fixed().translation(Vector::new(x + 0.5, 0.0)),
+        ColliderBuilder::cuboid(0.5, 1.0)
+            .restitution(1.0)
+            .friction(0.0),
+    );
+}
+
+/// The widest the hitch opens over `steps` steps, and the impacts of the first of them.
+fn hitch_over(
+    world: &mut PhysicsWorld,
+    joints: &mut NonholonomicJointSet,
+    solver: &mut NonholonomicSolver,
+    (bodies, anchors): ([RigidBodyHandle; 2], [Vector; 2]),
+    steps: usize,
+) -> (f64, usize) {
+    let (mut worst, mut first_impacts) = (0.0f64, 0);
+    for n in 0..steps {
+        solver
+            .step_world(joints, world, &())
+            .unwrap_or_else(|e| panic!("step {n}: {e}"));
+        if n == 0 {
+            first_impacts = solver.impacts().len();
+        }
+        worst = worst.max(hitch_gap(world, bodies, anchors));
+    }
+    (worst, first_impacts)
+}
+
 /// A sleigh towing a trailer on a revolute meets a wall in the world's first step: rapier's
 /// broad phase holds no collider before rapier has stepped, so the joints' search must put
 /// them in, or it finds no contact and rapier's own solver pushes the sleigh back in the
@@ -526,35 +578,32 @@ fn hitch_gap(world: &PhysicsWorld, [b1, b2]: [RigidBodyHandle; 2], [a1, a2]: [Ve
 fn a_hitch_meeting_a_wall_in_the_worlds_first_step_stays_closed() {
     let mut world = top_down(1.0 / 60.0);
     let mut joints = NonholonomicJointSet::new();
-    let s = sleigh(&mut world, &mut joints, Vector::ZERO, Vector::new(1.0, 0.0));
-    let trailer = body(
-        &mut world,
-        Vector::new(-0.9, 0.0),
-        Vector::new(1.0, 0.0),
-        ColliderBuilder::cuboid(0.3, 0.2).density(1.0 / 0.24),
-    );
-    let anchors = [Vector::new(-0.5, 0.0), Vector::new(0.4, 0.0)];
-    let hitch = RevoluteJointBuilder::new()
-        .local_anchor1(anchors[0])
-        .local_anchor2(anchors[1]);
-    world.impulse_joints.insert(s, trailer, hitch, true);
-    world.insert(
-        RigidBodyBuilder::fixed().translation(Vector::new(0.91, 0.0)),
-        ColliderBuilder::cuboid(0.5, 1.0)
-            .restitution(1.0)
-            .friction(0.0),
-    );
+    let towing = towing_sleigh(&mut world, &mut joints);
+    wall_at(&mut world, 0.41);
     let mut solver = NonholonomicSolver::new();
-    let (mut worst, mut first_impacts) = (0.0f64, 0);
-    for n in 0..5 {
-        solver
-            .step_world(&mut joints, &mut world, &())
-            .unwrap_or_else(|e| panic!("step {n}: {e}"));
-        if n == 0 {
-            first_impacts = solver.impacts().len();
-        }
-        worst = worst.max(hitch_gap(&world, [s, trailer], anchors));
-    }
+    let (worst, first_impacts) = hitch_over(&mut world, &mut joints, &mut solver, towing, 5);
     assert!(worst < 1e-12, "the hitch opened by {worst:e} m");
     assert!(first_impacts > 0, "the first step meets the wall");
+}
+
+/// The same wall set down between steps, 0.01 m ahead of the sleigh after five: a collider
+/// on a body without joints, which rapier's broad phase holds only from rapier's next step.
+/// The search must notice the collider rapier's tree lacks and put it in. Without that: the
+/// hitch opened by 6.7e-3 m and no impact was met; with it: 3.3e-16 m over five steps, two
+/// impacts in the first.
+#[test]
+fn a_wall_set_down_between_steps_ahead_of_a_hitch_is_met_by_the_joints() {
+    let mut world = top_down(1.0 / 60.0);
+    let mut joints = NonholonomicJointSet::new();
+    let towing = towing_sleigh(&mut world, &mut joints);
+    let mut solver = NonholonomicSolver::new();
+    hitch_over(&mut world, &mut joints, &mut solver, towing, 5);
+    let nose = world.bodies[towing.0[0]].translation().x + 0.4;
+    wall_at(&mut world, nose + 0.01);
+    let (worst, first_impacts) = hitch_over(&mut world, &mut joints, &mut solver, towing, 5);
+    assert!(worst < 1e-12, "the hitch opened by {worst:e} m");
+    assert!(
+        first_impacts > 0,
+        "the step after the wall was set down meets it"
+    );
 }

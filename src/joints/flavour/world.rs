@@ -10,7 +10,7 @@ use super::rapier::prelude::{
     IntegrationParameters, InteractionGroups, IslandManager, MultibodyJointSet, NarrowPhase,
     PhysicsHooks, PhysicsPipeline, PhysicsWorld, RigidBodyHandle, RigidBodySet, SoftBodySet,
 };
-use super::world_contacts::{WorldContacts, WorldParts};
+use super::world_contacts::{WorldContacts, WorldParts, broad_phase_lacks_colliders};
 use super::{NonholonomicError, NonholonomicJointSet, NonholonomicSolver};
 
 /// The parts of rapier's world that [`NonholonomicSolver::contacts_in_reach`] reads, and
@@ -223,13 +223,14 @@ impl NonholonomicSolver {
                 &|h, c: &Collider| held.get(&h).copied().unwrap_or(c.solver_groups()),
             )
         };
+        // Rapier fills its broad phase only in its step: a world's first, a collider added
+        // since, or (found by the search) a searched body moved far since, is put in here.
+        if broad_phase_lacks_colliders(broad_phase, narrow_phase, bodies, colliders) {
+            fill_broad_phase(broad_phase, colliders, params);
+        }
         let mut contacts = search(bodies, colliders, broad_phase);
         if contacts.missed_unstepped_colliders() {
-            // Rapier fills its broad phase only in its step (a world's first, or a collider
-            // added since): put every collider in, and search again.
-            for (h, co) in colliders.iter().filter(|(_, co)| co.is_enabled()) {
-                broad_phase.set_aabb(params, h, co.compute_aabb());
-            }
+            fill_broad_phase(broad_phase, colliders, params);
             contacts = search(bodies, colliders, broad_phase);
         }
         give_mass_to(contacts.moving_bodies(), bodies, colliders);
@@ -323,6 +324,21 @@ fn give_mass_to<'h>(
             .is_some_and(|b| b.is_dynamic() && b.mass() == 0.0);
         if let Some(rb) = bodies.get_mut(body).filter(|_| massless) {
             rb.recompute_mass_properties_from_colliders(colliders);
+        }
+    }
+}
+
+/// Every enabled collider's box put into rapier's broad phase as it is now (those rapier
+/// would skip for a box that is not finite are skipped too).
+fn fill_broad_phase(
+    broad_phase: &mut BroadPhaseBvh,
+    colliders: &ColliderSet,
+    params: &IntegrationParameters,
+) {
+    for (h, co) in colliders.iter_enabled() {
+        let aabb = co.compute_aabb();
+        if aabb.mins.is_finite() && aabb.maxs.is_finite() {
+            broad_phase.set_aabb(params, h, aabb);
         }
     }
 }
