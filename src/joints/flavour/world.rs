@@ -26,6 +26,20 @@ pub(crate) struct WorldMut<'a> {
     pub hooks: &'a dyn PhysicsHooks,
 }
 
+impl WorldMut<'_> {
+    /// The parts the search for contacts reads.
+    fn parts(&self) -> WorldParts<'_> {
+        WorldParts {
+            bodies: self.bodies,
+            colliders: self.colliders,
+            impulse_joints: self.impulse_joints,
+            broad_phase: self.broad_phase,
+            narrow_phase: self.narrow_phase,
+            hooks: self.hooks,
+        }
+    }
+}
+
 impl NonholonomicSolver {
     /// One step of rapier's `world` with the joints: [`Self::step_with_contacts`] with the
     /// world's gravity, parameters and sets, `field`'s forces (`&()` for none), and every
@@ -193,46 +207,32 @@ impl NonholonomicSolver {
         params: &IntegrationParameters,
         gravity: Vector,
     ) -> WorldContacts {
-        let WorldMut {
-            bodies,
-            colliders,
-            impulse_joints,
-            broad_phase,
-            narrow_phase,
-            hooks,
-        } = world;
-        give_mass(joints, bodies, colliders);
+        give_mass(joints, world.bodies, world.colliders);
         let held = &self.held;
-        let every_contact = self.every_contact;
-        let search = |bodies: &RigidBodySet, colliders: &ColliderSet, broad_phase: &BroadPhaseBvh| {
-            let parts = WorldParts {
-                bodies,
-                colliders,
-                impulse_joints,
-                broad_phase,
-                narrow_phase,
-                hooks,
-            };
+        let search = |world: &WorldMut| {
             WorldContacts::new(
                 joints,
-                parts,
+                world.parts(),
                 params.dt,
                 gravity,
                 params.prediction_distance(),
-                every_contact,
+                self.every_contact,
                 &|h, c: &Collider| held.get(&h).copied().unwrap_or(c.solver_groups()),
             )
         };
         // Rapier fills its broad phase only in its step: a world's first, a collider added
         // since, or (found by the search) a searched body moved far since, is put in here.
-        if broad_phase_lacks_colliders(broad_phase, narrow_phase, bodies, colliders) {
-            fill_broad_phase(broad_phase, colliders, params);
+        if broad_phase_lacks_colliders(world.parts()) {
+            fill_broad_phase(world.broad_phase, world.colliders, params);
         }
-        let mut contacts = search(bodies, colliders, broad_phase);
+        let mut contacts = search(&world);
         if contacts.missed_unstepped_colliders() {
-            fill_broad_phase(broad_phase, colliders, params);
-            contacts = search(bodies, colliders, broad_phase);
+            fill_broad_phase(world.broad_phase, world.colliders, params);
+            contacts = search(&world);
         }
+        let WorldMut {
+            bodies, colliders, ..
+        } = world;
         give_mass_to(contacts.moving_bodies(), bodies, colliders);
         self.hold_colliders(contacts.moving_bodies(), bodies, colliders);
         contacts

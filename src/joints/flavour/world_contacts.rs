@@ -31,15 +31,10 @@ pub(super) struct WorldParts<'a> {
 /// Whether rapier's broad phase lacks an enabled collider: one added or enabled since
 /// rapier's last step, or every one before its first (rapier fills the tree only in its
 /// step). A collider in a slot freed and reused since is not told apart.
-pub(super) fn broad_phase_lacks_colliders(
-    broad_phase: &BroadPhaseBvh,
-    narrow_phase: &NarrowPhase,
-    bodies: &RigidBodySet,
-    colliders: &ColliderSet,
-) -> bool {
-    let dispatcher = narrow_phase.query_dispatcher();
-    let filter = QueryFilter::default();
-    let tree = (broad_phase.as_query_pipeline(dispatcher, bodies, colliders, filter)).bvh;
+pub(super) fn broad_phase_lacks_colliders(world: WorldParts) -> bool {
+    let dispatcher = world.narrow_phase.query_dispatcher();
+    let (bodies, colliders, filter) = (world.bodies, world.colliders, QueryFilter::default());
+    let tree = (world.broad_phase.as_query_pipeline(dispatcher, bodies, colliders, filter)).bvh;
     (colliders.iter_enabled()).any(|(h, _)| tree.leaf_node(h.into_raw_parts().0).is_none())
 }
 
