@@ -54,3 +54,46 @@ fn a_sleeping_skate_woken_by_rapiers_drift_keeps_its_blade() {
         );
     }
 }
+
+/// A body asleep on a knife edge along x (its group's other body awake, at rest, about to
+/// sleep: its blade along the line to the first), and a field pushing it across its blade.
+fn kicked_world() -> (PhysicsWorld, NonholonomicJointSet, [RigidBodyHandle; 2]) {
+    let mut world = super::world::empty(Vector::ZERO, 60.0);
+    let mass = MassProperties::new(Vector::ZERO, 1.0, 0.1);
+    let sleeper = world.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .additional_mass_properties(mass)
+            .sleeping(true),
+    );
+    let lead = world.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(Vector::new(2.0, 0.0))
+            .additional_mass_properties(mass),
+    );
+    // Rapier puts the lead to sleep at the end of its first step.
+    world.bodies[lead].activation_mut().time_until_sleep = 0.0;
+    let mut joints = NonholonomicJointSet::new();
+    joints.insert(KnifeEdge::new(sleeper, Blade::Fixed(Vector::X)));
+    joints.insert(KnifeEdge::new(lead, Blade::AlongLineTo(sleeper)));
+    (world, joints, [sleeper, lead])
+}
+
+/// Issue 22's sleeping body kicked by the field (seeds 1798145672859563675, world 1,079, and
+/// 1798145741989325012, world 956, both at 0.49 and 0.09 m/s): the projection's kick gave a
+/// sleeping body of an awake group the field's velocity and left it asleep; rapier's drift
+/// put the group's other body to sleep, and the projection left the group, all asleep,
+/// unsolved, the kick's velocity across the blade.
+#[test]
+fn a_sleeping_body_the_field_kicks_wakes_and_keeps_its_blade() {
+    let (mut world, mut joints, [sleeper, _]) = kicked_world();
+    let push = move |b: RigidBodyHandle, _: &BodyPoses| {
+        let f = if b == sleeper { 6.0 } else { 0.0 };
+        (Vector::new(0.0, f), 0.0)
+    };
+    let mut solver = NonholonomicSolver::with_integrator(Integrator::Projection);
+    solver.step_world(&mut joints, &mut world, &push).unwrap();
+    let across = world.bodies[sleeper].linvel().y;
+    // Measured 0 m/s; left asleep, the sleeper kept the kick's 0.1 m/s across its blade.
+    assert!(across.abs() <= 1e-15, "{across:.3e} m/s across the blade");
+    assert!(world.bodies[sleeper].linvel().x == 0.0);
+}

@@ -834,9 +834,7 @@ impl NonholonomicSolver {
             .field_kick(h, field);
             for k in flat {
                 if self.groups.dynamic[k] {
-                    let (rb, v) = (&mut bodies[self.groups.bodies[k]], self.out[k]);
-                    rb.set_linvel(Vector::new(real(v.lin.x), real(v.lin.y)), false);
-                    rb.set_angvel(real(v.ang), false);
+                    super::sleep::set_kicked(&mut bodies[self.groups.bodies[k]], self.out[k]);
                 }
             }
         }

@@ -9,8 +9,16 @@
 //! kick zero: unsolved, a knife edge kept all of rapier's 0.15 m/s across it. (Ended as the
 //! projection ends, the yard's 1 × 9 lost rank in step 520.) Its rapier joints, which the
 //! drift moved open, are not closed until its next step.
+//!
+//! The projection's kick by the field before rapier's step wakes a sleeping body of an awake
+//! group that it moves: left asleep, rapier kept the kick's velocity on it, and when its
+//! drift put the group's other bodies to sleep the projection left the group (all asleep)
+//! unsolved, a knife edge 0.49 m/s off (issue 22).
 
-use super::rapier::prelude::RigidBodySet;
+use super::rapier::math::Vector;
+use super::rapier::prelude::{RigidBody, RigidBodySet};
+use super::real;
+use super::snapshot::Vel;
 use super::solver::{NonholonomicSolver, SleepWatch};
 
 impl SleepWatch {
@@ -61,4 +69,12 @@ impl NonholonomicSolver {
             self.active[gi] |= woke;
         }
     }
+}
+
+/// Gives a dynamic body the velocity `v` of the projection's field kick, waking it if it
+/// sleeps and `v` moves it (an awake body's sleep timer is left alone).
+pub(super) fn set_kicked(rb: &mut RigidBody, v: Vel) {
+    let wake = rb.is_sleeping();
+    rb.set_linvel(Vector::new(real(v.lin.x), real(v.lin.y)), wake);
+    rb.set_angvel(real(v.ang), wake);
 }
