@@ -24,12 +24,10 @@
 //! are given, before each step, the next position their velocity makes.
 //!
 //! Known faults, left undone (issue 22): rapier's joints are not put between bodies with
-//! colliders (`NHFORK_WORLDS_SHAPED_JOINTS=1` puts them there: 12 of seed 1's 4,000 runs
-//! failed, every one a rapier joint opened by the geometric step's first step, by 1.5e-8 to
-//! 0.18 m, because rapier's broad phase held no collider before rapier's first step (now
-//! filled, `tests/plugin/world_contacts.rs`); one still fails, world 1,732, a revolute opened
-//! by 1.5e-8 m in the first step, against the bound of 1e-8); and new seeds still find faults
-//! (see `seed`). `NHFORK_WORLDS_SURVEY=1`
+//! colliders (`NHFORK_WORLDS_SHAPED_JOINTS=1` puts them there: of seed 1's 10,000 worlds one
+//! still fails, world 1,732, a fixed joint between two dynamic bodies opened by the geometric
+//! step's first step by 1.49e-8 m and 1.8e-9 rad, against the bound of 1e-8); and new seeds
+//! still find faults (see `seed`). `NHFORK_WORLDS_SURVEY=1`
 //! lists every failing world instead of stopping at the first, and `NHFORK_WORLDS_ONLY=<k>`
 //! runs only the k-th (`NHFORK_WORLDS_TRACE=1` prints its steps). Rapier's joints that the solver does not take are soft,
 //! rapier's own: their gaps are not checked.
@@ -61,12 +59,17 @@ const CASES: u32 = 10_000;
 /// dependency that masses 2e4 apart hid from the rank test) now fails its step with
 /// `LostRank` (`tests/plugin/refine.rs`). Of 20 new seeds after that and the kinematic
 /// bodies' fix (`tests/plugin/kinematic.rs`), spinning kinematic bodies of both kinds, 17
-/// passed; left open: the projection left a knife edge 0.49 m/s off at a speed scale of
-/// 0.57 m/s (seed 1798145672859563675, world 1,079, step 141) and 9.0e-2 at 0.12 m/s (seed
-/// 1798145741989325012, world 956, step 69), both worlds of three dynamic bodies with
-/// shapes, two floors and a blade across the line to another body, no impact in the step;
-/// and the geometric step opened a rapier joint by 4.2e-8 m at step 0 (seed
-/// 1798145722678880395, world 1,517, 20 bodies, one of them a position-based kinematic one).
+/// passed. The projection's faults among them (a knife edge left 0.49 m/s off at a speed
+/// scale of 0.57 m/s, seed 1798145672859563675, world 1,079, step 141; 9.0e-2 at 0.12 m/s,
+/// seed 1798145741989325012, world 956, step 69) were one: the field's kick left a sleeping
+/// body asleep with its velocity, and its group unsolved once rapier put the rest of it to
+/// sleep (now woken, `tests/plugin/sleep.rs`). Seed 2's world 1,658 (the geometric step
+/// left a knife edge 3.7e-6 m/s off at 1.8 m/s after an impact) passes at main 9b0c98b, why
+/// not traced (the fix above is the projection's). Left open: the geometric step opens a revolute
+/// between two dynamic bodies without colliders by 4.2e-8 m at step 0 (seed
+/// 1798145722678880395, world 1,517, 20 bodies), as it opens the shaped weld of world 1,732
+/// (see the module's doc); the start's Newton iteration, which stops when its update is below
+/// √1e-12 of the terms' scale, is suspected, not shown.
 fn seed() -> u64 {
     match std::env::var("NHFORK_WORLDS_SEED").as_deref() {
         Ok("new") => std::time::SystemTime::now()

@@ -165,7 +165,11 @@ pub fn check_success(
         tally.gap = tally.gap.max(gap.max(turn));
         if gap > GAP || turn > GAP {
             return Err(format!(
-                "a rapier joint opened by {gap:.3e} m and {turn:.3e} rad"
+                "a rapier joint of {:?} ({:?}) and {:?} ({:?}) opened by {gap:.3e} m and {turn:.3e} rad",
+                j.body1(),
+                a.body_type(),
+                j.body2(),
+                b.body_type()
             ));
         }
     }
