@@ -69,7 +69,11 @@ const CASES: u32 = 10_000;
 /// between two dynamic bodies without colliders by 4.2e-8 m at step 0 (seed
 /// 1798145722678880395, world 1,517, 20 bodies), as it opens the shaped weld of world 1,732
 /// (see the module's doc); the start's Newton iteration, which stops when its update is below
-/// √1e-12 of the terms' scale, is suspected, not shown.
+/// √1e-12 of the terms' scale, is suspected, not shown. Of 20 new seeds after the sleeping
+/// body's fix, 19 passed; left open: seed 1798154769654799590, world 5,940, step 118, the
+/// geometric step opened a weld by 3.1e-4 m: a sleeping welded pair that rapier's drift
+/// woke (a body of the world removed before the step) was ended with its velocities
+/// projected and its poses where the drift left them, one body moved and the other not.
 fn seed() -> u64 {
     match std::env::var("NHFORK_WORLDS_SEED").as_deref() {
         Ok("new") => std::time::SystemTime::now()
