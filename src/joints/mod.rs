@@ -573,6 +573,7 @@ macro_rules! flavour {
             mod apply;
             mod carry;
             mod contacts;
+            mod coulomb_lcp;
             mod coulomb_modes;
             mod delassus;
             mod drive;

@@ -273,7 +273,7 @@ fn the_projection_makes_the_full_yards_step_whose_friction_sweeps_ran_out() {
     // Gauss–Seidel sweeps still moved by 2.1e-8 after 1,000 (too many contacts to try every
     // mode). Now the modes the sweeps ended in are solved exactly and mended (a sticking
     // contact outside its cone set slipping), the answer checked against Coulomb's law. (It
-    // fails in step 366 next; for a while it failed in step 345 first: see below.)
+    // failed in step 366 next, and for a while in step 345 first: see below.)
     let config = YardConfig {
         steps: 343,
         ..YardConfig::default()
@@ -289,8 +289,8 @@ fn a_sticking_contact_outside_its_cone_slips_though_its_normal_impulse_pulls() {
     // poses, issue 22's finding D): two corners of a box on one face, their tangential rows
     // alike to 8e-4, stuck with tangential impulses of ±15.1 against normal impulses of
     // 0.024 and −0.007; the mending set the pulling one apart, and it closed at 3.1e-2 m/s.
-    // Now a sticking contact outside its cone slips first, and the law holds. (It fails in
-    // step 366 next, the same body's friction.)
+    // Now a sticking contact outside its cone slips first, and the law holds. (It failed in
+    // step 366 next, the same body's friction: see below.)
     let config = YardConfig {
         steps: 346,
         ..YardConfig::default()
@@ -301,4 +301,29 @@ fn a_sticking_contact_outside_its_cone_slips_though_its_normal_impulse_pulls() {
     // Measured: 3.3e-16 m/s, 8.8e-13 m; bounds about 3× and 11×, the other yard tests'.
     assert!(w.max_residual < 1e-15, "{w:?}");
     assert!(w.max_joint_gap < 1e-11, "{w:?}");
+}
+
+#[test]
+fn the_projection_solves_the_packed_contacts_whose_modes_it_could_not_mend() {
+    // Four rows of 2 vehicles' projection failed in step 500 (the smallest yard that failed),
+    // the full yard's in step 366: 7 contacts of packed boxes, two of them with tangential
+    // rows nearly alike (D's block 28.14, 27.88, 27.63), whose stick takes opposed tangential
+    // impulses of ±0.10 against normal ones of 0.004 and 0.002; the mending set the wrong one
+    // slipping and found no answer. Now Lemke's pivoting on the complementarity problem solves
+    // them, checked against Coulomb's law (at step 500 it sticks that contact and slips three
+    // others). Measured over 600 steps: residuals 3.3e-16 m/s, gaps 7.3e-13 and 8.8e-13 m;
+    // the bounds 3× and 11×, the other projection tests'. The penetration (0.16 and 0.18 m) is
+    // rapier's step's, which the projection meets after.
+    for (rows, per_row) in [(4, 2), (10, 10)] {
+        let config = YardConfig {
+            rows,
+            per_row,
+            ..YardConfig::default()
+        };
+        let (w, failure) = watch_variant(&config, Variant::Projection).unwrap();
+        assert!(failure.is_none(), "{rows} × {per_row}: {failure:?}");
+        assert_eq!(w.steps, config.steps);
+        assert!(w.max_residual < 1e-15, "{rows} × {per_row}: {w:?}");
+        assert!(w.max_joint_gap < 1e-11, "{rows} × {per_row}: {w:?}");
+    }
 }

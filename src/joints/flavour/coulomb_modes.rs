@@ -113,7 +113,7 @@ impl Delassus {
     }
 
     /// Onto the cones exactly, off which the least squares leave round-off.
-    fn onto_cones(&self, mut p: Vec<f64>) -> Vec<f64> {
+    pub(super) fn onto_cones(&self, mut p: Vec<f64>) -> Vec<f64> {
         for k in 0..self.n {
             p[2 * k] = p[2 * k].max(0.0);
             let cone = self.mu[k] * p[2 * k];

@@ -1,7 +1,7 @@
 //! The touching contacts' Delassus system through the joints, and its two Coulomb problems:
 //! compression and restitution, each by projected Gauss–Seidel over the contacts with an exact
-//! solve per contact (the frictional impact law of `friction.rs`; the compression's fallback
-//! in `coulomb_modes.rs`).
+//! solve per contact (the frictional impact law of `friction.rs`; the compression's fallbacks
+//! in `coulomb_modes.rs` and `coulomb_lcp.rs`).
 
 use super::RANK_TOLERANCE;
 use super::group::GroupFailure;
@@ -141,7 +141,9 @@ impl Delassus {
 
     /// Phase 1 from the impulses `total` so far: the compression impulses P, with v_n ≥ 0 ⊥
     /// P_n ≥ 0 and Coulomb's law at every contact, by projected Gauss–Seidel; where the sweeps
-    /// do not settle, by trying every contact's mode (see `coulomb_modes.rs`).
+    /// do not settle, by trying every contact's mode or mending the modes the sweeps ended in
+    /// (see `coulomb_modes.rs`), and where neither obeys the law, by Lemke's pivoting on the
+    /// complementarity problem (`coulomb_lcp.rs`).
     fn compression(&self, total: &[f64]) -> Result<Vec<f64>, Unsolved> {
         let mut v = self.velocity(total);
         let mut p = vec![0.0; 2 * self.n];
@@ -157,6 +159,7 @@ impl Delassus {
             Ok(()) => Ok(p),
             Err(unsolved) => (self.enumerated_compression(total))
                 .or_else(|| self.polished_compression(total, &p))
+                .or_else(|| self.complementary_compression(total))
                 .ok_or(unsolved),
         }
     }
