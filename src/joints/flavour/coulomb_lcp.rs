@@ -13,6 +13,10 @@
 //!
 //! In 2D the cone |p_t| ≤ μ p_n is exactly these two faces. The problem's matrix is
 //! copositive-plus (D is positive semidefinite), for which Lemke's method ends in a solution.
+//!
+//! Written here, not taken from a crate: the one Rust crate of Lemke's method (`lcp-solver`)
+//! is AGPL-3.0, which this MIT or Apache-2.0 plugin's users could not take. It allocates, as
+//! the impact law's other fallbacks do; it runs only where they find no answer.
 
 use nalgebra::DMatrix;
 
