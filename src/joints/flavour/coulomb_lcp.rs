@@ -98,7 +98,11 @@ fn lemke(m: &DMatrix<f64>, q: &[f64]) -> Option<Vec<f64>> {
     pivot(&mut t, start, artificial);
     basis[start] = artificial;
     for _ in 0..PIVOTS_PER_UNKNOWN * n {
-        let entering = if leaving < n { leaving + n } else { leaving - n };
+        let entering = if leaving < n {
+            leaving + n
+        } else {
+            leaving - n
+        };
         let r = ratio_test(&t, &basis, entering, artificial)?;
         leaving = basis[r];
         pivot(&mut t, r, entering);
@@ -136,7 +140,9 @@ fn ratio_test(
         let least = ties.iter().map(|&r| ratio(r)).fold(f64::INFINITY, f64::min);
         let size = ties.iter().map(|&r| ratio(r).abs()).fold(0.0, f64::max);
         ties.retain(|&r| ratio(r) <= least + PIVOT_TOLERANCE * size);
-        if key == rhs && let Some(&r) = ties.iter().find(|&&r| basis[r] == artificial) {
+        if key == rhs
+            && let Some(&r) = ties.iter().find(|&&r| basis[r] == artificial)
+        {
             return Some(r);
         }
         if ties.len() <= 1 {

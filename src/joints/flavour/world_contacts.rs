@@ -34,7 +34,10 @@ pub(super) struct WorldParts<'a> {
 pub(super) fn broad_phase_lacks_colliders(world: WorldParts) -> bool {
     let dispatcher = world.narrow_phase.query_dispatcher();
     let (bodies, colliders, filter) = (world.bodies, world.colliders, QueryFilter::default());
-    let tree = (world.broad_phase.as_query_pipeline(dispatcher, bodies, colliders, filter)).bvh;
+    let tree = (world
+        .broad_phase
+        .as_query_pipeline(dispatcher, bodies, colliders, filter))
+    .bvh;
     (colliders.iter_enabled()).any(|(h, _)| tree.leaf_node(h.into_raw_parts().0).is_none())
 }
 
