@@ -9,7 +9,7 @@ use super::joint::JointImpulse;
 use super::joint::JointKind;
 use super::rapier::math::Vector;
 use super::rapier::prelude::RigidBodyHandle;
-use super::real;
+use super::{Real, real, wide};
 use super::snapshot::{BodyState, JointSlots, Pose, Row, RowGradient, RowKind, Vel};
 use crate::joints::dense;
 
@@ -457,7 +457,7 @@ impl<'a> GroupSolver<'a> {
         lambda: &mut [f64],
     ) -> Result<(), GroupFailure> {
         self.prepare(joints.len());
-        self.settle_positions(joints)?;
+        self.settle_positions(joints, f64::EPSILON)?;
         self.rows_and_factor(joints)?;
         if self.load_limits(joints) {
             // No step length (a user's projection with contacts): limits bound no impulse.
@@ -694,8 +694,9 @@ impl<'a> GroupSolver<'a> {
         newton_jacobian::<false>(self.states, &s.rows0, &s.rows, &s.grads, h, &mut s.jac);
     }
 
-    /// End of the geometric step, where rapier's drift took the bodies: the start's half kick
-    /// `kick` again, and the velocities projected onto the rows here (a correction of the
+    /// End of the geometric step, where rapier's drift took the bodies: the poses settled onto
+    /// rapier's joints where they are open, the start's half kick `kick` again, and the
+    /// velocities projected onto the rows here (a correction of the
     /// order of Newton's tolerance, or of what rapier's own joints and contacts did, or the
     /// locked axes' velocity). Leaves in `kick` what the next step drifts with (`carry.rs`):
     /// the velocities before the projection, put on the knife edges' rows alone.
@@ -703,6 +704,12 @@ impl<'a> GroupSolver<'a> {
     /// force is in the kick, and its slip stays.
     pub fn end(&mut self, joints: &[JointSlots], lambda: &[f64]) -> Result<(), GroupFailure> {
         self.prepare(joints.len());
+        // Rapier's joints closed where the drift left them open: the start's Newton holds
+        // Φ(q₁) = 0 only to its residual, which in a badly conditioned group stalls above its
+        // tolerance (masses 3e-3 to 8e2 kg: 1e-6 m/s after its 12 iterations, a revolute
+        // left 4.2e-8 m open; issue 22). Nothing moves below the projection's tolerance, or
+        // the round-off of the poses rapier's drift wrote (in f32, 1e-7 m at every step).
+        self.settle_positions(joints, wide(Real::EPSILON))?;
         for (v, k) in self.vel.iter_mut().zip(self.kick.iter_mut()) {
             *v = v.plus(*k);
             *k = *v;

@@ -9,7 +9,8 @@ use crate::joints::dense;
 
 /// The largest |Φ| (m for a linear axis, rad for an angle) the projection leaves, near the
 /// origin; far from it, Φ is only known to the round-off of the positions, and the tolerance
-/// grows to 8 ε times the group's largest coordinate (4.4e-12 m at 2.5 km).
+/// grows to 8 ε times the group's largest coordinate (4.4e-12 m at 2.5 km in f64), ε the
+/// round-off of the poses the bodies hold.
 pub const POSITION_TOLERANCE: f64 = 1e-12;
 
 /// Units of round-off of the group's largest coordinate that Φ cannot get below.
@@ -21,8 +22,13 @@ const MAX_ITERATIONS: usize = 12;
 impl GroupSolver<'_> {
     /// Moves the scratch poses onto Φ = 0 by Newton's method on Δq = M⁻¹Gᵀν,
     /// G M⁻¹ Gᵀ ν = −Φ (the least move in the kinetic metric, to first order); records in
-    /// the scratch whether anything moved. The poses must be prepared.
-    pub(super) fn settle_positions(&mut self, joints: &[JointSlots]) -> Result<(), GroupFailure> {
+    /// the scratch whether anything moved. The poses must be prepared; `ulp` is the unit
+    /// round-off of the poses the bodies hold, which sets the tolerance far from the origin.
+    pub(super) fn settle_positions(
+        &mut self,
+        joints: &[JointSlots],
+        ulp: f64,
+    ) -> Result<(), GroupFailure> {
         self.s.settled = false;
         if self.diagonal {
             // Knife edges on bodies of their own: no rapier joint among them.
@@ -37,7 +43,7 @@ impl GroupSolver<'_> {
         let result = if b.picked.is_empty() {
             Ok(())
         } else {
-            self.settle_with(joints, &mut b)
+            self.settle_with(joints, &mut b, ulp)
         };
         self.s.subset = b;
         result
@@ -48,6 +54,7 @@ impl GroupSolver<'_> {
         &mut self,
         joints: &[JointSlots],
         b: &mut SubsetScratch,
+        ulp: f64,
     ) -> Result<(), GroupFailure> {
         let m = b.picked.len();
         b.rows.resize(m, Row::default());
@@ -56,7 +63,7 @@ impl GroupSolver<'_> {
         b.phi.resize(m, 0.0);
         b.moves.resize(self.states.len(), Vel::default());
         let reach = (self.s.poses.iter()).fold(0.0f64, |a, p| a.max(p.com.amax()));
-        let tolerance = POSITION_TOLERANCE.max(ROUND_OFF_ULPS * f64::EPSILON * reach);
+        let tolerance = POSITION_TOLERANCE.max(ROUND_OFF_ULPS * ulp * reach);
         let mut largest = f64::INFINITY;
         for _ in 0..MAX_ITERATIONS {
             for (k, &i) in b.picked.iter().enumerate() {
