@@ -23,11 +23,10 @@
 //! Kinematic bodies spin: velocity-based ones move with their velocity, position-based ones
 //! are given, before each step, the next position their velocity makes.
 //!
-//! Known faults, left undone (issue 22): rapier's joints are not put between bodies with
-//! colliders (`NHFORK_WORLDS_SHAPED_JOINTS=1` puts them there: of seed 1's 10,000 worlds one
-//! still fails, world 1,732, a fixed joint between two dynamic bodies opened by the geometric
-//! step's first step by 1.49e-8 m and 1.8e-9 rad, against the bound of 1e-8); and new seeds
-//! still find faults (see `seed`). `NHFORK_WORLDS_SURVEY=1`
+//! Known faults, left undone (issue 22): new seeds still find faults (see `seed`). Rapier's
+//! joints link bodies with colliders too since the geometric end settles them (world 1,732 of
+//! seed 1 so drawn, a weld left open by 1.49e-8 m and 1.8e-9 rad at its first step, holds).
+//! `NHFORK_WORLDS_SURVEY=1`
 //! lists every failing world instead of stopping at the first, and `NHFORK_WORLDS_ONLY=<k>`
 //! runs only the k-th (`NHFORK_WORLDS_TRACE=1` prints its steps). Rapier's joints that the solver does not take are soft,
 //! rapier's own: their gaps are not checked.
@@ -65,11 +64,10 @@ const CASES: u32 = 10_000;
 /// body asleep with its velocity, and its group unsolved once rapier put the rest of it to
 /// sleep (now woken, `tests/plugin/sleep.rs`). Seed 2's world 1,658 (the geometric step
 /// left a knife edge 3.7e-6 m/s off at 1.8 m/s after an impact) passes at main 9b0c98b, why
-/// not traced (the fix above is the projection's). Left open: the geometric step opens a revolute
+/// not traced (the fix above is the projection's). The geometric step opened a revolute
 /// between two dynamic bodies without colliders by 4.2e-8 m at step 0 (seed
-/// 1798145722678880395, world 1,517, 20 bodies), as it opens the shaped weld of world 1,732
-/// (see the module's doc); the start's Newton iteration, which stops when its update is below
-/// √1e-12 of the terms' scale, is suspected, not shown. Of 20 new seeds after the sleeping
+/// 1798145722678880395, world 1,517, 20 bodies): the start's Newton stalled at 1e-6 m/s, and
+/// the end now settles rapier's joints (see the world's test). Of 20 new seeds after the sleeping
 /// body's fix, 19 passed; left open: seed 1798154769654799590, world 5,940, step 118, the
 /// geometric step opened a weld by 3.1e-4 m: a sleeping welded pair that rapier's drift
 /// woke (a body of the world removed before the step) was ended with its velocities
@@ -353,6 +351,30 @@ fn a_welded_group_of_unequal_masses_near_rest_holds_its_knife_edges() {
         (136, Some(&2)),
         "{tally}"
     );
+}
+
+/// Issue 22's stalled start, world 1,517 of seed 1798145722678880395: a revolute between two
+/// dynamic bodies without colliders (bodies 19 and 0, 0.027 and 0.088 kg), welded to 0.006
+/// and 794 kg bodies. The geometric start's Newton stalled at a residual of 1e-6 m/s after
+/// its 12 iterations (it stopped on a small update), and its step 0 left the revolute open by
+/// 4.19e-8 m (5.76e-8 m as the world is drawn now, rapier's joints on bodies with colliders
+/// too), against the bound of 1e-8 m. The end now settles rapier's joints; the next step's
+/// Newton stalls too, and fails the step with `NotConverged` (the group's conditioning is left
+/// as it is). Replayed from its seed: the group alone, its eight bodies where they were,
+/// stalls at its first step with or without the end's settle.
+#[test]
+fn world_1517_of_a_badly_conditioned_seed_keeps_its_revolute_closed() {
+    let (result, tally) = run_worlds(1_798_145_722_678_880_395, 1517, Some(1517), false);
+    result.unwrap();
+    // The projection's run ends at step 190, refusing the injected force; the geometric
+    // one at step 1, its Newton not converged (it was step 0's open revolute).
+    let failed = |k| tally.failures.get(k).copied();
+    assert_eq!(
+        (failed("NonFinite"), failed("NotConverged")),
+        (Some(1), Some(1)),
+        "{tally}"
+    );
+    assert_eq!(tally.steps, 191 + 2, "{tally}");
 }
 
 /// A knife-edge body and a plain body in a world without gravity, the plain one pushed by

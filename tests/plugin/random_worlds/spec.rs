@@ -370,12 +370,7 @@ impl WorldSpec {
         let n = built.bodies.len();
         for j in &self.joints {
             let [a, b] = j.bodies.map(|i| built.bodies[i.index(n)]);
-            // Rapier's joints between bodies with colliders may open in the geometric step's
-            // first step (left undone: see the module's guide), so such a pair has no
-            // colliders here, but for a survey (`NHFORK_WORLDS_SHAPED_JOINTS`).
-            let shaped = |h: RigidBodyHandle| !world.bodies[h].colliders().is_empty();
-            let survey = std::env::var("NHFORK_WORLDS_SHAPED_JOINTS").is_ok();
-            if a == b || (!survey && (shaped(a) || shaped(b))) {
+            if a == b {
                 continue;
             }
             let (pa, pb) = (*world.bodies[a].position(), *world.bodies[b].position());
