@@ -71,7 +71,8 @@ const CASES: u32 = 10_000;
 /// body's fix, 19 passed; left open: seed 1798154769654799590, world 5,940, step 118, the
 /// geometric step opened a weld by 3.1e-4 m: a sleeping welded pair that rapier's drift
 /// woke (a body of the world removed before the step) was ended with its velocities
-/// projected and its poses where the drift left them, one body moved and the other not.
+/// projected and its poses where the drift left them, one body moved and the other not (now
+/// closed by the end's settle of rapier's joints: see the world's test).
 fn seed() -> u64 {
     match std::env::var("NHFORK_WORLDS_SEED").as_deref() {
         Ok("new") => std::time::SystemTime::now()
@@ -375,6 +376,20 @@ fn world_1517_of_a_badly_conditioned_seed_keeps_its_revolute_closed() {
         "{tally}"
     );
     assert_eq!(tally.steps, 191 + 2, "{tally}");
+}
+
+/// Issue 22's woken weld, world 5,940 of seed 1798154769654799590: a welded pair asleep that
+/// rapier's drift woke in step 118 (a body of the world removed before it), ended with its
+/// velocities projected and its poses where the drift left them, one body moved and the other
+/// not: the weld opened by 3.06e-4 m and 1.8e-4 rad. The end's settle closes it (the test
+/// fails without it, as measured).
+#[test]
+fn world_5940_of_a_seed_keeps_its_woken_weld_closed() {
+    let (result, tally) = run_worlds(1_798_154_769_654_799_590, 5940, Some(5940), false);
+    result.unwrap();
+    // Both runs end refusing a non-finite value the world is given (366 steps in all).
+    assert_eq!(tally.failures.get("NonFinite"), Some(&2), "{tally}");
+    assert_eq!(tally.steps, 2 * 183, "{tally}");
 }
 
 /// A knife-edge body and a plain body in a world without gravity, the plain one pushed by
