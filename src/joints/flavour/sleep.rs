@@ -8,7 +8,7 @@
 //! left asleep that rapier wakes in its drift (a contact of an awake body) is ended too, its
 //! kick zero: unsolved, a knife edge kept all of rapier's 0.15 m/s across it. (Ended as the
 //! projection ends, the yard's 1 × 9 lost rank in step 520.) Its rapier joints, which the
-//! drift moved open, are not closed until its next step.
+//! drift moved open (it moves only the bodies it woke), the end settles (`group.rs`).
 //!
 //! The projection's kick by the field before rapier's step wakes a sleeping body of an awake
 //! group that it moves: left asleep, rapier kept the kick's velocity on it, and when its
