@@ -9,8 +9,8 @@ use super::joint::JointImpulse;
 use super::joint::JointKind;
 use super::rapier::math::Vector;
 use super::rapier::prelude::RigidBodyHandle;
-use super::{Real, real, wide};
 use super::snapshot::{BodyState, JointSlots, Pose, Row, RowGradient, RowKind, Vel};
+use super::{Real, real, wide};
 use crate::joints::dense;
 
 /// Newton iterations allowed for the step's equations (1–2 are used).
