@@ -69,3 +69,95 @@ fn an_impact_after_the_projection_settled_a_pin_holds_the_knife_edge_where_it_se
     }
     assert!(impacts > 0, "the disk never hit the floor");
 }
+
+/// Every body's pose and velocities, to compare a world before and after a failed step.
+fn bodies_state(world: &PhysicsWorld) -> Vec<[f64; 6]> {
+    (world.bodies.iter())
+        .map(|(_, b)| {
+            let (p, v) = (b.position(), b.linvel());
+            let a = p.rotation.angle();
+            [p.translation.x, p.translation.y, a, v.x, v.y, b.angvel()]
+        })
+        .collect()
+}
+
+/// A 10 g skate on a knife edge, pinned by rapier's revolute to a kinematic body that drives
+/// it down at 3 m/s, and a 520 kg box welded to it: the joints leave the pair no freedom, so
+/// the box is driven into the floor and no impulse can stop it. The impact law must not take
+/// such a step. It took it: the box's contact, a combination of the joints' rows, either took
+/// an impulse that only round-off bounded (7e10 N·s against a closing speed of 2.9 m/s) and
+/// was not stopped, or was passed as one the joints hold, and the box went on through the
+/// floor, its knife edge left with the impulse's round-off (issue 22, world 8,944 of seed
+/// 1798160123620216391: 3.8e-9 m/s at 3.7 m/s, and the box 0.17 m into the floor). Now the
+/// step fails with the group's lost rank and leaves the world as it was.
+#[test]
+fn a_group_a_kinematic_body_drives_into_the_floor_fails_its_impact_and_is_put_back() {
+    for integrator in [Integrator::Projection, Integrator::Geometric] {
+        let mut world = top_down(1.0 / 60.0);
+        let driver = world.bodies.insert(
+            RigidBodyBuilder::kinematic_velocity_based()
+                .translation(Vector::new(0.0, 1.0))
+                .linvel(Vector::new(0.0, -3.0)),
+        );
+        let skate = world.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(0.0, 0.5))
+                .additional_mass_properties(MassProperties::new(Vector::ZERO, 0.01, 1e-4))
+                .linvel(Vector::new(0.0, -3.0)),
+        );
+        let (cuboid, _) = world.insert(
+            RigidBodyBuilder::dynamic().linvel(Vector::new(0.0, -3.0)),
+            ColliderBuilder::cuboid(0.5, 0.3).density(1040.0),
+        );
+        world.insert(
+            RigidBodyBuilder::fixed().translation(Vector::new(0.0, -1.0)),
+            ColliderBuilder::halfspace(Unit::new_unchecked(Vector::Y)),
+        );
+        world.bodies[skate].recompute_mass_properties_from_colliders(&world.colliders);
+        let pin = RevoluteJointBuilder::new().local_anchor1(Vector::new(0.0, -0.5));
+        world.impulse_joints.insert(driver, skate, pin, true);
+        let weld = FixedJointBuilder::new().local_anchor1(Vector::new(0.0, -0.5));
+        world.impulse_joints.insert(skate, cuboid, weld, true);
+        let mut joints = NonholonomicJointSet::new();
+        // Across x, along the drive: the knife edge holds the pair from turning about the pin.
+        let knife = joints.insert(
+            KnifeEdge::new(skate, Blade::Fixed(Vector::Y)).local_point(Vector::new(0.0, 0.2)),
+        );
+        let mut solver = NonholonomicSolver::with_integrator(integrator);
+        let mut failed = None;
+        for step in 0..40 {
+            let before = bodies_state(&world);
+            match solver.step_world(&mut joints, &mut world, &()) {
+                Ok(()) => {
+                    // The box's bottom, 0.3 m below its centre, stays above the floor's
+                    // touch tolerance until the step that meets it.
+                    let bottom = world.bodies[cuboid].translation().y - 0.3;
+                    assert!(bottom > -1.0 - 1e-3, "{integrator:?} step {step}: {bottom}");
+                }
+                Err(e) => {
+                    assert_eq!(bodies_state(&world), before, "{integrator:?} step {step}");
+                    failed = Some((step, e));
+                    break;
+                }
+            }
+        }
+        let Some((
+            step,
+            NonholonomicError::LostRank {
+                joints: named,
+                bodies,
+                ..
+            },
+        )) = failed
+        else {
+            panic!("{integrator:?}: the driven box's impact ended {failed:?}");
+        };
+        // The box's bottom is 0.7 m above the floor at 3 m/s: it meets it in step 14.
+        assert!(
+            (13..=15).contains(&step),
+            "{integrator:?} failed in step {step}"
+        );
+        assert!(named.contains(&knife), "{integrator:?}: {named:?}");
+        assert!(bodies.contains(&cuboid), "{integrator:?}: {bodies:?}");
+    }
+}

@@ -21,7 +21,9 @@ pub enum NonholonomicError {
         /// The dependent row's pivot in the unit-diagonal J M⁻¹ Jᵀ: the squared sine of its
         /// angle to the span of the others (at most [`RANK_TOLERANCE`](super::RANK_TOLERANCE)).
         /// Where the rank test passed but the projection's second solve could not hold the
-        /// rows (masses far apart can hide a dependency from it), the factor's smallest pivot.
+        /// rows (masses far apart can hide a dependency from it), the factor's smallest pivot;
+        /// 0 where an impact could not stop a contact that the joints drive closed (its row a
+        /// combination of theirs: a group pinned to a kinematic body pushed into a floor).
         pivot: f64,
     },
     /// A joint names a body that is not in the rigid-body set. The solver's steps and

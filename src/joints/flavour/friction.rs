@@ -57,7 +57,7 @@ impl GroupSolver<'_> {
             system.e.fill(lowest);
             total = system.rounds(law.closing).map_err(|u| system.failure(u))?;
         }
-        self.finish_frictional(law, &rows, &joint, &total, time, stage);
+        self.finish_frictional(law, &rows, &joint, &total, time, stage)?;
         Ok(true)
     }
 
@@ -140,9 +140,9 @@ impl GroupSolver<'_> {
         Ok((system, joint))
     }
 
-    /// The law's impulses `total` taken: the velocities after them, the joints' impulses and
-    /// rows, the impacts (every contact that took a normal impulse) and the contacts they leave
-    /// at rest.
+    /// The law's impulses `total` taken, if they meet it ([`ImpactLaw::check_met`]): the
+    /// velocities after them, the joints' impulses and rows, the impacts (every contact that
+    /// took a normal impulse) and the contacts they leave at rest.
     fn finish_frictional(
         &mut self,
         law: &ImpactLaw,
@@ -151,9 +151,10 @@ impl GroupSolver<'_> {
         total: &[f64],
         time: f64,
         stage: &mut ContactStage,
-    ) {
+    ) -> Result<(), GroupFailure> {
         let nj = law.joint_rows.len();
         let (after, lambda) = self.after_impulses(law.joint_rows, rows, joint, total);
+        law.check_met(&after)?;
         let energy_change = energy_change(self.states, self.vel, &after);
         self.vel.copy_from_slice(&after);
         let mut holding = self.holding_rows(law.joint_rows, stage);
@@ -174,6 +175,7 @@ impl GroupSolver<'_> {
         for (imp, l) in self.s.impulse.iter_mut().zip(&lambda) {
             *imp += l;
         }
+        Ok(())
     }
 }
 

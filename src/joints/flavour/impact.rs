@@ -93,6 +93,33 @@ pub(super) struct ImpactLaw<'a> {
     pub touching: &'a [(ObstacleContact, Row)],
     pub before: &'a [f64],
     pub closing: f64,
+    /// The closing speed a contact may keep after the law: what stays within the touch
+    /// tolerance over the step (round-off's: 7.6e-9 m/s at 1 m/s in f32's robot, where a
+    /// contact the held rows already hold closes as they leave it).
+    pub creep: f64,
+}
+
+impl ImpactLaw<'_> {
+    /// Whether the velocities `after` the law stop every contact that closed: none still
+    /// closes faster than [`Self::creep`]. A contact that the joints hold, closed by a motion
+    /// that they drive (a group pinned to a kinematic body, which leaves it no freedom, pushed
+    /// into a floor), is passed as one they hold, or takes an impulse that only round-off
+    /// bounds (7e10 N·s against a closing speed of 2.9 m/s), and is not stopped: the body
+    /// went on into the floor step after step, and the impulses' round-off was left on a knife
+    /// edge, 3.8e-9 m/s at 3.7 m/s (issue 22, world 8,944 of seed 1798160123620216391). Such
+    /// a contact's row depends on the joints': the step fails with them.
+    pub(super) fn check_met(&self, after: &[Vel]) -> Result<(), GroupFailure> {
+        let closed = |&((_, r), &b): &(&(ObstacleContact, Row), &f64)| {
+            b < -self.closing && r.apply(after) < -self.creep
+        };
+        if !self.touching.iter().zip(self.before).any(|c| closed(&c)) {
+            return Ok(());
+        }
+        Err(GroupFailure::Dependent {
+            rows: (0..self.joint_rows.len()).collect(),
+            pivot: 0.0,
+        })
+    }
 }
 
 /// The impact law solved for one active set: the rows, their impulses, and the velocities
@@ -275,11 +302,15 @@ impl GroupSolver<'_> {
             .iter()
             .map(|j| j.row(self.states, &self.s.probe, self.vel))
             .collect();
+        // The step's length: the geometric stage's, or the projection's, whose impacts are
+        // timed at the step's end.
+        let step = stage.resting.as_ref().map_or(time, |(_, h)| *h);
         let law = ImpactLaw {
             joint_rows: &joint_rows,
             touching: &touching,
             before: &before,
             closing,
+            creep: self.touch_tolerance(step) / step,
         };
         if touching.iter().any(|(c, _)| c.friction > 0.0) {
             return self.frictional_impact(&law, time, stage);
@@ -288,6 +319,7 @@ impl GroupSolver<'_> {
             let Some(solved) = self.try_active_set(&law, &mut active)? else {
                 continue;
             };
+            law.check_met(&solved.after)?;
             self.accept_impact(&law, &active, &solved, time, stage);
             return Ok(true);
         }
