@@ -44,6 +44,8 @@ mod sliding;
 #[cfg(feature = "f64")]
 mod steering;
 #[cfg(feature = "f64")]
+mod transaction;
+#[cfg(feature = "f64")]
 mod world;
 #[cfg(feature = "f64")]
 mod world_contacts;
