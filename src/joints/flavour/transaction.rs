@@ -49,7 +49,7 @@ impl Transaction {
         self.bodies.reserve(bodies.len());
         for (handle, rb) in bodies.iter() {
             let record = BodyRecord::of(handle, rb);
-            if record.enabled && !(record.finite() && finite_mass(rb)) {
+            if record.enabled && !record.finite_with(rb) {
                 return Err(NonholonomicError::NonFinite { body: handle });
             }
             self.bodies.push(record);
@@ -103,27 +103,39 @@ impl BodyRecord {
         }
     }
 
-    /// Whether everything saved is finite: the pose and target, the velocity, the user force
-    /// and torque, and the gravity scale.
-    fn finite(&self) -> bool {
+    /// Whether everything rapier's step reads of the body is finite: what the record saved
+    /// (the pose and target, the velocity, the user force and torque, the gravity scale), and
+    /// the body's mass as computed and as given (an additional mass takes effect only inside
+    /// rapier's step).
+    fn finite_with(&self, rb: &RigidBody) -> bool {
         let (p, q) = (&self.position, &self.next_position);
-        all_finite([
-            p.translation.x,
-            p.translation.y,
-            p.rotation.re,
-            p.rotation.im,
-            q.translation.x,
-            q.translation.y,
-            q.rotation.re,
-            q.rotation.im,
-            self.linvel.x,
-            self.linvel.y,
-            self.angvel,
-            self.force.x,
-            self.force.y,
-            self.torque,
-            self.gravity_scale,
-        ])
+        let mp = rb.mass_properties();
+        let local = &mp.local_mprops;
+        finite_given_mass(rb)
+            && all_finite([
+                p.translation.x,
+                p.translation.y,
+                p.rotation.re,
+                p.rotation.im,
+                q.translation.x,
+                q.translation.y,
+                q.rotation.re,
+                q.rotation.im,
+                self.linvel.x,
+                self.linvel.y,
+                self.angvel,
+                self.force.x,
+                self.force.y,
+                self.torque,
+                self.gravity_scale,
+                mp.effective_inv_mass.x,
+                mp.effective_inv_mass.y,
+                mp.effective_world_inv_inertia,
+                local.local_com.x,
+                local.local_com.y,
+                local.inv_mass,
+                local.inv_principal_inertia,
+            ])
     }
 
     /// Writes the record back through rapier's setters (which mark the body changed, so that
@@ -165,34 +177,21 @@ fn set_velocity(rb: &mut RigidBody, linvel: Vector, angvel: Real) {
     }
 }
 
-/// Whether the rest of what rapier's step reads of the body is finite: its mass as computed
-/// and as given (an additional mass takes effect only inside rapier's step).
-fn finite_mass(rb: &RigidBody) -> bool {
-    let mp = rb.mass_properties();
-    let given = match mp.additional_local_mprops.as_deref() {
+/// Whether the body's additional mass, if it has one, is finite.
+fn finite_given_mass(rb: &RigidBody) -> bool {
+    match rb.mass_properties().additional_local_mprops.as_deref() {
         None => true,
         Some(RigidBodyAdditionalMassProps::Mass(m)) => m.is_finite(),
         Some(RigidBodyAdditionalMassProps::MassProps(p)) => {
             p.local_com.is_finite() && p.inv_mass.is_finite() && p.inv_principal_inertia.is_finite()
         }
-    };
-    let local = &mp.local_mprops;
-    given
-        && all_finite([
-            mp.effective_inv_mass.x,
-            mp.effective_inv_mass.y,
-            mp.effective_world_inv_inertia,
-            local.local_com.x,
-            local.local_com.y,
-            local.inv_mass,
-            local.inv_principal_inertia,
-        ])
+    }
 }
 
 /// Whether every value is finite, in one test: x − x is 0 for a finite x and NaN for a NaN
 /// or an infinity, and NaN survives the sums. Four sums, not one chain of them, so that the
 /// adds need not wait on each other. (With a test and a branch per value, the save cost the
-/// yard's 1,201 bodies 191 instructions a body; so, 124.)
+/// yard's 1,201 bodies 191 instructions a body; so, 123.)
 fn all_finite<const N: usize>(values: [Real; N]) -> bool {
     let mut sums: [Real; 4] = [0.0; 4];
     for (i, x) in values.iter().enumerate() {
