@@ -192,6 +192,8 @@ fn finite_given_mass(rb: &RigidBody) -> bool {
 /// or an infinity, and NaN survives the sums. Four sums, not one chain of them, so that the
 /// adds need not wait on each other. (With a test and a branch per value, the save cost the
 /// yard's 1,201 bodies 191 instructions a body; so, 123.)
+// x − x is the test, not a slip.
+#[allow(clippy::eq_op)]
 fn all_finite<const N: usize>(values: [Real; N]) -> bool {
     let mut sums: [Real; 4] = [0.0; 4];
     for (i, x) in values.iter().enumerate() {
