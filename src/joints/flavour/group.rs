@@ -120,6 +120,9 @@ pub(super) struct Scratch {
     pub(super) covering: Vec<(super::contacts::ContactId, bool)>,
     /// The last slide set Newton solved, with its λ and slips (`skid.rs`).
     pub(super) solved: SolvedSlides,
+    /// Whether Newton takes the friction rows' turn with q₁ (`skid.rs`: only where it failed
+    /// without it).
+    pub(super) exact_friction: bool,
     /// The (bodies, rows) the buffers were last sized for.
     sized: (usize, usize),
 }
@@ -640,6 +643,12 @@ impl<'a> GroupSolver<'a> {
             return Some((row, grad, row.apply(&self.s.u)));
         }
         if joint.friction().is_some() {
+            if self.s.exact_friction
+                && let Some((row, grad)) =
+                    joint.friction_row_and_gradient(self.states, &self.s.poses, &self.s.u)
+            {
+                return Some((row, grad, row.apply(&self.s.u)));
+            }
             // A velocity row whose turn with q₁ Newton leaves out (it then converges linearly).
             let row = joint.row(self.states, &self.s.poses, &self.s.u);
             return Some((row, RowGradient::default(), row.apply(&self.s.u)));

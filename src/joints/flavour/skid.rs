@@ -97,6 +97,14 @@ impl GroupSolver<'_> {
         joints: &[JointSlots],
         h: f64,
     ) -> Result<(), GroupFailure> {
+        self.s.exact_friction = false;
+        let solved = self.slide_rounds(joints, h);
+        self.s.exact_friction = false;
+        solved
+    }
+
+    /// [`Self::solve_with_slides`]'s rounds of the active set.
+    fn slide_rounds(&mut self, joints: &[JointSlots], h: f64) -> Result<(), GroupFailure> {
         let m = joints.len();
         let mut solved = false;
         for _ in 0..m + EXTRA_ROUNDS {
@@ -114,6 +122,17 @@ impl GroupSolver<'_> {
                 Err(GroupFailure::NotConverged { .. })
                     if self.s.slides.iter().any(|&s| s != 0.0) =>
                 {
+                    self.s.slides.fill(0.0);
+                    self.s.mu.fill(0.0);
+                    continue;
+                }
+                // Every row holding and still no λ (the 2 × 3 yard's step 512: nearly
+                // dependent rows, λ near 2e5, whose friction rows' turn with q₁ is then no
+                // small term; Newton without it converged by a factor of 0.12 an iteration):
+                // once more from rest with that turn, Newton's exact Jacobian. Only here, so
+                // every step it solved before is solved as it was.
+                Err(GroupFailure::NotConverged { .. }) if !self.s.exact_friction => {
+                    self.s.exact_friction = true;
                     self.s.slides.fill(0.0);
                     self.s.mu.fill(0.0);
                     continue;

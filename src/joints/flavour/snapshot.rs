@@ -239,6 +239,8 @@ pub(super) struct RowGradient {
     pub d_angle: f64,
     pub d_com: Vector2<f64>,
     pub other: Option<(usize, Vector2<f64>)>,
+    /// ∂/∂θ of the other body (a contact's friction row's; 0, and skipped, for a knife edge).
+    pub other_angle: f64,
 }
 
 impl RowGradient {
@@ -253,6 +255,9 @@ impl RowGradient {
             && o == slot
         {
             s += g.dot(&d.lin);
+            if self.other_angle != 0.0 {
+                s += self.other_angle * d.ang;
+            }
         }
         s
     }
@@ -422,6 +427,24 @@ impl JointSlots {
         })
     }
 
+    /// A held contact's friction row at `poses` and its value's gradient with respect to the
+    /// poses at the velocities `vel`; None for any other row.
+    #[inline]
+    pub fn friction_row_and_gradient(
+        &self,
+        states: &[BodyState],
+        poses: &[Pose],
+        vel: &[Vel],
+    ) -> Option<(Row, RowGradient)> {
+        let (axis, [a, b]) = self.locked()?;
+        if axis.axis != Axis::Tangent {
+            return None;
+        }
+        let (st, at) = ([&states[a], &states[b]], [&poses[a], &poses[b]]);
+        let row = axis.row(st, at, [a, b]);
+        Some((row, axis.tangent_gradient(st, at, [a, b], [vel[a], vel[b]])))
+    }
+
     /// A knife edge's body slot, normal, lever arm and line (see [`knife_geometry`]).
     #[inline(always)]
     fn knife(&self, states: &[BodyState], poses: &[Pose]) -> Option<(usize, KnifeGeometry)> {
@@ -570,6 +593,49 @@ impl LockedAxis {
                 entry(slots[0], -t, -cross(r1, t)),
                 entry(slots[1], t, cross(r2, t)),
             ],
+        }
+    }
+
+    /// The gradient of [`Self::tangent_row`]'s value t · w with respect to the poses, at the
+    /// velocities `vel`, w the points' relative velocity at C. The points' levers turn with
+    /// their bodies (t · perp(δr) = n · δr); t turns with the first frame, or with d for a
+    /// disk's contact (δt = −n (t · δd) / |d|).
+    fn tangent_gradient(
+        &self,
+        states: [&BodyState; 2],
+        poses: [&Pose; 2],
+        slots: [usize; 2],
+        vel: [Vel; 2],
+    ) -> RowGradient {
+        let g = self.geometry(states, poses);
+        let disk = self.length > 0.0;
+        let n = if disk {
+            g.d / g.d.norm()
+        } else {
+            Vector2::new(g.frame1.0, g.frame1.1)
+        };
+        let t = perp(n);
+        let r2 = g.levers[1] - n * self.rounding;
+        let r1 = poses[1].com - poses[0].com + r2;
+        let (w1, w2) = (vel[0].ang, vel[1].ang);
+        let slip = vel[1].lin + perp(r2) * w2 - vel[0].lin - perp(r1) * w1;
+        let mut d_com = [n * w1, -n * w1];
+        let mut d_angle = [0.0, (w2 - w1) * cross(g.levers[1], n)];
+        if disk {
+            let c = -n.dot(&slip) / g.d.norm();
+            d_com[0] -= t * c;
+            d_com[1] += t * c;
+            d_angle[0] -= c * n.dot(&g.levers[0]);
+            d_angle[1] += c * n.dot(&g.levers[1]);
+        } else {
+            d_angle[0] -= n.dot(&slip);
+        }
+        RowGradient {
+            slot: slots[0],
+            d_angle: d_angle[0],
+            d_com: d_com[0],
+            other: Some((slots[1], d_com[1])),
+            other_angle: d_angle[1],
         }
     }
 
