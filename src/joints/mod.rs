@@ -593,6 +593,7 @@ macro_rules! flavour {
             mod plain;
             mod rapier_joints;
             mod refine;
+            mod release;
             mod resting;
             #[cfg(feature = "serde")]
             mod resume;
@@ -619,6 +620,7 @@ macro_rules! flavour {
             pub use drive::{Drive, Drives};
             pub use error::NonholonomicError;
             pub use forces::{BodyPoses, ForceField};
+            pub use hold::HeldForces;
             #[cfg(feature = "f64")]
             pub(crate) use forces::ForceFieldInF64;
             pub use impact::MAX_IMPACTS_PER_STEP;

@@ -146,9 +146,10 @@ fn a_contact_held_where_the_held_rows_fix_its_slip_is_held_without_friction() {
     // 2.1e-14 and 2.9e-14 m, penetrations 9.1e-3 and 3.8e-2 m (the 1 × 8's over its last
     // 12 steps, two boxes rapier's contacts press); the bounds about 3×, 3× and 1.3–2.2×.
     // (The 2 × 3 yard failed in step 562 next, 16 impacts in one step; since the end also
-    // solves the groups rapier's drift wakes (issue 22's sleep fix), it fails in step 512:
-    // the mid-step equations of two vehicles' group did not converge, residual 2.3e-8.)
-    geometric_runs(2, 3, 511, 0.02);
+    // solves the groups rapier's drift wakes (issue 22's sleep fix), it failed in step 512:
+    // see the test below. Measured over its 600 steps now: residual 3.3e-16 m/s, gap
+    // 2.1e-14 m, penetration 9.1e-3 m.)
+    geometric_runs(2, 3, 600, 0.02);
     geometric_runs_within(1, 8, 600, (3e-15, 0.05));
 }
 
@@ -326,4 +327,30 @@ fn the_projection_solves_the_packed_contacts_whose_modes_it_could_not_mend() {
         assert!(w.max_residual < 1e-15, "{rows} × {per_row}: {w:?}");
         assert!(w.max_joint_gap < 1e-11, "{rows} × {per_row}: {w:?}");
     }
+}
+
+#[test]
+fn the_two_by_three_yards_step_512_releases_the_held_points_that_would_pull() {
+    // The 2 × 3 yard failed in step 512: Newton on a group of 16 rows (two vehicles and a box
+    // held at five points, three friction rows) found no λ from the warm start, nor from
+    // rest (by 0.12 an iteration); with the friction rows' turn in its Jacobian it converged,
+    // but to two held points pulling (−2.1e5 N against +1.9e5 N) that threw the bodies. Now
+    // that solve's active set releases the point that pulls hardest (measured: then λ of
+    // 6 N at most, another point pulling at −1.35 N, released next; the two lift off at 0.19
+    // and 0.11 m/s), and keeps only sets whose forces obey Coulomb's law. Measured after step
+    // 512: no held point pulls, no friction force beyond its cone (0 exactly: a sliding row's
+    // force is its bound), the largest held force 2.2 N (the bound 10 N: 2e5 before).
+    let config = YardConfig {
+        rows: 2,
+        per_row: 3,
+        steps: 513,
+        ..YardConfig::default()
+    };
+    let (w, failure) = watch_variant(&config, Variant::Geometric).unwrap();
+    assert!(failure.is_none(), "{failure:?}");
+    assert_eq!(w.steps, 513);
+    assert_eq!(w.held.pull, 0.0, "{w:?}");
+    assert!(w.held.beyond_cone <= 0.0, "{w:?}");
+    assert!(w.held.largest > 0.0 && w.held.largest < 10.0, "{w:?}");
+    assert!(w.max_residual < 1e-15 && w.max_joint_gap < 1e-13, "{w:?}");
 }

@@ -6,6 +6,7 @@ use rapier2d_f64::parry::query;
 
 use super::layout::vehicle;
 use super::world::YardWorld;
+use crate::joints::f64::HeldForces;
 
 /// The worst of each figure over the steps watched.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -21,6 +22,9 @@ pub struct Watch {
     pub max_penetration: f64,
     /// The steps watched.
     pub steps: usize,
+    /// The plugin's contacts held at rest in the last step watched: how far their forces are
+    /// from Coulomb's law (never printed in the record).
+    pub held: HeldForces,
 }
 
 impl Watch {
@@ -35,6 +39,7 @@ impl Watch {
         self.max_joint_gap = self.max_joint_gap.max(now[1]);
         self.max_penetration = self.max_penetration.max(now[2]);
         self.steps += 1;
+        self.held = world.solver().held_forces();
         Ok(())
     }
 }

@@ -224,6 +224,11 @@ impl YardWorld {
         &self.knives
     }
 
+    /// The plugin's solver (of the plugin's variants; idle under the others).
+    pub fn solver(&self) -> &NonholonomicSolver {
+        &self.solver
+    }
+
     /// The steps taken.
     pub fn steps(&self) -> usize {
         self.steps

@@ -83,6 +83,10 @@ pub(super) struct Scratch {
     /// Per row: a held contact's friction row's μ and number of normal rows (its limit μ
     /// times the normal forces of the rows before it), else 0.
     pub(super) frictions: Vec<(f64, usize)>,
+    /// Per row: whether it is a held contact's normal, released where its force would pull.
+    pub(super) unilateral: Vec<bool>,
+    /// Per row: how often the current solve released it (`release.rs`).
+    pub(super) releases: Vec<u8>,
     /// Per row: the rate its velocity must have (a steered angle's δ̇), else 0.
     pub(super) rates: Vec<f64>,
     pub(super) slides: Vec<f64>,
@@ -120,8 +124,9 @@ pub(super) struct Scratch {
     pub(super) covering: Vec<(super::contacts::ContactId, bool)>,
     /// The last slide set Newton solved, with its λ and slips (`skid.rs`).
     pub(super) solved: SolvedSlides,
-    /// Whether Newton takes the friction rows' turn with q₁ (`skid.rs`: only where it failed
-    /// without it).
+    /// Whether Newton takes the friction rows' turn with q₁, and its active set releases the
+    /// normals that pull (`skid.rs`, `release.rs`: only where it failed without, and in the
+    /// pieces after such a solve released one).
     pub(super) exact_friction: bool,
     /// The (bodies, rows) the buffers were last sized for.
     sized: (usize, usize),
@@ -361,6 +366,8 @@ impl<'a> GroupSolver<'a> {
         fit(&mut self.s.v0, k);
         fit(&mut self.s.probe, k);
         fit(&mut self.s.frictions, m);
+        fit(&mut self.s.unilateral, m);
+        fit(&mut self.s.releases, m);
         fit(&mut self.s.rows, m);
         fit(&mut self.s.rows0, m);
         fit(&mut self.s.grads, m);

@@ -1,14 +1,15 @@
 //! The solver's contacts held at rest, from step to step: released when a step's impulse
-//! pulled or when their point no longer touches, and joined by those the step's impacts left
-//! at rest (`resting.rs`).
+//! pulled, or its solve released the row (`release.rs`), or when their point no longer
+//! touches, and joined by those the step's impacts left at rest (`resting.rs`).
 
 use super::contacts::ContactField;
 use super::forces::BodyPoses;
 use super::groups::RowOwner;
 use super::rapier::prelude::RigidBodySet;
-use super::real;
+use super::release::is_released;
 use super::snapshot::v64;
 use super::solver::NonholonomicSolver;
+use super::{Real, real};
 
 /// How far (m) a held contact's point may be from its face and still touch it: a held row
 /// keeps it at the round-off of the positions; a point past the face's end is not found at
@@ -16,8 +17,8 @@ use super::solver::NonholonomicSolver;
 const STILL_TOUCHING: f64 = 1e-6;
 
 impl NonholonomicSolver {
-    /// After a step: the held contacts whose point left its face or whose impulse over it
-    /// pulled are released, and those its impacts left at rest are held from the next step on
+    /// After a step: the held contacts whose point left its face, whose impulse over it
+    /// pulled, or whose row the step's solve released are released, and those its impacts left at rest are held from the next step on
     /// (which regroups).
     pub(super) fn update_resting(
         &mut self,
@@ -28,13 +29,14 @@ impl NonholonomicSolver {
             self.release_vanished(field);
         }
         let mut released = Vec::new();
-        for (owner, imp) in self.groups.handles.iter().zip(&self.impulses) {
+        let rows = self.groups.handles.iter().zip(&self.impulses);
+        for ((owner, imp), &mu) in rows.zip(&self.mus) {
             let RowOwner::Contact(pair) = *owner else {
                 continue;
             };
             let held = self.resting.iter().find(|c| c.id == pair);
             if let Some(n) = held.and_then(|c| c.world_normal(bodies))
-                && v64(imp.linear2).dot(&n) < 0.0
+                && (v64(imp.linear2).dot(&n) < 0.0 || is_released(mu))
             {
                 released.push(pair);
             }
@@ -49,6 +51,51 @@ impl NonholonomicSolver {
         self.newly_held = self.resting.len() > before;
         self.resting_pairs.clear();
         self.resting_pairs.extend(self.resting.iter().map(|c| c.id));
+    }
+}
+
+/// The forces of the contacts held at rest in the last geometric step's solve (its last
+/// piece's), against Coulomb's law: each 0 where it holds; a released point's force is 0.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HeldForces {
+    /// The largest pull of a held point (its normal force below 0), N; 0 for none.
+    pub pull: Real,
+    /// The largest friction force beyond its cone, |f| − μ Σ max(N, 0) over the pair's held
+    /// points, N; 0 for none.
+    pub beyond_cone: Real,
+    /// The largest size of a held contact's normal or friction force, N.
+    pub largest: Real,
+}
+
+impl NonholonomicSolver {
+    /// The forces of the contacts held at rest in the last step's solve (see [`HeldForces`]).
+    ///
+    /// ```
+    /// use nhfork::joints::f64::NonholonomicSolver;
+    /// // Nothing held before a step.
+    /// let held = NonholonomicSolver::new().held_forces();
+    /// assert_eq!((held.pull, held.beyond_cone, held.largest), (0.0, 0.0, 0.0));
+    /// ```
+    pub fn held_forces(&self) -> HeldForces {
+        let (mut pull, mut beyond, mut largest) = (0.0f64, 0.0f64, 0.0f64);
+        let rows = (self.groups.handles.iter()).zip(&self.groups.joints);
+        for (i, ((owner, joint), &l)) in rows.zip(&self.mus).enumerate() {
+            if matches!(owner, RowOwner::Contact(_) | RowOwner::Friction(_)) {
+                largest = largest.max(l.abs());
+            }
+            if matches!(owner, RowOwner::Contact(_)) {
+                pull = pull.max(-l);
+            }
+            if let (RowOwner::Friction(_), Some((mu, normals))) = (owner, joint.friction()) {
+                let pressed: f64 = (self.mus[i - normals..i].iter()).map(|n| n.max(0.0)).sum();
+                beyond = beyond.max(l.abs() - mu * pressed);
+            }
+        }
+        HeldForces {
+            pull: real(pull),
+            beyond_cone: real(beyond),
+            largest: real(largest),
+        }
     }
 }
 

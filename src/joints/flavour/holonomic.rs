@@ -56,6 +56,10 @@ pub(super) struct LockedAxis {
     /// A [`Axis::Tangent`]'s number of normal rows before it whose forces bound it (two for a
     /// box lying on a face at both corners: their slips are one row).
     pub normals: usize,
+    /// A held contact's normal row: its force only pushes, and a row that would pull is
+    /// released inside the step's solve (`skid.rs`), its force 0 (false for the other axes).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub unilateral: bool,
 }
 
 /// Why the plugin leaves a rapier joint to rapier's own solve (at first order).

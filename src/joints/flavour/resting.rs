@@ -267,6 +267,7 @@ impl HeldContact {
             anchors: [anchor, inner],
             frames: [(normal.x, normal.y), (1.0, 0.0)],
             length: self.distance,
+            unilateral: true,
             ..Default::default()
         })
     }
@@ -282,6 +283,7 @@ impl HeldContact {
             friction: self.friction,
             rounding: self.rounding,
             normals: 1,
+            unilateral: false,
             ..self.locked_axis(bodies)?
         })
     }

@@ -3,10 +3,12 @@
 //! contact's friction (its slip's force at most μ times the contact's normal force, Coulomb's
 //! law). Beyond its bound such a row slides, the bound's force opposing the slip: in a group's
 //! solve it is then no equation, its multiplier held at ±bound, and the step's end leaves its
-//! slip alone.
+//! slip alone. A held contact's normal row only pushes: one whose force would pull is released
+//! there, its force 0 (`release.rs`).
 
 use super::RANK_TOLERANCE;
 use super::group::{GroupFailure, GroupSolver, respond, target_minus};
+use super::release::is_released;
 use super::snapshot::JointSlots;
 use crate::joints::dense;
 
@@ -23,6 +25,7 @@ impl GroupSolver<'_> {
             any |= limit.is_some() || friction.0 > 0.0;
             self.s.limits[i] = limit.unwrap_or(f64::INFINITY);
             self.s.frictions[i] = friction;
+            self.s.unilateral[i] = j.unilateral();
             self.s.slides[i] = 0.0;
         }
         any
@@ -45,7 +48,34 @@ impl GroupSolver<'_> {
     /// How far a sliding row's λ is off its bound, in the sign it slides (0 for a blade's,
     /// held at it; a friction row's bound moves with its normals' λ).
     pub(super) fn off_bound(&self, i: usize) -> f64 {
-        self.s.slides[i] * self.bound(i, &self.s.mu) - self.s.mu[i]
+        self.s.slides[i] * self.sliding_bound(i, &self.s.mu) - self.s.mu[i]
+    }
+
+    /// A sliding row's bound: a released normal's is 0.
+    fn sliding_bound(&self, i: usize, lambda: &[f64]) -> f64 {
+        if self.s.unilateral[i] {
+            0.0
+        } else {
+            self.bound(i, lambda)
+        }
+    }
+
+    /// Whether the solved λ obey the contacts' laws: no holding normal pulls, and no holding
+    /// friction row's force passes its cone (a sliding one's is at its bound).
+    fn forces_admissible(&self) -> bool {
+        (0..self.s.mu.len()).all(|i| {
+            let (l, holding) = (self.s.mu[i], self.s.slides[i] == 0.0);
+            let pulls = self.s.unilateral[i] && holding && l < 0.0;
+            let outside =
+                self.s.frictions[i].0 > 0.0 && holding && l.abs() > self.bound(i, &self.s.mu);
+            !pulls && !outside
+        })
+    }
+
+    /// Whether a friction row's `bound` is none at all: its normals released (`release.rs`),
+    /// it has no force, and holds again only with them.
+    fn unbound(&self, bound: f64) -> bool {
+        self.s.exact_friction && bound == 0.0
     }
 
     /// Whether row `i` has a bound.
@@ -54,14 +84,17 @@ impl GroupSolver<'_> {
     }
 
     /// The rows that slide by their multipliers `lambda`, at their bounds (a row slides while
-    /// its force is the bound); true if any slides.
+    /// its force is the bound), and the released normals; true if any slides.
     pub(super) fn slides_of(&mut self, joints: &[JointSlots], lambda: &[f64]) -> bool {
-        if !self.load_limits(joints) {
-            return false;
-        }
+        let bounded = self.load_limits(joints);
         let mut any = false;
         for (i, &l) in lambda.iter().enumerate() {
-            if l.abs() >= self.bound(i, lambda) {
+            if self.s.unilateral[i] {
+                if is_released(l) {
+                    self.s.slides[i] = -1.0;
+                    any = true;
+                }
+            } else if bounded && l.abs() >= self.bound(i, lambda) {
                 self.s.slides[i] = l.signum();
                 any = true;
             }
@@ -75,7 +108,7 @@ impl GroupSolver<'_> {
         let mu = std::mem::take(&mut self.s.mu);
         self.slides_of(joints, &mu);
         self.s.mu = mu;
-        let bounded = (0..joints.len()).any(|i| self.bounded(i));
+        let bounded = (0..joints.len()).any(|i| self.bounded(i) || self.s.unilateral[i]);
         self.snap_sliding();
         bounded
     }
@@ -84,7 +117,7 @@ impl GroupSolver<'_> {
     fn snap_sliding(&mut self) {
         for i in 0..self.s.slides.len() {
             if self.s.slides[i] != 0.0 {
-                self.s.mu[i] = self.s.slides[i] * self.bound(i, &self.s.mu);
+                self.s.mu[i] = self.s.slides[i] * self.sliding_bound(i, &self.s.mu);
             }
         }
     }
@@ -97,7 +130,9 @@ impl GroupSolver<'_> {
         joints: &[JointSlots],
         h: f64,
     ) -> Result<(), GroupFailure> {
-        self.s.exact_friction = false;
+        // A piece after one that released a normal (its warm start) goes on as it did.
+        self.s.exact_friction = self.holds_released();
+        self.s.releases.fill(0);
         let solved = self.slide_rounds(joints, h);
         self.s.exact_friction = false;
         solved
@@ -120,7 +155,7 @@ impl GroupSolver<'_> {
                     return Ok(());
                 }
                 Err(GroupFailure::NotConverged { .. })
-                    if self.s.slides.iter().any(|&s| s != 0.0) =>
+                    if !self.s.exact_friction && self.s.slides.iter().any(|&s| s != 0.0) =>
                 {
                     self.s.slides.fill(0.0);
                     self.s.mu.fill(0.0);
@@ -130,7 +165,9 @@ impl GroupSolver<'_> {
                 // dependent rows, λ near 2e5, whose friction rows' turn with q₁ is then no
                 // small term; Newton without it converged by a factor of 0.12 an iteration):
                 // once more from rest with that turn, Newton's exact Jacobian. Only here, so
-                // every step it solved before is solved as it was.
+                // every step it solved before is solved as it was. Its active set releases the
+                // normals that pull (`release.rs`), and keeps only a set whose forces obey the
+                // contacts' laws: if none is solved, the step fails.
                 Err(GroupFailure::NotConverged { .. }) if !self.s.exact_friction => {
                     self.s.exact_friction = true;
                     self.s.slides.fill(0.0);
@@ -140,8 +177,10 @@ impl GroupSolver<'_> {
                 Err(e) => return Err(e),
             }
             self.snap_sliding();
-            self.keep_solved();
-            solved = true;
+            if !self.s.exact_friction || self.forces_admissible() {
+                self.keep_solved();
+                solved = true;
+            }
             if !self.flip_slides() {
                 return Ok(());
             }
@@ -149,6 +188,11 @@ impl GroupSolver<'_> {
         // The active set cycles (a box jammed between two vehicles: holding, a friction row's
         // force passes its cone; sliding, its slip turns against its force): as where Newton
         // finds no λ, the last set solved stands, its rows that would slide held.
+        if !solved {
+            return Err(GroupFailure::NotConverged {
+                residual: f64::INFINITY,
+            });
+        }
         self.restore_solved();
         Ok(())
     }
@@ -171,15 +215,22 @@ impl GroupSolver<'_> {
 
     /// One round of the active set on the solved λ; true if a row changed.
     fn flip_slides(&mut self) -> bool {
+        if self.release_most_pulling() {
+            return true;
+        }
         let mut changed = false;
         for i in 0..self.s.limits.len() {
+            if self.s.unilateral[i] {
+                changed |= self.flip_normal(i);
+                continue;
+            }
             let (slide, l) = (self.s.slides[i], self.s.mu[i]);
             let bound = self.bound(i, &self.s.mu);
             if slide == 0.0 && l.abs() > bound {
                 self.s.slides[i] = l.signum();
                 self.s.mu[i] = l.signum() * bound;
                 changed = true;
-            } else if slide != 0.0 && slide * self.s.slips[i] > 0.0 {
+            } else if slide != 0.0 && slide * self.s.slips[i] > 0.0 && !self.unbound(bound) {
                 // The bound's force opposes the slip; pushing it the other way, it holds.
                 self.s.slides[i] = 0.0;
                 changed = true;

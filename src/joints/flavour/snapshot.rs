@@ -355,6 +355,12 @@ impl JointSlots {
         }
     }
 
+    /// Whether the row is a held contact's normal, whose force only pushes.
+    #[inline]
+    pub fn unilateral(&self) -> bool {
+        matches!(&self.kind, RowKind::Locked(axis) if axis.unilateral)
+    }
+
     /// A knife edge's lateral force limit, if it has one.
     #[inline]
     pub fn lateral_limit(&self) -> Option<f64> {
