@@ -392,6 +392,19 @@ fn world_5940_of_a_seed_keeps_its_woken_weld_closed() {
     assert_eq!(tally.steps, 2 * 183, "{tally}");
 }
 
+/// World 6,376 of seed 1798166474496159845: a 714 kg box that a kinematic body (its knife
+/// edge's row answered by no body) squeezes into a floor at step 31, the pair a group without
+/// joint rows. The impact law cannot stop both contacts; the check that it stops every
+/// closing contact failed the step as a lost rank that named nothing. Such a group is left
+/// to close, as before the check (`ImpactLaw::check_met`).
+#[test]
+fn world_6376_of_a_seed_steps_on_where_a_kinematic_body_squeezes_a_plain_one() {
+    let (result, tally) = run_worlds(1_798_166_474_496_159_845, 6376, Some(6376), false);
+    result.unwrap();
+    // Measured: both runs make their 200 steps.
+    assert_eq!((tally.steps, tally.failures.len()), (400, 0), "{tally}");
+}
+
 /// A knife-edge body and a plain body in a world without gravity, the plain one pushed by
 /// `force` (its mass 1e-3 kg).
 fn pushed_world(

@@ -154,7 +154,7 @@ impl GroupSolver<'_> {
     ) -> Result<(), GroupFailure> {
         let nj = law.joint_rows.len();
         let (after, lambda) = self.after_impulses(law.joint_rows, rows, joint, total);
-        law.check_met(&after)?;
+        law.check_met(self.states, &after)?;
         let energy_change = energy_change(self.states, self.vel, &after);
         self.vel.copy_from_slice(&after);
         let mut holding = self.holding_rows(law.joint_rows, stage);

@@ -107,12 +107,31 @@ impl ImpactLaw<'_> {
     /// bounds (7e10 N·s against a closing speed of 2.9 m/s), and is not stopped: the body
     /// went on into the floor step after step, and the impulses' round-off was left on a knife
     /// edge, 3.8e-9 m/s at 3.7 m/s (issue 22, world 8,944 of seed 1798160123620216391). Such
-    /// a contact's row depends on the joints': the step fails with them.
-    pub(super) fn check_met(&self, after: &[Vel]) -> Result<(), GroupFailure> {
-        let closed = |&((_, r), &b): &(&(ObstacleContact, Row), &f64)| {
-            b < -self.closing && r.apply(after) < -self.creep
+    /// a contact's row depends on the joints': the step fails with them. A contact that no
+    /// body of the group answers (a kinematic body's with a floor) is left to close, as
+    /// rapier leaves it, and so is a group without joint rows, which has no joint to name (a
+    /// plain body that a kinematic one squeezes into a floor: world 6,376 of seed
+    /// 1798166474496159845).
+    pub(super) fn check_met(
+        &self,
+        states: &[BodyState],
+        after: &[Vel],
+    ) -> Result<(), GroupFailure> {
+        let answered = |r: &Row| {
+            let mut d = [0.0];
+            gram(
+                states,
+                std::slice::from_ref(r),
+                std::slice::from_ref(r),
+                &mut d,
+            );
+            d[0] > 0.0
         };
-        if !self.touching.iter().zip(self.before).any(|c| closed(&c)) {
+        let closed = |&((_, r), &b): &(&(ObstacleContact, Row), &f64)| {
+            b < -self.closing && r.apply(after) < -self.creep && answered(r)
+        };
+        if self.joint_rows.is_empty() || !self.touching.iter().zip(self.before).any(|c| closed(&c))
+        {
             return Ok(());
         }
         Err(GroupFailure::Dependent {
@@ -319,7 +338,7 @@ impl GroupSolver<'_> {
             let Some(solved) = self.try_active_set(&law, &mut active)? else {
                 continue;
             };
-            law.check_met(&solved.after)?;
+            law.check_met(self.states, &solved.after)?;
             self.accept_impact(&law, &active, &solved, time, stage);
             return Ok(true);
         }

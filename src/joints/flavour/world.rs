@@ -111,6 +111,13 @@ impl NonholonomicSolver {
     /// drops, or keeps from the solver (for colliders with
     /// `ActiveHooks::FILTER_CONTACT_PAIRS`), is no contact for the joints either.
     ///
+    /// The search reads rapier's broad phase, which rapier updates only in its step. It fills
+    /// the broad phase first where it lacks a collider (a world's first step, a collider
+    /// added or enabled since) or where a joint's body moved out of its box since. It does not
+    /// notice a body without joints moved by `set_position`, or a new collider in the slot
+    /// of one removed since rapier's last step: for that one step such a collider is met
+    /// where rapier last saw it.
+    ///
     /// ```
     /// use nhfork::joints::f64::prelude::*;
     ///

@@ -30,7 +30,8 @@ pub(super) struct WorldParts<'a> {
 
 /// Whether rapier's broad phase lacks an enabled collider: one added or enabled since
 /// rapier's last step, or every one before its first (rapier fills the tree only in its
-/// step). A collider in a slot freed and reused since is not told apart.
+/// step). A collider in a slot freed and reused since is not told apart, nor one whose body
+/// was moved since (its box is where rapier last saw it).
 pub(super) fn broad_phase_lacks_colliders(world: WorldParts) -> bool {
     let dispatcher = world.narrow_phase.query_dispatcher();
     let (bodies, colliders, filter) = (world.bodies, world.colliders, QueryFilter::default());
