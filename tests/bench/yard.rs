@@ -183,10 +183,32 @@ fn a_slide_set_that_cycles_leaves_the_last_set_solved() {
     // past its cone, the rows near dependent, λ near 1e6) and that row sliding (its slip
     // turning against its force). Now the last set solved stands, as where Newton finds no
     // λ. Measured: the 1 × 6 over 600 steps residual 3.3e-16 m/s, gap 2.9e-14 m, penetration
-    // 6.4e-3 m; the full yard over 317 steps (it fails in step 317 next: 16 impacts in one
-    // step) 4.4e-16 m/s, 4.0e-14 m, 1.21e-2 m; the bounds about 3×, 3.4× and 1.6–3×.
+    // 6.4e-3 m; the full yard over 317 steps (it fails in step 317 next: see below)
+    // 4.4e-16 m/s, 4.0e-14 m, 1.21e-2 m; the bounds about 3×, 3.4× and 1.6–3×.
     geometric_runs(1, 6, 600, 0.02);
     geometric_runs_within(10, 10, 317, (1.5e-15, 2e-2));
+}
+
+#[test]
+fn a_piece_that_stops_where_it_began_fails_the_step_at_once() {
+    // The full yard's step 317: box 155, held at a corner on box 105's face and not yet a
+    // row of this step, went 3.6e-4 m into 105 (closing at 0.61 m/s); there parry names the
+    // touch by 155's face and 105's corner as soon as the bodies move, a contact not held,
+    // so each search from that point stopped at once (its gap −3.6e-4 m after 6e-18 s,
+    // +3.8e-5 m at 0) and met nothing: 14 identical pieces, then ImpactsAccumulate. Now the
+    // first such piece fails the step, naming the deepest contact's body.
+    let config = YardConfig {
+        steps: 318,
+        ..YardConfig::default()
+    };
+    let (w, failure) = watch_variant(&config, Variant::Geometric).unwrap();
+    let failure = failure.expect("the full yard's step 317");
+    assert_eq!((failure.step, w.steps), (317, 317));
+    assert!(
+        failure.error.contains("stopped where it began"),
+        "{failure:?}"
+    );
+    assert!(failure.error.contains("(155, 0)"), "{failure:?}");
 }
 
 #[test]

@@ -939,6 +939,9 @@ pub(super) fn failure(groups: &Groups, group: usize, f: GroupFailure) -> Nonholo
             body: hit.unwrap_or_else(|| body(0)),
             impacts: MAX_IMPACTS_PER_STEP,
         },
+        GroupFailure::Stalled { body: hit } => NonholonomicError::Stalled {
+            body: hit.unwrap_or_else(|| body(0)),
+        },
         GroupFailure::FrictionUnsolved { slot, residual } => NonholonomicError::FrictionUnsolved {
             body: body(slot),
             residual,

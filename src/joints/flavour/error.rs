@@ -79,6 +79,14 @@ pub enum NonholonomicError {
         /// How many impacts the step met.
         impacts: usize,
     },
+    /// A piece of the geometric step stopped where it began and met nothing there (no
+    /// impulse, nothing held or passed by): the next piece would repeat it exactly, so the
+    /// step is not taken. The time-of-impact search's gap jumped as soon as the bodies moved
+    /// (a touch of two corners, which parry names by one body's face and then the other's).
+    Stalled {
+        /// The body of the deepest contact at the end of the piece.
+        body: RigidBodyHandle,
+    },
     /// The impact law with friction found no impulses at an impact of this body's: its
     /// Gauss–Seidel solve did not settle to round-off, or a contact had neither a consistent
     /// stick nor a consistent slip. The step is not taken past it.
@@ -170,6 +178,11 @@ impl std::fmt::Display for NonholonomicError {
             Self::ImpactsAccumulate { body, impacts } => write!(
                 f,
                 "{impacts} impacts in one step, the last of body {:?}: its impacts accumulate (it comes to rest on an obstacle)",
+                body.into_raw_parts()
+            ),
+            Self::Stalled { body } => write!(
+                f,
+                "a piece of the step stopped where it began with nothing met there, at a contact of body {:?}",
                 body.into_raw_parts()
             ),
             Self::FrictionUnsolved { body, residual } => write!(

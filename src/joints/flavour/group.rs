@@ -49,6 +49,9 @@ pub(super) enum GroupFailure {
     Unsupported { row: usize },
     /// A step met too many impacts; the last was this body's.
     ImpactsAccumulate { body: Option<RigidBodyHandle> },
+    /// A piece of the geometric step stopped where it began and met nothing there; the
+    /// body of the deepest contact at the piece's end, if one was found.
+    Stalled { body: Option<RigidBodyHandle> },
     /// The frictional impact law found no impulses (see `friction.rs`): at a contact of this
     /// body's, the sweeps' last relative change (infinite: no consistent stick or slip).
     FrictionUnsolved { slot: usize, residual: f64 },

@@ -752,7 +752,11 @@ impl GroupSolver<'_> {
                 self.s.probe[i] = self.s.q0[i].drifted(self.vel[i], tau);
                 self.vel[i] = self.vel[i].plus(self.kick[i]);
             }
+            let before = PieceOutcome::of(&stage, &self.s.passed);
             self.meet(joints, (touch, near), done + tau, &mut stage, out)?;
+            if tau == 0.0 && before == PieceOutcome::of(&stage, &self.s.passed) {
+                self.fail_stalled(joints, (rest, field), stage.field, &ignore, lambda)?;
+            }
             pieces += 1;
             if pieces >= MAX_IMPACTS_PER_STEP {
                 let body = stage.impacts.last().map(|i| i.body);
@@ -769,6 +773,36 @@ impl GroupSolver<'_> {
             self.drift_over_pieces(h, h - done);
         }
         self.check_finite()
+    }
+
+    /// A piece that stopped where it began and met nothing there (no impulse, nothing held or
+    /// passed by, the velocities as they were): the next would repeat it exactly, so the step
+    /// fails now, naming the body of the deepest contact at the whole piece's end (a pair whose
+    /// touch parry names by the other body's face as soon as the bodies move: the full yard's
+    /// step 317). Returns `Ok` where the velocities did change.
+    fn fail_stalled(
+        &mut self,
+        joints: &[JointSlots],
+        (rest, force): (f64, &dyn ForceFieldInF64),
+        field: &dyn ContactField,
+        ignore: &[ContactId],
+        lambda: &mut [f64],
+    ) -> Result<(), GroupFailure> {
+        if self.vel[..] != self.s.v0[..] {
+            return Ok(());
+        }
+        lambda.copy_from_slice(&self.s.warm);
+        self.piece(joints, rest, force, lambda)?;
+        for i in 0..self.states.len() {
+            self.s.probe[i] = self.s.q0[i].drifted(self.vel[i], rest);
+        }
+        self.contacts_at(field, 0.0);
+        let covered = |c: &ObstacleContact| covered_by(self.s.covering.iter().copied(), c);
+        let body = (self.s.contacts.iter())
+            .filter(|c| !ignore.contains(&c.id()) && !covered(c))
+            .min_by(|a, b| a.dist.total_cmp(&b.dist))
+            .map(|c| c.body);
+        Err(GroupFailure::Stalled { body })
     }
 
     /// Where a piece stops (`probe`, at `time` in the step): the impact law, its impulses
@@ -987,6 +1021,25 @@ impl GroupSolver<'_> {
             let end_velocity = self.vel[i].plus(self.kick[i]);
             self.kick[i] = end_velocity.plus(drift.scaled(-1.0));
             self.vel[i] = drift;
+        }
+    }
+}
+
+/// What a piece's stop changed in its stage: the impacts, the contacts held and those passed
+/// by (each only grows within a step).
+#[derive(PartialEq)]
+struct PieceOutcome {
+    impacts: usize,
+    held: usize,
+    passed: usize,
+}
+
+impl PieceOutcome {
+    fn of(stage: &ContactStage, passed: &[ContactId]) -> Self {
+        PieceOutcome {
+            impacts: stage.impacts.len(),
+            held: stage.resting.as_ref().map_or(0, |(new, _)| new.len()),
+            passed: passed.len(),
         }
     }
 }

@@ -310,6 +310,7 @@ fn names(e: &NonholonomicError) -> Vec<Named> {
         | E::NonFinite { body }
         | E::Quarantined { body }
         | E::ImpactsAccumulate { body, .. }
+        | E::Stalled { body }
         | E::FrictionUnsolved { body, .. }
         | E::TooFast { body, .. } => vec![Named::Body(*body)],
     }
@@ -369,6 +370,7 @@ fn variant(e: &NonholonomicError) -> &'static str {
         E::Quarantined { .. } => "Quarantined",
         E::NotConverged { .. } => "NotConverged",
         E::ImpactsAccumulate { .. } => "ImpactsAccumulate",
+        E::Stalled { .. } => "Stalled",
         E::FrictionUnsolved { .. } => "FrictionUnsolved",
         E::Unsupported { .. } => "Unsupported",
         E::MultibodyLink { .. } => "MultibodyLink",
