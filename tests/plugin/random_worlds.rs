@@ -72,7 +72,13 @@ const CASES: u32 = 10_000;
 /// geometric step opened a weld by 3.1e-4 m: a sleeping welded pair that rapier's drift
 /// woke (a body of the world removed before the step) was ended with its velocities
 /// projected and its poses where the drift left them, one body moved and the other not (now
-/// closed by the end's settle of rapier's joints: see the world's test).
+/// closed by the end's settle of rapier's joints: see the world's test). Of 10 new seeds after
+/// that, 9 passed; the one that failed (seed 1798160123620216391, world 8,944, step 158: a
+/// knife edge 3.8e-9 m/s off at 3.7 m/s after an impact) was a group pinned to a kinematic
+/// body driven into the floor, whose impacts never stopped it: now a lost rank at step 101
+/// (`tests/plugin/impact.rs`), and all 10,000 worlds pass. Of 19 new seeds after that, 18
+/// passed (largest residual 8.5e-10 of the speed scale, largest gap 1.41e-12 m); the one that
+/// failed, the new check's own fault, is world 6,376's test.
 fn seed() -> u64 {
     match std::env::var("NHFORK_WORLDS_SEED").as_deref() {
         Ok("new") => std::time::SystemTime::now()
