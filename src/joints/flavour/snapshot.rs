@@ -582,17 +582,28 @@ impl LockedAxis {
         self.direction(&g).dot(&g.d)
     }
 
-    /// A held contact's friction row: the slip t · (u_C2 − u_C1) of the bodies' material
-    /// points at the contact point C (the second origin less the rounding along n), t = perp(n).
-    fn tangent_row(&self, g: &Geometry, poses: [&Pose; 2], slots: [usize; 2]) -> Row {
+    /// A held contact's normal n (along d for a disk's, else the first frame's), its tangent
+    /// t = perp(n), and the levers from each body's centre of mass to the contact point C
+    /// (the second origin less the rounding along n).
+    fn contact_frame(
+        &self,
+        g: &Geometry,
+        poses: [&Pose; 2],
+    ) -> (Vector2<f64>, Vector2<f64>, [Vector2<f64>; 2]) {
         let n = if self.length > 0.0 {
             g.d / g.d.norm()
         } else {
             Vector2::new(g.frame1.0, g.frame1.1)
         };
-        let t = perp(n);
         let r2 = g.levers[1] - n * self.rounding;
         let r1 = poses[1].com - poses[0].com + r2;
+        (n, perp(n), [r1, r2])
+    }
+
+    /// A held contact's friction row: the slip t · (u_C2 − u_C1) of the bodies' material
+    /// points at the contact point C (the second origin less the rounding along n), t = perp(n).
+    fn tangent_row(&self, g: &Geometry, poses: [&Pose; 2], slots: [usize; 2]) -> Row {
+        let (_, t, [r1, r2]) = self.contact_frame(g, poses);
         let entry = |slot, lin, ang| Some(Entry { slot, lin, ang });
         Row {
             entries: [
@@ -615,14 +626,7 @@ impl LockedAxis {
     ) -> RowGradient {
         let g = self.geometry(states, poses);
         let disk = self.length > 0.0;
-        let n = if disk {
-            g.d / g.d.norm()
-        } else {
-            Vector2::new(g.frame1.0, g.frame1.1)
-        };
-        let t = perp(n);
-        let r2 = g.levers[1] - n * self.rounding;
-        let r1 = poses[1].com - poses[0].com + r2;
+        let (n, t, [r1, r2]) = self.contact_frame(&g, poses);
         let (w1, w2) = (vel[0].ang, vel[1].ang);
         let slip = vel[1].lin + perp(r2) * w2 - vel[0].lin - perp(r1) * w1;
         let mut d_com = [n * w1, -n * w1];
