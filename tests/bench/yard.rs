@@ -2,7 +2,7 @@
 //! are finite and computed from the worlds; never its timings.
 
 use nhfork::bench::yard::{
-    Layout, Variant, YardConfig, YardReport, layout, run_yard, watch_variant,
+    Layout, Variant, Watch, YardConfig, YardReport, layout, run_yard, watch_variant,
 };
 
 use super::{nhfork, text};
@@ -82,6 +82,15 @@ fn the_tiny_yard_runs_every_variant_and_watches_real_figures() {
     assert!(watch(Variant::Geometric).max_penetration < 1e-4);
 }
 
+/// `variant` watched over the whole of `config`'s run, which it must make without a failure.
+fn runs_whole(config: &YardConfig, variant: Variant) -> Watch {
+    let (w, failure) = watch_variant(config, variant).unwrap();
+    let size = (config.rows, config.per_row);
+    assert!(failure.is_none(), "{variant:?} {size:?}: {failure:?}");
+    assert_eq!(w.steps, config.steps, "{variant:?} {size:?}");
+    w
+}
+
 /// The geometric variant's untimed pass over `steps` of a yard of `rows` × `per_row`
 /// vehicles: it makes every step, its knife edges and hitches hold to round-off, and its
 /// deepest penetration stays below `penetration`.
@@ -102,9 +111,7 @@ fn geometric_runs_within(
         steps,
         ..YardConfig::default()
     };
-    let (w, failure) = watch_variant(&config, Variant::Geometric).unwrap();
-    assert!(failure.is_none(), "{rows} × {per_row}: {failure:?}");
-    assert_eq!(w.steps, steps);
+    let w = runs_whole(&config, Variant::Geometric);
     assert!(w.max_residual < residual, "{rows} × {per_row}: {w:?}");
     assert!(w.max_joint_gap < 1e-13, "{rows} × {per_row}: {w:?}");
     assert!(w.max_penetration < penetration, "{rows} × {per_row}: {w:?}");
@@ -283,9 +290,7 @@ fn rapiers_contacts_keep_the_hitches_as_rapier_does() {
     // in the bare world. Measured over the full yard's 600 steps: gap 3.06e-3 m (bare's
     // 3.04e-3), residual 4.2e-16 m/s; the bounds about 1.6× and 2.4×.
     let config = YardConfig::default();
-    let (w, failure) = watch_variant(&config, Variant::GeometricRapierContacts).unwrap();
-    assert!(failure.is_none(), "{failure:?}");
-    assert_eq!(w.steps, config.steps);
+    let w = runs_whole(&config, Variant::GeometricRapierContacts);
     assert!(w.max_joint_gap < 5e-3, "{w:?}");
     assert!(w.max_residual < 1e-15, "{w:?}");
 }
@@ -301,9 +306,7 @@ fn the_projection_makes_the_full_yards_step_whose_friction_sweeps_ran_out() {
         steps: 343,
         ..YardConfig::default()
     };
-    let (w, failure) = watch_variant(&config, Variant::Projection).unwrap();
-    assert!(failure.is_none(), "{failure:?}");
-    assert_eq!(w.steps, config.steps);
+    runs_whole(&config, Variant::Projection);
 }
 
 #[test]
@@ -318,9 +321,7 @@ fn a_sticking_contact_outside_its_cone_slips_though_its_normal_impulse_pulls() {
         steps: 346,
         ..YardConfig::default()
     };
-    let (w, failure) = watch_variant(&config, Variant::Projection).unwrap();
-    assert!(failure.is_none(), "{failure:?}");
-    assert_eq!(w.steps, config.steps);
+    let w = runs_whole(&config, Variant::Projection);
     // Measured: 3.3e-16 m/s, 8.8e-13 m; bounds about 3× and 11×, the other yard tests'.
     assert!(w.max_residual < 1e-15, "{w:?}");
     assert!(w.max_joint_gap < 1e-11, "{w:?}");
@@ -343,9 +344,7 @@ fn the_projection_solves_the_packed_contacts_whose_modes_it_could_not_mend() {
             per_row,
             ..YardConfig::default()
         };
-        let (w, failure) = watch_variant(&config, Variant::Projection).unwrap();
-        assert!(failure.is_none(), "{rows} × {per_row}: {failure:?}");
-        assert_eq!(w.steps, config.steps);
+        let w = runs_whole(&config, Variant::Projection);
         assert!(w.max_residual < 1e-15, "{rows} × {per_row}: {w:?}");
         assert!(w.max_joint_gap < 1e-11, "{rows} × {per_row}: {w:?}");
     }
@@ -368,9 +367,7 @@ fn the_two_by_three_yards_step_512_releases_the_held_points_that_would_pull() {
         steps: 513,
         ..YardConfig::default()
     };
-    let (w, failure) = watch_variant(&config, Variant::Geometric).unwrap();
-    assert!(failure.is_none(), "{failure:?}");
-    assert_eq!(w.steps, 513);
+    let w = runs_whole(&config, Variant::Geometric);
     assert_eq!(w.held.pull, 0.0, "{w:?}");
     assert!(w.held.beyond_cone <= 0.0, "{w:?}");
     assert!(w.held.largest > 0.0 && w.held.largest < 10.0, "{w:?}");
