@@ -411,6 +411,21 @@ fn world_6376_of_a_seed_steps_on_where_a_kinematic_body_squeezes_a_plain_one() {
     assert_eq!((tally.steps, tally.failures.len()), (400, 0), "{tally}");
 }
 
+/// World 513 of seed 1798176541615156724: a dynamic disk welded to a fixed body and pinned by
+/// a revolute to a kinematic body that moves away, which rapier cannot hold (its revolute open
+/// by 32.8 m), came into a sleeping knife-edge body's reach at step 85. The solver took both
+/// joints into the sleeping group, which it left unsolved: the revolute it held stayed open by
+/// 32.8 m. A joint newly taken now wakes its bodies, and the step fails with the lost rank of
+/// the two joints (`Taken::hold`).
+#[test]
+fn world_513_of_a_seed_fails_where_it_takes_a_joint_rapier_left_open() {
+    let (result, tally) = run_worlds(1_798_176_541_615_156_724, 513, Some(513), false);
+    result.unwrap();
+    // Measured: both runs end with LostRank at the step that takes the joints (172 steps).
+    assert_eq!(tally.failures.get("LostRank"), Some(&2), "{tally}");
+    assert_eq!(tally.steps, 172, "{tally}");
+}
+
 /// A knife-edge body and a plain body in a world without gravity, the plain one pushed by
 /// `force` (its mass 1e-3 kg).
 fn pushed_world(

@@ -125,8 +125,8 @@ impl Taken {
     }
 
     /// Holds `now` (the rapier joints of the new groups): when `owning`, disabled in rapier's
-    /// set; those the solver disabled and no longer holds (or no longer owns) are enabled
-    /// again, if they are still there.
+    /// set, and the bodies of those it disables woken; those the solver disabled and no longer
+    /// holds (or no longer owns) are enabled again, if they are still there.
     pub fn hold(
         &mut self,
         mut now: Vec<ImpulseJointHandle>,
@@ -144,9 +144,11 @@ impl Taken {
             }
         }
         for h in keep {
-            if let Some(j) = impulse_joints.get_mut(*h, false)
-                && j.data.is_enabled()
-            {
+            // A joint newly taken wakes its bodies, as rapier wakes them for a joint it is
+            // given: the solver then closes it or fails, where a sleeping group would leave
+            // it as rapier left it (open, if rapier could not hold it).
+            let newly = impulse_joints.get(*h).is_some_and(|j| j.data.is_enabled());
+            if newly && let Some(j) = impulse_joints.get_mut(*h, true) {
                 j.data.set_enabled(false);
             }
         }
