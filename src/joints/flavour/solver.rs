@@ -13,6 +13,7 @@ use super::rapier_joints::{RapierJoints, Taken};
 use super::resting::HeldContact;
 use super::snapshot::{BodyState, Pose, Vel};
 use super::transaction::Transaction;
+use super::world_contacts::{SearchScratch, WorldContacts};
 
 /// How [`NonholonomicSolver::step`] advances the bodies.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -174,6 +175,9 @@ pub struct NonholonomicSolver {
     pub(super) newly_held: bool,
     /// `step_pipeline` solves every awake dynamic body's contacts.
     pub(super) every_contact: bool,
+    /// The last search's contacts, whose lists the next fills, and the search's marks.
+    pub(super) found_contacts: WorldContacts,
+    pub(super) contact_search: SearchScratch,
     /// Per group: false when all its bodies sleep (it is left alone).
     pub(super) active: Vec<bool>,
     /// Which groups' sleep rapier's drift changed (`sleep.rs`).

@@ -201,7 +201,10 @@ impl NonholonomicSolver {
         };
         let field = Widened::new(field);
         let step = StepInputs::new(params, gravity, &field, Some(&contacts));
-        self.step_begun(joints, bodies, impulse_joints, step, rapier_step)
+        let stepped = self.step_begun(joints, bodies, impulse_joints, step, rapier_step);
+        // The search's lists, for the next step's to fill.
+        self.found_contacts = contacts;
+        stepped
     }
 
     /// The contacts in reach of the joints' bodies over a step of `params.dt`, the bodies that
@@ -215,15 +218,17 @@ impl NonholonomicSolver {
         gravity: Vector,
     ) -> WorldContacts {
         give_mass(joints, world.bodies, world.colliders);
-        let held = &self.held;
-        let search = |world: &WorldMut| {
-            WorldContacts::new(
+        let mut contacts = std::mem::take(&mut self.found_contacts);
+        let (held, scratch, every) = (&self.held, &mut self.contact_search, self.every_contact);
+        let mut search = |contacts: &mut WorldContacts, world: &WorldMut| {
+            contacts.search(
+                scratch,
                 joints,
                 world.parts(),
                 params.dt,
                 gravity,
                 params.prediction_distance(),
-                self.every_contact,
+                every,
                 &|h, c: &Collider| held.get(&h).copied().unwrap_or(c.solver_groups()),
             )
         };
@@ -232,10 +237,10 @@ impl NonholonomicSolver {
         if broad_phase_lacks_colliders(world.parts()) {
             fill_broad_phase(world.broad_phase, world.colliders, params);
         }
-        let mut contacts = search(&world);
+        search(&mut contacts, &world);
         if contacts.missed_unstepped_colliders() {
             fill_broad_phase(world.broad_phase, world.colliders, params);
-            contacts = search(&world);
+            search(&mut contacts, &world);
         }
         let WorldMut {
             bodies, colliders, ..

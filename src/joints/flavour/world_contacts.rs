@@ -2,8 +2,6 @@
 //! they may push, can touch within a step, found over rapier's broad phase; and their contacts
 //! by parry's queries at the poses the step asks about.
 
-use std::collections::{HashMap, HashSet};
-
 use super::Real;
 use super::contacts::{Coefficients, ContactField, ObstacleContact, Surface};
 use super::forces::BodyPoses;
@@ -90,13 +88,29 @@ fn reach_of(speed: Real, spin: Real, radius: Real, gravity: Real, h: Real) -> Re
     (speed + spin.abs() * radius + gravity * h) * h
 }
 
+// Parry's shapes have no `Debug`: the lists' sizes stand for them.
+impl std::fmt::Debug for WorldContacts {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("WorldContacts")
+            .field("sides", &self.sides.len())
+            .field("pairs", &self.pairs.len())
+            .field("moving", &self.moving)
+            .finish_non_exhaustive()
+    }
+}
+
 impl WorldContacts {
-    /// The pairs in reach within a step of `h` under `gravity`: from each dynamic body of the
-    /// enabled joints (and the bodies joined to them by rapier's impulse joints), every
-    /// collider whose box rapier's broad phase holds within the body's reach; a plain
-    /// dynamic body met joins, and its own reach is searched in turn. `groups` gives a
-    /// collider's solver groups as the user set them (the solver holds some at none).
-    pub(super) fn new(
+    /// The pairs in reach within a step of `h` under `gravity`, in place of the last search's
+    /// (its buffers kept): from each dynamic body of the enabled joints (and the bodies joined
+    /// to them by rapier's impulse joints), every collider whose box rapier's broad phase holds
+    /// within the body's reach; a plain dynamic body met joins, and its own reach is searched
+    /// in turn. `groups` gives a collider's solver groups as the user set them (the solver
+    /// holds some at none).
+    // The search's inputs, each its own: rapier's queries take theirs one by one too.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn search(
+        &mut self,
+        scratch: &mut SearchScratch,
         joints: &NonholonomicJointSet,
         world: WorldParts,
         h: Real,
@@ -104,18 +118,17 @@ impl WorldContacts {
         margin: Real,
         every_body: bool,
         groups: &dyn Fn(ColliderHandle, &Collider) -> InteractionGroups,
-    ) -> Self {
+    ) {
+        self.clear();
+        scratch.begin();
         let mut found = Finder {
             world,
             h,
             gravity: gravity.length(),
             margin: margin + others_reach(world.bodies, h),
             groups,
-            contacts: Self::default(),
-            side_of: HashMap::new(),
-            paired: HashSet::new(),
-            queue: Vec::new(),
-            seen: HashSet::new(),
+            contacts: self,
+            marks: scratch,
         };
         found.seed(joints);
         if every_body {
@@ -124,19 +137,27 @@ impl WorldContacts {
                 found.visit(h);
             }
         }
-        while let Some(body) = found.queue.pop() {
+        while let Some(body) = found.marks.queue.pop() {
             found.search(body);
         }
-        let mut contacts = found.contacts;
-        contacts.index_touching();
-        contacts
+        self.index_touching();
+    }
+
+    /// Empties the lists, keeping their room.
+    fn clear(&mut self) {
+        self.sides.clear();
+        self.pairs.clear();
+        self.reach.clear();
+        self.moving.clear();
+        self.touching.clear();
+        self.unseen = false;
     }
 
     /// Sorts the bodies of the pairs' sides into `touching`.
     fn index_touching(&mut self) {
         let sides = self.pairs.iter().flatten().map(|&k| &self.sides[k]);
         let bodies = sides.flat_map(|s| [s.body, s.owner]).flatten();
-        self.touching = bodies.collect();
+        self.touching.extend(bodies);
         self.touching.sort_by_key(|h| h.into_raw_parts());
         self.touching.dedup();
     }
@@ -198,21 +219,106 @@ fn others_reach(bodies: &RigidBodySet, h: Real) -> Real {
     fastest * h
 }
 
-/// The search of [`WorldContacts::new`].
-struct Finder<'a, 'g> {
+/// What the search keeps from one step to the next, so that it allocates nothing once grown:
+/// marks by the slot of a collider or a body in rapier's arenas, each valid for the search that
+/// set it (a slot is one collider or body while the world holds still).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SearchScratch {
+    /// The search under way; a mark of an earlier one is stale.
+    epoch: u64,
+    /// Per collider slot: the search that made its side, and the side.
+    side_of: Vec<(u64, usize)>,
+    /// Per body slot: the search that met it, and the one that counted it among the moving.
+    seen: Vec<u64>,
+    moving: Vec<u64>,
+    /// Per side: its last pair (NONE for none); per pair, each side's pair before it.
+    last_pair: Vec<usize>,
+    earlier_pair: Vec<[usize; 2]>,
+    queue: Vec<RigidBodyHandle>,
+}
+
+/// No pair.
+const NONE: usize = usize::MAX;
+
+impl SearchScratch {
+    /// A new search: every mark stale, the lists empty.
+    fn begin(&mut self) {
+        self.epoch += 1;
+        self.last_pair.clear();
+        self.earlier_pair.clear();
+        self.queue.clear();
+    }
+
+    /// Marks `slot` of `marks` for the search `epoch`; false if it was already.
+    fn mark(marks: &mut Vec<u64>, slot: usize, epoch: u64) -> bool {
+        if slot >= marks.len() {
+            marks.resize(slot + 1, 0);
+        }
+        let fresh = marks[slot] != epoch;
+        marks[slot] = epoch;
+        fresh
+    }
+
+    /// The side already made for the collider `handle` in this search.
+    fn side(&self, handle: ColliderHandle) -> Option<usize> {
+        let (epoch, k) = *self.side_of.get(slot(handle))?;
+        (epoch == self.epoch).then_some(k)
+    }
+
+    /// Notes `k` as the side of the collider `handle` in this search.
+    fn set_side(&mut self, handle: ColliderHandle, k: usize) {
+        let i = slot(handle);
+        if i >= self.side_of.len() {
+            self.side_of.resize(i + 1, (0, 0));
+        }
+        self.side_of[i] = (self.epoch, k);
+        self.last_pair.push(NONE);
+    }
+
+    /// Whether the sides `a` and `b` already make a pair, either way round.
+    fn paired(&self, pairs: &[[usize; 2]], a: usize, b: usize) -> bool {
+        let mut p = self.last_pair[a];
+        while p != NONE {
+            let [x, y] = pairs[p];
+            if (x, y) == (a, b) || (x, y) == (b, a) {
+                return true;
+            }
+            p = self.earlier_pair[p][usize::from(x != a)];
+        }
+        false
+    }
+
+    /// Records pair `p` of the sides `[a, b]` in both sides' lists.
+    fn add_pair(&mut self, p: usize, [a, b]: [usize; 2]) {
+        self.earlier_pair
+            .push([self.last_pair[a], self.last_pair[b]]);
+        self.last_pair[a] = p;
+        self.last_pair[b] = p;
+    }
+}
+
+/// A collider's slot in rapier's arena.
+fn slot(handle: ColliderHandle) -> usize {
+    handle.into_raw_parts().0 as usize
+}
+
+/// A body's slot in rapier's arena.
+fn body_slot(handle: RigidBodyHandle) -> usize {
+    handle.into_raw_parts().0 as usize
+}
+
+/// The search of [`WorldContacts::search`].
+struct Finder<'a, 'g, 's> {
     world: WorldParts<'a>,
     h: Real,
     gravity: Real,
     margin: Real,
     groups: &'g dyn Fn(ColliderHandle, &Collider) -> InteractionGroups,
-    contacts: WorldContacts,
-    side_of: HashMap<ColliderHandle, usize>,
-    paired: HashSet<(ColliderHandle, ColliderHandle)>,
-    queue: Vec<RigidBodyHandle>,
-    seen: HashSet<RigidBodyHandle>,
+    contacts: &'s mut WorldContacts,
+    marks: &'s mut SearchScratch,
 }
 
-impl Finder<'_, '_> {
+impl Finder<'_, '_, '_> {
     /// The dynamic bodies of the enabled joints, and those rapier's joints tie to them.
     fn seed(&mut self, joints: &NonholonomicJointSet) {
         for (_, j) in joints.iter().filter(|(_, j)| j.enabled) {
@@ -221,8 +327,8 @@ impl Finder<'_, '_> {
             }
         }
         let mut k = 0;
-        while k < self.queue.len() {
-            let body = self.queue[k];
+        while k < self.marks.queue.len() {
+            let body = self.marks.queue[k];
             for (a, b, _, _) in self.world.impulse_joints.attached_joints(body) {
                 self.visit(if a == body { b } else { a });
             }
@@ -237,8 +343,9 @@ impl Finder<'_, '_> {
             .bodies
             .get(body)
             .is_some_and(|b| b.is_dynamic() && b.is_enabled());
-        if dynamic && self.seen.insert(body) {
-            self.queue.push(body);
+        let epoch = self.marks.epoch;
+        if dynamic && SearchScratch::mark(&mut self.marks.seen, body_slot(body), epoch) {
+            self.marks.queue.push(body);
         }
     }
 
@@ -339,12 +446,10 @@ impl Finder<'_, '_> {
         oh: ColliderHandle,
         other: &Collider,
     ) {
-        let key = if ch.into_raw_parts() < oh.into_raw_parts() {
-            (ch, oh)
-        } else {
-            (oh, ch)
-        };
-        if !self.paired.insert(key) {
+        let sides = (self.marks.side(ch), self.marks.side(oh));
+        if let (Some(a), Some(b)) = sides
+            && self.marks.paired(&self.contacts.pairs, a, b)
+        {
             return;
         }
         let moving = other
@@ -360,9 +465,11 @@ impl Finder<'_, '_> {
         self.contacts.reach.push([body, moving.unwrap_or(body)]);
         let a = self.side(ch, co, Some(body));
         let b = self.side(oh, other, moving);
+        self.marks.add_pair(self.contacts.pairs.len(), [a, b]);
         self.contacts.pairs.push([a, b]);
+        let epoch = self.marks.epoch;
         for b in [Some(body), moving].into_iter().flatten() {
-            if !self.contacts.moving.contains(&b) {
+            if SearchScratch::mark(&mut self.marks.moving, body_slot(b), epoch) {
                 self.contacts.moving.push(b);
             }
         }
@@ -374,7 +481,7 @@ impl Finder<'_, '_> {
         co: &Collider,
         body: Option<RigidBodyHandle>,
     ) -> usize {
-        if let Some(&k) = self.side_of.get(&handle) {
+        if let Some(k) = self.marks.side(handle) {
             return k;
         }
         let pose = match body {
@@ -389,8 +496,9 @@ impl Finder<'_, '_> {
             pose,
             coefficients: Coefficients::of(co),
         });
-        self.side_of.insert(handle, self.contacts.sides.len() - 1);
-        self.contacts.sides.len() - 1
+        let k = self.contacts.sides.len() - 1;
+        self.marks.set_side(handle, k);
+        k
     }
 }
 
