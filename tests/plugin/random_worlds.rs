@@ -426,6 +426,26 @@ fn world_513_of_a_seed_fails_where_it_takes_a_joint_rapier_left_open() {
     assert_eq!(tally.steps, 172, "{tally}");
 }
 
+/// Worlds 8,598 of seed 1798179323249009158 and 4,843 of seed 1798179342217067009: dynamic
+/// bodies welded and hinged to kinematic ones, knife edges on them, dependent rows whose
+/// targets are at odds. The geometric step failed them with `LostRank` at step 0; the
+/// projection's second solve halved what its first left, the check of it passed that, and the
+/// step succeeded with a blade 1.2 m/s off at 7.5 m/s (and 0.18 at 72). Both integrators now
+/// fail the step with the lost rank (`GroupSolver::check_second_solve`).
+#[test]
+fn worlds_8598_and_4843_of_two_seeds_fail_their_dependent_welds_under_both_integrators() {
+    for (seed, world) in [
+        (1_798_179_323_249_009_158, 8598),
+        (1_798_179_342_217_067_009, 4843),
+    ] {
+        let (result, tally) = run_worlds(seed, world as u32, Some(world), false);
+        result.unwrap();
+        // Measured: both runs fail their first step with LostRank.
+        assert_eq!(tally.failures.get("LostRank"), Some(&2), "{world}: {tally}");
+        assert_eq!(tally.steps, 2, "{world}: {tally}");
+    }
+}
+
 /// A knife-edge body and a plain body in a world without gravity, the plain one pushed by
 /// `force` (its mass 1e-3 kg).
 fn pushed_world(

@@ -69,6 +69,8 @@ pub(super) struct Scratch {
     /// The buffers of that projection (see [`super::settle`]).
     pub(super) subset: SubsetScratch,
     pub(super) u: Vec<Vel>,
+    /// The velocities a projection was given, for its check of the second solve.
+    pub(super) given: Vec<Vel>,
     pub(super) rows: Vec<Row>,
     rows0: Vec<Row>,
     grads: Vec<RowGradient>,
@@ -429,7 +431,10 @@ impl<'a> GroupSolver<'a> {
     /// velocities is another row.
     pub(super) fn project_onto_rows(&mut self, again: bool) -> Result<(), GroupFailure> {
         let m = self.s.rows.len();
-        let mut first_left = 0.0f64;
+        if again {
+            self.s.given.clear();
+            self.s.given.extend_from_slice(self.vel);
+        }
         for pass in 0..1 + usize::from(again) {
             let v: &mut [Vel] = self.vel;
             let mut off = false;
@@ -443,9 +448,6 @@ impl<'a> GroupSolver<'a> {
             if pass > 0 && !off {
                 return Ok(());
             }
-            if pass > 0 {
-                first_left = self.s.rhs[..m].iter().fold(0.0, |a, r| a.max(r.abs()));
-            }
             dense::solve_factored(&self.s.g, &self.s.scales, self.s.factor, &mut self.s.rhs, m);
             respond(self.states, &self.s.rows, &self.s.rhs, v);
             for (imp, l) in self.s.impulse.iter_mut().zip(&self.s.rhs) {
@@ -454,7 +456,7 @@ impl<'a> GroupSolver<'a> {
         }
         if again {
             // The second solve ran: it must have held the rows (`refine.rs`).
-            return self.check_second_solve(first_left);
+            return self.check_second_solve();
         }
         Ok(())
     }

@@ -16,6 +16,9 @@ use super::group::{
 use super::snapshot::{JointSlots, Row};
 use crate::joints::dense;
 
+/// A speed whose square underflows (√ of the smallest normal f64): no speed at all.
+const NO_SPEED: f64 = 1.4916681462400413e-154;
+
 impl GroupSolver<'_> {
     /// The holding rows (all but the sliding ones, whose impulse is their bound) solved again
     /// where one keeps more than [`REFINE_SHARE`] of its terms; the multipliers are added to
@@ -65,24 +68,30 @@ impl GroupSolver<'_> {
         }
     }
 
-    /// After the plain projection's second solve (`GroupSolver::project_onto_rows`, which
-    /// left `first_left`, the largest residual of its first solve, to it): rows that it left
-    /// off by more than [`REFINE_SHARE`] of the group's largest terms, where it did not even
-    /// halve the largest residual, are dependent to working precision, and the step fails
-    /// with them. Rows of very unequal masses hide a dependency from the rank test: two
-    /// bodies welded to a kinematic one (fully driven by it), a knife edge on one of them,
-    /// and light bodies hinged on, gave a smallest pivot of 9.3e-7 where it is 0, and the
-    /// solves left the knife edge 3.3e-2 m/s off at 51 m/s (issue 22, seed
-    /// 1798135421579858127). Refinement shrinks the residual while ε κ < 1/2; here it grew.
-    pub(super) fn check_second_solve(&self, first_left: f64) -> Result<(), GroupFailure> {
+    /// After the plain projection's second solve (`GroupSolver::project_onto_rows`): rows
+    /// that it left off by more than [`REFINE_SHARE`] of the group's largest terms, at the
+    /// velocities it gave or those it was given, are dependent to working precision, and the
+    /// step fails with them; what is left below [`NO_SPEED`] is none. Rows of very unequal
+    /// masses hide a dependency from the rank test: two bodies welded to a kinematic one
+    /// (fully driven by it), a knife edge on one of them, and light bodies hinged on, gave a
+    /// smallest pivot of 9.3e-7 where it is 0, and the solves left the knife edge 3.3e-2 m/s
+    /// off at 51 m/s (issue 22, seed 1798135421579858127; refinement made it grow). A body
+    /// welded to one welded to a kinematic body, a knife edge on it, was left 1.2 m/s off at
+    /// 7.5 m/s by a second solve that halved what the first left, which this check passed
+    /// until it asked for the share alone (seed 1798179323249009158, world 8,598). Measured
+    /// over the plugin's tests (79,548 second solves that halved what the first left, and
+    /// passed), what a second solve leaves is at most 4.9e-16 of the terms it was given, or
+    /// below 1e-200 where those terms underflow to 0.
+    pub(super) fn check_second_solve(&self) -> Result<(), GroupFailure> {
         let v: &[_] = self.vel;
         let left = |i: usize, r: &Row| target_minus(self.s.rates[i], r.apply(v)).abs();
         let (mut worst, mut terms) = (0.0f64, 0.0f64);
         for (i, r) in self.s.rows.iter().enumerate() {
+            let rate = self.s.rates[i].abs();
             worst = worst.max(left(i, r));
-            terms = terms.max(r.magnitude(v) + self.s.rates[i].abs());
+            terms = (terms.max(r.magnitude(v) + rate)).max(r.magnitude(&self.s.given) + rate);
         }
-        if worst <= REFINE_SHARE * terms || worst < 0.5 * first_left {
+        if worst <= REFINE_SHARE * terms || worst <= NO_SPEED {
             return Ok(());
         }
         let rows = (self.s.rows.iter().enumerate())
