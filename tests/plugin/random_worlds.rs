@@ -78,7 +78,12 @@ const CASES: u32 = 10_000;
 /// body driven into the floor, whose impacts never stopped it: now a lost rank at step 101
 /// (`tests/plugin/impact.rs`), and all 10,000 worlds pass. Of 19 new seeds after that, 18
 /// passed (largest residual 8.5e-10 of the speed scale, largest gap 1.41e-12 m); the one that
-/// failed, the new check's own fault, is world 6,376's test.
+/// failed, the new check's own fault, is world 6,376's test. Of 12 new seeds after that, 11
+/// passed; the one that failed (world 513, a joint rapier left open taken into a sleeping
+/// group) has its test. Of 38 new seeds after its fix, 36 passed; the two that failed (the
+/// projection's second solve passed dependent welds) are worlds 8,598's and 4,843's test,
+/// and their seeds now pass whole; of 8 new seeds after that fix, all passed (largest
+/// residual 6.5e-10 of the speed scale, largest gap 1.41e-12 m).
 fn seed() -> u64 {
     match std::env::var("NHFORK_WORLDS_SEED").as_deref() {
         Ok("new") => std::time::SystemTime::now()
