@@ -583,6 +583,7 @@ macro_rules! flavour {
             mod fused;
             mod group;
             mod groups;
+            mod held_colliders;
             mod hold;
             mod holonomic;
             mod impact;

@@ -310,8 +310,7 @@ impl NonholonomicSolver {
     /// What the solver carries to its next step of `joints`, for a snapshot (see
     /// [`WorldSnapshot`], which saves it with the set and rapier's world).
     pub fn save(&self, joints: &NonholonomicJointSet) -> SolverState {
-        let mut held: Vec<_> = self.held.iter().map(|(&h, &g)| (h, g)).collect();
-        held.sort_by_key(|(h, _)| h.into_raw_parts());
+        let held: Vec<_> = self.held.iter().collect();
         #[cfg(feature = "parallel")]
         let parallel_from = self.parallel_from;
         #[cfg(not(feature = "parallel"))]
@@ -358,7 +357,9 @@ impl SolverState {
         solver.active = vec![false; solver.groups.list.len()];
         solver.mus = self.mus;
         solver.carried = self.carried;
-        solver.held = self.held.into_iter().collect();
+        for (h, groups) in self.held {
+            solver.held.insert(h, groups);
+        }
         solver.resting = self.resting.iter().map(HeldContact::from).collect();
         solver.resting_pairs = self.resting_pairs;
         solver.new_resting = self.new_resting.iter().map(HeldContact::from).collect();

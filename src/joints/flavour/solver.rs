@@ -6,9 +6,10 @@ use super::Real;
 use super::contacts::{ContactId, Impact, ImpactInF64};
 use super::group::Scratch;
 use super::groups::Groups;
+use super::held_colliders::HeldColliders;
 use super::joint::JointImpulse;
 use super::rapier::math::Vector;
-use super::rapier::prelude::{ColliderHandle, InteractionGroups, RigidBody, RigidBodyHandle};
+use super::rapier::prelude::{RigidBody, RigidBodyHandle};
 use super::rapier_joints::{RapierJoints, Taken};
 use super::resting::HeldContact;
 use super::snapshot::{BodyState, Pose, Vel};
@@ -164,7 +165,7 @@ pub struct NonholonomicSolver {
     pub(super) reach: Vec<[RigidBodyHandle; 2]>,
     /// The colliders [`Self::step_world`] holds in no solver group (the joints solve their
     /// contacts), with the groups the user gave them.
-    pub(super) held: std::collections::HashMap<ColliderHandle, InteractionGroups>,
+    pub(super) held: HeldColliders,
     /// The contacts held at rest (rows of their groups), and those the current step's
     /// impacts left at rest (held from the next step on).
     pub(super) resting: Vec<HeldContact>,

@@ -6,9 +6,9 @@ use super::apply::StepInputs;
 use super::forces::{ForceField, Widened};
 use super::rapier::math::Vector;
 use super::rapier::prelude::{
-    BroadPhaseBvh, CCDSolver, Collider, ColliderHandle, ColliderSet, EventHandler, ImpulseJointSet,
-    IntegrationParameters, InteractionGroups, IslandManager, MultibodyJointSet, NarrowPhase,
-    PhysicsHooks, PhysicsPipeline, PhysicsWorld, RigidBodyHandle, RigidBodySet, SoftBodySet,
+    BroadPhaseBvh, CCDSolver, Collider, ColliderSet, EventHandler, ImpulseJointSet,
+    IntegrationParameters, IslandManager, MultibodyJointSet, NarrowPhase, PhysicsHooks,
+    PhysicsPipeline, PhysicsWorld, RigidBodyHandle, RigidBodySet, SoftBodySet,
 };
 use super::world_contacts::{WorldContacts, WorldParts, broad_phase_lacks_colliders};
 use super::{NonholonomicError, NonholonomicJointSet, NonholonomicSolver};
@@ -229,7 +229,7 @@ impl NonholonomicSolver {
                 gravity,
                 params.prediction_distance(),
                 every,
-                &|h, c: &Collider| held.get(&h).copied().unwrap_or(c.solver_groups()),
+                &|h, c: &Collider| held.own_groups(h, c),
             )
         };
         // Rapier fills its broad phase only in its step: a world's first, a collider added
@@ -267,33 +267,13 @@ impl NonholonomicSolver {
         bodies: &RigidBodySet,
         colliders: &mut ColliderSet,
     ) {
-        // In the order of `moving`, not a hash's: rapier's contact order follows the order in
-        // which colliders are changed, and a run must repeat itself exactly.
-        let mut wanted: Vec<ColliderHandle> = moving
+        // In the order of `moving`: rapier's contact order follows the order in which
+        // colliders are changed.
+        let wanted = moving
             .iter()
             .filter_map(|h| bodies.get(*h).filter(|b| b.is_dynamic()))
-            .flat_map(|b| b.colliders().iter().copied())
-            .collect();
-        wanted.dedup();
-        let mut released: Vec<_> = self
-            .held
-            .keys()
-            .copied()
-            .filter(|h| !wanted.contains(h))
-            .collect();
-        released.sort_by_key(|h| h.into_raw_parts());
-        for h in released {
-            let groups = self.held.remove(&h);
-            if let (Some(c), Some(groups)) = (colliders.get_mut(h), groups) {
-                c.set_solver_groups(groups);
-            }
-        }
-        for h in wanted {
-            if let Some(c) = colliders.get_mut(h).filter(|_| !self.held.contains_key(&h)) {
-                self.held.insert(h, c.solver_groups());
-                c.set_solver_groups(InteractionGroups::none());
-            }
-        }
+            .flat_map(|b| b.colliders().iter().copied());
+        self.held.hold(wanted, colliders);
     }
 
     /// The first enabled joint with a body that is a link of a multibody of
