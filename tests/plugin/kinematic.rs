@@ -85,3 +85,39 @@ fn a_joint_to_a_position_based_kinematic_body_stays_closed() {
     // Measured: 1.6e-13 m (predicted with the body's velocity, its last step's, 0.73 m).
     assert!(gap <= 1e-8, "{gap:e}");
 }
+
+/// A position-based driver moved slowly along the skate's blade, 2 mm a step of 0.1 s (below
+/// rapier's sleep thresholds), for 40 s. The skate follows it on the revolute the solver
+/// takes, which rapier does not see: rapier put the skate to sleep after 2 s, and left it
+/// where it was while the driver moved on (world 1,907 of seed 1798185030942218544, a
+/// revolute opened by 2.3e-3 m in one step). A group a moving kinematic body drives is now
+/// kept awake (`keep_driven_groups_awake`). Returns the largest gap and how far the skate
+/// went.
+fn slowly_driven(integrator: Integrator) -> (f64, f64) {
+    let (mut world, mut joints) = hinged_to(RigidBodyBuilder::kinematic_position_based());
+    let handles: Vec<RigidBodyHandle> = world.bodies.iter().map(|(h, _)| h).collect();
+    let (driver, skate) = (handles[0], handles[1]);
+    let start = world.bodies[skate].translation().x;
+    let mut solver = NonholonomicSolver::with_integrator(integrator);
+    let mut gap = 0.0f64;
+    for _ in 0..400 {
+        let p = *world.bodies[driver].position();
+        let next = Pose::from_parts(p.translation + Vector::new(0.002, 0.0), p.rotation);
+        world.bodies[driver].set_next_kinematic_position(next);
+        solver.step_world(&mut joints, &mut world, &()).unwrap();
+        gap = gap.max(gap_now(&world));
+    }
+    (gap, f64::from(world.bodies[skate].translation().x - start))
+}
+
+#[test]
+fn a_body_a_slow_kinematic_body_drives_on_a_taken_joint_is_kept_awake() {
+    for integrator in [Integrator::Projection, Integrator::Geometric] {
+        let (gap, went) = slowly_driven(integrator);
+        // Measured: gaps 1.1e-12 m (projection) and 3.2e-15 m (geometric), the skate 0.799
+        // and 0.800 m on; without the wake the projection's gap was 0.79 m (the skate asleep
+        // from 2 s on). The bound is the random worlds'.
+        assert!(gap <= 1e-8, "{integrator:?}: {gap:e}");
+        assert!(went > 0.79, "{integrator:?}: {went}");
+    }
+}

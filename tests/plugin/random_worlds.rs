@@ -84,10 +84,12 @@ const CASES: u32 = 10_000;
 /// projection's second solve passed dependent welds) are worlds 8,598's and 4,843's test,
 /// and their seeds now pass whole; of 8 new seeds after that fix, all passed (largest
 /// residual 6.5e-10 of the speed scale, largest gap 1.41e-12 m). Of 90 new seeds after that
-/// (at bc48135), 88 passed; left open, both the projection's: seed 1798185030942218544,
-/// world 1,907, step 107, a revolute between a dynamic body and a position-based kinematic
-/// one opened by 2.3e-3 m; seed 1798185771314506681, world 872, step 57, a knife edge left
-/// 3.7e-9 m/s at a speed scale of 4.3e-3 m/s after 3 impacts (7.7e-9 of the scale).
+/// (at bc48135), 88 passed. Both that failed were the projection's: seed
+/// 1798185030942218544, world 1,907, step 107, a revolute between a dynamic body and a
+/// position-based kinematic one opened by 2.3e-3 m, rapier having put the dynamic body to
+/// sleep (now kept awake: `tests/plugin/kinematic.rs`, and the seed passes whole); and, left
+/// open, seed 1798185771314506681, world 872, step 57, a knife edge left 3.7e-9 m/s at a
+/// speed scale of 4.3e-3 m/s after 3 impacts (7.7e-9 of the scale).
 fn seed() -> u64 {
     match std::env::var("NHFORK_WORLDS_SEED").as_deref() {
         Ok("new") => std::time::SystemTime::now()

@@ -280,6 +280,7 @@ impl NonholonomicSolver {
             gravity,
         } = step;
         self.find_reach(solve.contacts);
+        self.keep_driven_groups_awake(bodies);
         match self.integrator() {
             Integrator::Projection => {
                 self.carried.clear();

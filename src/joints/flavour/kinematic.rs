@@ -1,10 +1,11 @@
 //! The kinematic bodies' drift as the geometric start predicts it: where rapier's step will
 //! put them. A rapier joint to a kinematic body is held at the step's end, Φ(q₁) = 0, with
 //! the kinematic body where the start predicts it; a prediction off rapier's opened the
-//! joint (issue 22: by up to 2e-3 m at the first step, a body spinning at 4.6 rad/s).
+//! joint (issue 22: by up to 2e-3 m at the first step, a body spinning at 4.6 rad/s). And
+//! the groups a moving kinematic body drives, kept awake.
 
 use super::apply::Drift;
-use super::rapier::prelude::{RigidBodySet, RigidBodyType};
+use super::rapier::prelude::{RigidBody, RigidBodySet, RigidBodyType};
 use super::solver::NonholonomicSolver;
 use super::wide;
 
@@ -50,5 +51,39 @@ impl NonholonomicSolver {
             }
             self.out[k] = self.states[k].vel;
         }
+    }
+
+    /// Keeps awake the dynamic bodies of each group that a moving kinematic body drives, as
+    /// a group's bodies sleep and wake as one (`sleep.rs`): rapier links no island through a
+    /// joint the solver takes, and put such a body to sleep, leaving it where it was while
+    /// the kinematic body moved on, and their joint opened (a revolute by 2.3e-3 m in one
+    /// step: world 1,907 of seed 1798185030942218544). Before rapier's step, each step.
+    pub(super) fn keep_driven_groups_awake(&self, bodies: &mut RigidBodySet) {
+        let groups = &self.groups;
+        if groups.dynamic.iter().all(|&d| d) {
+            return;
+        }
+        for group in &groups.list {
+            let driven = (group.bodies.clone())
+                .filter(|&k| !groups.dynamic[k])
+                .any(|k| bodies.get(groups.bodies[k]).is_some_and(drives));
+            if !driven {
+                continue;
+            }
+            for k in group.bodies.clone().filter(|&k| groups.dynamic[k]) {
+                if let Some(rb) = bodies.get_mut(groups.bodies[k]) {
+                    rb.wake_up(true);
+                }
+            }
+        }
+    }
+}
+
+/// Whether `rb` is a kinematic body that moves in the coming step.
+fn drives(rb: &RigidBody) -> bool {
+    match rb.body_type() {
+        RigidBodyType::KinematicVelocityBased => rb.is_moving(),
+        RigidBodyType::KinematicPositionBased => rb.next_position() != rb.position(),
+        _ => false,
     }
 }
