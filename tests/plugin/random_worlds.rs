@@ -87,9 +87,9 @@ const CASES: u32 = 10_000;
 /// (at bc48135), 88 passed. Both that failed were the projection's: seed
 /// 1798185030942218544, world 1,907, step 107, a revolute between a dynamic body and a
 /// position-based kinematic one opened by 2.3e-3 m, rapier having put the dynamic body to
-/// sleep (now kept awake: `tests/plugin/kinematic.rs`, and the seed passes whole); and, left
-/// open, seed 1798185771314506681, world 872, step 57, a knife edge left 3.7e-9 m/s at a
-/// speed scale of 4.3e-3 m/s after 3 impacts (7.7e-9 of the scale).
+/// sleep (now kept awake: `tests/plugin/kinematic.rs`); and seed 1798185771314506681, world
+/// 872, step 57, a knife edge left 3.7e-9 m/s at a speed scale of 4.3e-3 m/s after 3 impacts
+/// (now a lost rank: see the world's test). Both seeds now pass whole.
 fn seed() -> u64 {
     match std::env::var("NHFORK_WORLDS_SEED").as_deref() {
         Ok("new") => std::time::SystemTime::now()
@@ -455,6 +455,22 @@ fn worlds_8598_and_4843_of_two_seeds_fail_their_dependent_welds_under_both_integ
         assert_eq!(tally.failures.get("LostRank"), Some(&2), "{world}: {tally}");
         assert_eq!(tally.steps, 2, "{world}: {tally}");
     }
+}
+
+/// World 872 of seed 1798185771314506681: three dynamic bodies at rest on the floor, their
+/// rows near dependent, pressed by a kinematic body. At step 57 the projection's impact law
+/// gave 5e11 N·s to contacts closing at 2.8e-6 m/s, whose round-off left a knife edge 3.7e-9
+/// m/s off at a speed scale of 4.3e-3 m/s. The projection now solves its rows again after an
+/// impact too, where that second solve finds them dependent (`project_with_contacts`).
+#[test]
+fn world_872_of_a_seed_fails_where_an_impact_through_near_dependent_rows_left_round_off() {
+    let (result, tally) = run_worlds(1_798_185_771_314_506_681, 872, Some(872), false);
+    result.unwrap();
+    // Measured: the projection's run fails at step 58 with LostRank, the geometric step's
+    // earlier with NotConverged (60 steps in all); largest residual 1.3e-16 of the scale.
+    assert_eq!(tally.failures.get("LostRank"), Some(&1), "{tally}");
+    assert_eq!(tally.failures.get("NotConverged"), Some(&1), "{tally}");
+    assert!(tally.residual < 1e-12, "{tally}");
 }
 
 /// A knife-edge body and a plain body in a world without gravity, the plain one pushed by

@@ -666,8 +666,14 @@ impl GroupSolver<'_> {
         let touch = self.touch_tolerance(0.0);
         self.contacts_at(stage.field, touch);
         let mut stage = stage;
-        if !self.impact_law(joints, (touch, touch), time, &mut stage)? {
-            // No impact: what the first solves left on the rows is taken off (`refine.rs`).
+        let hit = self.impact_law(joints, (touch, touch), time, &mut stage)?;
+        // What the first solves left on the rows is taken off (`refine.rs`), and in the
+        // projection what the impact law's impulses left: through rows near dependent they
+        // leave their round-off (5e11 N·s at 2.8e-6 m/s left a knife edge 3.7e-9 m/s off at
+        // 3.2e-3 m/s: world 872 of seed 1798185771314506681). The geometric end leaves out the
+        // held rows that turned dependent (`end_with_held_contacts`), which a second solve
+        // after its impacts would meet again (the 1 × 9 yard's step 220).
+        if !hit || !kick {
             self.solve_holding_rows_again(joints);
         }
         self.check_finite()
