@@ -107,7 +107,7 @@ fn slowly_driven(integrator: Integrator) -> (f64, f64) {
         solver.step_world(&mut joints, &mut world, &()).unwrap();
         gap = gap.max(gap_now(&world));
     }
-    (gap, f64::from(world.bodies[skate].translation().x - start))
+    (gap, world.bodies[skate].translation().x - start)
 }
 
 #[test]
