@@ -94,7 +94,8 @@ impl HeldColliders {
         self.list.push(h);
     }
 
-    /// The held colliders and their own groups, in slot order.
+    /// The held colliders and their own groups, in slot order (for a snapshot).
+    #[cfg(feature = "serde")]
     pub fn iter(&self) -> impl Iterator<Item = (ColliderHandle, InteractionGroups)> + '_ {
         (self.list.iter()).filter_map(|&h| self.slots[slot(h)])
     }
