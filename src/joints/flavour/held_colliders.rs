@@ -4,6 +4,7 @@
 //! and a step finds what changed without allocating.
 
 use super::rapier::prelude::{Collider, ColliderHandle, ColliderSet, InteractionGroups};
+use super::world_contacts::slot;
 
 /// The held colliders and their own solver groups (see the module's doc).
 #[derive(Clone, Debug, Default)]
@@ -16,10 +17,6 @@ pub(super) struct HeldColliders {
     wanted: Vec<ColliderHandle>,
     /// By arena slot: the collider of `wanted` there, while [`Self::hold`] runs.
     marks: Vec<Option<ColliderHandle>>,
-}
-
-fn slot(h: ColliderHandle) -> usize {
-    h.into_raw_parts().0 as usize
 }
 
 impl HeldColliders {

@@ -298,7 +298,7 @@ impl SearchScratch {
 }
 
 /// A collider's slot in rapier's arena.
-fn slot(handle: ColliderHandle) -> usize {
+pub(super) fn slot(handle: ColliderHandle) -> usize {
     handle.into_raw_parts().0 as usize
 }
 
