@@ -17,7 +17,8 @@ pub struct Dependent {
 /// How [`factor_spd`] left the matrix.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Factor {
-    /// Diagonal (rows on different bodies): the scales hold the diagonal, nothing was factored.
+    /// Diagonal (rows on different bodies): nothing was factored, and the matrix keeps its
+    /// diagonal, which the solve divides by (the scales hold its roots).
     #[default]
     Diagonal,
     /// The lower Cholesky factor of the unit-diagonal matrix, with the scales.
@@ -90,12 +91,18 @@ pub fn solve_factored(factor: &[f64], scales: &[f64], kind: Factor, b: &mut [f64
 #[inline(always)]
 fn solve_factored_of(factor: &[f64], scales: &[f64], kind: Factor, b: &mut [f64], n: usize) {
     let (scales, b) = (&scales[..n], &mut b[..n]);
+    if kind == Factor::Diagonal {
+        // One division by the pivot itself, not two by its root: the square root and the
+        // second division wait on each other in every row's solve.
+        for i in 0..n {
+            b[i] /= factor[i * n + i];
+        }
+        return;
+    }
     for i in 0..n {
         b[i] /= scales[i];
     }
-    if kind == Factor::Cholesky {
-        forward_back(factor, b, n);
-    }
+    forward_back(factor, b, n);
     for i in 0..n {
         b[i] /= scales[i];
     }

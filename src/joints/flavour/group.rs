@@ -415,6 +415,7 @@ impl<'a> GroupSolver<'a> {
         for (i, row) in self.s.rows.iter().enumerate() {
             let d = diagonal_entry(self.states, row, i)?;
             self.s.g0[i * m + i] = d;
+            self.s.g[i * m + i] = d;
             self.s.scales[i] = d.sqrt();
         }
         self.s.factor = dense::Factor::Diagonal;

@@ -70,6 +70,7 @@ impl Factored {
             for (i, row) in rows.iter().enumerate() {
                 let d = diagonal_entry(states, row, i)?;
                 f.g0[i * m + i] = d;
+                f.g[i * m + i] = d;
                 f.scales[i] = d.sqrt();
             }
         } else {
@@ -221,13 +222,13 @@ pub(super) fn project_diagonal(
 }
 
 /// A knife edge of a diagonal group at the bodies' poses: its body's slot, its row (normal
-/// n, spin entry a) and √(J M⁻¹ Jᵀ), each as the general path's [`Row`] computes them.
+/// n, spin entry a) and J M⁻¹ Jᵀ, each as the general path's [`Row`] computes them.
 #[derive(Clone, Copy, Default)]
 struct Knife {
     slot: usize,
     n: nalgebra::Vector2<f64>,
     a: f64,
-    scale: f64,
+    d: f64,
 }
 
 impl Knife {
@@ -247,12 +248,7 @@ impl Knife {
         if d <= 0.0 {
             return Err(dependent());
         }
-        Ok(Self {
-            slot,
-            n,
-            a,
-            scale: d.sqrt(),
-        })
+        Ok(Self { slot, n, a, d })
     }
 
     /// J v ([`Row::apply`]).
@@ -269,10 +265,10 @@ impl Knife {
         0.0 + (self.n.norm() * v.lin.norm() + (self.a * v.ang).abs())
     }
 
-    /// b / (J M⁻¹ Jᵀ), divided by √d twice as `dense::solve_factored` divides.
+    /// b / (J M⁻¹ Jᵀ), as `dense::solve_factored` divides on a diagonal.
     #[inline(always)]
     fn solve(&self, b: f64) -> f64 {
-        b / self.scale / self.scale
+        b / self.d
     }
 
     /// M⁻¹ Jᵀ λ added to the body's velocity ([`respond`]).
