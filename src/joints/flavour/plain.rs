@@ -36,7 +36,8 @@ pub(super) fn knife_edges_only(joints: &[JointSlots]) -> bool {
 }
 
 /// A plain group's rows at some poses and velocities, and J M⁻¹ Jᵀ: as computed (`g0`; its
-/// diagonal alone for rows on bodies of their own) and factored (`g`, `scales`, `factor`).
+/// diagonal alone for rows on bodies of their own) and factored (`g`, `scales`, `factor`; a
+/// diagonal keeps d in `g`, and its scales are not set).
 struct Factored {
     rows: [Row; MAX_PLAIN],
     g0: [f64; MAX_PLAIN * MAX_PLAIN],
@@ -70,8 +71,8 @@ impl Factored {
             for (i, row) in rows.iter().enumerate() {
                 let d = diagonal_entry(states, row, i)?;
                 f.g0[i * m + i] = d;
+                // A diagonal solve divides by d itself, and reads no scale.
                 f.g[i * m + i] = d;
-                f.scales[i] = d.sqrt();
             }
         } else {
             gram(states, rows, rows, &mut f.g0[..m * m]);
