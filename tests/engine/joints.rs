@@ -166,6 +166,32 @@ fn a_body_rapier_quarantines_is_reported_as_diverged() {
 }
 
 #[test]
+fn a_spring_force_beyond_f32_stops_the_f32_methods_before_rapier_quarantines_a_body() {
+    // A spring of 1e40 N/m stretched 1 m: finite in f64, an infinity in f32, which rapier
+    // would take as a user force and quarantine the body for. The force is refused first.
+    let mut s = crate::common::scenario(&crate::common::text(
+        [1.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+        "duration = 0.1\ndt = 0.01\nsample_every = 0.01\nmethods = [\"rapier-projection-f32\"]\nreference = \"rapier-projection-f32\"",
+        "[forces]\nspring = { stiffness = 1.0, rest_length = 0.0 }",
+    ));
+    s.fork_mut().forces.spring.as_mut().unwrap().stiffness = 1e40;
+    for name in [
+        "rapier-projection-f32",
+        "rapier-chetayev-f32",
+        "rapier-motor-f32",
+    ] {
+        let run = run_method(&s, nhfork::methods::MethodName::find(name).unwrap());
+        let stop = run.stop.expect("the overflow stops the method");
+        assert!(
+            matches!(stop.reason, StopReason::Diverged { .. }),
+            "{name}: {stop}"
+        );
+        assert!(!stop.to_string().contains("quarantined"), "{name}: {stop}");
+        assert!(run.samples.iter().all(|smp| smp.state.is_finite()));
+    }
+}
+
+#[test]
 fn a_scene_with_walls_gives_the_masses_disks_and_the_walls_half_spaces() {
     // wall.toml: one floor, disks of radius 0.1. Two forks: four balls (no density: the masses
     // stay the model's) and one fixed body with a half-space.

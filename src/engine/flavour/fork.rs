@@ -324,10 +324,11 @@ impl RapierForks {
     }
 
     /// The applied forces other than gravity (the spring), set as rapier user forces; a fork
-    /// without a spring leaves its bodies alone (each write costs rapier a user change).
-    fn set_spring_forces(&mut self) {
+    /// without a spring leaves its bodies alone (each write costs rapier a user change). A
+    /// force beyond the flavour's range (f32) is refused here: rapier would quarantine its body.
+    fn set_spring_forces(&mut self) -> Result<(), NonholonomicError> {
         if self.field.forces.spring.is_none() {
-            return;
+            return Ok(());
         }
         let no_gravity = Forces {
             gravity: Vector2::zeros(),
@@ -338,11 +339,16 @@ impl RapierForks {
             let (f1, f2) = no_gravity.at(&self.field.masses, s.r1, s.r2);
             let f = self.forks[k];
             for (h, f) in [(f.m1, f1), (f.m2, f2)] {
+                let f = from64(f);
+                if !f.is_finite() {
+                    return Err(NonholonomicError::NonFinite { body: h });
+                }
                 let b = &mut self.bodies[h];
                 b.reset_forces(false);
-                b.add_force(from64(f), false);
+                b.add_force(f, false);
             }
         }
+        Ok(())
     }
 
     /// Turns each motor's free linear axis X onto its knife edge's normal: e_r at M1, e_φ at M2.
@@ -374,13 +380,13 @@ impl RapierForks {
         let gravity = from64(self.field.forces.gravity);
         match self.scheme {
             None => {
-                self.set_spring_forces();
+                self.set_spring_forces()?;
                 self.sets.step(&mut self.bodies, gravity);
                 self.sets.quarantined()?;
             }
             Some(Scheme::Motor) => {
                 self.align_motors();
-                self.set_spring_forces();
+                self.set_spring_forces()?;
                 self.sets.step(&mut self.bodies, gravity);
                 self.sets.quarantined()?;
             }
@@ -388,7 +394,7 @@ impl RapierForks {
             // v1 · v2 = 0 it drifts onto the other branch of that constraint, v1 = 0, and loses
             // rank within 0.13 s in gravity.toml and spring.toml.
             Some(Scheme::Projection | Scheme::Chetayev) => {
-                self.set_spring_forces();
+                self.set_spring_forces()?;
                 self.sets.step_then_project(
                     &mut self.bodies,
                     gravity,
