@@ -21,6 +21,11 @@ pub enum Factor {
     /// diagonal, which the solve divides by (the scales hold its roots).
     #[default]
     Diagonal,
+    /// Two coupled rows, well apart (a pivot of at least [`PAIR_PIVOT`]): nothing was
+    /// factored, the matrix is kept as it was, and the solve is its inverse's (one division by
+    /// the determinant, where the factor's roots and divisions wait on each other). The rows
+    /// were tested as the factor tests them ([`pair_factor`]).
+    Pair,
     /// The lower Cholesky factor of the unit-diagonal matrix, with the scales.
     Cholesky,
 }
@@ -67,6 +72,16 @@ fn factor_spd_of(
     if diagonal {
         return Ok(Factor::Diagonal);
     }
+    if n == 2 {
+        match pair_factor(g, scales, tolerance) {
+            Ok(l) if l[2] * l[2] >= PAIR_PIVOT && pair_determinant(g).is_some() => {
+                return Ok(Factor::Pair);
+            }
+            _ => {}
+        }
+    }
+    // Nearly dependent or dependent rows, or a determinant out of the normal range: the
+    // factor, which also leaves what `dependency` reads.
     for i in 0..n {
         for j in 0..n {
             g[i * n + j] /= scales[i] * scales[j];
@@ -74,6 +89,38 @@ fn factor_spd_of(
     }
     cholesky_in_place(g, n, tolerance)?;
     Ok(Factor::Cholesky)
+}
+
+/// The smallest unit-diagonal pivot at which two coupled rows are solved by the inverse
+/// ([`Factor::Pair`]). The inverse's residual grows as ε / pivot, the factor's as ε / √pivot:
+/// 4.6e-10 of the rows' terms against 6.8e-13 at a pivot of 1e-6, 2.6e-15 against 1.7e-15 at
+/// 0.1 (tests/plugin/dense.rs), so below this the factor solves them.
+pub const PAIR_PIVOT: f64 = 0.1;
+
+/// The Cholesky factor of a 2 × 2 `g` scaled to unit diagonal by `scales`, as
+/// [`factor_spd`] computes it, without writing it: its diagonal and its one entry below,
+/// `[l00, l10, l11]`, or the dependent row.
+pub fn pair_factor(g: &[f64], scales: &[f64], tolerance: f64) -> Result<[f64; 3], Dependent> {
+    let (s0, s1) = (scales[0], scales[1]);
+    let (e00, e10, e11) = (g[0] / (s0 * s0), g[2] / (s1 * s0), g[3] / (s1 * s1));
+    if e00.is_nan() || e00 <= tolerance {
+        return Err(Dependent { row: 0, pivot: e00 });
+    }
+    let l00 = e00.sqrt();
+    let l10 = e10 / l00;
+    let d = e11 - l10 * l10;
+    if d.is_nan() || d <= tolerance {
+        return Err(Dependent { row: 1, pivot: d });
+    }
+    Ok([l00, l10, d.sqrt()])
+}
+
+/// A 2 × 2 `g`'s determinant, if it is positive and in the normal range (where its inverse's
+/// solve keeps its precision).
+#[inline(always)]
+fn pair_determinant(g: &[f64]) -> Option<f64> {
+    let det = g[0] * g[3] - g[1] * g[2];
+    (det.is_normal() && det > 0.0).then_some(det)
 }
 
 /// Solves `g x = b` in place (`b` becomes x) with what [`factor_spd`] left.
@@ -97,6 +144,14 @@ fn solve_factored_of(factor: &[f64], scales: &[f64], kind: Factor, b: &mut [f64]
         for i in 0..n {
             b[i] /= factor[i * n + i];
         }
+        return;
+    }
+    if kind == Factor::Pair {
+        let g = &factor[..4];
+        let det = g[0] * g[3] - g[1] * g[2];
+        let (b0, b1) = (b[0], b[1]);
+        b[0] = (g[3] * b0 - g[1] * b1) / det;
+        b[1] = (g[0] * b1 - g[2] * b0) / det;
         return;
     }
     for i in 0..n {

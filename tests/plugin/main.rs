@@ -3,6 +3,8 @@
 //! precision's build (`--features f64` or `--features f32` alone) tests its own flavour.
 
 #[cfg(feature = "f64")]
+mod dense;
+#[cfg(feature = "f64")]
 mod drive;
 mod flavours;
 #[cfg(feature = "f64")]

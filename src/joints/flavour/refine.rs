@@ -102,6 +102,10 @@ impl GroupSolver<'_> {
         let m = self.s.rows.len();
         let pivot = match self.s.factor {
             dense::Factor::Diagonal => 1.0,
+            dense::Factor::Pair => {
+                let l = dense::pair_factor(&self.s.g, &self.s.scales, f64::NEG_INFINITY);
+                l.map_or(0.0, |l| 1.0f64.min(l[0].powi(2)).min(l[2].powi(2)))
+            }
             dense::Factor::Cholesky => {
                 (0..m).fold(1.0f64, |a, i| a.min(self.s.g[i * m + i].powi(2)))
             }
