@@ -141,54 +141,54 @@ fn chetayev_rank_test_does_not_depend_on_the_speed_scale() {
     assert!(run.stop.is_none(), "{:?}", run.stop);
 }
 
+/// Runs each of `methods` on the paper's fork with masses `mass` on a spring of `stiffness`
+/// (rest length 0, stretched 1 m), for 0.1 s at dt = 0.01, and checks that each stops as
+/// diverged on finite samples; whether rapier quarantined a body, per method. A file may hold no
+/// number beyond 1e50, so the stiffness is set after loading.
+fn overflowing_spring_quarantines(methods: &[&str], mass: f64, stiffness: f64) -> Vec<bool> {
+    let mut s = crate::common::scenario(&crate::common::text(
+        [1.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+        &format!(
+            "duration = 0.1\ndt = 0.01\nsample_every = 0.01\nmethods = [{m:?}]\nreference = {m:?}\n[bodies]\nm1 = {mass:?}\nm2 = {mass:?}",
+            m = methods[0]
+        ),
+        "[forces]\nspring = { stiffness = 1.0, rest_length = 0.0 }",
+    ));
+    s.fork_mut().forces.spring.as_mut().unwrap().stiffness = stiffness;
+    let stop_of = |name: &&str| {
+        let run = run_method(&s, nhfork::methods::MethodName::find(name).unwrap());
+        let stop = run.stop.expect("the overflow stops the method");
+        assert!(
+            matches!(stop.reason, StopReason::Diverged { .. }),
+            "{name}: {stop}"
+        );
+        assert!(run.samples.iter().all(|smp| smp.state.is_finite()));
+        stop.to_string().contains("quarantined")
+    };
+    methods.iter().map(stop_of).collect()
+}
+
 #[test]
 fn a_body_rapier_quarantines_is_reported_as_diverged() {
     // Masses of 1e-300 on a spring of 1e308: the first step's velocities overflow inside
     // rapier, which rolls the bodies back, zeroes their velocities and disables them. That
     // state is finite, so only the quarantine report can tell; the method must stop on it.
-    // A file may hold no number beyond 1e50, so the stiffness is set after loading.
-    let mut s = crate::common::scenario(&crate::common::text(
-        [1.0, 0.0, 0.0, 1.0, 0.0, 0.0],
-        "duration = 0.1\ndt = 0.01\nsample_every = 0.01\nmethods = [\"rapier-projection-f64\", \"rapier-motor-f64\"]\nreference = \"rapier-projection-f64\"\n[bodies]\nm1 = 1e-300\nm2 = 1e-300",
-        "[forces]\nspring = { stiffness = 1.0, rest_length = 0.0 }",
-    ));
-    s.fork_mut().forces.spring.as_mut().unwrap().stiffness = 1e308;
-    for name in ["rapier-projection-f64", "rapier-motor-f64"] {
-        let run = run_method(&s, nhfork::methods::MethodName::find(name).unwrap());
-        let stop = run.stop.expect("the overflow stops the method");
-        assert!(
-            matches!(stop.reason, StopReason::Diverged { .. }),
-            "{name}: {stop}"
-        );
-        assert!(stop.to_string().contains("quarantined"), "{name}: {stop}");
-        assert!(run.samples.iter().all(|smp| smp.state.is_finite()));
-    }
+    let methods = ["rapier-projection-f64", "rapier-motor-f64"];
+    let quarantined = overflowing_spring_quarantines(&methods, 1e-300, 1e308);
+    assert_eq!(quarantined, [true, true], "{methods:?}");
 }
 
 #[test]
 fn a_spring_force_beyond_f32_stops_the_f32_methods_before_rapier_quarantines_a_body() {
-    // A spring of 1e40 N/m stretched 1 m: finite in f64, an infinity in f32, which rapier
-    // would take as a user force and quarantine the body for. The force is refused first.
-    let mut s = crate::common::scenario(&crate::common::text(
-        [1.0, 0.0, 0.0, 1.0, 0.0, 0.0],
-        "duration = 0.1\ndt = 0.01\nsample_every = 0.01\nmethods = [\"rapier-projection-f32\"]\nreference = \"rapier-projection-f32\"",
-        "[forces]\nspring = { stiffness = 1.0, rest_length = 0.0 }",
-    ));
-    s.fork_mut().forces.spring.as_mut().unwrap().stiffness = 1e40;
-    for name in [
+    // Masses of 1 on a spring of 1e40 N/m: its force is finite in f64 and an infinity in f32,
+    // which rapier would take as a user force and quarantine the body for. It is refused first.
+    let methods = [
         "rapier-projection-f32",
         "rapier-chetayev-f32",
         "rapier-motor-f32",
-    ] {
-        let run = run_method(&s, nhfork::methods::MethodName::find(name).unwrap());
-        let stop = run.stop.expect("the overflow stops the method");
-        assert!(
-            matches!(stop.reason, StopReason::Diverged { .. }),
-            "{name}: {stop}"
-        );
-        assert!(!stop.to_string().contains("quarantined"), "{name}: {stop}");
-        assert!(run.samples.iter().all(|smp| smp.state.is_finite()));
-    }
+    ];
+    let quarantined = overflowing_spring_quarantines(&methods, 1.0, 1e40);
+    assert_eq!(quarantined, [false, false, false], "{methods:?}");
 }
 
 #[test]
