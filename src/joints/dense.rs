@@ -119,8 +119,13 @@ pub fn pair_factor(g: &[f64], scales: &[f64], tolerance: f64) -> Result<[f64; 3]
 /// solve keeps its precision).
 #[inline(always)]
 fn pair_determinant(g: &[f64]) -> Option<f64> {
-    let det = g[0] * g[3] - g[1] * g[2];
+    let det = determinant(g);
     (det.is_normal() && det > 0.0).then_some(det)
+}
+
+#[inline(always)]
+fn determinant(g: &[f64]) -> f64 {
+    g[0] * g[3] - g[1] * g[2]
 }
 
 /// Solves `g x = b` in place (`b` becomes x) with what [`factor_spd`] left.
@@ -148,7 +153,7 @@ fn solve_factored_of(factor: &[f64], scales: &[f64], kind: Factor, b: &mut [f64]
     }
     if kind == Factor::Pair {
         let g = &factor[..4];
-        let det = g[0] * g[3] - g[1] * g[2];
+        let det = determinant(g);
         let (b0, b1) = (b[0], b[1]);
         b[0] = (g[3] * b0 - g[1] * b1) / det;
         b[1] = (g[0] * b1 - g[2] * b0) / det;
