@@ -74,7 +74,7 @@ fn factor_spd_of(
     }
     if n == 2 {
         match pair_factor(g, scales, tolerance) {
-            Ok(l) if l[2] * l[2] >= PAIR_PIVOT && pair_determinant(g).is_some() => {
+            Ok(l) if l[2] * l[2] >= PAIR_PIVOT && pair_invertible(g) => {
                 return Ok(Factor::Pair);
             }
             _ => {}
@@ -115,12 +115,12 @@ pub fn pair_factor(g: &[f64], scales: &[f64], tolerance: f64) -> Result<[f64; 3]
     Ok([l00, l10, d.sqrt()])
 }
 
-/// A 2 × 2 `g`'s determinant, if it is positive and in the normal range (where its inverse's
-/// solve keeps its precision).
+/// Whether a 2 × 2 `g`'s determinant is positive and in the normal range (where its
+/// inverse's solve keeps its precision).
 #[inline(always)]
-fn pair_determinant(g: &[f64]) -> Option<f64> {
+fn pair_invertible(g: &[f64]) -> bool {
     let det = determinant(g);
-    (det.is_normal() && det > 0.0).then_some(det)
+    det.is_normal() && det > 0.0
 }
 
 #[inline(always)]
